@@ -1,0 +1,17 @@
+# Finds the Debian-packaged libraries hdrcast builds on.
+find_package(PkgConfig REQUIRED)
+# OpenImageIO through pkg-config: its CMake config names /usr/include/opencv4, absent without OpenCV.
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+find_package(nlohmann_json CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(fmt CONFIG REQUIRED)
+find_package(spdlog CONFIG REQUIRED)
+find_package(Threads REQUIRED)
+pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
+if(HDRCAST_BUILD_TESTS)
+  find_package(GTest CONFIG REQUIRED)
+endif()
+if(HDRCAST_BUILD_BENCH)
+  find_package(benchmark CONFIG REQUIRED)
+  pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+endif()

@@ -1,0 +1,11 @@
+# Code generation options as an INTERFACE target: strict floating point and sanitizers.
+add_library(hdrcast_options INTERFACE)
+# Bit-identical kernels need the compiler not to fuse a*b+c on its own.
+target_compile_options(hdrcast_options INTERFACE -ffp-contract=off -fno-math-errno)
+if(HDRCAST_SANITIZE)
+  target_compile_options(hdrcast_options INTERFACE -fsanitize=${HDRCAST_SANITIZE} -fno-omit-frame-pointer -g)
+  target_link_options(hdrcast_options INTERFACE -fsanitize=${HDRCAST_SANITIZE})
+  if(HDRCAST_SANITIZE MATCHES "undefined")
+    target_compile_options(hdrcast_options INTERFACE -fno-sanitize-recover=undefined)
+  endif()
+endif()

@@ -1,0 +1,20 @@
+// Float images in other formats (.exr, .pfm, .tif, and OpenImageIO's own .hdr reader), through
+// OpenImageIO. The one file that includes OpenImageIO headers.
+#pragma once
+
+#include <string>
+
+#include "error.h"
+#include "image.h"
+
+namespace hdrcast {
+
+// Reads the first three channels as float RGB (one channel is repeated as grey), reusing
+// out's storage.
+Result<void> read_float_image(const std::string& path, FloatImage& out);
+// Writes float RGB; the extension picks the format.
+Result<void> write_float_image(const std::string& path, const FloatImage& image);
+// OpenImageIO's version string, for reports.
+std::string openimageio_version();
+
+}  // namespace hdrcast

@@ -1,0 +1,89 @@
+// Decodes Radiance RGBE pictures to RGBE bytes or float RGB, in display orientation.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "error.h"
+#include "image.h"
+#include "rgbe_header.h"
+#include "rgbe_kernels.h"
+
+namespace hdrcast {
+
+// How mantissa and exponent bytes become linear values (SPEC section 7).
+enum class RgbeConvention {
+  radiance,  // (m + 0.5) / 256 * 2^(E-128): Radiance's colr_color, the default
+  rgbe,      // m / 256 * 2^(E-128): rgbe.c, stb_image, OpenImageIO
+};
+std::string_view to_string(RgbeConvention c);
+
+struct FloatDecodeOptions {
+  RgbeConvention convention = RgbeConvention::radiance;
+  bool raw = false;  // keep file values: do not divide out EXPOSURE and COLORCORR
+};
+
+// How the scanlines of a file were encoded (Radiance decides per scanline).
+struct ScanlineCounts {
+  int rle = 0;      // new run-length encoding
+  int flat = 0;     // 4 bytes a pixel
+  int old_rle = 0;  // flat with old-style (1, 1, 1, n) repeat pixels
+  size_t trailing_bytes = 0;  // bytes after the last scanline
+};
+
+// The parameters that turn this file's bytes into floats under `options`.
+RgbeToFloatParams rgbe_float_params(const RgbeHeader& header, const FloatDecodeOptions& options);
+
+// Converts an already decoded RGBE image (XYZE becomes Rec.709 RGB).
+void rgbe_image_to_float(const RgbeImage& in, const RgbeToFloatParams& params,
+                         const RgbeKernels& kernels, FloatImage& out);
+
+// Holds the scratch buffers, so decoding frame after frame allocates nothing once warm.
+// Not thread-safe; use one decoder per thread.
+class RgbeDecoder {
+ public:
+  explicit RgbeDecoder(const RgbeKernels& kernels, DecodeLimits limits = {});
+
+  Result<RgbeHeader> decode(std::span<const uint8_t> file, std::string_view source, RgbeImage& out,
+                            ScanlineCounts* counts = nullptr);
+  Result<RgbeHeader> decode(std::span<const uint8_t> file, std::string_view source, FloatImage& out,
+                            const FloatDecodeOptions& options = {},
+                            ScanlineCounts* counts = nullptr);
+
+  // Read `path` into the decoder's file buffer, then decode.
+  Result<RgbeHeader> decode_file(const std::string& path, RgbeImage& out,
+                                 ScanlineCounts* counts = nullptr);
+  Result<RgbeHeader> decode_file(const std::string& path, FloatImage& out,
+                                 const FloatDecodeOptions& options = {},
+                                 ScanlineCounts* counts = nullptr);
+
+  const RgbeKernels& kernels() const { return kernels_; }
+  const DecodeLimits& limits() const { return limits_; }
+  // The largest file that could hold a picture within the limits.
+  size_t max_file_bytes() const;
+
+ private:
+  // Where a decoded scanline goes, and what happens to it after.
+  enum class Target { rgbe, float_rgb };
+  Result<RgbeHeader> decode_impl(std::span<const uint8_t> file, std::string_view source,
+                                 Target target, RgbeImage* rgbe_out, FloatImage* float_out,
+                                 const FloatDecodeOptions& options, ScanlineCounts* counts);
+  Result<void> decode_scanline(const uint8_t*& pos, const uint8_t* begin, const uint8_t* end,
+                               std::string_view source, int j, int length, uint8_t* line,
+                               ScanlineCounts& counts);
+  Result<void> decode_flat(const uint8_t*& pos, const uint8_t* begin, const uint8_t* end,
+                           std::string_view source, int j, int length, uint8_t* line,
+                           ScanlineCounts& counts);
+
+  const RgbeKernels& kernels_;
+  DecodeLimits limits_;
+  std::vector<uint8_t> file_buffer_;
+  std::vector<uint8_t> planes_;     // four channel planes of one RLE scanline, with slack
+  std::vector<uint8_t> line_;       // one interleaved scanline
+  RgbeImage file_order_;            // whole picture in file order, for X-first orientations
+};
+
+}  // namespace hdrcast

@@ -1,0 +1,84 @@
+// Shared between the RGBE kernel files only: the per-pixel specification and the SIMD tables.
+#pragma once
+
+#include <cstdint>
+
+#include "rgbe_kernels.h"
+
+namespace hdrcast {
+
+static inline bool is_repeat_marker(const uint8_t* p) { return p[0] == 1 && p[1] == 1 && p[2] == 1; }
+
+// One pixel, the specification: exact value, then the optional per-channel scale.
+static inline void rgbe_pixel_to_float(const uint8_t* px, float* out, const RgbeToFloatParams& p) {
+  const int e = px[3];
+  const float f = e == 0 ? 0.0f : rgbe_exponent_scale(e);
+  for (int c = 0; c < 3; ++c) {
+    float v = (float(px[c]) + p.mantissa_offset) * f;  // both steps exact
+    if (p.scaled) v *= p.scale[c];
+    out[c] = v;
+  }
+}
+
+// Below this exponent byte 2^(E - 136) is subnormal, which the SIMD kernels cannot build
+// from exponent bits; groups holding one take the specification's route.
+constexpr int kSmallestNormalExponentByte = 10;
+
+// New RLE (FACTS 1): a code c > 128 is a run of c - 128 copies of the next byte; 1..128 is
+// that many literal bytes; 0 is corrupt; no code may pass the end of the channel. The checks
+// are the specification; Store says how a run or a literal reaches dst (see RgbeKernels).
+// In an unnamed namespace so each kernel file compiles its own copy for its own ISA.
+namespace {
+template <class Store>
+const uint8_t* expand_rle_channel_with(const uint8_t* src, const uint8_t* end, uint8_t* dst,
+                                       int count, RleFault* fault) {
+  const uint8_t* const start = src;
+  int x = 0;
+  while (x < count) {
+    if (src >= end) {
+      *fault = {RleFault::Kind::truncated, x, 0, int(src - start)};
+      return nullptr;
+    }
+    const int code = *src++;
+    if (code > 128) {
+      const int n = code - 128;
+      if (n > count - x) {
+        *fault = {RleFault::Kind::run_past_end, x, n, int(src - 1 - start)};
+        return nullptr;
+      }
+      if (src >= end) {
+        *fault = {RleFault::Kind::truncated, x, n, int(src - 1 - start)};
+        return nullptr;
+      }
+      Store::run(dst + x, *src++, n);
+      x += n;
+    } else if (code == 0) {
+      *fault = {RleFault::Kind::zero_count, x, 0, int(src - 1 - start)};
+      return nullptr;
+    } else {
+      const int n = code;
+      if (n > count - x) {
+        *fault = {RleFault::Kind::literal_past_end, x, n, int(src - 1 - start)};
+        return nullptr;
+      }
+      if (end - src < n) {
+        *fault = {RleFault::Kind::truncated, x, n, int(src - 1 - start)};
+        return nullptr;
+      }
+      Store::literal(dst + x, src, n, end);
+      src += n;
+      x += n;
+    }
+  }
+  return src;
+}
+}  // namespace
+
+namespace sse2 {
+const RgbeKernels& kernels();
+}
+namespace avx2 {
+const RgbeKernels& kernels();
+}
+
+}  // namespace hdrcast

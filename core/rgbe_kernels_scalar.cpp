@@ -1,0 +1,65 @@
+// Scalar RGBE kernels: the specification every SIMD kernel must match bit for bit.
+#include <cmath>
+#include <cstring>
+
+#include "rgbe_kernels.h"
+#include "rgbe_kernels_internal.h"
+
+namespace hdrcast {
+
+float rgbe_exponent_scale(int e) { return std::ldexp(1.0f, e - kRgbeExponentBias); }
+
+namespace scalar {
+
+struct ByteStore {
+  static void run(uint8_t* d, uint8_t v, int n) { std::memset(d, v, size_t(n)); }
+  static void literal(uint8_t* d, const uint8_t* s, int n, const uint8_t*) {
+    std::memcpy(d, s, size_t(n));
+  }
+};
+
+const uint8_t* expand_rle_channel(const uint8_t* src, const uint8_t* end, uint8_t* dst, int count,
+                                  RleFault* fault) {
+  return expand_rle_channel_with<ByteStore>(src, end, dst, count, fault);
+}
+
+
+int copy_until_repeat_marker(const uint8_t* src, uint8_t* dst, int count) {
+  int i = 0;
+  for (; i < count; ++i) {
+    const uint8_t* p = src + 4 * i;
+    if (is_repeat_marker(p)) break;
+    std::memcpy(dst + 4 * i, p, 4);
+  }
+  return i;
+}
+
+void interleave_planes(const uint8_t* r, const uint8_t* g, const uint8_t* b, const uint8_t* e,
+                       uint8_t* dst, int count) {
+  for (int i = 0; i < count; ++i) {
+    dst[4 * i + 0] = r[i];
+    dst[4 * i + 1] = g[i];
+    dst[4 * i + 2] = b[i];
+    dst[4 * i + 3] = e[i];
+  }
+}
+
+void rgbe_to_float(const uint8_t* src, float* dst, int count, const RgbeToFloatParams& p) {
+  for (int i = 0; i < count; ++i) rgbe_pixel_to_float(src + 4 * i, dst + 3 * i, p);
+}
+
+}  // namespace scalar
+
+const RgbeKernels& rgbe_kernels(KernelIsa isa) {
+  static const RgbeKernels kScalar{KernelIsa::scalar, scalar::expand_rle_channel,
+                                   scalar::copy_until_repeat_marker, scalar::interleave_planes,
+                                   scalar::rgbe_to_float};
+  switch (isa) {
+    case KernelIsa::scalar: return kScalar;
+    case KernelIsa::sse2: return sse2::kernels();
+    case KernelIsa::avx2: return avx2::kernels();
+  }
+  return kScalar;
+}
+
+}  // namespace hdrcast

@@ -1,0 +1,116 @@
+// Timing, ratios and the three renderings of bench rows.
+#include "bench_report.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace hdrcast {
+
+nlohmann::json BenchRow::to_json() const {
+  nlohmann::json j = {{"stage", stage},   {"method", method}, {"output", output},
+                      {"input", input},   {"width", width},   {"height", height},
+                      {"ms", ms},         {"mpx_s", mpx_s()}, {"error", error},
+                      {"error_kind", error_kind}};
+  for (auto& [k, v] : extra.items()) j[k] = v;
+  return j;
+}
+
+double median_ms(const std::function<void()>& fn, int min_runs, double min_seconds, int max_runs) {
+  using clock = std::chrono::steady_clock;
+  fn();  // warm-up: caches, page faults of reused buffers
+  std::vector<double> times;
+  const auto start = clock::now();
+  while (int(times.size()) < max_runs) {
+    const auto t0 = clock::now();
+    fn();
+    const auto t1 = clock::now();
+    times.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+    if (int(times.size()) >= min_runs &&
+        std::chrono::duration<double>(t1 - start).count() >= min_seconds)
+      break;
+  }
+  std::nth_element(times.begin(), times.begin() + times.size() / 2, times.end());
+  return times[times.size() / 2];
+}
+
+void add_speedups(std::vector<BenchRow>& rows, const std::vector<std::string>& baselines) {
+  for (const std::string& base : baselines) {
+    for (BenchRow& row : rows) {
+      if (row.method == base) continue;
+      for (const BenchRow& b : rows)
+        if (b.method == base && b.stage == row.stage && b.input == row.input && row.ms > 0)
+          row.extra["x_" + base] = std::round(b.ms / row.ms * 100) / 100;
+    }
+  }
+}
+
+std::string bench_markdown(const std::vector<BenchRow>& rows) {
+  std::vector<std::string> ratio_keys;
+  for (const BenchRow& r : rows)
+    for (auto& [k, v] : r.extra.items())
+      if (k.rfind("x_", 0) == 0 && std::find(ratio_keys.begin(), ratio_keys.end(), k) == ratio_keys.end())
+        ratio_keys.push_back(k);
+  std::string out = "| stage | input | method | output | ms | Mpx/s | error | kind |";
+  for (const auto& k : ratio_keys) out += fmt::format(" {} |", k);
+  out += "\n|---|---|---|---|---:|---:|---:|---|";
+  for (size_t i = 0; i < ratio_keys.size(); ++i) out += "---:|";
+  out += "\n";
+  for (const BenchRow& r : rows) {
+    out += fmt::format("| {} | {} | {} | {} | {:.3f} | {:.0f} | {:.3g} | {} |", r.stage, r.input,
+                       r.method, r.output, r.ms, r.mpx_s(), r.error, r.error_kind);
+    for (const auto& k : ratio_keys)
+      out += r.extra.contains(k) ? fmt::format(" {:.2f} |", r.extra[k].get<double>()) : " |";
+    out += "\n";
+  }
+  return out;
+}
+
+std::string bench_svg(const std::vector<BenchRow>& rows) {
+  const double w = 720, h = 480, left = 70, right = 20, top = 20, bottom = 50;
+  double tmin = 1e9, tmax = 0, emin = 1e9, emax = 0;
+  for (const BenchRow& r : rows) {
+    if (r.ms <= 0) continue;
+    tmin = std::min(tmin, r.ms);
+    tmax = std::max(tmax, r.ms);
+    if (r.error > 0) {
+      emin = std::min(emin, r.error);
+      emax = std::max(emax, r.error);
+    }
+  }
+  if (tmax <= 0) return "<svg xmlns=\"http://www.w3.org/2000/svg\"/>\n";
+  if (emax <= 0) emin = emax = 1e-7;
+  const double lt0 = std::floor(std::log10(tmin)), lt1 = std::ceil(std::log10(tmax)) + (tmin == tmax);
+  const double le0 = std::floor(std::log10(emin)) - 1, le1 = std::ceil(std::log10(emax)) + 1;
+  auto px = [&](double ms) { return left + (std::log10(ms) - lt0) / (lt1 - lt0) * (w - left - right); };
+  auto py = [&](double e) {
+    const double l = e > 0 ? std::log10(e) : le0;
+    return top + (le1 - l) / (le1 - le0) * (h - top - bottom);
+  };
+  std::string s = fmt::format(
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\" font-family=\"sans-serif\" "
+      "font-size=\"11\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n",
+      w, h);
+  for (double l = lt0; l <= lt1; ++l)
+    s += fmt::format("<line x1=\"{0}\" x2=\"{0}\" y1=\"{1}\" y2=\"{2}\" stroke=\"#ddd\"/><text x=\"{0}\" "
+                     "y=\"{3}\" text-anchor=\"middle\">{4:g} ms</text>\n",
+                     px(std::pow(10, l)), top, h - bottom, h - bottom + 15, std::pow(10, l));
+  for (double l = le0; l <= le1; ++l)
+    s += fmt::format("<line x1=\"{0}\" x2=\"{1}\" y1=\"{2}\" y2=\"{2}\" stroke=\"#ddd\"/><text x=\"{3}\" "
+                     "y=\"{2}\" text-anchor=\"end\">{4}</text>\n",
+                     left, w - right, py(std::pow(10, l)), left - 5,
+                     l == le0 ? "exact" : fmt::format("1e{}", int(l)));
+  s += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">median time per frame</text>\n",
+                   (left + w - right) / 2, h - 10);
+  for (const BenchRow& r : rows) {
+    if (r.ms <= 0) continue;
+    s += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"4\" fill=\"#36c\"/><text x=\"{:.1f}\" "
+                     "y=\"{:.1f}\">{} {} {}</text>\n",
+                     px(r.ms), py(r.error), px(r.ms) + 6, py(r.error) - 4, r.stage, r.method, r.output);
+  }
+  return s + "</svg>\n";
+}
+
+}  // namespace hdrcast
