@@ -1,10 +1,15 @@
-// The OpenImageIO adapter: float RGB in and out of any format OpenImageIO knows.
+// The OpenImageIO adapter: float RGB in and out of any format OpenImageIO knows, and PFM.
 #include "float_image_io.h"
 
 #include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 
+#include <bit>
+#include <cstring>
+#include <filesystem>
 #include <vector>
+
+#include "file_bytes.h"
 
 namespace hdrcast {
 
@@ -32,7 +37,27 @@ Result<void> read_float_image(const std::string& path, FloatImage& out) {
   return {};
 }
 
+namespace {
+
+// OpenImageIO 2.4 writes only 8-bit PNM, so PFM (three header lines, then little-endian
+// float rows from the bottom up, said by a negative scale) is written here.
+static_assert(std::endian::native == std::endian::little, "PFM is written little-endian");
+
+Result<void> write_pfm(const std::string& path, const FloatImage& image) {
+  std::string head = fmt::format("PF\n{} {}\n-1.0\n", image.width, image.height);
+  std::vector<uint8_t> bytes(head.begin(), head.end());
+  const size_t row_bytes = size_t(image.width) * 3 * sizeof(float);
+  bytes.resize(head.size() + row_bytes * size_t(image.height));
+  for (int y = 0; y < image.height; ++y)
+    std::memcpy(bytes.data() + head.size() + size_t(image.height - 1 - y) * row_bytes, image.row(y),
+                row_bytes);
+  return write_file_bytes(path, bytes);
+}
+
+}  // namespace
+
 Result<void> write_float_image(const std::string& path, const FloatImage& image) {
+  if (std::filesystem::path(path).extension() == ".pfm") return write_pfm(path, image);
   auto file = OIIO::ImageOutput::create(path);
   if (!file)
     return Error{ErrorCode::usage,

@@ -12,7 +12,8 @@ namespace hdrcast {
 // Reads the first three channels as float RGB (one channel is repeated as grey), reusing
 // out's storage.
 Result<void> read_float_image(const std::string& path, FloatImage& out);
-// Writes float RGB; the extension picks the format.
+// Writes float RGB; the extension picks the format (.pfm is written here, the rest by
+// OpenImageIO).
 Result<void> write_float_image(const std::string& path, const FloatImage& image);
 // OpenImageIO's version string, for reports.
 std::string openimageio_version();

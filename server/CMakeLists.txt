@@ -9,7 +9,7 @@ add_library(hdrcast_server STATIC
 )
 target_include_directories(hdrcast_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hdrcast_server
-  PUBLIC hdrcast_core CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt
+  PUBLIC hdrcast_core hdrcast_image_io CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt
   PRIVATE hdrcast_warnings)
 target_include_directories(hdrcast_server SYSTEM PRIVATE /usr/include/stb)
 

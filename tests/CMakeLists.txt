@@ -1,1 +1,43 @@
-# tests
+# hdrcast_tests: GoogleTest suites; the decoder suites run once per kernel the CPU supports.
+include(GoogleTest)
+
+add_library(hdrcast_test_support STATIC test_support.cpp)
+target_include_directories(hdrcast_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hdrcast_test_support PUBLIC hdrcast_core GTest::gtest hdrcast_warnings)
+target_compile_definitions(hdrcast_test_support PUBLIC
+  HDRCAST_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  HDRCAST_EXE="$<TARGET_FILE:hdrcast>")
+
+# Core suites: no OpenImageIO, so each test process starts in milliseconds.
+add_executable(hdrcast_tests
+  rgbe_header_test.cpp
+  rgbe_kernels_test.cpp
+  rgbe_orientation_test.cpp
+  rgbe_regression_test.cpp
+  rgbe_roundtrip_test.cpp
+)
+target_link_libraries(hdrcast_tests PRIVATE hdrcast_test_support GTest::gtest_main hdrcast_warnings)
+
+# Suites that need OpenImageIO or the executable.
+add_executable(hdrcast_io_tests
+  cli_test.cpp
+  rgbe_openimageio_test.cpp
+)
+target_link_libraries(hdrcast_io_tests PRIVATE hdrcast_test_support hdrcast_image_io
+  nlohmann_json::nlohmann_json GTest::gtest_main hdrcast_warnings)
+add_dependencies(hdrcast_io_tests hdrcast)
+gtest_discover_tests(hdrcast_io_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(hdrcast_io_tests TEST_FILTER "RgbeOpenImageIO*" TEST_SUFFIX ".scalar"
+  PROPERTIES ENVIRONMENT "HDRCAST_KERNEL=scalar" LABELS "kernel-scalar" DISCOVERY_TIMEOUT 60)
+
+# Every test once with the best kernel; the decoder suites again with each kernel forced, so the
+# whole decoder runs on the scalar path too (a kernel the CPU lacks is skipped, not failed).
+gtest_discover_tests(hdrcast_tests DISCOVERY_TIMEOUT 60)
+set(HDRCAST_DECODER_SUITES "RgbeRoundTrip*:RgbeEncode*:RgbeDecode*:RgbeOrientation*:Isa/RgbeRegression*:RgbeRegressionValues*:RgbeTruncation*")
+foreach(isa scalar sse2 avx2)
+  gtest_discover_tests(hdrcast_tests
+    TEST_FILTER "Files/RgbeRegression*:${HDRCAST_DECODER_SUITES}"
+    TEST_SUFFIX ".${isa}"
+    PROPERTIES ENVIRONMENT "HDRCAST_KERNEL=${isa}" LABELS "kernel-${isa}"
+    DISCOVERY_TIMEOUT 60)
+endforeach()
