@@ -2,6 +2,16 @@
 add_library(hdrcast_core STATIC
   error.cpp
   file_bytes.cpp
+  frame_sequence.cpp
+  generate_cuts.cpp
+  generate_extremes.cpp
+  generate_night_city.cpp
+  generate_orbit.cpp
+  generate_sky_day.cpp
+  generate_strobe.cpp
+  generate_sweep.cpp
+  generate_tunnel_exit.cpp
+  image_key.cpp
   kernel_isa.cpp
   orientation.cpp
   procedural_sky.cpp
@@ -12,12 +22,15 @@ add_library(hdrcast_core STATIC
   rgbe_kernels_scalar.cpp
   rgbe_kernels_sse2.cpp
   rgbe_writer.cpp
+  scene.cpp
+  sequence_generator.cpp
+  stage_plan.cpp
   xyz_to_rec709.cpp
 )
 target_include_directories(hdrcast_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hdrcast_core
   PUBLIC fmt::fmt
-  PRIVATE hdrcast_warnings hdrcast_options)
+  PRIVATE hdrcast_warnings hdrcast_options nlohmann_json::nlohmann_json)
 target_link_libraries(hdrcast_core INTERFACE hdrcast_options)
 # Each SIMD file is compiled for its own instruction set and only called when the CPU has it.
 set_source_files_properties(rgbe_kernels_sse2.cpp PROPERTIES COMPILE_OPTIONS "-msse2")

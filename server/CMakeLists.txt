@@ -5,6 +5,7 @@ add_library(hdrcast_server STATIC
   bench_report.cpp
   command_bench.cpp
   command_decode.cpp
+  command_generate.cpp
   command_info.cpp
 )
 target_include_directories(hdrcast_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -20,5 +20,6 @@ struct Command {
 Command add_info_command(CLI::App& app);
 Command add_decode_command(CLI::App& app);
 Command add_bench_command(CLI::App& app);
+Command add_generate_command(CLI::App& app);
 
 }  // namespace hdrcast

@@ -11,7 +11,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "hdrcast 0.1.0");
   const std::vector<hdrcast::Command> commands = {
       hdrcast::add_info_command(app), hdrcast::add_decode_command(app),
-      hdrcast::add_bench_command(app)};
+      hdrcast::add_bench_command(app), hdrcast::add_generate_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {  // --help and --version

@@ -10,11 +10,15 @@ target_compile_definitions(hdrcast_test_support PUBLIC
 
 # Core suites: no OpenImageIO, so each test process starts in milliseconds.
 add_executable(hdrcast_tests
+  frame_sequence_test.cpp
   rgbe_header_test.cpp
   rgbe_kernels_test.cpp
   rgbe_orientation_test.cpp
   rgbe_regression_test.cpp
   rgbe_roundtrip_test.cpp
+  sample_sequences_test.cpp
+  scene_test.cpp
+  sequence_generator_test.cpp
 )
 target_link_libraries(hdrcast_tests PRIVATE hdrcast_test_support GTest::gtest_main hdrcast_warnings)
 

@@ -6,7 +6,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "file_bytes.h"
 #include "float_image_io.h"
+#include "frame_sequence.h"
+#include "scene.h"
 #include "rgbe_decoder.h"
 #include "rgbe_writer.h"
 #include "test_support.h"
@@ -105,6 +108,41 @@ TEST(Cli, BadUsageExitsWithTwo) {
   EXPECT_NE(env.err.find("HDRCAST_KERNEL"), std::string::npos);
   EXPECT_EQ(run("bench nonsense").code, 2);
   EXPECT_EQ(run("--help").code, 0);
+}
+
+TEST(Cli, GenerateWritesFramesAndASceneThatLoads) {
+  const std::string out = test::temp_path("gen");
+  const CommandRun r = run("generate strobe extremes --out " + out + " --size 40x20 --frames 4 --seed 3");
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* name : {"strobe", "extremes"}) {
+    const std::string dir = out + "/" + name;
+    auto scene = load_scene(dir);
+    ASSERT_TRUE(scene.ok()) << scene.error().message;
+    EXPECT_EQ(scene->name, name);
+    auto frames = resolve_frames(*scene);
+    ASSERT_TRUE(frames.ok()) << frames.error().message;
+    ASSERT_EQ(frames->size(), 4u);
+    RgbeDecoder decoder(rgbe_kernels(KernelIsa::scalar));
+    RgbeImage img;
+    ScanlineCounts counts;
+    ASSERT_TRUE(decoder.decode_file(frames->back().path, img, &counts).ok());
+    EXPECT_EQ(img.width, 40);
+    EXPECT_EQ(counts.rle, 20);  // RLE through our writer
+  }
+  // The same seed writes the same bytes.
+  const std::string again = test::temp_path("gen-again");
+  ASSERT_EQ(run("generate strobe --out " + again + " --size 40x20 --frames 4 --seed 3").code, 0);
+  std::vector<uint8_t> a, b;
+  ASSERT_TRUE(read_file_bytes(out + "/strobe/0003.hdr", a, 1 << 20).ok());
+  ASSERT_TRUE(read_file_bytes(again + "/strobe/0003.hdr", b, 1 << 20).ok());
+  EXPECT_EQ(a, b);
+  const CommandRun list = run("generate --list");
+  EXPECT_EQ(list.code, 0);
+  EXPECT_NE(list.out.find("tunnel-exit"), std::string::npos);
+  EXPECT_EQ(run("generate nosuch --out " + out).code, 2);
+  EXPECT_EQ(run("generate sky-day").code, 2);  // no --out
+  EXPECT_EQ(run("generate strobe --from x.exr --out " + out).code, 2);  // strobe takes no --from
+  EXPECT_EQ(run("generate sweep --from /nonexistent.exr --out " + out).code, 1);
 }
 
 TEST(Cli, DecodeOfAMissingFileFailsWithOne) {

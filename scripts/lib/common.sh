@@ -41,3 +41,44 @@ configure_and_build() {
   log "building $dir"
   cmake --build "$dir" --parallel "$(nproc)"
 }
+
+# Unpacks the eight CC0 equirectangular HDRIs of Debian's blender-data into third_party_data/
+# (the package only: no Blender install). Returns 1 if the package cannot be had.
+ensure_real_environments() {
+  local dir="$HDRCAST_ROOT/third_party_data/blender-studiolights"
+  [ -f "$dir/forest.exr" ] && return 0
+  local tmp
+  tmp="$(mktemp -d)"
+  if ! (cd "$tmp" && { apt-get download blender-data >/dev/null 2>&1 ||
+                       { apt-get update -qq && apt-get download blender-data >/dev/null 2>&1; }; }); then
+    log "could not fetch blender-data: the real-HDRI samples are left out"
+    rm -rf "$tmp"
+    return 1
+  fi
+  dpkg-deb --fsys-tarfile "$tmp"/blender-data_*.deb |
+    tar -x -C "$tmp" --wildcards './usr/share/blender/datafiles/studiolights/world/*'
+  mkdir -p "$dir"
+  cp "$tmp"/usr/share/blender/datafiles/studiolights/world/* "$dir/"
+  rm -rf "$tmp"
+  log "real HDRIs in $dir"
+}
+
+# Writes sample_sequences/generated/ when it is absent or a generator's source changed.
+ensure_samples() {
+  local exe="$1" out="$HDRCAST_ROOT/sample_sequences/generated"
+  local stamp
+  stamp="$(cat "$HDRCAST_ROOT"/core/generate_*.cpp "$HDRCAST_ROOT"/core/procedural_sky.cpp \
+    "$HDRCAST_ROOT"/core/rgbe_encode.cpp "$HDRCAST_ROOT"/core/rgbe_writer.cpp \
+    "$HDRCAST_ROOT"/core/sequence_generator.cpp | sha256sum | cut -c1-16)"
+  if [ -f "$out/.stamp" ] && [ "$(cat "$out/.stamp")" = "$stamp" ]; then return 0; fi
+  log "generating sample sequences into $out"
+  rm -rf "$out"
+  mkdir -p "$out"
+  "$exe" generate sky-day tunnel-exit strobe night-city cuts orbit sweep --out "$out"
+  if ensure_real_environments; then
+    local forest="$HDRCAST_ROOT/third_party_data/blender-studiolights/forest.exr"
+    "$exe" generate orbit --from "$forest" --as forest-orbit --out "$out"
+    "$exe" generate sweep --from "$forest" --as forest-sweep --frames 60 --fps 10 --out "$out"
+  fi
+  echo "$stamp" >"$out/.stamp"
+}
