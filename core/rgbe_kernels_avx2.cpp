@@ -55,11 +55,7 @@ int copy_until_repeat_marker(const uint8_t* src, uint8_t* dst, int count) {
     }
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(dst + 4 * i), v);
   }
-  for (; i < count; ++i) {
-    if (is_repeat_marker(src + 4 * i)) break;
-    std::memcpy(dst + 4 * i, src + 4 * i, 4);
-  }
-  return i;
+  return copy_until_repeat_marker_from(src, dst, i, count);
 }
 
 void interleave_planes(const uint8_t* r, const uint8_t* g, const uint8_t* b, const uint8_t* e,
@@ -84,12 +80,7 @@ void interleave_planes(const uint8_t* r, const uint8_t* g, const uint8_t* b, con
     _mm256_storeu_si256(out + 2, _mm256_permute2x128_si256(a, bq, 0x31));
     _mm256_storeu_si256(out + 3, _mm256_permute2x128_si256(c, d, 0x31));
   }
-  for (; i < count; ++i) {
-    dst[4 * i + 0] = r[i];
-    dst[4 * i + 1] = g[i];
-    dst[4 * i + 2] = b[i];
-    dst[4 * i + 3] = e[i];
-  }
+  interleave_planes_from(r, g, b, e, dst, i, count);
 }
 
 void rgbe_to_float(const uint8_t* src, float* dst, int count, const RgbeToFloatParams& p) {
@@ -137,7 +128,7 @@ void rgbe_to_float(const uint8_t* src, float* dst, int count, const RgbeToFloatP
     _mm256_storeu_ps(out + 8, _mm256_permute2f128_ps(v2, v0, 0x30));
     _mm256_storeu_ps(out + 16, _mm256_permute2f128_ps(v1, v2, 0x31));
   }
-  for (; i < count; ++i) rgbe_pixel_to_float(src + 4 * i, dst + 3 * i, p);
+  rgbe_to_float_from(src, dst, i, count, p);
 }
 
 }  // namespace

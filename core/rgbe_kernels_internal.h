@@ -20,6 +20,29 @@ static inline void rgbe_pixel_to_float(const uint8_t* px, float* out, const Rgbe
   }
 }
 
+// The scalar loops from pixel `i` on: the whole scalar kernels, and every SIMD kernel's tail.
+static inline int copy_until_repeat_marker_from(const uint8_t* src, uint8_t* dst, int i, int count) {
+  for (; i < count; ++i) {
+    const uint8_t* p = src + 4 * i;
+    if (is_repeat_marker(p)) break;
+    for (int k = 0; k < 4; ++k) dst[4 * i + k] = p[k];
+  }
+  return i;
+}
+static inline void interleave_planes_from(const uint8_t* r, const uint8_t* g, const uint8_t* b,
+                                          const uint8_t* e, uint8_t* dst, int i, int count) {
+  for (; i < count; ++i) {
+    dst[4 * i + 0] = r[i];
+    dst[4 * i + 1] = g[i];
+    dst[4 * i + 2] = b[i];
+    dst[4 * i + 3] = e[i];
+  }
+}
+static inline void rgbe_to_float_from(const uint8_t* src, float* dst, int i, int count,
+                                      const RgbeToFloatParams& p) {
+  for (; i < count; ++i) rgbe_pixel_to_float(src + 4 * i, dst + 3 * i, p);
+}
+
 // Below this exponent byte 2^(E - 136) is subnormal, which the SIMD kernels cannot build
 // from exponent bits; groups holding one take the specification's route.
 constexpr int kSmallestNormalExponentByte = 10;

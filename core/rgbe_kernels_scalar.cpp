@@ -25,27 +25,16 @@ const uint8_t* expand_rle_channel(const uint8_t* src, const uint8_t* end, uint8_
 
 
 int copy_until_repeat_marker(const uint8_t* src, uint8_t* dst, int count) {
-  int i = 0;
-  for (; i < count; ++i) {
-    const uint8_t* p = src + 4 * i;
-    if (is_repeat_marker(p)) break;
-    std::memcpy(dst + 4 * i, p, 4);
-  }
-  return i;
+  return copy_until_repeat_marker_from(src, dst, 0, count);
 }
 
 void interleave_planes(const uint8_t* r, const uint8_t* g, const uint8_t* b, const uint8_t* e,
                        uint8_t* dst, int count) {
-  for (int i = 0; i < count; ++i) {
-    dst[4 * i + 0] = r[i];
-    dst[4 * i + 1] = g[i];
-    dst[4 * i + 2] = b[i];
-    dst[4 * i + 3] = e[i];
-  }
+  interleave_planes_from(r, g, b, e, dst, 0, count);
 }
 
 void rgbe_to_float(const uint8_t* src, float* dst, int count, const RgbeToFloatParams& p) {
-  for (int i = 0; i < count; ++i) rgbe_pixel_to_float(src + 4 * i, dst + 3 * i, p);
+  rgbe_to_float_from(src, dst, 0, count, p);
 }
 
 }  // namespace scalar

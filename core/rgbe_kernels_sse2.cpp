@@ -48,11 +48,7 @@ int copy_until_repeat_marker(const uint8_t* src, uint8_t* dst, int count) {
     }
     _mm_storeu_si128(reinterpret_cast<__m128i*>(dst + 4 * i), v);
   }
-  for (; i < count; ++i) {
-    if (is_repeat_marker(src + 4 * i)) break;
-    std::memcpy(dst + 4 * i, src + 4 * i, 4);
-  }
-  return i;
+  return copy_until_repeat_marker_from(src, dst, i, count);
 }
 
 void interleave_planes(const uint8_t* r, const uint8_t* g, const uint8_t* b, const uint8_t* e,
@@ -73,12 +69,7 @@ void interleave_planes(const uint8_t* r, const uint8_t* g, const uint8_t* b, con
     _mm_storeu_si128(out + 2, _mm_unpacklo_epi16(rg_hi, be_hi));
     _mm_storeu_si128(out + 3, _mm_unpackhi_epi16(rg_hi, be_hi));
   }
-  for (; i < count; ++i) {
-    dst[4 * i + 0] = r[i];
-    dst[4 * i + 1] = g[i];
-    dst[4 * i + 2] = b[i];
-    dst[4 * i + 3] = e[i];
-  }
+  interleave_planes_from(r, g, b, e, dst, i, count);
 }
 
 void rgbe_to_float(const uint8_t* src, float* dst, int count, const RgbeToFloatParams& p) {
@@ -116,7 +107,7 @@ void rgbe_to_float(const uint8_t* src, float* dst, int count, const RgbeToFloatP
     _mm_storeu_ps(out + 4, _mm_shuffle_ps(x, rg_hi, _MM_SHUFFLE(1, 0, 1, 3)));
     _mm_storeu_ps(out + 8, _mm_shuffle_ps(y, y, _MM_SHUFFLE(1, 3, 2, 0)));
   }
-  for (; i < count; ++i) rgbe_pixel_to_float(src + 4 * i, dst + 3 * i, p);
+  rgbe_to_float_from(src, dst, i, count, p);
 }
 
 }  // namespace
