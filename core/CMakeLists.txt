@@ -1,5 +1,6 @@
 # core: formats and numerics, no threads and no sockets.
 add_library(hdrcast_core STATIC
+  adaptation.cpp
   error.cpp
   file_bytes.cpp
   frame_sequence.cpp
@@ -13,6 +14,9 @@ add_library(hdrcast_core STATIC
   generate_tunnel_exit.cpp
   image_key.cpp
   kernel_isa.cpp
+  key_kernels_avx2.cpp
+  key_kernels_scalar.cpp
+  key_kernels_sse2.cpp
   orientation.cpp
   procedural_sky.cpp
   rgbe_decoder.cpp
@@ -33,8 +37,8 @@ target_link_libraries(hdrcast_core
   PRIVATE hdrcast_warnings hdrcast_options nlohmann_json::nlohmann_json)
 target_link_libraries(hdrcast_core INTERFACE hdrcast_options)
 # Each SIMD file is compiled for its own instruction set and only called when the CPU has it.
-set_source_files_properties(rgbe_kernels_sse2.cpp PROPERTIES COMPILE_OPTIONS "-msse2")
-set_source_files_properties(rgbe_kernels_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
+set_source_files_properties(rgbe_kernels_sse2.cpp key_kernels_sse2.cpp PROPERTIES COMPILE_OPTIONS "-msse2")
+set_source_files_properties(rgbe_kernels_avx2.cpp key_kernels_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
 
 # The OpenImageIO adapter on its own: OpenImageIO brings some 260 shared libraries, a third of
 # a second of loading, which only what reads or writes other formats should pay.

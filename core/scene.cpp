@@ -145,7 +145,7 @@ void read_scene(Fields& f, Scene& s) {
   f.boolean("loop", s.loop);
   f.choice("view", s.view, {ViewKind::direct, ViewKind::envmap});
   if (auto k = f.object("key")) {
-    k->number("delta", s.key.delta, 0.0, 1.0, true);
+    k->number("delta", s.key.delta, 1e-20, 1.0);
     k->integer("subsample", s.key.subsample, 1, 64);
     k->number("ignore_dark", s.key.ignore_dark, 0.0, 0.49);
     k->number("ignore_bright", s.key.ignore_bright, 0.0, 0.49);
@@ -163,6 +163,7 @@ void read_scene(Fields& f, Scene& s) {
     a->number("fixed_key", s.adaptation.fixed_key, 1e-30, 1e30);
     a->boolean("cut_detection", s.adaptation.cut_detection);
     a->number("cut_stops", s.adaptation.cut_stops, 0.0, 60.0, true);
+    a->number("smoothing", s.adaptation.smoothing, 0.0, 10.0);
     a->finish();
   }
   if (auto t = f.object("tonemap")) {
@@ -318,7 +319,7 @@ std::string scene_to_json(const Scene& s) {
   j["adaptation"] = {{"mode", std::string(to_string(a.mode))}, {"speed_up", a.speed_up},
                      {"speed_down", a.speed_down}, {"clamp_stops", a.clamp_stops},
                      {"fixed_key", a.fixed_key}, {"cut_detection", a.cut_detection},
-                     {"cut_stops", a.cut_stops}};
+                     {"cut_stops", a.cut_stops}, {"smoothing", a.smoothing}};
   j["tonemap"] = {{"middle_grey", s.tonemap.middle_grey}, {"white", s.tonemap.white},
                   {"exposure_bias", s.tonemap.exposure_bias}, {"mirror", s.tonemap.mirror}};
   j["encode"] = {{"quality", s.quality}};

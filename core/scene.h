@@ -30,14 +30,16 @@ struct KeySettings {
 
 struct AdaptationSettings {
   AdaptMode mode = AdaptMode::exp;
-  // Rates in 1/s: per step the gap closes by 1 - 2^(-dt * speed). 0.8745 is the SDK's 2 %
-  // per frame at 30 fps (time constant about 1.65 s).
+  // exp: rates in 1/s, the gap closes by 1 - 2^(-dt * speed) per step; 0.8745 is the SDK's
+  // 2 % per frame at 30 fps (time constant about 1.65 s). asym: stops per second (Unreal's
+  // linear-far, exponential-near rule; HDRP's 3 up and 1 down by default).
   double speed_up = 0.8745;
   double speed_down = 0.8745;
-  double clamp_stops = 0.05;   // clamp: the most the key may move per frame, in stops
+  double clamp_stops = 0.0144; // clamp: the most the key may move per frame, in stops (1 %)
   double fixed_key = 0.18;     // none: the adapted luminance used for every frame
   bool cut_detection = false;  // jump to the new key on a scene cut
   double cut_stops = 3.0;      // a change larger than this between frames is a cut
+  double smoothing = 0.2;      // s: low-pass on log2(key) ahead of every mode (anti-pumping)
 };
 
 struct ToneSettings {

@@ -10,7 +10,10 @@ target_compile_definitions(hdrcast_test_support PUBLIC
 
 # Core suites: no OpenImageIO, so each test process starts in milliseconds.
 add_executable(hdrcast_tests
+  adaptation_test.cpp
   frame_sequence_test.cpp
+  image_key_test.cpp
+  key_kernels_test.cpp
   rgbe_header_test.cpp
   rgbe_kernels_test.cpp
   rgbe_orientation_test.cpp
@@ -37,7 +40,7 @@ gtest_discover_tests(hdrcast_io_tests TEST_FILTER "RgbeOpenImageIO*" TEST_SUFFIX
 # Every test once with the best kernel; the decoder suites again with each kernel forced, so the
 # whole decoder runs on the scalar path too (a kernel the CPU lacks is skipped, not failed).
 gtest_discover_tests(hdrcast_tests DISCOVERY_TIMEOUT 60)
-set(HDRCAST_DECODER_SUITES "RgbeRoundTrip*:RgbeEncode*:RgbeDecode*:RgbeOrientation*:Isa/RgbeRegression*:RgbeRegressionValues*:RgbeTruncation*")
+set(HDRCAST_DECODER_SUITES "ImageKey*:RgbeRoundTrip*:RgbeEncode*:RgbeDecode*:RgbeOrientation*:Isa/RgbeRegression*:RgbeRegressionValues*:RgbeTruncation*")
 foreach(isa scalar sse2 avx2)
   gtest_discover_tests(hdrcast_tests
     TEST_FILTER "Files/RgbeRegression*:${HDRCAST_DECODER_SUITES}"
