@@ -29,6 +29,10 @@ add_library(hdrcast_core STATIC
   scene.cpp
   sequence_generator.cpp
   stage_plan.cpp
+  tone_mapper.cpp
+  tonemap_kernels_avx2.cpp
+  tonemap_kernels_scalar.cpp
+  tonemap_kernels_sse2.cpp
   xyz_to_rec709.cpp
 )
 target_include_directories(hdrcast_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -37,8 +41,8 @@ target_link_libraries(hdrcast_core
   PRIVATE hdrcast_warnings hdrcast_options nlohmann_json::nlohmann_json)
 target_link_libraries(hdrcast_core INTERFACE hdrcast_options)
 # Each SIMD file is compiled for its own instruction set and only called when the CPU has it.
-set_source_files_properties(rgbe_kernels_sse2.cpp key_kernels_sse2.cpp PROPERTIES COMPILE_OPTIONS "-msse2")
-set_source_files_properties(rgbe_kernels_avx2.cpp key_kernels_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
+set_source_files_properties(rgbe_kernels_sse2.cpp key_kernels_sse2.cpp tonemap_kernels_sse2.cpp PROPERTIES COMPILE_OPTIONS "-msse2")
+set_source_files_properties(rgbe_kernels_avx2.cpp key_kernels_avx2.cpp tonemap_kernels_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
 
 # The OpenImageIO adapter on its own: OpenImageIO brings some 260 shared libraries, a third of
 # a second of loading, which only what reads or writes other formats should pay.

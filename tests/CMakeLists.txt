@@ -22,8 +22,10 @@ add_executable(hdrcast_tests
   sample_sequences_test.cpp
   scene_test.cpp
   sequence_generator_test.cpp
+  tonemap_test.cpp
 )
-target_link_libraries(hdrcast_tests PRIVATE hdrcast_test_support GTest::gtest_main hdrcast_warnings)
+target_link_libraries(hdrcast_tests PRIVATE hdrcast_test_support PkgConfig::TURBOJPEG GTest::gtest_main
+  hdrcast_warnings)
 
 # Suites that need OpenImageIO or the executable.
 add_executable(hdrcast_io_tests
@@ -40,7 +42,7 @@ gtest_discover_tests(hdrcast_io_tests TEST_FILTER "RgbeOpenImageIO*" TEST_SUFFIX
 # Every test once with the best kernel; the decoder suites again with each kernel forced, so the
 # whole decoder runs on the scalar path too (a kernel the CPU lacks is skipped, not failed).
 gtest_discover_tests(hdrcast_tests DISCOVERY_TIMEOUT 60)
-set(HDRCAST_DECODER_SUITES "ImageKey*:RgbeRoundTrip*:RgbeEncode*:RgbeDecode*:RgbeOrientation*:Isa/RgbeRegression*:RgbeRegressionValues*:RgbeTruncation*")
+set(HDRCAST_DECODER_SUITES "ImageKey*:ToneMapper*:RgbeRoundTrip*:RgbeEncode*:RgbeDecode*:RgbeOrientation*:Isa/RgbeRegression*:RgbeRegressionValues*:RgbeTruncation*")
 foreach(isa scalar sse2 avx2)
   gtest_discover_tests(hdrcast_tests
     TEST_FILTER "Files/RgbeRegression*:${HDRCAST_DECODER_SUITES}"

@@ -1,0 +1,71 @@
+// Eight-lane AVX2 vectors for the lane-templated kernels. For AVX2 kernel files only.
+#pragma once
+
+#include <immintrin.h>
+
+#include <cstdint>
+
+namespace hdrcast {
+namespace {
+
+struct Avx2Lanes {
+  static constexpr int width = 8;
+  using F = __m256;
+  using I = __m256i;
+  using M = __m256;
+
+  static F set(float v) { return _mm256_set1_ps(v); }
+  static I seti(int32_t v) { return _mm256_set1_epi32(v); }
+  static F add(F a, F b) { return _mm256_add_ps(a, b); }
+  static F sub(F a, F b) { return _mm256_sub_ps(a, b); }
+  static F mul(F a, F b) { return _mm256_mul_ps(a, b); }
+  static F div(F a, F b) { return _mm256_div_ps(a, b); }
+  static F min(F a, F b) { return _mm256_min_ps(a, b); }
+  static F max(F a, F b) { return _mm256_max_ps(a, b); }
+  static M lt(F a, F b) { return _mm256_cmp_ps(a, b, _CMP_LT_OQ); }
+  static M le(F a, F b) { return _mm256_cmp_ps(a, b, _CMP_LE_OQ); }
+  static M gt(F a, F b) { return _mm256_cmp_ps(a, b, _CMP_GT_OQ); }
+  static M or_m(M a, M b) { return _mm256_or_ps(a, b); }
+  static bool any(M m) { return _mm256_movemask_ps(m) != 0; }
+  static F select(M m, F a, F b) { return _mm256_blendv_ps(b, a, m); }
+  static I bits(F a) { return _mm256_castps_si256(a); }
+  static F from_bits(I i) { return _mm256_castsi256_ps(i); }
+  static I srl(I a, int n) { return _mm256_srli_epi32(a, n); }
+  static I sll(I a, int n) { return _mm256_slli_epi32(a, n); }
+  static I andi(I a, I b) { return _mm256_and_si256(a, b); }
+  static I ori(I a, I b) { return _mm256_or_si256(a, b); }
+  static I addi(I a, I b) { return _mm256_add_epi32(a, b); }
+  static I subi(I a, I b) { return _mm256_sub_epi32(a, b); }
+  static M eqi(I a, I b) { return _mm256_castsi256_ps(_mm256_cmpeq_epi32(a, b)); }
+  static M lti(I a, I b) { return _mm256_castsi256_ps(_mm256_cmpgt_epi32(b, a)); }
+  static F to_float(I a) { return _mm256_cvtepi32_ps(a); }
+  static I trunc(F a) { return _mm256_cvttps_epi32(a); }
+  static F lookup(const float* table, I index) { return _mm256_i32gather_ps(table, index, 4); }
+
+  static void load_rgb(const float* p, F& r, F& g, F& b) {
+    const __m256 v0 = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(p)), _mm_loadu_ps(p + 12), 1);
+    const __m256 v1 = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(p + 4)), _mm_loadu_ps(p + 16), 1);
+    const __m256 v2 = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(p + 8)), _mm_loadu_ps(p + 20), 1);
+    const __m256 t0 = _mm256_shuffle_ps(v0, v1, _MM_SHUFFLE(1, 0, 3, 0));
+    const __m256 t1 = _mm256_shuffle_ps(v1, v2, _MM_SHUFFLE(1, 0, 3, 2));
+    r = _mm256_shuffle_ps(t0, t1, _MM_SHUFFLE(3, 0, 1, 0));
+    const __m256 t2 = _mm256_shuffle_ps(v0, t0, _MM_SHUFFLE(3, 2, 2, 1));
+    const __m256 t3 = _mm256_shuffle_ps(t1, v2, _MM_SHUFFLE(3, 2, 2, 1));
+    g = _mm256_shuffle_ps(t2, t3, _MM_SHUFFLE(2, 0, 2, 0));
+    b = _mm256_shuffle_ps(t2, t3, _MM_SHUFFLE(3, 1, 3, 1));
+  }
+  static I load_rgbe(const uint8_t* p) { return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)); }
+  static void store_i(int32_t* dst, I v) { _mm256_storeu_si256(reinterpret_cast<__m256i*>(dst), v); }
+  static void store_f(float* dst, F v) { _mm256_storeu_ps(dst, v); }
+  static F load_f(const float* src) { return _mm256_loadu_ps(src); }
+  static I load_i(const int32_t* src) { return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(src)); }
+  static void store_u32(uint8_t* dst, I v) { _mm256_storeu_si256(reinterpret_cast<__m256i*>(dst), v); }
+  static void store_u8(uint8_t* dst, I v) {  // values 0..255
+    const __m128i lo = _mm256_castsi256_si128(v), hi = _mm256_extracti128_si256(v, 1);
+    const __m128i w = _mm_packs_epi32(lo, hi);
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(dst), _mm_packus_epi16(w, w));
+  }
+};
+
+}  // namespace
+}  // namespace hdrcast

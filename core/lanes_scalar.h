@@ -1,0 +1,73 @@
+// One-lane "vectors": the scalar instance of every lane-templated kernel, and so its
+// specification. Each operation is the one the SIMD lanes perform (min and max keep minps /
+// maxps semantics: the second operand when either is NaN). For kernel files only.
+#pragma once
+
+#include <cstdint>
+#include <cstring>
+
+namespace hdrcast {
+namespace {
+
+struct ScalarLanes {
+  static constexpr int width = 1;
+  using F = float;
+  using I = int32_t;
+  using M = bool;
+
+  static F set(float v) { return v; }
+  static I seti(int32_t v) { return v; }
+  static F add(F a, F b) { return a + b; }
+  static F sub(F a, F b) { return a - b; }
+  static F mul(F a, F b) { return a * b; }
+  static F div(F a, F b) { return a / b; }
+  static F min(F a, F b) { return a < b ? a : b; }
+  static F max(F a, F b) { return a > b ? a : b; }
+  static M lt(F a, F b) { return a < b; }
+  static M le(F a, F b) { return a <= b; }
+  static M gt(F a, F b) { return a > b; }
+  static M or_m(M a, M b) { return a || b; }
+  static bool any(M m) { return m; }
+  static F select(M m, F a, F b) { return m ? a : b; }
+  static I bits(F a) {
+    I i;
+    std::memcpy(&i, &a, 4);
+    return i;
+  }
+  static F from_bits(I i) {
+    F f;
+    std::memcpy(&f, &i, 4);
+    return f;
+  }
+  static I srl(I a, int n) { return I(uint32_t(a) >> n); }
+  static I sll(I a, int n) { return I(uint32_t(a) << n); }
+  static I andi(I a, I b) { return a & b; }
+  static I ori(I a, I b) { return a | b; }
+  static I addi(I a, I b) { return I(uint32_t(a) + uint32_t(b)); }
+  static I subi(I a, I b) { return I(uint32_t(a) - uint32_t(b)); }
+  static M eqi(I a, I b) { return a == b; }
+  static M lti(I a, I b) { return a < b; }
+  static F to_float(I a) { return float(a); }
+  static I trunc(F a) { return I(a); }  // cvttps: toward zero (inputs here are in range)
+  static F lookup(const float* table, I index) { return table[index]; }
+
+  static void load_rgb(const float* p, F& r, F& g, F& b) {
+    r = p[0];
+    g = p[1];
+    b = p[2];
+  }
+  static I load_rgbe(const uint8_t* p) {
+    uint32_t w;
+    std::memcpy(&w, p, 4);
+    return I(w);
+  }
+  static void store_i(int32_t* dst, I v) { *dst = v; }
+  static void store_f(float* dst, F v) { *dst = v; }
+  static F load_f(const float* src) { return *src; }
+  static I load_i(const int32_t* src) { return *src; }
+  static void store_u32(uint8_t* dst, I v) { std::memcpy(dst, &v, 4); }
+  static void store_u8(uint8_t* dst, I v) { *dst = uint8_t(v); }
+};
+
+}  // namespace
+}  // namespace hdrcast

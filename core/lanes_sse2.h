@@ -1,0 +1,73 @@
+// Four-lane SSE2 vectors for the lane-templated kernels. For SSE2 kernel files only.
+#pragma once
+
+#include <emmintrin.h>
+
+#include <cstdint>
+
+namespace hdrcast {
+namespace {
+
+struct Sse2Lanes {
+  static constexpr int width = 4;
+  using F = __m128;
+  using I = __m128i;
+  using M = __m128;
+
+  static F set(float v) { return _mm_set1_ps(v); }
+  static I seti(int32_t v) { return _mm_set1_epi32(v); }
+  static F add(F a, F b) { return _mm_add_ps(a, b); }
+  static F sub(F a, F b) { return _mm_sub_ps(a, b); }
+  static F mul(F a, F b) { return _mm_mul_ps(a, b); }
+  static F div(F a, F b) { return _mm_div_ps(a, b); }
+  static F min(F a, F b) { return _mm_min_ps(a, b); }
+  static F max(F a, F b) { return _mm_max_ps(a, b); }
+  static M lt(F a, F b) { return _mm_cmplt_ps(a, b); }
+  static M le(F a, F b) { return _mm_cmple_ps(a, b); }
+  static M gt(F a, F b) { return _mm_cmpgt_ps(a, b); }
+  static M or_m(M a, M b) { return _mm_or_ps(a, b); }
+  static bool any(M m) { return _mm_movemask_ps(m) != 0; }
+  static F select(M m, F a, F b) { return _mm_or_ps(_mm_and_ps(m, a), _mm_andnot_ps(m, b)); }
+  static I bits(F a) { return _mm_castps_si128(a); }
+  static F from_bits(I i) { return _mm_castsi128_ps(i); }
+  static I srl(I a, int n) { return _mm_srli_epi32(a, n); }
+  static I sll(I a, int n) { return _mm_slli_epi32(a, n); }
+  static I andi(I a, I b) { return _mm_and_si128(a, b); }
+  static I ori(I a, I b) { return _mm_or_si128(a, b); }
+  static I addi(I a, I b) { return _mm_add_epi32(a, b); }
+  static I subi(I a, I b) { return _mm_sub_epi32(a, b); }
+  static M eqi(I a, I b) { return _mm_castsi128_ps(_mm_cmpeq_epi32(a, b)); }
+  static M lti(I a, I b) { return _mm_castsi128_ps(_mm_cmplt_epi32(a, b)); }
+  static F to_float(I a) { return _mm_cvtepi32_ps(a); }
+  static I trunc(F a) { return _mm_cvttps_epi32(a); }
+  static F lookup(const float* table, I index) {
+    alignas(16) int32_t k[4];
+    _mm_store_si128(reinterpret_cast<__m128i*>(k), index);
+    return _mm_setr_ps(table[k[0]], table[k[1]], table[k[2]], table[k[3]]);
+  }
+
+  static void load_rgb(const float* p, F& r, F& g, F& b) {
+    const __m128 v0 = _mm_loadu_ps(p), v1 = _mm_loadu_ps(p + 4), v2 = _mm_loadu_ps(p + 8);
+    const __m128 t0 = _mm_shuffle_ps(v0, v1, _MM_SHUFFLE(1, 0, 3, 0));  // r0 r1 g1 b1
+    const __m128 t1 = _mm_shuffle_ps(v1, v2, _MM_SHUFFLE(1, 0, 3, 2));  // r2 g2 b2 r3
+    r = _mm_shuffle_ps(t0, t1, _MM_SHUFFLE(3, 0, 1, 0));
+    const __m128 t2 = _mm_shuffle_ps(v0, t0, _MM_SHUFFLE(3, 2, 2, 1));  // g0 b0 g1 b1
+    const __m128 t3 = _mm_shuffle_ps(t1, v2, _MM_SHUFFLE(3, 2, 2, 1));  // g2 b2 g3 b3
+    g = _mm_shuffle_ps(t2, t3, _MM_SHUFFLE(2, 0, 2, 0));
+    b = _mm_shuffle_ps(t2, t3, _MM_SHUFFLE(3, 1, 3, 1));
+  }
+  static I load_rgbe(const uint8_t* p) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p)); }
+  static void store_i(int32_t* dst, I v) { _mm_storeu_si128(reinterpret_cast<__m128i*>(dst), v); }
+  static void store_f(float* dst, F v) { _mm_storeu_ps(dst, v); }
+  static F load_f(const float* src) { return _mm_loadu_ps(src); }
+  static I load_i(const int32_t* src) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(src)); }
+  static void store_u32(uint8_t* dst, I v) { _mm_storeu_si128(reinterpret_cast<__m128i*>(dst), v); }
+  static void store_u8(uint8_t* dst, I v) {  // values 0..255
+    const __m128i w = _mm_packs_epi32(v, v);
+    const int32_t four = _mm_cvtsi128_si32(_mm_packus_epi16(w, w));
+    __builtin_memcpy(dst, &four, 4);
+  }
+};
+
+}  // namespace
+}  // namespace hdrcast

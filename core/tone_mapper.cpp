@@ -1,0 +1,106 @@
+// Whole-frame tone mapping over the row kernels, and the double-precision reference.
+#include "tone_mapper.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace hdrcast {
+
+void Yuv420Image::resize(int w, int h) {
+  width = w;
+  height = h;
+  y.resize(size_t(w) * size_t(h));
+  u.resize(size_t(chroma_width()) * size_t(chroma_height()));
+  v.resize(u.size());
+}
+
+double exposure_for(const ToneSettings& t, double adapted) {
+  const double bias = std::exp2(t.exposure_bias);
+  return t.mirror ? t.middle_grey / (adapted + 0.001) * bias : t.middle_grey / adapted * bias;
+}
+
+ToneKernelParams tone_kernel_params(const ToneSettings& t, double adapted, SrgbQuality quality) {
+  ToneKernelParams p;
+  p.exposure = float(std::min(exposure_for(t, adapted), 1e30));
+  p.white = float(t.white);
+  p.mirror = t.mirror;
+  p.srgb = quality;
+  return p;
+}
+
+void ToneMapper::to_rgbx(const FloatImage& in, const ToneKernelParams& p, std::vector<uint8_t>& out) const {
+  out.resize(in.pixel_count() * 4);
+  for (int y = 0; y < in.height; ++y)
+    kernels_.float_to_rgbx(in.row(y), out.data() + size_t(y) * size_t(in.width) * 4, in.width, p);
+}
+
+void ToneMapper::to_rgbx(const RgbeImage& in, const RgbeToFloatParams& decode, const ToneKernelParams& p,
+                         std::vector<uint8_t>& out) const {
+  out.resize(in.pixel_count() * 4);
+  for (int y = 0; y < in.height; ++y)
+    kernels_.rgbe_to_rgbx(in.row(y), out.data() + size_t(y) * size_t(in.width) * 4, in.width, p, decode);
+}
+
+void ToneMapper::to_yuv420(const FloatImage& in, const ToneKernelParams& p, Yuv420Image& out) {
+  out.resize(in.width, in.height);
+  scratch_.resize(4 * size_t(in.width + 1));
+  const int cw = out.chroma_width();
+  for (int y = 0; y < in.height; y += 2) {
+    const int y1 = std::min(y + 1, in.height - 1);  // an odd last row pairs with itself
+    uint8_t* first = out.y.data() + size_t(y) * size_t(in.width);
+    kernels_.float_to_yuv420(in.row(y), in.row(y1), first, out.y.data() + size_t(y1) * size_t(in.width),
+                             out.u.data() + size_t(y / 2) * size_t(cw), out.v.data() + size_t(y / 2) * size_t(cw),
+                             in.width, p, scratch_.data());
+  }
+}
+
+double mean_luma(const Yuv420Image& f) {
+  uint64_t sum = 0;
+  for (uint8_t v : f.y) sum += v;
+  return f.y.empty() ? 0.0 : double(sum) / double(f.y.size());
+}
+
+double mean_luma_rgbx(const uint8_t* rgbx, int width, int height) {
+  uint64_t sum = 0, n = 0;
+  for (int y = 0; y < height; y += 4)
+    for (int x = 0; x < width; x += 4) {
+      const uint8_t* p = rgbx + 4 * (size_t(y) * size_t(width) + size_t(x));
+      sum += (19595u * p[0] + 38470u * p[1] + 7471u * p[2] + 32768u) >> 16;
+      ++n;
+    }
+  return n ? double(sum) / double(n) : 0.0;
+}
+
+void reference_tonemap_rgbx(const FloatImage& in, const ToneKernelParams& p, std::vector<uint8_t>& out) {
+  out.resize(in.pixel_count() * 4);
+  auto code = [&](double c) {
+    c = std::clamp(std::isnan(c) ? 0.0 : c, 0.0, 1.0);
+    if (p.mirror) return int(std::floor(c * 255 + 0.5));
+    const double v = c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1 / 2.4) - 0.055;
+    return int(std::floor(v * 255 + 0.5));
+  };
+  for (size_t i = 0; i < in.pixel_count(); ++i) {
+    const float* px = &in.rgb[3 * i];
+    double c[3];
+    for (int k = 0; k < 3; ++k) c[k] = std::isnan(px[k]) ? 0.0 : double(px[k]);
+    if (p.mirror) {
+      for (double& v : c) {
+        const double x = std::clamp(v * double(p.exposure), 0.0, 1e30);
+        v = x / (1 + x);
+      }
+    } else {
+      double l = double(p.weights[0]) * c[0] + double(p.weights[1]) * c[1] + double(p.weights[2]) * c[2];
+      l = std::clamp(std::isnan(l) ? 0.0 : l, 0.0, 3.4028234663852886e38);
+      const double ls = std::min(l * double(p.exposure), 1e30);
+      const double w = double(p.white);
+      const double ld = w > 0 ? (ls < w ? ls * (1 + ls / (w * w)) / (1 + ls) : 1.0) : ls / (1 + ls);
+      const double s = ld / std::max(l, 1e-30);
+      for (double& v : c) v = v * s;
+    }
+    uint8_t* o = &out[4 * i];
+    for (int k = 0; k < 3; ++k) o[k] = uint8_t(code(c[k]));
+    o[3] = 255;
+  }
+}
+
+}  // namespace hdrcast

@@ -1,0 +1,52 @@
+// Tone mapping of whole frames: Reinhard 2002 on luminance (hue kept) to sRGB RGBX8 or to
+// JPEG-ready YUV 4:2:0 planes, from float RGB or straight from RGBE bytes; and the double
+// reference every method's error is measured against.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "image.h"
+#include "scene.h"
+#include "tonemap_kernels.h"
+
+namespace hdrcast {
+
+// Planar 8-bit YCbCr 4:2:0 (JFIF), chroma (w + 1) / 2 x (h + 1) / 2.
+struct Yuv420Image {
+  int width = 0, height = 0;
+  std::vector<uint8_t> y, u, v;
+  int chroma_width() const { return (width + 1) / 2; }
+  int chroma_height() const { return (height + 1) / 2; }
+  void resize(int w, int h);
+};
+
+// The exposure the trace reports and the kernels apply: middle_grey / adapted * 2^bias
+// (mirror: the SDK's middle_grey / (adapted + 0.001) * 2^bias).
+double exposure_for(const ToneSettings& tone, double adapted);
+ToneKernelParams tone_kernel_params(const ToneSettings& tone, double adapted,
+                                    SrgbQuality quality = SrgbQuality::exact);
+
+class ToneMapper {
+ public:
+  explicit ToneMapper(const ToneKernels& kernels) : kernels_(kernels) {}
+  void to_rgbx(const FloatImage& in, const ToneKernelParams& p, std::vector<uint8_t>& out) const;
+  void to_rgbx(const RgbeImage& in, const RgbeToFloatParams& decode, const ToneKernelParams& p,
+               std::vector<uint8_t>& out) const;
+  void to_yuv420(const FloatImage& in, const ToneKernelParams& p, Yuv420Image& out);
+  const ToneKernels& kernels() const { return kernels_; }
+
+ private:
+  const ToneKernels& kernels_;
+  std::vector<int32_t> scratch_;
+};
+
+// Mean 8-bit luma (JFIF Y) of the output: every pixel of a YUV frame; every 4th pixel of
+// every 4th row of an RGBX frame.
+double mean_luma(const Yuv420Image& frame);
+double mean_luma_rgbx(const uint8_t* rgbx, int width, int height);
+
+// The same mapping in double with the exact sRGB curve: the reference of the stage.
+void reference_tonemap_rgbx(const FloatImage& in, const ToneKernelParams& p, std::vector<uint8_t>& out);
+
+}  // namespace hdrcast

@@ -1,0 +1,214 @@
+// The tone-mapping body, written once over a lane type (lanes_*.h). Included by the three
+// tonemap kernel files only; everything here has internal linkage.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include "tonemap_kernels.h"
+
+namespace hdrcast {
+namespace {
+
+// m^(5/12) on [1, 2) in x = m - 1 (tools/fit_srgb_polynomial.py: 1.8e-6 and 1.1e-4 relative).
+constexpr float kPow5[6] = {1.00000179f, 0.41653809f, -0.119946599f, 0.0566142723f,
+                            -0.0235101506f, 0.00514348829f};
+constexpr float kPow3[4] = {1.00010681f, 0.413177788f, -0.102112412f, 0.0237328149f};
+// 2^(5e/12) for e = -9 .. 0, the exponents of c in [0.0031308, 1] (printed by python3).
+alignas(32) const float kPowExponent[10] = {
+    0.07432544469f, 0.09921256575f, 0.1324328868f, 0.1767766953f, 0.2359685782f,
+    0.3149802625f, 0.4204482076f, 0.5612310242f, 0.7491535384f, 1.0f};
+constexpr float kSrgbLinearLimit = 0.0031308f;
+constexpr float kTieMargin = 8e-4f;  // levels: above the degree-5 series' 5e-4 plus rounding
+
+template <class V>
+struct ToneBody {
+  using F = typename V::F;
+  using I = typename V::I;
+
+  // Linear display values in [0, 1] for one group of pixels.
+  static void curve(F& r, F& g, F& b, const ToneKernelParams& p) {
+    const F zero = V::set(0.0f), one = V::set(1.0f);
+    if (p.mirror) {  // the SDK: c *= middle grey / (adapted + 0.001); c /= 1 + c
+      F* ch[3] = {&r, &g, &b};
+      for (F* c : ch) {
+        F x = V::min(V::max(V::mul(*c, V::set(p.exposure)), zero), V::set(1e30f));
+        *c = V::div(x, V::add(one, x));
+      }
+      return;
+    }
+    F l = V::add(V::add(V::mul(V::set(p.weights[0]), r), V::mul(V::set(p.weights[1]), g)),
+                 V::mul(V::set(p.weights[2]), b));
+    l = V::min(V::max(l, zero), V::set(3.4028235e38f));  // NaN and negatives 0, +Inf to max
+    const F ls = V::min(V::mul(l, V::set(p.exposure)), V::set(1e30f));
+    F ld;
+    if (p.white > 0) {
+      // Reinhard 2002 eq. 4, Ls (1 + Ls / Lw^2) / (1 + Ls), is 1 at Ls = Lw and above 1 past it;
+      // taking 1 there keeps Ls / Lw^2 from ever overflowing.
+      const F lw = V::set(p.white), inv_lw2 = V::set(1.0f / (p.white * p.white));
+      const F curve = V::div(V::mul(ls, V::add(one, V::mul(ls, inv_lw2))), V::add(one, ls));
+      ld = V::select(V::lt(ls, lw), curve, one);
+    } else {
+      ld = V::div(ls, V::add(one, ls));
+    }
+    const F s = V::div(ld, V::max(l, V::set(1e-30f)));  // hue kept: every channel times Ld / L
+    r = V::min(V::max(V::mul(r, s), zero), one);
+    g = V::min(V::max(V::mul(g, s), zero), one);
+    b = V::min(V::max(V::mul(b, s), zero), one);
+  }
+
+  // 8-bit code of linear c in [0, 1].
+  static I encode(F c, const ToneKernelParams& p) {
+    const F half = V::set(0.5f), scale = V::set(255.0f);
+    if (p.mirror) return V::trunc(V::add(V::mul(c, scale), half));
+    const F cp = V::max(c, V::set(kSrgbLinearLimit));
+    const I bits = V::bits(cp);
+    const I e = V::subi(V::srl(bits, 23), V::seti(127 - 9));  // e + 9, in 0 .. 9
+    const F x = V::sub(V::from_bits(V::ori(V::andi(bits, V::seti(0x007fffff)), V::seti(0x3f800000))),
+                       V::set(1.0f));
+    F poly;
+    if (p.srgb == SrgbQuality::exact) {
+      poly = V::add(V::mul(V::set(kPow5[5]), x), V::set(kPow5[4]));
+      poly = V::add(V::mul(poly, x), V::set(kPow5[3]));
+      poly = V::add(V::mul(poly, x), V::set(kPow5[2]));
+      poly = V::add(V::mul(poly, x), V::set(kPow5[1]));
+      poly = V::add(V::mul(poly, x), V::set(kPow5[0]));
+    } else {
+      poly = V::add(V::mul(V::set(kPow3[3]), x), V::set(kPow3[2]));
+      poly = V::add(V::mul(poly, x), V::set(kPow3[1]));
+      poly = V::add(V::mul(poly, x), V::set(kPow3[0]));
+    }
+    const F power = V::sub(V::mul(V::set(1.055f), V::mul(poly, V::lookup(kPowExponent, e))), V::set(0.055f));
+    const F v = V::select(V::le(c, V::set(kSrgbLinearLimit)), V::mul(V::set(12.92f), c), power);
+    const F code = V::min(V::add(V::mul(v, scale), half), V::set(255.0f));
+    const I q = V::trunc(code);
+    if (p.srgb == SrgbQuality::exact) {
+      const F frac = V::sub(code, V::to_float(q));
+      const auto near_tie = V::or_m(V::lt(frac, V::set(kTieMargin)), V::gt(frac, V::set(1.0f - kTieMargin)));
+      if (V::any(near_tie)) return fix_ties(c, q, near_tie);
+    }
+    return q;
+  }
+
+  // Lanes near a rounding tie get the correctly rounded code from double arithmetic.
+  template <class Mask>
+  static I fix_ties(F c, I q, Mask near_tie) {
+    alignas(32) float cs[V::width], tie[V::width];
+    alignas(32) int32_t qs[V::width];
+    V::store_f(cs, c);
+    V::store_f(tie, V::select(near_tie, V::set(1.0f), V::set(0.0f)));
+    V::store_i(qs, q);
+    for (int k = 0; k < V::width; ++k)
+      if (tie[k] != 0.0f) qs[k] = srgb8_exact(cs[k]);
+    return V::load_i(qs);
+  }
+
+  static I pack_rgbx(I r, I g, I b) {
+    return V::ori(V::ori(r, V::sll(g, 8)), V::ori(V::sll(b, 16), V::seti(int32_t(0xff000000u))));
+  }
+
+  // RGBE pixels to linear floats as rgbe_to_float does, with E < 10 (values below 2^-126)
+  // taken as 0 so no subnormal arithmetic is needed.
+  static void decode_rgbe(I px, F& r, F& g, F& b, const RgbeToFloatParams& d) {
+    const I e = V::srl(px, 24);
+    const auto tiny = V::lti(e, V::seti(10));
+    const F f = V::select(tiny, V::set(0.0f), V::from_bits(V::sll(V::addi(e, V::seti(127 - 136)), 23)));
+    const I mask = V::seti(0xff);
+    const F off = V::set(d.mantissa_offset);
+    r = V::mul(V::add(V::to_float(V::andi(px, mask)), off), f);
+    g = V::mul(V::add(V::to_float(V::andi(V::srl(px, 8), mask)), off), f);
+    b = V::mul(V::add(V::to_float(V::andi(V::srl(px, 16), mask)), off), f);
+    if (d.scaled) {
+      r = V::mul(r, V::set(d.scale[0]));
+      g = V::mul(g, V::set(d.scale[1]));
+      b = V::mul(b, V::set(d.scale[2]));
+    }
+  }
+
+  // JFIF Y, Cb, Cr from 8-bit codes exactly as libjpeg's fixed point computes them
+  // (SCALEBITS 16): every product and sum is an integer below 2^24, so float is exact.
+  static I luma(I r, I g, I b) {
+    const F y = V::add(V::add(V::add(V::mul(V::set(19595.0f), V::to_float(r)), V::mul(V::set(38470.0f), V::to_float(g))),
+                              V::mul(V::set(7471.0f), V::to_float(b))),
+                       V::set(32768.0f));
+    return V::trunc(V::mul(y, V::set(1.0f / 65536.0f)));
+  }
+  static I chroma(I a, I b, I c, float ka, float kb, float kc) {  // ka*a + kb*b + kc*c + 128
+    const F s = V::add(V::add(V::add(V::mul(V::set(ka), V::to_float(a)), V::mul(V::set(kb), V::to_float(b))),
+                              V::mul(V::set(kc), V::to_float(c))),
+                       V::set(8388608.0f + 32767.0f));
+    return V::trunc(V::mul(s, V::set(1.0f / 65536.0f)));
+  }
+};
+
+template <class V, class Tail>
+void float_to_rgbx_body(const float* rgb, uint8_t* out, int count, const ToneKernelParams& p) {
+  using B = ToneBody<V>;
+  int i = 0;
+  for (; i + V::width <= count; i += V::width) {
+    typename V::F r, g, b;
+    V::load_rgb(rgb + 3 * size_t(i), r, g, b);
+    B::curve(r, g, b, p);
+    V::store_u32(out + 4 * size_t(i), B::pack_rgbx(B::encode(r, p), B::encode(g, p), B::encode(b, p)));
+  }
+  if (i < count) Tail::float_to_rgbx(rgb + 3 * size_t(i), out + 4 * size_t(i), count - i, p);
+}
+
+template <class V, class Tail>
+void rgbe_to_rgbx_body(const uint8_t* rgbe, uint8_t* out, int count, const ToneKernelParams& p,
+                       const RgbeToFloatParams& d) {
+  using B = ToneBody<V>;
+  int i = 0;
+  for (; i + V::width <= count; i += V::width) {
+    typename V::F r, g, b;
+    B::decode_rgbe(V::load_rgbe(rgbe + 4 * size_t(i)), r, g, b, d);
+    B::curve(r, g, b, p);
+    V::store_u32(out + 4 * size_t(i), B::pack_rgbx(B::encode(r, p), B::encode(g, p), B::encode(b, p)));
+  }
+  if (i < count) Tail::rgbe_to_rgbx(rgbe + 4 * size_t(i), out + 4 * size_t(i), count - i, p, d);
+}
+
+// One row: Y codes into y, per-pixel Cb and Cr into cb, cr.
+template <class V, class Tail>
+void row_to_ycc(const float* rgb, uint8_t* y, int32_t* cb, int32_t* cr, int count,
+                const ToneKernelParams& p) {
+  using B = ToneBody<V>;
+  int i = 0;
+  for (; i + V::width <= count; i += V::width) {
+    typename V::F r, g, b;
+    V::load_rgb(rgb + 3 * size_t(i), r, g, b);
+    B::curve(r, g, b, p);
+    const typename V::I R = B::encode(r, p), G = B::encode(g, p), Bc = B::encode(b, p);
+    V::store_u8(y + i, B::luma(R, G, Bc));
+    V::store_i(cb + i, B::chroma(R, G, Bc, -11059.0f, -21709.0f, 32768.0f));
+    V::store_i(cr + i, B::chroma(R, G, Bc, 32768.0f, -27439.0f, -5329.0f));
+  }
+  if (i < count) Tail::row_to_ycc(rgb + 3 * size_t(i), y + i, cb + i, cr + i, count - i, p);
+}
+
+// libjpeg's h2v2_downsample, the right edge replicated to an even width.
+inline void downsample_2x2(const int32_t* a0, const int32_t* a1, uint8_t* out, int count) {
+  const int half = (count + 1) / 2;
+  for (int c = 0; c < half; ++c) {
+    const int x0 = 2 * c, x1 = std::min(2 * c + 1, count - 1);
+    const int bias = (c & 1) ? 2 : 1;
+    out[c] = uint8_t((a0[x0] + a0[x1] + a1[x0] + a1[x1] + bias) >> 2);
+  }
+}
+
+template <class V, class Tail>
+void float_to_yuv420_body(const float* row0, const float* row1, uint8_t* y0, uint8_t* y1, uint8_t* u,
+                          uint8_t* v, int count, const ToneKernelParams& p, int32_t* scratch) {
+  int32_t* cb0 = scratch;
+  int32_t* cr0 = scratch + (count + 1);
+  int32_t* cb1 = scratch + 2 * (count + 1);
+  int32_t* cr1 = scratch + 3 * (count + 1);
+  row_to_ycc<V, Tail>(row0, y0, cb0, cr0, count, p);
+  row_to_ycc<V, Tail>(row1, y1, cb1, cr1, count, p);
+  downsample_2x2(cb0, cb1, u, count);
+  downsample_2x2(cr0, cr1, v, count);
+}
+
+}  // namespace
+}  // namespace hdrcast

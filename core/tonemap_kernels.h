@@ -1,0 +1,46 @@
+// The tone-mapping inner loops as a table of kernels per instruction set (plain pointers only).
+// All instances come from one lane-templated body; the scalar instance is the specification.
+#pragma once
+
+#include <cstdint>
+
+#include "kernel_isa.h"
+#include "rgbe_kernels.h"
+
+namespace hdrcast {
+
+enum class SrgbQuality {
+  exact,  // degree-5 series, lanes within 8e-4 of a rounding tie recomputed in double:
+          // every code equals the correctly rounded sRGB code of the float linear value
+  fast,   // degree-3 series: about 0.5 % of codes one level off
+};
+
+struct ToneKernelParams {
+  float exposure = 1.0f;        // Ls = exposure * L
+  float white = 4.0f;           // Ls mapped to 1 (Reinhard 2002 eq. 4); <= 0: Ld = Ls / (1 + Ls)
+  bool mirror = false;          // the SDK: per channel c = e*c / (1 + e*c), no sRGB curve
+  SrgbQuality srgb = SrgbQuality::exact;
+  float weights[3] = {0.2126f, 0.7152f, 0.0722f};
+};
+
+struct ToneKernels {
+  KernelIsa isa;
+  // `count` float RGB pixels to RGBX8 (X = 255), sRGB-encoded unless mirror.
+  void (*float_to_rgbx)(const float* rgb, uint8_t* rgbx, int count, const ToneKernelParams& p);
+  // The same straight from RGBE pixels, decoded as `decode` says (E < 10, below 2^-126, as 0).
+  void (*rgbe_to_rgbx)(const uint8_t* rgbe, uint8_t* rgbx, int count, const ToneKernelParams& p,
+                       const RgbeToFloatParams& decode);
+  // Two rows of `count` float RGB pixels to two Y rows and one row each of U and V
+  // ((count + 1) / 2 samples), as libjpeg converts and downsamples (JFIF YCbCr, 2x2 mean
+  // with biases 1, 2, 1, 2, ...). `scratch` holds 4 * (count + 1) ints.
+  void (*float_to_yuv420)(const float* row0, const float* row1, uint8_t* y0, uint8_t* y1,
+                          uint8_t* u, uint8_t* v, int count, const ToneKernelParams& p,
+                          int32_t* scratch);
+};
+
+const ToneKernels& tone_kernels(KernelIsa isa);
+
+// The correctly rounded 8-bit sRGB code of linear c in [0, 1], in double.
+int srgb8_exact(float c);
+
+}  // namespace hdrcast

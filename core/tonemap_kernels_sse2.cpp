@@ -1,0 +1,13 @@
+// SSE2 tone-mapping kernels: the lane-templated body on Sse2Lanes.
+#include "lanes_sse2.h"
+#include "tonemap_kernels_internal.h"
+
+namespace hdrcast::tone_sse2 {
+
+const ToneKernels& kernels() {
+  using K = ScalarTail<Sse2Lanes>;
+  static const ToneKernels k{KernelIsa::sse2, K::float_to_rgbx, K::rgbe_to_rgbx, K::float_to_yuv420};
+  return k;
+}
+
+}  // namespace hdrcast::tone_sse2

@@ -1,0 +1,256 @@
+// Tone mapping: kernels against the scalar specification, against the double reference, on
+// overflow-prone and hostile input, and its YUV planes against TurboJPEG's own conversion.
+#include <gtest/gtest.h>
+#include <turbojpeg.h>
+
+#include <cfloat>
+#include <cmath>
+#include <random>
+
+#include "rgbe_decoder.h"
+#include "rgbe_encode.h"
+#include "test_support.h"
+#include "tone_mapper.h"
+
+namespace hdrcast {
+namespace {
+
+std::vector<float> hostile_pixels(size_t n, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> e(-40, 40), u(0, 1);
+  std::vector<float> v(n * 3);
+  const float specials[] = {0.0f, -0.0f, -1.0f, NAN, INFINITY, -INFINITY, FLT_MAX, 1e-45f, 1e-38f};
+  for (auto& x : v) x = rng() % 11 == 0 ? specials[rng() % 9] : float(u(rng) * std::exp2(e(rng)));
+  return v;
+}
+
+std::vector<ToneKernelParams> parameter_grid() {
+  std::vector<ToneKernelParams> grid;
+  for (float exposure : {1e-30f, 0.18f, 1.0f, 37.0f, 1e30f})
+    for (float white : {0.0f, 0.5f, 4.0f, 1e30f})
+      for (bool mirror : {false, true})
+        for (SrgbQuality q : {SrgbQuality::exact, SrgbQuality::fast}) {
+          ToneKernelParams p;
+          p.exposure = exposure;
+          p.white = white;
+          p.mirror = mirror;
+          p.srgb = q;
+          grid.push_back(p);
+        }
+  return grid;
+}
+
+class ToneKernelTest : public ::testing::TestWithParam<KernelIsa> {
+ protected:
+  const ToneKernels& simd() const { return tone_kernels(GetParam()); }
+  const ToneKernels& spec() const { return tone_kernels(KernelIsa::scalar); }
+};
+
+TEST_P(ToneKernelTest, RgbxIsBitIdenticalForEveryParameterTailAndHostileValue) {
+  const auto px = hostile_pixels(80, 1);
+  for (const ToneKernelParams& p : parameter_grid())
+    for (int count = 0; count <= 67; count += (count < 20 ? 1 : 7)) {
+      std::vector<uint8_t> a(4 * 80 + 4, 7), b(4 * 80 + 4, 7);
+      simd().float_to_rgbx(px.data(), a.data(), count, p);
+      spec().float_to_rgbx(px.data(), b.data(), count, p);
+      ASSERT_EQ(a, b) << "count " << count << " exposure " << p.exposure << " white " << p.white
+                      << " mirror " << p.mirror << " fast " << (p.srgb == SrgbQuality::fast);
+    }
+}
+
+TEST_P(ToneKernelTest, RgbePathIsBitIdentical) {
+  std::mt19937 rng(2);
+  std::vector<uint8_t> rgbe(4 * 70);
+  for (auto& b : rgbe) b = uint8_t(rng());
+  for (size_t i = 0; i < 70; i += 6) rgbe[4 * i + 3] = uint8_t(rng() % 12);  // E < 10 and black
+  RgbeToFloatParams d;
+  d.scaled = true;
+  d.scale[1] = 0.5f;
+  for (const ToneKernelParams& p : parameter_grid())
+    for (int count : {1, 7, 8, 9, 70}) {
+      std::vector<uint8_t> a(4 * 70, 1), b(4 * 70, 1);
+      simd().rgbe_to_rgbx(rgbe.data(), a.data(), count, p, d);
+      spec().rgbe_to_rgbx(rgbe.data(), b.data(), count, p, d);
+      ASSERT_EQ(a, b) << "count " << count;
+    }
+}
+
+TEST_P(ToneKernelTest, Yuv420IsBitIdenticalForOddAndEvenWidths) {
+  const auto px = hostile_pixels(2 * 70, 3);
+  for (const ToneKernelParams& p : {ToneKernelParams{}, parameter_grid()[7], parameter_grid()[30]})
+    for (int count : {1, 2, 3, 8, 15, 16, 17, 70}) {
+      std::vector<int32_t> scratch(4 * size_t(count + 1));
+      std::vector<uint8_t> ya(2 * 70), yb(2 * 70), ua(36), ub(36), va(36), vb(36);
+      simd().float_to_yuv420(px.data(), px.data() + 3 * 70, ya.data(), ya.data() + 70, ua.data(), va.data(),
+                             count, p, scratch.data());
+      spec().float_to_yuv420(px.data(), px.data() + 3 * 70, yb.data(), yb.data() + 70, ub.data(), vb.data(),
+                             count, p, scratch.data());
+      ASSERT_EQ(ya, yb) << count;
+      ASSERT_EQ(ua, ub) << count;
+      ASSERT_EQ(va, vb) << count;
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Isa, ToneKernelTest, ::testing::ValuesIn(supported_kernel_isas()),
+                         [](const auto& param_info) { return std::string(to_string(param_info.param)); });
+
+struct CodeDiff {
+  int max = 0;
+  double fraction = 0;
+};
+CodeDiff diff(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b) {
+  CodeDiff d;
+  size_t n = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    const int k = std::abs(int(a[i]) - int(b[i]));
+    d.max = std::max(d.max, k);
+    n += k != 0;
+  }
+  d.fraction = double(n) / double(a.size());
+  return d;
+}
+
+TEST(ToneMapper, ExactAndFastMethodsAgainstTheDoubleReference) {
+  HDRCAST_KERNELS_OR_SKIP(k);
+  const FloatImage img = test::random_float_image(640, 360, 9, -12, 6);
+  ToneMapper mapper(tone_kernels(k->isa));
+  for (bool mirror : {false, true}) {
+    ToneSettings t;
+    t.mirror = mirror;
+    std::vector<uint8_t> ref, exact, fast;
+    ToneKernelParams p = tone_kernel_params(t, 0.05);
+    reference_tonemap_rgbx(img, p, ref);
+    mapper.to_rgbx(img, p, exact);
+    p.srgb = SrgbQuality::fast;
+    mapper.to_rgbx(img, p, fast);
+    const CodeDiff de = diff(exact, ref), df = diff(fast, ref);
+    EXPECT_LE(de.max, 1) << "mirror " << mirror;
+    EXPECT_LT(de.fraction, 1e-4) << "mirror " << mirror;  // only float vs double curve ties
+    EXPECT_LE(df.max, 1);
+    EXPECT_LT(df.fraction, mirror ? 1e-4 : 0.01);
+  }
+}
+
+TEST(ToneMapper, NoFiniteInputOverflowsAndHostileInputGivesBlackOrWhite) {
+  HDRCAST_KERNELS_OR_SKIP(k);
+  FloatImage img;
+  img.resize(6, 1);
+  const float values[6][3] = {{FLT_MAX, FLT_MAX, FLT_MAX}, {NAN, NAN, NAN}, {-5, -5, -5},
+                              {INFINITY, 0, 0},           {1e-38f, 1e-38f, 1e-38f}, {FLT_MAX, 0, 0}};
+  for (int i = 0; i < 6; ++i)
+    for (int c = 0; c < 3; ++c) img.rgb[size_t(3 * i + c)] = values[i][c];
+  ToneMapper mapper(tone_kernels(k->isa));
+  for (float exposure : {1e-30f, 1.0f, 1e30f})
+    for (float white : {0.0f, 1e-3f, 4.0f}) {
+      ToneKernelParams p;
+      p.exposure = exposure;
+      p.white = white;
+      std::vector<uint8_t> out;
+      mapper.to_rgbx(img, p, out);
+      SCOPED_TRACE(testing::Message() << "exposure " << exposure << " white " << white);
+      EXPECT_EQ(out[4], 0);  // NaN: black
+      EXPECT_EQ(out[8], 0);  // negative: black
+      if (exposure >= 1.0f) {
+        EXPECT_EQ(out[0], 255);  // the largest float: white, not NaN
+        EXPECT_EQ(out[20], 255);  // a saturated red at the largest float: full red
+        EXPECT_EQ(out[21], 0);
+      }
+    }
+}
+
+TEST(ToneMapper, WhitePointMapsToFullWhiteAndHueIsKept) {
+  HDRCAST_KERNELS_OR_SKIP(k);
+  ToneMapper mapper(tone_kernels(k->isa));
+  FloatImage img;
+  img.resize(3, 1);
+  const float grey_at_white = 4.0f / 0.5f;  // Ls = exposure * L = white
+  const float rgb[9] = {grey_at_white, grey_at_white, grey_at_white, 0.98f * grey_at_white,
+                        0.98f * grey_at_white, 0.98f * grey_at_white, 0.4f, 0.2f, 0.1f};
+  std::copy(rgb, rgb + 9, img.rgb.begin());
+  ToneKernelParams p;
+  p.exposure = 0.5f;
+  p.white = 4.0f;
+  std::vector<uint8_t> out;
+  mapper.to_rgbx(img, p, out);
+  EXPECT_EQ(out[0], 255);
+  EXPECT_LT(out[4], 255);  // just below the white point: not yet white
+  EXPECT_GT(out[4], 250);
+  // Hue: the coloured pixel's linear channels keep the 4:2:1 ratio (to 8-bit precision).
+  auto linear = [](int code) {
+    const double v = code / 255.0;
+    return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4);
+  };
+  EXPECT_NEAR(linear(out[8]) / linear(out[9]), 2.0, 0.06);
+  EXPECT_NEAR(linear(out[9]) / linear(out[10]), 2.0, 0.1);
+}
+
+TEST(ToneMapper, MirrorModeIsTheSdkPerChannelOperator) {
+  HDRCAST_KERNELS_OR_SKIP(k);
+  ToneSettings t;
+  t.mirror = true;
+  t.middle_grey = 0.72;  // HDRFormats' MIDDLE_GRAY
+  const double adapted = 0.3;
+  const ToneKernelParams p = tone_kernel_params(t, adapted);
+  EXPECT_FLOAT_EQ(p.exposure, float(0.72 / (0.3 + 0.001)));
+  FloatImage img;
+  img.resize(1, 1);
+  img.rgb = {0.5f, 2.0f, 0.01f};
+  std::vector<uint8_t> out;
+  ToneMapper(tone_kernels(k->isa)).to_rgbx(img, p, out);
+  for (int c = 0; c < 3; ++c) {
+    const double x = double(img.rgb[size_t(c)]) * 0.72 / 0.301;
+    EXPECT_EQ(out[size_t(c)], int(std::floor(x / (1 + x) * 255 + 0.5))) << c;
+  }
+}
+
+TEST(ToneMapper, RgbePathEqualsDecodingThenMapping) {
+  HDRCAST_KERNELS_OR_SKIP(k);
+  RgbeImage rgbe;
+  encode_rgbe_image(test::random_float_image(123, 17, 5, -20, 20), rgbe);
+  const RgbeToFloatParams d = rgbe_float_params(RgbeHeader{}, {});
+  FloatImage decoded;
+  rgbe_image_to_float(rgbe, d, *k, decoded);
+  ToneMapper mapper(tone_kernels(k->isa));
+  const ToneKernelParams p = tone_kernel_params(ToneSettings{}, 0.5);
+  std::vector<uint8_t> a, b;
+  mapper.to_rgbx(rgbe, d, p, a);
+  mapper.to_rgbx(decoded, p, b);
+  EXPECT_EQ(a, b);
+}
+
+TEST(ToneMapper, Yuv420PlanesEqualTurboJpegsOwnConversionOfOurRgb) {
+  HDRCAST_KERNELS_OR_SKIP(k);
+  tjhandle tj = tjInitCompress();
+  ASSERT_NE(tj, nullptr);
+  for (auto [w, h] : {std::pair{64, 32}, std::pair{37, 21}, std::pair{1, 1}, std::pair{2, 3}}) {
+    const FloatImage img = test::random_float_image(w, h, uint32_t(w * h), -8, 4);
+    ToneMapper mapper(tone_kernels(k->isa));
+    const ToneKernelParams p = tone_kernel_params(ToneSettings{}, 0.2);
+    std::vector<uint8_t> rgbx;
+    mapper.to_rgbx(img, p, rgbx);
+    Yuv420Image ours;
+    mapper.to_yuv420(img, p, ours);
+    const int yw = tjPlaneWidth(0, w, TJSAMP_420), yh = tjPlaneHeight(0, h, TJSAMP_420);
+    const int cw = tjPlaneWidth(1, w, TJSAMP_420), ch = tjPlaneHeight(1, h, TJSAMP_420);
+    std::vector<uint8_t> py(size_t(yw * yh)), pu(size_t(cw * ch)), pv(size_t(cw * ch));
+    unsigned char* planes[3] = {py.data(), pu.data(), pv.data()};
+    int strides[3] = {yw, cw, cw};
+    ASSERT_EQ(0, tjEncodeYUVPlanes(tj, rgbx.data(), w, 4 * w, h, TJPF_RGBX, planes, strides, TJSAMP_420, 0))
+        << tjGetErrorStr2(tj);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        ASSERT_EQ(ours.y[size_t(y * w + x)], py[size_t(y * yw + x)]) << w << "x" << h << " Y at " << x << "," << y;
+    for (int y = 0; y < ours.chroma_height(); ++y)
+      for (int x = 0; x < ours.chroma_width(); ++x) {
+        ASSERT_EQ(ours.u[size_t(y * ours.chroma_width() + x)], pu[size_t(y * cw + x)]) << "U at " << x << "," << y;
+        ASSERT_EQ(ours.v[size_t(y * ours.chroma_width() + x)], pv[size_t(y * cw + x)]) << "V at " << x << "," << y;
+      }
+    if (w >= 32) {  // the RGBX mean samples every 4th pixel of every 4th row
+      EXPECT_NEAR(mean_luma(ours), mean_luma_rgbx(rgbx.data(), w, h), 8.0);
+    }
+  }
+  tjDestroy(tj);
+}
+
+}  // namespace
+}  // namespace hdrcast
