@@ -61,13 +61,12 @@ double mean_luma(const Yuv420Image& f) {
 }
 
 double mean_luma_rgbx(const uint8_t* rgbx, int width, int height) {
-  uint64_t sum = 0, n = 0;
-  for (int y = 0; y < height; y += 4)
-    for (int x = 0; x < width; x += 4) {
-      const uint8_t* p = rgbx + 4 * (size_t(y) * size_t(width) + size_t(x));
-      sum += (19595u * p[0] + 38470u * p[1] + 7471u * p[2] + 32768u) >> 16;
-      ++n;
-    }
+  const size_t n = size_t(width) * size_t(height);
+  uint64_t sum = 0;
+  for (size_t i = 0; i < n; ++i) {  // libjpeg's Y, as the YUV planes hold it
+    const uint8_t* p = rgbx + 4 * i;
+    sum += (19595u * p[0] + 38470u * p[1] + 7471u * p[2] + 32768u) >> 16;
+  }
   return n ? double(sum) / double(n) : 0.0;
 }
 

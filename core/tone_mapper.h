@@ -41,8 +41,7 @@ class ToneMapper {
   std::vector<int32_t> scratch_;
 };
 
-// Mean 8-bit luma (JFIF Y) of the output: every pixel of a YUV frame; every 4th pixel of
-// every 4th row of an RGBX frame.
+// Mean 8-bit luma (JFIF Y, libjpeg's fixed point) of the output, over every pixel.
 double mean_luma(const Yuv420Image& frame);
 double mean_luma_rgbx(const uint8_t* rgbx, int width, int height);
 

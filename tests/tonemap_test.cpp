@@ -245,9 +245,7 @@ TEST(ToneMapper, Yuv420PlanesEqualTurboJpegsOwnConversionOfOurRgb) {
         ASSERT_EQ(ours.u[size_t(y * ours.chroma_width() + x)], pu[size_t(y * cw + x)]) << "U at " << x << "," << y;
         ASSERT_EQ(ours.v[size_t(y * ours.chroma_width() + x)], pv[size_t(y * cw + x)]) << "V at " << x << "," << y;
       }
-    if (w >= 32) {  // the RGBX mean samples every 4th pixel of every 4th row
-      EXPECT_NEAR(mean_luma(ours), mean_luma_rgbx(rgbx.data(), w, h), 8.0);
-    }
+    EXPECT_EQ(mean_luma(ours), mean_luma_rgbx(rgbx.data(), w, h));
   }
   tjDestroy(tj);
 }
