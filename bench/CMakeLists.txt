@@ -2,5 +2,6 @@
 add_executable(hdrcast_bench
   rgbe_kernels_bench.cpp
   rgbe_decode_bench.cpp
+  tonemap_kernels_bench.cpp
 )
 target_link_libraries(hdrcast_bench PRIVATE hdrcast_server hdrcast_core benchmark::benchmark_main hdrcast_warnings)

@@ -25,6 +25,7 @@ struct Avx2Lanes {
   static M lt(F a, F b) { return _mm256_cmp_ps(a, b, _CMP_LT_OQ); }
   static M le(F a, F b) { return _mm256_cmp_ps(a, b, _CMP_LE_OQ); }
   static M gt(F a, F b) { return _mm256_cmp_ps(a, b, _CMP_GT_OQ); }
+  static M and_m(M a, M b) { return _mm256_and_ps(a, b); }
   static M or_m(M a, M b) { return _mm256_or_ps(a, b); }
   static bool any(M m) { return _mm256_movemask_ps(m) != 0; }
   static F select(M m, F a, F b) { return _mm256_blendv_ps(b, a, m); }
@@ -40,7 +41,12 @@ struct Avx2Lanes {
   static M lti(I a, I b) { return _mm256_castsi256_ps(_mm256_cmpgt_epi32(b, a)); }
   static F to_float(I a) { return _mm256_cvtepi32_ps(a); }
   static I trunc(F a) { return _mm256_cvttps_epi32(a); }
-  static F lookup(const float* table, I index) { return _mm256_i32gather_ps(table, index, 4); }
+  // A table of at most 16 entries: two in-register permutes and a blend (a gather is slower).
+  static F lookup(const float* table, I index) {
+    const F lo = _mm256_permutevar8x32_ps(_mm256_loadu_ps(table), index);
+    const F hi = _mm256_permutevar8x32_ps(_mm256_loadu_ps(table + 8), index);
+    return _mm256_blendv_ps(lo, hi, _mm256_castsi256_ps(_mm256_cmpgt_epi32(index, _mm256_set1_epi32(7))));
+  }
 
   static void load_rgb(const float* p, F& r, F& g, F& b) {
     const __m256 v0 = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(p)), _mm_loadu_ps(p + 12), 1);

@@ -26,6 +26,7 @@ struct ScalarLanes {
   static M lt(F a, F b) { return a < b; }
   static M le(F a, F b) { return a <= b; }
   static M gt(F a, F b) { return a > b; }
+  static M and_m(M a, M b) { return a && b; }
   static M or_m(M a, M b) { return a || b; }
   static bool any(M m) { return m; }
   static F select(M m, F a, F b) { return m ? a : b; }

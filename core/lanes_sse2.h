@@ -25,6 +25,7 @@ struct Sse2Lanes {
   static M lt(F a, F b) { return _mm_cmplt_ps(a, b); }
   static M le(F a, F b) { return _mm_cmple_ps(a, b); }
   static M gt(F a, F b) { return _mm_cmpgt_ps(a, b); }
+  static M and_m(M a, M b) { return _mm_and_ps(a, b); }
   static M or_m(M a, M b) { return _mm_or_ps(a, b); }
   static bool any(M m) { return _mm_movemask_ps(m) != 0; }
   static F select(M m, F a, F b) { return _mm_or_ps(_mm_and_ps(m, a), _mm_andnot_ps(m, b)); }

@@ -93,7 +93,7 @@ void reference_tonemap_rgbx(const FloatImage& in, const ToneKernelParams& p, std
       const double ls = std::min(l * double(p.exposure), 1e30);
       const double w = double(p.white);
       const double ld = w > 0 ? (ls < w ? ls * (1 + ls / (w * w)) / (1 + ls) : 1.0) : ls / (1 + ls);
-      const double s = ld / std::max(l, 1e-30);
+      const double s = l > 0 ? ld / l : 0.0;
       for (double& v : c) v = v * s;
     }
     uint8_t* o = &out[4 * i];

@@ -16,9 +16,10 @@ constexpr float kPow5[6] = {1.00000179f, 0.41653809f, -0.119946599f, 0.056614272
                             -0.0235101506f, 0.00514348829f};
 constexpr float kPow3[4] = {1.00010681f, 0.413177788f, -0.102112412f, 0.0237328149f};
 // 2^(5e/12) for e = -9 .. 0, the exponents of c in [0.0031308, 1] (printed by python3).
-alignas(32) const float kPowExponent[10] = {
+// Padded to 16 so the AVX2 lookup may load two full vectors.
+alignas(32) const float kPowExponent[16] = {
     0.07432544469f, 0.09921256575f, 0.1324328868f, 0.1767766953f, 0.2359685782f,
-    0.3149802625f, 0.4204482076f, 0.5612310242f, 0.7491535384f, 1.0f};
+    0.3149802625f, 0.4204482076f, 0.5612310242f, 0.7491535384f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f};
 constexpr float kSrgbLinearLimit = 0.0031308f;
 constexpr float kTieMargin = 8e-4f;  // levels: above the degree-5 series' 5e-4 plus rounding
 
@@ -42,17 +43,21 @@ struct ToneBody {
                  V::mul(V::set(p.weights[2]), b));
     l = V::min(V::max(l, zero), V::set(3.4028235e38f));  // NaN and negatives 0, +Inf to max
     const F ls = V::min(V::mul(l, V::set(p.exposure)), V::set(1e30f));
-    F ld;
+    // Every channel is scaled by s = Ld / L, which keeps the hue. With the white point,
+    // Ld = Ls (1 + Ls / Lw^2) / (1 + Ls) (Reinhard 2002 eq. 4) up to Ls = Lw, where it reaches
+    // 1; from there on Ld = 1, so Ls / Lw^2 can never overflow. Ls = e L turns both cases
+    // into one division: e (1 + Ls / Lw^2) / (1 + Ls), or 1 / L. Without a white point,
+    // e / (1 + Ls). L = 0 (black, or a negative sum) gives s = 0.
+    F num, den;
     if (p.white > 0) {
-      // Reinhard 2002 eq. 4, Ls (1 + Ls / Lw^2) / (1 + Ls), is 1 at Ls = Lw and above 1 past it;
-      // taking 1 there keeps Ls / Lw^2 from ever overflowing.
-      const F lw = V::set(p.white), inv_lw2 = V::set(1.0f / (p.white * p.white));
-      const F curve = V::div(V::mul(ls, V::add(one, V::mul(ls, inv_lw2))), V::add(one, ls));
-      ld = V::select(V::lt(ls, lw), curve, one);
+      const auto below = V::lt(ls, V::set(p.white));
+      num = V::select(below, V::mul(V::set(p.exposure), V::add(one, V::mul(ls, V::set(1.0f / (p.white * p.white))))), one);
+      den = V::select(below, V::add(one, ls), l);
     } else {
-      ld = V::div(ls, V::add(one, ls));
+      num = V::set(p.exposure);
+      den = V::add(one, ls);
     }
-    const F s = V::div(ld, V::max(l, V::set(1e-30f)));  // hue kept: every channel times Ld / L
+    const F s = V::select(V::gt(l, zero), V::div(num, den), zero);
     r = V::min(V::max(V::mul(r, s), zero), one);
     g = V::min(V::max(V::mul(g, s), zero), one);
     b = V::min(V::max(V::mul(b, s), zero), one);
@@ -81,11 +86,14 @@ struct ToneBody {
     }
     const F power = V::sub(V::mul(V::set(1.055f), V::mul(poly, V::lookup(kPowExponent, e))), V::set(0.055f));
     const F v = V::select(V::le(c, V::set(kSrgbLinearLimit)), V::mul(V::set(12.92f), c), power);
-    const F code = V::min(V::add(V::mul(v, scale), half), V::set(255.0f));
-    const I q = V::trunc(code);
+    const F unclamped = V::add(V::mul(v, scale), half);
+    const I q = V::trunc(V::min(unclamped, V::set(255.0f)));
     if (p.srgb == SrgbQuality::exact) {
-      const F frac = V::sub(code, V::to_float(q));
-      const auto near_tie = V::or_m(V::lt(frac, V::set(kTieMargin)), V::gt(frac, V::set(1.0f - kTieMargin)));
+      // Near a rounding tie the series' error could pick the wrong code; saturated values
+      // (code 255 and up) are never ties.
+      const F frac = V::sub(unclamped, V::to_float(q));
+      const auto near_tie = V::and_m(V::lt(unclamped, V::set(255.0f)),
+                                     V::or_m(V::lt(frac, V::set(kTieMargin)), V::gt(frac, V::set(1.0f - kTieMargin))));
       if (V::any(near_tie)) return fix_ties(c, q, near_tie);
     }
     return q;
@@ -143,8 +151,9 @@ struct ToneBody {
 };
 
 template <class V, class Tail>
-void float_to_rgbx_body(const float* rgb, uint8_t* out, int count, const ToneKernelParams& p) {
+void float_to_rgbx_body(const float* rgb, uint8_t* out, int count, const ToneKernelParams& params) {
   using B = ToneBody<V>;
+  const ToneKernelParams p = params;  // a local: byte stores cannot alias it, so it stays in registers
   int i = 0;
   for (; i + V::width <= count; i += V::width) {
     typename V::F r, g, b;
@@ -156,9 +165,11 @@ void float_to_rgbx_body(const float* rgb, uint8_t* out, int count, const ToneKer
 }
 
 template <class V, class Tail>
-void rgbe_to_rgbx_body(const uint8_t* rgbe, uint8_t* out, int count, const ToneKernelParams& p,
-                       const RgbeToFloatParams& d) {
+void rgbe_to_rgbx_body(const uint8_t* rgbe, uint8_t* out, int count, const ToneKernelParams& params,
+                       const RgbeToFloatParams& decode) {
   using B = ToneBody<V>;
+  const ToneKernelParams p = params;
+  const RgbeToFloatParams d = decode;
   int i = 0;
   for (; i + V::width <= count; i += V::width) {
     typename V::F r, g, b;
@@ -172,8 +183,9 @@ void rgbe_to_rgbx_body(const uint8_t* rgbe, uint8_t* out, int count, const ToneK
 // One row: Y codes into y, per-pixel Cb and Cr into cb, cr.
 template <class V, class Tail>
 void row_to_ycc(const float* rgb, uint8_t* y, int32_t* cb, int32_t* cr, int count,
-                const ToneKernelParams& p) {
+                const ToneKernelParams& params) {
   using B = ToneBody<V>;
+  const ToneKernelParams p = params;
   int i = 0;
   for (; i + V::width <= count; i += V::width) {
     typename V::F r, g, b;

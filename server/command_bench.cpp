@@ -2,9 +2,11 @@
 #include <fmt/format.h>
 
 #include <fstream>
-#include <set>
+#include <algorithm>
 
 #include "bench_decode.h"
+#include "bench_key.h"
+#include "bench_tonemap.h"
 #include "commands.h"
 #include "file_bytes.h"
 #include "rgbe_decoder.h"
@@ -12,7 +14,9 @@
 namespace hdrcast {
 namespace {
 
-const std::set<std::string> kStages = {"decode"};
+const std::vector<std::string> kStages = {"decode", "key", "tonemap"};
+
+bool is_stage(const std::string& s) { return std::find(kStages.begin(), kStages.end(), s) != kStages.end(); }
 
 }  // namespace
 
@@ -25,7 +29,7 @@ Command add_bench_command(CLI::App& app) {
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand(
-      "bench", "Error against run time for each stage and method (decode [FILE...])");
+      "bench", "Error against run time for each stage and method (decode [FILE...], key, tonemap)");
   cmd->add_option("ARGS", o->args, "Stages to run (default: all); after 'decode', RGBE files to measure");
   cmd->add_flag("--json", o->json, "Print one JSON array of rows instead of the Markdown table");
   cmd->add_option("--markdown", o->markdown, "Also write the table as Markdown to this file");
@@ -36,19 +40,23 @@ Command add_bench_command(CLI::App& app) {
     std::vector<std::string> stages;
     std::vector<std::string> files;
     for (const std::string& a : o->args) {
-      if (kStages.count(a)) {
+      if (is_stage(a)) {
         stages.push_back(a);
       } else if (!stages.empty() && stages.back() == "decode") {
         files.push_back(a);
       } else {
-        fmt::print(stderr, "hdrcast bench: '{}' is not a stage (stages: decode)\n", a);
+        fmt::print(stderr, "hdrcast bench: '{}' is not a stage (stages: decode, key, tonemap)\n", a);
         return kExitUsage;
       }
     }
     if (stages.empty()) stages.assign(kStages.begin(), kStages.end());
     std::vector<BenchRow> rows;
     for (const std::string& stage : stages) {
-      if (stage != "decode") continue;
+      if (stage == "key" || stage == "tonemap") {
+        auto r = stage == "key" ? bench_key(o->seconds) : bench_tonemap(o->seconds);
+        rows.insert(rows.end(), r.begin(), r.end());
+        continue;
+      }
       std::vector<DecodeBenchInput> inputs;
       if (files.empty()) {
         inputs = default_decode_inputs();

@@ -252,3 +252,21 @@ TEST(ToneMapper, Yuv420PlanesEqualTurboJpegsOwnConversionOfOurRgb) {
 
 }  // namespace
 }  // namespace hdrcast
+
+namespace hdrcast {
+namespace {
+
+TEST(SrgbExact, EqualsTheDoubleCurveAtEveryThresholdAndOnASweep) {
+  auto by_double = [](float c) {
+    const double x = std::clamp(double(c), 0.0, 1.0);
+    const double v = x <= 0.0031308 ? 12.92 * x : 1.055 * std::pow(x, 1 / 2.4) - 0.055;
+    return int(std::floor(v * 255 + 0.5));
+  };
+  for (float c = 0; c <= 1.0f; c = std::nextafter(c, 2.0f) + c * 1e-5f) ASSERT_EQ(srgb8_exact(c), by_double(c)) << c;
+  EXPECT_EQ(srgb8_exact(-1.0f), 0);
+  EXPECT_EQ(srgb8_exact(NAN), 0);
+  EXPECT_EQ(srgb8_exact(2.0f), 255);
+}
+
+}  // namespace
+}  // namespace hdrcast

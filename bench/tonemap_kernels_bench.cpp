@@ -1,0 +1,63 @@
+// Micro-benchmarks of the key and tone-mapping kernels on one L1-resident 1920-pixel row, per ISA.
+#include <benchmark/benchmark.h>
+
+#include <random>
+#include <vector>
+
+#include "key_kernels.h"
+#include "tonemap_kernels.h"
+
+namespace hdrcast {
+namespace {
+
+std::vector<float> row_pixels(int n) {
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<float> u(0.0f, 3.0f);
+  std::vector<float> v(size_t(n) * 3);
+  for (auto& x : v) x = u(rng);
+  return v;
+}
+
+void BM_tonemap_row(benchmark::State& state, KernelIsa isa, int mode) {
+  const int n = 1920;
+  const auto px = row_pixels(n);
+  std::vector<uint8_t> out(size_t(n) * 4);
+  ToneKernelParams p;
+  p.exposure = 0.5f;
+  p.srgb = mode == 1 ? SrgbQuality::fast : SrgbQuality::exact;
+  p.mirror = mode == 2;
+  const ToneKernels& k = tone_kernels(isa);
+  for (auto _ : state) {
+    k.float_to_rgbx(px.data(), out.data(), n, p);
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetItemsProcessed(state.iterations() * n);
+}
+
+void BM_key_row(benchmark::State& state, KernelIsa isa, bool fast) {
+  const int n = 1920;
+  const auto px = row_pixels(n);
+  KeyLumParams p;
+  p.fast = fast;
+  const KeyKernels& k = key_kernels(isa);
+  for (auto _ : state) benchmark::DoNotOptimize(k.sum_log2_float(px.data(), n, 1, p));
+  state.SetItemsProcessed(state.iterations() * n);
+}
+
+void register_all() {
+  for (KernelIsa isa : supported_kernel_isas()) {
+    const std::string n(to_string(isa));
+    for (int mode : {0, 1, 2}) {
+      const char* m = mode == 0 ? "exact" : mode == 1 ? "fast" : "mirror";
+      benchmark::RegisterBenchmark(("tonemap_row/" + std::string(m) + "/" + n).c_str(), BM_tonemap_row, isa, mode);
+    }
+    for (bool fast : {false, true})
+      benchmark::RegisterBenchmark(("key_row/" + std::string(fast ? "fast/" : "exact/") + n).c_str(), BM_key_row,
+                                   isa, fast);
+  }
+}
+
+const int registered = (register_all(), 0);
+
+}  // namespace
+}  // namespace hdrcast
