@@ -27,6 +27,7 @@ struct Avx2Lanes {
   static M gt(F a, F b) { return _mm256_cmp_ps(a, b, _CMP_GT_OQ); }
   static M and_m(M a, M b) { return _mm256_and_ps(a, b); }
   static M or_m(M a, M b) { return _mm256_or_ps(a, b); }
+  static int movemask(M m) { return _mm256_movemask_ps(m); }
   static bool any(M m) { return _mm256_movemask_ps(m) != 0; }
   static F select(M m, F a, F b) { return _mm256_blendv_ps(b, a, m); }
   static I bits(F a) { return _mm256_castps_si256(a); }

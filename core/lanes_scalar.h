@@ -28,6 +28,7 @@ struct ScalarLanes {
   static M gt(F a, F b) { return a > b; }
   static M and_m(M a, M b) { return a && b; }
   static M or_m(M a, M b) { return a || b; }
+  static int movemask(M m) { return m ? 1 : 0; }
   static bool any(M m) { return m; }
   static F select(M m, F a, F b) { return m ? a : b; }
   static I bits(F a) {

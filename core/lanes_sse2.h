@@ -27,6 +27,7 @@ struct Sse2Lanes {
   static M gt(F a, F b) { return _mm_cmpgt_ps(a, b); }
   static M and_m(M a, M b) { return _mm_and_ps(a, b); }
   static M or_m(M a, M b) { return _mm_or_ps(a, b); }
+  static int movemask(M m) { return _mm_movemask_ps(m); }
   static bool any(M m) { return _mm_movemask_ps(m) != 0; }
   static F select(M m, F a, F b) { return _mm_or_ps(_mm_and_ps(m, a), _mm_andnot_ps(m, b)); }
   static I bits(F a) { return _mm_castps_si128(a); }

@@ -63,8 +63,11 @@ struct ToneBody {
     b = V::min(V::max(V::mul(b, s), zero), one);
   }
 
-  // 8-bit code of linear c in [0, 1].
-  static I encode(F c, const ToneKernelParams& p) {
+  // 8-bit code of linear c in [0, 1]. In the exact method, `ties` gets a bit per lane whose
+  // code lies within kTieMargin of a rounding tie; the caller recomputes those after the vector
+  // loop (a call inside it would cost every iteration its registers).
+  static I encode(F c, const ToneKernelParams& p, int& ties) {
+    ties = 0;
     const F half = V::set(0.5f), scale = V::set(255.0f);
     if (p.mirror) return V::trunc(V::add(V::mul(c, scale), half));
     const F cp = V::max(c, V::set(kSrgbLinearLimit));
@@ -89,27 +92,12 @@ struct ToneBody {
     const F unclamped = V::add(V::mul(v, scale), half);
     const I q = V::trunc(V::min(unclamped, V::set(255.0f)));
     if (p.srgb == SrgbQuality::exact) {
-      // Near a rounding tie the series' error could pick the wrong code; saturated values
-      // (code 255 and up) are never ties.
+      // Saturated values (code 255 and up) are never ties.
       const F frac = V::sub(unclamped, V::to_float(q));
-      const auto near_tie = V::and_m(V::lt(unclamped, V::set(255.0f)),
-                                     V::or_m(V::lt(frac, V::set(kTieMargin)), V::gt(frac, V::set(1.0f - kTieMargin))));
-      if (V::any(near_tie)) return fix_ties(c, q, near_tie);
+      ties = V::movemask(V::and_m(V::lt(unclamped, V::set(255.0f)),
+                                  V::or_m(V::lt(frac, V::set(kTieMargin)), V::gt(frac, V::set(1.0f - kTieMargin)))));
     }
     return q;
-  }
-
-  // Lanes near a rounding tie get the correctly rounded code from double arithmetic.
-  template <class Mask>
-  static I fix_ties(F c, I q, Mask near_tie) {
-    alignas(32) float cs[V::width], tie[V::width];
-    alignas(32) int32_t qs[V::width];
-    V::store_f(cs, c);
-    V::store_f(tie, V::select(near_tie, V::set(1.0f), V::set(0.0f)));
-    V::store_i(qs, q);
-    for (int k = 0; k < V::width; ++k)
-      if (tie[k] != 0.0f) qs[k] = srgb8_exact(cs[k]);
-    return V::load_i(qs);
   }
 
   static I pack_rgbx(I r, I g, I b) {
@@ -150,53 +138,105 @@ struct ToneBody {
   }
 };
 
-template <class V, class Tail>
-void float_to_rgbx_body(const float* rgb, uint8_t* out, int count, const ToneKernelParams& params) {
+constexpr int kToneChunk = 256;  // pixels per chunk: codes first, then the rare ties
+
+// Codes for pixels [0, n) of a row into packed RGBX words, `load(i, r, g, b)` giving the
+// linear input of the group at pixel i; ties patched after each chunk with the scalar lanes
+// (the same curve, so the same c) and the exact threshold table.
+template <class V, class Load, class LoadOne>
+void codes_body(uint32_t* out, int n, const ToneKernelParams& p, Load load, LoadOne load_one) {
   using B = ToneBody<V>;
-  const ToneKernelParams p = params;  // a local: byte stores cannot alias it, so it stays in registers
-  int i = 0;
-  for (; i + V::width <= count; i += V::width) {
-    typename V::F r, g, b;
-    V::load_rgb(rgb + 3 * size_t(i), r, g, b);
-    B::curve(r, g, b, p);
-    V::store_u32(out + 4 * size_t(i), B::pack_rgbx(B::encode(r, p), B::encode(g, p), B::encode(b, p)));
+  static_assert(3 * V::width <= 32, "tie bits of a group fit in a word");
+  uint32_t ties[kToneChunk / V::width];
+  for (int start = 0; start < n; start += kToneChunk) {
+    const int end = std::min(n, start + kToneChunk);
+    int groups = 0;
+    int i = start;
+    for (; i + V::width <= end; i += V::width, ++groups) {
+      typename V::F r, g, b;
+      load(i, r, g, b);
+      B::curve(r, g, b, p);
+      int tr, tg, tb;
+      const auto qr = B::encode(r, p, tr), qg = B::encode(g, p, tg), qb = B::encode(b, p, tb);
+      V::store_u32(reinterpret_cast<uint8_t*>(out + i), B::pack_rgbx(qr, qg, qb));
+      ties[groups] = uint32_t(tr) | uint32_t(tg) << V::width | uint32_t(tb) << (2 * V::width);
+    }
+    for (int k = 0; k < groups; ++k) {
+      if (ties[k] == 0) continue;
+      for (int lane = 0; lane < V::width; ++lane) {
+        const int px = start + k * V::width + lane;
+        float c[3];
+        load_one(px, c[0], c[1], c[2]);
+        ToneBody<ScalarLanes>::curve(c[0], c[1], c[2], p);
+        uint8_t* bytes = reinterpret_cast<uint8_t*>(out + px);
+        for (int ch = 0; ch < 3; ++ch)
+          if (ties[k] >> (ch * V::width + lane) & 1) bytes[ch] = uint8_t(srgb8_exact(c[ch]));
+      }
+    }
+    if constexpr (V::width > 1) {  // the remainder on the scalar lanes
+      if (i < end) {
+        auto shifted = [&, i](int j, float& r, float& g, float& b) { load_one(i + j, r, g, b); };
+        codes_body<ScalarLanes>(out + i, end - i, p, shifted, shifted);
+      }
+    }
   }
-  if (i < count) Tail::float_to_rgbx(rgb + 3 * size_t(i), out + 4 * size_t(i), count - i, p);
 }
 
-template <class V, class Tail>
+template <class V>
+void float_to_rgbx_body(const float* rgb, uint8_t* out, int count, const ToneKernelParams& params) {
+  const ToneKernelParams p = params;  // a local: byte stores cannot alias it, so it stays in registers
+  codes_body<V>(reinterpret_cast<uint32_t*>(out), count, p,
+                [&](int i, typename V::F& r, typename V::F& g, typename V::F& b) { V::load_rgb(rgb + 3 * size_t(i), r, g, b); },
+                [&](int i, float& r, float& g, float& b) {
+                  r = rgb[3 * size_t(i)];
+                  g = rgb[3 * size_t(i) + 1];
+                  b = rgb[3 * size_t(i) + 2];
+                });
+}
+
+template <class V>
 void rgbe_to_rgbx_body(const uint8_t* rgbe, uint8_t* out, int count, const ToneKernelParams& params,
                        const RgbeToFloatParams& decode) {
-  using B = ToneBody<V>;
   const ToneKernelParams p = params;
   const RgbeToFloatParams d = decode;
-  int i = 0;
-  for (; i + V::width <= count; i += V::width) {
-    typename V::F r, g, b;
-    B::decode_rgbe(V::load_rgbe(rgbe + 4 * size_t(i)), r, g, b, d);
-    B::curve(r, g, b, p);
-    V::store_u32(out + 4 * size_t(i), B::pack_rgbx(B::encode(r, p), B::encode(g, p), B::encode(b, p)));
-  }
-  if (i < count) Tail::rgbe_to_rgbx(rgbe + 4 * size_t(i), out + 4 * size_t(i), count - i, p, d);
+  codes_body<V>(reinterpret_cast<uint32_t*>(out), count, p,
+                [&](int i, typename V::F& r, typename V::F& g, typename V::F& b) {
+                  ToneBody<V>::decode_rgbe(V::load_rgbe(rgbe + 4 * size_t(i)), r, g, b, d);
+                },
+                [&](int i, float& r, float& g, float& b) {
+                  ToneBody<ScalarLanes>::decode_rgbe(ScalarLanes::load_rgbe(rgbe + 4 * size_t(i)), r, g, b, d);
+                });
 }
 
-// One row: Y codes into y, per-pixel Cb and Cr into cb, cr.
-template <class V, class Tail>
+// One row: Y codes into y, per-pixel Cb and Cr into cb, cr; the sRGB codes go through a
+// chunk of packed words first so ties are settled before the colour conversion.
+template <class V>
 void row_to_ycc(const float* rgb, uint8_t* y, int32_t* cb, int32_t* cr, int count,
                 const ToneKernelParams& params) {
   using B = ToneBody<V>;
   const ToneKernelParams p = params;
-  int i = 0;
-  for (; i + V::width <= count; i += V::width) {
-    typename V::F r, g, b;
-    V::load_rgb(rgb + 3 * size_t(i), r, g, b);
-    B::curve(r, g, b, p);
-    const typename V::I R = B::encode(r, p), G = B::encode(g, p), Bc = B::encode(b, p);
-    V::store_u8(y + i, B::luma(R, G, Bc));
-    V::store_i(cb + i, B::chroma(R, G, Bc, -11059.0f, -21709.0f, 32768.0f));
-    V::store_i(cr + i, B::chroma(R, G, Bc, 32768.0f, -27439.0f, -5329.0f));
+  alignas(32) uint32_t packed[kToneChunk];
+  for (int start = 0; start < count; start += kToneChunk) {
+    const int n = std::min(count - start, kToneChunk);
+    float_to_rgbx_body<V>(rgb + 3 * size_t(start), reinterpret_cast<uint8_t*>(packed), n, p);
+    int i = 0;
+    for (; i + V::width <= n; i += V::width) {
+      const typename V::I w = V::load_i(reinterpret_cast<const int32_t*>(packed + i));
+      const typename V::I mask = V::seti(0xff);
+      const typename V::I R = V::andi(w, mask), G = V::andi(V::srl(w, 8), mask), Bc = V::andi(V::srl(w, 16), mask);
+      V::store_u8(y + start + i, B::luma(R, G, Bc));
+      V::store_i(cb + start + i, B::chroma(R, G, Bc, -11059.0f, -21709.0f, 32768.0f));
+      V::store_i(cr + start + i, B::chroma(R, G, Bc, 32768.0f, -27439.0f, -5329.0f));
+    }
+    using S = ToneBody<ScalarLanes>;
+    for (; i < n; ++i) {
+      const int32_t w = int32_t(packed[i]);
+      const int32_t R = w & 0xff, G = (w >> 8) & 0xff, Bc = (w >> 16) & 0xff;
+      y[start + i] = uint8_t(S::luma(R, G, Bc));
+      cb[start + i] = S::chroma(R, G, Bc, -11059.0f, -21709.0f, 32768.0f);
+      cr[start + i] = S::chroma(R, G, Bc, 32768.0f, -27439.0f, -5329.0f);
+    }
   }
-  if (i < count) Tail::row_to_ycc(rgb + 3 * size_t(i), y + i, cb + i, cr + i, count - i, p);
 }
 
 // libjpeg's h2v2_downsample, the right edge replicated to an even width.
@@ -209,15 +249,15 @@ inline void downsample_2x2(const int32_t* a0, const int32_t* a1, uint8_t* out, i
   }
 }
 
-template <class V, class Tail>
+template <class V>
 void float_to_yuv420_body(const float* row0, const float* row1, uint8_t* y0, uint8_t* y1, uint8_t* u,
                           uint8_t* v, int count, const ToneKernelParams& p, int32_t* scratch) {
   int32_t* cb0 = scratch;
   int32_t* cr0 = scratch + (count + 1);
   int32_t* cb1 = scratch + 2 * (count + 1);
   int32_t* cr1 = scratch + 3 * (count + 1);
-  row_to_ycc<V, Tail>(row0, y0, cb0, cr0, count, p);
-  row_to_ycc<V, Tail>(row1, y1, cb1, cr1, count, p);
+  row_to_ycc<V>(row0, y0, cb0, cr0, count, p);
+  row_to_ycc<V>(row1, y1, cb1, cr1, count, p);
   downsample_2x2(cb0, cb1, u, count);
   downsample_2x2(cr0, cr1, v, count);
 }

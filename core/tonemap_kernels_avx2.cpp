@@ -5,7 +5,7 @@
 namespace hdrcast::tone_avx2 {
 
 const ToneKernels& kernels() {
-  using K = ScalarTail<Avx2Lanes>;
+  using K = ToneKernelSet<Avx2Lanes>;
   static const ToneKernels k{KernelIsa::avx2, K::float_to_rgbx, K::rgbe_to_rgbx, K::float_to_yuv420};
   return k;
 }

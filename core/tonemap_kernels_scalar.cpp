@@ -41,7 +41,7 @@ int srgb8_exact(float c) {
 }
 
 namespace {
-using Scalar = ScalarTail<ScalarLanes>;
+using Scalar = ToneKernelSet<ScalarLanes>;
 }
 
 const ToneKernels& tone_kernels(KernelIsa isa) {
