@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "lanes_scalar.h"
 #include "tonemap_kernels.h"
 
 namespace hdrcast {
@@ -23,7 +24,25 @@ alignas(32) const float kPowExponent[16] = {
 constexpr float kSrgbLinearLimit = 0.0031308f;
 constexpr float kTieMargin = 8e-4f;  // levels: above the degree-5 series' 5e-4 plus rounding
 
-template <class V>
+// The flags a row is mapped with, as compile-time constants: each combination gets its own
+// loop without branches, and small enough to keep its constants in registers.
+template <bool Mirror, bool Exact, bool White>
+struct ToneMode {
+  static constexpr bool mirror = Mirror, exact = Exact, white = White;
+};
+
+// Calls f(ToneMode<...>{}) for the combination `p` asks for.
+template <class F>
+void with_tone_mode(const ToneKernelParams& p, F&& f) {
+  if (p.mirror) return f(ToneMode<true, false, false>{});
+  const bool exact = p.srgb == SrgbQuality::exact, white = p.white > 0;
+  if (exact && white) return f(ToneMode<false, true, true>{});
+  if (exact) return f(ToneMode<false, true, false>{});
+  if (white) return f(ToneMode<false, false, true>{});
+  return f(ToneMode<false, false, false>{});
+}
+
+template <class V, class M = ToneMode<false, true, true>>
 struct ToneBody {
   using F = typename V::F;
   using I = typename V::I;
@@ -31,7 +50,7 @@ struct ToneBody {
   // Linear display values in [0, 1] for one group of pixels.
   static void curve(F& r, F& g, F& b, const ToneKernelParams& p) {
     const F zero = V::set(0.0f), one = V::set(1.0f);
-    if (p.mirror) {  // the SDK: c *= middle grey / (adapted + 0.001); c /= 1 + c
+    if constexpr (M::mirror) {  // the SDK: c *= middle grey / (adapted + 0.001); c /= 1 + c
       F* ch[3] = {&r, &g, &b};
       for (F* c : ch) {
         F x = V::min(V::max(V::mul(*c, V::set(p.exposure)), zero), V::set(1e30f));
@@ -49,7 +68,7 @@ struct ToneBody {
     // into one division: e (1 + Ls / Lw^2) / (1 + Ls), or 1 / L. Without a white point,
     // e / (1 + Ls). L = 0 (black, or a negative sum) gives s = 0.
     F num, den;
-    if (p.white > 0) {
+    if constexpr (M::white) {
       const auto below = V::lt(ls, V::set(p.white));
       num = V::select(below, V::mul(V::set(p.exposure), V::add(one, V::mul(ls, V::set(1.0f / (p.white * p.white))))), one);
       den = V::select(below, V::add(one, ls), l);
@@ -69,35 +88,41 @@ struct ToneBody {
   static I encode(F c, const ToneKernelParams& p, int& ties) {
     ties = 0;
     const F half = V::set(0.5f), scale = V::set(255.0f);
-    if (p.mirror) return V::trunc(V::add(V::mul(c, scale), half));
+    if constexpr (M::mirror) {
+      (void)p;
+      return V::trunc(V::add(V::mul(c, scale), half));
+    } else {
     const F cp = V::max(c, V::set(kSrgbLinearLimit));
     const I bits = V::bits(cp);
     const I e = V::subi(V::srl(bits, 23), V::seti(127 - 9));  // e + 9, in 0 .. 9
     const F x = V::sub(V::from_bits(V::ori(V::andi(bits, V::seti(0x007fffff)), V::seti(0x3f800000))),
                        V::set(1.0f));
+    // Estrin's scheme: pairs (c0 + c1 x), (c2 + c3 x), ... combined by powers of x^2, so the
+    // dependency chain is three or four operations deep instead of Horner's six or ten.
+    const F x2 = V::mul(x, x);
     F poly;
-    if (p.srgb == SrgbQuality::exact) {
-      poly = V::add(V::mul(V::set(kPow5[5]), x), V::set(kPow5[4]));
-      poly = V::add(V::mul(poly, x), V::set(kPow5[3]));
-      poly = V::add(V::mul(poly, x), V::set(kPow5[2]));
-      poly = V::add(V::mul(poly, x), V::set(kPow5[1]));
-      poly = V::add(V::mul(poly, x), V::set(kPow5[0]));
+    if constexpr (M::exact) {
+      const F p01 = V::add(V::set(kPow5[0]), V::mul(V::set(kPow5[1]), x));
+      const F p23 = V::add(V::set(kPow5[2]), V::mul(V::set(kPow5[3]), x));
+      const F p45 = V::add(V::set(kPow5[4]), V::mul(V::set(kPow5[5]), x));
+      poly = V::add(p01, V::mul(x2, V::add(p23, V::mul(x2, p45))));
     } else {
-      poly = V::add(V::mul(V::set(kPow3[3]), x), V::set(kPow3[2]));
-      poly = V::add(V::mul(poly, x), V::set(kPow3[1]));
-      poly = V::add(V::mul(poly, x), V::set(kPow3[0]));
+      const F p01 = V::add(V::set(kPow3[0]), V::mul(V::set(kPow3[1]), x));
+      const F p23 = V::add(V::set(kPow3[2]), V::mul(V::set(kPow3[3]), x));
+      poly = V::add(p01, V::mul(x2, p23));
     }
     const F power = V::sub(V::mul(V::set(1.055f), V::mul(poly, V::lookup(kPowExponent, e))), V::set(0.055f));
     const F v = V::select(V::le(c, V::set(kSrgbLinearLimit)), V::mul(V::set(12.92f), c), power);
     const F unclamped = V::add(V::mul(v, scale), half);
     const I q = V::trunc(V::min(unclamped, V::set(255.0f)));
-    if (p.srgb == SrgbQuality::exact) {
+    if constexpr (M::exact) {
       // Saturated values (code 255 and up) are never ties.
       const F frac = V::sub(unclamped, V::to_float(q));
       ties = V::movemask(V::and_m(V::lt(unclamped, V::set(255.0f)),
                                   V::or_m(V::lt(frac, V::set(kTieMargin)), V::gt(frac, V::set(1.0f - kTieMargin)))));
     }
     return q;
+    }
   }
 
   static I pack_rgbx(I r, I g, I b) {
@@ -143,9 +168,9 @@ constexpr int kToneChunk = 256;  // pixels per chunk: codes first, then the rare
 // Codes for pixels [0, n) of a row into packed RGBX words, `load(i, r, g, b)` giving the
 // linear input of the group at pixel i; ties patched after each chunk with the scalar lanes
 // (the same curve, so the same c) and the exact threshold table.
-template <class V, class Load, class LoadOne>
+template <class V, class M, class Load, class LoadOne>
 void codes_body(uint32_t* out, int n, const ToneKernelParams& p, Load load, LoadOne load_one) {
-  using B = ToneBody<V>;
+  using B = ToneBody<V, M>;
   static_assert(3 * V::width <= 32, "tie bits of a group fit in a word");
   uint32_t ties[kToneChunk / V::width];
   for (int start = 0; start < n; start += kToneChunk) {
@@ -167,7 +192,7 @@ void codes_body(uint32_t* out, int n, const ToneKernelParams& p, Load load, Load
         const int px = start + k * V::width + lane;
         float c[3];
         load_one(px, c[0], c[1], c[2]);
-        ToneBody<ScalarLanes>::curve(c[0], c[1], c[2], p);
+        ToneBody<ScalarLanes, M>::curve(c[0], c[1], c[2], p);
         uint8_t* bytes = reinterpret_cast<uint8_t*>(out + px);
         for (int ch = 0; ch < 3; ++ch)
           if (ties[k] >> (ch * V::width + lane) & 1) bytes[ch] = uint8_t(srgb8_exact(c[ch]));
@@ -176,7 +201,7 @@ void codes_body(uint32_t* out, int n, const ToneKernelParams& p, Load load, Load
     if constexpr (V::width > 1) {  // the remainder on the scalar lanes
       if (i < end) {
         auto shifted = [&, i](int j, float& r, float& g, float& b) { load_one(i + j, r, g, b); };
-        codes_body<ScalarLanes>(out + i, end - i, p, shifted, shifted);
+        codes_body<ScalarLanes, M>(out + i, end - i, p, shifted, shifted);
       }
     }
   }
@@ -185,13 +210,16 @@ void codes_body(uint32_t* out, int n, const ToneKernelParams& p, Load load, Load
 template <class V>
 void float_to_rgbx_body(const float* rgb, uint8_t* out, int count, const ToneKernelParams& params) {
   const ToneKernelParams p = params;  // a local: byte stores cannot alias it, so it stays in registers
-  codes_body<V>(reinterpret_cast<uint32_t*>(out), count, p,
-                [&](int i, typename V::F& r, typename V::F& g, typename V::F& b) { V::load_rgb(rgb + 3 * size_t(i), r, g, b); },
-                [&](int i, float& r, float& g, float& b) {
-                  r = rgb[3 * size_t(i)];
-                  g = rgb[3 * size_t(i) + 1];
-                  b = rgb[3 * size_t(i) + 2];
-                });
+  with_tone_mode(p, [&](auto mode) {
+    codes_body<V, decltype(mode)>(
+        reinterpret_cast<uint32_t*>(out), count, p,
+        [&](int i, typename V::F& r, typename V::F& g, typename V::F& b) { V::load_rgb(rgb + 3 * size_t(i), r, g, b); },
+        [&](int i, float& r, float& g, float& b) {
+          r = rgb[3 * size_t(i)];
+          g = rgb[3 * size_t(i) + 1];
+          b = rgb[3 * size_t(i) + 2];
+        });
+  });
 }
 
 template <class V>
@@ -199,13 +227,16 @@ void rgbe_to_rgbx_body(const uint8_t* rgbe, uint8_t* out, int count, const ToneK
                        const RgbeToFloatParams& decode) {
   const ToneKernelParams p = params;
   const RgbeToFloatParams d = decode;
-  codes_body<V>(reinterpret_cast<uint32_t*>(out), count, p,
-                [&](int i, typename V::F& r, typename V::F& g, typename V::F& b) {
-                  ToneBody<V>::decode_rgbe(V::load_rgbe(rgbe + 4 * size_t(i)), r, g, b, d);
-                },
-                [&](int i, float& r, float& g, float& b) {
-                  ToneBody<ScalarLanes>::decode_rgbe(ScalarLanes::load_rgbe(rgbe + 4 * size_t(i)), r, g, b, d);
-                });
+  with_tone_mode(p, [&](auto mode) {
+    codes_body<V, decltype(mode)>(
+        reinterpret_cast<uint32_t*>(out), count, p,
+        [&](int i, typename V::F& r, typename V::F& g, typename V::F& b) {
+          ToneBody<V>::decode_rgbe(V::load_rgbe(rgbe + 4 * size_t(i)), r, g, b, d);
+        },
+        [&](int i, float& r, float& g, float& b) {
+          ToneBody<ScalarLanes>::decode_rgbe(ScalarLanes::load_rgbe(rgbe + 4 * size_t(i)), r, g, b, d);
+        });
+  });
 }
 
 // One row: Y codes into y, per-pixel Cb and Cr into cb, cr; the sRGB codes go through a
