@@ -1,6 +1,7 @@
 # core: formats and numerics, no threads and no sockets.
 add_library(hdrcast_core STATIC
   adaptation.cpp
+  effects.cpp
   error.cpp
   file_bytes.cpp
   frame_sequence.cpp

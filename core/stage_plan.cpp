@@ -44,9 +44,11 @@ StagePlan plan_stages(const Scene& scene, size_t frame_count) {
     p.stages.push_back(single ? Stage::cubemap_once : Stage::cubemap);
     p.stages.push_back(Stage::shade);
   } else {
+    // The SDK's order: blue shift on the scene, the bright pass of bloom on the scene, the tone
+    // map, then the bloom added to the mapped values (inside the tonemap stage).
+    if (scene.blue_shift) p.stages.push_back(Stage::blue_shift);
     if (scene.bloom) p.stages.push_back(Stage::bloom);
     p.stages.push_back(Stage::tonemap);
-    if (scene.blue_shift) p.stages.push_back(Stage::blue_shift);
   }
   p.stages.push_back(Stage::encode);
   return p;

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "effects.h"
+
 namespace hdrcast {
 
 void Yuv420Image::resize(int w, int h) {
@@ -28,25 +30,42 @@ ToneKernelParams tone_kernel_params(const ToneSettings& t, double adapted, SrgbQ
   return p;
 }
 
-void ToneMapper::to_rgbx(const FloatImage& in, const ToneKernelParams& p, std::vector<uint8_t>& out) const {
+void ToneMapper::to_rgbx(const FloatImage& in, const ToneKernelParams& params, std::vector<uint8_t>& out,
+                         const Bloom* bloom) {
   out.resize(in.pixel_count() * 4);
-  for (int y = 0; y < in.height; ++y)
+  ToneKernelParams p = params;
+  if (bloom) bloom_rows_.resize(3 * size_t(in.width));
+  for (int y = 0; y < in.height; ++y) {
+    if (bloom) {
+      bloom->row(y, in.width, in.height, bloom_rows_.data());
+      p.add = bloom_rows_.data();
+    }
     kernels_.float_to_rgbx(in.row(y), out.data() + size_t(y) * size_t(in.width) * 4, in.width, p);
+  }
 }
 
 void ToneMapper::to_rgbx(const RgbeImage& in, const RgbeToFloatParams& decode, const ToneKernelParams& p,
-                         std::vector<uint8_t>& out) const {
+                         std::vector<uint8_t>& out) {
   out.resize(in.pixel_count() * 4);
   for (int y = 0; y < in.height; ++y)
     kernels_.rgbe_to_rgbx(in.row(y), out.data() + size_t(y) * size_t(in.width) * 4, in.width, p, decode);
 }
 
-void ToneMapper::to_yuv420(const FloatImage& in, const ToneKernelParams& p, Yuv420Image& out) {
+void ToneMapper::to_yuv420(const FloatImage& in, const ToneKernelParams& params, Yuv420Image& out,
+                           const Bloom* bloom) {
   out.resize(in.width, in.height);
   scratch_.resize(4 * size_t(in.width + 1));
   const int cw = out.chroma_width();
+  ToneKernelParams p = params;
+  if (bloom) bloom_rows_.resize(6 * size_t(in.width));
   for (int y = 0; y < in.height; y += 2) {
     const int y1 = std::min(y + 1, in.height - 1);  // an odd last row pairs with itself
+    if (bloom) {
+      bloom->row(y, in.width, in.height, bloom_rows_.data());
+      bloom->row(y1, in.width, in.height, bloom_rows_.data() + 3 * size_t(in.width));
+      p.add = bloom_rows_.data();
+      p.add_second_row = bloom_rows_.data() + 3 * size_t(in.width);
+    }
     uint8_t* first = out.y.data() + size_t(y) * size_t(in.width);
     kernels_.float_to_yuv420(in.row(y), in.row(y1), first, out.y.data() + size_t(y1) * size_t(in.width),
                              out.u.data() + size_t(y / 2) * size_t(cw), out.v.data() + size_t(y / 2) * size_t(cw),

@@ -27,18 +27,24 @@ double exposure_for(const ToneSettings& tone, double adapted);
 ToneKernelParams tone_kernel_params(const ToneSettings& tone, double adapted,
                                     SrgbQuality quality = SrgbQuality::exact);
 
+class Bloom;
+
+// Maps frames with reused scratch; `bloom`, when given, is added after the curve.
 class ToneMapper {
  public:
   explicit ToneMapper(const ToneKernels& kernels) : kernels_(kernels) {}
-  void to_rgbx(const FloatImage& in, const ToneKernelParams& p, std::vector<uint8_t>& out) const;
+  void to_rgbx(const FloatImage& in, const ToneKernelParams& p, std::vector<uint8_t>& out,
+               const Bloom* bloom = nullptr);
   void to_rgbx(const RgbeImage& in, const RgbeToFloatParams& decode, const ToneKernelParams& p,
-               std::vector<uint8_t>& out) const;
-  void to_yuv420(const FloatImage& in, const ToneKernelParams& p, Yuv420Image& out);
+               std::vector<uint8_t>& out);
+  void to_yuv420(const FloatImage& in, const ToneKernelParams& p, Yuv420Image& out,
+                 const Bloom* bloom = nullptr);
   const ToneKernels& kernels() const { return kernels_; }
 
  private:
   const ToneKernels& kernels_;
   std::vector<int32_t> scratch_;
+  std::vector<float> bloom_rows_;
 };
 
 // Mean 8-bit luma (JFIF Y, libjpeg's fixed point) of the output, over every pixel.

@@ -125,6 +125,16 @@ struct ToneBody {
     }
   }
 
+  // Bloom: added after the curve, clamped again to 1.
+  static void add_row(const float* add, F& r, F& g, F& b) {
+    F ar, ag, ab;
+    V::load_rgb(add, ar, ag, ab);
+    const F one = V::set(1.0f);
+    r = V::min(V::add(r, ar), one);
+    g = V::min(V::add(g, ag), one);
+    b = V::min(V::add(b, ab), one);
+  }
+
   static I pack_rgbx(I r, I g, I b) {
     return V::ori(V::ori(r, V::sll(g, 8)), V::ori(V::sll(b, 16), V::seti(int32_t(0xff000000u))));
   }
@@ -181,6 +191,7 @@ void codes_body(uint32_t* out, int n, const ToneKernelParams& p, Load load, Load
       typename V::F r, g, b;
       load(i, r, g, b);
       B::curve(r, g, b, p);
+      if (p.add) B::add_row(p.add + 3 * size_t(i), r, g, b);
       int tr, tg, tb;
       const auto qr = B::encode(r, p, tr), qg = B::encode(g, p, tg), qb = B::encode(b, p, tb);
       V::store_u32(reinterpret_cast<uint8_t*>(out + i), B::pack_rgbx(qr, qg, qb));
@@ -193,6 +204,7 @@ void codes_body(uint32_t* out, int n, const ToneKernelParams& p, Load load, Load
         float c[3];
         load_one(px, c[0], c[1], c[2]);
         ToneBody<ScalarLanes, M>::curve(c[0], c[1], c[2], p);
+        if (p.add) ToneBody<ScalarLanes, M>::add_row(p.add + 3 * size_t(px), c[0], c[1], c[2]);
         uint8_t* bytes = reinterpret_cast<uint8_t*>(out + px);
         for (int ch = 0; ch < 3; ++ch)
           if (ties[k] >> (ch * V::width + lane) & 1) bytes[ch] = uint8_t(srgb8_exact(c[ch]));
@@ -201,7 +213,9 @@ void codes_body(uint32_t* out, int n, const ToneKernelParams& p, Load load, Load
     if constexpr (V::width > 1) {  // the remainder on the scalar lanes
       if (i < end) {
         auto shifted = [&, i](int j, float& r, float& g, float& b) { load_one(i + j, r, g, b); };
-        codes_body<ScalarLanes, M>(out + i, end - i, p, shifted, shifted);
+        ToneKernelParams rest = p;
+        if (rest.add) rest.add += 3 * size_t(i);
+        codes_body<ScalarLanes, M>(out + i, end - i, rest, shifted, shifted);
       }
     }
   }
@@ -249,7 +263,9 @@ void row_to_ycc(const float* rgb, uint8_t* y, int32_t* cb, int32_t* cr, int coun
   alignas(32) uint32_t packed[kToneChunk];
   for (int start = 0; start < count; start += kToneChunk) {
     const int n = std::min(count - start, kToneChunk);
-    float_to_rgbx_body<V>(rgb + 3 * size_t(start), reinterpret_cast<uint8_t*>(packed), n, p);
+    ToneKernelParams chunk = p;
+    if (chunk.add) chunk.add += 3 * size_t(start);
+    float_to_rgbx_body<V>(rgb + 3 * size_t(start), reinterpret_cast<uint8_t*>(packed), n, chunk);
     int i = 0;
     for (; i + V::width <= n; i += V::width) {
       const typename V::I w = V::load_i(reinterpret_cast<const int32_t*>(packed + i));
@@ -287,8 +303,10 @@ void float_to_yuv420_body(const float* row0, const float* row1, uint8_t* y0, uin
   int32_t* cr0 = scratch + (count + 1);
   int32_t* cb1 = scratch + 2 * (count + 1);
   int32_t* cr1 = scratch + 3 * (count + 1);
+  ToneKernelParams second = p;
+  second.add = p.add_second_row;
   row_to_ycc<V>(row0, y0, cb0, cr0, count, p);
-  row_to_ycc<V>(row1, y1, cb1, cr1, count, p);
+  row_to_ycc<V>(row1, y1, cb1, cr1, count, second);
   downsample_2x2(cb0, cb1, u, count);
   downsample_2x2(cr0, cr1, v, count);
 }

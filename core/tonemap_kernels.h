@@ -21,6 +21,10 @@ struct ToneKernelParams {
   bool mirror = false;          // the SDK: per channel c = e*c / (1 + e*c), no sRGB curve
   SrgbQuality srgb = SrgbQuality::exact;
   float weights[3] = {0.2126f, 0.7152f, 0.0722f};
+  // Optional: 3 floats a pixel added to the display values after the curve (bloom), for the
+  // row being mapped; null for none.
+  const float* add = nullptr;
+  const float* add_second_row = nullptr;  // float_to_yuv420's second row
 };
 
 struct ToneKernels {

@@ -11,6 +11,7 @@ target_compile_definitions(hdrcast_test_support PUBLIC
 # Core suites: no OpenImageIO, so each test process starts in milliseconds.
 add_executable(hdrcast_tests
   adaptation_test.cpp
+  effects_test.cpp
   frame_sequence_test.cpp
   image_key_test.cpp
   key_kernels_test.cpp

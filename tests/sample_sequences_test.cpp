@@ -32,7 +32,7 @@ const std::map<std::string, Expectation>& expectations() {
       {"sky-day", {"sky-day", kDirect}},
       {"tunnel-exit", {"tunnel-exit", kDirect}},
       {"strobe", {"strobe", kDirect}},
-      {"night-city", {"night-city", "decode -> key -> adapt -> bloom -> tonemap -> blue_shift -> encode"}},
+      {"night-city", {"night-city", "decode -> key -> adapt -> blue_shift -> bloom -> tonemap -> encode"}},
       {"cuts", {"cuts", kDirect}},
       {"extremes", {"extremes", kDirect}},
       {"orbit", {"orbit", kOrbit}},
