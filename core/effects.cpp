@@ -34,23 +34,28 @@ void apply_blue_shift(FloatImage& image, double adapted) {
 void Bloom::compute(const FloatImage& scene, double e, const BloomSettings& s) {
   const int w = std::max(1, (scene.width + 3) / 4), h = std::max(1, (scene.height + 3) / 4);
   small_.resize(w, h);
-  // 4x4 means, then the bright pass (NaN and Inf in the scene count as black and as bright).
-  for (int y = 0; y < h; ++y)
+  const float scale = float(e), threshold = float(s.threshold), offset = float(s.offset);
+  // 4x4 means (NaN as black, Inf as the largest bright value), then the bright pass.
+  for (int y = 0; y < h; ++y) {
+    float* o = small_.row(y);
+    std::fill(o, o + 3 * size_t(w), 0.0f);
+    const int rows = std::min(scene.height, 4 * y + 4) - 4 * y;
+    for (int yy = 4 * y; yy < 4 * y + rows; ++yy) {
+      const float* in = scene.row(yy);
+      for (int x = 0; x < scene.width; ++x)
+        for (int c = 0; c < 3; ++c) {
+          const float v = in[3 * size_t(x) + c];
+          o[3 * size_t(x / 4) + c] += std::min(v > 0 ? v : 0.0f, 1e30f);
+        }
+    }
     for (int x = 0; x < w; ++x) {
-      double sum[3] = {0, 0, 0};
-      int n = 0;
-      for (int yy = 4 * y; yy < std::min(scene.height, 4 * y + 4); ++yy)
-        for (int xx = 4 * x; xx < std::min(scene.width, 4 * x + 4); ++xx, ++n)
-          for (int c = 0; c < 3; ++c) {
-            const double v = scene.row(yy)[3 * size_t(xx) + c];
-            sum[c] += std::isnan(v) ? 0.0 : std::clamp(v, 0.0, 1e30);
-          }
-      float* o = small_.row(y) + 3 * size_t(x);
+      const int n = rows * (std::min(scene.width, 4 * x + 4) - 4 * x);
       for (int c = 0; c < 3; ++c) {
-        const double v = std::max(sum[c] / n * e - s.threshold, 0.0);
-        o[c] = float(v / (s.offset + v));
+        const float v = std::max(o[3 * size_t(x) + c] / float(n) * scale - threshold, 0.0f);
+        o[3 * size_t(x) + c] = v / (offset + v);
       }
     }
+  }
   // Separable Gaussian, 15 taps, deviation 3, edges clamped; weights normalised to 1.
   float weights[15];
   double total = 0;
@@ -59,41 +64,50 @@ void Bloom::compute(const FloatImage& scene, double e, const BloomSettings& s) {
     total += double(weights[k]);
   }
   for (float& wgt : weights) wgt = float(double(wgt) / total);
-  FloatImage tmp;
-  tmp.resize(w, h);
+  tmp_.resize(w, h);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
       for (int c = 0; c < 3; ++c) {
         float acc = 0;
         for (int k = 0; k < 15; ++k) acc += weights[k] * small_.row(y)[3 * size_t(std::clamp(x + k - 7, 0, w - 1)) + c];
-        tmp.row(y)[3 * size_t(x) + c] = acc;
+        tmp_.row(y)[3 * size_t(x) + c] = acc;
       }
   blurred_.resize(w, h);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      for (int c = 0; c < 3; ++c) {
-        float acc = 0;
-        for (int k = 0; k < 15; ++k) acc += weights[k] * tmp.row(std::clamp(y + k - 7, 0, h - 1))[3 * size_t(x) + c];
-        blurred_.row(y)[3 * size_t(x) + c] = acc * float(s.strength);
-      }
+  const float strength = float(s.strength);
+  for (int y = 0; y < h; ++y) {
+    float* o = blurred_.row(y);
+    std::fill(o, o + 3 * size_t(w), 0.0f);
+    for (int k = 0; k < 15; ++k) {
+      const float* in = tmp_.row(std::clamp(y + k - 7, 0, h - 1));
+      for (int i = 0; i < 3 * w; ++i) o[i] += weights[k] * in[i];
+    }
+    for (int i = 0; i < 3 * w; ++i) o[i] *= strength;
+  }
 }
 
 void Bloom::row(int y, int width, int height, float* out) const {
   const int w = blurred_.width, h = blurred_.height;
-  // Texel centres of the quarter image sit at 4x + 1.5 in the full frame.
+  if (columns_width_ != width || columns_.size() != size_t(width)) {
+    // Texel centres of the quarter image, in full-frame pixels, for each output column.
+    columns_.resize(size_t(width));
+    for (int x = 0; x < width; ++x) {
+      const double fx = std::clamp((x + 0.5) * w / width - 0.5, 0.0, double(w - 1));
+      columns_[size_t(x)] = {int(fx), std::min(int(fx) + 1, w - 1), float(fx - int(fx))};
+    }
+    columns_width_ = width;
+  }
   const double fy = std::clamp((y + 0.5) * h / height - 0.5, 0.0, double(h - 1));
   const int y0 = int(fy), y1 = std::min(y0 + 1, h - 1);
   const float ty = float(fy - y0);
+  blended_.resize(3 * size_t(w));
+  const float* a = blurred_.row(y0);
+  const float* b = blurred_.row(y1);
+  for (int i = 0; i < 3 * w; ++i) blended_[size_t(i)] = a[i] + (b[i] - a[i]) * ty;
   for (int x = 0; x < width; ++x) {
-    const double fx = std::clamp((x + 0.5) * w / width - 0.5, 0.0, double(w - 1));
-    const int x0 = int(fx), x1 = std::min(x0 + 1, w - 1);
-    const float tx = float(fx - x0);
-    for (int c = 0; c < 3; ++c) {
-      const float a = blurred_.row(y0)[3 * size_t(x0) + c], b = blurred_.row(y0)[3 * size_t(x1) + c];
-      const float d = blurred_.row(y1)[3 * size_t(x0) + c], e = blurred_.row(y1)[3 * size_t(x1) + c];
-      const float top = a + (b - a) * tx, bottom = d + (e - d) * tx;
-      out[3 * size_t(x) + c] = top + (bottom - top) * ty;
-    }
+    const Column& col = columns_[size_t(x)];
+    const float* l = &blended_[3 * size_t(col.x0)];
+    const float* r = &blended_[3 * size_t(col.x1)];
+    for (int c = 0; c < 3; ++c) out[3 * size_t(x) + c] = l[c] + (r[c] - l[c]) * col.t;
   }
 }
 

@@ -25,13 +25,19 @@ class Bloom {
  public:
   void compute(const FloatImage& scene, double bright_pass_exposure, const BloomSettings& s);
   // The bloom for display row y of a width x height frame, bilinearly upsampled, into out
-  // (3 floats a pixel).
+  // (3 floats a pixel). Not thread-safe (it caches the column weights of the last width).
   void row(int y, int width, int height, float* out) const;
   const FloatImage& quarter() const { return blurred_; }
 
  private:
-  FloatImage small_, blurred_;
-  std::vector<float> line_;
+  struct Column {
+    int x0, x1;
+    float t;
+  };
+  FloatImage small_, blurred_, tmp_;
+  mutable std::vector<Column> columns_;
+  mutable std::vector<float> blended_;
+  mutable int columns_width_ = 0;
 };
 
 }  // namespace hdrcast

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "bench_frames.h"
+#include "effects.h"
 #include "tone_mapper.h"
 
 namespace hdrcast {
@@ -116,6 +117,18 @@ std::vector<BenchRow> bench_tonemap(double min_seconds) {
   ToneMapper best(tone_kernels(best_kernel_isa()));
   add(fmt::format("mirror-{}", to_string(best_kernel_isa())), "rgb8",
       median_ms([&] { best.to_rgbx(f.rgb, mp, mout); }, 7, min_seconds), diff_rgb(mout, mref));
+  // The optional effects: their own cost, and the tone map with bloom added.
+  Bloom bloom;
+  const double bright_e = settings.middle_grey / (adapted + 0.001);
+  add("bloom-compute", "float", median_ms([&] { bloom.compute(f.rgb, bright_e, BloomSettings{}); }, 7, min_seconds), {});
+  rows.back().extra["note"] = "quarter-size bright pass and 15-tap blur; error is not defined";
+  std::vector<uint8_t> with_bloom;
+  add(fmt::format("exact+bloom-{}", to_string(best_kernel_isa())), "srgb8",
+      median_ms([&] { best.to_rgbx(f.rgb, exact, with_bloom, &bloom); }, 7, min_seconds), {});
+  rows.back().extra["note"] = "bloom changes the picture on purpose: no error against the plain reference";
+  FloatImage shifted = f.rgb;
+  add("blue-shift", "float", median_ms([&] { apply_blue_shift(shifted, 0.05); }, 7, min_seconds), {});
+  rows.back().extra["note"] = "the 3x3 matrix at adapted 0.05 (k = 0.62)";
   add_speedups(rows, {"reference"});
   return rows;
 }
