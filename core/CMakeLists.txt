@@ -3,6 +3,7 @@ add_library(hdrcast_core STATIC
   adaptation.cpp
   effects.cpp
   error.cpp
+  exposure_controller.cpp
   file_bytes.cpp
   frame_sequence.cpp
   generate_cuts.cpp
@@ -15,6 +16,7 @@ add_library(hdrcast_core STATIC
   generate_tunnel_exit.cpp
   image_key.cpp
   kernel_isa.cpp
+  live_params.cpp
   key_kernels_avx2.cpp
   key_kernels_scalar.cpp
   key_kernels_sse2.cpp

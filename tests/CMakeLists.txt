@@ -14,6 +14,7 @@ add_executable(hdrcast_tests
   effects_test.cpp
   frame_sequence_test.cpp
   image_key_test.cpp
+  live_params_test.cpp
   key_kernels_test.cpp
   rgbe_header_test.cpp
   rgbe_kernels_test.cpp

@@ -1,0 +1,35 @@
+// Per frame: the key (unless the exposure is fixed), the adaptation by elapsed time, and the
+// exposure the tone map applies; the values the trace records.
+#pragma once
+
+#include "adaptation.h"
+#include "image_key.h"
+#include "scene.h"
+
+namespace hdrcast {
+
+struct FrameExposure {
+  double key = 0;       // log-average luminance of the frame (0 when not computed)
+  double target = 0;    // what adaptation aims at
+  double adapted = 0;   // the damped value
+  double exposure = 0;  // middle_grey / adapted * 2^bias (the SDK's form in mirror mode)
+  bool cut = false;
+  bool rejected = false;  // the key was not finite and positive
+};
+
+class ExposureController {
+ public:
+  ExposureController(const KeyKernels& kernels, const Scene& scene) : meter_(kernels), scene_(scene) {}
+  // `scene` carries the live parameters of this frame. `key_changed` is false when the
+  // frame is the same as last time (a one-frame environment): the key is not measured again.
+  FrameExposure advance(const FloatImage& frame, double dt, const Scene& scene, bool key_changed = true);
+  void reset() { adaptation_.reset(); last_key_ = 0; }
+
+ private:
+  KeyMeter meter_;
+  Scene scene_;
+  Adaptation adaptation_;
+  double last_key_ = 0;
+};
+
+}  // namespace hdrcast
