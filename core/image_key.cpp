@@ -5,7 +5,6 @@
 #include <cfloat>
 #include <cmath>
 
-#include "key_kernels_internal.h"
 
 namespace hdrcast {
 namespace {
@@ -69,7 +68,9 @@ double KeyMeter::measure(const FloatImage& image, const KeyOptions& o) {
           for (int sx = 0; sx < 3; ++sx) {
             const int x = std::min(image.width - 1, int((cx + (2 * sx + 1) / 6.0) * image.width / 64));
             const int y = std::min(image.height - 1, int((cy + (2 * sy + 1) / 6.0) * image.height / 64));
-            sum += double(log2_luminance_spec(image.row(y) + 3 * size_t(x), p));
+            float v;
+            kernels_.log2_float(image.row(y) + 3 * size_t(x), 1, p, &v);  // one pixel: the scalar lanes
+            sum += double(v);
           }
     return std::exp2(sum / (64.0 * 64.0 * 9.0));
   }

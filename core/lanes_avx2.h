@@ -72,6 +72,33 @@ struct Avx2Lanes {
     const __m128i w = _mm_packs_epi32(lo, hi);
     _mm_storel_epi64(reinterpret_cast<__m128i*>(dst), _mm_packus_epi16(w, w));
   }
+  struct Acc {
+    __m256d lo = _mm256_setzero_pd(), hi = _mm256_setzero_pd();
+  };
+  static void accumulate(Acc& a, F x) {
+    a.lo = _mm256_add_pd(a.lo, _mm256_cvtps_pd(_mm256_castps256_ps128(x)));
+    a.hi = _mm256_add_pd(a.hi, _mm256_cvtps_pd(_mm256_extractf128_ps(x, 1)));
+  }
+  static double total(const Acc& a) {
+    alignas(32) double lanes[4];
+    _mm256_store_pd(lanes, _mm256_add_pd(a.lo, a.hi));
+    return (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]);
+  }
+  static I mask_bits(M m) { return _mm256_castps_si256(m); }
+  static I maxi(I a, I b) { return _mm256_max_epi32(a, b); }
+  static void load_rgb_strided(const float* p, int step, F& r, F& g, F& b) {
+    const size_t s = 3 * size_t(step);
+    r = _mm256_setr_ps(p[0], p[s], p[2 * s], p[3 * s], p[4 * s], p[5 * s], p[6 * s], p[7 * s]);
+    g = _mm256_setr_ps(p[1], p[s + 1], p[2 * s + 1], p[3 * s + 1], p[4 * s + 1], p[5 * s + 1], p[6 * s + 1],
+                       p[7 * s + 1]);
+    b = _mm256_setr_ps(p[2], p[s + 2], p[2 * s + 2], p[3 * s + 2], p[4 * s + 2], p[5 * s + 2], p[6 * s + 2],
+                       p[7 * s + 2]);
+  }
+  static I load_rgbe_strided(const uint8_t* p, int step) {
+    alignas(32) uint32_t w[8];
+    for (int k = 0; k < 8; ++k) __builtin_memcpy(&w[k], p + 4 * size_t(k) * size_t(step), 4);
+    return _mm256_load_si256(reinterpret_cast<const __m256i*>(w));
+  }
 };
 
 }  // namespace

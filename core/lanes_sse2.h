@@ -69,6 +69,33 @@ struct Sse2Lanes {
     const int32_t four = _mm_cvtsi128_si32(_mm_packus_epi16(w, w));
     __builtin_memcpy(dst, &four, 4);
   }
+  struct Acc {
+    __m128d lo = _mm_setzero_pd(), hi = _mm_setzero_pd();
+  };
+  static void accumulate(Acc& a, F x) {
+    a.lo = _mm_add_pd(a.lo, _mm_cvtps_pd(x));
+    a.hi = _mm_add_pd(a.hi, _mm_cvtps_pd(_mm_movehl_ps(x, x)));
+  }
+  static double total(const Acc& a) {
+    const __m128d s = _mm_add_pd(a.lo, a.hi);
+    return _mm_cvtsd_f64(_mm_add_sd(s, _mm_unpackhi_pd(s, s)));
+  }
+  static I mask_bits(M m) { return _mm_castps_si128(m); }
+  static I maxi(I a, I b) {
+    const __m128i gt = _mm_cmpgt_epi32(a, b);
+    return _mm_or_si128(_mm_and_si128(gt, a), _mm_andnot_si128(gt, b));
+  }
+  static void load_rgb_strided(const float* p, int step, F& r, F& g, F& b) {
+    const size_t s = 3 * size_t(step);
+    r = _mm_setr_ps(p[0], p[s], p[2 * s], p[3 * s]);
+    g = _mm_setr_ps(p[1], p[s + 1], p[2 * s + 1], p[3 * s + 1]);
+    b = _mm_setr_ps(p[2], p[s + 2], p[2 * s + 2], p[3 * s + 2]);
+  }
+  static I load_rgbe_strided(const uint8_t* p, int step) {
+    alignas(16) uint32_t w[4];
+    for (int k = 0; k < 4; ++k) __builtin_memcpy(&w[k], p + 4 * size_t(k) * size_t(step), 4);
+    return _mm_load_si128(reinterpret_cast<const __m128i*>(w));
+  }
 };
 
 }  // namespace
