@@ -85,14 +85,7 @@ std::vector<BenchRow> bench_decode(const std::vector<DecodeBenchInput>& inputs,
     }
     const int w = header->width, h = header->height;
     auto row = [&](std::string method, std::string output, double ms) {
-      BenchRow r;
-      r.stage = "decode";
-      r.method = std::move(method);
-      r.output = std::move(output);
-      r.input = in.name;
-      r.width = w;
-      r.height = h;
-      r.ms = ms;
+      BenchRow r = BenchRow::make("decode", std::move(method), std::move(output), in.name, w, h, ms);
       r.extra["file_bytes"] = in.bytes.size();
       r.extra["scanlines"] = {{"rle", counts.rle}, {"flat", counts.flat}, {"old_rle", counts.old_rle}};
       return r;

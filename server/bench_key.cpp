@@ -16,14 +16,7 @@ std::vector<BenchRow> bench_key(double min_seconds) {
   std::vector<BenchRow> rows;
   double ref = 0;
   auto add = [&](std::string method, std::string output, double ms, double key) {
-    BenchRow r;
-    r.stage = "key";
-    r.method = std::move(method);
-    r.output = std::move(output);
-    r.input = f.name;
-    r.width = f.rgb.width;
-    r.height = f.rgb.height;
-    r.ms = ms;
+    BenchRow r = BenchRow::make("key", std::move(method), std::move(output), f.name, f.rgb.width, f.rgb.height, ms);
     r.error = std::abs(key - ref) / ref;
     r.error_kind = "rel_key";
     r.extra["key"] = key;

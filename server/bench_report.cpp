@@ -9,6 +9,19 @@
 
 namespace hdrcast {
 
+BenchRow BenchRow::make(std::string stage, std::string method, std::string output, std::string input,
+                        int width, int height, double ms) {
+  BenchRow r;
+  r.stage = std::move(stage);
+  r.method = std::move(method);
+  r.output = std::move(output);
+  r.input = std::move(input);
+  r.width = width;
+  r.height = height;
+  r.ms = ms;
+  return r;
+}
+
 nlohmann::json BenchRow::to_json() const {
   nlohmann::json j = {{"stage", stage},   {"method", method}, {"output", output},
                       {"input", input},   {"width", width},   {"height", height},

@@ -22,6 +22,8 @@ struct BenchRow {
   std::string error_kind = "max_rel";
   nlohmann::json extra = nlohmann::json::object();  // stage-specific fields
 
+  static BenchRow make(std::string stage, std::string method, std::string output, std::string input,
+                       int width, int height, double ms);
   double mpx_s() const { return ms > 0 ? double(width) * double(height) / (ms * 1e3) : 0; }
   nlohmann::json to_json() const;
 };

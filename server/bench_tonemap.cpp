@@ -59,14 +59,8 @@ std::vector<BenchRow> bench_tonemap(double min_seconds) {
   const double adapted = 0.5;
   std::vector<BenchRow> rows;
   auto add = [&](std::string method, std::string output, double ms, Diff d) {
-    BenchRow r;
-    r.stage = "tonemap";
-    r.method = std::move(method);
-    r.output = std::move(output);
-    r.input = f.name;
-    r.width = f.rgb.width;
-    r.height = f.rgb.height;
-    r.ms = ms;
+    BenchRow r =
+        BenchRow::make("tonemap", std::move(method), std::move(output), f.name, f.rgb.width, f.rgb.height, ms);
     r.error = d.max;
     r.error_kind = "max_8bit";
     r.extra["mean_8bit_error"] = d.mean;
