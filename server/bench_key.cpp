@@ -58,6 +58,7 @@ std::vector<BenchRow> bench_key(double min_seconds) {
   const double robust_ms = median_ms([&] { k = best.measure(f.rgb, robust); }, 7, min_seconds);
   add(fmt::format("robust1%-{}", to_string(best_kernel_isa())), "float", robust_ms, k);
   rows.back().extra["note"] = "robust metering measures a different quantity on purpose";
+  rows.back().error_kind = "rel_key_vs_plain_mean";
   add_speedups(rows, {"reference"});
   return rows;
 }

@@ -81,47 +81,84 @@ std::string bench_markdown(const std::vector<BenchRow>& rows) {
   return out;
 }
 
-std::string bench_svg(const std::vector<BenchRow>& rows) {
-  const double w = 720, h = 480, left = 70, right = 20, top = 20, bottom = 50;
+namespace {
+
+// One panel: error against time for the rows of one stage, log-log, with the Pareto front
+// (no other method both faster and more accurate) drawn and labelled.
+std::string svg_panel(const std::vector<const BenchRow*>& rows, double top, double w, double h) {
+  const double left = 80, right = 20, bottom = 45;
   double tmin = 1e9, tmax = 0, emin = 1e9, emax = 0;
-  for (const BenchRow& r : rows) {
-    if (r.ms <= 0) continue;
-    tmin = std::min(tmin, r.ms);
-    tmax = std::max(tmax, r.ms);
-    if (r.error > 0) {
-      emin = std::min(emin, r.error);
-      emax = std::max(emax, r.error);
+  for (const BenchRow* r : rows) {
+    tmin = std::min(tmin, r->ms);
+    tmax = std::max(tmax, r->ms);
+    if (r->error > 0) {
+      emin = std::min(emin, r->error);
+      emax = std::max(emax, r->error);
     }
   }
-  if (tmax <= 0) return "<svg xmlns=\"http://www.w3.org/2000/svg\"/>\n";
   if (emax <= 0) emin = emax = 1e-7;
   const double lt0 = std::floor(std::log10(tmin)), lt1 = std::ceil(std::log10(tmax)) + (tmin == tmax);
-  const double le0 = std::floor(std::log10(emin)) - 1, le1 = std::ceil(std::log10(emax)) + 1;
+  const double le0 = std::floor(std::log10(emin)) - 1, le1 = std::ceil(std::log10(emax)) + 0.5;
   auto px = [&](double ms) { return left + (std::log10(ms) - lt0) / (lt1 - lt0) * (w - left - right); };
   auto py = [&](double e) {
     const double l = e > 0 ? std::log10(e) : le0;
-    return top + (le1 - l) / (le1 - le0) * (h - top - bottom);
+    return top + 20 + (le1 - l) / (le1 - le0) * (h - 20 - bottom);
   };
-  std::string s = fmt::format(
-      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\" font-family=\"sans-serif\" "
-      "font-size=\"11\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n",
-      w, h);
+  std::string s = fmt::format("<text x=\"{}\" y=\"{}\" font-weight=\"bold\">{} ({}, {}x{})</text>\n", left, top + 12,
+                              rows[0]->stage, rows[0]->error_kind, rows[0]->width, rows[0]->height);
   for (double l = lt0; l <= lt1; ++l)
     s += fmt::format("<line x1=\"{0}\" x2=\"{0}\" y1=\"{1}\" y2=\"{2}\" stroke=\"#ddd\"/><text x=\"{0}\" "
                      "y=\"{3}\" text-anchor=\"middle\">{4:g} ms</text>\n",
-                     px(std::pow(10, l)), top, h - bottom, h - bottom + 15, std::pow(10, l));
+                     px(std::pow(10, l)), top + 20, top + h - bottom, top + h - bottom + 15, std::pow(10, l));
   for (double l = le0; l <= le1; ++l)
     s += fmt::format("<line x1=\"{0}\" x2=\"{1}\" y1=\"{2}\" y2=\"{2}\" stroke=\"#ddd\"/><text x=\"{3}\" "
                      "y=\"{2}\" text-anchor=\"end\">{4}</text>\n",
-                     left, w - right, py(std::pow(10, l)), left - 5,
-                     l == le0 ? "exact" : fmt::format("1e{}", int(l)));
-  s += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">median time per frame</text>\n",
-                   (left + w - right) / 2, h - 10);
-  for (const BenchRow& r : rows) {
-    if (r.ms <= 0) continue;
-    s += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"4\" fill=\"#36c\"/><text x=\"{:.1f}\" "
-                     "y=\"{:.1f}\">{} {} {}</text>\n",
-                     px(r.ms), py(r.error), px(r.ms) + 6, py(r.error) - 4, r.stage, r.method, r.output);
+                     left, w - right, py(std::pow(10, l)), left - 5, l == le0 ? "exact" : fmt::format("1e{}", int(l)));
+  // The front: sorted by time, each point more accurate than every faster one.
+  std::vector<const BenchRow*> sorted = rows;
+  std::sort(sorted.begin(), sorted.end(), [](auto* a, auto* b) { return a->ms < b->ms; });
+  std::vector<const BenchRow*> front;
+  double best = 1e300;
+  for (const BenchRow* r : sorted)
+    if (r->error < best) {
+      front.push_back(r);
+      best = r->error;
+    }
+  std::string path;
+  for (const BenchRow* r : front) path += fmt::format("{}{:.1f},{:.1f} ", path.empty() ? "M" : "L", px(r->ms), py(r->error));
+  s += fmt::format("<path d=\"{}\" fill=\"none\" stroke=\"#36c\" stroke-width=\"1.5\"/>\n", path);
+  for (const BenchRow* r : rows) {
+    const bool on_front = std::find(front.begin(), front.end(), r) != front.end();
+    s += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"3.5\" fill=\"{}\" stroke=\"#36c\"/>\n", px(r->ms),
+                     py(r->error), on_front ? "#36c" : "white");
+    if (on_front)
+      s += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\">{} {}</text>\n", px(r->ms) + 6, py(r->error) - 5, r->method,
+                       r->output);
+  }
+  return s;
+}
+
+}  // namespace
+
+std::string bench_svg(const std::vector<BenchRow>& rows) {
+  std::vector<std::string> stages;
+  for (const BenchRow& r : rows)
+    if (r.ms > 0 && std::find(stages.begin(), stages.end(), r.stage) == stages.end()) stages.push_back(r.stage);
+  const double w = 760, panel = 330;
+  std::string s = fmt::format(
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\" font-family=\"sans-serif\" "
+      "font-size=\"11\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n",
+      w, std::max(1.0, double(stages.size())) * panel);
+  for (size_t k = 0; k < stages.size(); ++k) {
+    // Only rows whose error means the same as the stage's first row's (its reference).
+    std::vector<const BenchRow*> mine;
+    const BenchRow* first = nullptr;
+    for (const BenchRow& r : rows)
+      if (r.stage == stages[k] && r.ms > 0 && (!first || r.error_kind == first->error_kind)) {
+        if (!first) first = &r;
+        mine.push_back(&r);
+      }
+    s += svg_panel(mine, double(k) * panel, w, panel);
   }
   return s + "</svg>\n";
 }

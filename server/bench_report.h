@@ -38,7 +38,8 @@ double median_ms(const std::function<void()>& fn, int min_runs = 7, double min_s
 void add_speedups(std::vector<BenchRow>& rows, const std::vector<std::string>& baselines);
 
 std::string bench_markdown(const std::vector<BenchRow>& rows);
-// Error against time, log-log; exact rows sit on the bottom line.
+// Error against time, log-log, one panel per stage; exact rows sit on the bottom line and the
+// methods on the Pareto front are joined and labelled.
 std::string bench_svg(const std::vector<BenchRow>& rows);
 
 }  // namespace hdrcast

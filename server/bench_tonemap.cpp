@@ -102,6 +102,7 @@ std::vector<BenchRow> bench_tonemap(double min_seconds) {
                 7, min_seconds),
       {});
   rows.back().extra["note"] = "the conversion alone, after an RGB tone map";
+  rows.back().error_kind = "none";
   tjDestroy(tj);
   ToneSettings mirror = settings;
   mirror.mirror = true;
@@ -111,18 +112,22 @@ std::vector<BenchRow> bench_tonemap(double min_seconds) {
   ToneMapper best(tone_kernels(best_kernel_isa()));
   add(fmt::format("mirror-{}", to_string(best_kernel_isa())), "rgb8",
       median_ms([&] { best.to_rgbx(f.rgb, mp, mout); }, 7, min_seconds), diff_rgb(mout, mref));
+  rows.back().error_kind = "max_8bit_vs_mirror_reference";  // another operator: its own reference
   // The optional effects: their own cost, and the tone map with bloom added.
   Bloom bloom;
   const double bright_e = settings.middle_grey / (adapted + 0.001);
   add("bloom-compute", "float", median_ms([&] { bloom.compute(f.rgb, bright_e, BloomSettings{}); }, 7, min_seconds), {});
-  rows.back().extra["note"] = "quarter-size bright pass and 15-tap blur; error is not defined";
+  rows.back().extra["note"] = "quarter-size bright pass and 15-tap blur";
+  rows.back().error_kind = "none";
   std::vector<uint8_t> with_bloom;
   add(fmt::format("exact+bloom-{}", to_string(best_kernel_isa())), "srgb8",
       median_ms([&] { best.to_rgbx(f.rgb, exact, with_bloom, &bloom); }, 7, min_seconds), {});
   rows.back().extra["note"] = "bloom changes the picture on purpose: no error against the plain reference";
+  rows.back().error_kind = "none";
   FloatImage shifted = f.rgb;
   add("blue-shift", "float", median_ms([&] { apply_blue_shift(shifted, 0.05); }, 7, min_seconds), {});
   rows.back().extra["note"] = "the 3x3 matrix at adapted 0.05 (k = 0.62)";
+  rows.back().error_kind = "none";
   add_speedups(rows, {"reference"});
   return rows;
 }
