@@ -2,12 +2,18 @@
 #pragma once
 
 #include <cstdint>
+#include <ostream>
 #include <random>
 #include <string>
 #include <vector>
 
 #include "image.h"
 #include "rgbe_kernels.h"
+
+namespace hdrcast {
+// Test names and failure messages say "avx2", not a byte dump.
+inline void PrintTo(KernelIsa isa, std::ostream* os) { *os << to_string(isa); }
+}  // namespace hdrcast
 
 namespace hdrcast::test {
 
