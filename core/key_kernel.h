@@ -79,8 +79,16 @@ struct KeyBody {
 
 template <class V, bool Fast>
 double sum_log2_float_body(const float* rgb, int count, int step, const KeyLumParams& p) {
-  typename V::Acc acc;
+  typename V::Acc acc, acc2;
   int i = 0;
+  // Two independent groups an iteration: the log2's division and series are long chains.
+  for (; step == 1 && i + 2 * V::width <= count; i += 2 * V::width) {
+    typename V::F r, g, b, r2, g2, b2;
+    V::load_rgb(rgb + 3 * size_t(i), r, g, b);
+    V::load_rgb(rgb + 3 * size_t(i + V::width), r2, g2, b2);
+    V::accumulate(acc, KeyBody<V, Fast>::log2_luminance(r, g, b, p));
+    V::accumulate(acc2, KeyBody<V, Fast>::log2_luminance(r2, g2, b2, p));
+  }
   for (; i + V::width <= count; i += V::width) {
     typename V::F r, g, b;
     const float* px = rgb + 3 * size_t(i) * size_t(step);
@@ -91,7 +99,7 @@ double sum_log2_float_body(const float* rgb, int count, int step, const KeyLumPa
     }
     V::accumulate(acc, KeyBody<V, Fast>::log2_luminance(r, g, b, p));
   }
-  double sum = V::total(acc);
+  double sum = V::total(acc) + V::total(acc2);
   for (; i < count; ++i) {  // the remainder on the scalar lanes
     const float* px = rgb + 3 * size_t(i) * size_t(step);
     sum += double(KeyBody<ScalarLanes, Fast>::log2_luminance(px[0], px[1], px[2], p));
