@@ -288,11 +288,12 @@ void row_to_ycc(const float* rgb, uint8_t* y, int32_t* cb, int32_t* cr, int coun
 
 // libjpeg's h2v2_downsample, the right edge replicated to an even width.
 inline void downsample_2x2(const int32_t* a0, const int32_t* a1, uint8_t* out, int count) {
-  const int half = (count + 1) / 2;
-  for (int c = 0; c < half; ++c) {
-    const int x0 = 2 * c, x1 = std::min(2 * c + 1, count - 1);
-    const int bias = (c & 1) ? 2 : 1;
-    out[c] = uint8_t((a0[x0] + a0[x1] + a1[x0] + a1[x1] + bias) >> 2);
+  const int pairs = count / 2;  // whole 2x2 blocks: a plain loop the compiler vectorises
+  for (int c = 0; c < pairs; ++c)
+    out[c] = uint8_t((a0[2 * c] + a0[2 * c + 1] + a1[2 * c] + a1[2 * c + 1] + 1 + (c & 1)) >> 2);
+  if (count & 1) {  // an odd width: the last column stands for two
+    const int c = pairs, x = count - 1;
+    out[c] = uint8_t((2 * a0[x] + 2 * a1[x] + 1 + (c & 1)) >> 2);
   }
 }
 
