@@ -19,7 +19,7 @@ struct FrameExposure {
 
 class ExposureController {
  public:
-  ExposureController(const KeyKernels& kernels, const Scene& scene) : meter_(kernels), scene_(scene) {}
+  explicit ExposureController(const KeyKernels& kernels) : meter_(kernels) {}
   // `scene` carries the live parameters of this frame. `key_changed` is false when the
   // frame is the same as last time (a one-frame environment): the key is not measured again.
   FrameExposure advance(const FloatImage& frame, double dt, const Scene& scene, bool key_changed = true);
@@ -27,7 +27,6 @@ class ExposureController {
 
  private:
   KeyMeter meter_;
-  Scene scene_;
   Adaptation adaptation_;
   double last_key_ = 0;
 };

@@ -12,6 +12,19 @@ namespace {
 constexpr double kHistogramLowStops = -150, kHistogramBinsPerStop = 8;
 constexpr int kHistogramBins = int((130 - kHistogramLowStops) * kHistogramBinsPerStop);
 
+// 2^(mean log2) over every k-th row, `row_sum(y, samples)` giving one row's sum of log2.
+template <class RowSum>
+double key_from_rows(int height, int width, int k, RowSum row_sum) {
+  const int samples_x = (width + k - 1) / k;
+  double sum = 0;
+  size_t n = 0;
+  for (int y = 0; y < height; y += k) {
+    sum += row_sum(y, samples_x);
+    n += size_t(samples_x);
+  }
+  return std::exp2(sum / double(n));
+}
+
 KeyLumParams lum_params(const KeyOptions& o) {
   KeyLumParams p;
   p.delta = float(o.delta);
@@ -74,17 +87,12 @@ double KeyMeter::measure(const FloatImage& image, const KeyOptions& o) {
           }
     return std::exp2(sum / (64.0 * 64.0 * 9.0));
   }
-  const int samples_x = (image.width + k - 1) / k;
   const bool robust = o.ignore_dark > 0 || o.ignore_bright > 0;
-  if (!robust) {
-    double sum = 0;
-    size_t n = 0;
-    for (int y = 0; y < image.height; y += k) {
-      sum += kernels_.sum_log2_float(image.row(y), samples_x, k, p);
-      n += size_t(samples_x);
-    }
-    return std::exp2(sum / double(n));
-  }
+  if (!robust)
+    return key_from_rows(image.height, image.width, k, [&](int y, int samples) {
+      return kernels_.sum_log2_float(image.row(y), samples, k, p);
+    });
+  const int samples_x = (image.width + k - 1) / k;
   counts_.assign(kHistogramBins, 0);
   sums_.assign(kHistogramBins, 0.0);
   logs_.resize(size_t(samples_x));
@@ -141,14 +149,9 @@ double KeyMeter::measure(const RgbeImage& image, const RgbeToFloatParams& decode
   const double w[3] = {xyz ? 0.0 : kLumR, xyz ? 1.0 : kLumG, xyz ? 0.0 : kLumB};
   for (int c = 0; c < 3; ++c) p.weights[c] = float(w[c] * double(decode.scaled ? decode.scale[c] : 1.0f));
   const int k = std::max(1, o.subsample);
-  const int samples_x = (image.width + k - 1) / k;
-  double sum = 0;
-  size_t n = 0;
-  for (int y = 0; y < image.height; y += k) {
-    sum += kernels_.sum_log2_rgbe(image.row(y), samples_x, k, p);
-    n += size_t(samples_x);
-  }
-  return std::exp2(sum / double(n));
+  return key_from_rows(image.height, image.width, k, [&](int y, int samples) {
+    return kernels_.sum_log2_rgbe(image.row(y), samples, k, p);
+  });
 }
 
 }  // namespace hdrcast

@@ -56,7 +56,7 @@ TEST(ExposureController, ReportsKeyTargetAdaptedAndExposureAndSkipsTheKeyWhenFix
   FloatImage frame;
   frame.resize(32, 16);
   std::fill(frame.rgb.begin(), frame.rgb.end(), 2.0f);
-  ExposureController c(key_kernels(k->isa), scene);
+  ExposureController c(key_kernels(k->isa));
   const FrameExposure first = c.advance(frame, 0, scene);
   EXPECT_NEAR(first.key, 2.0, 1e-4);
   EXPECT_EQ(first.adapted, first.key);  // the first frame starts adapted
@@ -70,7 +70,7 @@ TEST(ExposureController, ReportsKeyTargetAdaptedAndExposureAndSkipsTheKeyWhenFix
   Scene fixed = scene;
   fixed.adaptation.mode = AdaptMode::none;
   fixed.adaptation.fixed_key = 0.5;
-  ExposureController f(key_kernels(k->isa), fixed);
+  ExposureController f(key_kernels(k->isa));
   const FrameExposure none = f.advance(frame, 1.0 / 30, fixed);
   EXPECT_EQ(none.key, 0.0);  // no key computed at all
   EXPECT_EQ(none.adapted, 0.5);
