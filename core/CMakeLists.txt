@@ -1,7 +1,9 @@
 # core: formats and numerics, no threads and no sockets.
 add_library(hdrcast_core STATIC
   adaptation.cpp
+  cube_map.cpp
   effects.cpp
+  envmap_renderer.cpp
   error.cpp
   exposure_controller.cpp
   file_bytes.cpp
@@ -31,6 +33,9 @@ add_library(hdrcast_core STATIC
   rgbe_writer.cpp
   scene.cpp
   sequence_generator.cpp
+  shade_kernels_avx2.cpp
+  shade_kernels_scalar.cpp
+  shade_kernels_sse2.cpp
   stage_plan.cpp
   tone_mapper.cpp
   tonemap_kernels_avx2.cpp
@@ -44,8 +49,8 @@ target_link_libraries(hdrcast_core
   PRIVATE hdrcast_warnings hdrcast_options nlohmann_json::nlohmann_json)
 target_link_libraries(hdrcast_core INTERFACE hdrcast_options)
 # Each SIMD file is compiled for its own instruction set and only called when the CPU has it.
-set_source_files_properties(rgbe_kernels_sse2.cpp key_kernels_sse2.cpp tonemap_kernels_sse2.cpp PROPERTIES COMPILE_OPTIONS "-msse2")
-set_source_files_properties(rgbe_kernels_avx2.cpp key_kernels_avx2.cpp tonemap_kernels_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
+set_source_files_properties(rgbe_kernels_sse2.cpp key_kernels_sse2.cpp tonemap_kernels_sse2.cpp shade_kernels_sse2.cpp PROPERTIES COMPILE_OPTIONS "-msse2")
+set_source_files_properties(rgbe_kernels_avx2.cpp key_kernels_avx2.cpp tonemap_kernels_avx2.cpp shade_kernels_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
 
 # The OpenImageIO adapter on its own: OpenImageIO brings some 260 shared libraries, a third of
 # a second of loading, which only what reads or writes other formats should pay.

@@ -10,6 +10,7 @@ namespace {
 
 struct Avx2Lanes {
   static constexpr int width = 8;
+  static constexpr bool reference = false;
   using F = __m256;
   using I = __m256i;
   using M = __m256;
@@ -98,6 +99,26 @@ struct Avx2Lanes {
     alignas(32) uint32_t w[8];
     for (int k = 0; k < 8; ++k) __builtin_memcpy(&w[k], p + 4 * size_t(k) * size_t(step), 4);
     return _mm256_load_si256(reinterpret_cast<const __m256i*>(w));
+  }
+  // For the shading layer (shading.h).
+  static F sqrt(F a) { return _mm256_sqrt_ps(a); }
+  static F abs(F a) { return _mm256_and_ps(a, _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff))); }
+  static M ge(F a, F b) { return _mm256_cmp_ps(a, b, _CMP_GE_OQ); }
+  static M andnot_m(M a, M b) { return _mm256_andnot_ps(a, b); }
+  static I select_i(M m, I a, I b) { return _mm256_blendv_epi8(b, a, _mm256_castps_si256(m)); }
+  static F lane_offsets() { return _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7); }
+  static I gather_i(const int32_t* base, I index) { return _mm256_i32gather_epi32(base, index, 4); }
+  static F gather_f(const float* base, I index) { return _mm256_i32gather_ps(base, index, 4); }
+  static void store_rgb(float* p, F r, F g, F b) {  // interleaved through memory
+    alignas(32) float t[24];
+    _mm256_store_ps(t, r);
+    _mm256_store_ps(t + 8, g);
+    _mm256_store_ps(t + 16, b);
+    for (int k = 0; k < 8; ++k) {
+      p[3 * k] = t[k];
+      p[3 * k + 1] = t[8 + k];
+      p[3 * k + 2] = t[16 + k];
+    }
   }
 };
 

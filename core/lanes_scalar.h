@@ -3,6 +3,7 @@
 // maxps semantics: the second operand when either is NaN). For kernel files only.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 
@@ -11,6 +12,7 @@ namespace {
 
 struct ScalarLanes {
   static constexpr int width = 1;
+  static constexpr bool reference = false;
   using F = float;
   using I = int32_t;
   using M = bool;
@@ -79,6 +81,20 @@ struct ScalarLanes {
   static I maxi(I a, I b) { return a > b ? a : b; }
   static void load_rgb_strided(const float* p, int, F& r, F& g, F& b) { load_rgb(p, r, g, b); }
   static I load_rgbe_strided(const uint8_t* p, int) { return load_rgbe(p); }
+  // For the shading layer (shading.h).
+  static F sqrt(F a) { return std::sqrt(a); }  // correctly rounded, as sqrtps
+  static F abs(F a) { return from_bits(bits(a) & 0x7fffffff); }
+  static M ge(F a, F b) { return a >= b; }
+  static M andnot_m(M a, M b) { return !a && b; }
+  static I select_i(M m, I a, I b) { return m ? a : b; }
+  static F lane_offsets() { return 0.0f; }
+  static I gather_i(const int32_t* base, I index) { return base[index]; }
+  static F gather_f(const float* base, I index) { return base[index]; }
+  static void store_rgb(float* p, F r, F g, F b) {
+    p[0] = r;
+    p[1] = g;
+    p[2] = b;
+  }
 };
 
 }  // namespace

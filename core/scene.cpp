@@ -205,7 +205,7 @@ void read_scene(Fields& f, Scene& s) {
     o->finish();
   }
   if (auto e = f.object("environment")) {
-    e->integer("face_size", v.face_size, 4, 4096);
+    e->integer("face_size", v.face_size, 4, 1024);
     e->choice("mode", v.mode, {ShaderMode::mirror, ShaderMode::exact});
     e->boolean("background", v.background);
     e->finish();

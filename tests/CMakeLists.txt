@@ -11,7 +11,9 @@ target_compile_definitions(hdrcast_test_support PUBLIC
 # Core suites: no OpenImageIO, so each test process starts in milliseconds.
 add_executable(hdrcast_tests
   adaptation_test.cpp
+  cube_map_test.cpp
   effects_test.cpp
+  envmap_test.cpp
   frame_sequence_test.cpp
   image_key_test.cpp
   live_params_test.cpp
@@ -44,7 +46,7 @@ gtest_discover_tests(hdrcast_io_tests TEST_FILTER "RgbeOpenImageIO*" TEST_SUFFIX
 # Every test once with the best kernel; the decoder suites again with each kernel forced, so the
 # whole decoder runs on the scalar path too (a kernel the CPU lacks is skipped, not failed).
 gtest_discover_tests(hdrcast_tests DISCOVERY_TIMEOUT 60)
-set(HDRCAST_DECODER_SUITES "ImageKey*:ToneMapper*:RgbeRoundTrip*:RgbeEncode*:RgbeDecode*:RgbeOrientation*:Isa/RgbeRegression*:RgbeRegressionValues*:RgbeTruncation*")
+set(HDRCAST_DECODER_SUITES "CubeMap*:ImageKey*:ToneMapper*:RgbeRoundTrip*:RgbeEncode*:RgbeDecode*:RgbeOrientation*:Isa/RgbeRegression*:RgbeRegressionValues*:RgbeTruncation*")
 foreach(isa scalar sse2 avx2)
   gtest_discover_tests(hdrcast_tests
     TEST_FILTER "Files/RgbeRegression*:${HDRCAST_DECODER_SUITES}"

@@ -1,0 +1,35 @@
+// Frames of an envmap scene: the orbiting camera's uniforms and a whole frame through the
+// shade kernels, as linear RGB for the tone mapper (mirror mode: its per-channel operator).
+#pragma once
+
+#include <vector>
+
+#include "cube_map.h"
+#include "image.h"
+#include "scene.h"
+#include "shade_kernels.h"
+
+namespace hdrcast {
+
+class EnvmapRenderer {
+ public:
+  EnvmapRenderer(const EnvmapSettings& settings, const ShadeKernels& kernels)
+      : settings_(settings), kernels_(kernels) {}
+  // The frame at time t (seconds since the start) into `out` (resized to the scene's size).
+  void render(const CubeMap& cube, double t, FloatImage& out) const;
+  const EnvmapSettings& settings() const { return settings_; }
+
+ private:
+  EnvmapSettings settings_;
+  const ShadeKernels& kernels_;
+};
+
+// The same frame through the double reference, 3 doubles a pixel.
+void render_envmap_reference(const EnvmapSettings& settings, const CubeMap& cube, double t,
+                             std::vector<double>& out);
+
+// The tone settings an envmap scene is mapped with: mirror mode uses the SDK's per-channel
+// operator and raw output, exact mode the scene's own.
+ToneSettings envmap_tone_settings(const Scene& scene);
+
+}  // namespace hdrcast

@@ -1,0 +1,17 @@
+// AVX2 shade kernels: the shader of envmap_shader.h on Avx2Lanes.
+#include "envmap_shader.h"
+#include "lanes_avx2.h"
+
+namespace hdrcast::shade_avx2 {
+namespace {
+void shade_row(const ShadeParams& p, const CubeMap& cube, int y, float* rgb) {
+  shading::shade_row_body<Avx2Lanes>(p, cube, y, rgb);
+}
+}  // namespace
+
+const ShadeKernels& kernels() {
+  static const ShadeKernels k{KernelIsa::avx2, shade_row};
+  return k;
+}
+
+}  // namespace hdrcast::shade_avx2

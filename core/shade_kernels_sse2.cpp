@@ -1,0 +1,17 @@
+// SSE2 shade kernels: the shader of envmap_shader.h on Sse2Lanes.
+#include "envmap_shader.h"
+#include "lanes_sse2.h"
+
+namespace hdrcast::shade_sse2 {
+namespace {
+void shade_row(const ShadeParams& p, const CubeMap& cube, int y, float* rgb) {
+  shading::shade_row_body<Sse2Lanes>(p, cube, y, rgb);
+}
+}  // namespace
+
+const ShadeKernels& kernels() {
+  static const ShadeKernels k{KernelIsa::sse2, shade_row};
+  return k;
+}
+
+}  // namespace hdrcast::shade_sse2
