@@ -13,7 +13,7 @@ namespace shading {
 
 // A uniform vector of the frame.
 template <class V>
-float3<V> uniform3(const double v[3]) {
+HDRCAST_INLINE float3<V> uniform3(const double v[3]) {
   return float3<V>(v);
 }
 
@@ -26,40 +26,43 @@ struct CubeCoords {
 };
 
 template <class V>
-CubeCoords<V> cube_coords(const float3<V>& d, int stride) {
+HDRCAST_INLINE CubeCoords<V> cube_coords(const float3<V>& d, int stride) {
   const Float<V> ax = abs(d.x), ay = abs(d.y), az = abs(d.z);
   const Mask<V> x_major = ax >= ay && ax >= az;
   const Mask<V> y_major = and_not(x_major, ay >= az);
-  const Mask<V> xp = d.x >= 0.0, yp = d.y >= 0.0, zp = d.z >= 0.0;
+  // The major component m picks the face pair, its sign the face in the pair (-0 counts as
+  // negative; only the zero vector has it) and the flips of the face table:
+  //   x: sc = -z (negative: z), tc = -y;  y: sc = x, tc = z (negative: -z);
+  //   z: sc = x (negative: -x), tc = -y.
+  const Float<V> m = select(x_major, d.x, select(y_major, d.y, d.z));
+  const Mask<V> negative = sign_bit(m);
   const int32_t f = stride * stride;
-  auto base = [f](int face) { return Int<V>{V::seti(face * f)}; };
-  const Int<V> face_base = select(x_major, select(xp, base(0), base(1)),
-                                  select(y_major, select(yp, base(2), base(3)), select(zp, base(4), base(5))));
-  const Float<V> ma = select(x_major, ax, select(y_major, ay, az));
-  const Float<V> sc = select(x_major, select(xp, -d.z, d.z), select(y_major, d.x, select(zp, d.x, -d.x)));
-  const Float<V> tc = select(x_major, -d.y, select(y_major, select(yp, d.z, -d.z), -d.y));
-  const Float<V> inv = Float<V>(1.0f) / ma;
+  const Int<V> pair = select(x_major, Int<V>{V::seti(0)}, select(y_major, Int<V>{V::seti(2 * f)}, Int<V>{V::seti(4 * f)}));
+  const Int<V> face_base = select(negative, Int<V>{V::addi(pair.v, V::seti(f))}, pair);
+  const Float<V> sc = flip_if(and_not(y_major, negative), select(x_major, negate(d.z), d.x));
+  const Float<V> tc = select(y_major, flip_if(negative, d.z), negate(d.y));
+  const Float<V> inv = Float<V>(1.0f) / abs(m);
   return {face_base, (sc * inv + 1.0) * 0.5, (tc * inv + 1.0) * 0.5};
 }
 
 template <class V>
-Int<V> add(Int<V> a, Int<V> b) {
+HDRCAST_INLINE Int<V> add(Int<V> a, Int<V> b) {
   return {V::addi(a.v, b.v)};
 }
 
 // An 8-bit texture channel as the texture unit returns it: byte / 255.
 template <class V>
-Float<V> unorm8(Int<V> word, int byte) {
+HDRCAST_INLINE Float<V> unorm8(Int<V> word, int byte) {
   return to_float(Int<V>{V::andi(V::srl(word.v, 8 * byte), V::seti(0xff))}) / 255.0;
 }
 
 // texCUBE with point filtering on the RGBE8 cube (filtering encoded texels is wrong).
 template <class V>
-float4<V> texCUBE(const CubeMap& cube, const float3<V>& dir) {
+HDRCAST_INLINE float4<V> texCUBE(const CubeMap& cube, const float3<V>& dir) {
   const CubeCoords<V> c = cube_coords(dir, cube.stride);
   const Float<V> last(cube.face - 1);
-  const Float<V> tx = floor(max(min(c.u * double(cube.face), last), Float<V>(0.0f)));
-  const Float<V> ty = floor(max(min(c.v * double(cube.face), last), Float<V>(0.0f)));
+  const Float<V> tx = trunc(max(min(c.u * double(cube.face), last), Float<V>(0.0f)));
+  const Float<V> ty = trunc(max(min(c.v * double(cube.face), last), Float<V>(0.0f)));
   const Int<V> texel = add(c.face_base, to_int((ty + 1.0) * double(cube.stride) + tx + 1.0));
   const Int<V> word{V::gather_i(reinterpret_cast<const int32_t*>(cube.rgbe.data()), texel.v)};
   return {unorm8(word, 0), unorm8(word, 1), unorm8(word, 2), unorm8(word, 3)};
@@ -67,25 +70,25 @@ float4<V> texCUBE(const CubeMap& cube, const float3<V>& dir) {
 
 // The seed's DecodeRGBE8, line for line.
 template <class V>
-float3<V> DecodeRGBE8(const float4<V>& rgbe) {
+HDRCAST_INLINE float3<V> DecodeRGBE8(const float4<V>& rgbe) {
   const Float<V> fExp = rgbe.w * 255.0 - 128.0;
   return rgbe.xyz() * exp2(fExp);
 }
 
 // The exact mode's fetch: Radiance-decoded texels, bilinear within the bordered face.
 template <class V>
-float3<V> texCUBE_bilinear(const CubeMap& cube, const float3<V>& dir) {
+HDRCAST_INLINE float3<V> texCUBE_bilinear(const CubeMap& cube, const float3<V>& dir) {
   const CubeCoords<V> c = cube_coords(dir, cube.stride);
   const Float<V> hi(cube.face + 0.5f), lo(0.5f);
   const Float<V> s = max(min(c.u * double(cube.face) + 0.5, hi), lo);  // bordered texel coordinates
   const Float<V> t = max(min(c.v * double(cube.face) + 0.5, hi), lo);
-  const Float<V> s0 = floor(s), t0 = floor(t);
+  const Float<V> s0 = trunc(s), t0 = trunc(t);  // s, t >= 1/2
   const Float<V> fs = s - s0, ft = t - t0;
   const Int<V> i00 = add(c.face_base, to_int(t0 * double(cube.stride) + s0));
   const Int<V> one{V::seti(1)}, down{V::seti(cube.stride)};
   const Int<V> i01 = add(i00, one), i10 = add(i00, down), i11 = add(i10, one);
   const float* base = cube.linear.data();
-  auto tap = [base](Int<V> i) {
+  auto tap = [base](Int<V> i) HDRCAST_LAMBDA_INLINE {
     const typename V::I k = V::addi(V::sll(i.v, 1), i.v);  // 3 floats a texel
     return float3<V>{Float<V>{V::gather_f(base, k)}, Float<V>{V::gather_f(base + 1, k)},
                      Float<V>{V::gather_f(base + 2, k)}};
@@ -95,7 +98,7 @@ float3<V> texCUBE_bilinear(const CubeMap& cube, const float3<V>& dir) {
 
 // HDRFormats' ScenePS: the model colour lit from above, blended with the environment.
 template <class V>
-float3<V> ScenePS(const float3<V>& N, const float3<V>& env, const float3<V>& modelColor, Float<V> reflectivity) {
+HDRCAST_INLINE float3<V> ScenePS(const float3<V>& N, const float3<V>& env, const float3<V>& modelColor, Float<V> reflectivity) {
   return lerp(saturate(modelColor * N.y), env, reflectivity);
 }
 
@@ -107,7 +110,7 @@ struct Hit {
 };
 
 template <class V>
-Hit<V> hit_sphere(const float3<V>& o, const float3<V>& d, Float<V> c, double radius) {
+HDRCAST_INLINE Hit<V> hit_sphere(const float3<V>& o, const float3<V>& d, Float<V> c, double radius) {
   const Float<V> b = dot(o, d);
   const Float<V> disc = b * b - c;  // c = |o|^2 - r^2, a uniform
   const Mask<V> mask = disc >= 0.0;
@@ -118,7 +121,7 @@ Hit<V> hit_sphere(const float3<V>& o, const float3<V>& d, Float<V> c, double rad
 // The torus (ring radius R in the y = 0 plane, tube r) by sphere tracing its distance field
 // inside the bounding sphere; a lane stops once it is within `eps` of the surface.
 template <class V>
-Hit<V> hit_torus(const float3<V>& o, const float3<V>& d, Float<V> c_bound, double R, double r) {
+HDRCAST_INLINE Hit<V> hit_torus(const float3<V>& o, const float3<V>& d, Float<V> c_bound, double R, double r) {
   const Float<V> b = dot(o, d);
   const Float<V> disc = b * b - c_bound;
   Mask<V> active = disc >= 0.0;
@@ -144,7 +147,7 @@ Hit<V> hit_torus(const float3<V>& o, const float3<V>& d, Float<V> c_bound, doubl
 // One group of pixels starting at column x of a row whose ray directions are
 // row_dir + right * ndc_x.
 template <class V, bool Exact, class Out>
-void shade_group(const ShadeParams& p, const CubeMap& cube, int x, const float3<V>& row_dir, Out* out) {
+HDRCAST_INLINE void shade_group(const ShadeParams& p, const CubeMap& cube, int x, const float3<V>& row_dir, Out* out) {
   const float3<V> eye = uniform3<V>(p.eye), right = uniform3<V>(p.right);
   const Float<V> px = Float<V>{V::lane_offsets()} + Float<V>(x);
   const Float<V> ndc_x = (px + 0.5) * (2.0 / p.width) - 1.0;

@@ -88,6 +88,8 @@ struct ScalarLanes {
   static M andnot_m(M a, M b) { return !a && b; }
   static I select_i(M m, I a, I b) { return m ? a : b; }
   static F lane_offsets() { return 0.0f; }
+  static I round_to_int(F a) { return I(std::lrint(a)); }  // cvtps2dq: the current mode, nearest-even
+  static I xori(I a, I b) { return a ^ b; }
   static I gather_i(const int32_t* base, I index) { return base[index]; }
   static F gather_f(const float* base, I index) { return base[index]; }
   static void store_rgb(float* p, F r, F g, F b) {

@@ -107,6 +107,8 @@ struct Sse2Lanes {
     return _mm_or_si128(_mm_and_si128(k, a), _mm_andnot_si128(k, b));
   }
   static F lane_offsets() { return _mm_setr_ps(0, 1, 2, 3); }
+  static I round_to_int(F a) { return _mm_cvtps_epi32(a); }
+  static I xori(I a, I b) { return _mm_xor_si128(a, b); }
   static I gather_i(const int32_t* base, I index) {  // SSE2 has no gather
     alignas(16) int32_t k[4];
     _mm_store_si128(reinterpret_cast<__m128i*>(k), index);
@@ -115,16 +117,13 @@ struct Sse2Lanes {
   static F gather_f(const float* base, I index) { return lookup(base, index); }
   static void store_rgb(float* p, F r, F g, F b) {  // the inverse of load_rgb's shuffles
     const __m128 rg_lo = _mm_unpacklo_ps(r, g), rg_hi = _mm_unpackhi_ps(r, g);  // r0 g0 r1 g1 | r2 g2 r3 g3
-    const __m128 b0 = _mm_shuffle_ps(b, b, _MM_SHUFFLE(0, 0, 0, 0)), b1 = _mm_shuffle_ps(b, b, _MM_SHUFFLE(1, 1, 1, 1));
-    const __m128 b2 = _mm_shuffle_ps(b, b, _MM_SHUFFLE(2, 2, 2, 2)), b3 = _mm_shuffle_ps(b, b, _MM_SHUFFLE(3, 3, 3, 3));
-    // r0 g0 b0 r1 | g1 b1 r2 g2 | b2 r3 g3 b3
-    const __m128 b0r1 = _mm_shuffle_ps(b0, rg_lo, _MM_SHUFFLE(2, 2, 0, 0));                    // b0 b0 r1 r1
-    _mm_storeu_ps(p, _mm_shuffle_ps(rg_lo, b0r1, _MM_SHUFFLE(2, 0, 1, 0)));                 // r0 g0 b0 r1
-    const __m128 g1b1 = _mm_shuffle_ps(rg_lo, b1, _MM_SHUFFLE(0, 0, 3, 3));                    // g1 g1 b1 b1
-    _mm_storeu_ps(p + 4, _mm_shuffle_ps(g1b1, rg_hi, _MM_SHUFFLE(1, 0, 2, 0)));             // g1 b1 r2 g2
-    const __m128 b2r3 = _mm_shuffle_ps(b2, rg_hi, _MM_SHUFFLE(2, 2, 0, 0));                    // b2 b2 r3 r3
-    const __m128 g3b3 = _mm_shuffle_ps(rg_hi, b3, _MM_SHUFFLE(0, 0, 3, 3));                    // g3 g3 b3 b3
-    _mm_storeu_ps(p + 8, _mm_shuffle_ps(b2r3, g3b3, _MM_SHUFFLE(2, 0, 2, 0)));              // b2 r3 g3 b3
+    const __m128 b0r1 = _mm_shuffle_ps(b, rg_lo, _MM_SHUFFLE(2, 2, 0, 0));      // b0 b0 r1 r1
+    _mm_storeu_ps(p, _mm_shuffle_ps(rg_lo, b0r1, _MM_SHUFFLE(2, 0, 1, 0)));      // r0 g0 b0 r1
+    const __m128 g1b1 = _mm_shuffle_ps(rg_lo, b, _MM_SHUFFLE(1, 1, 3, 3));       // g1 g1 b1 b1
+    _mm_storeu_ps(p + 4, _mm_shuffle_ps(g1b1, rg_hi, _MM_SHUFFLE(1, 0, 2, 0)));  // g1 b1 r2 g2
+    const __m128 b2r3 = _mm_shuffle_ps(b, rg_hi, _MM_SHUFFLE(2, 2, 2, 2));       // b2 b2 r3 r3
+    const __m128 g3b3 = _mm_shuffle_ps(rg_hi, b, _MM_SHUFFLE(3, 3, 3, 3));       // g3 g3 b3 b3
+    _mm_storeu_ps(p + 8, _mm_shuffle_ps(b2r3, g3b3, _MM_SHUFFLE(2, 0, 2, 0)));   // b2 r3 g3 b3
   }
 };
 

@@ -1,11 +1,13 @@
-// AVX2 shade kernels: the shader of envmap_shader.h on Avx2Lanes.
+// AVX2 shade kernels: the shader of envmap_shader.h on pairs of Avx2Lanes (two
+// independent chains a loop, see lanes_pair.h).
 #include "envmap_shader.h"
 #include "lanes_avx2.h"
+#include "lanes_pair.h"
 
 namespace hdrcast::shade_avx2 {
 namespace {
 void shade_row(const ShadeParams& p, const CubeMap& cube, int y, float* rgb) {
-  shading::shade_row_body<Avx2Lanes>(p, cube, y, rgb);
+  shading::shade_row_body<PairLanes<Avx2Lanes>>(p, cube, y, rgb);
 }
 }  // namespace
 

@@ -1,11 +1,13 @@
-// SSE2 shade kernels: the shader of envmap_shader.h on Sse2Lanes.
+// SSE2 shade kernels: the shader of envmap_shader.h on pairs of Sse2Lanes (two
+// independent chains a loop, see lanes_pair.h).
 #include "envmap_shader.h"
+#include "lanes_pair.h"
 #include "lanes_sse2.h"
 
 namespace hdrcast::shade_sse2 {
 namespace {
 void shade_row(const ShadeParams& p, const CubeMap& cube, int y, float* rgb) {
-  shading::shade_row_body<Sse2Lanes>(p, cube, y, rgb);
+  shading::shade_row_body<PairLanes<Sse2Lanes>>(p, cube, y, rgb);
 }
 }  // namespace
 

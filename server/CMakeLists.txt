@@ -5,6 +5,7 @@ add_library(hdrcast_server STATIC
   bench_key.cpp
   bench_peers.cpp
   bench_report.cpp
+  bench_shade.cpp
   bench_tonemap.cpp
   command_bench.cpp
   command_decode.cpp

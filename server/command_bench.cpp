@@ -6,6 +6,7 @@
 
 #include "bench_decode.h"
 #include "bench_key.h"
+#include "bench_shade.h"
 #include "bench_tonemap.h"
 #include "commands.h"
 #include "file_bytes.h"
@@ -14,7 +15,7 @@
 namespace hdrcast {
 namespace {
 
-const std::vector<std::string> kStages = {"decode", "key", "tonemap"};
+const std::vector<std::string> kStages = {"decode", "key", "tonemap", "shade"};
 
 bool is_stage(const std::string& s) { return std::find(kStages.begin(), kStages.end(), s) != kStages.end(); }
 
@@ -29,7 +30,7 @@ Command add_bench_command(CLI::App& app) {
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand(
-      "bench", "Error against run time for each stage and method (decode [FILE...], key, tonemap)");
+      "bench", "Error against run time for each stage and method (decode [FILE...], key, tonemap, shade)");
   cmd->add_option("ARGS", o->args, "Stages to run (default: all); after 'decode', RGBE files to measure");
   cmd->add_flag("--json", o->json, "Print one JSON array of rows instead of the Markdown table");
   cmd->add_option("--markdown", o->markdown, "Also write the table as Markdown to this file");
@@ -45,15 +46,16 @@ Command add_bench_command(CLI::App& app) {
       } else if (!stages.empty() && stages.back() == "decode") {
         files.push_back(a);
       } else {
-        fmt::print(stderr, "hdrcast bench: '{}' is not a stage (stages: decode, key, tonemap)\n", a);
+        fmt::print(stderr, "hdrcast bench: '{}' is not a stage (stages: decode, key, tonemap, shade)\n", a);
         return kExitUsage;
       }
     }
     if (stages.empty()) stages.assign(kStages.begin(), kStages.end());
     std::vector<BenchRow> rows;
     for (const std::string& stage : stages) {
-      if (stage == "key" || stage == "tonemap") {
-        auto r = stage == "key" ? bench_key(o->seconds) : bench_tonemap(o->seconds);
+      if (stage == "key" || stage == "tonemap" || stage == "shade") {
+        auto r = stage == "key" ? bench_key(o->seconds)
+                 : stage == "tonemap" ? bench_tonemap(o->seconds) : bench_shade(o->seconds);
         rows.insert(rows.end(), r.begin(), r.end());
         continue;
       }

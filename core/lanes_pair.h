@@ -1,0 +1,82 @@
+// Two vectors of a lane type side by side as one lane type of twice the width. A long
+// dependent chain (the shader's: normalise, intersect, reflect, address, gather, decode) then
+// runs as two independent chains in one loop body, so the core overlaps their latencies.
+// Every operation applies to each half, so results equal V's, lane for lane.
+#pragma once
+
+#include <cstdint>
+
+namespace hdrcast {
+namespace {
+
+template <class V>
+struct PairLanes {
+  static constexpr int width = 2 * V::width;
+  static constexpr bool reference = false;
+  struct F {
+    typename V::F a, b;
+  };
+  struct I {
+    typename V::I a, b;
+  };
+  struct M {
+    typename V::M a, b;
+  };
+
+  static F set(float v) { return {V::set(v), V::set(v)}; }
+  static I seti(int32_t v) { return {V::seti(v), V::seti(v)}; }
+#define HDRCAST_PAIR_F2(name) \
+  static F name(F x, F y) { return {V::name(x.a, y.a), V::name(x.b, y.b)}; }
+#define HDRCAST_PAIR_I2(name) \
+  static I name(I x, I y) { return {V::name(x.a, y.a), V::name(x.b, y.b)}; }
+#define HDRCAST_PAIR_M2(name) \
+  static M name(M x, M y) { return {V::name(x.a, y.a), V::name(x.b, y.b)}; }
+#define HDRCAST_PAIR_CMP(name) \
+  static M name(F x, F y) { return {V::name(x.a, y.a), V::name(x.b, y.b)}; }
+  HDRCAST_PAIR_F2(add)
+  HDRCAST_PAIR_F2(sub)
+  HDRCAST_PAIR_F2(mul)
+  HDRCAST_PAIR_F2(div)
+  HDRCAST_PAIR_F2(min)
+  HDRCAST_PAIR_F2(max)
+  HDRCAST_PAIR_I2(andi)
+  HDRCAST_PAIR_I2(ori)
+  HDRCAST_PAIR_I2(xori)
+  HDRCAST_PAIR_I2(addi)
+  HDRCAST_PAIR_I2(subi)
+  HDRCAST_PAIR_M2(and_m)
+  HDRCAST_PAIR_M2(or_m)
+  HDRCAST_PAIR_M2(andnot_m)
+  HDRCAST_PAIR_CMP(lt)
+  HDRCAST_PAIR_CMP(le)
+  HDRCAST_PAIR_CMP(gt)
+  HDRCAST_PAIR_CMP(ge)
+#undef HDRCAST_PAIR_F2
+#undef HDRCAST_PAIR_I2
+#undef HDRCAST_PAIR_M2
+#undef HDRCAST_PAIR_CMP
+  static M lti(I x, I y) { return {V::lti(x.a, y.a), V::lti(x.b, y.b)}; }
+  static F sqrt(F x) { return {V::sqrt(x.a), V::sqrt(x.b)}; }
+  static F abs(F x) { return {V::abs(x.a), V::abs(x.b)}; }
+  static bool any(M m) { return V::any(V::or_m(m.a, m.b)); }
+  static F select(M m, F x, F y) { return {V::select(m.a, x.a, y.a), V::select(m.b, x.b, y.b)}; }
+  static I select_i(M m, I x, I y) { return {V::select_i(m.a, x.a, y.a), V::select_i(m.b, x.b, y.b)}; }
+  static I bits(F x) { return {V::bits(x.a), V::bits(x.b)}; }
+  static F from_bits(I x) { return {V::from_bits(x.a), V::from_bits(x.b)}; }
+  static I srl(I x, int n) { return {V::srl(x.a, n), V::srl(x.b, n)}; }
+  static I sll(I x, int n) { return {V::sll(x.a, n), V::sll(x.b, n)}; }
+  static I mask_bits(M m) { return {V::mask_bits(m.a), V::mask_bits(m.b)}; }
+  static F to_float(I x) { return {V::to_float(x.a), V::to_float(x.b)}; }
+  static I trunc(F x) { return {V::trunc(x.a), V::trunc(x.b)}; }
+  static I round_to_int(F x) { return {V::round_to_int(x.a), V::round_to_int(x.b)}; }
+  static F lane_offsets() { return {V::lane_offsets(), V::add(V::lane_offsets(), V::set(float(V::width)))}; }
+  static I gather_i(const int32_t* base, I i) { return {V::gather_i(base, i.a), V::gather_i(base, i.b)}; }
+  static F gather_f(const float* base, I i) { return {V::gather_f(base, i.a), V::gather_f(base, i.b)}; }
+  static void store_rgb(float* p, F r, F g, F b) {
+    V::store_rgb(p, r.a, g.a, b.a);
+    V::store_rgb(p + 3 * V::width, r.b, g.b, b.b);
+  }
+};
+
+}  // namespace
+}  // namespace hdrcast
