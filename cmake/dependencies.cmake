@@ -8,6 +8,8 @@ find_package(fmt CONFIG REQUIRED)
 find_package(spdlog CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
+# Debian builds cpp-httplib as a shared library (with its OpenSSL, zlib and Brotli options).
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 if(HDRCAST_BUILD_TESTS)
   find_package(GTest CONFIG REQUIRED)
 endif()

@@ -21,5 +21,8 @@ Command add_info_command(CLI::App& app);
 Command add_decode_command(CLI::App& app);
 Command add_bench_command(CLI::App& app);
 Command add_generate_command(CLI::App& app);
+Command add_serve_command(CLI::App& app);
+Command add_render_command(CLI::App& app);
+Command add_soak_command(CLI::App& app);
 
 }  // namespace hdrcast

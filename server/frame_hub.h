@@ -1,0 +1,50 @@
+// The newest encoded frame, shared by every client: published once per frame, read by each
+// stream without copying; waiters wake on a new frame, on a timeout (the once-a-second
+// re-send) or on shutdown. Counts the streams watching, so encoding can stop when none do.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <vector>
+
+namespace hdrcast {
+
+struct EncodedFrame {
+  std::vector<uint8_t> jpeg;
+  int64_t sequence = 0;  // publish count, 1 for the first
+  int64_t frame = 0;     // output frame number
+  int width = 0, height = 0;
+};
+
+class FrameHub {
+ public:
+  void publish(std::shared_ptr<const EncodedFrame> frame);
+  std::shared_ptr<const EncodedFrame> latest() const;
+  // The newest frame once its sequence is above `seen`, or the current one after `timeout`
+  // (null if there is none yet); null at once after stop().
+  std::shared_ptr<const EncodedFrame> wait_newer(int64_t seen, std::chrono::milliseconds timeout) const;
+  void stop();
+  bool stopped() const { return stopped_.load(); }
+
+  // Streams currently attached, and requests for a fresh frame (a snapshot with no stream).
+  void attach() { ++watchers_; }
+  void detach() { --watchers_; }
+  int watchers() const { return watchers_.load(); }
+  void want_frame() { wanted_.store(true); }
+  // True when someone needs the next frame encoded; clears a one-off request.
+  bool frame_needed() { return watchers_.load() > 0 || wanted_.exchange(false); }
+
+ private:
+  mutable std::mutex mutex_;
+  mutable std::condition_variable changed_;
+  std::shared_ptr<const EncodedFrame> latest_;
+  std::atomic<bool> stopped_{false};
+  std::atomic<int> watchers_{0};
+  std::atomic<bool> wanted_{false};
+};
+
+}  // namespace hdrcast

@@ -1,0 +1,346 @@
+// Routes of `serve`. Streams block only their own worker thread; every stream reads the same
+// newest frame from the hub, so a slow client skips frames and delays no one.
+#include "http_service.h"
+
+#include <fmt/format.h>
+#include <httplib.h>
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "web_assets.h"
+
+namespace hdrcast {
+namespace {
+
+using json = nlohmann::json;
+constexpr const char* kBoundary = "hdrcastframe";
+
+void send_error(httplib::Response& res, int status, const std::string& message) {
+  res.status = status;
+  res.set_content(json{{"error", message}}.dump(), "application/json");
+}
+
+// A number field in [lo, hi] (open at lo when lo_open).
+std::optional<std::string> take_number(const json& v, const char* key, double lo, double hi, bool lo_open,
+                                       double& out) {
+  if (!v.is_number()) return fmt::format("'{}' must be a number", key);
+  const double x = v.get<double>();
+  if (!std::isfinite(x) || x > hi || (lo_open ? x <= lo : x < lo))
+    return fmt::format("'{}' must be in {}{:g}, {:g}]", key, lo_open ? "(" : "[", lo, hi);
+  out = x;
+  return std::nullopt;
+}
+
+std::string stage_names_json(const StagePlan& plan) {
+  json a = json::array();
+  for (Stage s : plan.stages) a.push_back(std::string(to_string(s)));
+  return a.dump();
+}
+
+}  // namespace
+
+Result<LiveParams> parse_params_update(const std::string& body, const LiveParams& current) {
+  json j;
+  try {
+    j = json::parse(body);
+  } catch (const json::parse_error& e) {
+    return Error{ErrorCode::format, fmt::format("the body is not JSON: {}", e.what())};
+  }
+  if (!j.is_object()) return Error{ErrorCode::format, "the body must be a JSON object"};
+  LiveParams p = current;
+  for (const auto& [key, v] : j.items()) {
+    std::optional<std::string> bad;
+    if (key == "middle_grey") bad = take_number(v, "middle_grey", 0, 100, true, p.middle_grey);
+    else if (key == "white") bad = take_number(v, "white", 0, 1e6, false, p.white);
+    else if (key == "exposure_bias") bad = take_number(v, "exposure_bias", -20, 20, false, p.exposure_bias);
+    else if (key == "speed_up") bad = take_number(v, "speed_up", 0, 10000, true, p.speed_up);
+    else if (key == "speed_down") bad = take_number(v, "speed_down", 0, 10000, true, p.speed_down);
+    else if (key == "quality") {
+      if (!v.is_number_integer()) bad = "'quality' must be an integer";
+      else if (v.get<int64_t>() < 1 || v.get<int64_t>() > 100) bad = "'quality' must be in [1, 100]";
+      else p.quality = v.get<int>();
+    } else if (key == "adapt") {
+      const auto m = v.is_string() ? adapt_mode_from_string(v.get<std::string>()) : std::nullopt;
+      if (!m) bad = "'adapt' must be one of \"none\", \"clamp\", \"exp\", \"asym\"";
+      else p.mode = *m;
+    } else {
+      bad = fmt::format("unknown key '{}' (keys: middle_grey, white, exposure_bias, adapt, speed_up, speed_down, quality)", key);
+    }
+    if (bad) return Error{ErrorCode::format, *bad};
+  }
+  return p;
+}
+
+std::string params_to_json(const LiveParams& p) {
+  return json{{"middle_grey", p.middle_grey}, {"white", p.white},       {"exposure_bias", p.exposure_bias},
+              {"adapt", std::string(to_string(p.mode))}, {"speed_up", p.speed_up}, {"speed_down", p.speed_down},
+              {"quality", p.quality}}
+      .dump();
+}
+
+struct HttpService::Impl {
+  Pipeline& pipeline;
+  FrameHub& hub;
+  LiveParamsStore& params;
+  HttpOptions options;
+  httplib::Server server;
+  std::thread thread;
+  std::atomic<int> streams{0};
+  std::mutex params_mutex;  // read-modify-write of the live parameters
+
+  Impl(Pipeline& p, FrameHub& h, LiveParamsStore& lp, HttpOptions o)
+      : pipeline(p), hub(h), params(lp), options(std::move(o)) {
+    const size_t workers = size_t(options.max_clients) + 16;
+    server.new_task_queue = [workers] { return new httplib::ThreadPool(workers); };
+    server.set_write_timeout(2, 0);
+    server.set_read_timeout(5, 0);
+    server.set_keep_alive_timeout(2);
+    server.set_payload_max_length(64 * 1024);
+    routes();
+  }
+
+  bool serve_asset(const std::string& name, httplib::Response& res) {
+    if (!options.web_root.empty()) {
+      // Only plain names of files directly in the folder: no separators, no dot-dot.
+      if (name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789._-") != std::string::npos ||
+          name.find("..") != std::string::npos)
+        return false;
+      std::ifstream f(std::filesystem::path(options.web_root) / name, std::ios::binary | std::ios::ate);
+      if (!f) return false;
+      std::string body(size_t(f.tellg()), '\0');
+      f.seekg(0);
+      f.read(body.data(), std::streamsize(body.size()));
+      const WebAsset* known = find_web_asset(name);
+      res.set_content(body, known ? std::string(known->content_type) : "application/octet-stream");
+      return true;
+    }
+    const WebAsset* a = find_web_asset(name);
+    if (!a) return false;
+    res.set_content(std::string(a->body), std::string(a->content_type));
+    return true;
+  }
+
+  json state_json() const {
+    const PipelineSnapshot s = pipeline.snapshot();
+    json stages = json::object();
+    for (const auto& [name, st] : s.stages)
+      stages[name] = {{"p50", st.p50}, {"p99", st.p99}, {"mean", st.mean}, {"count", st.count}};
+    int64_t failed_total = 0;
+    for (const auto& [k, v] : s.failed) failed_total += v;
+    const auto frame = hub.latest();
+    return {{"scene", s.scene},
+            {"stages", json::parse(stage_names_json(s.plan))},
+            {"pipeline", s.plan.describe()},
+            {"frame", s.frame},
+            {"src_frame", s.src_frame},
+            {"source_frames", s.source_frames},
+            {"fps", s.fps},
+            {"fps_in", s.fps_in},
+            {"fps_out", s.fps_out},
+            {"stage_ms", stages},
+            {"key", s.key},
+            {"target", s.target},
+            {"adapted", s.adapted},
+            {"exposure", s.exposure},
+            {"out_mean", s.out_mean},
+            {"clients", hub.watchers()},
+            {"max_clients", options.max_clients},
+            {"frames_in", s.frames_in},
+            {"frames_out", s.frames_out},
+            {"encoded", s.encoded},
+            {"dropped", s.dropped},
+            {"failed", {{"total", failed_total}, {"reasons", s.failed}}},
+            {"nonfinite", s.nonfinite},
+            {"paused", s.paused},
+            {"kiosk", options.kiosk},
+            {"width", frame ? frame->width : 0},
+            {"height", frame ? frame->height : 0}};
+  }
+
+  std::string metrics_text() const {
+    const PipelineSnapshot s = pipeline.snapshot();
+    std::string out;
+    auto counter = [&](const char* name, const char* help, int64_t v) {
+      out += fmt::format("# HELP {0} {1}\n# TYPE {0} counter\n{0} {2}\n", name, help, v);
+    };
+    auto gauge = [&](const char* name, const char* help, double v) {
+      out += fmt::format("# HELP {0} {1}\n# TYPE {0} gauge\n{0} {2}\n", name, help, v);
+    };
+    counter("hdrcast_frames_in_total", "Frames decoded.", s.frames_in);
+    counter("hdrcast_frames_out_total", "Frames mapped and handed to the encoder.", s.frames_out);
+    counter("hdrcast_frames_encoded_total", "Frames encoded to JPEG.", s.encoded);
+    counter("hdrcast_frames_dropped_total", "Frames dropped for being late.", s.dropped);
+    out += "# HELP hdrcast_frames_failed_total Frames skipped as unreadable, by reason.\n# TYPE hdrcast_frames_failed_total counter\n";
+    if (s.failed.empty()) out += "hdrcast_frames_failed_total{reason=\"none\"} 0\n";
+    for (const auto& [k, v] : s.failed) out += fmt::format("hdrcast_frames_failed_total{{reason=\"{}\"}} {}\n", k, v);
+    gauge("hdrcast_clients", "Streams attached.", hub.watchers());
+    gauge("hdrcast_key", "Log-average luminance of the newest frame.", s.key);
+    gauge("hdrcast_adapted_luminance", "Temporally adapted luminance.", s.adapted);
+    gauge("hdrcast_exposure", "Scale applied by the tone map.", s.exposure);
+    gauge("hdrcast_fps_out", "Output frames per second (smoothed).", s.fps_out);
+    out += "# HELP hdrcast_stage_duration_ms Time per frame in each stage.\n# TYPE hdrcast_stage_duration_ms histogram\n";
+    for (const auto& [name, st] : s.stages) {
+      for (size_t i = 0; i < StageStats::kBucketsMs.size(); ++i)
+        out += fmt::format("hdrcast_stage_duration_ms_bucket{{stage=\"{}\",le=\"{:g}\"}} {}\n", name,
+                           StageStats::kBucketsMs[i], st.buckets[i]);
+      out += fmt::format("hdrcast_stage_duration_ms_bucket{{stage=\"{}\",le=\"+Inf\"}} {}\n", name, st.count);
+      out += fmt::format("hdrcast_stage_duration_ms_sum{{stage=\"{}\"}} {}\n", name, st.sum_ms);
+      out += fmt::format("hdrcast_stage_duration_ms_count{{stage=\"{}\"}} {}\n", name, st.count);
+    }
+    return out;
+  }
+
+  void routes() {
+    server.Get("/", [this](const httplib::Request&, httplib::Response& res) {
+      if (!serve_asset("index.html", res)) send_error(res, 500, "the page is missing");
+    });
+    server.Get(R"(/([a-z0-9._-]+\.(js|css|svg|html)))", [this](const httplib::Request& req, httplib::Response& res) {
+      if (!serve_asset(req.matches[1], res)) send_error(res, 404, "no such file");
+    });
+    server.Get("/stream.mjpg", [this](const httplib::Request&, httplib::Response& res) {
+      if (streams.fetch_add(1) >= options.max_clients) {
+        streams.fetch_sub(1);
+        send_error(res, 503, fmt::format("too many clients (at most {})", options.max_clients));
+        return;
+      }
+      hub.attach();
+      res.set_header("Cache-Control", "no-store, no-cache, must-revalidate");
+      res.set_header("Pragma", "no-cache");
+      res.set_header("Connection", "close");
+      auto seen = std::make_shared<int64_t>(0);
+      auto first = std::make_shared<bool>(true);
+      res.set_content_provider(
+          fmt::format("multipart/x-mixed-replace;boundary={}", kBoundary),
+          [this, seen, first](size_t, httplib::DataSink& sink) {
+            if (*first) {
+              *first = false;
+              const std::string open = fmt::format("--{}\r\n", kBoundary);
+              if (!sink.write(open.data(), open.size())) return false;
+            }
+            // A new frame, or the last one again after a second without one.
+            const auto frame = hub.wait_newer(*seen, std::chrono::milliseconds(1000));
+            if (hub.stopped()) return false;
+            if (!frame) return true;
+            *seen = frame->sequence;
+            // The next part's boundary goes out right after the frame: Chromium shows a part
+            // only once it sees the next one begin.
+            const std::string head = fmt::format(
+                "Content-Type: image/jpeg\r\nContent-Length: {}\r\nX-Frame: {}\r\n\r\n", frame->jpeg.size(), frame->frame);
+            const std::string tail = fmt::format("\r\n--{}\r\n", kBoundary);
+            return sink.write(head.data(), head.size()) &&
+                   sink.write(reinterpret_cast<const char*>(frame->jpeg.data()), frame->jpeg.size()) &&
+                   sink.write(tail.data(), tail.size());
+          },
+          [this](bool) {
+            hub.detach();
+            streams.fetch_sub(1);
+          });
+    });
+    server.Get("/snapshot.jpg", [this](const httplib::Request&, httplib::Response& res) {
+      auto frame = hub.latest();
+      if (hub.watchers() == 0) {  // nothing is being encoded: ask for the next frame
+        hub.want_frame();
+        frame = hub.wait_newer(frame ? frame->sequence : 0, std::chrono::milliseconds(1500));
+      }
+      if (!frame) return send_error(res, 503, "no frame yet");
+      res.set_header("Cache-Control", "no-store");
+      res.set_header("X-Frame", std::to_string(frame->frame));
+      res.set_content(std::string(reinterpret_cast<const char*>(frame->jpeg.data()), frame->jpeg.size()), "image/jpeg");
+    });
+    server.Get("/api/state", [this](const httplib::Request&, httplib::Response& res) {
+      res.set_content(state_json().dump(), "application/json");
+    });
+    server.Get("/api/params", [this](const httplib::Request&, httplib::Response& res) {
+      res.set_content(params_to_json(*params.snapshot()), "application/json");
+    });
+    server.Post("/api/params", [this](const httplib::Request& req, httplib::Response& res) {
+      std::lock_guard lock(params_mutex);
+      auto next = parse_params_update(req.body, *params.snapshot());
+      if (!next) return send_error(res, 400, next.error().message);
+      params.publish(*next);
+      res.set_content(params_to_json(*next), "application/json");
+    });
+    server.Post("/api/control", [this](const httplib::Request& req, httplib::Response& res) {
+      json j;
+      try {
+        j = json::parse(req.body);
+      } catch (const json::parse_error& e) {
+        return send_error(res, 400, fmt::format("the body is not JSON: {}", e.what()));
+      }
+      if (!j.is_object() || !j.contains("action") || !j["action"].is_string())
+        return send_error(res, 400, "expected {\"action\": \"pause\" | \"play\" | \"seek\", \"frame\": N}");
+      for (const auto& [k, v] : j.items())
+        if (k != "action" && k != "frame") return send_error(res, 400, fmt::format("unknown key '{}'", k));
+      const std::string action = j["action"];
+      if (action == "pause") pipeline.pause();
+      else if (action == "play") pipeline.play();
+      else if (action == "seek") {
+        if (!j.contains("frame") || !j["frame"].is_number_integer() || j["frame"].get<int64_t>() < 0)
+          return send_error(res, 400, "'seek' needs \"frame\": a source frame index >= 0");
+        pipeline.seek(j["frame"].get<int64_t>());
+      } else {
+        return send_error(res, 400, fmt::format("unknown action '{}' (pause, play, seek)", action));
+      }
+      res.set_content(json{{"ok", true}, {"action", action}}.dump(), "application/json");
+    });
+    server.Get("/api/trace", [this](const httplib::Request& req, httplib::Response& res) {
+      size_t last = 600;
+      if (req.has_param("last")) {
+        const std::string v = req.get_param_value("last");
+        if (v.empty() || v.size() > 7 || v.find_first_not_of("0123456789") != std::string::npos)
+          return send_error(res, 400, "'last' must be a whole number up to 9999999");
+        last = std::stoul(v);
+      }
+      json rows = json::array();
+      for (const TraceRow& r : pipeline.trace().last(last))
+        rows.push_back({{"frame", r.frame}, {"t", r.t}, {"src_frame", r.src_frame}, {"key", r.key},
+                        {"target", r.target}, {"adapted", r.adapted}, {"exposure", r.exposure},
+                        {"out_mean", r.out_mean}, {"decode_ms", r.decode_ms}, {"key_ms", r.key_ms},
+                        {"tonemap_ms", r.tonemap_ms}, {"render_ms", r.render_ms}, {"encode_ms", r.encode_ms}});
+      res.set_content(rows.dump(), "application/json");
+    });
+    server.Get("/metrics", [this](const httplib::Request&, httplib::Response& res) {
+      res.set_content(metrics_text(), "text/plain; version=0.0.4");
+    });
+    server.set_error_handler([](const httplib::Request&, httplib::Response& res) {
+      if (res.body.empty()) {
+        res.set_content(json{{"error", fmt::format("HTTP {}", res.status)}}.dump(), "application/json");
+      }
+    });
+  }
+};
+
+HttpService::HttpService(Pipeline& pipeline, FrameHub& hub, LiveParamsStore& params, HttpOptions options)
+    : impl_(std::make_unique<Impl>(pipeline, hub, params, std::move(options))) {}
+
+HttpService::~HttpService() { stop(); }
+
+Result<int> HttpService::bind() {
+  Impl& m = *impl_;
+  int port = m.options.port;
+  if (port == 0) port = m.server.bind_to_any_port(m.options.host);
+  else if (!m.server.bind_to_port(m.options.host, port)) port = -1;
+  if (port <= 0)
+    return Error{ErrorCode::io, fmt::format("cannot listen on {}:{}", m.options.host, m.options.port)};
+  return port;
+}
+
+void HttpService::start() {
+  Impl& m = *impl_;
+  m.thread = std::thread([&m] { m.server.listen_after_bind(); });
+  pthread_setname_np(m.thread.native_handle(), "hdrcast-http");
+}
+
+void HttpService::stop() {
+  Impl& m = *impl_;
+  m.hub.stop();
+  m.server.stop();
+  if (m.thread.joinable()) m.thread.join();
+}
+
+}  // namespace hdrcast

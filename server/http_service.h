@@ -1,0 +1,42 @@
+// The HTTP interface of `serve` (SPEC section 4) on cpp-httplib: the page, the MJPEG stream,
+// snapshots, state, live parameters, control, trace and Prometheus metrics.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "error.h"
+#include "frame_hub.h"
+#include "live_params.h"
+#include "pipeline.h"
+
+namespace hdrcast {
+
+struct HttpOptions {
+  std::string host = "127.0.0.1";
+  int port = 8080;           // 0: any free port
+  int max_clients = 128;     // streams at once; one more gets 503
+  std::string web_root;      // serve the page from this folder instead of the built-in copy
+  bool kiosk = false;        // `/` shows the stream alone
+};
+
+class HttpService {
+ public:
+  HttpService(Pipeline& pipeline, FrameHub& hub, LiveParamsStore& params, HttpOptions options);
+  ~HttpService();
+  // Binds; returns the port (the chosen one for port 0).
+  Result<int> bind();
+  void start();  // serves on a background thread
+  void stop();   // closes the listener and ends every stream; idempotent
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// The body parser of POST /api/params: a partial update applied to `current`, or the reason it
+// is refused (unknown key, wrong type, out of range); nothing is applied on error.
+Result<LiveParams> parse_params_update(const std::string& body, const LiveParams& current);
+std::string params_to_json(const LiveParams& p);
+
+}  // namespace hdrcast

@@ -1,0 +1,504 @@
+// The pipeline's threads: decode, map (key, adaptation, tone map or shade) and encode, with
+// their pools, queues, pacing clock and counters.
+#include "pipeline.h"
+
+#include <concurrentqueue/blockingconcurrentqueue.h>
+#include <pthread.h>
+#include <sched.h>
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <filesystem>
+#include <set>
+
+#include "cube_map.h"
+#include "effects.h"
+#include "envmap_renderer.h"
+#include "exposure_controller.h"
+#include "jpeg_encoder.h"
+#include "rgbe_decoder.h"
+#include "tone_mapper.h"
+
+namespace hdrcast {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr int kDecodedSlots = 4;
+constexpr int kMappedSlots = 3;
+constexpr int kEncodedFrames = 4;
+constexpr auto kPoll = std::chrono::milliseconds(50);
+
+double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+void name_and_pin(std::thread& t, const char* name, int cpu, bool pin) {
+  pthread_setname_np(t.native_handle(), name);
+  if (!pin) return;
+  const int cpus = int(std::thread::hardware_concurrency());
+  if (cpus < 2) return;
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  CPU_SET(cpu % cpus, &set);
+  pthread_setaffinity_np(t.native_handle(), sizeof(set), &set);
+}
+
+// Why a frame failed, as /api/state counts it.
+std::string failure_reason(const Error& e, const std::string& path) {
+  std::error_code ec;
+  if (e.code == ErrorCode::io && !std::filesystem::exists(path, ec)) return "missing";
+  if (e.code == ErrorCode::io && std::filesystem::file_size(path, ec) == 0) return "empty";
+  return std::string(to_string(e.code));
+}
+
+}  // namespace
+
+struct DecodedSlot {
+  int64_t pos = 0;       // output position this frame was decoded for
+  int64_t src = 0;       // index into the frame list
+  uint64_t generation = 0;
+  bool end = false;      // marker: the sequence ended (no loop)
+  double decode_ms = 0;
+  FloatImage rgb;        // direct view, and the envmap's key
+  RgbeImage rgbe;        // envmap: the environment's texels
+  RgbeToFloatParams decode;
+};
+
+struct MappedSlot {
+  Yuv420Image yuv;
+  TraceRow row;
+  int quality = 85;
+};
+
+struct Pipeline::Impl {
+  Pipeline& owner;
+  std::vector<FrameRef> frames;
+  PipelineOptions options;
+  FrameHub& hub;
+  LiveParamsStore& params;
+  bool envmap = false, single = false;
+
+  std::vector<std::unique_ptr<DecodedSlot>> decoded_pool;
+  std::vector<std::unique_ptr<MappedSlot>> mapped_pool;
+  moodycamel::BlockingConcurrentQueue<DecodedSlot*> free_decoded, full_decoded;
+  moodycamel::BlockingConcurrentQueue<MappedSlot*> free_mapped, full_mapped;
+  std::vector<std::shared_ptr<EncodedFrame>> encoded_pool;
+
+  std::thread decode_thread, map_thread, encode_thread;
+  std::atomic<bool> stopping{false}, started{false}, finished{false};
+  std::mutex done_mutex;
+  std::condition_variable done_cv;
+
+  // Control, written by the HTTP threads.
+  std::atomic<bool> paused{false};
+  std::atomic<int64_t> seek_to{-1};
+  std::atomic<uint64_t> generation{0};
+  std::atomic<bool> resume{false};  // a seek after the end
+
+  // The pacing clock: position p is due at origin + (p - origin_pos) / fps.
+  std::mutex clock_mutex;
+  Clock::time_point origin;
+  int64_t origin_pos = 0;
+  Clock::time_point start_time;
+
+  // Counters.
+  std::atomic<int64_t> frames_in{0}, frames_out{0}, dropped{0}, encoded{0}, nonfinite{0};
+  std::atomic<int64_t> last_src{0}, last_frame{0};
+  std::atomic<double> fps_in{0}, fps_out{0};
+  mutable std::mutex failed_mutex;
+  std::map<std::string, int64_t> failed;
+  std::set<std::pair<int64_t, std::string>> logged;
+  std::map<std::string, StageStats> stats;  // fixed keys, created up front
+  mutable std::mutex exposure_mutex;
+  FrameExposure last_exposure;
+  double last_out_mean = 0;
+
+  Impl(Pipeline& o, std::vector<FrameRef> f, PipelineOptions opt, FrameHub& h, LiveParamsStore& p)
+      : owner(o), frames(std::move(f)), options(std::move(opt)), hub(h), params(p) {
+    envmap = owner.scene_.view == ViewKind::envmap;
+    single = frames.size() == 1;
+    for (int i = 0; i < kDecodedSlots; ++i) {
+      decoded_pool.push_back(std::make_unique<DecodedSlot>());
+      free_decoded.enqueue(decoded_pool.back().get());
+    }
+    for (int i = 0; i < kMappedSlots; ++i) {
+      mapped_pool.push_back(std::make_unique<MappedSlot>());
+      free_mapped.enqueue(mapped_pool.back().get());
+    }
+    for (int i = 0; i < kEncodedFrames; ++i) encoded_pool.push_back(std::make_shared<EncodedFrame>());
+    for (const char* s : {"decode", "key", "tonemap", "render", "encode", "frame"}) stats[s];
+  }
+
+  double period() const { return 1.0 / owner.scene_.fps; }
+  Clock::time_point due(int64_t pos) {
+    std::lock_guard lock(clock_mutex);
+    return origin + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(double(pos - origin_pos) * period()));
+  }
+  void reset_clock(int64_t pos) {
+    std::lock_guard lock(clock_mutex);
+    origin = Clock::now();
+    origin_pos = pos;
+  }
+  // A frame more than one period past its time is late (the drop policy).
+  bool late(int64_t pos) {
+    if (!options.realtime || paused.load()) return false;
+    return Clock::now() > due(pos) + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period()));
+  }
+
+  void fail(int64_t src, const std::string& reason, const std::string& message) {
+    std::lock_guard lock(failed_mutex);
+    ++failed[reason];
+    if (logged.size() < 10000 && logged.insert({src, reason}).second)
+      spdlog::warn("frame {} skipped ({}): {}", src, reason, message);
+  }
+
+  void finish() {
+    finished = true;
+    std::lock_guard lock(done_mutex);
+    done_cv.notify_all();
+  }
+
+  // ---- decode ----
+  void decode_loop() {
+    RgbeDecoder decoder(rgbe_kernels(options.isa));
+    const FloatDecodeOptions float_options{};
+    int64_t pos = 0, src = 0;
+    uint64_t gen = 0;
+    Clock::time_point last = Clock::now();
+    while (!stopping) {
+      if (int64_t s = seek_to.exchange(-1); s >= 0) {
+        src = s;
+        gen = ++generation;
+      }
+      DecodedSlot* slot = nullptr;
+      if (!free_decoded.wait_dequeue_timed(slot, kPoll)) continue;
+      const bool at_end = src >= int64_t(frames.size());
+      if (at_end && !owner.scene_.loop) {
+        slot->end = true;
+        slot->generation = gen;
+        slot->pos = pos;
+        full_decoded.enqueue(slot);
+        // Wait for a seek (or the stop) before decoding again.
+        while (!stopping && seek_to.load() < 0) std::this_thread::sleep_for(kPoll);
+        continue;
+      }
+      if (at_end) src = 0;
+      if (late(pos) && !single) {  // already too late to be shown: skip it undecoded
+        ++dropped;
+        ++pos;
+        ++src;
+        free_decoded.enqueue(slot);
+        continue;
+      }
+      const FrameRef& ref = frames[size_t(src)];
+      const auto t0 = Clock::now();
+      Result<RgbeHeader> header = envmap ? decoder.decode_file(ref.path, slot->rgbe)
+                                         : decoder.decode_file(ref.path, slot->rgb, float_options);
+      if (header && envmap) {
+        slot->decode = rgbe_float_params(*header, float_options);
+        rgbe_image_to_float(slot->rgbe, slot->decode, decoder.kernels(), slot->rgb);
+      }
+      slot->decode_ms = ms_since(t0);
+      if (!header) {
+        fail(src, failure_reason(header.error(), ref.path), header.error().message);
+        free_decoded.enqueue(slot);
+        ++src;
+        if (single) {  // nothing else to show: wait, then try again
+          for (int i = 0; i < 20 && !stopping; ++i) std::this_thread::sleep_for(kPoll);
+          src = 0;
+        }
+        continue;
+      }
+      stats.at("decode").record(slot->decode_ms);
+      slot->end = false;
+      slot->pos = pos++;
+      slot->src = src++;
+      slot->generation = gen;
+      ++frames_in;
+      const double dt = std::chrono::duration<double>(Clock::now() - last).count();
+      last = Clock::now();
+      if (dt > 0) fps_in = fps_in * 0.9 + 0.1 / dt;
+      full_decoded.enqueue(slot);
+      if (single) {  // decoded once; the map stage keeps it
+        while (!stopping) std::this_thread::sleep_for(kPoll);
+        return;
+      }
+    }
+  }
+
+  // Sleeps until `t`, waking early on stop.
+  std::mutex sleep_mutex;
+  std::condition_variable sleep_cv;
+  void sleep_until(Clock::time_point t) {
+    std::unique_lock lock(sleep_mutex);
+    sleep_cv.wait_until(lock, t, [&] { return stopping.load(); });
+  }
+
+  // ---- map ----
+  void map_loop() {
+    const Scene& base = owner.scene_;
+    ExposureController controller(key_kernels(options.isa));
+    ToneMapper mapper(tone_kernels(options.isa));
+    CubeMapBuilder cube_builder(rgbe_kernels(options.isa));
+    CubeMap cube;
+    const EnvmapRenderer renderer(base.envmap, shade_kernels(options.isa));
+    Bloom bloom;
+    FloatImage work;
+    DecodedSlot* current = nullptr;  // the frame on screen (kept while held)
+    bool current_used = false;       // its key and cube are computed
+    bool resync = true;              // the next new frame restarts the clock
+    bool at_end = false;             // the sequence ended (no loop): the last frame stays
+    uint64_t gen = 0;
+    int64_t out_index = 0;
+    Clock::time_point last_map{};
+    const auto period_d = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period()));
+    while (!stopping) {
+      if (options.max_frames >= 0 && out_index >= options.max_frames) break;
+      if (resume.exchange(false)) at_end = false;
+      const bool hold = paused.load() || at_end || (single && current);
+      if (!hold) {
+        DecodedSlot* next = nullptr;
+        if (!full_decoded.wait_dequeue_timed(next, kPoll)) continue;
+        if (next->generation < generation.load()) {  // decoded before a seek: not shown, not counted
+          free_decoded.enqueue(next);
+          continue;
+        }
+        if (next->end) {
+          free_decoded.enqueue(next);
+          if (!options.realtime) break;  // render and soak: the sequence is done
+          at_end = true;
+          continue;
+        }
+        if (resync || next->generation != gen) {
+          gen = next->generation;
+          reset_clock(next->pos);
+          resync = false;
+        }
+        if (late(next->pos)) {
+          ++dropped;
+          free_decoded.enqueue(next);
+          continue;
+        }
+        if (options.realtime) sleep_until(due(next->pos));
+        if (current && !single) free_decoded.enqueue(current);
+        current = next;
+        current_used = false;
+      } else {
+        // Held (paused, ended, or a one-frame source): the same frame again at the scene's
+        // rate, so adaptation and live changes go on.
+        resync = true;
+        if (!current) {
+          sleep_until(Clock::now() + kPoll);
+          continue;
+        }
+        if (options.realtime) sleep_until(last_map + period_d);
+      }
+      if (stopping) break;
+      MappedSlot* out = nullptr;
+      if (options.realtime) {
+        if (!free_mapped.try_dequeue(out)) {  // the encoder is behind: drop this output
+          ++dropped;
+          last_map = Clock::now();
+          continue;
+        }
+      } else {
+        while (!stopping && !free_mapped.wait_dequeue_timed(out, kPoll)) {
+        }
+        if (!out) break;
+      }
+      const auto now = Clock::now();
+      const double dt = !options.realtime || last_map == Clock::time_point{}
+                            ? period()
+                            : std::chrono::duration<double>(now - last_map).count();
+      last_map = now;
+      map_frame(*current, !current_used, dt, out_index, controller, mapper, cube_builder, cube, renderer, bloom, work,
+                *out);
+      current_used = true;
+      ++out_index;
+      full_mapped.enqueue(out);
+    }
+    if (current) free_decoded.enqueue(current);
+    full_mapped.enqueue(nullptr);  // tells the encoder to finish
+  }
+
+  void map_frame(DecodedSlot& in, bool fresh, double dt, int64_t out_index, ExposureController& controller,
+                 ToneMapper& mapper, CubeMapBuilder& cube_builder, CubeMap& cube, const EnvmapRenderer& renderer,
+                 Bloom& bloom, FloatImage& work, MappedSlot& out) {
+    const auto frame_start = Clock::now();
+    Scene sc = owner.scene_;
+    const std::shared_ptr<const LiveParams> live = params.snapshot();
+    live->apply_to(sc);
+    TraceRow& row = out.row;
+    row = TraceRow{};
+    row.frame = out_index;
+    row.src_frame = int64_t(frames[size_t(in.src)].number);
+    row.t = options.realtime ? std::chrono::duration<double>(frame_start - start_time).count() : double(out_index) * period();
+    row.decode_ms = fresh ? in.decode_ms : 0;
+    auto t0 = Clock::now();
+    const FrameExposure fe = controller.advance(in.rgb, dt, sc, fresh);
+    row.key_ms = sc.adaptation.mode == AdaptMode::none || !fresh ? 0 : ms_since(t0);
+    if (row.key_ms > 0) stats.at("key").record(row.key_ms);
+    const FloatImage* image = &in.rgb;
+    if (envmap) {
+      t0 = Clock::now();
+      if (fresh) cube_builder.build(in.rgbe, sc.envmap.face_size, in.decode, sc.envmap.mode == ShaderMode::exact, cube);
+      renderer.render(cube, row.t, work);
+      image = &work;
+      row.render_ms = ms_since(t0);
+      stats.at("render").record(row.render_ms);
+    }
+    t0 = Clock::now();
+    ToneSettings tone = envmap ? envmap_tone_settings(sc) : sc.tonemap;
+    if (!envmap && (sc.blue_shift || sc.bloom)) {
+      if (sc.blue_shift) {
+        work = in.rgb;  // the decoded frame stays as decoded (it may be shown again)
+        apply_blue_shift(work, fe.adapted);
+        image = &work;
+      }
+      if (sc.bloom) bloom.compute(*image, fe.exposure, *sc.bloom);
+    }
+    mapper.to_yuv420(*image, tone_kernel_params(tone, fe.adapted), out.yuv, !envmap && sc.bloom ? &bloom : nullptr);
+    row.out_mean = mean_luma(out.yuv);
+    row.tonemap_ms = ms_since(t0);
+    stats.at("tonemap").record(row.tonemap_ms);
+    row.key = fe.key;
+    row.target = fe.target;
+    row.adapted = fe.adapted;
+    row.exposure = fe.exposure;
+    for (double v : {row.key, row.target, row.adapted, row.exposure, row.out_mean})
+      if (!std::isfinite(v)) ++nonfinite;
+    out.quality = sc.quality;
+    last_src = row.src_frame;
+    last_frame = row.frame;
+    std::lock_guard lock(exposure_mutex);
+    last_exposure = fe;
+    last_out_mean = row.out_mean;
+  }
+
+  // ---- encode ----
+  void encode_loop() {
+    JpegEncoder encoder;
+    int64_t sequence = 0;
+    Clock::time_point last = Clock::now();
+    while (true) {
+      MappedSlot* m = nullptr;
+      if (!full_mapped.wait_dequeue_timed(m, kPoll)) continue;
+      if (!m) break;
+      std::shared_ptr<EncodedFrame> frame;
+      if (options.encode_always || hub.frame_needed()) {
+        for (auto& f : encoded_pool)
+          if (f.use_count() == 1) {
+            frame = f;
+            break;
+          }
+        if (!frame) frame = std::make_shared<EncodedFrame>();  // every pooled one is still being sent
+        const auto t0 = Clock::now();
+        if (auto r = encoder.encode(m->yuv, m->quality, frame->jpeg); !r) {
+          fail(m->row.src_frame, "encode", r.error().message);
+          frame.reset();
+        } else {
+          m->row.encode_ms = ms_since(t0);
+          stats.at("encode").record(m->row.encode_ms);
+          frame->sequence = ++sequence;
+          frame->frame = m->row.frame;
+          frame->width = m->yuv.width;
+          frame->height = m->yuv.height;
+          ++encoded;
+        }
+      }
+      stats.at("frame").record(m->row.decode_ms + m->row.key_ms + m->row.tonemap_ms + m->row.render_ms + m->row.encode_ms);
+      owner.trace_.add(m->row);
+      if (frame) hub.publish(frame);
+      if (options.on_frame) options.on_frame(frame ? *frame : EncodedFrame{}, m->row);
+      ++frames_out;
+      const double dt = std::chrono::duration<double>(Clock::now() - last).count();
+      last = Clock::now();
+      if (dt > 0) fps_out = fps_out * 0.9 + 0.1 / dt;
+      free_mapped.enqueue(m);
+    }
+    finish();
+  }
+};
+
+Pipeline::Pipeline(Scene scene, std::vector<FrameRef> frames, PipelineOptions options, FrameHub& hub,
+                   LiveParamsStore& params)
+    : scene_(std::move(scene)), plan_(plan_stages(scene_, frames.size())) {
+  impl_ = std::make_unique<Impl>(*this, std::move(frames), std::move(options), hub, params);
+}
+
+Pipeline::~Pipeline() { stop(); }
+
+void Pipeline::start() {
+  Impl& m = *impl_;
+  if (m.started.exchange(true)) return;
+  m.reset_clock(0);
+  m.start_time = Clock::now();
+  m.decode_thread = std::thread([&m] { m.decode_loop(); });
+  m.map_thread = std::thread([&m] { m.map_loop(); });
+  m.encode_thread = std::thread([&m] { m.encode_loop(); });
+  name_and_pin(m.decode_thread, "hdrcast-decode", 0, m.options.pin_threads);
+  name_and_pin(m.map_thread, "hdrcast-map", 1, m.options.pin_threads);
+  name_and_pin(m.encode_thread, "hdrcast-encode", 0, m.options.pin_threads);
+}
+
+void Pipeline::stop() {
+  Impl& m = *impl_;
+  {
+    std::lock_guard lock(m.sleep_mutex);
+    m.stopping = true;
+  }
+  m.sleep_cv.notify_all();
+  if (m.map_thread.joinable()) m.map_thread.join();
+  if (m.encode_thread.joinable()) m.encode_thread.join();
+  if (m.decode_thread.joinable()) m.decode_thread.join();
+  m.finish();
+}
+
+void Pipeline::wait() {
+  Impl& m = *impl_;
+  std::unique_lock lock(m.done_mutex);
+  m.done_cv.wait(lock, [&] { return m.finished.load(); });
+}
+
+void Pipeline::pause() { impl_->paused = true; }
+void Pipeline::play() { impl_->paused = false; }
+void Pipeline::seek(int64_t src_frame) {
+  Impl& m = *impl_;
+  const int64_t n = int64_t(m.frames.size());
+  m.seek_to = std::clamp<int64_t>(src_frame, 0, n - 1);
+  m.resume = true;
+}
+
+PipelineSnapshot Pipeline::snapshot() const {
+  const Impl& m = *impl_;
+  PipelineSnapshot s;
+  s.scene = scene_.name;
+  s.plan = plan_;
+  s.frame = m.last_frame;
+  s.src_frame = m.last_src;
+  s.frames_in = m.frames_in;
+  s.frames_out = m.frames_out;
+  s.dropped = m.dropped;
+  s.encoded = m.encoded;
+  s.fps = scene_.fps;
+  s.fps_in = m.fps_in;
+  s.fps_out = m.fps_out;
+  s.paused = m.paused;
+  s.finished = m.finished;
+  s.source_frames = m.frames.size();
+  s.nonfinite = m.nonfinite;
+  {
+    std::lock_guard lock(m.exposure_mutex);
+    s.key = m.last_exposure.key;
+    s.target = m.last_exposure.target;
+    s.adapted = m.last_exposure.adapted;
+    s.exposure = m.last_exposure.exposure;
+    s.out_mean = m.last_out_mean;
+  }
+  {
+    std::lock_guard lock(m.failed_mutex);
+    s.failed = m.failed;
+  }
+  for (const auto& [name, st] : m.stats) s.stages[name] = st.summary();
+  return s;
+}
+
+}  // namespace hdrcast

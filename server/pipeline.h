@@ -1,0 +1,82 @@
+// The playback pipeline: three named, pinned threads joined by moodycamel queues over pools
+// of preallocated buffers. "decode" reads and decodes frames (core 0); "map" computes the
+// key, adaptation and tone map, or renders the envmap scene (core 1); "encode" makes the
+// JPEG (core 0, beside the decoder, which leaves it idle most of the time) and publishes it.
+// Only the stages the scene needs run (plan()).
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "frame_hub.h"
+#include "frame_sequence.h"
+#include "kernel_isa.h"
+#include "live_params.h"
+#include "scene.h"
+#include "stage_plan.h"
+#include "stage_stats.h"
+#include "trace_log.h"
+
+namespace hdrcast {
+
+struct PipelineOptions {
+  bool realtime = true;          // pace output at the scene's fps; late frames are dropped
+  int64_t max_frames = -1;       // stop after this many output frames (-1: until stop())
+  bool encode_always = false;    // render and soak: encode every frame, watched or not
+  bool pin_threads = true;
+  KernelIsa isa = KernelIsa::scalar;
+  // Called on the encode thread for every output frame (its JPEG empty when not encoded).
+  std::function<void(const EncodedFrame&, const TraceRow&)> on_frame;
+};
+
+struct PipelineSnapshot {
+  std::string scene;
+  StagePlan plan;
+  int64_t frame = 0, src_frame = 0, frames_in = 0, frames_out = 0, dropped = 0, encoded = 0;
+  double fps = 0, fps_in = 0, fps_out = 0;
+  double key = 0, target = 0, adapted = 0, exposure = 0, out_mean = 0;
+  bool paused = false, finished = false;
+  size_t source_frames = 0;
+  std::map<std::string, int64_t> failed;          // by reason
+  std::map<std::string, StageStats::Summary> stages;  // by stage name
+  int64_t nonfinite = 0;
+};
+
+class Pipeline {
+ public:
+  Pipeline(Scene scene, std::vector<FrameRef> frames, PipelineOptions options, FrameHub& hub,
+           LiveParamsStore& params);
+  ~Pipeline();
+  Pipeline(const Pipeline&) = delete;
+  Pipeline& operator=(const Pipeline&) = delete;
+
+  void start();
+  void stop();  // joins the threads; idempotent
+  // Blocks until max_frames were output, the sequence ended (no loop, not realtime) or stop().
+  void wait();
+  void pause();
+  void play();
+  void seek(int64_t src_frame);  // source frame index, clamped
+
+  const StagePlan& plan() const { return plan_; }
+  const Scene& scene() const { return scene_; }
+  TraceLog& trace() { return trace_; }
+  PipelineSnapshot snapshot() const;
+
+ private:
+  struct Impl;
+  Scene scene_;
+  StagePlan plan_;
+  TraceLog trace_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace hdrcast

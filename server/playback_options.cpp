@@ -1,0 +1,64 @@
+// Scene loading and the shared command-line overrides.
+#include "playback_options.h"
+
+#include <fmt/format.h>
+
+#include <filesystem>
+
+namespace hdrcast {
+
+void add_playback_options(CLI::App* cmd, PlaybackOptions& o, bool scene_required) {
+  auto* s = cmd->add_option("SCENE", o.scene, "Scene file, folder, .hdr file or printf pattern");
+  if (scene_required) s->required();
+  cmd->add_option("--fps", o.fps, "Frames per second")->check(CLI::Range(0.1, 1000.0));
+  cmd->add_flag("--loop,!--no-loop", o.loop, "Loop the sequence");
+  cmd->add_option("--middle-grey", o.middle_grey, "Middle grey (key value)")->check(CLI::Range(1e-4, 100.0));
+  cmd->add_option("--white", o.white, "Luminance mapped to white (0: none)")->check(CLI::Range(0.0, 1e6));
+  cmd->add_option("--adapt", o.adapt, "Adaptation: none, clamp, exp or asym")
+      ->check(CLI::IsMember({"none", "clamp", "exp", "asym"}));
+  cmd->add_option("--speed-up", o.speed_up, "Adaptation speed when brightening")->check(CLI::Range(1e-6, 1e4));
+  cmd->add_option("--speed-down", o.speed_down, "Adaptation speed when darkening")->check(CLI::Range(1e-6, 1e4));
+  cmd->add_option("--quality", o.quality, "JPEG quality")->check(CLI::Range(1, 100));
+  cmd->add_option("--size", o.size, "Output size WxH (envmap scenes)");
+  cmd->add_option("--kernel", o.kernel, "auto, scalar, sse2 or avx2")->check(CLI::IsMember({"auto", "scalar", "sse2", "avx2"}));
+}
+
+std::string default_scene_path() {
+  const std::filesystem::path source = HDRCAST_SOURCE_DIR;
+  for (const auto& p : {source / "sample_sequences/default.json", std::filesystem::path("sample_sequences/default.json")}) {
+    std::error_code ec;
+    if (std::filesystem::exists(p, ec)) return p.string();
+  }
+  return "sample_sequences/default.json";
+}
+
+Result<Playback> resolve_playback(const PlaybackOptions& o) {
+  auto scene = load_scene(o.scene.empty() ? default_scene_path() : o.scene);
+  if (!scene) return scene.error();
+  Scene& s = *scene;
+  if (o.fps) s.fps = *o.fps;
+  if (o.loop) s.loop = *o.loop;
+  if (o.middle_grey) s.tonemap.middle_grey = *o.middle_grey;
+  if (o.white) s.tonemap.white = *o.white;
+  if (o.adapt) s.adaptation.mode = *adapt_mode_from_string(*o.adapt);
+  if (o.speed_up) s.adaptation.speed_up = *o.speed_up;
+  if (o.speed_down) s.adaptation.speed_down = *o.speed_down;
+  if (o.quality) s.quality = *o.quality;
+  if (o.size) {
+    int w = 0, h = 0;
+    char x = 0;
+    if (std::sscanf(o.size->c_str(), "%d%c%d", &w, &x, &h) != 3 || x != 'x' || w < 8 || h < 8 || w > 8192 || h > 8192)
+      return Error{ErrorCode::usage, fmt::format("--size: expected WxH between 8x8 and 8192x8192, got '{}'", *o.size)};
+    if (s.view != ViewKind::envmap)
+      return Error{ErrorCode::usage, "--size: a direct-view scene plays its frames at their own size"};
+    s.envmap.width = w;
+    s.envmap.height = h;
+  }
+  auto isa = o.kernel == "auto" ? default_kernel_isa() : resolve_kernel_isa(o.kernel);
+  if (!isa) return isa.error();
+  auto frames = resolve_frames(s);
+  if (!frames) return frames.error();
+  return Playback{std::move(s), std::move(*frames), *isa};
+}
+
+}  // namespace hdrcast

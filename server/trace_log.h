@@ -1,0 +1,41 @@
+// Trace rows (SPEC section 5): the newest few thousand kept for /api/trace, and optionally
+// every row written to a CSV file as it comes.
+#pragma once
+
+#include <cstdint>
+#include <cstdio>
+#include <deque>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "error.h"
+
+namespace hdrcast {
+
+struct TraceRow {
+  int64_t frame = 0;
+  double t = 0;
+  int64_t src_frame = 0;
+  double key = 0, target = 0, adapted = 0, exposure = 0, out_mean = 0;
+  double decode_ms = 0, key_ms = 0, tonemap_ms = 0, render_ms = 0, encode_ms = 0;
+};
+
+class TraceLog {
+ public:
+  static constexpr const char* kCsvHeader =
+      "frame,t,src_frame,key,target,adapted,exposure,out_mean,decode_ms,key_ms,tonemap_ms,render_ms,encode_ms";
+  explicit TraceLog(size_t keep = 3600) : keep_(keep) {}
+  ~TraceLog();
+  Result<void> open_csv(const std::string& path);
+  void add(const TraceRow& row);
+  std::vector<TraceRow> last(size_t n) const;
+
+ private:
+  mutable std::mutex mutex_;
+  size_t keep_;
+  std::deque<TraceRow> rows_;
+  std::FILE* csv_ = nullptr;
+};
+
+}  // namespace hdrcast

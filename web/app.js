@@ -1,0 +1,99 @@
+// hdrcast page: the stream, live parameters, control, figures and the trace plot.
+"use strict";
+const $ = (id) => document.getElementById(id);
+const kiosk = new URLSearchParams(location.search).get("kiosk") === "1";
+const img = $("stream");
+let streamAlive = false;
+
+function connect() {
+  img.src = "stream.mjpg?t=" + Date.now();
+}
+img.addEventListener("load", () => { streamAlive = true; $("offline").hidden = true; });
+img.addEventListener("error", () => {
+  streamAlive = false;
+  $("offline").hidden = false;
+  setTimeout(connect, 1000);  // the server restarted or went away: try again
+});
+
+async function getJson(url) {
+  const r = await fetch(url, { cache: "no-store" });
+  if (!r.ok) throw new Error(url + ": " + r.status);
+  return r.json();
+}
+async function post(url, body) {
+  const r = await fetch(url, { method: "POST", headers: { "Content-Type": "application/json" }, body: JSON.stringify(body) });
+  const j = await r.json().catch(() => ({}));
+  $("message").textContent = r.ok ? "" : (j.error || ("HTTP " + r.status));
+  return j;
+}
+
+const numeric = ["middle_grey", "white", "exposure_bias", "speed_up", "speed_down", "quality"];
+function showValue(input) { input.nextElementSibling.textContent = input.value; }
+async function loadParams() {
+  const p = await getJson("api/params");
+  for (const k of numeric) { $(k).value = p[k]; showValue($(k)); }
+  $("adapt").value = p.adapt;
+}
+for (const k of numeric) {
+  $(k).addEventListener("input", () => showValue($(k)));
+  $(k).addEventListener("change", () => post("api/params", { [k]: k === "quality" ? parseInt($(k).value) : parseFloat($(k).value) }));
+}
+$("adapt").addEventListener("change", () => post("api/params", { adapt: $("adapt").value }));
+$("play").addEventListener("click", () => post("api/control", { action: "play" }));
+$("pause").addEventListener("click", () => post("api/control", { action: "pause" }));
+$("seek").addEventListener("change", () => post("api/control", { action: "seek", frame: parseInt($("seek").value) }));
+
+function fmt(x, d = 3) { return typeof x === "number" ? (Math.abs(x) >= 1e4 || (x !== 0 && Math.abs(x) < 1e-3) ? x.toExponential(2) : x.toFixed(d)) : x; }
+async function refreshState() {
+  try {
+    const s = await getJson("api/state");
+    if (s.kiosk && !kiosk) document.body.classList.add("kiosk");
+    $("scene").textContent = s.scene;
+    $("pipeline").textContent = s.pipeline;
+    $("seek").max = Math.max(0, s.source_frames - 1);
+    if (document.activeElement !== $("seek")) $("seek").value = s.src_frame;
+    const st = s.stage_ms, ms = (n) => st[n] && st[n].count ? fmt(st[n].p50, 2) + " / " + fmt(st[n].p99, 2) : "–";
+    const rows = [
+      ["frame", s.frame + " (source " + s.src_frame + ")"], ["fps out / in", fmt(s.fps_out, 1) + " / " + fmt(s.fps_in, 1)],
+      ["key", fmt(s.key)], ["adapted", fmt(s.adapted)], ["exposure", fmt(s.exposure)], ["out mean", fmt(s.out_mean, 1)],
+      ["decode ms p50/p99", ms("decode")], ["key ms", ms("key")], ["tone map ms", ms("tonemap")],
+      ["render ms", ms("render")], ["encode ms", ms("encode")], ["clients", s.clients],
+      ["dropped", s.dropped], ["failed", s.failed.total], ["paused", s.paused]];
+    $("figures").replaceChildren(...rows.flatMap(([k, v]) => { const a = document.createElement("span"), b = document.createElement("span"); a.textContent = k; b.textContent = v; return [a, b]; }));
+  } catch (e) { /* the server is restarting */ }
+}
+
+async function refreshPlot() {
+  let rows;
+  try { rows = await getJson("api/trace?last=" + 1800); } catch (e) { return; }
+  const c = $("plot"), g = c.getContext("2d");
+  g.clearRect(0, 0, c.width, c.height);
+  if (rows.length < 2) return;
+  const t1 = rows[rows.length - 1].t, t0 = Math.max(rows[0].t, t1 - 60);
+  rows = rows.filter((r) => r.t >= t0);
+  const logs = rows.flatMap((r) => [r.key, r.adapted]).filter((v) => v > 0).map(Math.log2);
+  const lo = Math.min(...logs) - 0.5, hi = Math.max(...logs) + 0.5;
+  const x = (t) => (t - t0) / Math.max(1e-6, t1 - t0) * c.width;
+  const line = (color, f) => {
+    g.strokeStyle = color; g.beginPath();
+    rows.forEach((r, i) => { const y = f(r); i ? g.lineTo(x(r.t), y) : g.moveTo(x(r.t), y); });
+    g.stroke();
+  };
+  const ly = (v) => c.height - (Math.log2(Math.max(v, 1e-30)) - lo) / Math.max(1e-6, hi - lo) * c.height;
+  line("#aaa", (r) => c.height - r.out_mean / 255 * c.height);
+  line("#fc6", (r) => ly(r.key));
+  line("#6cf", (r) => ly(r.adapted));
+}
+
+if (kiosk) document.body.classList.add("kiosk");
+connect();
+if (!kiosk) {
+  loadParams().catch(() => {});
+  setInterval(refreshState, 500);
+  setInterval(refreshPlot, 1000);
+  refreshState();
+}
+// A kiosk also checks that frames keep coming, and reconnects when they stop.
+setInterval(async () => {
+  try { await getJson("api/state"); if (!streamAlive) connect(); } catch (e) { streamAlive = false; $("offline").hidden = false; }
+}, 3000);
