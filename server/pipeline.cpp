@@ -44,8 +44,8 @@ void name_and_pin(std::thread& t, const char* name, int cpu, bool pin) {
 // Why a frame failed, as /api/state counts it.
 std::string failure_reason(const Error& e, const std::string& path) {
   std::error_code ec;
-  if (e.code == ErrorCode::io && !std::filesystem::exists(path, ec)) return "missing";
-  if (e.code == ErrorCode::io && std::filesystem::file_size(path, ec) == 0) return "empty";
+  if (!std::filesystem::exists(path, ec)) return "missing";
+  if (std::filesystem::file_size(path, ec) == 0 && !ec) return "empty";
   return std::string(to_string(e.code));
 }
 

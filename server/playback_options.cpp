@@ -11,7 +11,8 @@ void add_playback_options(CLI::App* cmd, PlaybackOptions& o, bool scene_required
   auto* s = cmd->add_option("SCENE", o.scene, "Scene file, folder, .hdr file or printf pattern");
   if (scene_required) s->required();
   cmd->add_option("--fps", o.fps, "Frames per second")->check(CLI::Range(0.1, 1000.0));
-  cmd->add_flag("--loop,!--no-loop", o.loop, "Loop the sequence");
+  cmd->add_flag("--loop", o.loop, "Loop the sequence");
+  cmd->add_flag("--no-loop", o.no_loop, "Play the sequence once");
   cmd->add_option("--middle-grey", o.middle_grey, "Middle grey (key value)")->check(CLI::Range(1e-4, 100.0));
   cmd->add_option("--white", o.white, "Luminance mapped to white (0: none)")->check(CLI::Range(0.0, 1e6));
   cmd->add_option("--adapt", o.adapt, "Adaptation: none, clamp, exp or asym")
@@ -37,7 +38,9 @@ Result<Playback> resolve_playback(const PlaybackOptions& o) {
   if (!scene) return scene.error();
   Scene& s = *scene;
   if (o.fps) s.fps = *o.fps;
-  if (o.loop) s.loop = *o.loop;
+  if (o.loop && o.no_loop) return Error{ErrorCode::usage, "--loop and --no-loop: choose one"};
+  if (o.loop) s.loop = true;
+  if (o.no_loop) s.loop = false;
   if (o.middle_grey) s.tonemap.middle_grey = *o.middle_grey;
   if (o.white) s.tonemap.white = *o.white;
   if (o.adapt) s.adaptation.mode = *adapt_mode_from_string(*o.adapt);

@@ -18,7 +18,7 @@ namespace hdrcast {
 struct PlaybackOptions {
   std::string scene;  // empty: the default sample scene
   std::optional<double> fps, middle_grey, white, speed_up, speed_down;
-  std::optional<bool> loop;
+  bool loop = false, no_loop = false;  // --loop, --no-loop: override the scene's
   std::optional<std::string> adapt, size;
   std::optional<int> quality;
   std::string kernel = "auto";

@@ -34,10 +34,12 @@ target_link_libraries(hdrcast_tests PRIVATE hdrcast_test_support PkgConfig::TURB
 # Suites that need OpenImageIO or the executable.
 add_executable(hdrcast_io_tests
   cli_test.cpp
+  playback_test.cpp
   rgbe_openimageio_test.cpp
+  serve_test.cpp
 )
 target_link_libraries(hdrcast_io_tests PRIVATE hdrcast_test_support hdrcast_image_io
-  nlohmann_json::nlohmann_json GTest::gtest_main hdrcast_warnings)
+  nlohmann_json::nlohmann_json GTest::gtest_main hdrcast_warnings PkgConfig::HTTPLIB PkgConfig::TURBOJPEG Threads::Threads)
 add_dependencies(hdrcast_io_tests hdrcast)
 gtest_discover_tests(hdrcast_io_tests DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(hdrcast_io_tests TEST_FILTER "RgbeOpenImageIO*" TEST_SUFFIX ".scalar"
