@@ -12,9 +12,7 @@
 namespace hdrcast {
 namespace {
 
-// m^(5/12) on [1, 2) in x = m - 1 (tools/fit_srgb_polynomial.py: 1.8e-6 and 1.1e-4 relative).
-constexpr float kPow5[6] = {1.00000179f, 0.41653809f, -0.119946599f, 0.0566142723f,
-                            -0.0235101506f, 0.00514348829f};
+// m^(5/12) on [1, 2) in x = m - 1 for the fast method (tools/fit_srgb_polynomial.py: 1.1e-4 relative).
 constexpr float kPow3[4] = {1.00010681f, 0.413177788f, -0.102112412f, 0.0237328149f};
 // 2^(5e/12) for e = -9 .. 0, the exponents of c in [0.0031308, 1] (printed by python3).
 // Padded to 16 so the AVX2 lookup may load two full vectors.
@@ -22,7 +20,6 @@ alignas(32) const float kPowExponent[16] = {
     0.07432544469f, 0.09921256575f, 0.1324328868f, 0.1767766953f, 0.2359685782f,
     0.3149802625f, 0.4204482076f, 0.5612310242f, 0.7491535384f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f};
 constexpr float kSrgbLinearLimit = 0.0031308f;
-constexpr float kTieMargin = 8e-4f;  // levels: above the degree-5 series' 5e-4 plus rounding
 
 // The flags a row is mapped with, as compile-time constants: each combination gets its own
 // loop without branches, and small enough to keep its constants in registers.
@@ -82,15 +79,25 @@ struct ToneBody {
     b = V::min(V::max(V::mul(b, s), zero), one);
   }
 
-  // 8-bit code of linear c in [0, 1]. In the exact method, `ties` gets a bit per lane whose
-  // code lies within kTieMargin of a rounding tie; the caller recomputes those after the vector
-  // loop (a call inside it would cost every iteration its registers).
-  static I encode(F c, const ToneKernelParams& p, int& ties) {
-    ties = 0;
+  // 8-bit code of linear c in [0, 1]: the SDK's rounding in mirror mode, the exact table
+  // (correctly rounded, srgb8_lut) or the degree-3 series (fast).
+  static I encode(F c, const ToneKernelParams& p, const uint32_t* lut, float first_code1) {
     const F half = V::set(0.5f), scale = V::set(255.0f);
     if constexpr (M::mirror) {
       (void)p;
       return V::trunc(V::add(V::mul(c, scale), half));
+    } else {
+    if constexpr (M::exact) {
+      // The exact table (srgb8_lut): one lookup and one compare per value, no series.
+      (void)half;
+      (void)scale;
+      const F lut_min = V::from_bits(V::seti(int32_t(kSrgbLutFirstBits)));
+      const I bits = V::bits(V::max(c, lut_min));
+      const I entry = V::gather_i(reinterpret_cast<const int32_t*>(lut), V::srl(V::subi(bits, V::seti(int32_t(kSrgbLutFirstBits))), 15));
+      const I below = V::mask_bits(V::lti(V::andi(bits, V::seti(0x7fff)), V::andi(entry, V::seti(0xffff))));
+      const I code = V::addi(V::addi(V::srl(entry, 16), V::seti(1)), below);  // below is -1 or 0
+      const I tiny = V::andi(V::mask_bits(V::ge(c, V::set(first_code1))), V::seti(1));
+      return V::select_i(V::lt(c, lut_min), tiny, code);
     } else {
     const F cp = V::max(c, V::set(kSrgbLinearLimit));
     const I bits = V::bits(cp);
@@ -100,28 +107,14 @@ struct ToneBody {
     // Estrin's scheme: pairs (c0 + c1 x), (c2 + c3 x), ... combined by powers of x^2, so the
     // dependency chain is three or four operations deep instead of Horner's six or ten.
     const F x2 = V::mul(x, x);
-    F poly;
-    if constexpr (M::exact) {
-      const F p01 = V::add(V::set(kPow5[0]), V::mul(V::set(kPow5[1]), x));
-      const F p23 = V::add(V::set(kPow5[2]), V::mul(V::set(kPow5[3]), x));
-      const F p45 = V::add(V::set(kPow5[4]), V::mul(V::set(kPow5[5]), x));
-      poly = V::add(p01, V::mul(x2, V::add(p23, V::mul(x2, p45))));
-    } else {
-      const F p01 = V::add(V::set(kPow3[0]), V::mul(V::set(kPow3[1]), x));
-      const F p23 = V::add(V::set(kPow3[2]), V::mul(V::set(kPow3[3]), x));
-      poly = V::add(p01, V::mul(x2, p23));
-    }
+    const F p01 = V::add(V::set(kPow3[0]), V::mul(V::set(kPow3[1]), x));
+    const F p23 = V::add(V::set(kPow3[2]), V::mul(V::set(kPow3[3]), x));
+    const F poly = V::add(p01, V::mul(x2, p23));
     const F power = V::sub(V::mul(V::set(1.055f), V::mul(poly, V::lookup(kPowExponent, e))), V::set(0.055f));
     const F v = V::select(V::le(c, V::set(kSrgbLinearLimit)), V::mul(V::set(12.92f), c), power);
     const F unclamped = V::add(V::mul(v, scale), half);
-    const I q = V::trunc(V::min(unclamped, V::set(255.0f)));
-    if constexpr (M::exact) {
-      // Saturated values (code 255 and up) are never ties.
-      const F frac = V::sub(unclamped, V::to_float(q));
-      ties = V::movemask(V::and_m(V::lt(unclamped, V::set(255.0f)),
-                                  V::or_m(V::lt(frac, V::set(kTieMargin)), V::gt(frac, V::set(1.0f - kTieMargin)))));
+    return V::trunc(V::min(unclamped, V::set(255.0f)));
     }
-    return q;
     }
   }
 
@@ -173,51 +166,34 @@ struct ToneBody {
   }
 };
 
-constexpr int kToneChunk = 256;  // pixels per chunk: codes first, then the rare ties
+constexpr int kToneChunk = 256;  // pixels a chunk (row_to_ycc's packed buffer)
 
 // Codes for pixels [0, n) of a row into packed RGBX words, `load(i, r, g, b)` giving the
-// linear input of the group at pixel i; ties patched after each chunk with the scalar lanes
-// (the same curve, so the same c) and the exact threshold table.
+// linear input of the group at pixel i; the remainder on the scalar lanes.
 template <class V, class M, class Load, class LoadOne>
 void codes_body(uint32_t* out, int n, const ToneKernelParams& p, Load load, LoadOne load_one) {
   using B = ToneBody<V, M>;
-  static_assert(3 * V::width <= 32, "tie bits of a group fit in a word");
-  uint32_t ties[kToneChunk / V::width];
-  for (int start = 0; start < n; start += kToneChunk) {
-    const int end = std::min(n, start + kToneChunk);
-    int groups = 0;
-    int i = start;
-    for (; i + V::width <= end; i += V::width, ++groups) {
-      typename V::F r, g, b;
-      load(i, r, g, b);
-      B::curve(r, g, b, p);
-      if (p.add) B::add_row(p.add + 3 * size_t(i), r, g, b);
-      int tr, tg, tb;
-      const auto qr = B::encode(r, p, tr), qg = B::encode(g, p, tg), qb = B::encode(b, p, tb);
-      V::store_u32(reinterpret_cast<uint8_t*>(out + i), B::pack_rgbx(qr, qg, qb));
-      ties[groups] = uint32_t(tr) | uint32_t(tg) << V::width | uint32_t(tb) << (2 * V::width);
+  const uint32_t* lut = srgb8_lut();
+  const float first_code1 = srgb8_first_code1();
+  int i = 0;
+  for (; i + V::width <= n; i += V::width) {
+    typename V::F r, g, b;
+    load(i, r, g, b);
+    B::curve(r, g, b, p);
+    if (p.add) B::add_row(p.add + 3 * size_t(i), r, g, b);
+    const auto qr = B::encode(r, p, lut, first_code1), qg = B::encode(g, p, lut, first_code1),
+               qb = B::encode(b, p, lut, first_code1);
+    V::store_u32(reinterpret_cast<uint8_t*>(out + i), B::pack_rgbx(qr, qg, qb));
+  }
+  if constexpr (V::width > 1) {
+    if (i < n) {
+      auto shifted = [&, i](int j, float& r, float& g, float& b) { load_one(i + j, r, g, b); };
+      ToneKernelParams rest = p;
+      if (rest.add) rest.add += 3 * size_t(i);
+      codes_body<ScalarLanes, M>(out + i, n - i, rest, shifted, shifted);
     }
-    for (int k = 0; k < groups; ++k) {
-      if (ties[k] == 0) continue;
-      for (int lane = 0; lane < V::width; ++lane) {
-        const int px = start + k * V::width + lane;
-        float c[3];
-        load_one(px, c[0], c[1], c[2]);
-        ToneBody<ScalarLanes, M>::curve(c[0], c[1], c[2], p);
-        if (p.add) ToneBody<ScalarLanes, M>::add_row(p.add + 3 * size_t(px), c[0], c[1], c[2]);
-        uint8_t* bytes = reinterpret_cast<uint8_t*>(out + px);
-        for (int ch = 0; ch < 3; ++ch)
-          if (ties[k] >> (ch * V::width + lane) & 1) bytes[ch] = uint8_t(srgb8_exact(c[ch]));
-      }
-    }
-    if constexpr (V::width > 1) {  // the remainder on the scalar lanes
-      if (i < end) {
-        auto shifted = [&, i](int j, float& r, float& g, float& b) { load_one(i + j, r, g, b); };
-        ToneKernelParams rest = p;
-        if (rest.add) rest.add += 3 * size_t(i);
-        codes_body<ScalarLanes, M>(out + i, end - i, rest, shifted, shifted);
-      }
-    }
+  } else {
+    (void)load_one;
   }
 }
 
@@ -254,7 +230,7 @@ void rgbe_to_rgbx_body(const uint8_t* rgbe, uint8_t* out, int count, const ToneK
 }
 
 // One row: Y codes into y, per-pixel Cb and Cr into cb, cr; the sRGB codes go through a
-// chunk of packed words first so ties are settled before the colour conversion.
+// chunk of packed words first, then the colour conversion.
 template <class V>
 void row_to_ycc(const float* rgb, uint8_t* y, int32_t* cb, int32_t* cr, int count,
                 const ToneKernelParams& params) {

@@ -2,6 +2,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <vector>
 
 #include "lanes_scalar.h"
 #include "tonemap_kernel.h"
@@ -32,13 +35,48 @@ std::array<float, 255> build_thresholds() {
   return t;
 }
 
+const std::array<float, 255>& thresholds() {
+  static const std::array<float, 255> t = build_thresholds();
+  return t;
+}
+
+float bits_to_float(uint32_t b) {
+  float f;
+  std::memcpy(&f, &b, 4);
+  return f;
+}
+
+std::vector<uint32_t> build_lut() {
+  std::vector<uint32_t> lut(size_t(kSrgbLutBins) + 7, 0);  // padded: whole-vector loads stay inside
+  for (int k = 0; k < kSrgbLutBins; ++k) {
+    const uint32_t first = kSrgbLutFirstBits + (uint32_t(k) << 15), last = first + 0x7fff;
+    const int base = srgb8_exact(bits_to_float(first));
+    const int top = srgb8_exact(bits_to_float(std::min(last, 0x3f800000u)));
+    uint32_t low = 0x8000;
+    if (top != base) {  // the first float of the next code lies in this bin
+      uint32_t t;
+      std::memcpy(&t, &thresholds()[size_t(base)], 4);
+      if (top != base + 1 || (t >> 15) != (first >> 15)) std::abort();  // the table's premise
+      low = t & 0x7fff;
+    }
+    lut[size_t(k)] = uint32_t(base) << 16 | low;
+  }
+  return lut;
+}
+
 }  // namespace
 
 int srgb8_exact(float c) {
-  static const std::array<float, 255> thresholds = build_thresholds();
   if (!(c > 0)) return 0;  // also NaN
-  return int(std::upper_bound(thresholds.begin(), thresholds.end(), c) - thresholds.begin());
+  return int(std::upper_bound(thresholds().begin(), thresholds().end(), c) - thresholds().begin());
 }
+
+const uint32_t* srgb8_lut() {
+  static const std::vector<uint32_t> lut = build_lut();
+  return lut.data();
+}
+
+float srgb8_first_code1() { return thresholds()[0]; }
 
 namespace {
 using Scalar = ToneKernelSet<ScalarLanes>;

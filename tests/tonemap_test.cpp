@@ -5,6 +5,7 @@
 
 #include <cfloat>
 #include <cmath>
+#include <cstring>
 #include <random>
 
 #include "rgbe_decoder.h"
@@ -266,6 +267,41 @@ TEST(SrgbExact, EqualsTheDoubleCurveAtEveryThresholdAndOnASweep) {
   EXPECT_EQ(srgb8_exact(-1.0f), 0);
   EXPECT_EQ(srgb8_exact(NAN), 0);
   EXPECT_EQ(srgb8_exact(2.0f), 255);
+}
+
+// The exact kernels' table, read as tonemap_kernels.h documents it, against srgb8_exact: on
+// every 61st float of [0, 1] and on the 7 floats either side of every code threshold.
+TEST(SrgbExact, TableGivesTheExactCodeForEveryFloatTried) {
+  const uint32_t* lut = srgb8_lut();
+  auto by_table = [&](float c) {
+    uint32_t bits;
+    std::memcpy(&bits, &c, 4);
+    if (bits < kSrgbLutFirstBits) return c >= srgb8_first_code1() ? 1 : 0;
+    const uint32_t e = lut[(bits - kSrgbLutFirstBits) >> 15];
+    return int(e >> 16) + ((bits & 0x7fff) >= (e & 0xffff) ? 1 : 0);
+  };
+  size_t tried = 0;
+  for (uint32_t bits = 0; bits <= 0x3f800000u; bits += 61, ++tried) {
+    float c;
+    std::memcpy(&c, &bits, 4);
+    ASSERT_EQ(by_table(c), srgb8_exact(c)) << c;
+  }
+  for (int k = 1; k <= 255; ++k) {
+    // The first float with code k, found by bisection on srgb8_exact.
+    uint32_t lo = 0, hi = 0x3f800000u;
+    while (lo < hi) {
+      const uint32_t mid = lo + (hi - lo) / 2;
+      float c;
+      std::memcpy(&c, &mid, 4);
+      if (srgb8_exact(c) >= k) hi = mid; else lo = mid + 1;
+    }
+    for (uint32_t b = lo - 7; b <= std::min(lo + 7, 0x3f800000u); ++b, ++tried) {
+      float c;
+      std::memcpy(&c, &b, 4);
+      ASSERT_EQ(by_table(c), srgb8_exact(c)) << "near the threshold of code " << k;
+    }
+  }
+  EXPECT_GT(tried, 17'000'000u);
 }
 
 }  // namespace
