@@ -16,6 +16,7 @@
 #include "envmap_renderer.h"
 #include "exposure_controller.h"
 #include "jpeg_encoder.h"
+#include "rate_meter.h"
 #include "rgbe_decoder.h"
 #include "tone_mapper.h"
 
@@ -102,7 +103,7 @@ struct Pipeline::Impl {
   // Counters.
   std::atomic<int64_t> frames_in{0}, frames_out{0}, dropped{0}, encoded{0}, nonfinite{0};
   std::atomic<int64_t> last_src{0}, last_frame{0};
-  std::atomic<double> fps_in{0}, fps_out{0};
+  RateMeter rate_in, rate_out;
   mutable std::mutex failed_mutex;
   std::map<std::string, int64_t> failed;
   std::set<std::pair<int64_t, std::string>> logged;
@@ -162,7 +163,6 @@ struct Pipeline::Impl {
     const FloatDecodeOptions float_options{};
     int64_t pos = 0, src = 0;
     uint64_t gen = 0;
-    Clock::time_point last = Clock::now();
     while (!stopping) {
       if (int64_t s = seek_to.exchange(-1); s >= 0) {
         src = s;
@@ -213,9 +213,7 @@ struct Pipeline::Impl {
       slot->src = src++;
       slot->generation = gen;
       ++frames_in;
-      const double dt = std::chrono::duration<double>(Clock::now() - last).count();
-      last = Clock::now();
-      if (dt > 0) fps_in = fps_in * 0.9 + 0.1 / dt;
+      rate_in.tick();
       full_decoded.enqueue(slot);
       if (single) {  // decoded once; the map stage keeps it
         while (!stopping) std::this_thread::sleep_for(kPoll);
@@ -377,7 +375,6 @@ struct Pipeline::Impl {
   void encode_loop() {
     JpegEncoder encoder;
     int64_t sequence = 0;
-    Clock::time_point last = Clock::now();
     while (true) {
       MappedSlot* m = nullptr;
       if (!full_mapped.wait_dequeue_timed(m, kPoll)) continue;
@@ -409,9 +406,7 @@ struct Pipeline::Impl {
       if (frame) hub.publish(frame);
       if (options.on_frame) options.on_frame(frame ? *frame : EncodedFrame{}, m->row);
       ++frames_out;
-      const double dt = std::chrono::duration<double>(Clock::now() - last).count();
-      last = Clock::now();
-      if (dt > 0) fps_out = fps_out * 0.9 + 0.1 / dt;
+      rate_out.tick();
       free_mapped.enqueue(m);
     }
     finish();
@@ -479,8 +474,8 @@ PipelineSnapshot Pipeline::snapshot() const {
   s.dropped = m.dropped;
   s.encoded = m.encoded;
   s.fps = scene_.fps;
-  s.fps_in = m.fps_in;
-  s.fps_out = m.fps_out;
+  s.fps_in = m.rate_in.per_second();
+  s.fps_out = m.rate_out.per_second();
   s.paused = m.paused;
   s.finished = m.finished;
   s.source_frames = m.frames.size();

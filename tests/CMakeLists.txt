@@ -56,3 +56,14 @@ foreach(isa scalar sse2 avx2)
     PROPERTIES ENVIRONMENT "HDRCAST_KERNEL=${isa}" LABELS "kernel-${isa}"
     DISCOVERY_TIMEOUT 60)
 endforeach()
+
+# The page in headless Chromium (tests/browser, playwright-core): scripts/test installs Debian's
+# chromium and the npm package, then turns this on.
+option(HDRCAST_BROWSER_TESTS "Run the headless Chromium test of the page" OFF)
+if(HDRCAST_BROWSER_TESTS)
+  find_program(HDRCAST_NODE node REQUIRED)
+  add_test(NAME Browser.StreamArrivesAndAControlChangesIt
+    COMMAND ${HDRCAST_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/stream_test.mjs $<TARGET_FILE:hdrcast>
+            ${PROJECT_SOURCE_DIR}/sample_sequences/sky-day.json ${CMAKE_BINARY_DIR}/browser-screenshot.png)
+  set_tests_properties(Browser.StreamArrivesAndAControlChangesIt PROPERTIES TIMEOUT 120 LABELS browser)
+endif()

@@ -276,9 +276,9 @@ void check_golden(ShaderMode mode, const std::string& name) {
     f << header;
     f.write(reinterpret_cast<const char*>(rgb.data()), long(rgb.size()));
   }
-  std::ifstream f(path, std::ios::binary);
-  ASSERT_TRUE(f) << path;
-  const std::vector<uint8_t> file{std::istreambuf_iterator<char>(f), {}};
+  const std::string text = test::read_file_text(path);
+  ASSERT_FALSE(text.empty()) << path;
+  const std::vector<uint8_t> file(text.begin(), text.end());
   ASSERT_EQ(file.size(), header.size() + rgb.size());
   int worst = 0;
   size_t differ = 0;

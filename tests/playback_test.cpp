@@ -50,8 +50,7 @@ std::vector<std::vector<std::string>> read_csv(const std::string& path) {
 }
 
 double jpeg_mean_luma(const std::string& path, int& w, int& h) {
-  std::ifstream f(path, std::ios::binary);
-  const std::string bytes{std::istreambuf_iterator<char>(f), {}};
+  const std::string bytes = test::read_file_text(path);
   tjhandle tj = tjInitDecompress();
   int sub = 0, cs = 0;
   tjDecompressHeader3(tj, reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), &w, &h, &sub, &cs);

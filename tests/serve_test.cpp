@@ -13,6 +13,8 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <fstream>
+#include <iterator>
 #include <chrono>
 #include <thread>
 
@@ -38,15 +40,15 @@ const std::string& tiny_scene() {
 
 class Server {
  public:
-  explicit Server(std::vector<std::string> extra = {}) {
+  explicit Server(std::vector<std::string> extra = {}) : log_(test::temp_path("serve.log")) {
     int out[2];
     EXPECT_EQ(pipe(out), 0);
     pid_ = fork();
     if (pid_ == 0) {
       dup2(out[1], 1);
       close(out[0]);
-      const int devnull = open("/dev/null", O_WRONLY);
-      dup2(devnull, 2);
+      const int log = open(log_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      dup2(log, 2);
       std::vector<std::string> args = {HDRCAST_EXE, "serve", tiny_scene(), "--port", "0"};
       args.insert(args.end(), extra.begin(), extra.end());
       std::vector<char*> argv;
@@ -70,9 +72,17 @@ class Server {
   }
   ~Server() {
     if (pid_ > 0 && !exited_) {
+      kill(pid_, SIGTERM);  // a clean stop, so a sanitizer's exit report gets written
+      int status = 0;
+      for (int i = 0; i < 300 && waitpid(pid_, &status, WNOHANG) != pid_; ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
       kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
+      waitpid(pid_, nullptr, WNOHANG);
     }
+    // Whatever the server wrote to stderr must hold no sanitizer report.
+    const std::string text = test::read_file_text(log_);
+    for (const char* bad : {"Sanitizer", "runtime error:"})
+      if (text.find(bad) != std::string::npos) ADD_FAILURE() << "the server reported:\n" << text.substr(0, 4000);
   }
   int port() const { return port_; }
   httplib::Client client() const {
@@ -97,6 +107,7 @@ class Server {
   }
 
  private:
+  std::string log_;
   pid_t pid_ = -1;
   int port_ = 0;
   bool exited_ = false;

@@ -1,6 +1,7 @@
 // Implementation of the shared test helpers.
 #include "test_support.h"
 
+#include <fstream>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -65,6 +66,15 @@ std::string temp_path(const std::string& name) {
   const auto dir = std::filesystem::temp_directory_path() / ("hdrcast-test-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   return (dir / name).string();
+}
+
+std::string read_file_text(const std::string& path) {
+  std::ifstream f(path, std::ios::binary | std::ios::ate);
+  if (!f) return {};
+  std::string text(size_t(f.tellg()), '\0');
+  f.seekg(0);
+  f.read(text.data(), std::streamsize(text.size()));
+  return text;
 }
 
 }  // namespace hdrcast::test

@@ -35,6 +35,7 @@ std::vector<uint8_t> make_file(const std::vector<std::string>& header_lines,
                                const std::string& resolution, const std::vector<uint8_t>& data);
 
 std::string data_dir();  // tests/data in the source tree
+std::string read_file_text(const std::string& path);  // the whole file, empty if unreadable
 std::string temp_path(const std::string& name);  // a fresh path in a per-process folder
 
 }  // namespace hdrcast::test

@@ -11,6 +11,19 @@ HDRCAST_BUILD_PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev libstb-dev
 )
 
+# What the browser test needs besides Node.js and npm (on the machine): Debian's Chromium.
+HDRCAST_BROWSER_PACKAGES=(chromium)
+
+# Installs playwright-core for the browser test from tests/browser/package-lock.json.
+ensure_browser_test_deps() {
+  ensure_packages "${HDRCAST_BROWSER_PACKAGES[@]}"
+  local dir="$HDRCAST_ROOT/tests/browser"
+  if [ ! -d "$dir/node_modules/playwright-core" ]; then
+    log "npm ci in tests/browser"
+    (cd "$dir" && npm ci --no-audit --no-fund --silent)
+  fi
+}
+
 log() { printf '[hdrcast] %s\n' "$*" >&2; }
 
 # Installs those of the given packages that are not installed; apt-get update only then.

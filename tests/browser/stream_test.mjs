@@ -1,0 +1,73 @@
+// Browser test: the page in headless Debian Chromium (driven by playwright-core) against a real
+// `hdrcast serve`. Frames must arrive in the <img>, a control must change what the stream
+// shows, the figures must fill in, kiosk mode must hide the panel; a screenshot is saved.
+// Usage: node stream_test.mjs HDRCAST_EXE SCENE SCREENSHOT.png
+import { spawn } from "node:child_process";
+import { chromium } from "playwright-core";
+
+const [, , exe, scene, screenshot] = process.argv;
+const fail = (msg) => { console.error("FAIL: " + msg); process.exitCode = 1; };
+
+const server = spawn(exe, ["serve", scene, "--port", "0"], { stdio: ["ignore", "pipe", "inherit"] });
+const url = await new Promise((resolve, reject) => {
+  let out = "";
+  const timer = setTimeout(() => reject(new Error("no 'listening on' line")), 20000);
+  server.stdout.on("data", (d) => {
+    out += d;
+    const m = out.match(/listening on (http:\/\/\S+)/);
+    if (m) { clearTimeout(timer); resolve(m[1]); }
+  });
+  server.on("exit", (code) => reject(new Error("serve exited with " + code)));
+});
+
+const browser = await chromium.launch({
+  executablePath: process.env.CHROMIUM || "/usr/bin/chromium",
+  args: ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
+         "--disable-component-update", "--disable-sync"],
+});
+try {
+  const page = await browser.newPage({ viewport: { width: 1280, height: 720 } });
+  await page.goto(url);
+  await page.waitForFunction(() => document.getElementById("stream").naturalWidth > 0, null, { timeout: 15000 });
+  // The stream's current picture, averaged, as the browser has decoded it.
+  const brightness = () => page.evaluate(() => {
+    const img = document.getElementById("stream");
+    const c = document.createElement("canvas");
+    c.width = 64; c.height = 32;
+    const g = c.getContext("2d");
+    g.drawImage(img, 0, 0, 64, 32);
+    const d = g.getImageData(0, 0, 64, 32).data;
+    let s = 0;
+    for (let i = 0; i < d.length; i += 4) s += d[i] + d[i + 1] + d[i + 2];
+    return s / (d.length / 4 * 3);
+  });
+  // Frames keep arriving: the server counts this page as a client and encodes for it.
+  const s0 = await (await fetch(url + "api/state")).json();
+  await page.waitForTimeout(1000);
+  const s1 = await (await fetch(url + "api/state")).json();
+  if (s1.clients < 1) fail("the page is not counted as a client");
+  if (!(s1.encoded > s0.encoded + 10)) fail(`frames are not arriving (${s0.encoded} then ${s1.encoded} encoded)`);
+  // A control changes the stream: exposure bias down by 4 stops through the page's slider.
+  await page.waitForFunction(() => document.getElementById("exposure_bias").value !== "", null, { timeout: 5000 });
+  const before = await brightness();
+  await page.$eval("#exposure_bias", (el) => { el.value = "-4"; el.dispatchEvent(new Event("input")); el.dispatchEvent(new Event("change")); });
+  await page.waitForTimeout(1500);
+  const after = await brightness();
+  const params = await (await fetch(url + "api/params")).json();
+  if (params.exposure_bias !== -4) fail("the slider did not reach /api/params: " + JSON.stringify(params));
+  if (!(after < before - 20)) fail(`the stream did not darken: mean ${before.toFixed(1)} then ${after.toFixed(1)}`);
+  await page.waitForFunction(() => document.getElementById("figures").children.length >= 20, null, { timeout: 5000 });
+  await page.waitForTimeout(1200);  // one plot refresh
+  await page.screenshot({ path: screenshot });
+  // Kiosk: the stream alone.
+  const kiosk = await browser.newPage({ viewport: { width: 800, height: 450 } });
+  await kiosk.goto(url + "?kiosk=1");
+  await kiosk.waitForFunction(() => document.getElementById("stream").naturalWidth > 0, null, { timeout: 15000 });
+  if (await kiosk.isVisible("#panel")) fail("kiosk mode shows the panel");
+  console.log(`ok: frames arrive (${s1.encoded - s0.encoded} a second), brightness ${before.toFixed(1)} -> ${after.toFixed(1)}, screenshot ${screenshot}`);
+} catch (e) {
+  fail(e.message);
+} finally {
+  await browser.close();
+  server.kill("SIGTERM");
+}
