@@ -14,6 +14,7 @@ add_library(hdrcast_server STATIC
   bench_frames.cpp
   bench_key.cpp
   bench_peers.cpp
+  bench_pipeline.cpp
   bench_report.cpp
   bench_shade.cpp
   bench_tonemap.cpp

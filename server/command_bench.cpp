@@ -6,6 +6,7 @@
 
 #include "bench_decode.h"
 #include "bench_key.h"
+#include "bench_pipeline.h"
 #include "bench_shade.h"
 #include "bench_tonemap.h"
 #include "commands.h"
@@ -15,7 +16,7 @@
 namespace hdrcast {
 namespace {
 
-const std::vector<std::string> kStages = {"decode", "key", "tonemap", "shade"};
+const std::vector<std::string> kStages = {"decode", "key", "tonemap", "shade", "pipeline"};
 
 bool is_stage(const std::string& s) { return std::find(kStages.begin(), kStages.end(), s) != kStages.end(); }
 
@@ -30,7 +31,7 @@ Command add_bench_command(CLI::App& app) {
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand(
-      "bench", "Error against run time for each stage and method (decode [FILE...], key, tonemap, shade)");
+      "bench", "Error against run time for each stage and method (decode [FILE...], key, tonemap, shade, pipeline)");
   cmd->add_option("ARGS", o->args, "Stages to run (default: all); after 'decode', RGBE files to measure");
   cmd->add_flag("--json", o->json, "Print one JSON array of rows instead of the Markdown table");
   cmd->add_option("--markdown", o->markdown, "Also write the table as Markdown to this file");
@@ -46,13 +47,18 @@ Command add_bench_command(CLI::App& app) {
       } else if (!stages.empty() && stages.back() == "decode") {
         files.push_back(a);
       } else {
-        fmt::print(stderr, "hdrcast bench: '{}' is not a stage (stages: decode, key, tonemap, shade)\n", a);
+        fmt::print(stderr, "hdrcast bench: '{}' is not a stage (stages: decode, key, tonemap, shade, pipeline)\n", a);
         return kExitUsage;
       }
     }
     if (stages.empty()) stages.assign(kStages.begin(), kStages.end());
     std::vector<BenchRow> rows;
     for (const std::string& stage : stages) {
+      if (stage == "pipeline") {
+        auto r = bench_pipeline(o->seconds);
+        rows.insert(rows.end(), r.begin(), r.end());
+        continue;
+      }
       if (stage == "key" || stage == "tonemap" || stage == "shade") {
         auto r = stage == "key" ? bench_key(o->seconds)
                  : stage == "tonemap" ? bench_tonemap(o->seconds) : bench_shade(o->seconds);

@@ -58,6 +58,7 @@ struct DecodedSlot {
   uint64_t generation = 0;
   bool end = false;      // marker: the sequence ended (no loop)
   double decode_ms = 0;
+  std::chrono::steady_clock::time_point decode_start;
   FloatImage rgb;        // direct view, and the envmap's key
   RgbeImage rgbe;        // envmap: the environment's texels
   RgbeToFloatParams decode;
@@ -67,6 +68,7 @@ struct MappedSlot {
   Yuv420Image yuv;
   TraceRow row;
   int quality = 85;
+  std::chrono::steady_clock::time_point decode_start;  // of the frame's source, for the latency
 };
 
 struct Pipeline::Impl {
@@ -125,7 +127,7 @@ struct Pipeline::Impl {
       free_mapped.enqueue(mapped_pool.back().get());
     }
     for (int i = 0; i < kEncodedFrames; ++i) encoded_pool.push_back(std::make_shared<EncodedFrame>());
-    for (const char* s : {"decode", "key", "tonemap", "render", "encode", "frame"}) stats[s];
+    for (const char* s : {"decode", "key", "tonemap", "render", "encode", "frame", "latency"}) stats[s];
   }
 
   double period() const { return 1.0 / owner.scene_.fps; }
@@ -188,8 +190,15 @@ struct Pipeline::Impl {
         free_decoded.enqueue(slot);
         continue;
       }
+      // Paced: decode just in time, one period ahead of the frame's turn, so the latency from
+      // decode start to JPEG out stays under two periods (the pool would let it run 3 ahead).
+      if (options.realtime && !single && !paused.load()) {
+        sleep_until(due(pos) - std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period())));
+        if (stopping) break;
+      }
       const FrameRef& ref = frames[size_t(src)];
       const auto t0 = Clock::now();
+      slot->decode_start = t0;
       Result<RgbeHeader> header = envmap ? decoder.decode_file(ref.path, slot->rgbe)
                                          : decoder.decode_file(ref.path, slot->rgb, float_options);
       if (header && envmap) {
@@ -364,6 +373,7 @@ struct Pipeline::Impl {
     for (double v : {row.key, row.target, row.adapted, row.exposure, row.out_mean})
       if (!std::isfinite(v)) ++nonfinite;
     out.quality = sc.quality;
+    out.decode_start = fresh ? in.decode_start : frame_start;
     last_src = row.src_frame;
     last_frame = row.frame;
     std::lock_guard lock(exposure_mutex);
@@ -403,7 +413,10 @@ struct Pipeline::Impl {
       }
       stats.at("frame").record(m->row.decode_ms + m->row.key_ms + m->row.tonemap_ms + m->row.render_ms + m->row.encode_ms);
       owner.trace_.add(m->row);
-      if (frame) hub.publish(frame);
+      if (frame) {
+        hub.publish(frame);
+        stats.at("latency").record(ms_since(m->decode_start));
+      }
       if (options.on_frame) options.on_frame(frame ? *frame : EncodedFrame{}, m->row);
       ++frames_out;
       rate_out.tick();

@@ -1,0 +1,86 @@
+// Writes a 1080p and a 4K RLE sequence (the procedural sky, exposure varying frame to frame)
+// to tmpfs and runs the whole pipeline over each, reporting frames per second and stage times.
+#include "bench_pipeline.h"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+
+#include "frame_hub.h"
+#include "pipeline.h"
+#include "procedural_sky.h"
+#include "rgbe_writer.h"
+
+namespace hdrcast {
+namespace {
+
+std::string write_sequence(int w, int h, int frames) {
+  const std::filesystem::path base = std::filesystem::exists("/dev/shm") ? "/dev/shm" : "/tmp";
+  const std::filesystem::path dir = base / fmt::format("hdrcast-bench-{}-{}x{}", getpid(), w, h);
+  std::filesystem::create_directories(dir);
+  FloatImage sky;
+  SkyParams p;
+  p.sun_elevation_deg = 30;
+  p.sun_radius_deg = 1.0;
+  render_sky(p, w, h, sky);
+  FloatImage frame;
+  for (int i = 0; i < frames; ++i) {
+    const float scale = float(std::exp2(std::sin(i * 0.3) * 2));  // the key moves: adaptation has work to do
+    frame = sky;
+    for (float& v : frame.rgb) v *= scale;
+    (void)write_rgbe_file((dir / fmt::format("{:04d}.hdr", i)).string(), frame);
+  }
+  return dir.string();
+}
+
+}  // namespace
+
+std::vector<BenchRow> bench_pipeline(double min_seconds) {
+  std::vector<BenchRow> rows;
+  struct Case {
+    int w, h, files;
+  };
+  for (const Case c : {Case{1920, 1080, 30}, Case{3840, 2160, 12}}) {
+    const std::string dir = write_sequence(c.w, c.h, c.files);
+    Scene scene;
+    scene.name = fmt::format("sky-rle-{}x{}", c.w, c.h);
+    scene.frames = dir + "/%04d.hdr";
+    scene.fps = 30;
+    auto frames = resolve_frames(scene);
+    if (!frames) continue;
+    const KernelIsa isa = best_kernel_isa();
+    FrameHub hub;
+    LiveParamsStore params(LiveParams::from_scene(scene));
+    PipelineOptions o;
+    o.realtime = false;
+    o.encode_always = true;
+    o.isa = isa;
+    // Enough frames for a steady state and at least min_seconds at a plausible rate.
+    o.max_frames = std::max<int64_t>(4 * c.files, int64_t(min_seconds * (c.w > 2000 ? 40 : 150)));
+    Pipeline pipeline(scene, *frames, o, hub, params);
+    const auto t0 = std::chrono::steady_clock::now();
+    pipeline.start();
+    pipeline.wait();
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    pipeline.stop();
+    const PipelineSnapshot s = pipeline.snapshot();
+    const double fps = double(s.frames_out) / secs;
+    BenchRow r = BenchRow::make("pipeline", fmt::format("hdrcast-{}", to_string(isa)), "jpeg", scene.name, c.w, c.h,
+                                1000.0 / fps);
+    r.error_kind = "none";
+    r.extra["fps"] = fps;
+    r.extra["frames"] = s.frames_out;
+    r.extra["quality"] = scene.quality;
+    for (const auto& [name, st] : s.stages)
+      if (st.count > 0 && name != "latency") r.extra[name + "_p50_ms"] = st.p50;
+    rows.push_back(r);
+    std::error_code ec;
+    std::filesystem::remove_all(dir, ec);
+  }
+  return rows;
+}
+
+}  // namespace hdrcast
