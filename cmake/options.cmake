@@ -9,3 +9,7 @@ if(HDRCAST_SANITIZE)
     target_compile_options(hdrcast_options INTERFACE -fno-sanitize-recover=undefined)
   endif()
 endif()
+# Fuzzing: every object gets libFuzzer's coverage instrumentation; the targets link its main.
+if(HDRCAST_FUZZ)
+  target_compile_options(hdrcast_options INTERFACE -fsanitize=fuzzer-no-link)
+endif()

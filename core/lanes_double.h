@@ -16,7 +16,8 @@ struct DoubleLanes {
   using I = int32_t;
   using M = bool;
 
-  static F set(double v) { return v; }
+  template <class T>
+  static F set(T v) { return double(v); }  // float constants too, widened on purpose
   static I seti(int32_t v) { return v; }
   static F add(F a, F b) { return a + b; }
   static F sub(F a, F b) { return a - b; }

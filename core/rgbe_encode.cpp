@@ -21,7 +21,7 @@ uint8_t mantissa(double c, int e) {
 }  // namespace
 
 void float_to_rgbe(float r, float g, float b, uint8_t out[4]) {
-  const double cr = clean(r), cg = clean(g), cb = clean(b);
+  const double cr = clean(double(r)), cg = clean(double(g)), cb = clean(double(b));
   const double d = std::max({cr, cg, cb});
   if (d <= 1e-32) {
     out[0] = out[1] = out[2] = out[3] = 0;

@@ -260,12 +260,16 @@ Result<Scene> parse_scene(std::string_view json_text, const std::string& source,
   } catch (const json::parse_error& e) {
     return Error{ErrorCode::format, fmt::format("{}: byte {}: not valid JSON: {}", source, e.byte,
                                                 std::string(e.what()).substr(std::string(e.what()).find(':') + 2))};
+  } catch (const json::exception& e) {  // e.g. a number beyond double's range (out_of_range)
+    return Error{ErrorCode::format, fmt::format("{}: not usable JSON: {}", source, e.what())};
   }
   try {
     Fields f(doc, "", source);
     read_scene(f, s);
   } catch (const SceneError& e) {
     return Error{ErrorCode::format, e.message};
+  } catch (const json::exception& e) {
+    return Error{ErrorCode::format, fmt::format("{}: {}", source, e.what())};
   }
   return s;
 }

@@ -28,6 +28,7 @@ add_library(hdrcast_server STATIC
   frame_hub.cpp
   http_service.cpp
   jpeg_encoder.cpp
+  params_json.cpp
   pipeline.cpp
   playback_options.cpp
   process_stats.cpp

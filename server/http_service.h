@@ -34,9 +34,4 @@ class HttpService {
   std::unique_ptr<Impl> impl_;
 };
 
-// The body parser of POST /api/params: a partial update applied to `current`, or the reason it
-// is refused (unknown key, wrong type, out of range); nothing is applied on error.
-Result<LiveParams> parse_params_update(const std::string& body, const LiveParams& current);
-std::string params_to_json(const LiveParams& p);
-
 }  // namespace hdrcast

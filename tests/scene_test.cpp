@@ -57,6 +57,14 @@ TEST(Scene, ReadsTheSpecExampleAndEnvmapFields) {
   EXPECT_EQ(size->envmap.width, 1920);
 }
 
+// Found by the scene fuzzer's seed: nlohmann-json throws out_of_range, not parse_error, for a
+// number beyond double's range; it must be an error, not an escaped exception.
+TEST(Scene, NumberBeyondDoubleIsAnErrorNotAnException) {
+  auto s = parse(R"({"fps": 1e400})");
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().message.find("s.json"), std::string::npos) << s.error().message;
+}
+
 TEST(Scene, AsymModeDefaultsToFasterBrightening) {
   auto s = parse(R"({"adaptation": {"mode": "asym"}})");
   ASSERT_TRUE(s.ok());

@@ -216,7 +216,7 @@ TEST(Serve, ParamsRoundTripAndBadInputChangesNothing) {
   EXPECT_EQ(after["adapt"], "asym");
   EXPECT_EQ(after["quality"], 70);
   for (const char* bad : {R"({"middle_grey": "bright"})", R"({"white": -1})", R"({"adapt": "fast"})", R"({"quality": 7.5})",
-                          R"({"colour": 1})", R"([1, 2])", "{not json", R"({"middle_grey": 0.5, "speed_up": 0})"}) {
+                          R"({"colour": 1})", R"([1, 2])", "{not json", R"({"middle_grey": 1e400})", R"({"middle_grey": 0.5, "speed_up": 0})"}) {
     auto r = c.Post("/api/params", bad, "application/json");
     ASSERT_TRUE(r);
     EXPECT_EQ(r->status, 400) << bad;

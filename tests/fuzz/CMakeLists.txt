@@ -1,0 +1,10 @@
+# libFuzzer targets (clang, -DHDRCAST_FUZZ=ON): scripts/fuzz builds and runs them in build-fuzz.
+foreach(target rgbe scene params)
+  add_executable(hdrcast_fuzz_${target} ${target}_fuzz.cpp)
+  target_link_libraries(hdrcast_fuzz_${target} PRIVATE hdrcast_core hdrcast_options)
+  target_link_options(hdrcast_fuzz_${target} PRIVATE -fsanitize=fuzzer)
+endforeach()
+# The params parser alone, without the HTTP code around it.
+target_sources(hdrcast_fuzz_params PRIVATE ${PROJECT_SOURCE_DIR}/server/params_json.cpp)
+target_include_directories(hdrcast_fuzz_params PRIVATE ${PROJECT_SOURCE_DIR}/server)
+target_link_libraries(hdrcast_fuzz_params PRIVATE nlohmann_json::nlohmann_json fmt::fmt)
