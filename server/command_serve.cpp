@@ -23,6 +23,8 @@ Command add_serve_command(CLI::App& app) {
   cmd->add_option("--port", o->http.port, "Port (0: any free port)")->check(CLI::Range(0, 65535));
   cmd->add_flag("--kiosk", o->http.kiosk, "The page shows the stream alone, full window");
   cmd->add_option("--max-clients", o->http.max_clients, "Streams at once; more get 503")->check(CLI::Range(1, 1000));
+  cmd->add_option("--auth", o->http.auth, "Require HTTP basic authentication, as user:password (for use off loopback)")
+      ->check([](const std::string& v) { return v.find(':') == std::string::npos ? "expected user:password" : ""; });
   cmd->add_option("--web-root", o->http.web_root, "Serve the page from this folder (development)")->check(CLI::ExistingDirectory);
   return {cmd, [o]() {
     auto playback = resolve_playback(o->play);

@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
+#include <sys/socket.h>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -26,6 +28,26 @@ void send_error(httplib::Response& res, int status, const std::string& message) 
   res.set_content(json{{"error", message}}.dump(), "application/json");
 }
 
+// RFC 4648 base64, for comparing a Basic Authorization header.
+std::string base64(const std::string& in) {
+  static const char* kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  size_t i = 0;
+  for (; i + 2 < in.size(); i += 3) {
+    const uint32_t v = uint32_t(uint8_t(in[i])) << 16 | uint32_t(uint8_t(in[i + 1])) << 8 | uint8_t(in[i + 2]);
+    for (int k = 18; k >= 0; k -= 6) out += kAlphabet[(v >> k) & 63];
+  }
+  if (i < in.size()) {
+    const bool two = i + 1 < in.size();
+    const uint32_t v = uint32_t(uint8_t(in[i])) << 16 | (two ? uint32_t(uint8_t(in[i + 1])) << 8 : 0);
+    out += kAlphabet[(v >> 18) & 63];
+    out += kAlphabet[(v >> 12) & 63];
+    out += two ? kAlphabet[(v >> 6) & 63] : '=';
+    out += '=';
+  }
+  return out;
+}
+
 std::string stage_names_json(const StagePlan& plan) {
   json a = json::array();
   for (Stage s : plan.stages) a.push_back(std::string(to_string(s)));
@@ -43,6 +65,7 @@ struct HttpService::Impl {
   std::thread thread;
   std::atomic<int> streams{0};
   std::mutex params_mutex;  // read-modify-write of the live parameters
+  socket_t listen_socket = -1;
 
   Impl(Pipeline& p, FrameHub& h, LiveParamsStore& lp, HttpOptions o)
       : pipeline(p), hub(h), params(lp), options(std::move(o)) {
@@ -52,6 +75,13 @@ struct HttpService::Impl {
     server.set_read_timeout(5, 0);
     server.set_keep_alive_timeout(2);
     server.set_payload_max_length(64 * 1024);
+    // cpp-httplib listens with a backlog of 5 (compiled into Debian's library): a burst of
+    // connections then waits a second per dropped SYN. Remember the socket to listen again
+    // with a real backlog after binding.
+    server.set_socket_options([this](socket_t sock) {
+      httplib::default_socket_options(sock);
+      listen_socket = sock;
+    });
     routes();
   }
 
@@ -146,7 +176,47 @@ struct HttpService::Impl {
     return out;
   }
 
+  // Basic authentication, when asked for: every route, before routing.
+  void guard() {
+    if (options.auth.empty()) return;
+    const std::string expected = "Basic " + base64(options.auth);
+    server.set_pre_routing_handler([expected](const httplib::Request& req, httplib::Response& res) {
+      if (req.get_header_value("Authorization") == expected) return httplib::Server::HandlerResponse::Unhandled;
+      res.status = 401;
+      res.set_header("WWW-Authenticate", "Basic realm=\"hdrcast\", charset=\"UTF-8\"");
+      res.set_content(json{{"error", "authentication required"}}.dump(), "application/json");
+      return httplib::Server::HandlerResponse::Handled;
+    });
+  }
+
+  // Known paths asked with a method they do not take: 405 with the methods they do.
+  void wrong_methods() {
+    struct Allowed {
+      const char* pattern;
+      const char* allow;
+    };
+    static const Allowed paths[] = {
+        {"/", "GET"},           {"/stream.mjpg", "GET"}, {"/snapshot.jpg", "GET"}, {"/api/state", "GET"},
+        {"/api/params", "GET, POST"}, {"/api/control", "POST"}, {"/api/trace", "GET"}, {"/metrics", "GET"},
+        {R"(/[a-z0-9._-]+\.(js|css|svg|html))", "GET"}};
+    for (const Allowed& a : paths) {
+      const std::string allow = a.allow;
+      auto refuse = [allow](const httplib::Request& req, httplib::Response& res) {
+        res.status = 405;
+        res.set_header("Allow", allow);
+        res.set_content(json{{"error", fmt::format("{} is not allowed here (allowed: {})", req.method, allow)}}.dump(),
+                        "application/json");
+      };
+      if (allow.find("POST") == std::string::npos) server.Post(a.pattern, refuse);
+      if (allow.find("GET") == std::string::npos) server.Get(a.pattern, refuse);
+      server.Put(a.pattern, refuse);
+      server.Delete(a.pattern, refuse);
+      server.Patch(a.pattern, refuse);
+    }
+  }
+
   void routes() {
+    guard();
     server.Get("/", [this](const httplib::Request&, httplib::Response& res) {
       if (!serve_asset("index.html", res)) send_error(res, 500, "the page is missing");
     });
@@ -258,6 +328,7 @@ struct HttpService::Impl {
     server.Get("/metrics", [this](const httplib::Request&, httplib::Response& res) {
       res.set_content(metrics_text(), "text/plain; version=0.0.4");
     });
+    wrong_methods();
     server.set_error_handler([](const httplib::Request&, httplib::Response& res) {
       if (res.body.empty()) {
         res.set_content(json{{"error", fmt::format("HTTP {}", res.status)}}.dump(), "application/json");
@@ -278,6 +349,7 @@ Result<int> HttpService::bind() {
   else if (!m.server.bind_to_port(m.options.host, port)) port = -1;
   if (port <= 0)
     return Error{ErrorCode::io, fmt::format("cannot listen on {}:{}", m.options.host, m.options.port)};
+  if (m.listen_socket >= 0) ::listen(m.listen_socket, 1024);
   return port;
 }
 

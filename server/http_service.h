@@ -18,6 +18,7 @@ struct HttpOptions {
   int max_clients = 128;     // streams at once; one more gets 503
   std::string web_root;      // serve the page from this folder instead of the built-in copy
   bool kiosk = false;        // `/` shows the stream alone
+  std::string auth;          // "user:password": HTTP basic authentication on every route
 };
 
 class HttpService {

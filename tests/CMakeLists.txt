@@ -34,8 +34,10 @@ target_link_libraries(hdrcast_tests PRIVATE hdrcast_test_support PkgConfig::TURB
 # Suites that need OpenImageIO or the executable.
 add_executable(hdrcast_io_tests
   cli_test.cpp
+  hostile_test.cpp
   playback_test.cpp
   rgbe_openimageio_test.cpp
+  serve_process.cpp
   serve_test.cpp
 )
 target_link_libraries(hdrcast_io_tests PRIVATE hdrcast_test_support hdrcast_image_io

@@ -18,6 +18,7 @@
 #include <chrono>
 #include <thread>
 
+#include "serve_process.h"
 #include "test_support.h"
 
 namespace hdrcast {
@@ -26,92 +27,7 @@ namespace {
 using json = nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
-// A tiny generated sequence, made once per process.
-const std::string& tiny_scene() {
-  static const std::string dir = [] {
-    const std::string out = test::temp_path("serve-seq");
-    const std::string cmd = std::string(HDRCAST_EXE) + " generate sky-day --out " + out +
-                            " --size 96x48 --frames 12 > /dev/null 2>&1";
-    EXPECT_EQ(std::system(cmd.c_str()), 0);
-    return out + "/sky-day";
-  }();
-  return dir;
-}
-
-class Server {
- public:
-  explicit Server(std::vector<std::string> extra = {}) : log_(test::temp_path("serve.log")) {
-    int out[2];
-    EXPECT_EQ(pipe(out), 0);
-    pid_ = fork();
-    if (pid_ == 0) {
-      dup2(out[1], 1);
-      close(out[0]);
-      const int log = open(log_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      dup2(log, 2);
-      std::vector<std::string> args = {HDRCAST_EXE, "serve", tiny_scene(), "--port", "0"};
-      args.insert(args.end(), extra.begin(), extra.end());
-      std::vector<char*> argv;
-      for (auto& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      execv(argv[0], argv.data());
-      _exit(127);
-    }
-    close(out[1]);
-    // Read stdout up to the "listening on" line.
-    std::string text;
-    char c;
-    const auto deadline = Clock::now() + std::chrono::seconds(20);
-    while (Clock::now() < deadline && read(out[0], &c, 1) == 1) {
-      text += c;
-      if (c == '\n' && text.find("listening on http://") != std::string::npos) break;
-    }
-    close(out[0]);
-    const auto at = text.find("127.0.0.1:");
-    if (at != std::string::npos) port_ = std::atoi(text.c_str() + at + 10);
-  }
-  ~Server() {
-    if (pid_ > 0 && !exited_) {
-      kill(pid_, SIGTERM);  // a clean stop, so a sanitizer's exit report gets written
-      int status = 0;
-      for (int i = 0; i < 300 && waitpid(pid_, &status, WNOHANG) != pid_; ++i)
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));
-      kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, WNOHANG);
-    }
-    // Whatever the server wrote to stderr must hold no sanitizer report.
-    const std::string text = test::read_file_text(log_);
-    for (const char* bad : {"Sanitizer", "runtime error:"})
-      if (text.find(bad) != std::string::npos) ADD_FAILURE() << "the server reported:\n" << text.substr(0, 4000);
-  }
-  int port() const { return port_; }
-  httplib::Client client() const {
-    httplib::Client c("127.0.0.1", port_);
-    c.set_read_timeout(5, 0);
-    return c;
-  }
-  // SIGTERM; returns the exit status and how long the exit took.
-  std::pair<int, double> terminate() {
-    const auto t0 = Clock::now();
-    kill(pid_, SIGTERM);
-    int status = 0;
-    for (int i = 0; i < 500; ++i) {
-      if (waitpid(pid_, &status, WNOHANG) == pid_) {
-        exited_ = true;
-        break;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    const double secs = std::chrono::duration<double>(Clock::now() - t0).count();
-    return {exited_ && WIFEXITED(status) ? WEXITSTATUS(status) : -1, secs};
-  }
-
- private:
-  std::string log_;
-  pid_t pid_ = -1;
-  int port_ = 0;
-  bool exited_ = false;
-};
+using Server = test::ServeProcess;
 
 struct Part {
   std::string headers;
