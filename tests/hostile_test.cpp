@@ -268,6 +268,53 @@ TEST(Hostile, EveryApiFieldRefusesMalformedValues) {
   EXPECT_EQ(c.Get("/api/params")->body, before);
 }
 
+// Frames going bad while they play: one rewritten in place over and over (readers see it
+// half-written), one deleted and restored, one truncated to nothing. Each is counted by
+// reason and skipped; the stream goes on.
+TEST(Hostile, FramesChangingOnDiskDuringPlaybackAreSkippedAndCounted) {
+  const std::string out = test::temp_path("changing");
+  ASSERT_EQ(std::system((std::string(HDRCAST_EXE) + " generate sky-day --out " + out +
+                         " --size 320x160 --frames 12 > /dev/null 2>&1").c_str()), 0);
+  const std::string dir = out + "/sky-day";
+  auto frame = [&](int i) {
+    char n[16];
+    std::snprintf(n, sizeof n, "/%04d.hdr", i);
+    return dir + n;
+  };
+  const std::string good5 = test::read_file_text(frame(5)), good8 = test::read_file_text(frame(8));
+  ServeProcess s({}, dir);
+  ASSERT_GT(s.port(), 0);
+  Watcher watcher(s);
+  std::atomic<bool> stop{false};
+  std::thread vandal([&] {
+    for (int k = 0; !stop; ++k) {
+      {  // rewritten in place, a few bytes at a time
+        std::ofstream f(frame(5), std::ios::binary | std::ios::trunc);
+        for (size_t at = 0; at < good5.size() && !stop; at += 4096) {
+          f.write(good5.data() + at, std::streamsize(std::min<size_t>(4096, good5.size() - at)));
+          f.flush();
+          std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        }
+      }
+      if (k % 2) std::filesystem::remove(frame(8));
+      else std::ofstream(frame(8), std::ios::binary) << good8;
+      std::ofstream(frame(10), std::ios::trunc).close();
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  });
+  const int parts = watcher.over(4.0);
+  stop = true;
+  vandal.join();
+  EXPECT_GT(parts, 60) << "the stream stalled";
+  httplib::Client c("127.0.0.1", s.port());
+  const json state = json::parse(c.Get("/api/state")->body);
+  const json& reasons = state["failed"]["reasons"];
+  EXPECT_GT(state["failed"]["total"].get<int>(), 0) << state.dump();
+  EXPECT_TRUE(reasons.contains("empty")) << reasons.dump();
+  EXPECT_TRUE(reasons.contains("missing") || reasons.contains("truncated")) << reasons.dump();
+  EXPECT_EQ(state["nonfinite"], 0);
+}
+
 TEST(Hostile, BasicAuthGuardsEveryRoute) {
   ServeProcess s({"--auth", "viewer:s3cret"});
   httplib::Client anon("127.0.0.1", s.port());

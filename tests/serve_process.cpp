@@ -29,10 +29,10 @@ const std::string& tiny_scene() {
   return dir;
 }
 
-ServeProcess::ServeProcess(std::vector<std::string> extra) : log_(temp_path("serve.log")) {
+ServeProcess::ServeProcess(std::vector<std::string> extra, std::string scene) : log_(temp_path("serve.log")) {
   int out[2];
   EXPECT_EQ(pipe(out), 0);
-  const std::string scene = tiny_scene();
+  if (scene.empty()) scene = tiny_scene();
   pid_ = fork();
   if (pid_ == 0) {
     dup2(out[1], 1);

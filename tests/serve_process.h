@@ -18,7 +18,8 @@ const std::string& tiny_scene();
 
 class ServeProcess {
  public:
-  explicit ServeProcess(std::vector<std::string> extra = {});
+  // Serves `scene` (default: tiny_scene()) with the extra arguments.
+  explicit ServeProcess(std::vector<std::string> extra = {}, std::string scene = {});
   ~ServeProcess();
   int port() const { return port_; }
   httplib::Client client() const;
