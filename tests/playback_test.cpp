@@ -123,6 +123,25 @@ TEST(Soak, BadFilesAreCountedByReasonAndPlaybackGoesOn) {
   EXPECT_TRUE(r["stage_ms"].contains("tonemap"));
 }
 
+// A long run on the extreme frames (black, 1e-30, the largest value, a lone hot pixel,
+// subnormals, alternation): nothing nonfinite, adaptation bounded, flat memory, no leaked
+// threads or descriptors. (The million-frame run is in the closing notes; this one fits CI.)
+TEST(Soak, LongRunOnExtremeFramesStaysFiniteFlatAndBounded) {
+  const std::string seq = generate("extremes", "64x32", 16);
+  const std::string report_path = test::temp_path("soak-long.json");
+  std::string out;
+  ASSERT_EQ(run("soak " + seq + " --frames 20000 --report " + report_path, &out), 0) << out;
+  const json r = json::parse(test::read_file_text(report_path));
+  EXPECT_EQ(r["frames"], 20000);
+  EXPECT_EQ(r["nonfinite_values"], 0);
+  EXPECT_EQ(r["decode_errors"], 0);
+  EXPECT_GT(r["adapted_min"].get<double>(), 0);
+  EXPECT_LT(r["adapted_max"].get<double>(), 1e39);
+  EXPECT_LT(std::abs(r["rss_growth_second_half_bytes"].get<int64_t>()), 1 << 20) << r.dump(2);
+  EXPECT_EQ(r["threads_after"], r["threads_before"]);
+  EXPECT_EQ(r["fds_after"], r["fds_before"]);
+}
+
 TEST(Render, EnvmapSceneRunsTheShadeStageOnAOneFrameEnvironment) {
   const std::string env = generate("orbit", "128x64", 1);
   const std::string scene = test::temp_path("envmap.json");
