@@ -81,7 +81,7 @@ struct ToneBody {
 
   // 8-bit code of linear c in [0, 1]: the SDK's rounding in mirror mode, the exact table
   // (correctly rounded, srgb8_lut) or the degree-3 series (fast).
-  static I encode(F c, const ToneKernelParams& p, const uint32_t* lut, float first_code1) {
+  static I encode(F c, const ToneKernelParams& p, const uint32_t* lut) {
     const F half = V::set(0.5f), scale = V::set(255.0f);
     if constexpr (M::mirror) {
       (void)p;
@@ -91,13 +91,10 @@ struct ToneBody {
       // The exact table (srgb8_lut): one lookup and one compare per value, no series.
       (void)half;
       (void)scale;
-      const F lut_min = V::from_bits(V::seti(int32_t(kSrgbLutFirstBits)));
-      const I bits = V::bits(V::max(c, lut_min));
+      const I bits = V::bits(V::max(c, V::from_bits(V::seti(int32_t(kSrgbLutFirstBits)))));
       const I entry = V::gather_i(reinterpret_cast<const int32_t*>(lut), V::srl(V::subi(bits, V::seti(int32_t(kSrgbLutFirstBits))), 15));
       const I below = V::mask_bits(V::lti(V::andi(bits, V::seti(0x7fff)), V::andi(entry, V::seti(0xffff))));
-      const I code = V::addi(V::addi(V::srl(entry, 16), V::seti(1)), below);  // below is -1 or 0
-      const I tiny = V::andi(V::mask_bits(V::ge(c, V::set(first_code1))), V::seti(1));
-      return V::select_i(V::lt(c, lut_min), tiny, code);
+      return V::addi(V::srl(entry, 16), below);  // below is -1 or 0
     } else {
     const F cp = V::max(c, V::set(kSrgbLinearLimit));
     const I bits = V::bits(cp);
@@ -174,15 +171,13 @@ template <class V, class M, class Load, class LoadOne>
 void codes_body(uint32_t* out, int n, const ToneKernelParams& p, Load load, LoadOne load_one) {
   using B = ToneBody<V, M>;
   const uint32_t* lut = srgb8_lut();
-  const float first_code1 = srgb8_first_code1();
   int i = 0;
   for (; i + V::width <= n; i += V::width) {
     typename V::F r, g, b;
     load(i, r, g, b);
     B::curve(r, g, b, p);
     if (p.add) B::add_row(p.add + 3 * size_t(i), r, g, b);
-    const auto qr = B::encode(r, p, lut, first_code1), qg = B::encode(g, p, lut, first_code1),
-               qb = B::encode(b, p, lut, first_code1);
+    const auto qr = B::encode(r, p, lut), qg = B::encode(g, p, lut), qb = B::encode(b, p, lut);
     V::store_u32(reinterpret_cast<uint8_t*>(out + i), B::pack_rgbx(qr, qg, qb));
   }
   if constexpr (V::width > 1) {

@@ -47,15 +47,15 @@ const ToneKernels& tone_kernels(KernelIsa isa);
 // The correctly rounded 8-bit sRGB code of linear c in [0, 1], in double.
 int srgb8_exact(float c);
 
-// The exact method's table: for c in [2^-12, 1], bin k = (bits(c) - bits(2^-12)) >> 15 (256
-// bins per octave) holds the code at the bin's start in its high 16 bits and, in its low 16,
-// the low 15 bits of the first float of the bin with the next code (0x8000 when the code
-// does not change inside the bin; it never changes twice). Then
-//   code = (entry >> 16) + ((bits(c) & 0x7fff) >= (entry & 0xffff)),
-// which equals srgb8_exact(c) for every float (below 2^-12 the code is 0 or 1).
-constexpr int kSrgbLutBins = 12 * 256 + 1;
-constexpr uint32_t kSrgbLutFirstBits = (127u - 12u) << 23;  // 2^-12
+// The exact method's table: for c in [2^-13, 1], bin k = (bits(c) - bits(2^-13)) >> 15 (256
+// bins per octave) holds one more than the code at the bin's start in its high 16 bits and,
+// in its low 16, the low 15 bits of the first float of the bin with the next code (0x8000
+// when the code does not change inside the bin; it never changes twice). Then, with c
+// raised to at least 2^-13 (below it every code is 0, as in the first bin),
+//   code = (entry >> 16) - ((bits(c) & 0x7fff) < (entry & 0xffff)),
+// which equals srgb8_exact(c) for every float in [0, 1].
+constexpr int kSrgbLutBins = 13 * 256 + 1;
+constexpr uint32_t kSrgbLutFirstBits = (127u - 13u) << 23;  // 2^-13
 const uint32_t* srgb8_lut();
-float srgb8_first_code1();  // the smallest float whose code is 1
 
 }  // namespace hdrcast

@@ -51,6 +51,7 @@ std::vector<uint32_t> build_lut() {
   for (int k = 0; k < kSrgbLutBins; ++k) {
     const uint32_t first = kSrgbLutFirstBits + (uint32_t(k) << 15), last = first + 0x7fff;
     const int base = srgb8_exact(bits_to_float(first));
+    if (k == 0 && base != 0) std::abort();  // values below the table are code 0 too
     const int top = srgb8_exact(bits_to_float(std::min(last, 0x3f800000u)));
     uint32_t low = 0x8000;
     if (top != base) {  // the first float of the next code lies in this bin
@@ -59,7 +60,7 @@ std::vector<uint32_t> build_lut() {
       if (top != base + 1 || (t >> 15) != (first >> 15)) std::abort();  // the table's premise
       low = t & 0x7fff;
     }
-    lut[size_t(k)] = uint32_t(base) << 16 | low;
+    lut[size_t(k)] = uint32_t(base + 1) << 16 | low;
   }
   return lut;
 }
@@ -76,7 +77,6 @@ const uint32_t* srgb8_lut() {
   return lut.data();
 }
 
-float srgb8_first_code1() { return thresholds()[0]; }
 
 namespace {
 using Scalar = ToneKernelSet<ScalarLanes>;

@@ -276,9 +276,9 @@ TEST(SrgbExact, TableGivesTheExactCodeForEveryFloatTried) {
   auto by_table = [&](float c) {
     uint32_t bits;
     std::memcpy(&bits, &c, 4);
-    if (bits < kSrgbLutFirstBits) return c >= srgb8_first_code1() ? 1 : 0;
+    bits = std::max(bits, kSrgbLutFirstBits);  // c >= 0 here
     const uint32_t e = lut[(bits - kSrgbLutFirstBits) >> 15];
-    return int(e >> 16) + ((bits & 0x7fff) >= (e & 0xffff) ? 1 : 0);
+    return int(e >> 16) - ((bits & 0x7fff) < (e & 0xffff) ? 1 : 0);
   };
   size_t tried = 0;
   for (uint32_t bits = 0; bits <= 0x3f800000u; bits += 61, ++tried) {
