@@ -93,7 +93,7 @@ TEST(Hostile, ConnectionStormsAndStalledClientsDoNotStopTheStream) {
   ServeProcess s({"--max-clients", "64"});
   ASSERT_GT(s.port(), 0);
   Watcher good(s);
-  ASSERT_GT(good.over(1.0), 10);
+  ASSERT_GT(good.over(1.0), 10 / test::time_scale());
   const int64_t rss_before = s.resident_bytes();
   // Waves of connections that ask for the stream, read a little or nothing, and vanish, some
   // with a reset.
@@ -129,16 +129,16 @@ TEST(Hostile, ConnectionStormsAndStalledClientsDoNotStopTheStream) {
     send(fd, req.data(), req.size(), MSG_NOSIGNAL);
     stalled.push_back(fd);
   }
-  EXPECT_GT(good.over(2.0), 30) << "the good client slowed down";
+  EXPECT_GT(good.over(2.0), 30 / test::time_scale()) << "the good client slowed down";
   httplib::Client c("127.0.0.1", s.port());
-  const json state = json::parse(c.Get("/api/state")->body);
-  EXPECT_GT(state["fps_out"].get<double>(), 20.0);
+  const json state = test::get_json(c, "/api/state");
+  EXPECT_GT(state["fps_out"].get<double>(), 20.0 / test::time_scale());
   for (int fd : stalled) close(fd);
   // Every dropped stream is let go: only the good client stays.
   int clients = 99;
   for (int i = 0; i < 40 && clients != 1; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(250));
-    clients = json::parse(c.Get("/api/state")->body)["clients"].get<int>();
+    clients = test::get_json(c, "/api/state")["clients"].get<int>();
   }
   EXPECT_EQ(clients, 1);
   EXPECT_LT(s.resident_bytes() - rss_before, 64 << 20) << "memory grew";
@@ -170,8 +170,8 @@ TEST(Hostile, SlowlorisDoesNotKeepOthersOutAndIsCutOffWhenItPauses) {
   auto r = c.Get("/api/state");
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 200);
-  EXPECT_LT(std::chrono::duration<double>(Clock::now() - t0).count(), 1.0);
-  EXPECT_GT(good.over(2.0), 30) << "the stream slowed down";
+  EXPECT_LT(std::chrono::duration<double>(Clock::now() - t0).count(), 1.0 * test::time_scale());
+  EXPECT_GT(good.over(2.0), 30 / test::time_scale()) << "the stream slowed down";
   dribble.join();
   // Paused: the read timeout (5 s) closes every one of them.
   std::this_thread::sleep_for(std::chrono::seconds(7));
@@ -198,7 +198,7 @@ TEST(Hostile, OversizedBodiesAndHeadersGetAStatus) {
   EXPECT_TRUE(uri == 414 || uri == 400 || uri == 0) << uri;
   EXPECT_EQ(raw_status(s.port(), "BLAH\r\n\r\n"), 400);
   httplib::Client c("127.0.0.1", s.port());
-  EXPECT_EQ(c.Get("/api/state")->status, 200) << "the server survived";
+  EXPECT_EQ(test::status_of(c.Get("/api/state")), 200) << "the server survived";
 }
 
 TEST(Hostile, PathTraversalFindsNothing) {
@@ -231,17 +231,19 @@ TEST(Hostile, WrongMethodsGet405WithAllow) {
   ASSERT_TRUE(put);
   EXPECT_EQ(put->status, 405);
   EXPECT_EQ(put->get_header_value("Allow"), "GET, POST");
-  EXPECT_EQ(c.Delete("/")->status, 405);
-  EXPECT_EQ(c.Post("/snapshot.jpg", "", "text/plain")->status, 405);
-  EXPECT_EQ(c.Get("/api/control")->status, 405);
-  EXPECT_EQ(c.Patch("/metrics", "", "text/plain")->status, 405);
-  EXPECT_EQ(c.Get("/no/such/route")->status, 404);
+  EXPECT_EQ(test::status_of(c.Delete("/")), 405);
+  EXPECT_EQ(test::status_of(c.Post("/snapshot.jpg", "", "text/plain")), 405);
+  EXPECT_EQ(test::status_of(c.Get("/api/control")), 405);
+  EXPECT_EQ(test::status_of(c.Patch("/metrics", "", "text/plain")), 405);
+  EXPECT_EQ(test::status_of(c.Get("/no/such/route")), 404);
 }
 
 TEST(Hostile, EveryApiFieldRefusesMalformedValues) {
   ServeProcess s;
   httplib::Client c("127.0.0.1", s.port());
-  const std::string before = c.Get("/api/params")->body;
+  auto first = c.Get("/api/params");
+  ASSERT_TRUE(first);
+  const std::string before = first->body;
   const char* fields[] = {"middle_grey", "white", "exposure_bias", "adapt", "speed_up", "speed_down", "quality"};
   const char* values[] = {"null", "true", "\"\"", "[]", "{}", "-1e400", "1e400", "-1", "0", "1e9", "\"exp \"", "NaN", "0.5.5"};
   int refused = 0, total = 0;
@@ -262,10 +264,12 @@ TEST(Hostile, EveryApiFieldRefusesMalformedValues) {
   EXPECT_GT(refused, total * 8 / 10);
   for (const char* body : {"{\"action\": 5}", "{\"action\": \"seek\", \"frame\": -3}", "{\"action\": \"seek\", \"frame\": \"x\"}",
                            "{\"action\": \"pause\", \"extra\": 1}", "\"pause\"", "{"})
-    EXPECT_EQ(c.Post("/api/control", body, "application/json")->status, 400) << body;
+    EXPECT_EQ(test::status_of(c.Post("/api/control", body, "application/json")), 400) << body;
   for (const char* q : {"?last=abc", "?last=", "?last=99999999999", "?last=-5"})
-    EXPECT_EQ(c.Get(std::string("/api/trace") + q)->status, 400) << q;
-  EXPECT_EQ(c.Get("/api/params")->body, before);
+    EXPECT_EQ(test::status_of(c.Get(std::string("/api/trace") + q)), 400) << q;
+  auto last = c.Get("/api/params");
+  ASSERT_TRUE(last);
+  EXPECT_EQ(last->body, before);
 }
 
 // Frames going bad while they play: one rewritten in place over and over (readers see it
@@ -305,9 +309,9 @@ TEST(Hostile, FramesChangingOnDiskDuringPlaybackAreSkippedAndCounted) {
   const int parts = watcher.over(4.0);
   stop = true;
   vandal.join();
-  EXPECT_GT(parts, 60) << "the stream stalled";
+  EXPECT_GT(parts, 60 / test::time_scale()) << "the stream stalled";
   httplib::Client c("127.0.0.1", s.port());
-  const json state = json::parse(c.Get("/api/state")->body);
+  const json state = test::get_json(c, "/api/state");
   const json& reasons = state["failed"]["reasons"];
   EXPECT_GT(state["failed"]["total"].get<int>(), 0) << state.dump();
   EXPECT_TRUE(reasons.contains("empty")) << reasons.dump();
@@ -326,11 +330,11 @@ TEST(Hostile, BasicAuthGuardsEveryRoute) {
   }
   httplib::Client wrong("127.0.0.1", s.port());
   wrong.set_basic_auth("viewer", "guess");
-  EXPECT_EQ(wrong.Get("/api/state")->status, 401);
+  EXPECT_EQ(test::status_of(wrong.Get("/api/state")), 401);
   httplib::Client right("127.0.0.1", s.port());
   right.set_basic_auth("viewer", "s3cret");
-  EXPECT_EQ(right.Get("/api/state")->status, 200);
-  EXPECT_EQ(right.Post("/api/params", R"({"white": 3})", "application/json")->status, 200);
+  EXPECT_EQ(test::status_of(right.Get("/api/state")), 200);
+  EXPECT_EQ(test::status_of(right.Post("/api/params", R"({"white": 3})", "application/json")), 200);
 }
 
 }  // namespace

@@ -97,6 +97,28 @@ std::pair<int, double> ServeProcess::terminate() {
   return {exited_ && WIFEXITED(status) ? WEXITSTATUS(status) : -1, secs};
 }
 
+double time_scale() {
+  const char* v = std::getenv("HDRCAST_TEST_TIME_SCALE");
+  const double s = v ? std::atof(v) : 1.0;
+  return s >= 1 ? s : 1.0;
+}
+
+int status_of(const httplib::Result& r) { return r ? r->status : -1; }
+
+nlohmann::json get_json(httplib::Client& c, const std::string& path) {
+  auto r = c.Get(path);
+  if (!r) {
+    ADD_FAILURE() << "GET " << path << " failed: " << httplib::to_string(r.error());
+    return nlohmann::json::object();
+  }
+  try {
+    return nlohmann::json::parse(r->body);
+  } catch (const nlohmann::json::exception& e) {
+    ADD_FAILURE() << "GET " << path << ": not JSON: " << e.what();
+    return nlohmann::json::object();
+  }
+}
+
 int64_t ServeProcess::resident_bytes() const {
   const std::string status = read_file_text("/proc/" + std::to_string(pid_) + "/status");
   const auto at = status.find("VmRSS:");

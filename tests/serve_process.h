@@ -6,6 +6,8 @@
 #include <httplib.h>
 #include <sys/types.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -15,6 +17,17 @@ namespace hdrcast::test {
 
 // The sequence every served test plays: sky-day at 96x48, 12 frames, made once per process.
 const std::string& tiny_scene();
+
+// How much slower this build runs than Release (HDRCAST_TEST_TIME_SCALE, set by scripts/test
+// for the sanitizer passes; 1 otherwise). Time limits in the served tests are multiplied by
+// it and rate floors divided by it.
+double time_scale();
+
+// A response's status, or -1 when the request failed (no crash on a null result).
+int status_of(const httplib::Result& r);
+// GET `path` as JSON; a failed request or a body that is not JSON is a test failure and
+// gives an empty object.
+nlohmann::json get_json(httplib::Client& c, const std::string& path);
 
 class ServeProcess {
  public:

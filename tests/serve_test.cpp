@@ -75,8 +75,8 @@ TEST(Serve, PageSnapshotStateAndMetrics) {
   ASSERT_TRUE(page);
   EXPECT_EQ(page->status, 200);
   EXPECT_NE(page->body.find("stream"), std::string::npos);
-  EXPECT_EQ(c.Get("/app.js")->status, 200);
-  EXPECT_EQ(c.Get("/nope.js")->status, 404);
+  EXPECT_EQ(test::status_of(c.Get("/app.js")), 200);
+  EXPECT_EQ(test::status_of(c.Get("/nope.js")), 404);
   auto snap = c.Get("/snapshot.jpg");
   ASSERT_TRUE(snap);
   ASSERT_EQ(snap->status, 200);
@@ -86,21 +86,23 @@ TEST(Serve, PageSnapshotStateAndMetrics) {
   EXPECT_EQ(w, 96);
   EXPECT_EQ(h, 48);
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  const json state = json::parse(c.Get("/api/state")->body);
+  const json state = test::get_json(c, "/api/state");
   EXPECT_EQ(state["scene"], "sky-day");
   EXPECT_EQ(state["stages"], json::parse(R"(["decode","key","adapt","tonemap","encode"])"));
   EXPECT_GT(state["frames_out"].get<int>(), 3);
   EXPECT_GT(state["key"].get<double>(), 0);
   EXPECT_TRUE(state["stage_ms"].contains("tonemap"));
-  const std::string metrics = c.Get("/metrics")->body;
+  auto metrics_response = c.Get("/metrics");
+  ASSERT_TRUE(metrics_response);
+  const std::string metrics = metrics_response->body;
   for (const char* m : {"hdrcast_frames_in_total", "hdrcast_frames_out_total", "hdrcast_frames_dropped_total",
                         "hdrcast_frames_failed_total", "hdrcast_clients", "hdrcast_adapted_luminance",
                         "hdrcast_stage_duration_ms_bucket{stage=\"tonemap\",le=\"+Inf\"}"})
     EXPECT_NE(metrics.find(m), std::string::npos) << m;
-  const json trace = json::parse(c.Get("/api/trace?last=5")->body);
+  const json trace = test::get_json(c, "/api/trace?last=5");
   ASSERT_EQ(trace.size(), 5u);
   EXPECT_TRUE(trace[0].contains("adapted"));
-  EXPECT_EQ(c.Get("/api/trace?last=-1")->status, 400);
+  EXPECT_EQ(test::status_of(c.Get("/api/trace?last=-1")), 400);
 }
 
 TEST(Serve, StreamPartsHaveHeadersAndValidJpegs) {
@@ -122,12 +124,13 @@ TEST(Serve, StreamPartsHaveHeadersAndValidJpegs) {
 TEST(Serve, ParamsRoundTripAndBadInputChangesNothing) {
   Server s;
   auto c = s.client();
-  const json before = json::parse(c.Get("/api/params")->body);
+  const json before = test::get_json(c, "/api/params");
   for (const char* k : {"middle_grey", "white", "exposure_bias", "adapt", "speed_up", "speed_down", "quality"})
     EXPECT_TRUE(before.contains(k)) << k;
   auto ok = c.Post("/api/params", R"({"middle_grey": 0.36, "adapt": "asym", "quality": 70})", "application/json");
+  ASSERT_TRUE(ok);
   ASSERT_EQ(ok->status, 200);
-  const json after = json::parse(c.Get("/api/params")->body);
+  const json after = test::get_json(c, "/api/params");
   EXPECT_DOUBLE_EQ(after["middle_grey"].get<double>(), 0.36);
   EXPECT_EQ(after["adapt"], "asym");
   EXPECT_EQ(after["quality"], 70);
@@ -138,24 +141,24 @@ TEST(Serve, ParamsRoundTripAndBadInputChangesNothing) {
     EXPECT_EQ(r->status, 400) << bad;
     EXPECT_TRUE(json::parse(r->body).contains("error")) << bad;
   }
-  EXPECT_EQ(json::parse(c.Get("/api/params")->body), after) << "a refused update changed something";
-  EXPECT_EQ(c.Post("/api/control", R"({"action": "jump"})", "application/json")->status, 400);
-  EXPECT_EQ(c.Post("/api/control", R"({"action": "seek"})", "application/json")->status, 400);
-  EXPECT_EQ(c.Post("/api/control", R"({"action": "seek", "frame": 5})", "application/json")->status, 200);
+  EXPECT_EQ(test::get_json(c, "/api/params"), after) << "a refused update changed something";
+  EXPECT_EQ(test::status_of(c.Post("/api/control", R"({"action": "jump"})", "application/json")), 400);
+  EXPECT_EQ(test::status_of(c.Post("/api/control", R"({"action": "seek"})", "application/json")), 400);
+  EXPECT_EQ(test::status_of(c.Post("/api/control", R"({"action": "seek", "frame": 5})", "application/json")), 200);
 }
 
 TEST(Serve, PausedStreamStillResendsAboutOnceASecond) {
   Server s;
   auto c = s.client();
-  ASSERT_EQ(c.Post("/api/control", R"({"action": "pause"})", "application/json")->status, 200);
+  ASSERT_EQ(test::status_of(c.Post("/api/control", R"({"action": "pause"})", "application/json")), 200);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  EXPECT_TRUE(json::parse(c.Get("/api/state")->body)["paused"].get<bool>());
+  EXPECT_TRUE(test::get_json(c, "/api/state")["paused"].get<bool>());
   const auto t0 = Clock::now();
   const auto parts = read_parts(s, 3, 8);
   EXPECT_GE(parts.size(), 3u);
-  EXPECT_LT(std::chrono::duration<double>(Clock::now() - t0).count(), 6.0);
-  ASSERT_EQ(c.Post("/api/control", R"({"action": "play"})", "application/json")->status, 200);
-  EXPECT_FALSE(json::parse(c.Get("/api/state")->body)["paused"].get<bool>());
+  EXPECT_LT(std::chrono::duration<double>(Clock::now() - t0).count(), 6.0 * test::time_scale());
+  ASSERT_EQ(test::status_of(c.Post("/api/control", R"({"action": "play"})", "application/json")), 200);
+  EXPECT_FALSE(test::get_json(c, "/api/state")["paused"].get<bool>());
 }
 
 TEST(Serve, FiftyClientsReceiveFramesBesideOneThatNeverReads) {
@@ -182,10 +185,10 @@ TEST(Serve, FiftyClientsReceiveFramesBesideOneThatNeverReads) {
   for (auto& t : clients) t.join();
   const double secs = std::chrono::duration<double>(Clock::now() - t0).count();
   EXPECT_EQ(satisfied.load(), 50);
-  EXPECT_LT(secs, 10.0);
+  EXPECT_LT(secs, 10.0 * test::time_scale());
   auto c = s.client();
-  const json state = json::parse(c.Get("/api/state")->body);
-  EXPECT_GT(state["fps_out"].get<double>(), 20.0) << "the pipeline slowed down";
+  const json state = test::get_json(c, "/api/state");
+  EXPECT_GT(state["fps_out"].get<double>(), 20.0 / test::time_scale()) << "the pipeline slowed down";
   close(stalled);
 }
 
@@ -215,7 +218,7 @@ TEST(Serve, SigtermStopsCleanlyWithinASecond) {
   const auto [status, secs] = s.terminate();
   watcher.join();
   EXPECT_EQ(status, 0);
-  EXPECT_LT(secs, 1.0);
+  EXPECT_LT(secs, 1.0 * test::time_scale()) << "SPEC: within a second (scaled for sanitizer builds)";
 }
 
 }  // namespace
