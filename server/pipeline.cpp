@@ -110,6 +110,7 @@ struct Pipeline::Impl {
   std::map<std::string, int64_t> failed;
   std::set<std::pair<int64_t, std::string>> logged;
   std::map<std::string, StageStats> stats;  // fixed keys, created up front
+  Scene frame_scene;  // the map thread's working copy of the scene
   mutable std::mutex exposure_mutex;
   FrameExposure last_exposure;
   double last_out_mean = 0;
@@ -117,6 +118,7 @@ struct Pipeline::Impl {
   Impl(Pipeline& o, std::vector<FrameRef> f, PipelineOptions opt, FrameHub& h, LiveParamsStore& p)
       : owner(o), frames(std::move(f)), options(std::move(opt)), hub(h), params(p) {
     envmap = owner.scene_.view == ViewKind::envmap;
+    frame_scene = owner.scene_;
     single = frames.size() == 1;
     for (int i = 0; i < kDecodedSlots; ++i) {
       decoded_pool.push_back(std::make_unique<DecodedSlot>());
@@ -330,7 +332,9 @@ struct Pipeline::Impl {
                  ToneMapper& mapper, CubeMapBuilder& cube_builder, CubeMap& cube, const EnvmapRenderer& renderer,
                  Bloom& bloom, FloatImage& work, MappedSlot& out) {
     const auto frame_start = Clock::now();
-    Scene sc = owner.scene_;
+    // The scene with this frame's live parameters: a copy kept by the map thread, so a frame
+    // assigns numbers only and allocates nothing.
+    Scene& sc = frame_scene;
     const std::shared_ptr<const LiveParams> live = params.snapshot();
     live->apply_to(sc);
     TraceRow& row = out.row;

@@ -1,8 +1,9 @@
-// TraceLog: a bounded deque and a buffered CSV file.
+// TraceLog: a fixed ring of rows and a buffered CSV file.
 #include "trace_log.h"
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 
@@ -23,8 +24,7 @@ Result<void> TraceLog::open_csv(const std::string& path) {
 
 void TraceLog::add(const TraceRow& r) {
   std::lock_guard lock(mutex_);
-  rows_.push_back(r);
-  if (rows_.size() > keep_) rows_.pop_front();
+  rows_[next_++ % rows_.size()] = r;
   if (csv_)
     fmt::print(csv_, "{},{:.6f},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f}\n", r.frame, r.t,
                r.src_frame, r.key, r.target, r.adapted, r.exposure, r.out_mean, r.decode_ms, r.key_ms, r.tonemap_ms,
@@ -33,8 +33,11 @@ void TraceLog::add(const TraceRow& r) {
 
 std::vector<TraceRow> TraceLog::last(size_t n) const {
   std::lock_guard lock(mutex_);
-  const size_t k = std::min(n, rows_.size());
-  return {rows_.end() - long(k), rows_.end()};
+  const size_t k = std::min({n, rows_.size(), next_});
+  std::vector<TraceRow> out;
+  out.reserve(k);
+  for (size_t i = next_ - k; i < next_; ++i) out.push_back(rows_[i % rows_.size()]);
+  return out;
 }
 
 }  // namespace hdrcast

@@ -4,7 +4,6 @@
 
 #include <cstdint>
 #include <cstdio>
-#include <deque>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -25,7 +24,7 @@ class TraceLog {
  public:
   static constexpr const char* kCsvHeader =
       "frame,t,src_frame,key,target,adapted,exposure,out_mean,decode_ms,key_ms,tonemap_ms,render_ms,encode_ms";
-  explicit TraceLog(size_t keep = 3600) : keep_(keep) {}
+  explicit TraceLog(size_t keep = 3600) : rows_(keep) {}
   ~TraceLog();
   Result<void> open_csv(const std::string& path);
   void add(const TraceRow& row);
@@ -33,8 +32,8 @@ class TraceLog {
 
  private:
   mutable std::mutex mutex_;
-  size_t keep_;
-  std::deque<TraceRow> rows_;
+  std::vector<TraceRow> rows_;  // a ring: nothing is allocated per row
+  size_t next_ = 0;             // rows added so far
   std::FILE* csv_ = nullptr;
 };
 

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "serve_process.h"
 #include "test_support.h"
 
 namespace hdrcast {
@@ -137,7 +138,11 @@ TEST(Soak, LongRunOnExtremeFramesStaysFiniteFlatAndBounded) {
   EXPECT_EQ(r["decode_errors"], 0);
   EXPECT_GT(r["adapted_min"].get<double>(), 0);
   EXPECT_LT(r["adapted_max"].get<double>(), 1e39);
-  EXPECT_LT(std::abs(r["rss_growth_second_half_bytes"].get<int64_t>()), 1 << 20) << r.dump(2);
+  // Under a sanitizer (time_scale > 1) freed memory sits in a quarantine, so RSS grows with
+  // any allocation; the flat-memory check means something only in a plain build.
+  if (test::time_scale() == 1.0) {
+    EXPECT_LT(std::abs(r["rss_growth_second_half_bytes"].get<int64_t>()), 1 << 20) << r.dump(2);
+  }
   EXPECT_EQ(r["threads_after"], r["threads_before"]);
   EXPECT_EQ(r["fds_after"], r["fds_before"]);
 }
