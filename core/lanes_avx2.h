@@ -5,6 +5,8 @@
 
 #include <cstdint>
 
+#include "lanes_sse2.h"
+
 namespace hdrcast {
 namespace {
 
@@ -111,19 +113,9 @@ struct Avx2Lanes {
   static I xori(I a, I b) { return _mm256_xor_si256(a, b); }
   static I gather_i(const int32_t* base, I index) { return _mm256_i32gather_epi32(base, index, 4); }
   static F gather_f(const float* base, I index) { return _mm256_i32gather_ps(base, index, 4); }
-  static void store_rgb(float* p, F r, F g, F b) {  // r0 g0 b0 r1 | g1 b1 r2 g2 | b2 r3 g3 b3, per half
-    store_rgb4(p, _mm256_castps256_ps128(r), _mm256_castps256_ps128(g), _mm256_castps256_ps128(b));
-    store_rgb4(p + 12, _mm256_extractf128_ps(r, 1), _mm256_extractf128_ps(g, 1), _mm256_extractf128_ps(b, 1));
-  }
-  static void store_rgb4(float* p, __m128 r, __m128 g, __m128 b) {
-    const __m128 rg_lo = _mm_unpacklo_ps(r, g), rg_hi = _mm_unpackhi_ps(r, g);  // r0 g0 r1 g1 | r2 g2 r3 g3
-    const __m128 b0r1 = _mm_shuffle_ps(b, rg_lo, _MM_SHUFFLE(2, 2, 0, 0));      // b0 b0 r1 r1
-    _mm_storeu_ps(p, _mm_shuffle_ps(rg_lo, b0r1, _MM_SHUFFLE(2, 0, 1, 0)));      // r0 g0 b0 r1
-    const __m128 g1b1 = _mm_shuffle_ps(rg_lo, b, _MM_SHUFFLE(1, 1, 3, 3));       // g1 g1 b1 b1
-    _mm_storeu_ps(p + 4, _mm_shuffle_ps(g1b1, rg_hi, _MM_SHUFFLE(1, 0, 2, 0)));  // g1 b1 r2 g2
-    const __m128 b2r3 = _mm_shuffle_ps(b, rg_hi, _MM_SHUFFLE(2, 2, 2, 2));       // b2 b2 r3 r3
-    const __m128 g3b3 = _mm_shuffle_ps(rg_hi, b, _MM_SHUFFLE(3, 3, 3, 3));       // g3 g3 b3 b3
-    _mm_storeu_ps(p + 8, _mm_shuffle_ps(b2r3, g3b3, _MM_SHUFFLE(2, 0, 2, 0)));   // b2 r3 g3 b3
+  static void store_rgb(float* p, F r, F g, F b) {  // SSE2's interleave on each 128-bit half
+    Sse2Lanes::store_rgb(p, _mm256_castps256_ps128(r), _mm256_castps256_ps128(g), _mm256_castps256_ps128(b));
+    Sse2Lanes::store_rgb(p + 12, _mm256_extractf128_ps(r, 1), _mm256_extractf128_ps(g, 1), _mm256_extractf128_ps(b, 1));
   }
 };
 

@@ -60,6 +60,20 @@ void add_speedups(std::vector<BenchRow>& rows, const std::vector<std::string>& b
   }
 }
 
+ByteDiff diff_rgbx8(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b) {
+  ByteDiff d;
+  uint64_t sum = 0, n = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    if (i % 4 == 3) continue;  // X
+    const int k = std::abs(int(a[i]) - int(b[i]));
+    d.max = std::max(d.max, k);
+    sum += uint64_t(k);
+    ++n;
+  }
+  d.mean = n ? double(sum) / double(n) : 0.0;
+  return d;
+}
+
 std::string bench_markdown(const std::vector<BenchRow>& rows) {
   std::vector<std::string> ratio_keys;
   for (const BenchRow& r : rows)

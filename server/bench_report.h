@@ -1,6 +1,7 @@
 // Rows of `hdrcast bench`: error against run time per stage and method, as JSON, Markdown and SVG.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
@@ -36,6 +37,13 @@ double median_ms(const std::function<void()>& fn, int min_runs = 7, double min_s
 // Fills each row's "x_<method>" ratios: how many times faster it is than each named baseline
 // method measured on the same stage, input and output.
 void add_speedups(std::vector<BenchRow>& rows, const std::vector<std::string>& baselines);
+
+// Largest and mean absolute difference of two RGBX8 frames over R, G and B (X left out).
+struct ByteDiff {
+  int max = 0;
+  double mean = 0;
+};
+ByteDiff diff_rgbx8(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b);
 
 std::string bench_markdown(const std::vector<BenchRow>& rows);
 // Error against time, log-log, one panel per stage; exact rows sit on the bottom line and the

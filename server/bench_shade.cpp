@@ -16,24 +16,7 @@
 namespace hdrcast {
 namespace {
 
-struct Diff {
-  int max = 0;
-  double mean = 0;
-};
-
-Diff diff_rgbx(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b) {
-  Diff d;
-  uint64_t sum = 0, n = 0;
-  for (size_t i = 0; i < a.size(); ++i) {
-    if (i % 4 == 3) continue;
-    const int k = std::abs(int(a[i]) - int(b[i]));
-    d.max = std::max(d.max, k);
-    sum += uint64_t(k);
-    ++n;
-  }
-  d.mean = double(sum) / double(n);
-  return d;
-}
+using Diff = ByteDiff;
 
 ToneKernelParams tone_for(ShaderMode mode) {
   ToneSettings t;
@@ -118,7 +101,7 @@ std::vector<BenchRow> bench_shade(double min_seconds) {
         renderer.render(cube, t, img);
         mapper.to_rgbx(img, tone, out);
       }, 5, min_seconds);
-      const Diff d = diff_rgbx(out, ref), e = diff_rgbx(out, exact_ref);
+      const Diff d = diff_rgbx8(out, ref), e = diff_rgbx8(out, exact_ref);
       BenchRow r = BenchRow::make("shade", fmt::format("{}-{}", to_string(isa), to_string(mode)), "srgb8", frame_name,
                                   s.width, s.height, ms);
       r.error = d.max;

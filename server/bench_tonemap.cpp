@@ -14,24 +14,7 @@
 namespace hdrcast {
 namespace {
 
-struct Diff {
-  int max = 0;
-  double mean = 0;
-};
-
-Diff diff_rgb(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b) {
-  Diff d;
-  uint64_t sum = 0, n = 0;
-  for (size_t i = 0; i < a.size(); ++i) {
-    if (i % 4 == 3) continue;  // X
-    const int k = std::abs(int(a[i]) - int(b[i]));
-    d.max = std::max(d.max, k);
-    sum += uint64_t(k);
-    ++n;
-  }
-  d.mean = double(sum) / double(n);
-  return d;
-}
+using Diff = ByteDiff;
 
 Diff diff_planes(const Yuv420Image& a, const std::vector<uint8_t>& y, const std::vector<uint8_t>& u,
                  const std::vector<uint8_t>& v) {
@@ -85,10 +68,10 @@ std::vector<BenchRow> bench_tonemap(double min_seconds) {
       ToneKernelParams p = exact;
       p.srgb = q;
       const double ms = median_ms([&] { mapper.to_rgbx(f.rgb, p, out); }, 7, min_seconds);
-      add(fmt::format("{}-{}", q == SrgbQuality::exact ? "exact" : "fast", n), "srgb8", ms, diff_rgb(out, ref));
+      add(fmt::format("{}-{}", q == SrgbQuality::exact ? "exact" : "fast", n), "srgb8", ms, diff_rgbx8(out, ref));
     }
     const double ms_rgbe = median_ms([&] { mapper.to_rgbx(f.rgbe, f.decode, exact, out); }, 7, min_seconds);
-    add(fmt::format("from-rgbe-{}", n), "srgb8", ms_rgbe, diff_rgb(out, ref));
+    add(fmt::format("from-rgbe-{}", n), "srgb8", ms_rgbe, diff_rgbx8(out, ref));
     rows.back().extra["note"] = "includes the RGBE decode: no float frame";
     Yuv420Image yuv;
     const double ms_yuv = median_ms([&] { mapper.to_yuv420(f.rgb, exact, yuv); }, 7, min_seconds);
@@ -111,7 +94,7 @@ std::vector<BenchRow> bench_tonemap(double min_seconds) {
   reference_tonemap_rgbx(f.rgb, mp, mref);
   ToneMapper best(tone_kernels(best_kernel_isa()));
   add(fmt::format("mirror-{}", to_string(best_kernel_isa())), "rgb8",
-      median_ms([&] { best.to_rgbx(f.rgb, mp, mout); }, 7, min_seconds), diff_rgb(mout, mref));
+      median_ms([&] { best.to_rgbx(f.rgb, mp, mout); }, 7, min_seconds), diff_rgbx8(mout, mref));
   rows.back().error_kind = "max_8bit_vs_mirror_reference";  // another operator: its own reference
   // The optional effects: their own cost, and the tone map with bloom added.
   Bloom bloom;
