@@ -52,6 +52,9 @@ struct Avx2Lanes {
     return _mm256_blendv_ps(lo, hi, _mm256_castsi256_ps(_mm256_cmpgt_epi32(index, _mm256_set1_epi32(7))));
   }
 
+  // An eight-entry table indexed by the low three bits: one permute.
+  static F lookup8(const float* table, I index) { return _mm256_permutevar8x32_ps(_mm256_loadu_ps(table), index); }
+
   static void load_rgb(const float* p, F& r, F& g, F& b) {
     const __m256 v0 = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(p)), _mm_loadu_ps(p + 12), 1);
     const __m256 v1 = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(p + 4)), _mm_loadu_ps(p + 16), 1);
@@ -111,6 +114,7 @@ struct Avx2Lanes {
   static F lane_offsets() { return _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7); }
   static I round_to_int(F a) { return _mm256_cvtps_epi32(a); }
   static I xori(I a, I b) { return _mm256_xor_si256(a, b); }
+  static I madd16(I a, I b) { return _mm256_madd_epi16(a, b); }
   static I gather_i(const int32_t* base, I index) { return _mm256_i32gather_epi32(base, index, 4); }
   static F gather_f(const float* base, I index) { return _mm256_i32gather_ps(base, index, 4); }
   static void store_rgb(float* p, F r, F g, F b) {  // SSE2's interleave on each 128-bit half

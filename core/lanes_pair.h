@@ -72,6 +72,27 @@ struct PairLanes {
   static F lane_offsets() { return {V::lane_offsets(), V::add(V::lane_offsets(), V::set(float(V::width)))}; }
   static I gather_i(const int32_t* base, I i) { return {V::gather_i(base, i.a), V::gather_i(base, i.b)}; }
   static F gather_f(const float* base, I i) { return {V::gather_f(base, i.a), V::gather_f(base, i.b)}; }
+  static M eqi(I x, I y) { return {V::eqi(x.a, y.a), V::eqi(x.b, y.b)}; }
+  static I maxi(I x, I y) { return {V::maxi(x.a, y.a), V::maxi(x.b, y.b)}; }
+  static F lookup8(const float* table, I i) { return {V::lookup8(table, i.a), V::lookup8(table, i.b)}; }
+  static void load_rgb(const float* p, F& r, F& g, F& b) {
+    V::load_rgb(p, r.a, g.a, b.a);
+    V::load_rgb(p + 3 * V::width, r.b, g.b, b.b);
+  }
+  static I load_rgbe(const uint8_t* p) { return {V::load_rgbe(p), V::load_rgbe(p + 4 * V::width)}; }
+  static I load_i(const int32_t* p) { return {V::load_i(p), V::load_i(p + V::width)}; }
+  static void store_i(int32_t* p, I v) {
+    V::store_i(p, v.a);
+    V::store_i(p + V::width, v.b);
+  }
+  static void store_u32(uint8_t* p, I v) {
+    V::store_u32(p, v.a);
+    V::store_u32(p + 4 * V::width, v.b);
+  }
+  static void store_u8(uint8_t* p, I v) {
+    V::store_u8(p, v.a);
+    V::store_u8(p + V::width, v.b);
+  }
   static void store_rgb(float* p, F r, F g, F b) {
     V::store_rgb(p, r.a, g.a, b.a);
     V::store_rgb(p + 3 * V::width, r.b, g.b, b.b);

@@ -54,6 +54,7 @@ struct ScalarLanes {
   static F to_float(I a) { return float(a); }
   static I trunc(F a) { return I(a); }  // cvttps: toward zero (inputs here are in range)
   static F lookup(const float* table, I index) { return table[index]; }
+  static F lookup8(const float* table, I index) { return table[index & 7]; }  // as vpermps
 
   static void load_rgb(const float* p, F& r, F& g, F& b) {
     r = p[0];
@@ -90,6 +91,11 @@ struct ScalarLanes {
   static F lane_offsets() { return 0.0f; }
   static I round_to_int(F a) { return I(std::lrint(a)); }  // cvtps2dq: the current mode, nearest-even
   static I xori(I a, I b) { return a ^ b; }
+  // pmaddwd: the two signed 16-bit halves of a times those of b, summed.
+  static I madd16(I a, I b) {
+    return I(uint32_t(int32_t(int16_t(a & 0xffff)) * int32_t(int16_t(b & 0xffff)) +
+                      int32_t(int16_t(uint32_t(a) >> 16)) * int32_t(int16_t(uint32_t(b) >> 16))));
+  }
   static I gather_i(const int32_t* base, I index) { return base[index]; }
   static F gather_f(const float* base, I index) { return base[index]; }
   static void store_rgb(float* p, F r, F g, F b) {

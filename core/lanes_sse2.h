@@ -48,6 +48,7 @@ struct Sse2Lanes {
     _mm_store_si128(reinterpret_cast<__m128i*>(k), index);
     return _mm_setr_ps(table[k[0]], table[k[1]], table[k[2]], table[k[3]]);
   }
+  static F lookup8(const float* table, I index) { return lookup(table, _mm_and_si128(index, _mm_set1_epi32(7))); }
 
   static void load_rgb(const float* p, F& r, F& g, F& b) {
     const __m128 v0 = _mm_loadu_ps(p), v1 = _mm_loadu_ps(p + 4), v2 = _mm_loadu_ps(p + 8);
@@ -109,6 +110,7 @@ struct Sse2Lanes {
   static F lane_offsets() { return _mm_setr_ps(0, 1, 2, 3); }
   static I round_to_int(F a) { return _mm_cvtps_epi32(a); }
   static I xori(I a, I b) { return _mm_xor_si128(a, b); }
+  static I madd16(I a, I b) { return _mm_madd_epi16(a, b); }
   static I gather_i(const int32_t* base, I index) {  // SSE2 has no gather
     alignas(16) int32_t k[4];
     _mm_store_si128(reinterpret_cast<__m128i*>(k), index);

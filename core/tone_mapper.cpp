@@ -54,7 +54,7 @@ void ToneMapper::to_rgbx(const RgbeImage& in, const RgbeToFloatParams& decode, c
 void ToneMapper::to_yuv420(const FloatImage& in, const ToneKernelParams& params, Yuv420Image& out,
                            const Bloom* bloom) {
   out.resize(in.width, in.height);
-  scratch_.resize(4 * size_t(in.width + 1));
+  scratch_.resize(2 * size_t(in.width + 1));
   const int cw = out.chroma_width();
   ToneKernelParams p = params;
   if (bloom) bloom_rows_.resize(6 * size_t(in.width));

@@ -14,11 +14,11 @@ namespace {
 
 // m^(5/12) on [1, 2) in x = m - 1 for the fast method (tools/fit_srgb_polynomial.py: 1.1e-4 relative).
 constexpr float kPow3[4] = {1.00010681f, 0.413177788f, -0.102112412f, 0.0237328149f};
-// 2^(5e/12) for e = -9 .. 0, the exponents of c in [0.0031308, 1] (printed by python3).
-// Padded to 16 so the AVX2 lookup may load two full vectors.
-alignas(32) const float kPowExponent[16] = {
-    0.07432544469f, 0.09921256575f, 0.1324328868f, 0.1767766953f, 0.2359685782f,
-    0.3149802625f, 0.4204482076f, 0.5612310242f, 0.7491535384f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f};
+// 255 * 1.055 * 2^(5e/12) for the exponents e = -8 .. -1 of c, at index (127 + e) & 7 (an
+// eight-entry table is one permute on AVX2), and for e = -9 apart (printed by python3).
+alignas(32) const float kPowScale8[8] = {35.627758f, 47.5573502f, 63.4814453f, 84.7375641f,
+                                         113.111076f, 150.985184f, 201.541031f, 26.6906605f};
+constexpr float kPowScaleMinus9 = 19.9954033f;
 constexpr float kSrgbLinearLimit = 0.0031308f;
 
 // The flags a row is mapped with, as compile-time constants: each combination gets its own
@@ -44,21 +44,34 @@ struct ToneBody {
   using F = typename V::F;
   using I = typename V::I;
 
+  // The run-time parameters as vectors, made once a row: the loops keep them in registers
+  // (byte stores may alias any memory, so fields read through a reference would be
+  // loaded again after every store).
+  struct Vecs {
+    F exposure, white, inv_white2, w0, w1, w2;
+    explicit Vecs(const ToneKernelParams& p)
+        : exposure(V::set(p.exposure)),
+          white(V::set(p.white)),
+          inv_white2(V::set(p.white > 0 ? 1.0f / (p.white * p.white) : 0.0f)),
+          w0(V::set(p.weights[0])),
+          w1(V::set(p.weights[1])),
+          w2(V::set(p.weights[2])) {}
+  };
+
   // Linear display values in [0, 1] for one group of pixels.
-  static void curve(F& r, F& g, F& b, const ToneKernelParams& p) {
+  static void curve(F& r, F& g, F& b, const Vecs& k) {
     const F zero = V::set(0.0f), one = V::set(1.0f);
     if constexpr (M::mirror) {  // the SDK: c *= middle grey / (adapted + 0.001); c /= 1 + c
       F* ch[3] = {&r, &g, &b};
       for (F* c : ch) {
-        F x = V::min(V::max(V::mul(*c, V::set(p.exposure)), zero), V::set(1e30f));
+        F x = V::min(V::max(V::mul(*c, k.exposure), zero), V::set(1e30f));
         *c = V::div(x, V::add(one, x));
       }
       return;
     }
-    F l = V::add(V::add(V::mul(V::set(p.weights[0]), r), V::mul(V::set(p.weights[1]), g)),
-                 V::mul(V::set(p.weights[2]), b));
+    F l = V::add(V::add(V::mul(k.w0, r), V::mul(k.w1, g)), V::mul(k.w2, b));
     l = V::min(V::max(l, zero), V::set(3.4028235e38f));  // NaN and negatives 0, +Inf to max
-    const F ls = V::min(V::mul(l, V::set(p.exposure)), V::set(1e30f));
+    const F ls = V::min(V::mul(l, k.exposure), V::set(1e30f));
     // Every channel is scaled by s = Ld / L, which keeps the hue. With the white point,
     // Ld = Ls (1 + Ls / Lw^2) / (1 + Ls) (Reinhard 2002 eq. 4) up to Ls = Lw, where it reaches
     // 1; from there on Ld = 1, so Ls / Lw^2 can never overflow. Ls = e L turns both cases
@@ -66,11 +79,11 @@ struct ToneBody {
     // e / (1 + Ls). L = 0 (black, or a negative sum) gives s = 0.
     F num, den;
     if constexpr (M::white) {
-      const auto below = V::lt(ls, V::set(p.white));
-      num = V::select(below, V::mul(V::set(p.exposure), V::add(one, V::mul(ls, V::set(1.0f / (p.white * p.white))))), one);
+      const auto below = V::lt(ls, k.white);
+      num = V::select(below, V::mul(k.exposure, V::add(one, V::mul(ls, k.inv_white2))), one);
       den = V::select(below, V::add(one, ls), l);
     } else {
-      num = V::set(p.exposure);
+      num = k.exposure;
       den = V::add(one, ls);
     }
     const F s = V::select(V::gt(l, zero), V::div(num, den), zero);
@@ -81,10 +94,11 @@ struct ToneBody {
 
   // 8-bit code of linear c in [0, 1]: the SDK's rounding in mirror mode, the exact table
   // (correctly rounded, srgb8_lut) or the degree-3 series (fast).
-  static I encode(F c, const ToneKernelParams& p, const uint32_t* lut) {
+  static I encode(F c, const uint32_t* lut) {
+    (void)lut;
     const F half = V::set(0.5f), scale = V::set(255.0f);
     if constexpr (M::mirror) {
-      (void)p;
+      (void)lut;
       return V::trunc(V::add(V::mul(c, scale), half));
     } else {
     if constexpr (M::exact) {
@@ -96,23 +110,34 @@ struct ToneBody {
       const I below = V::mask_bits(V::lti(V::andi(bits, V::seti(0x7fff)), V::andi(entry, V::seti(0xffff))));
       return V::addi(V::srl(entry, 16), below);  // below is -1 or 0
     } else {
-    const F cp = V::max(c, V::set(kSrgbLinearLimit));
+    // 255 (1.055 c^(5/12) - 0.055) + 0.5 with c = m 2^e below 1: the exponent's factor from
+    // the table, the mantissa's from the series, the scale and offsets folded into both.
+    const F cp = V::min(c, V::set(0x1.fffffep-1f));  // exponents -9 .. -1 only
     const I bits = V::bits(cp);
-    const I e = V::subi(V::srl(bits, 23), V::seti(127 - 9));  // e + 9, in 0 .. 9
     const F x = V::sub(V::from_bits(V::ori(V::andi(bits, V::seti(0x007fffff)), V::seti(0x3f800000))),
                        V::set(1.0f));
-    // Estrin's scheme: pairs (c0 + c1 x), (c2 + c3 x), ... combined by powers of x^2, so the
-    // dependency chain is three or four operations deep instead of Horner's six or ten.
+    // Estrin's scheme: pairs (c0 + c1 x), (c2 + c3 x) combined by x^2, so the dependency
+    // chain is three operations deep instead of Horner's six.
     const F x2 = V::mul(x, x);
     const F p01 = V::add(V::set(kPow3[0]), V::mul(V::set(kPow3[1]), x));
     const F p23 = V::add(V::set(kPow3[2]), V::mul(V::set(kPow3[3]), x));
     const F poly = V::add(p01, V::mul(x2, p23));
-    const F power = V::sub(V::mul(V::set(1.055f), V::mul(poly, V::lookup(kPowExponent, e))), V::set(0.055f));
-    const F v = V::select(V::le(c, V::set(kSrgbLinearLimit)), V::mul(V::set(12.92f), c), power);
-    const F unclamped = V::add(V::mul(v, scale), half);
-    return V::trunc(V::min(unclamped, V::set(255.0f)));
+    const F t = V::select(V::lt(cp, V::set(0x1p-8f)), V::set(kPowScaleMinus9), V::lookup8(kPowScale8, V::srl(bits, 23)));
+    const F power = V::add(V::mul(poly, t), V::set(0.5f - 255.0f * 0.055f));  // at most 255.5
+    const F linear = V::add(V::mul(c, V::set(12.92f * 255.0f)), half);
+    (void)scale;
+    return V::trunc(V::select(V::le(c, V::set(kSrgbLinearLimit)), linear, power));
     }
     }
+  }
+
+  // The 8-bit codes of one group: the curve, the bloom row when there is one, the encode.
+  static void codes(F r, F g, F b, const Vecs& k, const float* add, const uint32_t* lut, I& qr, I& qg, I& qb) {
+    curve(r, g, b, k);
+    if (add) add_row(add, r, g, b);
+    qr = encode(r, lut);
+    qg = encode(g, lut);
+    qb = encode(b, lut);
   }
 
   // Bloom: added after the curve, clamped again to 1.
@@ -147,42 +172,44 @@ struct ToneBody {
     }
   }
 
-  // JFIF Y, Cb, Cr from 8-bit codes exactly as libjpeg's fixed point computes them
-  // (SCALEBITS 16): every product and sum is an integer below 2^24, so float is exact.
-  static I luma(I r, I g, I b) {
-    const F y = V::add(V::add(V::add(V::mul(V::set(19595.0f), V::to_float(r)), V::mul(V::set(38470.0f), V::to_float(g))),
-                              V::mul(V::set(7471.0f), V::to_float(b))),
-                       V::set(32768.0f));
-    return V::trunc(V::mul(y, V::set(1.0f / 65536.0f)));
-  }
-  static I chroma(I a, I b, I c, float ka, float kb, float kc) {  // ka*a + kb*b + kc*c + 128
-    const F s = V::add(V::add(V::add(V::mul(V::set(ka), V::to_float(a)), V::mul(V::set(kb), V::to_float(b))),
-                              V::mul(V::set(kc), V::to_float(c))),
-                       V::set(8388608.0f + 32767.0f));
-    return V::trunc(V::mul(s, V::set(1.0f / 65536.0f)));
+  // JFIF Y, Cb and Cr of 8-bit codes, exactly libjpeg's fixed point (SCALEBITS 16), in the
+  // pairs of 16-bit products pmaddwd sums, as libjpeg-turbo's SIMD converters arrange them:
+  //   Y  = (19595 R + 22086 G + 7471 B + 16384 G + 2^15) >> 16   (22086 + 16384 = FIX(0.587))
+  //   Cb = (-11059 R - 21709 G + 2^15 B + 2^23 + 2^15 - 1) >> 16
+  //   Cr = (-27439 G - 5329 B + 2^15 R + 2^23 + 2^15 - 1) >> 16
+  // Every sum is non-negative and below 2^24.
+  static void ycc(I r, I g, I b, I& y, I& cb, I& cr) {
+    const I g_hi = V::sll(g, 16), b_hi = V::sll(b, 16);
+    const I rg = V::ori(r, g_hi), bg = V::ori(b, g_hi), gb = V::ori(g, b_hi);
+    const I ky1 = V::seti(19595 | (22086 << 16)), ky2 = V::seti(7471 | (16384 << 16));
+    const I kcb = V::seti(int32_t(uint32_t(-11059 & 0xffff) | (uint32_t(-21709 & 0xffff) << 16)));
+    const I kcr = V::seti(int32_t(uint32_t(-27439 & 0xffff) | (uint32_t(-5329 & 0xffff) << 16)));
+    const I chroma_bias = V::seti((128 << 16) + 32767);
+    y = V::srl(V::addi(V::addi(V::madd16(rg, ky1), V::madd16(bg, ky2)), V::seti(32768)), 16);
+    cb = V::srl(V::addi(V::addi(V::madd16(rg, kcb), V::sll(b, 15)), chroma_bias), 16);
+    cr = V::srl(V::addi(V::addi(V::madd16(gb, kcr), V::sll(r, 15)), chroma_bias), 16);
   }
 };
-
-constexpr int kToneChunk = 256;  // pixels a chunk (row_to_ycc's packed buffer)
 
 // Codes for pixels [0, n) of a row into packed RGBX words, `load(i, r, g, b)` giving the
 // linear input of the group at pixel i; the remainder on the scalar lanes.
 template <class V, class M, class Load, class LoadOne>
 void codes_body(uint32_t* out, int n, const ToneKernelParams& p, Load load, LoadOne load_one) {
   using B = ToneBody<V, M>;
+  const typename B::Vecs k(p);
   const uint32_t* lut = srgb8_lut();
+  const float* add = p.add;
   int i = 0;
   for (; i + V::width <= n; i += V::width) {
     typename V::F r, g, b;
+    typename V::I qr, qg, qb;
     load(i, r, g, b);
-    B::curve(r, g, b, p);
-    if (p.add) B::add_row(p.add + 3 * size_t(i), r, g, b);
-    const auto qr = B::encode(r, p, lut), qg = B::encode(g, p, lut), qb = B::encode(b, p, lut);
+    B::codes(r, g, b, k, add ? add + 3 * size_t(i) : nullptr, lut, qr, qg, qb);
     V::store_u32(reinterpret_cast<uint8_t*>(out + i), B::pack_rgbx(qr, qg, qb));
   }
   if constexpr (V::width > 1) {
     if (i < n) {
-      auto shifted = [&, i](int j, float& r, float& g, float& b) { load_one(i + j, r, g, b); };
+      auto shifted = [load_one, i](int j, float& r, float& g, float& b) { load_one(i + j, r, g, b); };
       ToneKernelParams rest = p;
       if (rest.add) rest.add += 3 * size_t(i);
       codes_body<ScalarLanes, M>(out + i, n - i, rest, shifted, shifted);
@@ -193,13 +220,12 @@ void codes_body(uint32_t* out, int n, const ToneKernelParams& p, Load load, Load
 }
 
 template <class V>
-void float_to_rgbx_body(const float* rgb, uint8_t* out, int count, const ToneKernelParams& params) {
-  const ToneKernelParams p = params;  // a local: byte stores cannot alias it, so it stays in registers
+void float_to_rgbx_body(const float* rgb, uint8_t* out, int count, const ToneKernelParams& p) {
   with_tone_mode(p, [&](auto mode) {
     codes_body<V, decltype(mode)>(
         reinterpret_cast<uint32_t*>(out), count, p,
-        [&](int i, typename V::F& r, typename V::F& g, typename V::F& b) { V::load_rgb(rgb + 3 * size_t(i), r, g, b); },
-        [&](int i, float& r, float& g, float& b) {
+        [rgb](int i, typename V::F& r, typename V::F& g, typename V::F& b) { V::load_rgb(rgb + 3 * size_t(i), r, g, b); },
+        [rgb](int i, float& r, float& g, float& b) {
           r = rgb[3 * size_t(i)];
           g = rgb[3 * size_t(i) + 1];
           b = rgb[3 * size_t(i) + 2];
@@ -208,79 +234,79 @@ void float_to_rgbx_body(const float* rgb, uint8_t* out, int count, const ToneKer
 }
 
 template <class V>
-void rgbe_to_rgbx_body(const uint8_t* rgbe, uint8_t* out, int count, const ToneKernelParams& params,
+void rgbe_to_rgbx_body(const uint8_t* rgbe, uint8_t* out, int count, const ToneKernelParams& p,
                        const RgbeToFloatParams& decode) {
-  const ToneKernelParams p = params;
   const RgbeToFloatParams d = decode;
   with_tone_mode(p, [&](auto mode) {
     codes_body<V, decltype(mode)>(
         reinterpret_cast<uint32_t*>(out), count, p,
-        [&](int i, typename V::F& r, typename V::F& g, typename V::F& b) {
+        [rgbe, d](int i, typename V::F& r, typename V::F& g, typename V::F& b) {
           ToneBody<V>::decode_rgbe(V::load_rgbe(rgbe + 4 * size_t(i)), r, g, b, d);
         },
-        [&](int i, float& r, float& g, float& b) {
+        [rgbe, d](int i, float& r, float& g, float& b) {
           ToneBody<ScalarLanes>::decode_rgbe(ScalarLanes::load_rgbe(rgbe + 4 * size_t(i)), r, g, b, d);
         });
   });
 }
 
-// One row: Y codes into y, per-pixel Cb and Cr into cb, cr; the sRGB codes go through a
-// chunk of packed words first, then the colour conversion.
-template <class V>
-void row_to_ycc(const float* rgb, uint8_t* y, int32_t* cb, int32_t* cr, int count,
-                const ToneKernelParams& params) {
-  using B = ToneBody<V>;
-  const ToneKernelParams p = params;
-  alignas(32) uint32_t packed[kToneChunk];
-  for (int start = 0; start < count; start += kToneChunk) {
-    const int n = std::min(count - start, kToneChunk);
-    ToneKernelParams chunk = p;
-    if (chunk.add) chunk.add += 3 * size_t(start);
-    float_to_rgbx_body<V>(rgb + 3 * size_t(start), reinterpret_cast<uint8_t*>(packed), n, chunk);
-    int i = 0;
-    for (; i + V::width <= n; i += V::width) {
-      const typename V::I w = V::load_i(reinterpret_cast<const int32_t*>(packed + i));
-      const typename V::I mask = V::seti(0xff);
-      const typename V::I R = V::andi(w, mask), G = V::andi(V::srl(w, 8), mask), Bc = V::andi(V::srl(w, 16), mask);
-      V::store_u8(y + start + i, B::luma(R, G, Bc));
-      V::store_i(cb + start + i, B::chroma(R, G, Bc, -11059.0f, -21709.0f, 32768.0f));
-      V::store_i(cr + start + i, B::chroma(R, G, Bc, 32768.0f, -27439.0f, -5329.0f));
-    }
-    using S = ToneBody<ScalarLanes>;
-    for (; i < n; ++i) {
-      const int32_t w = int32_t(packed[i]);
-      const int32_t R = w & 0xff, G = (w >> 8) & 0xff, Bc = (w >> 16) & 0xff;
-      y[start + i] = uint8_t(S::luma(R, G, Bc));
-      cb[start + i] = S::chroma(R, G, Bc, -11059.0f, -21709.0f, 32768.0f);
-      cr[start + i] = S::chroma(R, G, Bc, 32768.0f, -27439.0f, -5329.0f);
+// Two rows at once: the Y codes of both, and per column the sum over the two rows of Cb and of
+// Cr (half of libjpeg's 2x2 mean). The codes go straight from registers into the colour
+// conversion; the remainder on the scalar lanes.
+template <class V, class M>
+void yuv_pairs_body(const float* row0, const float* row1, uint8_t* y0, uint8_t* y1, int32_t* cb, int32_t* cr,
+                    int n, const ToneKernelParams& p) {
+  using B = ToneBody<V, M>;
+  using I = typename V::I;
+  const typename B::Vecs k(p);
+  const uint32_t* lut = srgb8_lut();
+  const float* add0 = p.add;
+  const float* add1 = p.add_second_row;
+  int i = 0;
+  for (; i + V::width <= n; i += V::width) {
+    typename V::F r, g, b;
+    I r0, g0, b0, r1, g1, b1;
+    V::load_rgb(row0 + 3 * size_t(i), r, g, b);
+    B::codes(r, g, b, k, add0 ? add0 + 3 * size_t(i) : nullptr, lut, r0, g0, b0);
+    V::load_rgb(row1 + 3 * size_t(i), r, g, b);
+    B::codes(r, g, b, k, add1 ? add1 + 3 * size_t(i) : nullptr, lut, r1, g1, b1);
+    I ya, cba, cra, yb, cbb, crb;
+    B::ycc(r0, g0, b0, ya, cba, cra);
+    B::ycc(r1, g1, b1, yb, cbb, crb);
+    V::store_u8(y0 + i, ya);
+    V::store_u8(y1 + i, yb);
+    V::store_i(cb + i, V::addi(cba, cbb));
+    V::store_i(cr + i, V::addi(cra, crb));
+  }
+  if constexpr (V::width > 1) {
+    if (i < n) {
+      ToneKernelParams rest = p;
+      if (rest.add) rest.add += 3 * size_t(i);
+      if (rest.add_second_row) rest.add_second_row += 3 * size_t(i);
+      yuv_pairs_body<ScalarLanes, M>(row0 + 3 * size_t(i), row1 + 3 * size_t(i), y0 + i, y1 + i, cb + i, cr + i,
+                                     n - i, rest);
     }
   }
 }
 
-// libjpeg's h2v2_downsample, the right edge replicated to an even width.
-inline void downsample_2x2(const int32_t* a0, const int32_t* a1, uint8_t* out, int count) {
+// libjpeg's h2v2_downsample from column sums of two rows, the right edge replicated to an
+// even width: (a + b + 1 + (c & 1)) >> 2 over each 2x2 block.
+inline void downsample_column_sums(const int32_t* sums, uint8_t* out, int count) {
   const int pairs = count / 2;  // whole 2x2 blocks: a plain loop the compiler vectorises
-  for (int c = 0; c < pairs; ++c)
-    out[c] = uint8_t((a0[2 * c] + a0[2 * c + 1] + a1[2 * c] + a1[2 * c + 1] + 1 + (c & 1)) >> 2);
+  for (int c = 0; c < pairs; ++c) out[c] = uint8_t((sums[2 * c] + sums[2 * c + 1] + 1 + (c & 1)) >> 2);
   if (count & 1) {  // an odd width: the last column stands for two
-    const int c = pairs, x = count - 1;
-    out[c] = uint8_t((2 * a0[x] + 2 * a1[x] + 1 + (c & 1)) >> 2);
+    const int c = pairs;
+    out[c] = uint8_t((2 * sums[count - 1] + 1 + (c & 1)) >> 2);
   }
 }
 
 template <class V>
 void float_to_yuv420_body(const float* row0, const float* row1, uint8_t* y0, uint8_t* y1, uint8_t* u,
                           uint8_t* v, int count, const ToneKernelParams& p, int32_t* scratch) {
-  int32_t* cb0 = scratch;
-  int32_t* cr0 = scratch + (count + 1);
-  int32_t* cb1 = scratch + 2 * (count + 1);
-  int32_t* cr1 = scratch + 3 * (count + 1);
-  ToneKernelParams second = p;
-  second.add = p.add_second_row;
-  row_to_ycc<V>(row0, y0, cb0, cr0, count, p);
-  row_to_ycc<V>(row1, y1, cb1, cr1, count, second);
-  downsample_2x2(cb0, cb1, u, count);
-  downsample_2x2(cr0, cr1, v, count);
+  int32_t* cb = scratch;
+  int32_t* cr = scratch + (count + 1);
+  with_tone_mode(p, [&](auto mode) { yuv_pairs_body<V, decltype(mode)>(row0, row1, y0, y1, cb, cr, count, p); });
+  downsample_column_sums(cb, u, count);
+  downsample_column_sums(cr, v, count);
 }
 
 }  // namespace
