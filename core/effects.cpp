@@ -83,31 +83,28 @@ void Bloom::compute(const FloatImage& scene, double e, const BloomSettings& s) {
     }
     for (int i = 0; i < 3 * w; ++i) o[i] *= strength;
   }
+  // Texel centres of the quarter image, in full-frame pixels, for each output column.
+  columns_.resize(size_t(scene.width));
+  for (int x = 0; x < scene.width; ++x) {
+    const double fx = std::clamp((x + 0.5) * w / scene.width - 0.5, 0.0, double(w - 1));
+    columns_[size_t(x)] = {int(fx), std::min(int(fx) + 1, w - 1), float(fx - int(fx))};
+  }
 }
 
-void Bloom::row(int y, int width, int height, float* out) const {
+void Bloom::row(int y, int height, float* out, std::vector<float>& blend) const {
   const int w = blurred_.width, h = blurred_.height;
-  if (columns_width_ != width || columns_.size() != size_t(width)) {
-    // Texel centres of the quarter image, in full-frame pixels, for each output column.
-    columns_.resize(size_t(width));
-    for (int x = 0; x < width; ++x) {
-      const double fx = std::clamp((x + 0.5) * w / width - 0.5, 0.0, double(w - 1));
-      columns_[size_t(x)] = {int(fx), std::min(int(fx) + 1, w - 1), float(fx - int(fx))};
-    }
-    columns_width_ = width;
-  }
   const double fy = std::clamp((y + 0.5) * h / height - 0.5, 0.0, double(h - 1));
   const int y0 = int(fy), y1 = std::min(y0 + 1, h - 1);
   const float ty = float(fy - y0);
-  blended_.resize(3 * size_t(w));
+  blend.resize(3 * size_t(w));
   const float* a = blurred_.row(y0);
   const float* b = blurred_.row(y1);
-  for (int i = 0; i < 3 * w; ++i) blended_[size_t(i)] = a[i] + (b[i] - a[i]) * ty;
-  for (int x = 0; x < width; ++x) {
-    const Column& col = columns_[size_t(x)];
-    const float* l = &blended_[3 * size_t(col.x0)];
-    const float* r = &blended_[3 * size_t(col.x1)];
-    for (int c = 0; c < 3; ++c) out[3 * size_t(x) + c] = l[c] + (r[c] - l[c]) * col.t;
+  for (int i = 0; i < 3 * w; ++i) blend[size_t(i)] = a[i] + (b[i] - a[i]) * ty;
+  for (size_t x = 0; x < columns_.size(); ++x) {
+    const Column& col = columns_[x];
+    const float* l = &blend[3 * size_t(col.x0)];
+    const float* r = &blend[3 * size_t(col.x1)];
+    for (int c = 0; c < 3; ++c) out[3 * x + c] = l[c] + (r[c] - l[c]) * col.t;
   }
 }
 

@@ -23,10 +23,13 @@ void apply_blue_shift(FloatImage& image, double adapted);
 // The result is in display units and is added to the tone-mapped values, before encoding.
 class Bloom {
  public:
+  // Also fixes the output columns' weights for frames of scene.width.
   void compute(const FloatImage& scene, double bright_pass_exposure, const BloomSettings& s);
-  // The bloom for display row y of a width x height frame, bilinearly upsampled, into out
-  // (3 floats a pixel). Not thread-safe (it caches the column weights of the last width).
-  void row(int y, int width, int height, float* out) const;
+  // The bloom for display row y of a `height`-row frame of the computed width, bilinearly
+  // upsampled, into out (3 floats a pixel); `blend` is the caller's scratch. Reads only, so
+  // rows may be made on several threads at once, each with its own scratch.
+  void row(int y, int height, float* out, std::vector<float>& blend) const;
+  int width() const { return int(columns_.size()); }
   const FloatImage& quarter() const { return blurred_; }
 
  private:
@@ -35,9 +38,7 @@ class Bloom {
     float t;
   };
   FloatImage small_, blurred_, tmp_;
-  mutable std::vector<Column> columns_;
-  mutable std::vector<float> blended_;
-  mutable int columns_width_ = 0;
+  std::vector<Column> columns_;
 };
 
 }  // namespace hdrcast

@@ -41,10 +41,13 @@ ShadeParams shade_params(const EnvmapSettings& s, double t) {
   return p;
 }
 
-void EnvmapRenderer::render(const CubeMap& cube, double t, FloatImage& out) const {
+void EnvmapRenderer::render(const CubeMap& cube, double t, FloatImage& out, RowRunner* rows) const {
   const ShadeParams p = shade_params(settings_, t);
   out.resize(p.width, p.height);
-  for (int y = 0; y < p.height; ++y) kernels_.shade_row(p, cube, y, out.row(y));
+  SerialRows serial;
+  (rows ? *rows : serial).run(p.height, 8, [&](int begin, int end, int) {
+    for (int y = begin; y < end; ++y) kernels_.shade_row(p, cube, y, out.row(y));
+  });
 }
 
 void render_envmap_reference(const EnvmapSettings& settings, const CubeMap& cube, double t,

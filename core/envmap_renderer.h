@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "cube_map.h"
+#include "row_runner.h"
 #include "image.h"
 #include "scene.h"
 #include "shade_kernels.h"
@@ -16,7 +17,8 @@ class EnvmapRenderer {
   EnvmapRenderer(const EnvmapSettings& settings, const ShadeKernels& kernels)
       : settings_(settings), kernels_(kernels) {}
   // The frame at time t (seconds since the start) into `out` (resized to the scene's size).
-  void render(const CubeMap& cube, double t, FloatImage& out) const;
+  // `rows`, when given, shares the rows among its workers (the same image).
+  void render(const CubeMap& cube, double t, FloatImage& out, RowRunner* rows = nullptr) const;
   const EnvmapSettings& settings() const { return settings_; }
 
  private:

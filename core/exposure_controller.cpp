@@ -6,7 +6,7 @@
 namespace hdrcast {
 
 FrameExposure ExposureController::advance(const FloatImage& frame, double dt, const Scene& scene,
-                                          bool key_changed) {
+                                          bool key_changed, RowRunner* rows) {
   FrameExposure f;
   const AdaptationParams params = AdaptationParams::from_scene(scene);
   if (scene.adaptation.mode != AdaptMode::none) {
@@ -16,7 +16,7 @@ FrameExposure ExposureController::advance(const FloatImage& frame, double dt, co
       o.subsample = scene.key.subsample;
       o.ignore_dark = scene.key.ignore_dark;
       o.ignore_bright = scene.key.ignore_bright;
-      last_key_ = meter_.measure(frame, o);
+      last_key_ = meter_.measure(frame, o, rows);
     }
     f.key = last_key_;
   }

@@ -22,7 +22,9 @@ class ExposureController {
   explicit ExposureController(const KeyKernels& kernels) : meter_(kernels) {}
   // `scene` carries the live parameters of this frame. `key_changed` is false when the
   // frame is the same as last time (a one-frame environment): the key is not measured again.
-  FrameExposure advance(const FloatImage& frame, double dt, const Scene& scene, bool key_changed = true);
+  // `rows`, when given, shares the key's rows among its workers.
+  FrameExposure advance(const FloatImage& frame, double dt, const Scene& scene, bool key_changed = true,
+                        RowRunner* rows = nullptr);
   void reset() { adaptation_.reset(); last_key_ = 0; }
 
  private:

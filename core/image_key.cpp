@@ -67,7 +67,7 @@ double max_luminance(const FloatImage& image) {
   return best;
 }
 
-double KeyMeter::measure(const FloatImage& image, const KeyOptions& o) {
+double KeyMeter::measure(const FloatImage& image, const KeyOptions& o, RowRunner* rows) {
   if (image.pixel_count() == 0) return o.delta;
   const KeyLumParams p = lum_params(o);
   const int k = std::max(1, o.subsample);
@@ -88,10 +88,19 @@ double KeyMeter::measure(const FloatImage& image, const KeyOptions& o) {
     return std::exp2(sum / (64.0 * 64.0 * 9.0));
   }
   const bool robust = o.ignore_dark > 0 || o.ignore_bright > 0;
-  if (!robust)
-    return key_from_rows(image.height, image.width, k, [&](int y, int samples) {
-      return kernels_.sum_log2_float(image.row(y), samples, k, p);
+  if (!robust) {
+    // Each sampled row's sum on whichever worker takes it, then added in row order: the same
+    // double, bit for bit, however the rows were shared.
+    SerialRows serial;
+    const int samples_x = (image.width + k - 1) / k, sampled = (image.height + k - 1) / k;
+    row_sums_.resize(size_t(sampled));
+    (rows ? *rows : serial).run(sampled, 16, [&](int begin, int end, int) {
+      for (int r = begin; r < end; ++r) row_sums_[size_t(r)] = kernels_.sum_log2_float(image.row(r * k), samples_x, k, p);
     });
+    double sum = 0;
+    for (double v : row_sums_) sum += v;
+    return std::exp2(sum / (double(samples_x) * double(sampled)));
+  }
   const int samples_x = (image.width + k - 1) / k;
   counts_.assign(kHistogramBins, 0);
   sums_.assign(kHistogramBins, 0.0);

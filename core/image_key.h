@@ -8,6 +8,7 @@
 
 #include "image.h"
 #include "key_kernels.h"
+#include "row_runner.h"
 #include "rgbe_kernels.h"
 
 namespace hdrcast {
@@ -41,7 +42,8 @@ struct KeyOptions {
 class KeyMeter {
  public:
   explicit KeyMeter(const KeyKernels& kernels) : kernels_(kernels) {}
-  double measure(const FloatImage& image, const KeyOptions& options);
+  // `rows`, when given, shares the rows among its workers (the same key, bit for bit).
+  double measure(const FloatImage& image, const KeyOptions& options, RowRunner* rows = nullptr);
   // Straight from RGBE bytes (no float frame); `decode` gives the convention and the
   // EXPOSURE / COLORCORR scaling, as the float decode would apply them. Robust metering and
   // sdk64 are float-only; here they fall back to the plain exact mean.
@@ -52,7 +54,7 @@ class KeyMeter {
   const KeyKernels& kernels_;
   std::vector<float> logs_, row_;
   std::vector<uint32_t> counts_;
-  std::vector<double> sums_;
+  std::vector<double> sums_, row_sums_;
 };
 
 }  // namespace hdrcast

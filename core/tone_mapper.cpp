@@ -34,11 +34,12 @@ void ToneMapper::to_rgbx(const FloatImage& in, const ToneKernelParams& params, s
                          const Bloom* bloom) {
   out.resize(in.pixel_count() * 4);
   ToneKernelParams p = params;
-  if (bloom) bloom_rows_.resize(3 * size_t(in.width));
+  Worker& w = worker(0);
+  if (bloom) w.bloom_rows.resize(3 * size_t(in.width));
   for (int y = 0; y < in.height; ++y) {
     if (bloom) {
-      bloom->row(y, in.width, in.height, bloom_rows_.data());
-      p.add = bloom_rows_.data();
+      bloom->row(y, in.height, w.bloom_rows.data(), w.blend);
+      p.add = w.bloom_rows.data();
     }
     kernels_.float_to_rgbx(in.row(y), out.data() + size_t(y) * size_t(in.width) * 4, in.width, p);
   }
@@ -52,25 +53,41 @@ void ToneMapper::to_rgbx(const RgbeImage& in, const RgbeToFloatParams& decode, c
 }
 
 void ToneMapper::to_yuv420(const FloatImage& in, const ToneKernelParams& params, Yuv420Image& out,
-                           const Bloom* bloom) {
+                           const Bloom* bloom, RowRunner* rows) {
   out.resize(in.width, in.height);
-  scratch_.resize(2 * size_t(in.width + 1));
-  const int cw = out.chroma_width();
-  ToneKernelParams p = params;
-  if (bloom) bloom_rows_.resize(6 * size_t(in.width));
-  for (int y = 0; y < in.height; y += 2) {
-    const int y1 = std::min(y + 1, in.height - 1);  // an odd last row pairs with itself
-    if (bloom) {
-      bloom->row(y, in.width, in.height, bloom_rows_.data());
-      bloom->row(y1, in.width, in.height, bloom_rows_.data() + 3 * size_t(in.width));
-      p.add = bloom_rows_.data();
-      p.add_second_row = bloom_rows_.data() + 3 * size_t(in.width);
-    }
-    uint8_t* first = out.y.data() + size_t(y) * size_t(in.width);
-    kernels_.float_to_yuv420(in.row(y), in.row(y1), first, out.y.data() + size_t(y1) * size_t(in.width),
-                             out.u.data() + size_t(y / 2) * size_t(cw), out.v.data() + size_t(y / 2) * size_t(cw),
-                             in.width, p, scratch_.data());
+  SerialRows serial;
+  RowRunner& runner = rows ? *rows : serial;
+  for (int k = 0; k < runner.workers(); ++k) {  // sized before the bands run: no allocation inside
+    Worker& w = worker(k);
+    w.scratch.resize(2 * size_t(in.width + 1));
+    if (bloom) w.bloom_rows.resize(6 * size_t(in.width));
   }
+  const int cw = out.chroma_width();
+  // Bands of 8 row pairs: small enough to share a frame evenly, large enough that claiming
+  // one costs nothing beside it.
+  runner.run((in.height + 1) / 2, 8, [&](int begin, int end, int k) {
+    Worker& w = workers_[size_t(k)];
+    ToneKernelParams p = params;
+    for (int pair = begin; pair < end; ++pair) {
+      const int y = 2 * pair;
+      const int y1 = std::min(y + 1, in.height - 1);  // an odd last row pairs with itself
+      if (bloom) {
+        bloom->row(y, in.height, w.bloom_rows.data(), w.blend);
+        bloom->row(y1, in.height, w.bloom_rows.data() + 3 * size_t(in.width), w.blend);
+        p.add = w.bloom_rows.data();
+        p.add_second_row = w.bloom_rows.data() + 3 * size_t(in.width);
+      }
+      uint8_t* first = out.y.data() + size_t(y) * size_t(in.width);
+      kernels_.float_to_yuv420(in.row(y), in.row(y1), first, out.y.data() + size_t(y1) * size_t(in.width),
+                               out.u.data() + size_t(pair) * size_t(cw), out.v.data() + size_t(pair) * size_t(cw),
+                               in.width, p, w.scratch.data());
+    }
+  });
+}
+
+ToneMapper::Worker& ToneMapper::worker(int k) {
+  if (workers_.size() <= size_t(k)) workers_.resize(size_t(k) + 1);
+  return workers_[size_t(k)];
 }
 
 double mean_luma(const Yuv420Image& f) {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "image.h"
+#include "row_runner.h"
 #include "scene.h"
 #include "tonemap_kernels.h"
 
@@ -37,14 +38,19 @@ class ToneMapper {
                const Bloom* bloom = nullptr);
   void to_rgbx(const RgbeImage& in, const RgbeToFloatParams& decode, const ToneKernelParams& p,
                std::vector<uint8_t>& out);
+  // `rows`, when given, shares the frame's row pairs among its workers (same output).
   void to_yuv420(const FloatImage& in, const ToneKernelParams& p, Yuv420Image& out,
-                 const Bloom* bloom = nullptr);
+                 const Bloom* bloom = nullptr, RowRunner* rows = nullptr);
   const ToneKernels& kernels() const { return kernels_; }
 
  private:
+  struct Worker {  // scratch of one RowRunner worker
+    std::vector<int32_t> scratch;
+    std::vector<float> bloom_rows, blend;
+  };
+  Worker& worker(int k);
   const ToneKernels& kernels_;
-  std::vector<int32_t> scratch_;
-  std::vector<float> bloom_rows_;
+  std::vector<Worker> workers_;
 };
 
 // Mean 8-bit luma (JFIF Y, libjpeg's fixed point) of the output, over every pixel.

@@ -28,10 +28,12 @@ add_library(hdrcast_server STATIC
   frame_hub.cpp
   http_service.cpp
   jpeg_encoder.cpp
+  lifo_thread_pool.cpp
   params_json.cpp
   pipeline.cpp
   playback_options.cpp
   process_stats.cpp
+  row_team.cpp
   stage_stats.cpp
   trace_log.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp

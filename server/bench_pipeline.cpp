@@ -52,31 +52,39 @@ std::vector<BenchRow> bench_pipeline(double min_seconds) {
     auto frames = resolve_frames(scene);
     if (!frames) continue;
     const KernelIsa isa = best_kernel_isa();
-    FrameHub hub;
-    LiveParamsStore params(LiveParams::from_scene(scene));
-    PipelineOptions o;
-    o.realtime = false;
-    o.encode_always = true;
-    o.isa = isa;
-    // Enough frames for a steady state and at least min_seconds at a plausible rate.
-    o.max_frames = std::max<int64_t>(4 * c.files, int64_t(min_seconds * (c.w > 2000 ? 40 : 150)));
-    Pipeline pipeline(scene, *frames, o, hub, params);
-    const auto t0 = std::chrono::steady_clock::now();
-    pipeline.start();
-    pipeline.wait();
-    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    pipeline.stop();
-    const PipelineSnapshot s = pipeline.snapshot();
-    const double fps = double(s.frames_out) / secs;
-    BenchRow r = BenchRow::make("pipeline", fmt::format("hdrcast-{}", to_string(isa)), "jpeg", scene.name, c.w, c.h,
-                                1000.0 / fps);
-    r.error_kind = "none";
-    r.extra["fps"] = fps;
-    r.extra["frames"] = s.frames_out;
-    r.extra["quality"] = scene.quality;
-    for (const auto& [name, st] : s.stages)
-      if (st.count > 0 && name != "latency") r.extra[name + "_p50_ms"] = st.p50;
-    rows.push_back(r);
+    // The map thread alone, then with a helper on the decode core taking a share of its rows:
+    // the baseline measured in the same run, and the ratio against it.
+    double alone_fps = 0;
+    for (const int helpers : {0, 1}) {
+      FrameHub hub;
+      LiveParamsStore params(LiveParams::from_scene(scene));
+      PipelineOptions o;
+      o.realtime = false;
+      o.encode_always = true;
+      o.isa = isa;
+      o.row_helpers = helpers;
+      // Enough frames for a steady state and at least min_seconds at a plausible rate.
+      o.max_frames = std::max<int64_t>(4 * c.files, int64_t(min_seconds * (c.w > 2000 ? 40 : 150)));
+      Pipeline pipeline(scene, *frames, o, hub, params);
+      const auto t0 = std::chrono::steady_clock::now();
+      pipeline.start();
+      pipeline.wait();
+      const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      pipeline.stop();
+      const PipelineSnapshot s = pipeline.snapshot();
+      const double fps = double(s.frames_out) / secs;
+      if (helpers == 0) alone_fps = fps;
+      BenchRow r = BenchRow::make("pipeline", fmt::format("hdrcast-{}-{}", to_string(isa), helpers ? "shared-rows" : "map-alone"),
+                                  "jpeg", scene.name, c.w, c.h, 1000.0 / fps);
+      r.error_kind = "none";
+      r.extra["fps"] = fps;
+      r.extra["frames"] = s.frames_out;
+      r.extra["quality"] = scene.quality;
+      if (helpers > 0 && alone_fps > 0) r.extra["x_map_alone"] = fps / alone_fps;
+      for (const auto& [name, st] : s.stages)
+        if (st.count > 0 && name != "latency") r.extra[name + "_p50_ms"] = st.p50;
+      rows.push_back(r);
+    }
     std::error_code ec;
     std::filesystem::remove_all(dir, ec);
   }

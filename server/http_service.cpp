@@ -1,6 +1,7 @@
 // Routes of `serve`. Streams block only their own worker thread; every stream reads the same
 // newest frame from the hub, so a slow client skips frames and delays no one.
 #include "http_service.h"
+#include "lifo_thread_pool.h"
 
 #include <fmt/format.h>
 #include <httplib.h>
@@ -70,7 +71,7 @@ struct HttpService::Impl {
   Impl(Pipeline& p, FrameHub& h, LiveParamsStore& lp, HttpOptions o)
       : pipeline(p), hub(h), params(lp), options(std::move(o)) {
     const size_t workers = size_t(options.max_clients) + 16;
-    server.new_task_queue = [workers] { return new httplib::ThreadPool(workers); };
+    server.new_task_queue = [workers] { return new LifoThreadPool(workers); };
     server.set_write_timeout(2, 0);
     server.set_read_timeout(5, 0);
     server.set_keep_alive_timeout(2);

@@ -18,6 +18,7 @@
 #include "jpeg_encoder.h"
 #include "rate_meter.h"
 #include "rgbe_decoder.h"
+#include "row_team.h"
 #include "tone_mapper.h"
 
 namespace hdrcast {
@@ -251,6 +252,10 @@ struct Pipeline::Impl {
     const EnvmapRenderer renderer(base.envmap, shade_kernels(options.isa));
     Bloom bloom;
     FloatImage work;
+    // Shares the map stage's rows with the decode core (when there are two cores): what the
+    // decode and encode threads leave idle there goes to this frame's key, shading and tone map.
+    const int helpers = std::thread::hardware_concurrency() >= 2 ? options.row_helpers : 0;
+    std::unique_ptr<RowTeam> team = helpers > 0 ? std::make_unique<RowTeam>(helpers, 0, options.pin_threads) : nullptr;
     DecodedSlot* current = nullptr;  // the frame on screen (kept while held)
     bool current_used = false;       // its key and cube are computed
     bool resync = true;              // the next new frame restarts the clock
@@ -319,7 +324,7 @@ struct Pipeline::Impl {
                             : std::chrono::duration<double>(now - last_map).count();
       last_map = now;
       map_frame(*current, !current_used, dt, out_index, controller, mapper, cube_builder, cube, renderer, bloom, work,
-                *out);
+                team.get(), *out);
       current_used = true;
       ++out_index;
       full_mapped.enqueue(out);
@@ -330,7 +335,7 @@ struct Pipeline::Impl {
 
   void map_frame(DecodedSlot& in, bool fresh, double dt, int64_t out_index, ExposureController& controller,
                  ToneMapper& mapper, CubeMapBuilder& cube_builder, CubeMap& cube, const EnvmapRenderer& renderer,
-                 Bloom& bloom, FloatImage& work, MappedSlot& out) {
+                 Bloom& bloom, FloatImage& work, RowRunner* rows, MappedSlot& out) {
     const auto frame_start = Clock::now();
     // The scene with this frame's live parameters: a copy kept by the map thread, so a frame
     // assigns numbers only and allocates nothing.
@@ -344,14 +349,14 @@ struct Pipeline::Impl {
     row.t = options.realtime ? std::chrono::duration<double>(frame_start - start_time).count() : double(out_index) * period();
     row.decode_ms = fresh ? in.decode_ms : 0;
     auto t0 = Clock::now();
-    const FrameExposure fe = controller.advance(in.rgb, dt, sc, fresh);
+    const FrameExposure fe = controller.advance(in.rgb, dt, sc, fresh, rows);
     row.key_ms = sc.adaptation.mode == AdaptMode::none || !fresh ? 0 : ms_since(t0);
     if (row.key_ms > 0) stats.at("key").record(row.key_ms);
     const FloatImage* image = &in.rgb;
     if (envmap) {
       t0 = Clock::now();
       if (fresh) cube_builder.build(in.rgbe, sc.envmap.face_size, in.decode, sc.envmap.mode == ShaderMode::exact, cube);
-      renderer.render(cube, row.t, work);
+      renderer.render(cube, row.t, work, rows);
       image = &work;
       row.render_ms = ms_since(t0);
       stats.at("render").record(row.render_ms);
@@ -366,7 +371,7 @@ struct Pipeline::Impl {
       }
       if (sc.bloom) bloom.compute(*image, fe.exposure, *sc.bloom);
     }
-    mapper.to_yuv420(*image, tone_kernel_params(tone, fe.adapted), out.yuv, !envmap && sc.bloom ? &bloom : nullptr);
+    mapper.to_yuv420(*image, tone_kernel_params(tone, fe.adapted), out.yuv, !envmap && sc.bloom ? &bloom : nullptr, rows);
     row.out_mean = mean_luma(out.yuv);
     row.tonemap_ms = ms_since(t0);
     stats.at("tonemap").record(row.tonemap_ms);

@@ -32,6 +32,9 @@ struct PipelineOptions {
   int64_t max_frames = -1;       // stop after this many output frames (-1: until stop())
   bool encode_always = false;    // render and soak: encode every frame, watched or not
   bool pin_threads = true;
+  // Helper threads (on the decode core) that take a share of the map stage's rows: the key,
+  // the shader and the tone map. 0: the map thread does all of it.
+  int row_helpers = 1;
   KernelIsa isa = KernelIsa::scalar;
   // Called on the encode thread for every output frame (its JPEG empty when not encoded).
   std::function<void(const EncodedFrame&, const TraceRow&)> on_frame;

@@ -17,6 +17,7 @@ add_executable(hdrcast_tests
   frame_sequence_test.cpp
   image_key_test.cpp
   live_params_test.cpp
+  row_runner_test.cpp
   key_kernels_test.cpp
   rgbe_header_test.cpp
   rgbe_kernels_test.cpp
@@ -37,10 +38,11 @@ add_executable(hdrcast_io_tests
   hostile_test.cpp
   playback_test.cpp
   rgbe_openimageio_test.cpp
+  row_team_test.cpp
   serve_process.cpp
   serve_test.cpp
 )
-target_link_libraries(hdrcast_io_tests PRIVATE hdrcast_test_support hdrcast_image_io
+target_link_libraries(hdrcast_io_tests PRIVATE hdrcast_test_support hdrcast_image_io hdrcast_server
   nlohmann_json::nlohmann_json GTest::gtest_main hdrcast_warnings PkgConfig::HTTPLIB PkgConfig::TURBOJPEG Threads::Threads)
 add_dependencies(hdrcast_io_tests hdrcast)
 gtest_discover_tests(hdrcast_io_tests DISCOVERY_TIMEOUT 60)

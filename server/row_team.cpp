@@ -1,0 +1,97 @@
+// RowTeam: band claims by compare-and-swap on an epoch-tagged counter; the caller waits only for
+// bands a helper has claimed.
+#include "row_team.h"
+
+#include <pthread.h>
+#include <sched.h>
+
+namespace hdrcast {
+
+RowTeam::RowTeam(int helpers, int cpu, bool pin) {
+  for (int i = 0; i < helpers; ++i) {
+    threads_.emplace_back([this, i] { helper_loop(i + 1); });
+    pthread_setname_np(threads_.back().native_handle(), "hdrcast-rows");
+    const int cpus = int(std::thread::hardware_concurrency());
+    if (pin && cpus >= 2) {
+      cpu_set_t set;
+      CPU_ZERO(&set);
+      CPU_SET(cpu % cpus, &set);
+      pthread_setaffinity_np(threads_.back().native_handle(), sizeof(set), &set);
+    }
+  }
+}
+
+RowTeam::~RowTeam() {
+  {
+    std::lock_guard lock(mutex_);
+    stop_ = true;
+  }
+  wake_.notify_all();
+  for (auto& t : threads_) t.join();
+}
+
+bool RowTeam::claim(uint64_t epoch, int& index) {
+  uint64_t v = claims_.load();
+  while (true) {
+    if ((v >> 32) != epoch || int(v & 0xffffffffu) >= bands_) return false;
+    if (claims_.compare_exchange_weak(v, v + 1)) {
+      index = int(v & 0xffffffffu);
+      return true;
+    }
+  }
+}
+
+void RowTeam::run_band(int index, int worker) {
+  const int begin = index * band_;
+  const int end = begin + band_ < count_ ? begin + band_ : count_;
+  (*body_)(begin, end, worker);
+  if (finished_.fetch_add(1) + 1 == bands_) {
+    std::lock_guard lock(mutex_);  // the caller checks under the mutex: no lost wake-up
+    done_.notify_all();
+  }
+}
+
+void RowTeam::run(int count, int band, const Body& body) {
+  if (count <= 0) return;
+  if (band < 1) band = 1;
+  const int bands = (count + band - 1) / band;
+  uint64_t epoch;
+  {
+    std::lock_guard lock(mutex_);
+    body_ = &body;
+    count_ = count;
+    band_ = band;
+    bands_ = bands;
+    finished_ = 0;
+    epoch = (claims_.load() >> 32) + 1;
+    claims_ = epoch << 32;
+  }
+  if (bands > 1) wake_.notify_all();
+  int index;
+  while (claim(epoch, index)) run_band(index, 0);
+  std::unique_lock lock(mutex_);
+  done_.wait(lock, [&] { return finished_.load() == bands; });
+  total_bands_ += bands;
+}
+
+void RowTeam::helper_loop(int worker) {
+  uint64_t seen = 0;
+  while (true) {
+    uint64_t epoch;
+    {
+      std::unique_lock lock(mutex_);
+      wake_.wait(lock, [&] { return stop_ || (claims_.load() >> 32) != seen; });
+      if (stop_) return;
+      epoch = claims_.load() >> 32;
+      seen = epoch;
+    }
+    int index, ran = 0;
+    while (claim(epoch, index)) {
+      run_band(index, worker);
+      ++ran;
+    }
+    helper_bands_ += ran;
+  }
+}
+
+}  // namespace hdrcast
