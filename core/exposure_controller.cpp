@@ -5,8 +5,8 @@
 
 namespace hdrcast {
 
-FrameExposure ExposureController::advance(const FloatImage& frame, double dt, const Scene& scene,
-                                          bool key_changed, RowRunner* rows) {
+template <class MeasureKey>
+FrameExposure ExposureController::step(double dt, const Scene& scene, bool key_changed, MeasureKey measure) {
   FrameExposure f;
   const AdaptationParams params = AdaptationParams::from_scene(scene);
   if (scene.adaptation.mode != AdaptMode::none) {
@@ -16,7 +16,7 @@ FrameExposure ExposureController::advance(const FloatImage& frame, double dt, co
       o.subsample = scene.key.subsample;
       o.ignore_dark = scene.key.ignore_dark;
       o.ignore_bright = scene.key.ignore_bright;
-      last_key_ = meter_.measure(frame, o, rows);
+      last_key_ = measure(o);
     }
     f.key = last_key_;
   }
@@ -27,6 +27,16 @@ FrameExposure ExposureController::advance(const FloatImage& frame, double dt, co
   f.rejected = step.rejected;
   f.exposure = exposure_for(scene.tonemap, step.adapted);
   return f;
+}
+
+FrameExposure ExposureController::advance(const FloatImage& frame, double dt, const Scene& scene, bool key_changed,
+                                          RowRunner* rows) {
+  return step(dt, scene, key_changed, [&](const KeyOptions& o) { return meter_.measure(frame, o, rows); });
+}
+
+FrameExposure ExposureController::advance(const RgbeImage& frame, const RgbeToFloatParams& decode, double dt,
+                                          const Scene& scene, bool key_changed, RowRunner* rows) {
+  return step(dt, scene, key_changed, [&](const KeyOptions& o) { return meter_.measure(frame, decode, o, rows); });
 }
 
 }  // namespace hdrcast

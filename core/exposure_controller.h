@@ -25,9 +25,15 @@ class ExposureController {
   // `rows`, when given, shares the key's rows among its workers.
   FrameExposure advance(const FloatImage& frame, double dt, const Scene& scene, bool key_changed = true,
                         RowRunner* rows = nullptr);
+  // The same with the key straight from RGBE bytes (plain exact mean: robust metering and
+  // sdk64 need the float frame).
+  FrameExposure advance(const RgbeImage& frame, const RgbeToFloatParams& decode, double dt, const Scene& scene,
+                        bool key_changed = true, RowRunner* rows = nullptr);
   void reset() { adaptation_.reset(); last_key_ = 0; }
 
  private:
+  template <class MeasureKey>
+  FrameExposure step(double dt, const Scene& scene, bool key_changed, MeasureKey measure);
   KeyMeter meter_;
   Adaptation adaptation_;
   double last_key_ = 0;

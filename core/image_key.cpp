@@ -12,19 +12,6 @@ namespace {
 constexpr double kHistogramLowStops = -150, kHistogramBinsPerStop = 8;
 constexpr int kHistogramBins = int((130 - kHistogramLowStops) * kHistogramBinsPerStop);
 
-// 2^(mean log2) over every k-th row, `row_sum(y, samples)` giving one row's sum of log2.
-template <class RowSum>
-double key_from_rows(int height, int width, int k, RowSum row_sum) {
-  const int samples_x = (width + k - 1) / k;
-  double sum = 0;
-  size_t n = 0;
-  for (int y = 0; y < height; y += k) {
-    sum += row_sum(y, samples_x);
-    n += size_t(samples_x);
-  }
-  return std::exp2(sum / double(n));
-}
-
 KeyLumParams lum_params(const KeyOptions& o) {
   KeyLumParams p;
   p.delta = float(o.delta);
@@ -67,6 +54,21 @@ double max_luminance(const FloatImage& image) {
   return best;
 }
 
+// Each sampled row's sum on whichever worker takes it, then added in row order: the same double,
+// bit for bit, however the rows were shared.
+template <class RowSum>
+double KeyMeter::shared_rows_key(int height, int width, int k, RowRunner* rows, RowSum row_sum) {
+  SerialRows serial;
+  const int samples_x = (width + k - 1) / k, sampled = (height + k - 1) / k;
+  row_sums_.resize(size_t(sampled));
+  (rows ? *rows : serial).run(sampled, 16, [&](int begin, int end, int) {
+    for (int r = begin; r < end; ++r) row_sums_[size_t(r)] = row_sum(r * k, samples_x);
+  });
+  double sum = 0;
+  for (double v : row_sums_) sum += v;
+  return std::exp2(sum / (double(samples_x) * double(sampled)));
+}
+
 double KeyMeter::measure(const FloatImage& image, const KeyOptions& o, RowRunner* rows) {
   if (image.pixel_count() == 0) return o.delta;
   const KeyLumParams p = lum_params(o);
@@ -88,19 +90,10 @@ double KeyMeter::measure(const FloatImage& image, const KeyOptions& o, RowRunner
     return std::exp2(sum / (64.0 * 64.0 * 9.0));
   }
   const bool robust = o.ignore_dark > 0 || o.ignore_bright > 0;
-  if (!robust) {
-    // Each sampled row's sum on whichever worker takes it, then added in row order: the same
-    // double, bit for bit, however the rows were shared.
-    SerialRows serial;
-    const int samples_x = (image.width + k - 1) / k, sampled = (image.height + k - 1) / k;
-    row_sums_.resize(size_t(sampled));
-    (rows ? *rows : serial).run(sampled, 16, [&](int begin, int end, int) {
-      for (int r = begin; r < end; ++r) row_sums_[size_t(r)] = kernels_.sum_log2_float(image.row(r * k), samples_x, k, p);
+  if (!robust)
+    return shared_rows_key(image.height, image.width, k, rows, [&](int y, int samples) {
+      return kernels_.sum_log2_float(image.row(y), samples, k, p);
     });
-    double sum = 0;
-    for (double v : row_sums_) sum += v;
-    return std::exp2(sum / (double(samples_x) * double(sampled)));
-  }
   const int samples_x = (image.width + k - 1) / k;
   counts_.assign(kHistogramBins, 0);
   sums_.assign(kHistogramBins, 0.0);
@@ -148,7 +141,8 @@ double KeyMeter::robust_mean_log2(double ignore_dark, double ignore_bright) cons
   return n > 0 ? sum / n : 0.0;
 }
 
-double KeyMeter::measure(const RgbeImage& image, const RgbeToFloatParams& decode, const KeyOptions& o) {
+double KeyMeter::measure(const RgbeImage& image, const RgbeToFloatParams& decode, const KeyOptions& o,
+                         RowRunner* rows) {
   if (image.pixel_count() == 0) return o.delta;
   KeyRgbeParams p;
   p.mantissa_offset = decode.mantissa_offset;
@@ -158,7 +152,7 @@ double KeyMeter::measure(const RgbeImage& image, const RgbeToFloatParams& decode
   const double w[3] = {xyz ? 0.0 : kLumR, xyz ? 1.0 : kLumG, xyz ? 0.0 : kLumB};
   for (int c = 0; c < 3; ++c) p.weights[c] = float(w[c] * double(decode.scaled ? decode.scale[c] : 1.0f));
   const int k = std::max(1, o.subsample);
-  return key_from_rows(image.height, image.width, k, [&](int y, int samples) {
+  return shared_rows_key(image.height, image.width, k, rows, [&](int y, int samples) {
     return kernels_.sum_log2_rgbe(image.row(y), samples, k, p);
   });
 }

@@ -47,10 +47,13 @@ class KeyMeter {
   // Straight from RGBE bytes (no float frame); `decode` gives the convention and the
   // EXPOSURE / COLORCORR scaling, as the float decode would apply them. Robust metering and
   // sdk64 are float-only; here they fall back to the plain exact mean.
-  double measure(const RgbeImage& image, const RgbeToFloatParams& decode, const KeyOptions& options);
+  double measure(const RgbeImage& image, const RgbeToFloatParams& decode, const KeyOptions& options,
+                 RowRunner* rows = nullptr);
 
  private:
   double robust_mean_log2(double ignore_dark, double ignore_bright) const;
+  template <class RowSum>
+  double shared_rows_key(int height, int width, int k, RowRunner* rows, RowSum row_sum);
   const KeyKernels& kernels_;
   std::vector<float> logs_, row_;
   std::vector<uint32_t> counts_;

@@ -171,6 +171,7 @@ void read_scene(Fields& f, Scene& s) {
     t->number("white", s.tonemap.white, 0.0, 1e30);
     t->number("exposure_bias", s.tonemap.exposure_bias, -40.0, 40.0);
     t->boolean("mirror", s.tonemap.mirror);
+    t->choice("srgb", s.tonemap.srgb, {SrgbQuality::exact, SrgbQuality::fast});
     t->finish();
   }
   if (auto e = f.object("encode")) {
@@ -241,6 +242,7 @@ std::string_view to_string(AdaptMode m) {
 }
 std::string_view to_string(ShapeKind s) { return s == ShapeKind::sphere ? "sphere" : "torus"; }
 std::string_view to_string(ShaderMode s) { return s == ShaderMode::mirror ? "mirror" : "exact"; }
+std::string_view to_string(SrgbQuality q) { return q == SrgbQuality::fast ? "fast" : "exact"; }
 std::optional<AdaptMode> adapt_mode_from_string(std::string_view s) {
   for (AdaptMode m : {AdaptMode::none, AdaptMode::clamp, AdaptMode::exp, AdaptMode::asym})
     if (s == to_string(m)) return m;
@@ -325,7 +327,8 @@ std::string scene_to_json(const Scene& s) {
                      {"fixed_key", a.fixed_key}, {"cut_detection", a.cut_detection},
                      {"cut_stops", a.cut_stops}, {"smoothing", a.smoothing}};
   j["tonemap"] = {{"middle_grey", s.tonemap.middle_grey}, {"white", s.tonemap.white},
-                  {"exposure_bias", s.tonemap.exposure_bias}, {"mirror", s.tonemap.mirror}};
+                  {"exposure_bias", s.tonemap.exposure_bias}, {"mirror", s.tonemap.mirror},
+                  {"srgb", to_string(s.tonemap.srgb)}};
   j["encode"] = {{"quality", s.quality}};
   if (s.bloom)
     j["bloom"] = {{"threshold", s.bloom->threshold}, {"offset", s.bloom->offset},

@@ -8,6 +8,7 @@
 #include <string_view>
 
 #include "error.h"
+#include "tonemap_kernels.h"
 
 namespace hdrcast {
 
@@ -19,6 +20,7 @@ std::string_view to_string(ViewKind v);
 std::string_view to_string(AdaptMode m);
 std::string_view to_string(ShapeKind s);
 std::string_view to_string(ShaderMode s);
+std::string_view to_string(SrgbQuality q);
 std::optional<AdaptMode> adapt_mode_from_string(std::string_view s);
 
 struct KeySettings {
@@ -47,6 +49,9 @@ struct ToneSettings {
   double white = 4.0;          // luminance mapped to 1; <= 0 means no white point
   double exposure_bias = 0.0;  // stops
   bool mirror = false;         // the SDK's per-channel operator and raw (no sRGB) output
+  // exact: every code correctly rounded (a table); fast: a series, 1 level off on about
+  // 0.6 % of codes, and no table reads (hdrcast bench tonemap gives both).
+  SrgbQuality srgb = SrgbQuality::exact;
 };
 
 struct BloomSettings {

@@ -54,4 +54,9 @@ StagePlan plan_stages(const Scene& scene, size_t frame_count) {
   return p;
 }
 
+bool frames_stay_rgbe(const Scene& scene) {
+  return scene.view == ViewKind::direct && !scene.blue_shift && !scene.bloom && scene.key.ignore_dark <= 0 &&
+         scene.key.ignore_bright <= 0;
+}
+
 }  // namespace hdrcast

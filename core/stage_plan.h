@@ -34,4 +34,9 @@ struct StagePlan {
 // The stages for `scene` playing `frame_count` source frames.
 StagePlan plan_stages(const Scene& scene, size_t frame_count);
 
+// Whether the frames can stay RGBE bytes from decode to tone map, with no float frame: a
+// direct view with no blue shift, bloom or robust metering (they need floats). A third of the
+// memory traffic; an XYZE file is still converted to float.
+bool frames_stay_rgbe(const Scene& scene);
+
 }  // namespace hdrcast

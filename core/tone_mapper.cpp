@@ -52,8 +52,8 @@ void ToneMapper::to_rgbx(const RgbeImage& in, const RgbeToFloatParams& decode, c
     kernels_.rgbe_to_rgbx(in.row(y), out.data() + size_t(y) * size_t(in.width) * 4, in.width, p, decode);
 }
 
-void ToneMapper::to_yuv420(const FloatImage& in, const ToneKernelParams& params, Yuv420Image& out,
-                           const Bloom* bloom, RowRunner* rows) {
+template <class Image, class RowPair>
+void ToneMapper::yuv420_rows(const Image& in, Yuv420Image& out, const Bloom* bloom, RowRunner* rows, RowPair pair_kernel) {
   out.resize(in.width, in.height);
   SerialRows serial;
   RowRunner& runner = rows ? *rows : serial;
@@ -67,22 +67,42 @@ void ToneMapper::to_yuv420(const FloatImage& in, const ToneKernelParams& params,
   // one costs nothing beside it.
   runner.run((in.height + 1) / 2, 8, [&](int begin, int end, int k) {
     Worker& w = workers_[size_t(k)];
-    ToneKernelParams p = params;
+    const float* add[2] = {nullptr, nullptr};
     for (int pair = begin; pair < end; ++pair) {
       const int y = 2 * pair;
       const int y1 = std::min(y + 1, in.height - 1);  // an odd last row pairs with itself
       if (bloom) {
         bloom->row(y, in.height, w.bloom_rows.data(), w.blend);
         bloom->row(y1, in.height, w.bloom_rows.data() + 3 * size_t(in.width), w.blend);
-        p.add = w.bloom_rows.data();
-        p.add_second_row = w.bloom_rows.data() + 3 * size_t(in.width);
+        add[0] = w.bloom_rows.data();
+        add[1] = w.bloom_rows.data() + 3 * size_t(in.width);
       }
-      uint8_t* first = out.y.data() + size_t(y) * size_t(in.width);
-      kernels_.float_to_yuv420(in.row(y), in.row(y1), first, out.y.data() + size_t(y1) * size_t(in.width),
-                               out.u.data() + size_t(pair) * size_t(cw), out.v.data() + size_t(pair) * size_t(cw),
-                               in.width, p, w.scratch.data());
+      pair_kernel(in.row(y), in.row(y1), out.y.data() + size_t(y) * size_t(in.width),
+                  out.y.data() + size_t(y1) * size_t(in.width), out.u.data() + size_t(pair) * size_t(cw),
+                  out.v.data() + size_t(pair) * size_t(cw), add, w.scratch.data());
     }
   });
+}
+
+void ToneMapper::to_yuv420(const FloatImage& in, const ToneKernelParams& params, Yuv420Image& out,
+                           const Bloom* bloom, RowRunner* rows) {
+  yuv420_rows(in, out, bloom, rows,
+              [&](const float* r0, const float* r1, uint8_t* y0, uint8_t* y1, uint8_t* u, uint8_t* v,
+                  const float* const add[2], int32_t* scratch) {
+                ToneKernelParams p = params;
+                p.add = add[0];
+                p.add_second_row = add[1];
+                kernels_.float_to_yuv420(r0, r1, y0, y1, u, v, in.width, p, scratch);
+              });
+}
+
+void ToneMapper::to_yuv420(const RgbeImage& in, const RgbeToFloatParams& decode, const ToneKernelParams& params,
+                           Yuv420Image& out, RowRunner* rows) {
+  yuv420_rows(in, out, nullptr, rows,
+              [&](const uint8_t* r0, const uint8_t* r1, uint8_t* y0, uint8_t* y1, uint8_t* u, uint8_t* v,
+                  const float* const[2], int32_t* scratch) {
+                kernels_.rgbe_to_yuv420(r0, r1, y0, y1, u, v, in.width, params, decode, scratch);
+              });
 }
 
 ToneMapper::Worker& ToneMapper::worker(int k) {

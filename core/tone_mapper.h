@@ -41,6 +41,11 @@ class ToneMapper {
   // `rows`, when given, shares the frame's row pairs among its workers (same output).
   void to_yuv420(const FloatImage& in, const ToneKernelParams& p, Yuv420Image& out,
                  const Bloom* bloom = nullptr, RowRunner* rows = nullptr);
+  // Straight from RGBE bytes (a third of the float frame's memory traffic), decoded as
+  // `decode` says; the same planes as decoding to float first, but for values below 2^-126,
+  // taken as 0. RGBE only: XYZE needs the float path.
+  void to_yuv420(const RgbeImage& in, const RgbeToFloatParams& decode, const ToneKernelParams& p,
+                 Yuv420Image& out, RowRunner* rows = nullptr);
   const ToneKernels& kernels() const { return kernels_; }
 
  private:
@@ -49,6 +54,8 @@ class ToneMapper {
     std::vector<float> bloom_rows, blend;
   };
   Worker& worker(int k);
+  template <class Image, class RowPair>
+  void yuv420_rows(const Image& in, Yuv420Image& out, const Bloom* bloom, RowRunner* rows, RowPair pair_kernel);
   const ToneKernels& kernels_;
   std::vector<Worker> workers_;
 };

@@ -249,15 +249,30 @@ void rgbe_to_rgbx_body(const uint8_t* rgbe, uint8_t* out, int count, const ToneK
   });
 }
 
+// A row's pixel group at i, from float RGB or from RGBE bytes decoded as `d` says.
+template <class V>
+void load_pixels(const float* row, size_t i, typename V::F& r, typename V::F& g, typename V::F& b,
+                 const RgbeToFloatParams&) {
+  V::load_rgb(row + 3 * i, r, g, b);
+}
+template <class V>
+void load_pixels(const uint8_t* row, size_t i, typename V::F& r, typename V::F& g, typename V::F& b,
+                 const RgbeToFloatParams& d) {
+  ToneBody<V>::decode_rgbe(V::load_rgbe(row + 4 * i), r, g, b, d);
+}
+constexpr size_t pixel_stride(const float*) { return 3; }
+constexpr size_t pixel_stride(const uint8_t*) { return 4; }
+
 // Two rows at once: the Y codes of both, and per column the sum over the two rows of Cb and of
 // Cr (half of libjpeg's 2x2 mean). The codes go straight from registers into the colour
 // conversion; the remainder on the scalar lanes.
-template <class V, class M>
-void yuv_pairs_body(const float* row0, const float* row1, uint8_t* y0, uint8_t* y1, int32_t* cb, int32_t* cr,
-                    int n, const ToneKernelParams& p) {
+template <class V, class M, class Src>
+void yuv_pairs_body(const Src* row0, const Src* row1, uint8_t* y0, uint8_t* y1, int32_t* cb, int32_t* cr,
+                    int n, const ToneKernelParams& p, const RgbeToFloatParams& decode) {
   using B = ToneBody<V, M>;
   using I = typename V::I;
   const typename B::Vecs k(p);
+  const RgbeToFloatParams d = decode;
   const uint32_t* lut = srgb8_lut();
   const float* add0 = p.add;
   const float* add1 = p.add_second_row;
@@ -265,9 +280,9 @@ void yuv_pairs_body(const float* row0, const float* row1, uint8_t* y0, uint8_t* 
   for (; i + V::width <= n; i += V::width) {
     typename V::F r, g, b;
     I r0, g0, b0, r1, g1, b1;
-    V::load_rgb(row0 + 3 * size_t(i), r, g, b);
+    load_pixels<V>(row0, size_t(i), r, g, b, d);
     B::codes(r, g, b, k, add0 ? add0 + 3 * size_t(i) : nullptr, lut, r0, g0, b0);
-    V::load_rgb(row1 + 3 * size_t(i), r, g, b);
+    load_pixels<V>(row1, size_t(i), r, g, b, d);
     B::codes(r, g, b, k, add1 ? add1 + 3 * size_t(i) : nullptr, lut, r1, g1, b1);
     I ya, cba, cra, yb, cbb, crb;
     B::ycc(r0, g0, b0, ya, cba, cra);
@@ -282,8 +297,8 @@ void yuv_pairs_body(const float* row0, const float* row1, uint8_t* y0, uint8_t* 
       ToneKernelParams rest = p;
       if (rest.add) rest.add += 3 * size_t(i);
       if (rest.add_second_row) rest.add_second_row += 3 * size_t(i);
-      yuv_pairs_body<ScalarLanes, M>(row0 + 3 * size_t(i), row1 + 3 * size_t(i), y0 + i, y1 + i, cb + i, cr + i,
-                                     n - i, rest);
+      const size_t at = pixel_stride(row0) * size_t(i);
+      yuv_pairs_body<ScalarLanes, M>(row0 + at, row1 + at, y0 + i, y1 + i, cb + i, cr + i, n - i, rest, d);
     }
   }
 }
@@ -299,12 +314,12 @@ inline void downsample_column_sums(const int32_t* sums, uint8_t* out, int count)
   }
 }
 
-template <class V>
-void float_to_yuv420_body(const float* row0, const float* row1, uint8_t* y0, uint8_t* y1, uint8_t* u,
-                          uint8_t* v, int count, const ToneKernelParams& p, int32_t* scratch) {
+template <class V, class Src>
+void to_yuv420_body(const Src* row0, const Src* row1, uint8_t* y0, uint8_t* y1, uint8_t* u, uint8_t* v, int count,
+                    const ToneKernelParams& p, const RgbeToFloatParams& d, int32_t* scratch) {
   int32_t* cb = scratch;
   int32_t* cr = scratch + (count + 1);
-  with_tone_mode(p, [&](auto mode) { yuv_pairs_body<V, decltype(mode)>(row0, row1, y0, y1, cb, cr, count, p); });
+  with_tone_mode(p, [&](auto mode) { yuv_pairs_body<V, decltype(mode)>(row0, row1, y0, y1, cb, cr, count, p, d); });
   downsample_column_sums(cb, u, count);
   downsample_column_sums(cr, v, count);
 }

@@ -40,6 +40,10 @@ struct ToneKernels {
   void (*float_to_yuv420)(const float* row0, const float* row1, uint8_t* y0, uint8_t* y1,
                           uint8_t* u, uint8_t* v, int count, const ToneKernelParams& p,
                           int32_t* scratch);
+  // The same from two rows of RGBE pixels, decoded as rgbe_to_rgbx decodes them.
+  void (*rgbe_to_yuv420)(const uint8_t* row0, const uint8_t* row1, uint8_t* y0, uint8_t* y1,
+                         uint8_t* u, uint8_t* v, int count, const ToneKernelParams& p,
+                         const RgbeToFloatParams& decode, int32_t* scratch);
 };
 
 const ToneKernels& tone_kernels(KernelIsa isa);

@@ -27,7 +27,12 @@ struct ToneKernelSet {
   }
   static void float_to_yuv420(const float* r0, const float* r1, uint8_t* y0, uint8_t* y1, uint8_t* u,
                               uint8_t* v, int n, const ToneKernelParams& p, int32_t* scratch) {
-    float_to_yuv420_body<V>(r0, r1, y0, y1, u, v, n, p, scratch);
+    to_yuv420_body<V>(r0, r1, y0, y1, u, v, n, p, RgbeToFloatParams{}, scratch);
+  }
+  static void rgbe_to_yuv420(const uint8_t* r0, const uint8_t* r1, uint8_t* y0, uint8_t* y1, uint8_t* u,
+                             uint8_t* v, int n, const ToneKernelParams& p, const RgbeToFloatParams& d,
+                             int32_t* scratch) {
+    to_yuv420_body<V>(r0, r1, y0, y1, u, v, n, p, d, scratch);
   }
 };
 

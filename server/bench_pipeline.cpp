@@ -52,10 +52,22 @@ std::vector<BenchRow> bench_pipeline(double min_seconds) {
     auto frames = resolve_frames(scene);
     if (!frames) continue;
     const KernelIsa isa = best_kernel_isa();
-    // The map thread alone, then with a helper on the decode core taking a share of its rows:
-    // the baseline measured in the same run, and the ratio against it.
+    // Float frames and the map thread alone (the baseline, measured in the same run), then RGBE
+    // frames, then a helper on the decode core taking a share of the map stage's rows, then
+    // that with the series sRGB curve; each as a ratio against the baseline.
+    struct Variant {
+      int helpers;
+      bool rgbe;
+      SrgbQuality srgb;
+      const char* name;
+    };
     double alone_fps = 0;
-    for (const int helpers : {0, 1}) {
+    for (const Variant v : {Variant{0, false, SrgbQuality::exact, "float-frames-map-alone"},
+                            Variant{0, true, SrgbQuality::exact, "rgbe-frames-map-alone"},
+                            Variant{1, true, SrgbQuality::exact, "rgbe-frames-shared-rows"},
+                            Variant{1, true, SrgbQuality::fast, "rgbe-frames-shared-rows-fast-srgb"}}) {
+      const int helpers = v.helpers;
+      scene.tonemap.srgb = v.srgb;
       FrameHub hub;
       LiveParamsStore params(LiveParams::from_scene(scene));
       PipelineOptions o;
@@ -63,6 +75,7 @@ std::vector<BenchRow> bench_pipeline(double min_seconds) {
       o.encode_always = true;
       o.isa = isa;
       o.row_helpers = helpers;
+      o.rgbe_frames = v.rgbe;
       // Enough frames for a steady state and at least min_seconds at a plausible rate.
       o.max_frames = std::max<int64_t>(4 * c.files, int64_t(min_seconds * (c.w > 2000 ? 40 : 150)));
       Pipeline pipeline(scene, *frames, o, hub, params);
@@ -73,14 +86,15 @@ std::vector<BenchRow> bench_pipeline(double min_seconds) {
       pipeline.stop();
       const PipelineSnapshot s = pipeline.snapshot();
       const double fps = double(s.frames_out) / secs;
-      if (helpers == 0) alone_fps = fps;
-      BenchRow r = BenchRow::make("pipeline", fmt::format("hdrcast-{}-{}", to_string(isa), helpers ? "shared-rows" : "map-alone"),
+      if (alone_fps == 0) alone_fps = fps;
+      BenchRow r = BenchRow::make("pipeline", fmt::format("hdrcast-{}-{}", to_string(isa), v.name),
                                   "jpeg", scene.name, c.w, c.h, 1000.0 / fps);
-      r.error_kind = "none";
+      r.error_kind = v.srgb == SrgbQuality::fast ? "max_8bit" : "none";
+      r.error = v.srgb == SrgbQuality::fast ? 1 : 0;  // the series' bound (bench tonemap measures it)
       r.extra["fps"] = fps;
       r.extra["frames"] = s.frames_out;
       r.extra["quality"] = scene.quality;
-      if (helpers > 0 && alone_fps > 0) r.extra["x_map_alone"] = fps / alone_fps;
+      r.extra["x_float_map_alone"] = fps / alone_fps;
       for (const auto& [name, st] : s.stages)
         if (st.count > 0 && name != "latency") r.extra[name + "_p50_ms"] = st.p50;
       rows.push_back(r);

@@ -61,7 +61,8 @@ struct DecodedSlot {
   double decode_ms = 0;
   std::chrono::steady_clock::time_point decode_start;
   FloatImage rgb;        // direct view, and the envmap's key
-  RgbeImage rgbe;        // envmap: the environment's texels
+  RgbeImage rgbe;        // envmap: the environment's texels; direct view: the frame (frames_stay_rgbe)
+  bool has_float = true;  // rgb holds the frame (else rgbe alone does)
   RgbeToFloatParams decode;
 };
 
@@ -78,7 +79,7 @@ struct Pipeline::Impl {
   PipelineOptions options;
   FrameHub& hub;
   LiveParamsStore& params;
-  bool envmap = false, single = false;
+  bool envmap = false, single = false, stay_rgbe = false;
 
   std::vector<std::unique_ptr<DecodedSlot>> decoded_pool;
   std::vector<std::unique_ptr<MappedSlot>> mapped_pool;
@@ -119,6 +120,7 @@ struct Pipeline::Impl {
   Impl(Pipeline& o, std::vector<FrameRef> f, PipelineOptions opt, FrameHub& h, LiveParamsStore& p)
       : owner(o), frames(std::move(f)), options(std::move(opt)), hub(h), params(p) {
     envmap = owner.scene_.view == ViewKind::envmap;
+    stay_rgbe = options.rgbe_frames && frames_stay_rgbe(owner.scene_);
     frame_scene = owner.scene_;
     single = frames.size() == 1;
     for (int i = 0; i < kDecodedSlots; ++i) {
@@ -202,11 +204,17 @@ struct Pipeline::Impl {
       const FrameRef& ref = frames[size_t(src)];
       const auto t0 = Clock::now();
       slot->decode_start = t0;
-      Result<RgbeHeader> header = envmap ? decoder.decode_file(ref.path, slot->rgbe)
-                                         : decoder.decode_file(ref.path, slot->rgb, float_options);
-      if (header && envmap) {
+      const bool bytes = envmap || stay_rgbe;
+      Result<RgbeHeader> header = bytes ? decoder.decode_file(ref.path, slot->rgbe)
+                                        : decoder.decode_file(ref.path, slot->rgb, float_options);
+      slot->has_float = !bytes;
+      if (header && bytes) {
         slot->decode = rgbe_float_params(*header, float_options);
-        rgbe_image_to_float(slot->rgbe, slot->decode, decoder.kernels(), slot->rgb);
+        // The envmap's key is of the float frame; XYZE needs its conversion to RGB.
+        if (envmap || slot->rgbe.format != PixelFormat::rgbe) {
+          rgbe_image_to_float(slot->rgbe, slot->decode, decoder.kernels(), slot->rgb);
+          slot->has_float = true;
+        }
       }
       slot->decode_ms = ms_since(t0);
       if (!header) {
@@ -349,7 +357,9 @@ struct Pipeline::Impl {
     row.t = options.realtime ? std::chrono::duration<double>(frame_start - start_time).count() : double(out_index) * period();
     row.decode_ms = fresh ? in.decode_ms : 0;
     auto t0 = Clock::now();
-    const FrameExposure fe = controller.advance(in.rgb, dt, sc, fresh, rows);
+    const bool from_rgbe = !envmap && !in.has_float;
+    const FrameExposure fe = from_rgbe ? controller.advance(in.rgbe, in.decode, dt, sc, fresh, rows)
+                                       : controller.advance(in.rgb, dt, sc, fresh, rows);
     row.key_ms = sc.adaptation.mode == AdaptMode::none || !fresh ? 0 : ms_since(t0);
     if (row.key_ms > 0) stats.at("key").record(row.key_ms);
     const FloatImage* image = &in.rgb;
@@ -371,7 +381,11 @@ struct Pipeline::Impl {
       }
       if (sc.bloom) bloom.compute(*image, fe.exposure, *sc.bloom);
     }
-    mapper.to_yuv420(*image, tone_kernel_params(tone, fe.adapted), out.yuv, !envmap && sc.bloom ? &bloom : nullptr, rows);
+    const ToneKernelParams tone_params = tone_kernel_params(tone, fe.adapted, tone.srgb);
+    if (from_rgbe)
+      mapper.to_yuv420(in.rgbe, in.decode, tone_params, out.yuv, rows);
+    else
+      mapper.to_yuv420(*image, tone_params, out.yuv, !envmap && sc.bloom ? &bloom : nullptr, rows);
     row.out_mean = mean_luma(out.yuv);
     row.tonemap_ms = ms_since(t0);
     stats.at("tonemap").record(row.tonemap_ms);

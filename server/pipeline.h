@@ -35,6 +35,9 @@ struct PipelineOptions {
   // Helper threads (on the decode core) that take a share of the map stage's rows: the key,
   // the shader and the tone map. 0: the map thread does all of it.
   int row_helpers = 1;
+  // Keep frames as RGBE bytes from decode to tone map where the scene allows it
+  // (frames_stay_rgbe); false always decodes to float (the bench's comparison).
+  bool rgbe_frames = true;
   KernelIsa isa = KernelIsa::scalar;
   // Called on the encode thread for every output frame (its JPEG empty when not encoded).
   std::function<void(const EncodedFrame&, const TraceRow&)> on_frame;

@@ -92,6 +92,23 @@ TEST(RowRunner, SharedToneMapIsTheSerialOneWithAndWithoutBloom) {
   }
 }
 
+TEST(RowRunner, SharedRgbeKeyAndToneMapAreTheSerialOnes) {
+  HDRCAST_KERNELS_OR_SKIP(k);
+  const RgbeImage img = test::random_rgbe_image(203, 111, 9);
+  const RgbeToFloatParams d;
+  KeyMeter serial_key(key_kernels(k->isa)), shared_key(key_kernels(k->isa));
+  ShuffledRows rows{11};
+  EXPECT_EQ(serial_key.measure(img, d, KeyOptions{}), shared_key.measure(img, d, KeyOptions{}, &rows));
+  ToneMapper serial(tone_kernels(k->isa)), shared(tone_kernels(k->isa));
+  const ToneKernelParams p = tone_kernel_params(ToneSettings{}, 0.5);
+  Yuv420Image a, b;
+  serial.to_yuv420(img, d, p, a);
+  shared.to_yuv420(img, d, p, b, &rows);
+  EXPECT_EQ(a.y, b.y);
+  EXPECT_EQ(a.u, b.u);
+  EXPECT_EQ(a.v, b.v);
+}
+
 TEST(RowRunner, SharedShaderRowsAreTheSerialImage) {
   CubeMapBuilder builder(rgbe_kernels(KernelIsa::scalar));
   CubeMap cube;

@@ -65,6 +65,18 @@ TEST(Scene, NumberBeyondDoubleIsAnErrorNotAnException) {
   EXPECT_NE(s.error().message.find("s.json"), std::string::npos) << s.error().message;
 }
 
+TEST(Scene, SrgbCurveIsExactUnlessTheSceneAsksForTheSeries) {
+  auto d = parse("{}");
+  ASSERT_TRUE(d.ok());
+  EXPECT_EQ(d->tonemap.srgb, SrgbQuality::exact);
+  auto f = parse(R"({"tonemap": {"srgb": "fast"}})");
+  ASSERT_TRUE(f.ok()) << f.error().message;
+  EXPECT_EQ(f->tonemap.srgb, SrgbQuality::fast);
+  auto bad = parse(R"({"tonemap": {"srgb": "approximate"}})");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message.find("srgb"), std::string::npos) << bad.error().message;
+}
+
 TEST(Scene, AsymModeDefaultsToFasterBrightening) {
   auto s = parse(R"({"adaptation": {"mode": "asym"}})");
   ASSERT_TRUE(s.ok());

@@ -92,6 +92,39 @@ TEST_P(ToneKernelTest, Yuv420IsBitIdenticalForOddAndEvenWidths) {
     }
 }
 
+TEST_P(ToneKernelTest, RgbeYuv420IsBitIdenticalAndEqualsTheFloatPath) {
+  std::mt19937 rng(4);
+  std::vector<uint8_t> rgbe(4 * 2 * 70);
+  for (auto& b : rgbe) b = uint8_t(rng());
+  for (size_t i = 0; i < 140; i += 7) rgbe[4 * i + 3] = uint8_t(rng() % 12);  // E < 10 and black
+  RgbeToFloatParams d;
+  d.scaled = true;
+  d.scale[2] = 2.0f;
+  // The float path's input: the same pixels decoded, values below 2^-126 as 0 (as the RGBE
+  // kernels take them).
+  std::vector<float> px(3 * 140);
+  rgbe_kernels(KernelIsa::scalar).rgbe_to_float(rgbe.data(), px.data(), 140, d);
+  for (size_t i = 0; i < 140; ++i)
+    if (rgbe[4 * i + 3] < 10) px[3 * i] = px[3 * i + 1] = px[3 * i + 2] = 0.0f;
+  for (const ToneKernelParams& p : {ToneKernelParams{}, parameter_grid()[7], parameter_grid()[30]})
+    for (int count : {1, 2, 3, 8, 15, 16, 17, 70}) {
+      std::vector<int32_t> scratch(2 * size_t(count + 1));
+      std::vector<uint8_t> ya(140), yb(140), yc(140), ua(36), ub(36), uc(36), va(36), vb(36), vc(36);
+      simd().rgbe_to_yuv420(rgbe.data(), rgbe.data() + 4 * 70, ya.data(), ya.data() + 70, ua.data(), va.data(),
+                            count, p, d, scratch.data());
+      spec().rgbe_to_yuv420(rgbe.data(), rgbe.data() + 4 * 70, yb.data(), yb.data() + 70, ub.data(), vb.data(),
+                            count, p, d, scratch.data());
+      spec().float_to_yuv420(px.data(), px.data() + 3 * 70, yc.data(), yc.data() + 70, uc.data(), vc.data(), count,
+                             p, scratch.data());
+      ASSERT_EQ(ya, yb) << count;
+      ASSERT_EQ(ua, ub) << count;
+      ASSERT_EQ(va, vb) << count;
+      ASSERT_EQ(yb, yc) << count;
+      ASSERT_EQ(ub, uc) << count;
+      ASSERT_EQ(vb, vc) << count;
+    }
+}
+
 INSTANTIATE_TEST_SUITE_P(Isa, ToneKernelTest, ::testing::ValuesIn(supported_kernel_isas()),
                          [](const auto& param_info) { return std::string(to_string(param_info.param)); });
 

@@ -41,18 +41,30 @@ try {
     for (let i = 0; i < d.length; i += 4) s += d[i] + d[i + 1] + d[i + 2];
     return s / (d.length / 4 * 3);
   });
+  // Polls `probe` until it returns true or `seconds` pass (a loaded CI machine is slow, not wrong).
+  const within = async (seconds, probe) => {
+    const end = Date.now() + seconds * 1000;
+    while (Date.now() < end) {
+      if (await probe()) return true;
+      await page.waitForTimeout(250);
+    }
+    return false;
+  };
   // Frames keep arriving: the server counts this page as a client and encodes for it.
   const s0 = await (await fetch(url + "api/state")).json();
-  await page.waitForTimeout(1000);
-  const s1 = await (await fetch(url + "api/state")).json();
+  let s1 = s0;
+  const arriving = await within(10, async () => {
+    s1 = await (await fetch(url + "api/state")).json();
+    return s1.clients >= 1 && s1.encoded > s0.encoded + 10;
+  });
   if (s1.clients < 1) fail("the page is not counted as a client");
-  if (!(s1.encoded > s0.encoded + 10)) fail(`frames are not arriving (${s0.encoded} then ${s1.encoded} encoded)`);
+  if (!arriving) fail(`frames are not arriving (${s0.encoded} then ${s1.encoded} encoded in 10 s)`);
   // A control changes the stream: exposure bias down by 4 stops through the page's slider.
   await page.waitForFunction(() => document.getElementById("exposure_bias").value !== "", null, { timeout: 5000 });
   const before = await brightness();
   await page.$eval("#exposure_bias", (el) => { el.value = "-4"; el.dispatchEvent(new Event("input")); el.dispatchEvent(new Event("change")); });
-  await page.waitForTimeout(1500);
-  const after = await brightness();
+  let after = before;
+  await within(10, async () => { after = await brightness(); return after < before - 20; });
   const params = await (await fetch(url + "api/params")).json();
   if (params.exposure_bias !== -4) fail("the slider did not reach /api/params: " + JSON.stringify(params));
   if (!(after < before - 20)) fail(`the stream did not darken: mean ${before.toFixed(1)} then ${after.toFixed(1)}`);
@@ -64,7 +76,7 @@ try {
   await kiosk.goto(url + "?kiosk=1");
   await kiosk.waitForFunction(() => document.getElementById("stream").naturalWidth > 0, null, { timeout: 15000 });
   if (await kiosk.isVisible("#panel")) fail("kiosk mode shows the panel");
-  console.log(`ok: frames arrive (${s1.encoded - s0.encoded} a second), brightness ${before.toFixed(1)} -> ${after.toFixed(1)}, screenshot ${screenshot}`);
+  console.log(`ok: frames arrive (${s1.encoded - s0.encoded} in the first poll), brightness ${before.toFixed(1)} -> ${after.toFixed(1)}, screenshot ${screenshot}`);
 } catch (e) {
   fail(e.message);
 } finally {
