@@ -137,13 +137,19 @@ void log2_float_of(const float* rgb, int count, const KeyLumParams& p, float* ou
 
 template <class V>
 double sum_log2_rgbe_of(const uint8_t* rgbe, int count, int step, const KeyRgbeParams& p) {
-  typename V::Acc acc;
+  typename V::Acc acc, acc2;
   int i = 0;
+  // Two independent groups an iteration, as for float frames.
+  for (; step == 1 && i + 2 * V::width <= count; i += 2 * V::width) {
+    const uint8_t* px = rgbe + 4 * size_t(i);
+    V::accumulate(acc, KeyBody<V, false>::log2_rgbe(V::load_rgbe(px), p));
+    V::accumulate(acc2, KeyBody<V, false>::log2_rgbe(V::load_rgbe(px + 4 * V::width), p));
+  }
   for (; i + V::width <= count; i += V::width) {
     const uint8_t* px = rgbe + 4 * size_t(i) * size_t(step);
     V::accumulate(acc, KeyBody<V, false>::log2_rgbe(step == 1 ? V::load_rgbe(px) : V::load_rgbe_strided(px, step), p));
   }
-  double sum = V::total(acc);
+  double sum = V::total(acc) + V::total(acc2);
   for (; i < count; ++i)
     sum += double(KeyBody<ScalarLanes, false>::log2_rgbe(ScalarLanes::load_rgbe(rgbe + 4 * size_t(i) * size_t(step)), p));
   return sum;
