@@ -73,6 +73,7 @@ struct PairLanes {
   static I gather_i(const int32_t* base, I i) { return {V::gather_i(base, i.a), V::gather_i(base, i.b)}; }
   static F gather_f(const float* base, I i) { return {V::gather_f(base, i.a), V::gather_f(base, i.b)}; }
   static M eqi(I x, I y) { return {V::eqi(x.a, y.a), V::eqi(x.b, y.b)}; }
+  static I madd16(I x, I y) { return {V::madd16(x.a, y.a), V::madd16(x.b, y.b)}; }
   static I maxi(I x, I y) { return {V::maxi(x.a, y.a), V::maxi(x.b, y.b)}; }
   static F lookup8(const float* table, I i) { return {V::lookup8(table, i.a), V::lookup8(table, i.b)}; }
   static void load_rgb(const float* p, F& r, F& g, F& b) {

@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 
+#include "lanes_pair.h"
 #include "lanes_scalar.h"
 #include "tonemap_kernels.h"
 
@@ -263,43 +265,37 @@ void load_pixels(const uint8_t* row, size_t i, typename V::F& r, typename V::F& 
 constexpr size_t pixel_stride(const float*) { return 3; }
 constexpr size_t pixel_stride(const uint8_t*) { return 4; }
 
-// Two rows at once: the Y codes of both, and per column the sum over the two rows of Cb and of
-// Cr (half of libjpeg's 2x2 mean). The codes go straight from registers into the colour
-// conversion; the remainder on the scalar lanes.
+// One row: its Y codes, and its Cb and Cr per column stored (`first`) or added to what the
+// row above left (the column sums libjpeg's 2x2 mean divides). The codes go straight from the
+// registers into the colour conversion; the remainder on the scalar lanes.
 template <class V, class M, class Src>
-void yuv_pairs_body(const Src* row0, const Src* row1, uint8_t* y0, uint8_t* y1, int32_t* cb, int32_t* cr,
-                    int n, const ToneKernelParams& p, const RgbeToFloatParams& decode) {
+void yuv_row_body(const Src* row, uint8_t* y, int32_t* cb, int32_t* cr, int n, bool first,
+                  const ToneKernelParams& p, const float* add, const RgbeToFloatParams& decode) {
   using B = ToneBody<V, M>;
   using I = typename V::I;
   const typename B::Vecs k(p);
   const RgbeToFloatParams d = decode;
   const uint32_t* lut = srgb8_lut();
-  const float* add0 = p.add;
-  const float* add1 = p.add_second_row;
   int i = 0;
   for (; i + V::width <= n; i += V::width) {
     typename V::F r, g, b;
-    I r0, g0, b0, r1, g1, b1;
-    load_pixels<V>(row0, size_t(i), r, g, b, d);
-    B::codes(r, g, b, k, add0 ? add0 + 3 * size_t(i) : nullptr, lut, r0, g0, b0);
-    load_pixels<V>(row1, size_t(i), r, g, b, d);
-    B::codes(r, g, b, k, add1 ? add1 + 3 * size_t(i) : nullptr, lut, r1, g1, b1);
-    I ya, cba, cra, yb, cbb, crb;
-    B::ycc(r0, g0, b0, ya, cba, cra);
-    B::ycc(r1, g1, b1, yb, cbb, crb);
-    V::store_u8(y0 + i, ya);
-    V::store_u8(y1 + i, yb);
-    V::store_i(cb + i, V::addi(cba, cbb));
-    V::store_i(cr + i, V::addi(cra, crb));
+    I qr, qg, qb, yv, cbv, crv;
+    load_pixels<V>(row, size_t(i), r, g, b, d);
+    B::codes(r, g, b, k, add ? add + 3 * size_t(i) : nullptr, lut, qr, qg, qb);
+    B::ycc(qr, qg, qb, yv, cbv, crv);
+    V::store_u8(y + i, yv);
+    if (first) {
+      V::store_i(cb + i, cbv);
+      V::store_i(cr + i, crv);
+    } else {
+      V::store_i(cb + i, V::addi(V::load_i(cb + i), cbv));
+      V::store_i(cr + i, V::addi(V::load_i(cr + i), crv));
+    }
   }
   if constexpr (V::width > 1) {
-    if (i < n) {
-      ToneKernelParams rest = p;
-      if (rest.add) rest.add += 3 * size_t(i);
-      if (rest.add_second_row) rest.add_second_row += 3 * size_t(i);
-      const size_t at = pixel_stride(row0) * size_t(i);
-      yuv_pairs_body<ScalarLanes, M>(row0 + at, row1 + at, y0 + i, y1 + i, cb + i, cr + i, n - i, rest, d);
-    }
+    if (i < n)
+      yuv_row_body<ScalarLanes, M>(row + pixel_stride(row) * size_t(i), y + i, cb + i, cr + i, n - i, first, p,
+                                   add ? add + 3 * size_t(i) : nullptr, d);
   }
 }
 
@@ -314,12 +310,19 @@ inline void downsample_column_sums(const int32_t* sums, uint8_t* out, int count)
   }
 }
 
+// Two rows to Y, U and V.
 template <class V, class Src>
 void to_yuv420_body(const Src* row0, const Src* row1, uint8_t* y0, uint8_t* y1, uint8_t* u, uint8_t* v, int count,
                     const ToneKernelParams& p, const RgbeToFloatParams& d, int32_t* scratch) {
   int32_t* cb = scratch;
   int32_t* cr = scratch + (count + 1);
-  with_tone_mode(p, [&](auto mode) { yuv_pairs_body<V, decltype(mode)>(row0, row1, y0, y1, cb, cr, count, p, d); });
+  with_tone_mode(p, [&](auto mode) {
+    using Mode = decltype(mode);
+    // The series is one long chain of arithmetic: two vectors a step (as in ToneKernelSet).
+    using W = std::conditional_t<!Mode::mirror && !Mode::exact && (V::width > 1), PairLanes<V>, V>;
+    yuv_row_body<W, Mode>(row0, y0, cb, cr, count, true, p, p.add, d);
+    yuv_row_body<W, Mode>(row1, y1, cb, cr, count, false, p, p.add_second_row, d);
+  });
   downsample_column_sums(cb, u, count);
   downsample_column_sums(cr, v, count);
 }

@@ -12,7 +12,7 @@ namespace {
 // bodies), so every instance computes every pixel the same way. The fast encode is one long
 // chain of arithmetic, so it runs two vectors a step (lanes_pair.h), as the shader does; the
 // exact encode waits on its table lookups instead, and the pairs' extra registers only spill.
-// The two-row YUV body has two independent chains already.
+// The YUV body makes the same choice (to_yuv420_body).
 template <class V>
 struct ToneKernelSet {
   static bool paired(const ToneKernelParams& p) { return V::width > 1 && !p.mirror && p.srgb == SrgbQuality::fast; }

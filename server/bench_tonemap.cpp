@@ -74,8 +74,17 @@ std::vector<BenchRow> bench_tonemap(double min_seconds) {
     add(fmt::format("from-rgbe-{}", n), "srgb8", ms_rgbe, diff_rgbx8(out, ref));
     rows.back().extra["note"] = "includes the RGBE decode: no float frame";
     Yuv420Image yuv;
-    const double ms_yuv = median_ms([&] { mapper.to_yuv420(f.rgb, exact, yuv); }, 7, min_seconds);
-    add(fmt::format("exact-{}", n), "yuv420", ms_yuv, diff_planes(yuv, ry, ru, rv));
+    for (SrgbQuality q : {SrgbQuality::exact, SrgbQuality::fast}) {
+      ToneKernelParams p = exact;
+      p.srgb = q;
+      const char* qn = q == SrgbQuality::exact ? "exact" : "fast";
+      const double ms_yuv = median_ms([&] { mapper.to_yuv420(f.rgb, p, yuv); }, 7, min_seconds);
+      add(fmt::format("{}-{}", qn, n), "yuv420", ms_yuv, diff_planes(yuv, ry, ru, rv));
+      // What the pipeline runs on direct-view frames: RGBE bytes in, no float frame.
+      const double ms_rgbe_yuv = median_ms([&] { mapper.to_yuv420(f.rgbe, f.decode, p, yuv); }, 7, min_seconds);
+      add(fmt::format("{}-from-rgbe-{}", qn, n), "yuv420", ms_rgbe_yuv, diff_planes(yuv, ry, ru, rv));
+      rows.back().extra["note"] = "includes the RGBE decode: no float frame";
+    }
   }
   // TurboJPEG's own RGB to YUV pass, which the fused path saves.
   std::vector<uint8_t> y2(ry.size()), u2(ru.size()), v2(rv.size());
