@@ -168,6 +168,8 @@ struct Pipeline::Impl {
   void decode_loop() {
     RgbeDecoder decoder(rgbe_kernels(options.isa));
     const FloatDecodeOptions float_options{};
+    double decode_lead = period();  // seconds before its turn a frame's decode starts
+    int64_t decoded_since_lead = 0;
     int64_t pos = 0, src = 0;
     uint64_t gen = 0;
     while (!stopping) {
@@ -195,10 +197,15 @@ struct Pipeline::Impl {
         free_decoded.enqueue(slot);
         continue;
       }
-      // Paced: decode just in time, one period ahead of the frame's turn, so the latency from
-      // decode start to JPEG out stays under two periods (the pool would let it run 3 ahead).
+      // Paced: decode just in time, so the latency from decode start to JPEG out stays short
+      // (the pool would let it run 3 frames ahead). The lead is the decode's p99 over the
+      // last frames plus 2 ms, at most one period: the frame is ready when its turn comes.
       if (options.realtime && !single && !paused.load()) {
-        sleep_until(due(pos) - std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period())));
+        if (decoded_since_lead++ % 32 == 0) {
+          const StageStats::Summary d = stats.at("decode").summary();
+          decode_lead = d.count >= 8 ? std::min(period(), d.p99 / 1000.0 + 0.002) : period();
+        }
+        sleep_until(due(pos) - std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(decode_lead)));
         if (stopping) break;
       }
       const FrameRef& ref = frames[size_t(src)];
