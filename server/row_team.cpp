@@ -30,10 +30,11 @@ RowTeam::~RowTeam() {
   for (auto& t : threads_) t.join();
 }
 
-bool RowTeam::claim(uint64_t epoch, int& index) {
+bool RowTeam::claim(uint64_t epoch, int& index, int& bands) {
   uint64_t v = claims_.load();
   while (true) {
-    if ((v >> 32) != epoch || int(v & 0xffffffffu) >= bands_) return false;
+    bands = bands_.load();
+    if ((v >> 32) != epoch || int(v & 0xffffffffu) >= bands) return false;
     if (claims_.compare_exchange_weak(v, v + 1)) {
       index = int(v & 0xffffffffu);
       return true;
@@ -41,11 +42,11 @@ bool RowTeam::claim(uint64_t epoch, int& index) {
   }
 }
 
-void RowTeam::run_band(int index, int worker) {
+void RowTeam::run_band(int index, int bands, int worker) {
   const int begin = index * band_;
   const int end = begin + band_ < count_ ? begin + band_ : count_;
   (*body_)(begin, end, worker);
-  if (finished_.fetch_add(1) + 1 == bands_) {
+  if (finished_.fetch_add(1) + 1 == bands) {
     std::lock_guard lock(mutex_);  // the caller checks under the mutex: no lost wake-up
     done_.notify_all();
   }
@@ -58,17 +59,21 @@ void RowTeam::run(int count, int band, const Body& body) {
   uint64_t epoch;
   {
     std::lock_guard lock(mutex_);
+    // Close the claims first: a helper still in claim() for the last run holds a stale value
+    // that must not succeed its compare-and-swap once the job below has changed (it would
+    // run a band of this job under the old count, and the finished count would overshoot).
+    epoch = (claims_.load() >> 32) + 1;
+    claims_ = (epoch << 32) | kClosed;
     body_ = &body;
     count_ = count;
     band_ = band;
     bands_ = bands;
     finished_ = 0;
-    epoch = (claims_.load() >> 32) + 1;
-    claims_ = epoch << 32;
+    claims_ = epoch << 32;  // open
   }
   if (bands > 1) wake_.notify_all();
-  int index;
-  while (claim(epoch, index)) run_band(index, 0);
+  int index, claimed_bands;
+  while (claim(epoch, index, claimed_bands)) run_band(index, claimed_bands, 0);
   std::unique_lock lock(mutex_);
   done_.wait(lock, [&] { return finished_.load() == bands; });
   total_bands_ += bands;
@@ -85,9 +90,9 @@ void RowTeam::helper_loop(int worker) {
       epoch = claims_.load() >> 32;
       seen = epoch;
     }
-    int index, ran = 0;
-    while (claim(epoch, index)) {
-      run_band(index, worker);
+    int index, bands, ran = 0;
+    while (claim(epoch, index, bands)) {
+      run_band(index, bands, worker);
       ++ran;
     }
     helper_bands_ += ran;

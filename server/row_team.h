@@ -31,8 +31,10 @@ class RowTeam final : public RowRunner {
 
  private:
   void helper_loop(int worker);
-  bool claim(uint64_t epoch, int& index);
-  void run_band(int index, int worker);
+  // A band of the run `epoch`, and that run's band count; false when none is left.
+  bool claim(uint64_t epoch, int& index, int& bands);
+  void run_band(int index, int bands, int worker);
+  static constexpr uint64_t kClosed = 0x7fffffff;  // an index no run reaches
 
   std::mutex mutex_;
   std::condition_variable wake_, done_;

@@ -17,7 +17,7 @@ namespace {
 TEST(RowTeam, EveryBandRunsOnceAndWorkersAreInRange) {
   RowTeam team(1, 0, false);
   ASSERT_EQ(team.workers(), 2);
-  for (int round = 0; round < 300; ++round) {
+  for (int round = 0; round < 5000; ++round) {  // many runs back to back: a stale claim from the last run must never land in the next
     const int count = 1 + round % 97, band = 1 + round % 7;
     const size_t n = size_t(count);
     std::vector<std::atomic<int>> hits(n);
