@@ -3,8 +3,6 @@
 #include "pipeline.h"
 
 #include <concurrentqueue/blockingconcurrentqueue.h>
-#include <pthread.h>
-#include <sched.h>
 #include <spdlog/spdlog.h>
 
 #include <cmath>
@@ -19,6 +17,7 @@
 #include "rate_meter.h"
 #include "rgbe_decoder.h"
 #include "row_team.h"
+#include "thread_placement.h"
 #include "tone_mapper.h"
 
 namespace hdrcast {
@@ -31,17 +30,6 @@ constexpr int kEncodedFrames = 4;
 constexpr auto kPoll = std::chrono::milliseconds(50);
 
 double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
-
-void name_and_pin(std::thread& t, const char* name, int cpu, bool pin) {
-  pthread_setname_np(t.native_handle(), name);
-  if (!pin) return;
-  const int cpus = int(std::thread::hardware_concurrency());
-  if (cpus < 2) return;
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  CPU_SET(cpu % cpus, &set);
-  pthread_setaffinity_np(t.native_handle(), sizeof(set), &set);
-}
 
 // Why a frame failed, as /api/state counts it.
 std::string failure_reason(const Error& e, const std::string& path) {

@@ -2,22 +2,14 @@
 // bands a helper has claimed.
 #include "row_team.h"
 
-#include <pthread.h>
-#include <sched.h>
+#include "thread_placement.h"
 
 namespace hdrcast {
 
 RowTeam::RowTeam(int helpers, int cpu, bool pin) {
   for (int i = 0; i < helpers; ++i) {
     threads_.emplace_back([this, i] { helper_loop(i + 1); });
-    pthread_setname_np(threads_.back().native_handle(), "hdrcast-rows");
-    const int cpus = int(std::thread::hardware_concurrency());
-    if (pin && cpus >= 2) {
-      cpu_set_t set;
-      CPU_ZERO(&set);
-      CPU_SET(cpu % cpus, &set);
-      pthread_setaffinity_np(threads_.back().native_handle(), sizeof(set), &set);
-    }
+    name_and_pin(threads_.back(), "hdrcast-rows", cpu, pin);
   }
 }
 
