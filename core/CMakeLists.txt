@@ -20,6 +20,7 @@ add_library(hdrcast_core STATIC
   kernel_isa.cpp
   live_params.cpp
   key_kernels_avx2.cpp
+  key_kernels_avx512.cpp
   key_kernels_scalar.cpp
   key_kernels_sse2.cpp
   orientation.cpp
@@ -34,11 +35,13 @@ add_library(hdrcast_core STATIC
   scene.cpp
   sequence_generator.cpp
   shade_kernels_avx2.cpp
+  shade_kernels_avx512.cpp
   shade_kernels_scalar.cpp
   shade_kernels_sse2.cpp
   stage_plan.cpp
   tone_mapper.cpp
   tonemap_kernels_avx2.cpp
+  tonemap_kernels_avx512.cpp
   tonemap_kernels_scalar.cpp
   tonemap_kernels_sse2.cpp
   xyz_to_rec709.cpp
@@ -51,6 +54,9 @@ target_link_libraries(hdrcast_core INTERFACE hdrcast_options)
 # Each SIMD file is compiled for its own instruction set and only called when the CPU has it.
 set_source_files_properties(rgbe_kernels_sse2.cpp key_kernels_sse2.cpp tonemap_kernels_sse2.cpp shade_kernels_sse2.cpp PROPERTIES COMPILE_OPTIONS "-msse2")
 set_source_files_properties(rgbe_kernels_avx2.cpp key_kernels_avx2.cpp tonemap_kernels_avx2.cpp shade_kernels_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
+# GCC 12 warns inside its own avx512fintrin.h (the _mm512_undefined_* it passes to masked
+# built-ins), so those files leave that warning out.
+set_source_files_properties(key_kernels_avx512.cpp tonemap_kernels_avx512.cpp shade_kernels_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512bw;-mavx512dq;-Wno-maybe-uninitialized")
 
 # The OpenImageIO adapter on its own: OpenImageIO brings some 260 shared libraries, a third of
 # a second of loading, which only what reads or writes other formats should pay.

@@ -7,17 +7,22 @@
 
 namespace hdrcast {
 
+namespace {
+constexpr KernelIsa kAllIsas[] = {KernelIsa::scalar, KernelIsa::sse2, KernelIsa::avx2, KernelIsa::avx512};
+}
+
 std::string_view to_string(KernelIsa isa) {
   switch (isa) {
     case KernelIsa::scalar: return "scalar";
     case KernelIsa::sse2: return "sse2";
     case KernelIsa::avx2: return "avx2";
+    case KernelIsa::avx512: return "avx512";
   }
   return "unknown";
 }
 
 std::optional<KernelIsa> kernel_isa_from_string(std::string_view name) {
-  for (KernelIsa isa : {KernelIsa::scalar, KernelIsa::sse2, KernelIsa::avx2})
+  for (KernelIsa isa : kAllIsas)
     if (name == to_string(isa)) return isa;
   return std::nullopt;
 }
@@ -27,13 +32,16 @@ bool cpu_supports(KernelIsa isa) {
     case KernelIsa::scalar: return true;
     case KernelIsa::sse2: return __builtin_cpu_supports("sse2");
     case KernelIsa::avx2: return __builtin_cpu_supports("avx2");
+    case KernelIsa::avx512:  // libgcc also checks that the OS saves the ZMM and mask state
+      return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+             __builtin_cpu_supports("avx512dq");
   }
   return false;
 }
 
 std::vector<KernelIsa> supported_kernel_isas() {
   std::vector<KernelIsa> out;
-  for (KernelIsa isa : {KernelIsa::scalar, KernelIsa::sse2, KernelIsa::avx2})
+  for (KernelIsa isa : kAllIsas)
     if (cpu_supports(isa)) out.push_back(isa);
   return out;
 }
@@ -45,7 +53,7 @@ Result<KernelIsa> resolve_kernel_isa(std::string_view name) {
   auto isa = kernel_isa_from_string(name);
   if (!isa)
     return Error{ErrorCode::usage,
-                 fmt::format("kernel '{}' is not one of auto, scalar, sse2, avx2", name)};
+                 fmt::format("kernel '{}' is not one of auto, scalar, sse2, avx2, avx512", name)};
   if (!cpu_supports(*isa))
     return Error{ErrorCode::unsupported, fmt::format("kernel '{}' is not supported by this CPU", name)};
   return *isa;

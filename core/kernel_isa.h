@@ -9,7 +9,8 @@
 
 namespace hdrcast {
 
-enum class KernelIsa { scalar, sse2, avx2 };
+// avx512 is F + BW + DQ; kernels without an AVX-512 body (the RGBE decoder's) use AVX2 there.
+enum class KernelIsa { scalar, sse2, avx2, avx512 };
 
 std::string_view to_string(KernelIsa isa);
 std::optional<KernelIsa> kernel_isa_from_string(std::string_view name);

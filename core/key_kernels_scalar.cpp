@@ -9,6 +9,9 @@ const KeyKernels& kernels();
 namespace key_avx2 {
 const KeyKernels& kernels();
 }
+namespace key_avx512 {
+const KeyKernels& kernels();
+}
 
 const KeyKernels& key_kernels(KernelIsa isa) {
   static const KeyKernels kScalar = key_kernels_of<ScalarLanes>(KernelIsa::scalar);
@@ -16,6 +19,7 @@ const KeyKernels& key_kernels(KernelIsa isa) {
     case KernelIsa::scalar: return kScalar;
     case KernelIsa::sse2: return key_sse2::kernels();
     case KernelIsa::avx2: return key_avx2::kernels();
+    case KernelIsa::avx512: return key_avx512::kernels();
   }
   return kScalar;
 }

@@ -82,6 +82,7 @@ struct PairLanes {
   }
   static I load_rgbe(const uint8_t* p) { return {V::load_rgbe(p), V::load_rgbe(p + 4 * V::width)}; }
   static I load_i(const int32_t* p) { return {V::load_i(p), V::load_i(p + V::width)}; }
+  static F load_f(const float* p) { return {V::load_f(p), V::load_f(p + V::width)}; }
   static void store_i(int32_t* p, I v) {
     V::store_i(p, v.a);
     V::store_i(p + V::width, v.b);

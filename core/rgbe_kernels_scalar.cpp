@@ -46,7 +46,8 @@ const RgbeKernels& rgbe_kernels(KernelIsa isa) {
   switch (isa) {
     case KernelIsa::scalar: return kScalar;
     case KernelIsa::sse2: return sse2::kernels();
-    case KernelIsa::avx2: return avx2::kernels();
+    case KernelIsa::avx2:
+    case KernelIsa::avx512: return avx2::kernels();  // the decoder has no AVX-512 body
   }
   return kScalar;
 }

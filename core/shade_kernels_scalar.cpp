@@ -11,6 +11,9 @@ const ShadeKernels& kernels();
 namespace shade_avx2 {
 const ShadeKernels& kernels();
 }
+namespace shade_avx512 {
+const ShadeKernels& kernels();
+}
 
 namespace {
 void shade_row_scalar(const ShadeParams& p, const CubeMap& cube, int y, float* rgb) {
@@ -28,6 +31,7 @@ const ShadeKernels& shade_kernels(KernelIsa isa) {
     case KernelIsa::scalar: return kScalar;
     case KernelIsa::sse2: return shade_sse2::kernels();
     case KernelIsa::avx2: return shade_avx2::kernels();
+    case KernelIsa::avx512: return shade_avx512::kernels();
   }
   return kScalar;
 }

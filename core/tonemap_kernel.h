@@ -11,6 +11,10 @@
 #include "lanes_scalar.h"
 #include "tonemap_kernels.h"
 
+// The per-group steps are inlined into the row loops whatever the compiler's budget says:
+// a call would pass the vectors (pairs of them, for PairLanes) through memory.
+#define HDRCAST_TONE_INLINE __attribute__((always_inline)) inline
+
 namespace hdrcast {
 namespace {
 
@@ -22,6 +26,12 @@ alignas(32) const float kPowScale8[8] = {35.627758f, 47.5573502f, 63.4814453f, 8
                                          113.111076f, 150.985184f, 201.541031f, 26.6906605f};
 constexpr float kPowScaleMinus9 = 19.9954033f;
 constexpr float kSrgbLinearLimit = 0.0031308f;
+// m^(5/12) on [1, 2) to 1.8e-6 relative, for the exact method (tools/fit_srgb_polynomial.py).
+// With the table above, srgb_value<5> is within 3.9e-4 of the double value over every float
+// in [2^-14, 1]; a value whose fraction is within kSrgbTieGuard of a rounding boundary may
+// round either way and goes to the table. tests/tonemap_test.cpp checks every float.
+constexpr float kPow5[6] = {1.00000179f, 0.416538090f, -0.119946599f, 0.0566142723f, -0.0235101506f, 0.00514348829f};
+constexpr float kSrgbTieGuard = 5e-4f;
 
 // The flags a row is mapped with, as compile-time constants: each combination gets its own
 // loop without branches, and small enough to keep its constants in registers.
@@ -61,7 +71,7 @@ struct ToneBody {
   };
 
   // Linear display values in [0, 1] for one group of pixels.
-  static void curve(F& r, F& g, F& b, const Vecs& k) {
+  HDRCAST_TONE_INLINE static void curve(F& r, F& g, F& b, const Vecs& k) {
     const F zero = V::set(0.0f), one = V::set(1.0f);
     if constexpr (M::mirror) {  // the SDK: c *= middle grey / (adapted + 0.001); c /= 1 + c
       F* ch[3] = {&r, &g, &b};
@@ -94,47 +104,68 @@ struct ToneBody {
     b = V::min(V::max(V::mul(b, s), zero), one);
   }
 
-  // 8-bit code of linear c in [0, 1]: the SDK's rounding in mirror mode, the exact table
-  // (correctly rounded, srgb8_lut) or the degree-3 series (fast).
-  static I encode(F c, const uint32_t* lut) {
-    (void)lut;
-    const F half = V::set(0.5f), scale = V::set(255.0f);
-    if constexpr (M::mirror) {
-      (void)lut;
-      return V::trunc(V::add(V::mul(c, scale), half));
-    } else {
-    if constexpr (M::exact) {
-      // The exact table (srgb8_lut): one lookup and one compare per value, no series.
-      (void)half;
-      (void)scale;
-      const I bits = V::bits(V::max(c, V::from_bits(V::seti(int32_t(kSrgbLutFirstBits)))));
-      const I entry = V::gather_i(reinterpret_cast<const int32_t*>(lut), V::srl(V::subi(bits, V::seti(int32_t(kSrgbLutFirstBits))), 15));
-      const I below = V::mask_bits(V::lti(V::andi(bits, V::seti(0x7fff)), V::andi(entry, V::seti(0xffff))));
-      return V::addi(V::srl(entry, 16), below);  // below is -1 or 0
-    } else {
-    // 255 (1.055 c^(5/12) - 0.055) + 0.5 with c = m 2^e below 1: the exponent's factor from
-    // the table, the mantissa's from the series, the scale and offsets folded into both.
+  // 255 (1.055 c^(5/12) - 0.055) + 0.5 (or 255 * 12.92 c + 0.5 on the linear segment) for c in
+  // [0, 1], c = m 2^e: the exponent's factor from the table, the mantissa's from the series
+  // of degree 3 (fast) or 5 (exact), the scale and offsets folded into both. Truncated, it is
+  // the code.
+  template <int Degree>
+  HDRCAST_TONE_INLINE static F srgb_value(F c) {
     const F cp = V::min(c, V::set(0x1.fffffep-1f));  // exponents -9 .. -1 only
     const I bits = V::bits(cp);
     const F x = V::sub(V::from_bits(V::ori(V::andi(bits, V::seti(0x007fffff)), V::seti(0x3f800000))),
                        V::set(1.0f));
-    // Estrin's scheme: pairs (c0 + c1 x), (c2 + c3 x) combined by x^2, so the dependency
-    // chain is three operations deep instead of Horner's six.
+    // Estrin's scheme: pairs (c0 + c1 x), (c2 + c3 x), ... combined by powers of x^2, so the
+    // dependency chain stays short.
     const F x2 = V::mul(x, x);
-    const F p01 = V::add(V::set(kPow3[0]), V::mul(V::set(kPow3[1]), x));
-    const F p23 = V::add(V::set(kPow3[2]), V::mul(V::set(kPow3[3]), x));
-    const F poly = V::add(p01, V::mul(x2, p23));
+    F poly;
+    if constexpr (Degree == 3) {
+      const F p01 = V::add(V::set(kPow3[0]), V::mul(V::set(kPow3[1]), x));
+      const F p23 = V::add(V::set(kPow3[2]), V::mul(V::set(kPow3[3]), x));
+      poly = V::add(p01, V::mul(x2, p23));
+    } else {
+      static_assert(Degree == 5);
+      const F p01 = V::add(V::set(kPow5[0]), V::mul(V::set(kPow5[1]), x));
+      const F p23 = V::add(V::set(kPow5[2]), V::mul(V::set(kPow5[3]), x));
+      const F p45 = V::add(V::set(kPow5[4]), V::mul(V::set(kPow5[5]), x));
+      poly = V::add(V::add(p01, V::mul(x2, p23)), V::mul(V::mul(x2, x2), p45));
+    }
     const F t = V::select(V::lt(cp, V::set(0x1p-8f)), V::set(kPowScaleMinus9), V::lookup8(kPowScale8, V::srl(bits, 23)));
     const F power = V::add(V::mul(poly, t), V::set(0.5f - 255.0f * 0.055f));  // at most 255.5
-    const F linear = V::add(V::mul(c, V::set(12.92f * 255.0f)), half);
-    (void)scale;
-    return V::trunc(V::select(V::le(c, V::set(kSrgbLinearLimit)), linear, power));
-    }
+    const F linear = V::add(V::mul(c, V::set(12.92f * 255.0f)), V::set(0.5f));
+    return V::select(V::le(c, V::set(kSrgbLinearLimit)), linear, power);
+  }
+
+  // The exact table (srgb8_lut): one lookup and one compare per value.
+  HDRCAST_TONE_INLINE static I table_code(F c, const uint32_t* lut) {
+    const I bits = V::bits(V::max(c, V::from_bits(V::seti(int32_t(kSrgbLutFirstBits)))));
+    const I entry = V::gather_i(reinterpret_cast<const int32_t*>(lut), V::srl(V::subi(bits, V::seti(int32_t(kSrgbLutFirstBits))), 15));
+    const I below = V::mask_bits(V::lti(V::andi(bits, V::seti(0x7fff)), V::andi(entry, V::seti(0xffff))));
+    return V::addi(V::srl(entry, 16), below);  // below is -1 or 0
+  }
+
+  // 8-bit code of linear c in [0, 1]: the SDK's rounding in mirror mode; the degree-5 series
+  // with a guard around every rounding boundary in exact mode (within kSrgbTieGuard of one,
+  // the group takes the table instead, so every code is correctly rounded); the degree-3
+  // series in fast mode.
+  HDRCAST_TONE_INLINE static I encode(F c, const uint32_t* lut) {
+    if constexpr (M::mirror) {
+      (void)lut;
+      return V::trunc(V::add(V::mul(c, V::set(255.0f)), V::set(0.5f)));
+    } else if constexpr (M::exact) {
+      const F v = srgb_value<5>(c);
+      const I code = V::trunc(v);
+      const F frac = V::sub(v, V::to_float(code));  // exact: v in [0.5, 255.5]
+      const auto near = V::or_m(V::lt(frac, V::set(kSrgbTieGuard)), V::gt(frac, V::set(1.0f - kSrgbTieGuard)));
+      if (V::any(near)) return table_code(c, lut);  // about 0.1 % of values
+      return code;
+    } else {
+      (void)lut;
+      return V::trunc(srgb_value<3>(c));
     }
   }
 
   // The 8-bit codes of one group: the curve, the bloom row when there is one, the encode.
-  static void codes(F r, F g, F b, const Vecs& k, const float* add, const uint32_t* lut, I& qr, I& qg, I& qb) {
+  HDRCAST_TONE_INLINE static void codes(F r, F g, F b, const Vecs& k, const float* add, const uint32_t* lut, I& qr, I& qg, I& qb) {
     curve(r, g, b, k);
     if (add) add_row(add, r, g, b);
     qr = encode(r, lut);
@@ -192,6 +223,14 @@ struct ToneBody {
     cr = V::srl(V::addi(V::addi(V::madd16(gb, kcr), V::sll(r, 15)), chroma_bias), 16);
   }
 };
+
+// Whether a row runs two vectors a step (lanes_pair.h): the series (both sRGB methods) is
+// one long chain of arithmetic, and pairs let the core overlap two of them (exact sRGB8 on
+// AVX2 1.3x faster, on AVX-512 1.2x). The mirror is short and runs one at a time.
+template <class V>
+constexpr bool pairs(bool series) {
+  return V::width > 1 && series;
+}
 
 // Codes for pixels [0, n) of a row into packed RGBX words, `load(i, r, g, b)` giving the
 // linear input of the group at pixel i; the remainder on the scalar lanes.
@@ -299,6 +338,20 @@ void yuv_row_body(const Src* row, uint8_t* y, int32_t* cb, int32_t* cr, int n, b
   }
 }
 
+// Linear values to codes with the encode of mode M; the remainder on the scalar lanes.
+template <class V, class M>
+void encode_srgb8_body(const float* linear, uint8_t* codes, int n) {
+  const uint32_t* lut = srgb8_lut();
+  int i = 0;
+  for (; i + V::width <= n; i += V::width) {
+    const typename V::F c = V::min(V::max(V::load_f(linear + i), V::set(0.0f)), V::set(1.0f));
+    V::store_u8(codes + i, ToneBody<V, M>::encode(c, lut));
+  }
+  if constexpr (V::width > 1) {
+    if (i < n) encode_srgb8_body<ScalarLanes, M>(linear + i, codes + i, n - i);
+  }
+}
+
 // libjpeg's h2v2_downsample from column sums of two rows, the right edge replicated to an
 // even width: (a + b + 1 + (c & 1)) >> 2 over each 2x2 block.
 inline void downsample_column_sums(const int32_t* sums, uint8_t* out, int count) {
@@ -319,7 +372,7 @@ void to_yuv420_body(const Src* row0, const Src* row1, uint8_t* y0, uint8_t* y1, 
   with_tone_mode(p, [&](auto mode) {
     using Mode = decltype(mode);
     // The series is one long chain of arithmetic: two vectors a step (as in ToneKernelSet).
-    using W = std::conditional_t<!Mode::mirror && !Mode::exact && (V::width > 1), PairLanes<V>, V>;
+    using W = std::conditional_t<pairs<V>(!Mode::mirror), PairLanes<V>, V>;
     yuv_row_body<W, Mode>(row0, y0, cb, cr, count, true, p, p.add, d);
     yuv_row_body<W, Mode>(row1, y1, cb, cr, count, false, p, p.add_second_row, d);
   });

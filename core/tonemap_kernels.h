@@ -10,8 +10,8 @@
 namespace hdrcast {
 
 enum class SrgbQuality {
-  exact,  // a table lookup and a compare (srgb8_lut): every code is the correctly rounded
-          // sRGB code of the float linear value
+  exact,  // every code is the correctly rounded sRGB code of the float linear value: a
+          // degree-5 series, and the table (srgb8_lut) near rounding boundaries
   fast,   // degree-3 series: about 0.5 % of codes one level off
 };
 
@@ -44,6 +44,9 @@ struct ToneKernels {
   void (*rgbe_to_yuv420)(const uint8_t* row0, const uint8_t* row1, uint8_t* y0, uint8_t* y1,
                          uint8_t* u, uint8_t* v, int count, const ToneKernelParams& p,
                          const RgbeToFloatParams& decode, int32_t* scratch);
+  // `count` linear values, clamped to [0, 1] (NaN as 0), to 8-bit sRGB codes as the mappers
+  // encode them (the encode alone, for its tests and benchmarks).
+  void (*encode_srgb8)(const float* linear, uint8_t* codes, int count, SrgbQuality q);
 };
 
 const ToneKernels& tone_kernels(KernelIsa isa);

@@ -9,13 +9,11 @@ namespace hdrcast {
 namespace {
 
 // The kernels of one lane type; each row's remainder runs on the scalar lanes (inside the
-// bodies), so every instance computes every pixel the same way. The fast encode is one long
-// chain of arithmetic, so it runs two vectors a step (lanes_pair.h), as the shader does; the
-// exact encode waits on its table lookups instead, and the pairs' extra registers only spill.
-// The YUV body makes the same choice (to_yuv420_body).
+// bodies), so every instance computes every pixel the same way. Whether a row runs two
+// vectors a step is `pairs` (tonemap_kernel.h); the YUV body makes the same choice.
 template <class V>
 struct ToneKernelSet {
-  static bool paired(const ToneKernelParams& p) { return V::width > 1 && !p.mirror && p.srgb == SrgbQuality::fast; }
+  static bool paired(const ToneKernelParams& p) { return pairs<V>(!p.mirror); }
   static void float_to_rgbx(const float* rgb, uint8_t* out, int n, const ToneKernelParams& p) {
     if (paired(p)) return float_to_rgbx_body<PairLanes<V>>(rgb, out, n, p);
     float_to_rgbx_body<V>(rgb, out, n, p);
@@ -34,6 +32,10 @@ struct ToneKernelSet {
                              int32_t* scratch) {
     to_yuv420_body<V>(r0, r1, y0, y1, u, v, n, p, d, scratch);
   }
+  static void encode_srgb8(const float* linear, uint8_t* codes, int n, SrgbQuality q) {
+    if (q == SrgbQuality::exact) return encode_srgb8_body<V, ToneMode<false, true, false>>(linear, codes, n);
+    encode_srgb8_body<V, ToneMode<false, false, false>>(linear, codes, n);
+  }
 };
 
 }  // namespace
@@ -42,6 +44,9 @@ namespace tone_sse2 {
 const ToneKernels& kernels();
 }
 namespace tone_avx2 {
+const ToneKernels& kernels();
+}
+namespace tone_avx512 {
 const ToneKernels& kernels();
 }
 

@@ -49,8 +49,9 @@ gtest_discover_tests(hdrcast_io_tests DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(hdrcast_io_tests TEST_FILTER "RgbeOpenImageIO*" TEST_SUFFIX ".scalar"
   PROPERTIES ENVIRONMENT "HDRCAST_KERNEL=scalar" LABELS "kernel-scalar" DISCOVERY_TIMEOUT 60)
 
-# Every test once with the best kernel; the decoder suites again with each kernel forced, so the
-# whole decoder runs on the scalar path too (a kernel the CPU lacks is skipped, not failed).
+# Every test once with the best kernel (AVX-512 where the CPU has it); the decoder suites again
+# with each older kernel forced, so the whole decoder runs on the scalar path too (a kernel
+# the CPU lacks is skipped, not failed).
 gtest_discover_tests(hdrcast_tests DISCOVERY_TIMEOUT 60)
 set(HDRCAST_DECODER_SUITES "CubeMap*:ImageKey*:ToneMapper*:RgbeRoundTrip*:RgbeEncode*:RgbeDecode*:RgbeOrientation*:Isa/RgbeRegression*:RgbeRegressionValues*:RgbeTruncation*")
 foreach(isa scalar sse2 avx2)

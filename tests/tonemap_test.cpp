@@ -337,5 +337,70 @@ TEST(SrgbExact, TableGivesTheExactCodeForEveryFloatTried) {
   EXPECT_GT(tried, 17'000'000u);
 }
 
+
+// The first float (as bits) whose correctly rounded code is k, k = 1 .. 255, by bisection.
+std::vector<uint32_t> first_bits_of_each_code() {
+  std::vector<uint32_t> first(256, 0);
+  for (int k = 1; k <= 255; ++k) {
+    uint32_t lo = 0, hi = 0x3f800000u;
+    while (lo < hi) {
+      const uint32_t mid = lo + (hi - lo) / 2;
+      float c;
+      std::memcpy(&c, &mid, 4);
+      if (srgb8_exact(c) >= k) hi = mid; else lo = mid + 1;
+    }
+    first[size_t(k)] = lo;
+  }
+  return first;
+}
+
+// The exact encode (series, guard, table) of every kernel the CPU runs gives the correctly
+// rounded code for every float in [2^-14, 1], all 117 million of them, and on a sweep below
+// (where every code is 0 and the linear segment is far from a boundary). This is the proof
+// kSrgbTieGuard rests on. The fast encode is checked on the same floats to be at most 1 off.
+TEST(SrgbExact, EncodeOfEveryKernelIsExactForEveryFloatInTheCurve) {
+  const std::vector<uint32_t> first = first_bits_of_each_code();
+  const auto isas = supported_kernel_isas();
+  constexpr uint32_t kChunk = 1u << 20;
+  const uint32_t lo = 0x38800000u /* 2^-14 */, hi = 0x3f800000u /* 1 */;
+  std::vector<float> c(kChunk);
+  std::vector<uint8_t> want(kChunk), got(kChunk);
+  int code = 0;
+  uint64_t tried = 0;
+  for (uint32_t start = lo; start <= hi; start += kChunk) {
+    const uint32_t n = std::min(kChunk, hi - start + 1);
+    for (uint32_t i = 0; i < n; ++i) {
+      const uint32_t b = start + i;
+      std::memcpy(&c[i], &b, 4);
+      while (code < 255 && b >= first[size_t(code + 1)]) ++code;
+      want[i] = uint8_t(code);
+    }
+    for (KernelIsa isa : isas) {
+      tone_kernels(isa).encode_srgb8(c.data(), got.data(), int(n), SrgbQuality::exact);
+      if (std::memcmp(got.data(), want.data(), n) != 0) {
+        for (uint32_t i = 0; i < n; ++i)
+          ASSERT_EQ(int(got[i]), int(want[i])) << to_string(isa) << " at " << c[i] << " (bits " << start + i << ")";
+      }
+      tone_kernels(isa).encode_srgb8(c.data(), got.data(), int(n), SrgbQuality::fast);
+      for (uint32_t i = 0; i < n; i += 97) ASSERT_LE(std::abs(int(got[i]) - int(want[i])), 1) << c[i];
+    }
+    tried += n;
+  }
+  EXPECT_EQ(tried, uint64_t(hi - lo) + 1);
+  // Below 2^-14: every 4099th float, and the values the clamp sees.
+  std::vector<float> below;
+  for (uint32_t b = 0; b < lo; b += 4099) {
+    float f;
+    std::memcpy(&f, &b, 4);
+    below.push_back(f);
+  }
+  for (float f : {-1.0f, -0.0f, NAN, INFINITY, 2.0f, 1.0f}) below.push_back(f);
+  for (KernelIsa isa : isas) {
+    std::vector<uint8_t> out(below.size());
+    tone_kernels(isa).encode_srgb8(below.data(), out.data(), int(below.size()), SrgbQuality::exact);
+    for (size_t i = 0; i < below.size(); ++i) ASSERT_EQ(int(out[i]), srgb8_exact(below[i])) << below[i];
+  }
+}
+
 }  // namespace
 }  // namespace hdrcast
