@@ -2,6 +2,7 @@
 // kernel files only; everything here has internal linkage.
 #pragma once
 
+#include <bit>
 #include <cfloat>
 #include <cstdint>
 
@@ -19,6 +20,9 @@ constexpr float kLog2C5 = 0.5770780163555854f;
 constexpr float kLog2C7 = 0.4121985831111324f;
 constexpr float kLog2C9 = 0.3205988979753252f;
 constexpr float kSqrt2 = 1.41421356237309505f;
+// The bits of the float after sqrt(1/2) = kSqrt2 / 2: reduced mantissas lie in [this, kSqrt2].
+constexpr int32_t kReducedMantissaFirstBits = 0x3f3504f4;
+static_assert(std::bit_cast<int32_t>(kSqrt2 * 0.5f) + 1 == kReducedMantissaFirstBits);
 // Exponent bytes below this are taken as this one: 2^(136 - E) must stay a normal float, and
 // such pixels are at most 2^-119, far below any delta.
 constexpr int kKeyMinExponentByte = 9;
@@ -28,14 +32,16 @@ struct KeyBody {
   using F = typename V::F;
   using I = typename V::I;
 
-  // log2 of positive, finite, normal x: exponent from the bits, mantissa reduced, the series.
+  // log2 of positive, finite, normal x = m 2^e, m in (sqrt(1/2), sqrt(2)]: exponent and
+  // mantissa in one integer step, then the series. Subtracting the bits of the smallest
+  // reduced mantissa (the float after sqrt(1/2)) puts e in the top bits (an arithmetic
+  // shift: e may be negative) and m's offset from it in the low 23; it is the same m and e
+  // as taking m in [1, 2) and halving it above sqrt(2), in four integer operations.
   static F log2(F x) {
-    const I bits = V::bits(x);
-    I e = V::subi(V::srl(bits, 23), V::seti(127));
-    F m = V::from_bits(V::ori(V::andi(bits, V::seti(0x007fffff)), V::seti(0x3f800000)));
-    const auto big = V::gt(m, V::set(kSqrt2));
-    m = V::select(big, V::mul(m, V::set(0.5f)), m);
-    e = V::subi(e, V::mask_bits(big));  // the mask is -1 where reduced: e + 1
+    const I lowest = V::seti(kReducedMantissaFirstBits);
+    const I shifted = V::subi(V::bits(x), lowest);
+    const I e = V::sra(shifted, 23);
+    const F m = V::from_bits(V::addi(V::andi(shifted, V::seti(0x007fffff)), lowest));
     const F one = V::set(1.0f);
     const F t = V::div(V::sub(m, one), V::add(m, one));
     const F t2 = V::mul(t, t);

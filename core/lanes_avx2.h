@@ -36,6 +36,7 @@ struct Avx2Lanes {
   static I bits(F a) { return _mm256_castps_si256(a); }
   static F from_bits(I i) { return _mm256_castsi256_ps(i); }
   static I srl(I a, int n) { return _mm256_srli_epi32(a, n); }
+  static I sra(I a, int n) { return _mm256_srai_epi32(a, n); }
   static I sll(I a, int n) { return _mm256_slli_epi32(a, n); }
   static I andi(I a, I b) { return _mm256_and_si256(a, b); }
   static I ori(I a, I b) { return _mm256_or_si256(a, b); }

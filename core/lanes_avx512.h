@@ -42,6 +42,7 @@ struct Avx512Lanes {
   static I bits(F a) { return _mm512_castps_si512(a); }
   static F from_bits(I i) { return _mm512_castsi512_ps(i); }
   static I srl(I a, int n) { return _mm512_srli_epi32(a, unsigned(n)); }
+  static I sra(I a, int n) { return _mm512_srai_epi32(a, unsigned(n)); }
   static I sll(I a, int n) { return _mm512_slli_epi32(a, unsigned(n)); }
   static I andi(I a, I b) { return _mm512_and_si512(a, b); }
   static I ori(I a, I b) { return _mm512_or_si512(a, b); }

@@ -64,6 +64,7 @@ struct PairLanes {
   static I bits(F x) { return {V::bits(x.a), V::bits(x.b)}; }
   static F from_bits(I x) { return {V::from_bits(x.a), V::from_bits(x.b)}; }
   static I srl(I x, int n) { return {V::srl(x.a, n), V::srl(x.b, n)}; }
+  static I sra(I x, int n) { return {V::sra(x.a, n), V::sra(x.b, n)}; }
   static I sll(I x, int n) { return {V::sll(x.a, n), V::sll(x.b, n)}; }
   static I mask_bits(M m) { return {V::mask_bits(m.a), V::mask_bits(m.b)}; }
   static F to_float(I x) { return {V::to_float(x.a), V::to_float(x.b)}; }

@@ -44,6 +44,7 @@ struct ScalarLanes {
     return f;
   }
   static I srl(I a, int n) { return I(uint32_t(a) >> n); }
+  static I sra(I a, int n) { return a >> n; }  // arithmetic, as psrad (C++20; GCC always)
   static I sll(I a, int n) { return I(uint32_t(a) << n); }
   static I andi(I a, I b) { return a & b; }
   static I ori(I a, I b) { return a | b; }

@@ -34,6 +34,7 @@ struct Sse2Lanes {
   static I bits(F a) { return _mm_castps_si128(a); }
   static F from_bits(I i) { return _mm_castsi128_ps(i); }
   static I srl(I a, int n) { return _mm_srli_epi32(a, n); }
+  static I sra(I a, int n) { return _mm_srai_epi32(a, n); }
   static I sll(I a, int n) { return _mm_slli_epi32(a, n); }
   static I andi(I a, I b) { return _mm_and_si128(a, b); }
   static I ori(I a, I b) { return _mm_or_si128(a, b); }

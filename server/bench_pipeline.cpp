@@ -52,20 +52,24 @@ std::vector<BenchRow> bench_pipeline(double min_seconds) {
     auto frames = resolve_frames(scene);
     if (!frames) continue;
     const KernelIsa isa = best_kernel_isa();
-    // Float frames and the map thread alone (the baseline, measured in the same run), then RGBE
-    // frames, then a helper on the decode core taking a share of the map stage's rows, then
-    // that with the series sRGB curve; each as a ratio against the baseline.
+    // Float frames, the map thread alone and one encoder (the baseline, measured in the same
+    // run), then RGBE frames, then a helper on the decode core taking a share of the map
+    // stage's rows, then a second encoder on the map core, then both, then that with the
+    // series sRGB curve; each as a ratio against the baseline.
     struct Variant {
-      int helpers;
+      int helpers, encoders;
       bool rgbe;
       SrgbQuality srgb;
       const char* name;
     };
     double alone_fps = 0;
-    for (const Variant v : {Variant{0, false, SrgbQuality::exact, "float-frames-map-alone"},
-                            Variant{0, true, SrgbQuality::exact, "rgbe-frames-map-alone"},
-                            Variant{1, true, SrgbQuality::exact, "rgbe-frames-shared-rows"},
-                            Variant{1, true, SrgbQuality::fast, "rgbe-frames-shared-rows-fast-srgb"}}) {
+    const SrgbQuality exact = SrgbQuality::exact;
+    for (const Variant v : {Variant{0, 1, false, exact, "float-frames-map-alone"},
+                            Variant{0, 1, true, exact, "rgbe-frames-map-alone"},
+                            Variant{1, 1, true, exact, "rgbe-frames-shared-rows"},
+                            Variant{0, 2, true, exact, "rgbe-frames-two-encoders"},
+                            Variant{1, 2, true, exact, "rgbe-frames-two-encoders-shared-rows"},
+                            Variant{1, 2, true, SrgbQuality::fast, "rgbe-frames-two-encoders-shared-rows-fast-srgb"}}) {
       const int helpers = v.helpers;
       scene.tonemap.srgb = v.srgb;
       FrameHub hub;
@@ -75,6 +79,7 @@ std::vector<BenchRow> bench_pipeline(double min_seconds) {
       o.encode_always = true;
       o.isa = isa;
       o.row_helpers = helpers;
+      o.encoders = v.encoders;
       o.rgbe_frames = v.rgbe;
       // Enough frames for a steady state and at least min_seconds at a plausible rate.
       o.max_frames = std::max<int64_t>(4 * c.files, int64_t(min_seconds * (c.w > 2000 ? 40 : 150)));
@@ -95,6 +100,8 @@ std::vector<BenchRow> bench_pipeline(double min_seconds) {
       r.extra["frames"] = s.frames_out;
       r.extra["quality"] = scene.quality;
       r.extra["x_float_map_alone"] = fps / alone_fps;
+      r.extra["encoders"] = v.encoders;
+      r.extra["row_helpers"] = v.helpers;
       for (const auto& [name, st] : s.stages)
         if (st.count > 0 && name != "latency") r.extra[name + "_p50_ms"] = st.p50;
       rows.push_back(r);

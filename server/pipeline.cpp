@@ -1,4 +1,4 @@
-// The pipeline's threads: decode, map (key, adaptation, tone map or shade) and encode, with
+// The pipeline's threads: decode, map (key, adaptation, tone map or shade) and encoders, with
 // their pools, queues, pacing clock and counters.
 #include "pipeline.h"
 
@@ -25,8 +25,8 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr int kDecodedSlots = 4;
-constexpr int kMappedSlots = 3;
-constexpr int kEncodedFrames = 4;
+constexpr int kMappedSlots = 4;
+constexpr int kEncodedFrames = 6;
 constexpr auto kPoll = std::chrono::milliseconds(50);
 
 double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
@@ -75,7 +75,16 @@ struct Pipeline::Impl {
   moodycamel::BlockingConcurrentQueue<MappedSlot*> free_mapped, full_mapped;
   std::vector<std::shared_ptr<EncodedFrame>> encoded_pool;
 
-  std::thread decode_thread, map_thread, encode_thread;
+  std::thread decode_thread, map_thread;
+  std::vector<std::thread> encode_threads;
+  int encoders = 1;
+  // Publishing in order: an encoder that finished frame n waits until n - 1 is out.
+  std::mutex commit_mutex;
+  std::condition_variable commit_cv;
+  int64_t next_commit = 0;      // the output index published next
+  int64_t sequence = 0;         // EncodedFrame::sequence of the last published JPEG
+  int encoders_left = 0;        // the last encoder to finish calls finish()
+  std::mutex pool_mutex;        // the choice of a free EncodedFrame
   std::atomic<bool> stopping{false}, started{false}, finished{false};
   std::mutex done_mutex;
   std::condition_variable done_cv;
@@ -119,6 +128,8 @@ struct Pipeline::Impl {
       mapped_pool.push_back(std::make_unique<MappedSlot>());
       free_mapped.enqueue(mapped_pool.back().get());
     }
+    encoders = std::thread::hardware_concurrency() >= 2 ? std::clamp(options.encoders, 1, 2) : 1;
+    encoders_left = encoders;
     for (int i = 0; i < kEncodedFrames; ++i) encoded_pool.push_back(std::make_shared<EncodedFrame>());
     for (const char* s : {"decode", "key", "tonemap", "render", "encode", "frame", "latency"}) stats[s];
   }
@@ -333,7 +344,7 @@ struct Pipeline::Impl {
       full_mapped.enqueue(out);
     }
     if (current) free_decoded.enqueue(current);
-    full_mapped.enqueue(nullptr);  // tells the encoder to finish
+    for (int i = 0; i < encoders; ++i) full_mapped.enqueue(nullptr);  // tells each encoder to finish
   }
 
   void map_frame(DecodedSlot& in, bool fresh, double dt, int64_t out_index, ExposureController& controller,
@@ -400,21 +411,23 @@ struct Pipeline::Impl {
   }
 
   // ---- encode ----
+  // A free pooled JPEG buffer (no stream holds it), or a new one when every one is in use.
+  std::shared_ptr<EncodedFrame> take_encoded_frame() {
+    std::lock_guard lock(pool_mutex);
+    for (auto& f : encoded_pool)
+      if (f.use_count() == 1) return f;
+    return std::make_shared<EncodedFrame>();
+  }
+
   void encode_loop() {
     JpegEncoder encoder;
-    int64_t sequence = 0;
     while (true) {
       MappedSlot* m = nullptr;
       if (!full_mapped.wait_dequeue_timed(m, kPoll)) continue;
       if (!m) break;
       std::shared_ptr<EncodedFrame> frame;
       if (options.encode_always || hub.frame_needed()) {
-        for (auto& f : encoded_pool)
-          if (f.use_count() == 1) {
-            frame = f;
-            break;
-          }
-        if (!frame) frame = std::make_shared<EncodedFrame>();  // every pooled one is still being sent
+        frame = take_encoded_frame();
         const auto t0 = Clock::now();
         if (auto r = encoder.encode(m->yuv, m->quality, frame->jpeg); !r) {
           fail(m->row.src_frame, "encode", r.error().message);
@@ -422,25 +435,35 @@ struct Pipeline::Impl {
         } else {
           m->row.encode_ms = ms_since(t0);
           stats.at("encode").record(m->row.encode_ms);
-          frame->sequence = ++sequence;
           frame->frame = m->row.frame;
           frame->width = m->yuv.width;
           frame->height = m->yuv.height;
           ++encoded;
         }
       }
-      stats.at("frame").record(m->row.decode_ms + m->row.key_ms + m->row.tonemap_ms + m->row.render_ms + m->row.encode_ms);
-      owner.trace_.add(m->row);
-      if (frame) {
-        hub.publish(frame);
-        stats.at("latency").record(ms_since(m->decode_start));
-      }
-      if (options.on_frame) options.on_frame(frame ? *frame : EncodedFrame{}, m->row);
-      ++frames_out;
-      rate_out.tick();
-      free_mapped.enqueue(m);
+      publish_in_order(*m, std::move(frame));
     }
-    finish();
+    std::lock_guard lock(commit_mutex);
+    if (--encoders_left == 0) finish();
+  }
+
+  // Waits for the frames before this one, then traces, publishes and counts it.
+  void publish_in_order(MappedSlot& m, std::shared_ptr<EncodedFrame> frame) {
+    std::unique_lock lock(commit_mutex);
+    commit_cv.wait(lock, [&] { return next_commit == m.row.frame; });
+    stats.at("frame").record(m.row.decode_ms + m.row.key_ms + m.row.tonemap_ms + m.row.render_ms + m.row.encode_ms);
+    owner.trace_.add(m.row);
+    if (frame) {
+      frame->sequence = ++sequence;
+      hub.publish(frame);
+      stats.at("latency").record(ms_since(m.decode_start));
+    }
+    if (options.on_frame) options.on_frame(frame ? *frame : EncodedFrame{}, m.row);
+    ++frames_out;
+    rate_out.tick();
+    free_mapped.enqueue(&m);
+    ++next_commit;
+    commit_cv.notify_all();
   }
 };
 
@@ -459,10 +482,13 @@ void Pipeline::start() {
   m.start_time = Clock::now();
   m.decode_thread = std::thread([&m] { m.decode_loop(); });
   m.map_thread = std::thread([&m] { m.map_loop(); });
-  m.encode_thread = std::thread([&m] { m.encode_loop(); });
   name_and_pin(m.decode_thread, "hdrcast-decode", 0, m.options.pin_threads);
   name_and_pin(m.map_thread, "hdrcast-map", 1, m.options.pin_threads);
-  name_and_pin(m.encode_thread, "hdrcast-encode", 0, m.options.pin_threads);
+  for (int i = 0; i < m.encoders; ++i) {
+    m.encode_threads.emplace_back([&m] { m.encode_loop(); });
+    // The first beside the decoder, the second beside the map thread.
+    name_and_pin(m.encode_threads.back(), i == 0 ? "hdrcast-encode" : "hdrcast-encode2", i % 2, m.options.pin_threads);
+  }
 }
 
 void Pipeline::stop() {
@@ -473,7 +499,8 @@ void Pipeline::stop() {
   }
   m.sleep_cv.notify_all();
   if (m.map_thread.joinable()) m.map_thread.join();
-  if (m.encode_thread.joinable()) m.encode_thread.join();
+  for (auto& t : m.encode_threads)
+    if (t.joinable()) t.join();
   if (m.decode_thread.joinable()) m.decode_thread.join();
   m.finish();
 }

@@ -1,7 +1,7 @@
-// The playback pipeline: three named, pinned threads joined by moodycamel queues over pools
-// of preallocated buffers. "decode" reads and decodes frames (core 0); "map" computes the
-// key, adaptation and tone map, or renders the envmap scene (core 1); "encode" makes the
-// JPEG (core 0, beside the decoder, which leaves it idle most of the time) and publishes it.
+// The playback pipeline: named, pinned threads joined by moodycamel queues over pools of
+// preallocated buffers. "decode" reads and decodes frames (core 0); "map" computes the key,
+// adaptation and tone map, or renders the envmap scene (core 1); "encode" makes the JPEG and
+// publishes it, one encoder on each core taking frames in turn and publishing them in order.
 // Only the stages the scene needs run (plan()).
 #pragma once
 
@@ -38,8 +38,12 @@ struct PipelineOptions {
   // Keep frames as RGBE bytes from decode to tone map where the scene allows it
   // (frames_stay_rgbe); false always decodes to float (the bench's comparison).
   bool rgbe_frames = true;
+  // JPEG encoder threads, one pinned to each core in turn (at most one on a one-core
+  // machine). Each takes the next mapped frame; frames are published in order.
+  int encoders = 2;
   KernelIsa isa = KernelIsa::scalar;
-  // Called on the encode thread for every output frame (its JPEG empty when not encoded).
+  // Called for every output frame in order, on an encode thread, one call at a time (its
+  // JPEG empty when not encoded).
   std::function<void(const EncodedFrame&, const TraceRow&)> on_frame;
 };
 
