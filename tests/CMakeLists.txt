@@ -36,6 +36,7 @@ target_link_libraries(hdrcast_tests PRIVATE hdrcast_test_support PkgConfig::TURB
 add_executable(hdrcast_io_tests
   cli_test.cpp
   hostile_test.cpp
+  pipeline_order_test.cpp
   playback_test.cpp
   rgbe_openimageio_test.cpp
   row_team_test.cpp
