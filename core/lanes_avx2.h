@@ -13,6 +13,7 @@ namespace {
 struct Avx2Lanes {
   static constexpr int width = 8;
   static constexpr bool reference = false;
+  static constexpr bool permute16 = false;  // a 16-entry table is not one instruction
   using F = __m256;
   using I = __m256i;
   using M = __m256;
@@ -37,6 +38,11 @@ struct Avx2Lanes {
   static F from_bits(I i) { return _mm256_castsi256_ps(i); }
   static I srl(I a, int n) { return _mm256_srli_epi32(a, n); }
   static I sra(I a, int n) { return _mm256_srai_epi32(a, n); }
+  // m in [1, 2) of positive normal x = m 2^e (any finite value for other x).
+  static F mantissa(F x) {
+    return _mm256_or_ps(_mm256_and_ps(x, _mm256_castsi256_ps(_mm256_set1_epi32(0x007fffff))),
+                        _mm256_castsi256_ps(_mm256_set1_epi32(0x3f800000)));
+  }
   static I sll(I a, int n) { return _mm256_slli_epi32(a, n); }
   static I andi(I a, I b) { return _mm256_and_si256(a, b); }
   static I ori(I a, I b) { return _mm256_or_si256(a, b); }

@@ -16,6 +16,7 @@ namespace {
 struct Avx512Lanes {
   static constexpr int width = 16;
   static constexpr bool reference = false;
+  static constexpr bool permute16 = true;  // a 16-entry table is one vpermps (lookup16)
   using F = __m512;
   using I = __m512i;
   using M = __mmask16;
@@ -43,6 +44,8 @@ struct Avx512Lanes {
   static F from_bits(I i) { return _mm512_castsi512_ps(i); }
   static I srl(I a, int n) { return _mm512_srli_epi32(a, unsigned(n)); }
   static I sra(I a, int n) { return _mm512_srai_epi32(a, unsigned(n)); }
+  // m in [1, 2) of positive normal x = m 2^e: one vgetmantps (other x: some finite value or 1).
+  static F mantissa(F x) { return _mm512_getmant_ps(x, _MM_MANT_NORM_1_2, _MM_MANT_SIGN_zero); }
   static I sll(I a, int n) { return _mm512_slli_epi32(a, unsigned(n)); }
   static I andi(I a, I b) { return _mm512_and_si512(a, b); }
   static I ori(I a, I b) { return _mm512_or_si512(a, b); }
@@ -64,6 +67,8 @@ struct Avx512Lanes {
   // A table of at most 16 entries: one in-register permute.
   static F lookup(const float* table, I index) { return _mm512_permutexvar_ps(index, _mm512_loadu_ps(table)); }
   // An eight-entry table indexed by the low three bits: the table twice, one permute.
+  // A 16-entry table indexed by the low four bits.
+  static F lookup16(const float* table, I index) { return _mm512_permutexvar_ps(index, _mm512_loadu_ps(table)); }
   static F lookup8(const float* table, I index) {
     return _mm512_permutexvar_ps(index, _mm512_broadcast_f32x8(_mm256_loadu_ps(table)));
   }

@@ -13,6 +13,7 @@ template <class V>
 struct PairLanes {
   static constexpr int width = 2 * V::width;
   static constexpr bool reference = false;
+  static constexpr bool permute16 = V::permute16;
   struct F {
     typename V::F a, b;
   };
@@ -77,6 +78,8 @@ struct PairLanes {
   static I madd16(I x, I y) { return {V::madd16(x.a, y.a), V::madd16(x.b, y.b)}; }
   static I maxi(I x, I y) { return {V::maxi(x.a, y.a), V::maxi(x.b, y.b)}; }
   static F lookup8(const float* table, I i) { return {V::lookup8(table, i.a), V::lookup8(table, i.b)}; }
+  static F lookup16(const float* table, I i) { return {V::lookup16(table, i.a), V::lookup16(table, i.b)}; }
+  static F mantissa(F x) { return {V::mantissa(x.a), V::mantissa(x.b)}; }
   static void load_rgb(const float* p, F& r, F& g, F& b) {
     V::load_rgb(p, r.a, g.a, b.a);
     V::load_rgb(p + 3 * V::width, r.b, g.b, b.b);

@@ -13,6 +13,7 @@ namespace {
 struct ScalarLanes {
   static constexpr int width = 1;
   static constexpr bool reference = false;
+  static constexpr bool permute16 = false;  // a 16-entry table is not one instruction
   using F = float;
   using I = int32_t;
   using M = bool;
@@ -56,6 +57,8 @@ struct ScalarLanes {
   static I trunc(F a) { return I(a); }  // cvttps: toward zero (inputs here are in range)
   static F lookup(const float* table, I index) { return table[index]; }
   static F lookup8(const float* table, I index) { return table[index & 7]; }  // as vpermps
+  // m in [1, 2) of positive normal x = m 2^e (any finite value for other x).
+  static F mantissa(F x) { return from_bits((bits(x) & 0x007fffff) | 0x3f800000); }
 
   static void load_rgb(const float* p, F& r, F& g, F& b) {
     r = p[0];

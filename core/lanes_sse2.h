@@ -11,6 +11,7 @@ namespace {
 struct Sse2Lanes {
   static constexpr int width = 4;
   static constexpr bool reference = false;
+  static constexpr bool permute16 = false;  // a 16-entry table is not one instruction
   using F = __m128;
   using I = __m128i;
   using M = __m128;
@@ -35,6 +36,10 @@ struct Sse2Lanes {
   static F from_bits(I i) { return _mm_castsi128_ps(i); }
   static I srl(I a, int n) { return _mm_srli_epi32(a, n); }
   static I sra(I a, int n) { return _mm_srai_epi32(a, n); }
+  // m in [1, 2) of positive normal x = m 2^e (any finite value for other x).
+  static F mantissa(F x) {
+    return _mm_or_ps(_mm_and_ps(x, _mm_castsi128_ps(_mm_set1_epi32(0x007fffff))), _mm_castsi128_ps(_mm_set1_epi32(0x3f800000)));
+  }
   static I sll(I a, int n) { return _mm_slli_epi32(a, n); }
   static I andi(I a, I b) { return _mm_and_si128(a, b); }
   static I ori(I a, I b) { return _mm_or_si128(a, b); }

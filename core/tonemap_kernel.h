@@ -22,9 +22,13 @@ namespace {
 constexpr float kPow3[4] = {1.00010681f, 0.413177788f, -0.102112412f, 0.0237328149f};
 // 255 * 1.055 * 2^(5e/12) for the exponents e = -8 .. -1 of c, at index (127 + e) & 7 (an
 // eight-entry table is one permute on AVX2), and for e = -9 apart (printed by python3).
-alignas(32) const float kPowScale8[8] = {35.627758f, 47.5573502f, 63.4814453f, 84.7375641f,
+alignas(32) constexpr float kPowScale8[8] = {35.627758f, 47.5573502f, 63.4814453f, 84.7375641f,
                                          113.111076f, 150.985184f, 201.541031f, 26.6906605f};
 constexpr float kPowScaleMinus9 = 19.9954033f;
+// The same factors at index (127 + e) & 15, e = -9 .. -1 (6 .. 14), for one 16-entry permute.
+alignas(64) constexpr float kPowScale16[16] = {0, 0, 0, 0, 0, 0, kPowScaleMinus9, kPowScale8[7],
+                                           kPowScale8[0], kPowScale8[1], kPowScale8[2], kPowScale8[3],
+                                           kPowScale8[4], kPowScale8[5], kPowScale8[6], 0};
 constexpr float kSrgbLinearLimit = 0.0031308f;
 // m^(5/12) on [1, 2) to 1.8e-6 relative, for the exact method (tools/fit_srgb_polynomial.py).
 // With the table above, srgb_value<5> is within 3.9e-4 of the double value over every float
@@ -112,8 +116,8 @@ struct ToneBody {
   HDRCAST_TONE_INLINE static F srgb_value(F c) {
     const F cp = V::min(c, V::set(0x1.fffffep-1f));  // exponents -9 .. -1 only
     const I bits = V::bits(cp);
-    const F x = V::sub(V::from_bits(V::ori(V::andi(bits, V::seti(0x007fffff)), V::seti(0x3f800000))),
-                       V::set(1.0f));
+    // m - 1 (below the linear limit, where cp may be 0, the power is not used).
+    const F x = V::sub(V::mantissa(cp), V::set(1.0f));
     // Estrin's scheme: pairs (c0 + c1 x), (c2 + c3 x), ... combined by powers of x^2, so the
     // dependency chain stays short.
     const F x2 = V::mul(x, x);
@@ -129,10 +133,20 @@ struct ToneBody {
       const F p45 = V::add(V::set(kPow5[4]), V::mul(V::set(kPow5[5]), x));
       poly = V::add(V::add(p01, V::mul(x2, p23)), V::mul(V::mul(x2, x2), p45));
     }
-    const F t = V::select(V::lt(cp, V::set(0x1p-8f)), V::set(kPowScaleMinus9), V::lookup8(kPowScale8, V::srl(bits, 23)));
+    // The exponent's factor: one 16-entry permute on AVX-512 (its 32 registers hold the
+    // table); elsewhere the eight-entry table and a blend for e = -9. The same numbers.
+    F t;
+    if constexpr (V::permute16) {
+      t = V::lookup16(kPowScale16, V::srl(bits, 23));
+    } else {
+      t = V::select(V::lt(cp, V::set(0x1p-8f)), V::set(kPowScaleMinus9), V::lookup8(kPowScale8, V::srl(bits, 23)));
+    }
     const F power = V::add(V::mul(poly, t), V::set(0.5f - 255.0f * 0.055f));  // at most 255.5
+    // The linear segment (codes up to 10) only when some value of the group is on it.
+    const auto on_linear = V::le(c, V::set(kSrgbLinearLimit));
+    if (!V::any(on_linear)) return power;
     const F linear = V::add(V::mul(c, V::set(12.92f * 255.0f)), V::set(0.5f));
-    return V::select(V::le(c, V::set(kSrgbLinearLimit)), linear, power);
+    return V::select(on_linear, linear, power);
   }
 
   // The exact table (srgb8_lut): one lookup and one compare per value.

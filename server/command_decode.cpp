@@ -24,7 +24,7 @@ Command add_decode_command(CLI::App& app) {
   cmd->add_option("--convention", o->convention, "radiance: (m+0.5)/256*2^(E-128); rgbe: m/256*2^(E-128)")
       ->check(CLI::IsMember({"radiance", "rgbe"}));
   cmd->add_flag("--raw", o->raw, "Keep file values (do not divide out EXPOSURE and COLORCORR)");
-  cmd->add_option("--kernel", o->kernel, "auto, scalar, sse2 or avx2 (default: HDRCAST_KERNEL or auto)");
+  cmd->add_option("--kernel", o->kernel, "auto, scalar, sse2, avx2 or avx512 (default: HDRCAST_KERNEL or auto; the decoder uses AVX2 under avx512)");
   return {cmd, [o]() {
     auto isa = o->kernel == "auto" ? default_kernel_isa() : resolve_kernel_isa(o->kernel);
     if (!isa) {

@@ -21,7 +21,7 @@ void add_playback_options(CLI::App* cmd, PlaybackOptions& o, bool scene_required
   cmd->add_option("--speed-down", o.speed_down, "Adaptation speed when darkening")->check(CLI::Range(1e-6, 1e4));
   cmd->add_option("--quality", o.quality, "JPEG quality")->check(CLI::Range(1, 100));
   cmd->add_option("--size", o.size, "Output size WxH (envmap scenes)");
-  cmd->add_option("--kernel", o.kernel, "auto, scalar, sse2 or avx2")->check(CLI::IsMember({"auto", "scalar", "sse2", "avx2"}));
+  cmd->add_option("--kernel", o.kernel, "auto, scalar, sse2, avx2 or avx512")->check(CLI::IsMember({"auto", "scalar", "sse2", "avx2", "avx512"}));
 }
 
 std::string default_scene_path() {

@@ -1,0 +1,122 @@
+#!/usr/bin/env python3
+"""What many stream clients cost: `hdrcast serve` on 1080p frames at a fixed rate, once with one
+client and once with many (default 1 and 100), all reading /stream.mjpg as fast as they can.
+Reports frames out, dropped, encoded and the bytes each client received per second, and the
+throughput of the many-client run as a share of the one-client run (outside CI; a minute).
+
+The clients run in this process on one thread with non-blocking sockets and a reused buffer,
+so they cost the machine about what the kernel's loopback copies cost, not Python's."""
+
+import argparse
+import http.client
+import json
+import os
+import re
+import selectors
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+
+
+def get_state(port):
+    c = http.client.HTTPConnection("127.0.0.1", port, timeout=10)
+    try:
+        c.request("GET", "/api/state")
+        return json.loads(c.getresponse().read())
+    finally:
+        c.close()
+
+
+def start_server(exe, scene, fps, extra):
+    server = subprocess.Popen([exe, "serve", scene, "--port", "0", "--fps", str(fps), "--max-clients", "200", *extra],
+                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+    deadline = time.monotonic() + 30
+    while time.monotonic() < deadline:
+        line = server.stdout.readline()
+        m = re.search(rb"listening on http://[^:]+:(\d+)", line)
+        if m:
+            return server, int(m.group(1))
+    server.kill()
+    raise RuntimeError("the server did not start")
+
+
+def run(exe, scene, fps, clients, seconds, warmup, extra):
+    server, port = start_server(exe, scene, fps, extra)
+    try:
+        sel = selectors.DefaultSelector()
+        received = {}
+        for _ in range(clients):
+            s = socket.create_connection(("127.0.0.1", port))
+            s.sendall(b"GET /stream.mjpg HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n")
+            s.setblocking(False)
+            sel.register(s, selectors.EVENT_READ)
+            received[s] = 0
+        buf = bytearray(1 << 20)
+        view = memoryview(buf)
+
+        def pump(until):
+            while time.monotonic() < until:
+                for key, _ in sel.select(timeout=0.1):
+                    try:
+                        n = key.fileobj.recv_into(view)
+                    except BlockingIOError:
+                        continue
+                    received[key.fileobj] += n
+
+        pump(time.monotonic() + warmup)
+        s0, b0, t0 = get_state(port), dict(received), time.monotonic()
+        pump(t0 + seconds)
+        s1, t1 = get_state(port), time.monotonic()
+        dt = t1 - t0
+        per_client = sorted((received[s] - b0[s]) / dt for s in received)
+        for s in received:
+            s.close()
+        return {
+            "clients": clients,
+            "watchers": s1.get("clients"),
+            "fps_out": (s1["frames_out"] - s0["frames_out"]) / dt,
+            "encoded_per_s": (s1["encoded"] - s0["encoded"]) / dt,
+            "dropped": s1["dropped"] - s0["dropped"],
+            "client_mb_per_s_min": per_client[0] / 1e6,
+            "client_mb_per_s_median": per_client[len(per_client) // 2] / 1e6,
+            "stages_p50_ms": {k: v.get("p50") for k, v in s1.get("stages", {}).items()} if isinstance(s1.get("stages"), dict) else None,
+        }
+    finally:
+        server.terminate()
+        server.wait(timeout=10)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--exe", default="build/server/hdrcast")
+    ap.add_argument("--scene", help="scene to serve (default: 30 generated 1920x1080 sky-day frames)")
+    ap.add_argument("--fps", type=float, default=60)
+    ap.add_argument("--clients", default="1,100", help="comma-separated client counts; the first is the baseline")
+    ap.add_argument("--seconds", type=float, default=20)
+    ap.add_argument("--warmup", type=float, default=3)
+    ap.add_argument("--json", help="write the results here")
+    ap.add_argument("serve_args", nargs="*", help="more serve options, after --")
+    a = ap.parse_args()
+    with tempfile.TemporaryDirectory(dir="/dev/shm" if os.path.isdir("/dev/shm") else None) as tmp:
+        scene = a.scene
+        if not scene:
+            subprocess.run([a.exe, "generate", "sky-day", "--size", "1920x1080", "--frames", "30", "--out", tmp],
+                           check=True, stdout=subprocess.DEVNULL)
+            scene = os.path.join(tmp, "sky-day")
+        results = [run(a.exe, scene, a.fps, int(n), a.seconds, a.warmup, a.serve_args) for n in a.clients.split(",")]
+    base = results[0]["fps_out"]
+    for r in results:
+        r["x_baseline_fps"] = r["fps_out"] / base if base else 0
+        print(f"{r['clients']:4d} clients: {r['fps_out']:.1f} fps out ({r['x_baseline_fps']:.3f} of the first), "
+              f"{r['encoded_per_s']:.1f} encoded/s, {r['dropped']} dropped, "
+              f"each client {r['client_mb_per_s_min']:.1f} to {r['client_mb_per_s_median']:.1f} MB/s (min, median)")
+    if a.json:
+        with open(a.json, "w") as f:
+            json.dump(results, f, indent=1)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
