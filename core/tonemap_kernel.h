@@ -133,8 +133,8 @@ struct ToneBody {
       const F p45 = V::add(V::set(kPow5[4]), V::mul(V::set(kPow5[5]), x));
       poly = V::add(V::add(p01, V::mul(x2, p23)), V::mul(V::mul(x2, x2), p45));
     }
-    // The exponent's factor: one 16-entry permute on AVX-512 (its 32 registers hold the
-    // table); elsewhere the eight-entry table and a blend for e = -9. The same numbers.
+    // The exponent's factor: one 16-entry permute where the lanes have one (AVX-512's vpermps
+    // spans 16 floats); elsewhere the eight-entry table and a blend for e = -9. The same numbers.
     F t;
     if constexpr (V::permute16) {
       t = V::lookup16(kPowScale16, V::srl(bits, 23));

@@ -81,7 +81,7 @@ def run(exe, scene, fps, clients, seconds, warmup, extra):
             "dropped": s1["dropped"] - s0["dropped"],
             "client_mb_per_s_min": per_client[0] / 1e6,
             "client_mb_per_s_median": per_client[len(per_client) // 2] / 1e6,
-            "stages_p50_ms": {k: v.get("p50") for k, v in s1.get("stages", {}).items()} if isinstance(s1.get("stages"), dict) else None,
+            "stage_ms": {k: {"p50": v["p50"], "p99": v["p99"]} for k, v in s1["stage_ms"].items()},
         }
     finally:
         server.terminate()
@@ -111,7 +111,8 @@ def main():
         r["x_baseline_fps"] = r["fps_out"] / base if base else 0
         print(f"{r['clients']:4d} clients: {r['fps_out']:.1f} fps out ({r['x_baseline_fps']:.3f} of the first), "
               f"{r['encoded_per_s']:.1f} encoded/s, {r['dropped']} dropped, "
-              f"each client {r['client_mb_per_s_min']:.1f} to {r['client_mb_per_s_median']:.1f} MB/s (min, median)")
+              f"each client {r['client_mb_per_s_min']:.1f} to {r['client_mb_per_s_median']:.1f} MB/s (min, median), "
+              f"latency p50 {r['stage_ms']['latency']['p50']:.1f} / p99 {r['stage_ms']['latency']['p99']:.1f} ms")
     if a.json:
         with open(a.json, "w") as f:
             json.dump(results, f, indent=1)
