@@ -201,8 +201,12 @@ TEST(Serve, ClientsPastTheLimitGet503) {
       auto c = s.client();
       c.Get("/stream.mjpg", [&](const char*, size_t) { return !stop.load(); });
     });
-  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  // Both streams attached before the third asks (a fixed wait was too short once under TSan).
   auto c = s.client();
+  const auto deadline = Clock::now() + std::chrono::duration<double>(10.0 * test::time_scale());
+  while (test::get_json(c, "/api/state")["clients"].get<int>() < 2 && Clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_EQ(test::get_json(c, "/api/state")["clients"].get<int>(), 2);
   auto r = c.Get("/stream.mjpg");
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 503);
