@@ -64,8 +64,6 @@ struct Avx512Lanes {
   static F abs(F a) { return _mm512_castsi512_ps(_mm512_and_si512(_mm512_castps_si512(a), _mm512_set1_epi32(0x7fffffff))); }
   static F lane_offsets() { return _mm512_setr_ps(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15); }
 
-  // A table of at most 16 entries: one in-register permute.
-  static F lookup(const float* table, I index) { return _mm512_permutexvar_ps(index, _mm512_loadu_ps(table)); }
   // An eight-entry table indexed by the low three bits: the table twice, one permute.
   // A 16-entry table indexed by the low four bits.
   static F lookup16(const float* table, I index) { return _mm512_permutexvar_ps(index, _mm512_loadu_ps(table)); }

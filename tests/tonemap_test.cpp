@@ -302,6 +302,22 @@ TEST(SrgbExact, EqualsTheDoubleCurveAtEveryThresholdAndOnASweep) {
   EXPECT_EQ(srgb8_exact(2.0f), 255);
 }
 
+// The first float (as bits) whose correctly rounded code is k, k = 1 .. 255, by bisection.
+std::vector<uint32_t> first_bits_of_each_code() {
+  std::vector<uint32_t> first(256, 0);
+  for (int k = 1; k <= 255; ++k) {
+    uint32_t lo = 0, hi = 0x3f800000u;
+    while (lo < hi) {
+      const uint32_t mid = lo + (hi - lo) / 2;
+      float c;
+      std::memcpy(&c, &mid, 4);
+      if (srgb8_exact(c) >= k) hi = mid; else lo = mid + 1;
+    }
+    first[size_t(k)] = lo;
+  }
+  return first;
+}
+
 // The exact kernels' table, read as tonemap_kernels.h documents it, against srgb8_exact: on
 // every 61st float of [0, 1] and on the 7 floats either side of every code threshold.
 TEST(SrgbExact, TableGivesTheExactCodeForEveryFloatTried) {
@@ -319,15 +335,9 @@ TEST(SrgbExact, TableGivesTheExactCodeForEveryFloatTried) {
     std::memcpy(&c, &bits, 4);
     ASSERT_EQ(by_table(c), srgb8_exact(c)) << c;
   }
+  const std::vector<uint32_t> first = first_bits_of_each_code();
   for (int k = 1; k <= 255; ++k) {
-    // The first float with code k, found by bisection on srgb8_exact.
-    uint32_t lo = 0, hi = 0x3f800000u;
-    while (lo < hi) {
-      const uint32_t mid = lo + (hi - lo) / 2;
-      float c;
-      std::memcpy(&c, &mid, 4);
-      if (srgb8_exact(c) >= k) hi = mid; else lo = mid + 1;
-    }
+    const uint32_t lo = first[size_t(k)];
     for (uint32_t b = lo - 7; b <= std::min(lo + 7, 0x3f800000u); ++b, ++tried) {
       float c;
       std::memcpy(&c, &b, 4);
@@ -335,23 +345,6 @@ TEST(SrgbExact, TableGivesTheExactCodeForEveryFloatTried) {
     }
   }
   EXPECT_GT(tried, 17'000'000u);
-}
-
-
-// The first float (as bits) whose correctly rounded code is k, k = 1 .. 255, by bisection.
-std::vector<uint32_t> first_bits_of_each_code() {
-  std::vector<uint32_t> first(256, 0);
-  for (int k = 1; k <= 255; ++k) {
-    uint32_t lo = 0, hi = 0x3f800000u;
-    while (lo < hi) {
-      const uint32_t mid = lo + (hi - lo) / 2;
-      float c;
-      std::memcpy(&c, &mid, 4);
-      if (srgb8_exact(c) >= k) hi = mid; else lo = mid + 1;
-    }
-    first[size_t(k)] = lo;
-  }
-  return first;
 }
 
 // The exact encode (series, guard, table) of every kernel the CPU runs gives the correctly
