@@ -12,6 +12,8 @@
 namespace hdrcast {
 namespace {
 
+#define HDRCAST_KEY_INLINE __attribute__((always_inline)) inline
+
 // log2(m) = (2 / ln 2) atanh(t) = sum c_k t^k, t = (m - 1) / (m + 1), c_k = 2 / (k ln 2): the
 // odd series of atanh, |t| <= 3 - 2 sqrt 2 after reduction of m to [sqrt(1/2), sqrt(2)].
 constexpr float kLog2C1 = 2.8853900817779268f;
@@ -57,11 +59,12 @@ struct KeyBody {
     return V::add(V::to_float(e), V::mul(t, poly));
   }
 
-  // log2(delta + L), NaN and negative L as 0, +Inf as FLT_MAX.
+  // log2(delta + L), NaN and negative L as 0, +Inf as FLT_MAX. No clamp is needed for +Inf:
+  // log2 above reads its bits as 2^128 exactly, and log2(FLT_MAX) rounds to 128 as well.
   static F log2_luminance(F r, F g, F b, const KeyLumParams& p) {
     F l = V::add(V::add(V::mul(V::set(p.weights[0]), r), V::mul(V::set(p.weights[1]), g)),
                  V::mul(V::set(p.weights[2]), b));
-    l = V::min(V::max(l, V::set(0.0f)), V::set(FLT_MAX));
+    l = V::max(l, V::set(0.0f));  // maxps: the second operand (0) when l is NaN
     return log2(V::add(l, V::set(p.delta)));
   }
 
@@ -83,6 +86,17 @@ struct KeyBody {
   }
 };
 
+// Three planes of V::width pixels whose lanes may be in any pixel order (a sum does not
+// care): the lane type's cheaper unordered split where it has one.
+template <class V>
+HDRCAST_KEY_INLINE void load_rgb_for_sum(const float* p, typename V::F& r, typename V::F& g, typename V::F& b) {
+  if constexpr (requires { V::load_rgb_unordered(p, r, g, b); }) {
+    V::load_rgb_unordered(p, r, g, b);
+  } else {
+    V::load_rgb(p, r, g, b);
+  }
+}
+
 template <class V, bool Fast>
 double sum_log2_float_body(const float* rgb, int count, int step, const KeyLumParams& p) {
   typename V::Acc acc, acc2;
@@ -90,8 +104,8 @@ double sum_log2_float_body(const float* rgb, int count, int step, const KeyLumPa
   // Two independent groups an iteration: the log2's division and series are long chains.
   for (; step == 1 && i + 2 * V::width <= count; i += 2 * V::width) {
     typename V::F r, g, b, r2, g2, b2;
-    V::load_rgb(rgb + 3 * size_t(i), r, g, b);
-    V::load_rgb(rgb + 3 * size_t(i + V::width), r2, g2, b2);
+    load_rgb_for_sum<V>(rgb + 3 * size_t(i), r, g, b);
+    load_rgb_for_sum<V>(rgb + 3 * size_t(i + V::width), r2, g2, b2);
     V::accumulate(acc, KeyBody<V, Fast>::log2_luminance(r, g, b, p));
     V::accumulate(acc2, KeyBody<V, Fast>::log2_luminance(r2, g2, b2, p));
   }
@@ -99,7 +113,7 @@ double sum_log2_float_body(const float* rgb, int count, int step, const KeyLumPa
     typename V::F r, g, b;
     const float* px = rgb + 3 * size_t(i) * size_t(step);
     if (step == 1) {
-      V::load_rgb(px, r, g, b);
+      load_rgb_for_sum<V>(px, r, g, b);
     } else {
       V::load_rgb_strided(px, step, r, g, b);
     }

@@ -5,6 +5,7 @@
 
 #include <immintrin.h>
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 
@@ -12,6 +13,20 @@
 
 namespace hdrcast {
 namespace {
+
+// Which pixel Avx512Lanes::load_rgb_unordered puts in lane i of channel c's blended plane:
+// the one of the three 16-float loads with channel c in that lane.
+constexpr int avx512_unordered_pixel(int c, int i) {
+  for (int j = 0; j < 3; ++j)
+    if ((16 * j + i) % 3 == c) return (16 * j + i) / 3;
+  return -1;
+}
+// The permute that moves channel c's plane into the pixel order of the r plane.
+constexpr std::array<int32_t, 16> avx512_unordered_index(int c) {
+  std::array<int32_t, 16> index{};
+  for (int i = 0; i < 16; ++i) index[size_t(i)] = (3 * avx512_unordered_pixel(0, i) + c) % 16;
+  return index;
+}
 
 struct Avx512Lanes {
   static constexpr int width = 16;
@@ -80,6 +95,24 @@ struct Avx512Lanes {
     r = plane<0>(v0, v1, v2);
     g = plane<1>(v0, v1, v2);
     b = plane<2>(v0, v1, v2);
+  }
+  // The same three planes for sums that do not care which lane holds which pixel (the key):
+  // lane i of the three vectors holds channel i % 3, (i + 1) % 3 and (i + 2) % 3, so one
+  // plane of each channel is two blends; two one-source permutes then bring g and b into r's
+  // pixel order. Lane i holds pixel avx512_unordered_pixel(0, i).
+  static void load_rgb_unordered(const float* p, F& r, F& g, F& b) {
+    F v0 = _mm512_loadu_ps(p), v1 = _mm512_loadu_ps(p + 16), v2 = _mm512_loadu_ps(p + 32);
+    // Keep each load one full load: GCC otherwise folds them into masked loads of the same
+    // bytes, three times each, which run several times slower here.
+    asm("" : "+v"(v0), "+v"(v1), "+v"(v2));
+    constexpr M lanes0 = 0x9249, lanes1 = 0x2492, lanes2 = 0x4924;  // lanes i with i % 3 = 0, 1, 2
+    r = _mm512_mask_blend_ps(lanes1, _mm512_mask_blend_ps(lanes2, v0, v1), v2);
+    const F g_own = _mm512_mask_blend_ps(lanes2, _mm512_mask_blend_ps(lanes0, v0, v1), v2);
+    const F b_own = _mm512_mask_blend_ps(lanes0, _mm512_mask_blend_ps(lanes1, v0, v1), v2);
+    alignas(64) static constexpr auto g_index = avx512_unordered_index(1);
+    alignas(64) static constexpr auto b_index = avx512_unordered_index(2);
+    g = _mm512_permutexvar_ps(_mm512_load_si512(g_index.data()), g_own);
+    b = _mm512_permutexvar_ps(_mm512_load_si512(b_index.data()), b_own);
   }
   static void store_rgb(float* p, F r, F g, F b) {
     _mm512_storeu_ps(p, interleaved<0>(r, g, b));

@@ -76,6 +76,24 @@ TEST_P(KeyKernelTest, RgbeSumsAgreeWithTheSpecificationIncludingBlackAndTinyExpo
   }
 }
 
+// The luminance is not clamped to FLT_MAX: +Inf must still give log2(FLT_MAX) as rounded to
+// float (128), on every kernel, or one overflowed pixel would move the key by its own amount.
+TEST_P(KeyKernelTest, InfiniteLuminanceCountsAsTheLargestFloat) {
+  KeyLumParams p;
+  for (bool fast : {false, true}) {
+    p.fast = fast;
+    std::vector<float> inf(3 * 32, INFINITY), largest(3 * 32, FLT_MAX);
+    std::vector<float> a(32), b(32);
+    simd().log2_float(inf.data(), 32, p, a.data());
+    simd().log2_float(largest.data(), 32, p, b.data());  // luminance FLT_MAX: weights sum to 1
+    for (int i = 0; i < 32; ++i) {
+      ASSERT_EQ(a[size_t(i)], b[size_t(i)]) << i << (fast ? " fast" : "");
+      ASSERT_NEAR(a[size_t(i)], 128.0f, 1e-5f);
+    }
+    EXPECT_EQ(simd().sum_log2_float(inf.data(), 32, 1, p), simd().sum_log2_float(largest.data(), 32, 1, p));
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Isa, KeyKernelTest, ::testing::ValuesIn(supported_kernel_isas()),
                          [](const auto& param_info) { return std::string(to_string(param_info.param)); });
 
