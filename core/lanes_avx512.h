@@ -27,6 +27,13 @@ constexpr std::array<int32_t, 16> avx512_unordered_index(int c) {
   for (int i = 0; i < 16; ++i) index[size_t(i)] = (3 * avx512_unordered_pixel(0, i) + c) % 16;
   return index;
 }
+// The permute that puts words in r's pixel order back into pixel order: lane k takes the
+// lane that holds pixel k.
+constexpr std::array<int32_t, 16> avx512_pixel_order_index() {
+  std::array<int32_t, 16> index{};
+  for (int i = 0; i < 16; ++i) index[size_t(avx512_unordered_pixel(0, i))] = i;
+  return index;
+}
 
 struct Avx512Lanes {
   static constexpr int width = 16;
@@ -76,6 +83,8 @@ struct Avx512Lanes {
   static I round_to_int(F a) { return _mm512_cvtps_epi32(a); }  // the current mode, nearest-even
   static I madd16(I a, I b) { return _mm512_madd_epi16(a, b); }
   static F sqrt(F a) { return _mm512_sqrt_ps(a); }
+  // a - floor(a) (exact): one vreduceps.
+  static F fraction(F a) { return _mm512_reduce_ps(a, _MM_FROUND_TO_NEG_INF); }
   static F abs(F a) { return _mm512_castsi512_ps(_mm512_and_si512(_mm512_castps_si512(a), _mm512_set1_epi32(0x7fffffff))); }
   static F lane_offsets() { return _mm512_setr_ps(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15); }
 
@@ -113,6 +122,11 @@ struct Avx512Lanes {
     alignas(64) static constexpr auto b_index = avx512_unordered_index(2);
     g = _mm512_permutexvar_ps(_mm512_load_si512(g_index.data()), g_own);
     b = _mm512_permutexvar_ps(_mm512_load_si512(b_index.data()), b_own);
+  }
+  // Per-pixel words computed from load_rgb_unordered's planes, back in pixel order.
+  static I to_pixel_order(I words) {
+    alignas(64) static constexpr auto index = avx512_pixel_order_index();
+    return _mm512_permutexvar_epi32(_mm512_load_si512(index.data()), words);
   }
   static void store_rgb(float* p, F r, F g, F b) {
     _mm512_storeu_ps(p, interleaved<0>(r, g, b));

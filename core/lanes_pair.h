@@ -11,6 +11,7 @@ namespace {
 
 template <class V>
 struct PairLanes {
+  using Half = V;  // for steps that act on each vector alone (a rare branch, say)
   static constexpr int width = 2 * V::width;
   static constexpr bool reference = false;
   static constexpr bool permute16 = V::permute16;
@@ -59,6 +60,11 @@ struct PairLanes {
   static M lti(I x, I y) { return {V::lti(x.a, y.a), V::lti(x.b, y.b)}; }
   static F sqrt(F x) { return {V::sqrt(x.a), V::sqrt(x.b)}; }
   static F abs(F x) { return {V::abs(x.a), V::abs(x.b)}; }
+  static F fraction(F x)
+    requires requires(typename V::F v) { V::fraction(v); }
+  {
+    return {V::fraction(x.a), V::fraction(x.b)};
+  }
   static bool any(M m) { return V::any(V::or_m(m.a, m.b)); }
   static F select(M m, F x, F y) { return {V::select(m.a, x.a, y.a), V::select(m.b, x.b, y.b)}; }
   static I select_i(M m, I x, I y) { return {V::select_i(m.a, x.a, y.a), V::select_i(m.b, x.b, y.b)}; }
@@ -83,6 +89,18 @@ struct PairLanes {
   static void load_rgb(const float* p, F& r, F& g, F& b) {
     V::load_rgb(p, r.a, g.a, b.a);
     V::load_rgb(p + 3 * V::width, r.b, g.b, b.b);
+  }
+  // Where V has the unordered split (lanes_avx512.h): each half as V does it.
+  static void load_rgb_unordered(const float* p, F& r, F& g, F& b)
+    requires requires(typename V::F x) { V::load_rgb_unordered(p, x, x, x); }
+  {
+    V::load_rgb_unordered(p, r.a, g.a, b.a);
+    V::load_rgb_unordered(p + 3 * V::width, r.b, g.b, b.b);
+  }
+  static I to_pixel_order(I words)
+    requires requires(typename V::I x) { V::to_pixel_order(x); }
+  {
+    return {V::to_pixel_order(words.a), V::to_pixel_order(words.b)};
   }
   static I load_rgbe(const uint8_t* p) { return {V::load_rgbe(p), V::load_rgbe(p + 4 * V::width)}; }
   static I load_i(const int32_t* p) { return {V::load_i(p), V::load_i(p + V::width)}; }

@@ -25,10 +25,11 @@ constexpr float kPow3[4] = {1.00010681f, 0.413177788f, -0.102112412f, 0.02373281
 alignas(32) constexpr float kPowScale8[8] = {35.627758f, 47.5573502f, 63.4814453f, 84.7375641f,
                                          113.111076f, 150.985184f, 201.541031f, 26.6906605f};
 constexpr float kPowScaleMinus9 = 19.9954033f;
-// The same factors at index (127 + e) & 15, e = -9 .. -1 (6 .. 14), for one 16-entry permute.
+// The same factors at index (127 + e) & 15, e = -9 .. 0 (6 .. 15), for one 16-entry permute;
+// e = 0 is c = 1 alone (255 * 1.055), so that table needs no clamp below 1.
 alignas(64) constexpr float kPowScale16[16] = {0, 0, 0, 0, 0, 0, kPowScaleMinus9, kPowScale8[7],
                                            kPowScale8[0], kPowScale8[1], kPowScale8[2], kPowScale8[3],
-                                           kPowScale8[4], kPowScale8[5], kPowScale8[6], 0};
+                                           kPowScale8[4], kPowScale8[5], kPowScale8[6], 269.025f};
 constexpr float kSrgbLinearLimit = 0.0031308f;
 // m^(5/12) on [1, 2) to 1.8e-6 relative, for the exact method (tools/fit_srgb_polynomial.py).
 // With the table above, srgb_value<5> is within 3.9e-4 of the double value over every float
@@ -112,9 +113,14 @@ struct ToneBody {
   // [0, 1], c = m 2^e: the exponent's factor from the table, the mantissa's from the series
   // of degree 3 (fast) or 5 (exact), the scale and offsets folded into both. Truncated, it is
   // the code.
+  // `maybe_linear`: whether some value of the group may lie on the linear segment (false
+  // only when the caller has checked that none does).
+  // `bias` is added to both segments' offsets (the exact method's guard, see encode).
   template <int Degree>
-  HDRCAST_TONE_INLINE static F srgb_value(F c) {
-    const F cp = V::min(c, V::set(0x1.fffffep-1f));  // exponents -9 .. -1 only
+  HDRCAST_TONE_INLINE static F srgb_value(F c, bool maybe_linear = true, float bias = 0.0f) {
+    // Exponents -9 .. -1 only for the eight-entry table; the 16-entry one also has c = 1.
+    F cp = c;
+    if constexpr (!V::permute16) cp = V::min(c, V::set(0x1.fffffep-1f));
     const I bits = V::bits(cp);
     // m - 1 (below the linear limit, where cp may be 0, the power is not used).
     const F x = V::sub(V::mantissa(cp), V::set(1.0f));
@@ -141,11 +147,12 @@ struct ToneBody {
     } else {
       t = V::select(V::lt(cp, V::set(0x1p-8f)), V::set(kPowScaleMinus9), V::lookup8(kPowScale8, V::srl(bits, 23)));
     }
-    const F power = V::add(V::mul(poly, t), V::set(0.5f - 255.0f * 0.055f));  // at most 255.5
+    const F power = V::add(V::mul(poly, t), V::set(0.5f - 255.0f * 0.055f + bias));  // at most 255.5 + bias
     // The linear segment (codes up to 10) only when some value of the group is on it.
+    if (!maybe_linear) return power;
     const auto on_linear = V::le(c, V::set(kSrgbLinearLimit));
     if (!V::any(on_linear)) return power;
-    const F linear = V::add(V::mul(c, V::set(12.92f * 255.0f)), V::set(0.5f));
+    const F linear = V::add(V::mul(c, V::set(12.92f * 255.0f)), V::set(0.5f + bias));
     return V::select(on_linear, linear, power);
   }
 
@@ -161,20 +168,42 @@ struct ToneBody {
   // with a guard around every rounding boundary in exact mode (within kSrgbTieGuard of one,
   // the group takes the table instead, so every code is correctly rounded); the degree-3
   // series in fast mode.
-  HDRCAST_TONE_INLINE static I encode(F c, const uint32_t* lut) {
+  HDRCAST_TONE_INLINE static I encode(F c, const uint32_t* lut, bool maybe_linear = true) {
     if constexpr (M::mirror) {
       (void)lut;
+      (void)maybe_linear;
       return V::trunc(V::add(V::mul(c, V::set(255.0f)), V::set(0.5f)));
     } else if constexpr (M::exact) {
-      const F v = srgb_value<5>(c);
+      // The series plus kSrgbTieGuard: where its fraction is at least twice the guard, the
+      // unbiased value (within the guard of the true one) has the same integer part.
+      const F v = srgb_value<5>(c, maybe_linear, kSrgbTieGuard);
       const I code = V::trunc(v);
-      const F frac = V::sub(v, V::to_float(code));  // exact: v in [0.5, 255.5]
-      const auto near = V::or_m(V::lt(frac, V::set(kSrgbTieGuard)), V::gt(frac, V::set(1.0f - kSrgbTieGuard)));
-      if (V::any(near)) return table_code(c, lut);  // about 0.1 % of values
-      return code;
+      const auto near = V::lt(fraction(v, code), V::set(2.0f * kSrgbTieGuard));
+      // Otherwise the table, for just the vectors of a pair that need it (about 0.1 % of values).
+      if constexpr (requires { typename V::Half; }) {
+        using H = ToneBody<typename V::Half, M>;
+        return {H::table_code_where(near.a, c.a, code.a, lut), H::table_code_where(near.b, c.b, code.b, lut)};
+      } else {
+        return table_code_where(near, c, code, lut);
+      }
     } else {
       (void)lut;
-      return V::trunc(srgb_value<3>(c));
+      return V::trunc(srgb_value<3>(c, maybe_linear));
+    }
+  }
+
+  // `code` where no lane is `near`, else the table's code for the whole vector.
+  HDRCAST_TONE_INLINE static I table_code_where(typename V::M near, F c, I code, const uint32_t* lut) {
+    return V::any(near) ? table_code(c, lut) : code;
+  }
+
+  // v - trunc(v) for v >= 0 (exact in float): one vreduceps where the lanes have it.
+  HDRCAST_TONE_INLINE static F fraction(F v, I code) {
+    if constexpr (requires { V::fraction(v); }) {
+      (void)code;
+      return V::fraction(v);
+    } else {
+      return V::sub(v, V::to_float(code));
     }
   }
 
@@ -182,9 +211,11 @@ struct ToneBody {
   HDRCAST_TONE_INLINE static void codes(F r, F g, F b, const Vecs& k, const float* add, const uint32_t* lut, I& qr, I& qg, I& qb) {
     curve(r, g, b, k);
     if (add) add_row(add, r, g, b);
-    qr = encode(r, lut);
-    qg = encode(g, lut);
-    qb = encode(b, lut);
+    // One test for the linear segment for the three channels (they are rarely on it).
+    const bool maybe_linear = V::any(V::le(V::min(V::min(r, g), b), V::set(kSrgbLinearLimit)));
+    qr = encode(r, lut, maybe_linear);
+    qg = encode(g, lut, maybe_linear);
+    qb = encode(b, lut, maybe_linear);
   }
 
   // Bloom: added after the curve, clamped again to 1.
@@ -248,7 +279,17 @@ constexpr bool pairs(bool series) {
 
 // Codes for pixels [0, n) of a row into packed RGBX words, `load(i, r, g, b)` giving the
 // linear input of the group at pixel i; the remainder on the scalar lanes.
-template <class V, class M, class Load, class LoadOne>
+// Whether V splits RGB more cheaply when its lanes may hold the pixels in another order
+// (Avx512Lanes: blends and one-source permutes), and puts per-pixel words back in order.
+template <class V>
+constexpr bool has_unordered_rgb = requires(const float* p, typename V::F f, typename V::I i) {
+  V::load_rgb_unordered(p, f, f, f);
+  V::to_pixel_order(i);
+};
+
+// `Unordered`: `load` gives the planes in V::load_rgb_unordered's lane order, and the packed
+// words go back to pixel order before the store.
+template <class V, class M, bool Unordered = false, class Load, class LoadOne>
 void codes_body(uint32_t* out, int n, const ToneKernelParams& p, Load load, LoadOne load_one) {
   using B = ToneBody<V, M>;
   const typename B::Vecs k(p);
@@ -260,7 +301,11 @@ void codes_body(uint32_t* out, int n, const ToneKernelParams& p, Load load, Load
     typename V::I qr, qg, qb;
     load(i, r, g, b);
     B::codes(r, g, b, k, add ? add + 3 * size_t(i) : nullptr, lut, qr, qg, qb);
-    V::store_u32(reinterpret_cast<uint8_t*>(out + i), B::pack_rgbx(qr, qg, qb));
+    if constexpr (Unordered) {
+      V::store_u32(reinterpret_cast<uint8_t*>(out + i), V::to_pixel_order(B::pack_rgbx(qr, qg, qb)));
+    } else {
+      V::store_u32(reinterpret_cast<uint8_t*>(out + i), B::pack_rgbx(qr, qg, qb));
+    }
   }
   if constexpr (V::width > 1) {
     if (i < n) {
@@ -274,17 +319,32 @@ void codes_body(uint32_t* out, int n, const ToneKernelParams& p, Load load, Load
   }
 }
 
+// A bloom row (p.add) is read in pixel order, so only rows without one split unordered.
 template <class V>
 void float_to_rgbx_body(const float* rgb, uint8_t* out, int count, const ToneKernelParams& p) {
+  const auto load_one = [rgb](int i, float& r, float& g, float& b) {
+    r = rgb[3 * size_t(i)];
+    g = rgb[3 * size_t(i) + 1];
+    b = rgb[3 * size_t(i) + 2];
+  };
+  if constexpr (has_unordered_rgb<V>) {
+    if (!p.add) {
+      with_tone_mode(p, [&](auto mode) {
+        codes_body<V, decltype(mode), true>(
+            reinterpret_cast<uint32_t*>(out), count, p,
+            [rgb](int i, typename V::F& r, typename V::F& g, typename V::F& b) {
+              V::load_rgb_unordered(rgb + 3 * size_t(i), r, g, b);
+            },
+            load_one);
+      });
+      return;
+    }
+  }
   with_tone_mode(p, [&](auto mode) {
     codes_body<V, decltype(mode)>(
         reinterpret_cast<uint32_t*>(out), count, p,
         [rgb](int i, typename V::F& r, typename V::F& g, typename V::F& b) { V::load_rgb(rgb + 3 * size_t(i), r, g, b); },
-        [rgb](int i, float& r, float& g, float& b) {
-          r = rgb[3 * size_t(i)];
-          g = rgb[3 * size_t(i) + 1];
-          b = rgb[3 * size_t(i) + 2];
-        });
+        load_one);
   });
 }
 
