@@ -165,6 +165,12 @@ double sum_log2_rgbe_of(const uint8_t* rgbe, int count, int step, const KeyRgbeP
     V::accumulate(acc, KeyBody<V, false>::log2_rgbe(V::load_rgbe(px), p));
     V::accumulate(acc2, KeyBody<V, false>::log2_rgbe(V::load_rgbe(px + 4 * V::width), p));
   }
+  // Every second pixel: two full loads and one in-register shuffle, where the lanes have it.
+  // The loads reach one pixel past the last one sampled, hence i + width < count.
+  if constexpr (requires { V::load_rgbe_even(rgbe); }) {
+    for (; step == 2 && i + V::width < count; i += V::width)
+      V::accumulate(acc, KeyBody<V, false>::log2_rgbe(V::load_rgbe_even(rgbe + 8 * size_t(i)), p));
+  }
   for (; i + V::width <= count; i += V::width) {
     const uint8_t* px = rgbe + 4 * size_t(i) * size_t(step);
     V::accumulate(acc, KeyBody<V, false>::log2_rgbe(step == 1 ? V::load_rgbe(px) : V::load_rgbe_strided(px, step), p));

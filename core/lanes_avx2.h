@@ -107,6 +107,11 @@ struct Avx2Lanes {
     b = _mm256_setr_ps(p[2], p[s + 2], p[2 * s + 2], p[3 * s + 2], p[4 * s + 2], p[5 * s + 2], p[6 * s + 2],
                        p[7 * s + 2]);
   }
+  // Pixels 0, 2, .., 14 of the next 16, in some lane order (for sums): one in-lane shuffle.
+  static I load_rgbe_even(const uint8_t* p) {
+    const __m256 a = _mm256_castsi256_ps(load_rgbe(p)), b = _mm256_castsi256_ps(load_rgbe(p + 32));
+    return _mm256_castps_si256(_mm256_shuffle_ps(a, b, _MM_SHUFFLE(2, 0, 2, 0)));
+  }
   static I load_rgbe_strided(const uint8_t* p, int step) {
     alignas(32) uint32_t w[8];
     for (int k = 0; k < 8; ++k) __builtin_memcpy(&w[k], p + 4 * size_t(k) * size_t(step), 4);

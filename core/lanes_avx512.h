@@ -144,6 +144,11 @@ struct Avx512Lanes {
     b = _mm512_insertf32x8(_mm512_castps256_ps512(b0), b1, 1);
   }
   static I load_rgbe(const uint8_t* p) { return _mm512_loadu_si512(p); }
+  // Pixels 0, 2, .., 30 of the next 32, in some lane order (for sums): one in-lane shuffle.
+  static I load_rgbe_even(const uint8_t* p) {
+    const __m512 a = _mm512_castsi512_ps(load_rgbe(p)), b = _mm512_castsi512_ps(load_rgbe(p + 64));
+    return _mm512_castps_si512(_mm512_shuffle_ps(a, b, _MM_SHUFFLE(2, 0, 2, 0)));
+  }
   static I load_rgbe_strided(const uint8_t* p, int step) {
     alignas(64) uint32_t w[16];
     for (int k = 0; k < 16; ++k) __builtin_memcpy(&w[k], p + 4 * size_t(k) * size_t(step), 4);

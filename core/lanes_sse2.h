@@ -99,6 +99,11 @@ struct Sse2Lanes {
     g = _mm_setr_ps(p[1], p[s + 1], p[2 * s + 1], p[3 * s + 1]);
     b = _mm_setr_ps(p[2], p[s + 2], p[2 * s + 2], p[3 * s + 2]);
   }
+  // Pixels 0, 2, 4, 6 of the next eight, in some lane order (for sums).
+  static I load_rgbe_even(const uint8_t* p) {
+    const __m128 a = _mm_castsi128_ps(load_rgbe(p)), b = _mm_castsi128_ps(load_rgbe(p + 16));
+    return _mm_castps_si128(_mm_shuffle_ps(a, b, _MM_SHUFFLE(2, 0, 2, 0)));
+  }
   static I load_rgbe_strided(const uint8_t* p, int step) {
     alignas(16) uint32_t w[4];
     for (int k = 0; k < 4; ++k) __builtin_memcpy(&w[k], p + 4 * size_t(k) * size_t(step), 4);

@@ -67,12 +67,27 @@ TEST_P(KeyKernelTest, RgbeSumsAgreeWithTheSpecificationIncludingBlackAndTinyExpo
     KeyRgbeParams p;
     p.mantissa_offset = offset;
     p.weights[1] = 0.5f;  // as if COLORCORR were folded in
-    for (int step : {1, 3})
-      for (int count : {5, 8, 9, 3000 / step}) {
+    for (int step : {1, 2, 3})
+      for (int count : {5, 8, 9, 33, 3000 / step - 1}) {
         const double a = simd().sum_log2_rgbe(px.data(), count, step, p);
         const double b = spec().sum_log2_rgbe(px.data(), count, step, p);
         ASSERT_NEAR(a, b, 1e-9 * std::max(1.0, std::abs(b))) << "step " << step << " count " << count;
       }
+  }
+}
+
+// Every second pixel of a row of odd width, in a buffer that ends at the last pixel: the
+// paired loads of the even-pixel path may not read past it (ASan checks), and every count
+// from one to several vectors agrees with the specification.
+TEST_P(KeyKernelTest, EverySecondRgbePixelOfOddRowsReadsNothingPastTheRow) {
+  std::mt19937 rng(29);
+  KeyRgbeParams p;
+  for (int count = 1; count <= 80; ++count) {
+    std::vector<uint8_t> px(4 * size_t(2 * count - 1));
+    for (auto& b : px) b = uint8_t(rng());
+    const double a = simd().sum_log2_rgbe(px.data(), count, 2, p);
+    const double b = spec().sum_log2_rgbe(px.data(), count, 2, p);
+    ASSERT_NEAR(a, b, 1e-9 * std::max(1.0, std::abs(b))) << "count " << count;
   }
 }
 
