@@ -5,6 +5,7 @@
 #include <concurrentqueue/blockingconcurrentqueue.h>
 #include <spdlog/spdlog.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <set>
@@ -78,9 +79,16 @@ struct Pipeline::Impl {
   std::thread decode_thread, map_thread;
   std::vector<std::thread> encode_threads;
   int encoders = 1;
-  // Publishing in order: an encoder that finished frame n waits until n - 1 is out.
+  // Publishing in order: an encoder that finished frame n before n - 1 was out leaves it
+  // here and encodes its next frame; whoever publishes n - 1 publishes n after it. At most
+  // one frame per mapped slot can be waiting, so the array never overflows.
   std::mutex commit_mutex;
-  std::condition_variable commit_cv;
+  struct Waiting {
+    MappedSlot* slot = nullptr;
+    std::shared_ptr<EncodedFrame> frame;
+  };
+  std::array<Waiting, kMappedSlots> waiting;
+  int waiting_count = 0;
   int64_t next_commit = 0;      // the output index published next
   int64_t sequence = 0;         // EncodedFrame::sequence of the last published JPEG
   int encoders_left = 0;        // the last encoder to finish calls finish()
@@ -447,10 +455,27 @@ struct Pipeline::Impl {
     if (--encoders_left == 0) finish();
   }
 
-  // Waits for the frames before this one, then traces, publishes and counts it.
+  // Publishes this frame once the frames before it are out, and then any waiting frames that
+  // follow it. Frames are published one at a time, under commit_mutex, in output order.
   void publish_in_order(MappedSlot& m, std::shared_ptr<EncodedFrame> frame) {
-    std::unique_lock lock(commit_mutex);
-    commit_cv.wait(lock, [&] { return next_commit == m.row.frame; });
+    std::lock_guard lock(commit_mutex);
+    waiting[size_t(waiting_count++)] = Waiting{&m, std::move(frame)};
+    for (bool found = true; found;) {
+      found = false;
+      for (int i = 0; i < waiting_count; ++i) {
+        if (waiting[size_t(i)].slot->row.frame != next_commit) continue;
+        Waiting w = std::move(waiting[size_t(i)]);
+        waiting[size_t(i)] = std::move(waiting[size_t(--waiting_count)]);
+        waiting[size_t(waiting_count)] = Waiting{};
+        publish(*w.slot, std::move(w.frame));
+        found = true;
+        break;
+      }
+    }
+  }
+
+  // Traces, publishes and counts the frame next in order (commit_mutex held).
+  void publish(MappedSlot& m, std::shared_ptr<EncodedFrame> frame) {
     stats.at("frame").record(m.row.decode_ms + m.row.key_ms + m.row.tonemap_ms + m.row.render_ms + m.row.encode_ms);
     owner.trace_.add(m.row);
     if (frame) {
@@ -463,7 +488,6 @@ struct Pipeline::Impl {
     rate_out.tick();
     free_mapped.enqueue(&m);
     ++next_commit;
-    commit_cv.notify_all();
   }
 };
 
