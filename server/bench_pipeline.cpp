@@ -1,5 +1,6 @@
 // Writes a 1080p and a 4K RLE sequence (the procedural sky, exposure varying frame to frame)
-// to tmpfs and runs the whole pipeline over each, reporting frames per second and stage times.
+// to tmpfs and runs the whole pipeline over each, reporting steady-state frames per second
+// (and the whole run, start-up included), time to the first frame and stage times.
 #include "bench_pipeline.h"
 
 #include <fmt/format.h>
@@ -8,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <vector>
 
 #include "frame_hub.h"
 #include "pipeline.h"
@@ -83,6 +85,12 @@ std::vector<BenchRow> bench_pipeline(double min_seconds) {
       o.rgbe_frames = v.rgbe;
       // Enough frames for a steady state and at least min_seconds at a plausible rate.
       o.max_frames = std::max<int64_t>(4 * c.files, int64_t(min_seconds * (c.w > 2000 ? 40 : 150)));
+      // When each frame came out (on_frame runs one frame at a time, in order).
+      std::vector<std::chrono::steady_clock::time_point> out_times;
+      out_times.reserve(size_t(o.max_frames) + 1);
+      o.on_frame = [&out_times](const EncodedFrame&, const TraceRow&) {
+        out_times.push_back(std::chrono::steady_clock::now());
+      };
       Pipeline pipeline(scene, *frames, o, hub, params);
       const auto t0 = std::chrono::steady_clock::now();
       pipeline.start();
@@ -90,13 +98,28 @@ std::vector<BenchRow> bench_pipeline(double min_seconds) {
       const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       pipeline.stop();
       const PipelineSnapshot s = pipeline.snapshot();
-      const double fps = double(s.frames_out) / secs;
+      // Frames per second in the steady state: from the output of the warm-up's last frame
+      // (a quarter of the run, at most 20 frames: the pools fault in, the stages fill) to the
+      // last. The whole run, start-up and drain included, is in fps_whole_run.
+      const double whole_fps = double(s.frames_out) / secs;
+      const size_t warm = std::min<size_t>(20, out_times.size() / 4);
+      double fps = whole_fps;
+      if (out_times.size() > warm + 1) {
+        const double steady = std::chrono::duration<double>(out_times.back() - out_times[warm]).count();
+        if (steady > 0) fps = double(out_times.size() - 1 - warm) / steady;
+      }
       if (alone_fps == 0) alone_fps = fps;
       BenchRow r = BenchRow::make("pipeline", fmt::format("hdrcast-{}-{}", to_string(isa), v.name),
                                   "jpeg", scene.name, c.w, c.h, 1000.0 / fps);
       r.error_kind = v.srgb == SrgbQuality::fast ? "max_8bit" : "none";
       r.error = v.srgb == SrgbQuality::fast ? 1 : 0;  // the series' bound (bench tonemap measures it)
       r.extra["fps"] = fps;
+      r.extra["fps_whole_run"] = whole_fps;
+      if (!out_times.empty()) {
+        r.extra["first_frame_ms"] = std::chrono::duration<double, std::milli>(out_times.front() - t0).count();
+        if (out_times.size() > warm)
+          r.extra["warm_up_ms"] = std::chrono::duration<double, std::milli>(out_times[warm] - t0).count();
+      }
       r.extra["frames"] = s.frames_out;
       r.extra["quality"] = scene.quality;
       r.extra["x_float_map_alone"] = fps / alone_fps;
