@@ -1,8 +1,10 @@
 #!/usr/bin/env python3
 """What many stream clients cost: `hdrcast serve` on 1080p frames at a fixed rate, once with one
 client and once with many (default 1 and 100), all reading /stream.mjpg as fast as they can.
-Reports frames out, dropped, encoded and the bytes each client received per second, and the
-throughput of the many-client run as a share of the one-client run (outside CI; a minute).
+Reports frames out, dropped, encoded and the bytes each client received per second, the
+throughput of the many-client run as a share of the one-client run, and the CPU the server and
+the clients used: the server's extra CPU as a share of the machine is what the extra clients
+would cost it if they ran elsewhere (outside CI; a minute).
 
 The clients run in this process on one thread with non-blocking sockets and a reused buffer,
 so they cost the machine about what the kernel's loopback copies cost, not Python's."""
@@ -27,6 +29,13 @@ def get_state(port):
         return json.loads(c.getresponse().read())
     finally:
         c.close()
+
+
+def cpu_seconds(pid):
+    """User plus system CPU seconds of a process, all its threads, from /proc."""
+    with open(f"/proc/{pid}/stat") as f:
+        fields = f.read().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
 def start_server(exe, scene, fps, extra):
@@ -67,8 +76,10 @@ def run(exe, scene, fps, clients, seconds, warmup, extra):
 
         pump(time.monotonic() + warmup)
         s0, b0, t0 = get_state(port), dict(received), time.monotonic()
+        cpu0, own0 = cpu_seconds(server.pid), os.times()
         pump(t0 + seconds)
         s1, t1 = get_state(port), time.monotonic()
+        cpu1, own1 = cpu_seconds(server.pid), os.times()
         dt = t1 - t0
         per_client = sorted((received[s] - b0[s]) / dt for s in received)
         for s in received:
@@ -81,6 +92,10 @@ def run(exe, scene, fps, clients, seconds, warmup, extra):
             "dropped": s1["dropped"] - s0["dropped"],
             "client_mb_per_s_min": per_client[0] / 1e6,
             "client_mb_per_s_median": per_client[len(per_client) // 2] / 1e6,
+            # CPU time per second of wall time (1.0 is one core busy): the server, and this
+            # process reading as the clients.
+            "server_cores": (cpu1 - cpu0) / dt,
+            "client_cores": ((own1.user + own1.system) - (own0.user + own0.system)) / dt,
             "stage_ms": {k: {"p50": v["p50"], "p99": v["p99"]} for k, v in s1["stage_ms"].items()},
         }
     finally:
@@ -107,12 +122,18 @@ def main():
             scene = os.path.join(tmp, "sky-day")
         results = [run(a.exe, scene, a.fps, int(n), a.seconds, a.warmup, a.serve_args) for n in a.clients.split(",")]
     base = results[0]["fps_out"]
+    cores = os.cpu_count() or 1
     for r in results:
         r["x_baseline_fps"] = r["fps_out"] / base if base else 0
+        # What the extra clients cost the server, as a share of the machine: with the clients
+        # on other machines, the throughput it would lose once it is bound by CPU.
+        r["server_extra_share"] = (r["server_cores"] - results[0]["server_cores"]) / cores
         print(f"{r['clients']:4d} clients: {r['fps_out']:.1f} fps out ({r['x_baseline_fps']:.3f} of the first), "
               f"{r['encoded_per_s']:.1f} encoded/s, {r['dropped']} dropped, "
               f"each client {r['client_mb_per_s_min']:.1f} to {r['client_mb_per_s_median']:.1f} MB/s (min, median), "
-              f"latency p50 {r['stage_ms']['latency']['p50']:.1f} / p99 {r['stage_ms']['latency']['p99']:.1f} ms")
+              f"latency p50 {r['stage_ms']['latency']['p50']:.1f} / p99 {r['stage_ms']['latency']['p99']:.1f} ms, "
+              f"server {r['server_cores']:.2f} cores (+{100 * r['server_extra_share']:.1f} % of the machine), "
+              f"clients {r['client_cores']:.2f} cores")
     if a.json:
         with open(a.json, "w") as f:
             json.dump(results, f, indent=1)
