@@ -105,7 +105,8 @@ struct Avx512Lanes {
     g = plane<1>(v0, v1, v2);
     b = plane<2>(v0, v1, v2);
   }
-  // The same three planes for sums that do not care which lane holds which pixel (the key):
+  // The same three planes where the lanes may hold the pixels in another order (the key's sum;
+  // the tone map, which restores the order of its packed words with to_pixel_order):
   // lane i of the three vectors holds channel i % 3, (i + 1) % 3 and (i + 2) % 3, so one
   // plane of each channel is two blends; two one-source permutes then bring g and b into r's
   // pixel order. Lane i holds pixel avx512_unordered_pixel(0, i).

@@ -318,6 +318,57 @@ std::vector<uint32_t> first_bits_of_each_code() {
   return first;
 }
 
+// Grey pixels whose mapped value (exposure 1, no white point: c = x / (1 + x)) lands within a
+// few ulps of every code's threshold, so nearly every group of the exact path falls inside the
+// guard and takes the table, in the paired loops too, which pick the table for each vector of
+// a pair alone: the RGBX and YUV outputs must still equal the specification's bit for bit.
+TEST_P(ToneKernelTest, ValuesAtEveryCodeBoundaryTakeTheTableAndMatchTheSpecification) {
+  const std::vector<uint32_t> first = first_bits_of_each_code();
+  std::vector<float> px;
+  for (int k = 1; k <= 255; ++k) {
+    float t;
+    std::memcpy(&t, &first[size_t(k)], 4);
+    const float x = float(double(t) / (1.0 - double(t)));  // x / (1 + x) = t
+    for (int j = -4; j <= 4; ++j) {  // x and the four floats either side of it
+      float g = x;
+      for (int step = 0; step < std::abs(j); ++step) g = std::nextafter(g, j < 0 ? 0.0f : INFINITY);
+      for (int c = 0; c < 3; ++c) px.push_back(g);
+    }
+  }
+  const int count = int(px.size() / 3);
+  ToneKernelParams p;
+  p.exposure = 1.0f;
+  p.white = 0.0f;
+  p.srgb = SrgbQuality::exact;
+  std::vector<uint8_t> a(4 * size_t(count)), b(4 * size_t(count));
+  simd().float_to_rgbx(px.data(), a.data(), count, p);
+  spec().float_to_rgbx(px.data(), b.data(), count, p);
+  ASSERT_EQ(a, b);
+  // And each code is the correctly rounded one of the value the curve gives (the curve's
+  // float steps for a grey pixel, as tone_kernel.h takes them), which straddles every threshold.
+  std::vector<bool> seen(256);
+  for (int i = 0; i < count; ++i) {
+    const float x = px[3 * size_t(i)];
+    const float l = (p.weights[0] * x + p.weights[1] * x) + p.weights[2] * x;
+    const float c = std::min(x * (p.exposure / (1.0f + l * p.exposure)), 1.0f);
+    ASSERT_EQ(int(a[4 * size_t(i)]), srgb8_exact(c)) << "pixel " << i << " c " << c;
+    seen[a[4 * size_t(i)]] = true;
+  }
+  for (int k = 1; k <= 255; ++k) ASSERT_TRUE(seen[size_t(k)]) << k;
+  // The same pixels as two rows of YUV 4:2:0.
+  const int half = count / 2;
+  std::vector<int32_t> scratch(4 * size_t(half + 1));
+  std::vector<uint8_t> ya(2 * size_t(half)), yb(ya.size()), ua(size_t(half + 1) / 2), ub(ua.size()), va(ua.size()),
+      vb(ua.size());
+  simd().float_to_yuv420(px.data(), px.data() + 3 * size_t(half), ya.data(), ya.data() + half, ua.data(), va.data(),
+                         half, p, scratch.data());
+  spec().float_to_yuv420(px.data(), px.data() + 3 * size_t(half), yb.data(), yb.data() + half, ub.data(), vb.data(),
+                         half, p, scratch.data());
+  ASSERT_EQ(ya, yb);
+  ASSERT_EQ(ua, ub);
+  ASSERT_EQ(va, vb);
+}
+
 // The exact kernels' table, read as tonemap_kernels.h documents it, against srgb8_exact: on
 // every 61st float of [0, 1] and on the 7 floats either side of every code threshold.
 TEST(SrgbExact, TableGivesTheExactCodeForEveryFloatTried) {
