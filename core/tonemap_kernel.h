@@ -211,8 +211,10 @@ struct ToneBody {
   HDRCAST_TONE_INLINE static void codes(F r, F g, F b, const Vecs& k, const float* add, const uint32_t* lut, I& qr, I& qg, I& qb) {
     curve(r, g, b, k);
     if (add) add_row(add, r, g, b);
-    // One test for the linear segment for the three channels (they are rarely on it).
-    const bool maybe_linear = V::any(V::le(V::min(V::min(r, g), b), V::set(kSrgbLinearLimit)));
+    // One test for the linear segment for the three channels (they are rarely on it); the
+    // mirror has no sRGB curve and skips it.
+    bool maybe_linear = false;
+    if constexpr (!M::mirror) maybe_linear = V::any(V::le(V::min(V::min(r, g), b), V::set(kSrgbLinearLimit)));
     qr = encode(r, lut, maybe_linear);
     qg = encode(g, lut, maybe_linear);
     qb = encode(b, lut, maybe_linear);
@@ -277,8 +279,6 @@ constexpr bool pairs(bool series) {
   return V::width > 1 && series;
 }
 
-// Codes for pixels [0, n) of a row into packed RGBX words, `load(i, r, g, b)` giving the
-// linear input of the group at pixel i; the remainder on the scalar lanes.
 // Whether V splits RGB more cheaply when its lanes may hold the pixels in another order
 // (Avx512Lanes: blends and one-source permutes), and puts per-pixel words back in order.
 template <class V>
@@ -287,8 +287,10 @@ constexpr bool has_unordered_rgb = requires(const float* p, typename V::F f, typ
   V::to_pixel_order(i);
 };
 
-// `Unordered`: `load` gives the planes in V::load_rgb_unordered's lane order, and the packed
-// words go back to pixel order before the store.
+// Codes for pixels [0, n) of a row into packed RGBX words, `load(i, r, g, b)` giving the
+// linear input of the group at pixel i; the remainder on the scalar lanes. `Unordered`:
+// `load` gives the planes in V::load_rgb_unordered's lane order, and the packed words go back
+// to pixel order before the store.
 template <class V, class M, bool Unordered = false, class Load, class LoadOne>
 void codes_body(uint32_t* out, int n, const ToneKernelParams& p, Load load, LoadOne load_one) {
   using B = ToneBody<V, M>;
@@ -301,11 +303,9 @@ void codes_body(uint32_t* out, int n, const ToneKernelParams& p, Load load, Load
     typename V::I qr, qg, qb;
     load(i, r, g, b);
     B::codes(r, g, b, k, add ? add + 3 * size_t(i) : nullptr, lut, qr, qg, qb);
-    if constexpr (Unordered) {
-      V::store_u32(reinterpret_cast<uint8_t*>(out + i), V::to_pixel_order(B::pack_rgbx(qr, qg, qb)));
-    } else {
-      V::store_u32(reinterpret_cast<uint8_t*>(out + i), B::pack_rgbx(qr, qg, qb));
-    }
+    typename V::I words = B::pack_rgbx(qr, qg, qb);
+    if constexpr (Unordered) words = V::to_pixel_order(words);
+    V::store_u32(reinterpret_cast<uint8_t*>(out + i), words);
   }
   if constexpr (V::width > 1) {
     if (i < n) {

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <set>
+#include <utility>
 
 #include "cube_map.h"
 #include "effects.h"
@@ -80,15 +81,15 @@ struct Pipeline::Impl {
   std::vector<std::thread> encode_threads;
   int encoders = 1;
   // Publishing in order: an encoder that finished frame n before n - 1 was out leaves it
-  // here and encodes its next frame; whoever publishes n - 1 publishes n after it. At most
-  // one frame per mapped slot can be waiting, so the array never overflows.
+  // here and encodes its next frame; whoever publishes n - 1 publishes n after it. Every
+  // frame not yet out holds a mapped slot and output indices have no gaps, so the waiting
+  // frames lie within kMappedSlots of next_commit: each has its place at index % kMappedSlots.
   std::mutex commit_mutex;
   struct Waiting {
     MappedSlot* slot = nullptr;
     std::shared_ptr<EncodedFrame> frame;
   };
   std::array<Waiting, kMappedSlots> waiting;
-  int waiting_count = 0;
   int64_t next_commit = 0;      // the output index published next
   int64_t sequence = 0;         // EncodedFrame::sequence of the last published JPEG
   int encoders_left = 0;        // the last encoder to finish calls finish()
@@ -459,18 +460,12 @@ struct Pipeline::Impl {
   // follow it. Frames are published one at a time, under commit_mutex, in output order.
   void publish_in_order(MappedSlot& m, std::shared_ptr<EncodedFrame> frame) {
     std::lock_guard lock(commit_mutex);
-    waiting[size_t(waiting_count++)] = Waiting{&m, std::move(frame)};
-    for (bool found = true; found;) {
-      found = false;
-      for (int i = 0; i < waiting_count; ++i) {
-        if (waiting[size_t(i)].slot->row.frame != next_commit) continue;
-        Waiting w = std::move(waiting[size_t(i)]);
-        waiting[size_t(i)] = std::move(waiting[size_t(--waiting_count)]);
-        waiting[size_t(waiting_count)] = Waiting{};
-        publish(*w.slot, std::move(w.frame));
-        found = true;
-        break;
-      }
+    waiting[size_t(m.row.frame % kMappedSlots)] = Waiting{&m, std::move(frame)};
+    while (true) {
+      Waiting& next = waiting[size_t(next_commit % kMappedSlots)];
+      if (!next.slot) break;
+      Waiting w = std::exchange(next, Waiting{});
+      publish(*w.slot, std::move(w.frame));
     }
   }
 
