@@ -1,4 +1,4 @@
-// Micro-benchmarks of the key and tone-mapping kernels on one L1-resident 1920-pixel row, per ISA.
+// Micro-benchmarks of the key and tone-mapping kernels on L1-resident 1920-pixel rows, per ISA.
 #include <benchmark/benchmark.h>
 
 #include <random>
@@ -34,6 +34,26 @@ void BM_tonemap_row(benchmark::State& state, KernelIsa isa, int mode) {
   state.SetItemsProcessed(state.iterations() * n);
 }
 
+// Two such rows to Y, U and V planes (the fused path TurboJPEG's planar compressor takes).
+void BM_tonemap_yuv_rows(benchmark::State& state, KernelIsa isa, int mode) {
+  const int n = 1920;
+  const auto px = row_pixels(2 * n);
+  std::vector<uint8_t> y(2 * size_t(n)), u(size_t(n) / 2), v(size_t(n) / 2);
+  std::vector<int32_t> scratch(2 * size_t(n + 1));
+  ToneKernelParams p;
+  p.exposure = 0.5f;
+  p.srgb = mode == 1 ? SrgbQuality::fast : SrgbQuality::exact;
+  p.mirror = mode == 2;
+  const ToneKernels& k = tone_kernels(isa);
+  for (auto _ : state) {
+    k.float_to_yuv420(px.data(), px.data() + 3 * size_t(n), y.data(), y.data() + n, u.data(), v.data(), n, p,
+                      scratch.data());
+    benchmark::DoNotOptimize(y.data());
+    benchmark::DoNotOptimize(u.data());
+  }
+  state.SetItemsProcessed(state.iterations() * 2 * n);
+}
+
 void BM_key_row(benchmark::State& state, KernelIsa isa, bool fast) {
   const int n = 1920;
   const auto px = row_pixels(n);
@@ -50,6 +70,8 @@ void register_all() {
     for (int mode : {0, 1, 2}) {
       const char* m = mode == 0 ? "exact" : mode == 1 ? "fast" : "mirror";
       benchmark::RegisterBenchmark(("tonemap_row/" + std::string(m) + "/" + n).c_str(), BM_tonemap_row, isa, mode);
+      benchmark::RegisterBenchmark(("tonemap_yuv_rows/" + std::string(m) + "/" + n).c_str(), BM_tonemap_yuv_rows, isa,
+                                   mode);
     }
     for (bool fast : {false, true})
       benchmark::RegisterBenchmark(("key_row/" + std::string(fast ? "fast/" : "exact/") + n).c_str(), BM_key_row,

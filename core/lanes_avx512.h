@@ -1,6 +1,6 @@
 // Sixteen-lane AVX-512 (F, BW, DQ) vectors for the lane-templated kernels. Masks are k
-// registers; every operation rounds as the scalar lanes do (no fused multiply-add). For
-// AVX-512 kernel files only.
+// registers; every operation rounds as the scalar lanes do, except fused_mul_add, which only
+// steps whose results do not depend on its rounding may use. For AVX-512 kernel files only.
 #pragma once
 
 #include <immintrin.h>
@@ -49,6 +49,9 @@ struct Avx512Lanes {
   static F sub(F a, F b) { return _mm512_sub_ps(a, b); }
   static F mul(F a, F b) { return _mm512_mul_ps(a, b); }
   static F div(F a, F b) { return _mm512_div_ps(a, b); }
+  // a b + c rounded once (vfmadd): not what the scalar lanes compute, so only for steps whose
+  // output is the same either way (the exact sRGB series, whose guard absorbs it).
+  static F fused_mul_add(F a, F b, F c) { return _mm512_fmadd_ps(a, b, c); }
   static F min(F a, F b) { return _mm512_min_ps(a, b); }  // minps: b when either is NaN
   static F max(F a, F b) { return _mm512_max_ps(a, b); }
   static M lt(F a, F b) { return _mm512_cmp_ps_mask(a, b, _CMP_LT_OQ); }

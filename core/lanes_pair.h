@@ -1,7 +1,8 @@
 // Two vectors of a lane type side by side as one lane type of twice the width. A long
 // dependent chain (the shader's: normalise, intersect, reflect, address, gather, decode) then
 // runs as two independent chains in one loop body, so the core overlaps their latencies.
-// Every operation applies to each half, so results equal V's, lane for lane.
+// Every operation applies to each half, so results equal V's, lane for lane. ChainLanes nests
+// pairs for four (or more) chains.
 #pragma once
 
 #include <cstdint>
@@ -65,6 +66,11 @@ struct PairLanes {
   {
     return {V::fraction(x.a), V::fraction(x.b)};
   }
+  static F fused_mul_add(F x, F y, F z)
+    requires requires(typename V::F v) { V::fused_mul_add(v, v, v); }
+  {
+    return {V::fused_mul_add(x.a, y.a, z.a), V::fused_mul_add(x.b, y.b, z.b)};
+  }
   static bool any(M m) { return V::any(V::or_m(m.a, m.b)); }
   static F select(M m, F x, F y) { return {V::select(m.a, x.a, y.a), V::select(m.b, x.b, y.b)}; }
   static I select_i(M m, I x, I y) { return {V::select_i(m.a, x.a, y.a), V::select_i(m.b, x.b, y.b)}; }
@@ -122,6 +128,19 @@ struct PairLanes {
     V::store_rgb(p + 3 * V::width, r.b, g.b, b.b);
   }
 };
+
+template <class V, int N>
+struct ChainLanesOf {
+  static_assert(N > 1 && N % 2 == 0, "a power of two");
+  using type = PairLanes<typename ChainLanesOf<V, N / 2>::type>;
+};
+template <class V>
+struct ChainLanesOf<V, 1> {
+  using type = V;
+};
+// N vectors of V side by side (N a power of two): N independent chains a step.
+template <class V, int N>
+using ChainLanes = typename ChainLanesOf<V, N>::type;
 
 }  // namespace
 }  // namespace hdrcast

@@ -1,5 +1,5 @@
-// AVX2 shade kernels: the shader of envmap_shader.h on pairs of Avx2Lanes (two
-// independent chains a loop, see lanes_pair.h).
+// AVX2 shade kernels: the shader of envmap_shader.h on kShadeChains vectors of
+// Avx2Lanes a step (independent chains, see lanes_pair.h).
 #include "envmap_shader.h"
 #include "lanes_avx2.h"
 #include "lanes_pair.h"
@@ -7,7 +7,7 @@
 namespace hdrcast::shade_avx2 {
 namespace {
 void shade_row(const ShadeParams& p, const CubeMap& cube, int y, float* rgb) {
-  shading::shade_row_body<PairLanes<Avx2Lanes>>(p, cube, y, rgb);
+  shading::shade_row_body<ChainLanes<Avx2Lanes, shading::kShadeChains>>(p, cube, y, rgb);
 }
 }  // namespace
 

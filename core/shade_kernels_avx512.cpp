@@ -1,5 +1,5 @@
-// AVX-512 shade kernels: the shader of envmap_shader.h on pairs of Avx512Lanes (two
-// independent chains a loop, see lanes_pair.h).
+// AVX-512 shade kernels: the shader of envmap_shader.h on kShadeChains vectors of
+// Avx512Lanes a step (independent chains, see lanes_pair.h).
 #include "envmap_shader.h"
 #include "lanes_avx512.h"
 #include "lanes_pair.h"
@@ -7,7 +7,7 @@
 namespace hdrcast::shade_avx512 {
 namespace {
 void shade_row(const ShadeParams& p, const CubeMap& cube, int y, float* rgb) {
-  shading::shade_row_body<PairLanes<Avx512Lanes>>(p, cube, y, rgb);
+  shading::shade_row_body<ChainLanes<Avx512Lanes, shading::kShadeChains>>(p, cube, y, rgb);
 }
 }  // namespace
 

@@ -1,5 +1,5 @@
-// SSE2 shade kernels: the shader of envmap_shader.h on pairs of Sse2Lanes (two
-// independent chains a loop, see lanes_pair.h).
+// SSE2 shade kernels: the shader of envmap_shader.h on kShadeChains vectors of
+// Sse2Lanes a step (independent chains, see lanes_pair.h).
 #include "envmap_shader.h"
 #include "lanes_pair.h"
 #include "lanes_sse2.h"
@@ -7,7 +7,7 @@
 namespace hdrcast::shade_sse2 {
 namespace {
 void shade_row(const ShadeParams& p, const CubeMap& cube, int y, float* rgb) {
-  shading::shade_row_body<PairLanes<Sse2Lanes>>(p, cube, y, rgb);
+  shading::shade_row_body<ChainLanes<Sse2Lanes, shading::kShadeChains>>(p, cube, y, rgb);
 }
 }  // namespace
 

@@ -116,7 +116,9 @@ struct ToneBody {
   // `maybe_linear`: whether some value of the group may lie on the linear segment (false
   // only when the caller has checked that none does).
   // `bias` is added to both segments' offsets (the exact method's guard, see encode).
-  template <int Degree>
+  // `Fused`: the series' multiply-adds rounded once where the lanes have it (fused_mul_add), for
+  // the exact method only: its guard and table make the codes independent of that rounding.
+  template <int Degree, bool Fused = false>
   HDRCAST_TONE_INLINE static F srgb_value(F c, bool maybe_linear = true, float bias = 0.0f) {
     // Exponents -9 .. -1 only for the eight-entry table; the 16-entry one also has c = 1.
     F cp = c;
@@ -134,10 +136,10 @@ struct ToneBody {
       poly = V::add(p01, V::mul(x2, p23));
     } else {
       static_assert(Degree == 5);
-      const F p01 = V::add(V::set(kPow5[0]), V::mul(V::set(kPow5[1]), x));
-      const F p23 = V::add(V::set(kPow5[2]), V::mul(V::set(kPow5[3]), x));
-      const F p45 = V::add(V::set(kPow5[4]), V::mul(V::set(kPow5[5]), x));
-      poly = V::add(V::add(p01, V::mul(x2, p23)), V::mul(V::mul(x2, x2), p45));
+      const F p01 = mul_add<Fused>(V::set(kPow5[1]), x, V::set(kPow5[0]));
+      const F p23 = mul_add<Fused>(V::set(kPow5[3]), x, V::set(kPow5[2]));
+      const F p45 = mul_add<Fused>(V::set(kPow5[5]), x, V::set(kPow5[4]));
+      poly = mul_add<Fused>(V::mul(x2, x2), p45, mul_add<Fused>(x2, p23, p01));
     }
     // The exponent's factor: one 16-entry permute where the lanes have one (AVX-512's vpermps
     // spans 16 floats); elsewhere the eight-entry table and a blend for e = -9. The same numbers.
@@ -147,13 +149,24 @@ struct ToneBody {
     } else {
       t = V::select(V::lt(cp, V::set(0x1p-8f)), V::set(kPowScaleMinus9), V::lookup8(kPowScale8, V::srl(bits, 23)));
     }
-    const F power = V::add(V::mul(poly, t), V::set(0.5f - 255.0f * 0.055f + bias));  // at most 255.5 + bias
+    const F power = mul_add<Fused>(poly, t, V::set(0.5f - 255.0f * 0.055f + bias));  // at most 255.5 + bias
     // The linear segment (codes up to 10) only when some value of the group is on it.
     if (!maybe_linear) return power;
     const auto on_linear = V::le(c, V::set(kSrgbLinearLimit));
     if (!V::any(on_linear)) return power;
     const F linear = V::add(V::mul(c, V::set(12.92f * 255.0f)), V::set(0.5f + bias));
     return V::select(on_linear, linear, power);
+  }
+
+  // a b + c: fused when asked for and the lanes have it, else a product and a sum as on the
+  // scalar lanes.
+  template <bool Fused>
+  HDRCAST_TONE_INLINE static F mul_add(F a, F b, F c) {
+    if constexpr (Fused && requires { V::fused_mul_add(a, b, c); }) {
+      return V::fused_mul_add(a, b, c);
+    } else {
+      return V::add(V::mul(a, b), c);
+    }
   }
 
   // The exact table (srgb8_lut): one lookup and one compare per value.
@@ -176,7 +189,7 @@ struct ToneBody {
     } else if constexpr (M::exact) {
       // The series plus kSrgbTieGuard: where its fraction is at least twice the guard, the
       // unbiased value (within the guard of the true one) has the same integer part.
-      const F v = srgb_value<5>(c, maybe_linear, kSrgbTieGuard);
+      const F v = srgb_value<5, true>(c, maybe_linear, kSrgbTieGuard);
       const I code = V::trunc(v);
       const auto near = V::lt(fraction(v, code), V::set(2.0f * kSrgbTieGuard));
       // Otherwise the table, for just the vectors of a pair that need it (about 0.1 % of values).
@@ -271,13 +284,23 @@ struct ToneBody {
   }
 };
 
-// Whether a row runs two vectors a step (lanes_pair.h): the series (both sRGB methods) is
-// one long chain of arithmetic, and pairs let the core overlap two of them (exact sRGB8 on
-// AVX2 1.3x faster, on AVX-512 1.2x). The mirror is short and runs one at a time.
+// How many vectors of V a row runs a step (lanes_pair.h), as independent chains. The curve
+// and the sRGB series are one long dependent chain each (a divide, then some twenty
+// operations in a row), so one vector a step leaves the core waiting on latency, and more
+// chains than the registers hold spill. Measured on a Zen 5 core with the L1-resident row of
+// bench/tonemap_kernels_bench.cpp, ns per 1920-pixel row for 1, 2, 4 and 8 chains:
+//   exact AVX-512 2855, 1997, 1481, 1499; AVX2 6638, 4540, 3594, 4074; SSE2 14437, 11689, 8755, 9550
+//   mirror (1, 2, 4 chains) AVX-512 607, 546, 518; AVX2 1291, 1207, 1176; SSE2 2266, 2194, 2132
+// So four for the series on every width (eight lost on full frames), two for the short mirror.
 template <class V>
-constexpr bool pairs(bool series) {
-  return V::width > 1 && series;
+constexpr int tone_chains(bool series) {
+  if (V::width == 1) return 1;
+  return series ? 4 : 2;
 }
+
+// The lane type a row of V runs on: tone_chains vectors of V side by side.
+template <class V, bool Series>
+using ToneStepLanes = ChainLanes<V, tone_chains<V>(Series)>;
 
 // Whether V splits RGB more cheaply when its lanes may hold the pixels in another order
 // (Avx512Lanes: blends and one-source permutes), and puts per-pixel words back in order.
@@ -380,8 +403,11 @@ constexpr size_t pixel_stride(const uint8_t*) { return 4; }
 
 // One row: its Y codes, and its Cb and Cr per column stored (`first`) or added to what the
 // row above left (the column sums libjpeg's 2x2 mean divides). The codes go straight from the
-// registers into the colour conversion; the remainder on the scalar lanes.
-template <class V, class M, class Src>
+// registers into the colour conversion; the remainder on the scalar lanes. `Unordered` (float
+// rows where V has the split, lanes_avx512.h): the planes come in load_rgb_unordered's lane
+// order, which the first row's sums keep (the second row's lanes match them); Y, and the
+// sums once complete, go back to pixel order.
+template <class V, class M, bool Unordered = false, class Src>
 void yuv_row_body(const Src* row, uint8_t* y, int32_t* cb, int32_t* cr, int n, bool first,
                   const ToneKernelParams& p, const float* add, const RgbeToFloatParams& decode) {
   using B = ToneBody<V, M>;
@@ -389,20 +415,28 @@ void yuv_row_body(const Src* row, uint8_t* y, int32_t* cb, int32_t* cr, int n, b
   const typename B::Vecs k(p);
   const RgbeToFloatParams d = decode;
   const uint32_t* lut = srgb8_lut();
+  auto in_order = [](I v) {
+    if constexpr (Unordered) return V::to_pixel_order(v);
+    return v;
+  };
   int i = 0;
   for (; i + V::width <= n; i += V::width) {
     typename V::F r, g, b;
     I qr, qg, qb, yv, cbv, crv;
-    load_pixels<V>(row, size_t(i), r, g, b, d);
+    if constexpr (Unordered) {
+      V::load_rgb_unordered(row + 3 * size_t(i), r, g, b);
+    } else {
+      load_pixels<V>(row, size_t(i), r, g, b, d);
+    }
     B::codes(r, g, b, k, add ? add + 3 * size_t(i) : nullptr, lut, qr, qg, qb);
     B::ycc(qr, qg, qb, yv, cbv, crv);
-    V::store_u8(y + i, yv);
+    V::store_u8(y + i, in_order(yv));
     if (first) {
       V::store_i(cb + i, cbv);
       V::store_i(cr + i, crv);
     } else {
-      V::store_i(cb + i, V::addi(V::load_i(cb + i), cbv));
-      V::store_i(cr + i, V::addi(V::load_i(cr + i), crv));
+      V::store_i(cb + i, in_order(V::addi(V::load_i(cb + i), cbv)));
+      V::store_i(cr + i, in_order(V::addi(V::load_i(cr + i), crv)));
     }
   }
   if constexpr (V::width > 1) {
@@ -445,8 +479,14 @@ void to_yuv420_body(const Src* row0, const Src* row1, uint8_t* y0, uint8_t* y1, 
   int32_t* cr = scratch + (count + 1);
   with_tone_mode(p, [&](auto mode) {
     using Mode = decltype(mode);
-    // The series is one long chain of arithmetic: two vectors a step (as in ToneKernelSet).
-    using W = std::conditional_t<pairs<V>(!Mode::mirror), PairLanes<V>, V>;
+    using W = ToneStepLanes<V, !Mode::mirror>;
+    if constexpr (std::is_same_v<Src, float> && has_unordered_rgb<W>) {
+      if (!p.add && !p.add_second_row) {
+        yuv_row_body<W, Mode, true>(row0, y0, cb, cr, count, true, p, nullptr, d);
+        yuv_row_body<W, Mode, true>(row1, y1, cb, cr, count, false, p, nullptr, d);
+        return;
+      }
+    }
     yuv_row_body<W, Mode>(row0, y0, cb, cr, count, true, p, p.add, d);
     yuv_row_body<W, Mode>(row1, y1, cb, cr, count, false, p, p.add_second_row, d);
   });

@@ -9,19 +9,18 @@ namespace hdrcast {
 namespace {
 
 // The kernels of one lane type; each row's remainder runs on the scalar lanes (inside the
-// bodies), so every instance computes every pixel the same way. Whether a row runs two
-// vectors a step is `pairs` (tonemap_kernel.h); the YUV body makes the same choice.
+// bodies), so every instance computes every pixel the same way. A row runs tone_chains
+// vectors a step (tonemap_kernel.h); the YUV body makes the same choice.
 template <class V>
 struct ToneKernelSet {
-  static bool paired(const ToneKernelParams& p) { return pairs<V>(!p.mirror); }
   static void float_to_rgbx(const float* rgb, uint8_t* out, int n, const ToneKernelParams& p) {
-    if (paired(p)) return float_to_rgbx_body<PairLanes<V>>(rgb, out, n, p);
-    float_to_rgbx_body<V>(rgb, out, n, p);
+    if (p.mirror) return float_to_rgbx_body<ToneStepLanes<V, false>>(rgb, out, n, p);
+    float_to_rgbx_body<ToneStepLanes<V, true>>(rgb, out, n, p);
   }
   static void rgbe_to_rgbx(const uint8_t* rgbe, uint8_t* out, int n, const ToneKernelParams& p,
                            const RgbeToFloatParams& d) {
-    if (paired(p)) return rgbe_to_rgbx_body<PairLanes<V>>(rgbe, out, n, p, d);
-    rgbe_to_rgbx_body<V>(rgbe, out, n, p, d);
+    if (p.mirror) return rgbe_to_rgbx_body<ToneStepLanes<V, false>>(rgbe, out, n, p, d);
+    rgbe_to_rgbx_body<ToneStepLanes<V, true>>(rgbe, out, n, p, d);
   }
   static void float_to_yuv420(const float* r0, const float* r1, uint8_t* y0, uint8_t* y1, uint8_t* u,
                               uint8_t* v, int n, const ToneKernelParams& p, int32_t* scratch) {
