@@ -35,6 +35,7 @@ add_library(hdrcast_server STATIC
   process_stats.cpp
   row_team.cpp
   stage_stats.cpp
+  stream_parts.cpp
   trace_log.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp
 )

@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "params_json.h"
+#include "stream_parts.h"
 #include "web_assets.h"
 
 namespace hdrcast {
@@ -65,6 +66,7 @@ struct HttpService::Impl {
   httplib::Server server;
   std::thread thread;
   std::atomic<int> streams{0};
+  StreamParts parts{kBoundary};
   std::mutex params_mutex;  // read-modify-write of the live parameters
   socket_t listen_socket = -1;
 
@@ -241,22 +243,16 @@ struct HttpService::Impl {
           [this, seen, first](size_t, httplib::DataSink& sink) {
             if (*first) {
               *first = false;
-              const std::string open = fmt::format("--{}\r\n", kBoundary);
-              if (!sink.write(open.data(), open.size())) return false;
+              if (!sink.write(parts.opening().data(), parts.opening().size())) return false;
             }
             // A new frame, or the last one again after a second without one.
             const auto frame = hub.wait_newer(*seen, std::chrono::milliseconds(1000));
             if (hub.stopped()) return false;
             if (!frame) return true;
             *seen = frame->sequence;
-            // The next part's boundary goes out right after the frame: Chromium shows a part
-            // only once it sees the next one begin.
-            const std::string head = fmt::format(
-                "Content-Type: image/jpeg\r\nContent-Length: {}\r\nX-Frame: {}\r\n\r\n", frame->jpeg.size(), frame->frame);
-            const std::string tail = fmt::format("\r\n--{}\r\n", kBoundary);
-            return sink.write(head.data(), head.size()) &&
-                   sink.write(reinterpret_cast<const char*>(frame->jpeg.data()), frame->jpeg.size()) &&
-                   sink.write(tail.data(), tail.size());
+            // The frame's part, built once for every stream: one write.
+            const auto part = parts.part_for(*frame);
+            return sink.write(part->data(), part->size());
           },
           [this](bool) {
             hub.detach();

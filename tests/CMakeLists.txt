@@ -42,6 +42,7 @@ add_executable(hdrcast_io_tests
   row_team_test.cpp
   serve_process.cpp
   serve_test.cpp
+  stream_parts_test.cpp
 )
 target_link_libraries(hdrcast_io_tests PRIVATE hdrcast_test_support hdrcast_image_io hdrcast_server
   nlohmann_json::nlohmann_json GTest::gtest_main hdrcast_warnings PkgConfig::HTTPLIB PkgConfig::TURBOJPEG Threads::Threads)
