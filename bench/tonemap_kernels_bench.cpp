@@ -64,6 +64,18 @@ void BM_key_row(benchmark::State& state, KernelIsa isa, bool fast) {
   state.SetItemsProcessed(state.iterations() * n);
 }
 
+// The key straight from one row of RGBE bytes (what the pipeline meters direct-view frames with).
+void BM_key_rgbe_row(benchmark::State& state, KernelIsa isa) {
+  const int n = 1920;
+  std::mt19937 rng(1);
+  std::vector<uint8_t> px(4 * size_t(n));
+  for (size_t i = 0; i < px.size(); ++i) px[i] = uint8_t(i % 4 == 3 ? 120 + rng() % 16 : rng());
+  const KeyRgbeParams p;
+  const KeyKernels& k = key_kernels(isa);
+  for (auto _ : state) benchmark::DoNotOptimize(k.sum_log2_rgbe(px.data(), n, 1, p));
+  state.SetItemsProcessed(state.iterations() * n);
+}
+
 void register_all() {
   for (KernelIsa isa : supported_kernel_isas()) {
     const std::string n(to_string(isa));
@@ -76,6 +88,7 @@ void register_all() {
     for (bool fast : {false, true})
       benchmark::RegisterBenchmark(("key_row/" + std::string(fast ? "fast/" : "exact/") + n).c_str(), BM_key_row,
                                    isa, fast);
+    benchmark::RegisterBenchmark(("key_rgbe_row/" + n).c_str(), BM_key_rgbe_row, isa);
   }
 }
 

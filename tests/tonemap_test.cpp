@@ -41,6 +41,16 @@ std::vector<ToneKernelParams> parameter_grid() {
   return grid;
 }
 
+// Row lengths for the kernel comparisons: every short tail, and lengths that run one, two and
+// several whole steps (four vectors a step: 64 pixels on AVX-512) with and without a tail.
+std::vector<int> row_lengths() {
+  std::vector<int> n;
+  for (int count = 0; count <= 20; ++count) n.push_back(count);
+  for (int count : {27, 34, 41, 48, 55, 62, 63, 64, 65, 127, 128, 129, 200, 263}) n.push_back(count);
+  return n;
+}
+constexpr int kLongestRow = 263;
+
 class ToneKernelTest : public ::testing::TestWithParam<KernelIsa> {
  protected:
   const ToneKernels& simd() const { return tone_kernels(GetParam()); }
@@ -48,10 +58,10 @@ class ToneKernelTest : public ::testing::TestWithParam<KernelIsa> {
 };
 
 TEST_P(ToneKernelTest, RgbxIsBitIdenticalForEveryParameterTailAndHostileValue) {
-  const auto px = hostile_pixels(80, 1);
+  const auto px = hostile_pixels(kLongestRow, 1);
   for (const ToneKernelParams& p : parameter_grid())
-    for (int count = 0; count <= 67; count += (count < 20 ? 1 : 7)) {
-      std::vector<uint8_t> a(4 * 80 + 4, 7), b(4 * 80 + 4, 7);
+    for (int count : row_lengths()) {
+      std::vector<uint8_t> a(4 * kLongestRow + 4, 7), b(4 * kLongestRow + 4, 7);
       simd().float_to_rgbx(px.data(), a.data(), count, p);
       spec().float_to_rgbx(px.data(), b.data(), count, p);
       ASSERT_EQ(a, b) << "count " << count << " exposure " << p.exposure << " white " << p.white
@@ -61,15 +71,15 @@ TEST_P(ToneKernelTest, RgbxIsBitIdenticalForEveryParameterTailAndHostileValue) {
 
 TEST_P(ToneKernelTest, RgbePathIsBitIdentical) {
   std::mt19937 rng(2);
-  std::vector<uint8_t> rgbe(4 * 70);
+  std::vector<uint8_t> rgbe(4 * kLongestRow);
   for (auto& b : rgbe) b = uint8_t(rng());
-  for (size_t i = 0; i < 70; i += 6) rgbe[4 * i + 3] = uint8_t(rng() % 12);  // E < 10 and black
+  for (size_t i = 0; i < kLongestRow; i += 6) rgbe[4 * i + 3] = uint8_t(rng() % 12);  // E < 10 and black
   RgbeToFloatParams d;
   d.scaled = true;
   d.scale[1] = 0.5f;
   for (const ToneKernelParams& p : parameter_grid())
-    for (int count : {1, 7, 8, 9, 70}) {
-      std::vector<uint8_t> a(4 * 70, 1), b(4 * 70, 1);
+    for (int count : {1, 7, 8, 9, 70, 127, 200, 263}) {
+      std::vector<uint8_t> a(4 * kLongestRow, 1), b(4 * kLongestRow, 1);
       simd().rgbe_to_rgbx(rgbe.data(), a.data(), count, p, d);
       spec().rgbe_to_rgbx(rgbe.data(), b.data(), count, p, d);
       ASSERT_EQ(a, b) << "count " << count;
@@ -77,15 +87,16 @@ TEST_P(ToneKernelTest, RgbePathIsBitIdentical) {
 }
 
 TEST_P(ToneKernelTest, Yuv420IsBitIdenticalForOddAndEvenWidths) {
-  const auto px = hostile_pixels(2 * 70, 3);
+  constexpr int w = kLongestRow, cw = (w + 1) / 2;
+  const auto px = hostile_pixels(2 * w, 3);
   for (const ToneKernelParams& p : {ToneKernelParams{}, parameter_grid()[7], parameter_grid()[30]})
-    for (int count : {1, 2, 3, 8, 15, 16, 17, 70}) {
+    for (int count : {1, 2, 3, 8, 15, 16, 17, 70, 127, 128, 200, 263}) {
       std::vector<int32_t> scratch(4 * size_t(count + 1));
-      std::vector<uint8_t> ya(2 * 70), yb(2 * 70), ua(36), ub(36), va(36), vb(36);
-      simd().float_to_yuv420(px.data(), px.data() + 3 * 70, ya.data(), ya.data() + 70, ua.data(), va.data(),
-                             count, p, scratch.data());
-      spec().float_to_yuv420(px.data(), px.data() + 3 * 70, yb.data(), yb.data() + 70, ub.data(), vb.data(),
-                             count, p, scratch.data());
+      std::vector<uint8_t> ya(2 * w), yb(2 * w), ua(cw), ub(cw), va(cw), vb(cw);
+      simd().float_to_yuv420(px.data(), px.data() + 3 * w, ya.data(), ya.data() + w, ua.data(), va.data(), count, p,
+                             scratch.data());
+      spec().float_to_yuv420(px.data(), px.data() + 3 * w, yb.data(), yb.data() + w, ub.data(), vb.data(), count, p,
+                             scratch.data());
       ASSERT_EQ(ya, yb) << count;
       ASSERT_EQ(ua, ub) << count;
       ASSERT_EQ(va, vb) << count;
@@ -93,29 +104,30 @@ TEST_P(ToneKernelTest, Yuv420IsBitIdenticalForOddAndEvenWidths) {
 }
 
 TEST_P(ToneKernelTest, RgbeYuv420IsBitIdenticalAndEqualsTheFloatPath) {
+  constexpr int w = kLongestRow, cw = (w + 1) / 2;
   std::mt19937 rng(4);
-  std::vector<uint8_t> rgbe(4 * 2 * 70);
+  std::vector<uint8_t> rgbe(4 * 2 * w);
   for (auto& b : rgbe) b = uint8_t(rng());
-  for (size_t i = 0; i < 140; i += 7) rgbe[4 * i + 3] = uint8_t(rng() % 12);  // E < 10 and black
+  for (size_t i = 0; i < 2 * w; i += 7) rgbe[4 * i + 3] = uint8_t(rng() % 12);  // E < 10 and black
   RgbeToFloatParams d;
   d.scaled = true;
   d.scale[2] = 2.0f;
   // The float path's input: the same pixels decoded, values below 2^-126 as 0 (as the RGBE
   // kernels take them).
-  std::vector<float> px(3 * 140);
-  rgbe_kernels(KernelIsa::scalar).rgbe_to_float(rgbe.data(), px.data(), 140, d);
-  for (size_t i = 0; i < 140; ++i)
+  std::vector<float> px(3 * 2 * w);
+  rgbe_kernels(KernelIsa::scalar).rgbe_to_float(rgbe.data(), px.data(), 2 * w, d);
+  for (size_t i = 0; i < 2 * w; ++i)
     if (rgbe[4 * i + 3] < 10) px[3 * i] = px[3 * i + 1] = px[3 * i + 2] = 0.0f;
   for (const ToneKernelParams& p : {ToneKernelParams{}, parameter_grid()[7], parameter_grid()[30]})
-    for (int count : {1, 2, 3, 8, 15, 16, 17, 70}) {
+    for (int count : {1, 2, 3, 8, 15, 16, 17, 70, 127, 128, 200, 263}) {
       std::vector<int32_t> scratch(2 * size_t(count + 1));
-      std::vector<uint8_t> ya(140), yb(140), yc(140), ua(36), ub(36), uc(36), va(36), vb(36), vc(36);
-      simd().rgbe_to_yuv420(rgbe.data(), rgbe.data() + 4 * 70, ya.data(), ya.data() + 70, ua.data(), va.data(),
-                            count, p, d, scratch.data());
-      spec().rgbe_to_yuv420(rgbe.data(), rgbe.data() + 4 * 70, yb.data(), yb.data() + 70, ub.data(), vb.data(),
-                            count, p, d, scratch.data());
-      spec().float_to_yuv420(px.data(), px.data() + 3 * 70, yc.data(), yc.data() + 70, uc.data(), vc.data(), count,
-                             p, scratch.data());
+      std::vector<uint8_t> ya(2 * w), yb(2 * w), yc(2 * w), ua(cw), ub(cw), uc(cw), va(cw), vb(cw), vc(cw);
+      simd().rgbe_to_yuv420(rgbe.data(), rgbe.data() + 4 * w, ya.data(), ya.data() + w, ua.data(), va.data(), count,
+                            p, d, scratch.data());
+      spec().rgbe_to_yuv420(rgbe.data(), rgbe.data() + 4 * w, yb.data(), yb.data() + w, ub.data(), vb.data(), count,
+                            p, d, scratch.data());
+      spec().float_to_yuv420(px.data(), px.data() + 3 * w, yc.data(), yc.data() + w, uc.data(), vc.data(), count, p,
+                             scratch.data());
       ASSERT_EQ(ya, yb) << count;
       ASSERT_EQ(ua, ub) << count;
       ASSERT_EQ(va, vb) << count;
