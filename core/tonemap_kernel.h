@@ -192,22 +192,23 @@ struct ToneBody {
       const F v = srgb_value<5, true>(c, maybe_linear, kSrgbTieGuard);
       const I code = V::trunc(v);
       const auto near = V::lt(fraction(v, code), V::set(2.0f * kSrgbTieGuard));
-      // Otherwise the table, for just the vectors of a pair that need it (about 0.1 % of values).
-      if constexpr (requires { typename V::Half; }) {
-        using H = ToneBody<typename V::Half, M>;
-        return {H::table_code_where(near.a, c.a, code.a, lut), H::table_code_where(near.b, c.b, code.b, lut)};
-      } else {
-        return table_code_where(near, c, code, lut);
-      }
+      // Otherwise the table, for just the vectors that need it (about 0.1 % of values).
+      return table_code_where(near, c, code, lut);
     } else {
       (void)lut;
       return V::trunc(srgb_value<3>(c, maybe_linear));
     }
   }
 
-  // `code` where no lane is `near`, else the table's code for the whole vector.
+  // `code` where no lane is `near`, else the table's code, decided for each vector of V alone
+  // (a chain of them, lanes_pair.h, splits down to its vectors).
   HDRCAST_TONE_INLINE static I table_code_where(typename V::M near, F c, I code, const uint32_t* lut) {
-    return V::any(near) ? table_code(c, lut) : code;
+    if constexpr (requires { typename V::Half; }) {
+      using H = ToneBody<typename V::Half, M>;
+      return {H::table_code_where(near.a, c.a, code.a, lut), H::table_code_where(near.b, c.b, code.b, lut)};
+    } else {
+      return V::any(near) ? table_code(c, lut) : code;
+    }
   }
 
   // v - trunc(v) for v >= 0 (exact in float): one vreduceps where the lanes have it.
@@ -291,7 +292,8 @@ struct ToneBody {
 // bench/tonemap_kernels_bench.cpp, ns per 1920-pixel row for 1, 2, 4 and 8 chains:
 //   exact AVX-512 2855, 1997, 1481, 1499; AVX2 6638, 4540, 3594, 4074; SSE2 14437, 11689, 8755, 9550
 //   mirror (1, 2, 4 chains) AVX-512 607, 546, 518; AVX2 1291, 1207, 1176; SSE2 2266, 2194, 2132
-// So four for the series on every width (eight lost on full frames), two for the short mirror.
+// So four for the series on every width (eight were no faster on the row and slower on whole
+// frames), two for the short mirror.
 template <class V>
 constexpr int tone_chains(bool series) {
   if (V::width == 1) return 1;

@@ -332,8 +332,8 @@ std::vector<uint32_t> first_bits_of_each_code() {
 
 // Grey pixels whose mapped value (exposure 1, no white point: c = x / (1 + x)) lands within a
 // few ulps of every code's threshold, so nearly every group of the exact path falls inside the
-// guard and takes the table, in the paired loops too, which pick the table for each vector of
-// a pair alone: the RGBX and YUV outputs must still equal the specification's bit for bit.
+// guard and takes the table, in the chained loops too, which pick the table for each vector of
+// a step alone: the RGBX and YUV outputs must still equal the specification's bit for bit.
 TEST_P(ToneKernelTest, ValuesAtEveryCodeBoundaryTakeTheTableAndMatchTheSpecification) {
   const std::vector<uint32_t> first = first_bits_of_each_code();
   std::vector<float> px;
