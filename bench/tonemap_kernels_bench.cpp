@@ -18,14 +18,20 @@ std::vector<float> row_pixels(int n) {
   return v;
 }
 
-void BM_tonemap_row(benchmark::State& state, KernelIsa isa, int mode) {
-  const int n = 1920;
-  const auto px = row_pixels(n);
-  std::vector<uint8_t> out(size_t(n) * 4);
+// The tone map's parameters for `mode`: 0 exact, 1 fast, 2 mirror.
+ToneKernelParams row_params(int mode) {
   ToneKernelParams p;
   p.exposure = 0.5f;
   p.srgb = mode == 1 ? SrgbQuality::fast : SrgbQuality::exact;
   p.mirror = mode == 2;
+  return p;
+}
+
+void BM_tonemap_row(benchmark::State& state, KernelIsa isa, int mode) {
+  const int n = 1920;
+  const auto px = row_pixels(n);
+  std::vector<uint8_t> out(size_t(n) * 4);
+  const ToneKernelParams p = row_params(mode);
   const ToneKernels& k = tone_kernels(isa);
   for (auto _ : state) {
     k.float_to_rgbx(px.data(), out.data(), n, p);
@@ -40,10 +46,7 @@ void BM_tonemap_yuv_rows(benchmark::State& state, KernelIsa isa, int mode) {
   const auto px = row_pixels(2 * n);
   std::vector<uint8_t> y(2 * size_t(n)), u(size_t(n) / 2), v(size_t(n) / 2);
   std::vector<int32_t> scratch(2 * size_t(n + 1));
-  ToneKernelParams p;
-  p.exposure = 0.5f;
-  p.srgb = mode == 1 ? SrgbQuality::fast : SrgbQuality::exact;
-  p.mirror = mode == 2;
+  const ToneKernelParams p = row_params(mode);
   const ToneKernels& k = tone_kernels(isa);
   for (auto _ : state) {
     k.float_to_yuv420(px.data(), px.data() + 3 * size_t(n), y.data(), y.data() + n, u.data(), v.data(), n, p,
