@@ -25,6 +25,7 @@ add_library(hdrcast_server STATIC
   command_render.cpp
   command_serve.cpp
   command_soak.cpp
+  connection_socket.cpp
   frame_hub.cpp
   http_service.cpp
   jpeg_encoder.cpp
@@ -36,6 +37,7 @@ add_library(hdrcast_server STATIC
   row_team.cpp
   stage_stats.cpp
   stream_parts.cpp
+  stream_sender.cpp
   trace_log.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp
 )

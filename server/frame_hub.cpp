@@ -7,6 +7,7 @@ void FrameHub::publish(std::shared_ptr<const EncodedFrame> frame) {
   {
     std::lock_guard lock(mutex_);
     latest_ = std::move(frame);
+    if (listener_) listener_();
   }
   changed_.notify_all();
 }
@@ -27,8 +28,14 @@ void FrameHub::stop() {
   {
     std::lock_guard lock(mutex_);
     stopped_.store(true);
+    if (listener_) listener_();
   }
   changed_.notify_all();
+}
+
+void FrameHub::set_listener(std::function<void()> listener) {
+  std::lock_guard lock(mutex_);
+  listener_ = std::move(listener);
 }
 
 }  // namespace hdrcast

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <vector>
@@ -29,6 +30,9 @@ class FrameHub {
   std::shared_ptr<const EncodedFrame> wait_newer(int64_t seen, std::chrono::milliseconds timeout) const;
   void stop();
   bool stopped() const { return stopped_.load(); }
+  // Called under the hub's lock after each publish and on stop, so it must be quick and must not
+  // call back into the hub (the stream sender writes to an eventfd). Empty to remove.
+  void set_listener(std::function<void()> listener);
 
   // Streams currently attached, and requests for a fresh frame (a snapshot with no stream).
   void attach() { ++watchers_; }
@@ -42,6 +46,7 @@ class FrameHub {
   mutable std::mutex mutex_;
   mutable std::condition_variable changed_;
   std::shared_ptr<const EncodedFrame> latest_;
+  std::function<void()> listener_;
   std::atomic<bool> stopped_{false};
   std::atomic<int> watchers_{0};
   std::atomic<bool> wanted_{false};

@@ -1,5 +1,6 @@
-// Routes of `serve`. Streams block only their own worker thread; every stream reads the same
-// newest frame from the hub, so a slow client skips frames and delays no one.
+// Routes of `serve`. One thread sends every stream (stream_sender.h); each stream's worker
+// thread only waits for it to end. Every stream takes the newest frame from the hub, so a slow
+// client skips frames and delays no one.
 #include "http_service.h"
 #include "lifo_thread_pool.h"
 
@@ -15,8 +16,10 @@
 #include <fstream>
 #include <thread>
 
+#include "connection_socket.h"
 #include "params_json.h"
 #include "stream_parts.h"
+#include "stream_sender.h"
 #include "web_assets.h"
 
 namespace hdrcast {
@@ -67,6 +70,7 @@ struct HttpService::Impl {
   std::thread thread;
   std::atomic<int> streams{0};
   StreamParts parts{kBoundary};
+  StreamSender sender{hub, parts};
   std::mutex params_mutex;  // read-modify-write of the live parameters
   socket_t listen_socket = -1;
 
@@ -163,6 +167,8 @@ struct HttpService::Impl {
     if (s.failed.empty()) out += "hdrcast_frames_failed_total{reason=\"none\"} 0\n";
     for (const auto& [k, v] : s.failed) out += fmt::format("hdrcast_frames_failed_total{{reason=\"{}\"}} {}\n", k, v);
     gauge("hdrcast_clients", "Streams attached.", hub.watchers());
+    gauge("hdrcast_sender_streams", "Streams the sender thread sends (any others send from their own thread).",
+          sender.streams());
     gauge("hdrcast_key", "Log-average luminance of the newest frame.", s.key);
     gauge("hdrcast_adapted_luminance", "Temporally adapted luminance.", s.adapted);
     gauge("hdrcast_exposure", "Scale applied by the tone map.", s.exposure);
@@ -226,7 +232,7 @@ struct HttpService::Impl {
     server.Get(R"(/([a-z0-9._-]+\.(js|css|svg|html)))", [this](const httplib::Request& req, httplib::Response& res) {
       if (!serve_asset(req.matches[1], res)) send_error(res, 404, "no such file");
     });
-    server.Get("/stream.mjpg", [this](const httplib::Request&, httplib::Response& res) {
+    server.Get("/stream.mjpg", [this](const httplib::Request& req, httplib::Response& res) {
       if (streams.fetch_add(1) >= options.max_clients) {
         streams.fetch_sub(1);
         send_error(res, 503, fmt::format("too many clients (at most {})", options.max_clients));
@@ -240,9 +246,14 @@ struct HttpService::Impl {
       auto first = std::make_shared<bool>(true);
       res.set_content_provider(
           fmt::format("multipart/x-mixed-replace;boundary={}", kBoundary),
-          [this, seen, first](size_t, httplib::DataSink& sink) {
+          [this, seen, first, ip = req.remote_addr, port = req.remote_port, local = req.local_port](
+              size_t, httplib::DataSink& sink) {
             if (*first) {
               *first = false;
+              // The sender thread sends the stream when this connection's socket can be found;
+              // once it ends, so does the connection. Otherwise this thread sends it.
+              const int fd = find_connection_socket(ip, port, local);
+              if (fd >= 0 && sender.run_stream(fd)) return false;
               if (!sink.write(parts.opening().data(), parts.opening().size())) return false;
             }
             // A new frame, or the last one again after a second without one.
@@ -359,6 +370,7 @@ void HttpService::start() {
 void HttpService::stop() {
   Impl& m = *impl_;
   m.hub.stop();
+  m.sender.stop();
   m.server.stop();
   if (m.thread.joinable()) m.thread.join();
 }

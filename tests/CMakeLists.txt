@@ -43,6 +43,7 @@ add_executable(hdrcast_io_tests
   serve_process.cpp
   serve_test.cpp
   stream_parts_test.cpp
+  stream_sender_test.cpp
 )
 target_link_libraries(hdrcast_io_tests PRIVATE hdrcast_test_support hdrcast_image_io hdrcast_server
   nlohmann_json::nlohmann_json GTest::gtest_main hdrcast_warnings PkgConfig::HTTPLIB PkgConfig::TURBOJPEG Threads::Threads)

@@ -121,6 +121,24 @@ TEST(Serve, StreamPartsHaveHeadersAndValidJpegs) {
   }
 }
 
+TEST(Serve, TheSenderThreadSendsTheStream) {
+  Server s;
+  ASSERT_GT(s.port(), 0);
+  std::vector<Part> parts;
+  std::thread reader([&] { parts = read_parts(s, 1000, 3 * test::time_scale()); });
+  auto c = s.client();
+  bool on_sender = false;
+  const auto deadline = Clock::now() + std::chrono::duration<double>(2.5 * test::time_scale());
+  while (!on_sender && Clock::now() < deadline) {
+    auto m = c.Get("/metrics");
+    on_sender = m && m->body.find("\nhdrcast_sender_streams 1\n") != std::string::npos;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  reader.join();
+  EXPECT_TRUE(on_sender) << "the stream was not handed to the sender thread";
+  EXPECT_GE(parts.size(), 10u);
+}
+
 TEST(Serve, ParamsRoundTripAndBadInputChangesNothing) {
   Server s;
   auto c = s.client();
