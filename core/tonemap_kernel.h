@@ -271,8 +271,10 @@ struct ToneBody {
   //   Y  = (19595 R + 22086 G + 7471 B + 16384 G + 2^15) >> 16   (22086 + 16384 = FIX(0.587))
   //   Cb = (-11059 R - 21709 G + 2^15 B + 2^23 + 2^15 - 1) >> 16
   //   Cr = (-27439 G - 5329 B + 2^15 R + 2^23 + 2^15 - 1) >> 16
-  // Every sum is non-negative and below 2^24.
-  static void ycc(I r, I g, I b, I& y, I& cb, I& cr) {
+  // Every sum is non-negative and below 2^24. `cbcr` holds Cb in its low 16 bits and Cr in its
+  // high 16 (each at most 255, so the sums of four pixels stay apart): one word a pixel to
+  // store and to add, where two were.
+  static void ycc(I r, I g, I b, I& y, I& cbcr) {
     const I g_hi = V::sll(g, 16), b_hi = V::sll(b, 16);
     const I rg = V::ori(r, g_hi), bg = V::ori(b, g_hi), gb = V::ori(g, b_hi);
     const I ky1 = V::seti(19595 | (22086 << 16)), ky2 = V::seti(7471 | (16384 << 16));
@@ -280,8 +282,9 @@ struct ToneBody {
     const I kcr = V::seti(int32_t(uint32_t(-27439 & 0xffff) | (uint32_t(-5329 & 0xffff) << 16)));
     const I chroma_bias = V::seti((128 << 16) + 32767);
     y = V::srl(V::addi(V::addi(V::madd16(rg, ky1), V::madd16(bg, ky2)), V::seti(32768)), 16);
-    cb = V::srl(V::addi(V::addi(V::madd16(rg, kcb), V::sll(b, 15)), chroma_bias), 16);
-    cr = V::srl(V::addi(V::addi(V::madd16(gb, kcr), V::sll(r, 15)), chroma_bias), 16);
+    const I cb = V::srl(V::addi(V::addi(V::madd16(rg, kcb), V::sll(b, 15)), chroma_bias), 16);
+    const I cr_high = V::andi(V::addi(V::addi(V::madd16(gb, kcr), V::sll(r, 15)), chroma_bias), V::seti(int32_t(0xffff0000u)));
+    cbcr = V::ori(cb, cr_high);
   }
 };
 
@@ -403,15 +406,16 @@ void load_pixels(const uint8_t* row, size_t i, typename V::F& r, typename V::F& 
 constexpr size_t pixel_stride(const float*) { return 3; }
 constexpr size_t pixel_stride(const uint8_t*) { return 4; }
 
-// One row: its Y codes, and its Cb and Cr per column stored (`first`) or added to what the
-// row above left (the column sums libjpeg's 2x2 mean divides). The codes go straight from the
+// One row: its Y codes, and its Cb and Cr per column (packed as ToneBody::ycc packs them)
+// stored (`first`) or added to what the row above left (the column sums libjpeg's 2x2 mean
+// divides). The codes go straight from the
 // registers into the colour conversion; the remainder on the scalar lanes. `Unordered` (float
 // rows where V has the split, lanes_avx512.h): the planes come in load_rgb_unordered's lane
 // order, which the first row's sums keep (the second row's lanes match them); Y, and the
 // sums once complete, go back to pixel order.
 template <class V, class M, bool Unordered = false, class Src>
-void yuv_row_body(const Src* row, uint8_t* y, int32_t* cb, int32_t* cr, int n, bool first,
-                  const ToneKernelParams& p, const float* add, const RgbeToFloatParams& decode) {
+void yuv_row_body(const Src* row, uint8_t* y, int32_t* cbcr, int n, bool first, const ToneKernelParams& p,
+                  const float* add, const RgbeToFloatParams& decode) {
   using B = ToneBody<V, M>;
   using I = typename V::I;
   const typename B::Vecs k(p);
@@ -424,26 +428,24 @@ void yuv_row_body(const Src* row, uint8_t* y, int32_t* cb, int32_t* cr, int n, b
   int i = 0;
   for (; i + V::width <= n; i += V::width) {
     typename V::F r, g, b;
-    I qr, qg, qb, yv, cbv, crv;
+    I qr, qg, qb, yv, chroma;
     if constexpr (Unordered) {
       V::load_rgb_unordered(row + 3 * size_t(i), r, g, b);
     } else {
       load_pixels<V>(row, size_t(i), r, g, b, d);
     }
     B::codes(r, g, b, k, add ? add + 3 * size_t(i) : nullptr, lut, qr, qg, qb);
-    B::ycc(qr, qg, qb, yv, cbv, crv);
+    B::ycc(qr, qg, qb, yv, chroma);
     V::store_u8(y + i, in_order(yv));
     if (first) {
-      V::store_i(cb + i, cbv);
-      V::store_i(cr + i, crv);
+      V::store_i(cbcr + i, chroma);
     } else {
-      V::store_i(cb + i, in_order(V::addi(V::load_i(cb + i), cbv)));
-      V::store_i(cr + i, in_order(V::addi(V::load_i(cr + i), crv)));
+      V::store_i(cbcr + i, in_order(V::addi(V::load_i(cbcr + i), chroma)));
     }
   }
   if constexpr (V::width > 1) {
     if (i < n)
-      yuv_row_body<ScalarLanes, M>(row + pixel_stride(row) * size_t(i), y + i, cb + i, cr + i, n - i, first, p,
+      yuv_row_body<ScalarLanes, M>(row + pixel_stride(row) * size_t(i), y + i, cbcr + i, n - i, first, p,
                                    add ? add + 3 * size_t(i) : nullptr, d);
   }
 }
@@ -462,14 +464,21 @@ void encode_srgb8_body(const float* linear, uint8_t* codes, int n) {
   }
 }
 
-// libjpeg's h2v2_downsample from column sums of two rows, the right edge replicated to an
-// even width: (a + b + 1 + (c & 1)) >> 2 over each 2x2 block.
-inline void downsample_column_sums(const int32_t* sums, uint8_t* out, int count) {
+// libjpeg's h2v2_downsample from packed Cb and Cr column sums of two rows, the right edge
+// replicated to an even width: (a + b + 1 + (c & 1)) >> 2 over each 2x2 block, for Cb from the
+// low halves and Cr from the high.
+inline void downsample_column_sums(const int32_t* sums, uint8_t* u, uint8_t* v, int count) {
   const int pairs = count / 2;  // whole 2x2 blocks: a plain loop the compiler vectorises
-  for (int c = 0; c < pairs; ++c) out[c] = uint8_t((sums[2 * c] + sums[2 * c + 1] + 1 + (c & 1)) >> 2);
+  for (int c = 0; c < pairs; ++c) {
+    const uint32_t block = uint32_t(sums[2 * c]) + uint32_t(sums[2 * c + 1]), bias = 1 + uint32_t(c & 1);
+    u[c] = uint8_t(((block & 0xffff) + bias) >> 2);
+    v[c] = uint8_t(((block >> 16) + bias) >> 2);
+  }
   if (count & 1) {  // an odd width: the last column stands for two
     const int c = pairs;
-    out[c] = uint8_t((2 * sums[count - 1] + 1 + (c & 1)) >> 2);
+    const uint32_t block = 2 * uint32_t(sums[count - 1]), bias = 1 + uint32_t(c & 1);
+    u[c] = uint8_t(((block & 0xffff) + bias) >> 2);
+    v[c] = uint8_t(((block >> 16) + bias) >> 2);
   }
 }
 
@@ -477,23 +486,21 @@ inline void downsample_column_sums(const int32_t* sums, uint8_t* out, int count)
 template <class V, class Src>
 void to_yuv420_body(const Src* row0, const Src* row1, uint8_t* y0, uint8_t* y1, uint8_t* u, uint8_t* v, int count,
                     const ToneKernelParams& p, const RgbeToFloatParams& d, int32_t* scratch) {
-  int32_t* cb = scratch;
-  int32_t* cr = scratch + (count + 1);
+  int32_t* cbcr = scratch;
   with_tone_mode(p, [&](auto mode) {
     using Mode = decltype(mode);
     using W = ToneStepLanes<V, !Mode::mirror>;
     if constexpr (std::is_same_v<Src, float> && has_unordered_rgb<W>) {
       if (!p.add && !p.add_second_row) {
-        yuv_row_body<W, Mode, true>(row0, y0, cb, cr, count, true, p, nullptr, d);
-        yuv_row_body<W, Mode, true>(row1, y1, cb, cr, count, false, p, nullptr, d);
+        yuv_row_body<W, Mode, true>(row0, y0, cbcr, count, true, p, nullptr, d);
+        yuv_row_body<W, Mode, true>(row1, y1, cbcr, count, false, p, nullptr, d);
         return;
       }
     }
-    yuv_row_body<W, Mode>(row0, y0, cb, cr, count, true, p, p.add, d);
-    yuv_row_body<W, Mode>(row1, y1, cb, cr, count, false, p, p.add_second_row, d);
+    yuv_row_body<W, Mode>(row0, y0, cbcr, count, true, p, p.add, d);
+    yuv_row_body<W, Mode>(row1, y1, cbcr, count, false, p, p.add_second_row, d);
   });
-  downsample_column_sums(cb, u, count);
-  downsample_column_sums(cr, v, count);
+  downsample_column_sums(cbcr, u, v, count);
 }
 
 }  // namespace
