@@ -35,6 +35,19 @@ constexpr std::array<int32_t, 16> avx512_pixel_order_index() {
   return index;
 }
 
+// The permutex2var indices that take, from two vectors of 32 pixels' words (in pixel order, or
+// in load_rgb_unordered's lane order when `unordered`), pixel 2c + `odd` into lane c.
+constexpr std::array<int32_t, 16> avx512_block_index(bool unordered, int odd) {
+  std::array<int32_t, 16> index{};
+  const auto lane_of = avx512_pixel_order_index();
+  for (int c = 0; c < 16; ++c) {
+    const int pixel = 2 * c + odd;
+    const int lane = unordered ? lane_of[size_t(pixel % 16)] : pixel % 16;
+    index[size_t(c)] = lane + (pixel / 16) * 16;
+  }
+  return index;
+}
+
 struct Avx512Lanes {
   static constexpr int width = 16;
   static constexpr bool reference = false;
@@ -157,6 +170,22 @@ struct Avx512Lanes {
     alignas(64) uint32_t w[16];
     for (int k = 0; k < 16; ++k) __builtin_memcpy(&w[k], p + 4 * size_t(k) * size_t(step), 4);
     return _mm512_load_si512(w);
+  }
+  // libjpeg's 2x2 means of 32 pixels' packed Cb and Cr column sums (tonemap_kernel.h: Cb in
+  // the low 16 bits, Cr in the high), lane order as avx512_block_index says: 16 bytes of U and
+  // 16 of V, (a + b + 1 + (c & 1)) >> 2 for each block c. Every sum of four is at most 1020,
+  // so the halves never carry into each other.
+  template <bool Unordered>
+  static void store_chroma_blocks(uint8_t* u, uint8_t* v, I a, I b) {
+    alignas(64) static constexpr auto even = avx512_block_index(Unordered, 0);
+    alignas(64) static constexpr auto odd = avx512_block_index(Unordered, 1);
+    const I blocks = _mm512_add_epi32(_mm512_permutex2var_epi32(a, _mm512_load_si512(even.data()), b),
+                                      _mm512_permutex2var_epi32(a, _mm512_load_si512(odd.data()), b));
+    const I bias = _mm512_set_epi64(0x0002000200010001, 0x0002000200010001, 0x0002000200010001, 0x0002000200010001,
+                                    0x0002000200010001, 0x0002000200010001, 0x0002000200010001, 0x0002000200010001);
+    const I means = _mm512_srli_epi16(_mm512_add_epi32(blocks, bias), 2);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(u), _mm512_cvtepi32_epi8(means));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(v), _mm512_cvtepi32_epi8(_mm512_srli_epi32(means, 16)));
   }
   static void store_i(int32_t* dst, I v) { _mm512_storeu_si512(dst, v); }
   static void store_f(float* dst, F v) { _mm512_storeu_ps(dst, v); }

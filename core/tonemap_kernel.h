@@ -406,24 +406,47 @@ void load_pixels(const uint8_t* row, size_t i, typename V::F& r, typename V::F& 
 constexpr size_t pixel_stride(const float*) { return 3; }
 constexpr size_t pixel_stride(const uint8_t*) { return 4; }
 
+// Whether lanes V make the 2x2 chroma means of a step in registers (two vectors of
+// Avx512Lanes at a time), and the step that does: the second row's column sums go straight to
+// U and V instead of back to the scratch row and through downsample_column_sums.
+template <class V>
+struct ChromaBlocks : std::false_type {};
+template <class H>
+struct ChromaBlocks<PairLanes<H>>
+    : std::bool_constant<requires(uint8_t* p, typename H::I x) { H::template store_chroma_blocks<false>(p, p, x, x); } ||
+                         ChromaBlocks<H>::value> {};
+
+template <bool Unordered, class H>
+void store_chroma_blocks(uint8_t* u, uint8_t* v, const typename PairLanes<H>::I& sums) {
+  if constexpr (requires(uint8_t* p, typename H::I x) { H::template store_chroma_blocks<false>(p, p, x, x); }) {
+    H::template store_chroma_blocks<Unordered>(u, v, sums.a, sums.b);
+  } else {
+    store_chroma_blocks<Unordered, typename H::Half>(u, v, sums.a);
+    store_chroma_blocks<Unordered, typename H::Half>(u + H::width / 2, v + H::width / 2, sums.b);
+  }
+}
+
 // One row: its Y codes, and its Cb and Cr per column (packed as ToneBody::ycc packs them)
 // stored (`first`) or added to what the row above left (the column sums libjpeg's 2x2 mean
 // divides). The codes go straight from the
 // registers into the colour conversion; the remainder on the scalar lanes. `Unordered` (float
 // rows where V has the split, lanes_avx512.h): the planes come in load_rgb_unordered's lane
 // order, which the first row's sums keep (the second row's lanes match them); Y, and the
-// sums once complete, go back to pixel order.
+// sums once complete, go back to pixel order. With `u` and `v` (the second row, where
+// ChromaBlocks<V>), the vector steps write their chroma means there instead of the sums, and
+// the scalar remainder leaves its sums for downsample_column_sums. Returns the pixels the
+// vector steps covered.
 template <class V, class M, bool Unordered = false, class Src>
-void yuv_row_body(const Src* row, uint8_t* y, int32_t* cbcr, int n, bool first, const ToneKernelParams& p,
-                  const float* add, const RgbeToFloatParams& decode) {
+int yuv_row_body(const Src* row, uint8_t* y, int32_t* cbcr, int n, bool first, const ToneKernelParams& p,
+                 const float* add, const RgbeToFloatParams& decode, uint8_t* u = nullptr, uint8_t* v = nullptr) {
   using B = ToneBody<V, M>;
   using I = typename V::I;
   const typename B::Vecs k(p);
   const RgbeToFloatParams d = decode;
   const uint32_t* lut = srgb8_lut();
-  auto in_order = [](I v) {
-    if constexpr (Unordered) return V::to_pixel_order(v);
-    return v;
+  auto in_order = [](I words) {
+    if constexpr (Unordered) return V::to_pixel_order(words);
+    return words;
   };
   int i = 0;
   for (; i + V::width <= n; i += V::width) {
@@ -439,15 +462,23 @@ void yuv_row_body(const Src* row, uint8_t* y, int32_t* cbcr, int n, bool first, 
     V::store_u8(y + i, in_order(yv));
     if (first) {
       V::store_i(cbcr + i, chroma);
+    } else if constexpr (ChromaBlocks<V>::value) {
+      if (u) {
+        store_chroma_blocks<Unordered, typename V::Half>(u + i / 2, v + i / 2, V::addi(V::load_i(cbcr + i), chroma));
+      } else {
+        V::store_i(cbcr + i, in_order(V::addi(V::load_i(cbcr + i), chroma)));
+      }
     } else {
       V::store_i(cbcr + i, in_order(V::addi(V::load_i(cbcr + i), chroma)));
     }
   }
+  const int covered = i;
   if constexpr (V::width > 1) {
     if (i < n)
       yuv_row_body<ScalarLanes, M>(row + pixel_stride(row) * size_t(i), y + i, cbcr + i, n - i, first, p,
                                    add ? add + 3 * size_t(i) : nullptr, d);
   }
+  return covered;
 }
 
 // Linear values to codes with the encode of mode M; the remainder on the scalar lanes.
@@ -487,20 +518,27 @@ template <class V, class Src>
 void to_yuv420_body(const Src* row0, const Src* row1, uint8_t* y0, uint8_t* y1, uint8_t* u, uint8_t* v, int count,
                     const ToneKernelParams& p, const RgbeToFloatParams& d, int32_t* scratch) {
   int32_t* cbcr = scratch;
+  int blocked = 0;  // pixels whose chroma means the second row wrote already
   with_tone_mode(p, [&](auto mode) {
     using Mode = decltype(mode);
     using W = ToneStepLanes<V, !Mode::mirror>;
+    uint8_t* const block_u = ChromaBlocks<W>::value ? u : nullptr;
+    uint8_t* const block_v = ChromaBlocks<W>::value ? v : nullptr;
     if constexpr (std::is_same_v<Src, float> && has_unordered_rgb<W>) {
       if (!p.add && !p.add_second_row) {
         yuv_row_body<W, Mode, true>(row0, y0, cbcr, count, true, p, nullptr, d);
-        yuv_row_body<W, Mode, true>(row1, y1, cbcr, count, false, p, nullptr, d);
+        blocked = yuv_row_body<W, Mode, true>(row1, y1, cbcr, count, false, p, nullptr, d, block_u, block_v);
+        if (!block_u) blocked = 0;
         return;
       }
     }
     yuv_row_body<W, Mode>(row0, y0, cbcr, count, true, p, p.add, d);
-    yuv_row_body<W, Mode>(row1, y1, cbcr, count, false, p, p.add_second_row, d);
+    blocked = yuv_row_body<W, Mode>(row1, y1, cbcr, count, false, p, p.add_second_row, d, block_u, block_v);
+    if (!block_u) blocked = 0;
   });
-  downsample_column_sums(cbcr, u, v, count);
+  // The rest (all of it without ChromaBlocks); `blocked` is a whole number of steps, so the
+  // blocks' parity (c & 1) is the same counted from there.
+  downsample_column_sums(cbcr + blocked, u + blocked / 2, v + blocked / 2, count - blocked);
 }
 
 }  // namespace
