@@ -45,7 +45,7 @@ void BM_tonemap_yuv_rows(benchmark::State& state, KernelIsa isa, int mode) {
   const int n = 1920;
   const auto px = row_pixels(2 * n);
   std::vector<uint8_t> y(2 * size_t(n)), u(size_t(n) / 2), v(size_t(n) / 2);
-  std::vector<int32_t> scratch(2 * size_t(n + 1));
+  std::vector<int32_t> scratch(size_t(n) + 1);
   const ToneKernelParams p = row_params(mode);
   const ToneKernels& k = tone_kernels(isa);
   for (auto _ : state) {

@@ -59,7 +59,7 @@ void ToneMapper::yuv420_rows(const Image& in, Yuv420Image& out, const Bloom* blo
   RowRunner& runner = rows ? *rows : serial;
   for (int k = 0; k < runner.workers(); ++k) {  // sized before the bands run: no allocation inside
     Worker& w = worker(k);
-    w.scratch.resize(2 * size_t(in.width + 1));
+    w.scratch.resize(size_t(in.width) + 1);
     if (bloom) w.bloom_rows.resize(6 * size_t(in.width));
   }
   const int cw = out.chroma_width();

@@ -36,7 +36,7 @@ struct ToneKernels {
                        const RgbeToFloatParams& decode);
   // Two rows of `count` float RGB pixels to two Y rows and one row each of U and V
   // ((count + 1) / 2 samples), as libjpeg converts and downsamples (JFIF YCbCr, 2x2 mean
-  // with biases 1, 2, 1, 2, ...). `scratch` holds 2 * (count + 1) ints.
+  // with biases 1, 2, 1, 2, ...). `scratch` holds count + 1 ints (the packed Cb and Cr sums).
   void (*float_to_yuv420)(const float* row0, const float* row1, uint8_t* y0, uint8_t* y1,
                           uint8_t* u, uint8_t* v, int count, const ToneKernelParams& p,
                           int32_t* scratch);

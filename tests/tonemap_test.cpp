@@ -91,7 +91,7 @@ TEST_P(ToneKernelTest, Yuv420IsBitIdenticalForOddAndEvenWidths) {
   const auto px = hostile_pixels(2 * w, 3);
   for (const ToneKernelParams& p : {ToneKernelParams{}, parameter_grid()[7], parameter_grid()[30]})
     for (int count : {1, 2, 3, 8, 15, 16, 17, 70, 127, 128, 200, 263}) {
-      std::vector<int32_t> scratch(4 * size_t(count + 1));
+      std::vector<int32_t> scratch(size_t(count) + 1);  // exactly the contract: ASan sees an overrun
       std::vector<uint8_t> ya(2 * w), yb(2 * w), ua(cw), ub(cw), va(cw), vb(cw);
       simd().float_to_yuv420(px.data(), px.data() + 3 * w, ya.data(), ya.data() + w, ua.data(), va.data(), count, p,
                              scratch.data());
@@ -120,7 +120,7 @@ TEST_P(ToneKernelTest, RgbeYuv420IsBitIdenticalAndEqualsTheFloatPath) {
     if (rgbe[4 * i + 3] < 10) px[3 * i] = px[3 * i + 1] = px[3 * i + 2] = 0.0f;
   for (const ToneKernelParams& p : {ToneKernelParams{}, parameter_grid()[7], parameter_grid()[30]})
     for (int count : {1, 2, 3, 8, 15, 16, 17, 70, 127, 128, 200, 263}) {
-      std::vector<int32_t> scratch(2 * size_t(count + 1));
+      std::vector<int32_t> scratch(size_t(count) + 1);
       std::vector<uint8_t> ya(2 * w), yb(2 * w), yc(2 * w), ua(cw), ub(cw), uc(cw), va(cw), vb(cw), vc(cw);
       simd().rgbe_to_yuv420(rgbe.data(), rgbe.data() + 4 * w, ya.data(), ya.data() + w, ua.data(), va.data(), count,
                             p, d, scratch.data());
@@ -369,7 +369,7 @@ TEST_P(ToneKernelTest, ValuesAtEveryCodeBoundaryTakeTheTableAndMatchTheSpecifica
   for (int k = 1; k <= 255; ++k) ASSERT_TRUE(seen[size_t(k)]) << k;
   // The same pixels as two rows of YUV 4:2:0.
   const int half = count / 2;
-  std::vector<int32_t> scratch(4 * size_t(half + 1));
+  std::vector<int32_t> scratch(size_t(half) + 1);
   std::vector<uint8_t> ya(2 * size_t(half)), yb(ya.size()), ua(size_t(half + 1) / 2), ub(ua.size()), va(ua.size()),
       vb(ua.size());
   simd().float_to_yuv420(px.data(), px.data() + 3 * size_t(half), ya.data(), ya.data() + half, ua.data(), va.data(),
