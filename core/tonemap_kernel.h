@@ -409,16 +409,17 @@ constexpr size_t pixel_stride(const uint8_t*) { return 4; }
 // Whether lanes V make the 2x2 chroma means of a step in registers (two vectors of
 // Avx512Lanes at a time), and the step that does: the second row's column sums go straight to
 // U and V instead of back to the scratch row and through downsample_column_sums.
+template <class H>
+concept makes_chroma_blocks_of_two =
+    requires(uint8_t* p, typename H::I x) { H::template store_chroma_blocks<false>(p, p, x, x); };
 template <class V>
 struct ChromaBlocks : std::false_type {};
 template <class H>
-struct ChromaBlocks<PairLanes<H>>
-    : std::bool_constant<requires(uint8_t* p, typename H::I x) { H::template store_chroma_blocks<false>(p, p, x, x); } ||
-                         ChromaBlocks<H>::value> {};
+struct ChromaBlocks<PairLanes<H>> : std::bool_constant<makes_chroma_blocks_of_two<H> || ChromaBlocks<H>::value> {};
 
 template <bool Unordered, class H>
 void store_chroma_blocks(uint8_t* u, uint8_t* v, const typename PairLanes<H>::I& sums) {
-  if constexpr (requires(uint8_t* p, typename H::I x) { H::template store_chroma_blocks<false>(p, p, x, x); }) {
+  if constexpr (makes_chroma_blocks_of_two<H>) {
     H::template store_chroma_blocks<Unordered>(u, v, sums.a, sums.b);
   } else {
     store_chroma_blocks<Unordered, typename H::Half>(u, v, sums.a);
@@ -434,8 +435,8 @@ void store_chroma_blocks(uint8_t* u, uint8_t* v, const typename PairLanes<H>::I&
 // order, which the first row's sums keep (the second row's lanes match them); Y, and the
 // sums once complete, go back to pixel order. With `u` and `v` (the second row, where
 // ChromaBlocks<V>), the vector steps write their chroma means there instead of the sums, and
-// the scalar remainder leaves its sums for downsample_column_sums. Returns the pixels the
-// vector steps covered.
+// the scalar remainder leaves its sums for downsample_column_sums. Returns the pixels whose
+// chroma means it wrote (0 without `u`, or without ChromaBlocks<V>), a whole number of steps.
 template <class V, class M, bool Unordered = false, class Src>
 int yuv_row_body(const Src* row, uint8_t* y, int32_t* cbcr, int n, bool first, const ToneKernelParams& p,
                  const float* add, const RgbeToFloatParams& decode, uint8_t* u = nullptr, uint8_t* v = nullptr) {
@@ -462,23 +463,24 @@ int yuv_row_body(const Src* row, uint8_t* y, int32_t* cbcr, int n, bool first, c
     V::store_u8(y + i, in_order(yv));
     if (first) {
       V::store_i(cbcr + i, chroma);
-    } else if constexpr (ChromaBlocks<V>::value) {
-      if (u) {
-        store_chroma_blocks<Unordered, typename V::Half>(u + i / 2, v + i / 2, V::addi(V::load_i(cbcr + i), chroma));
-      } else {
-        V::store_i(cbcr + i, in_order(V::addi(V::load_i(cbcr + i), chroma)));
-      }
-    } else {
-      V::store_i(cbcr + i, in_order(V::addi(V::load_i(cbcr + i), chroma)));
+      continue;
     }
+    const I sums = V::addi(V::load_i(cbcr + i), chroma);
+    if constexpr (ChromaBlocks<V>::value) {
+      if (u) {
+        store_chroma_blocks<Unordered, typename V::Half>(u + i / 2, v + i / 2, sums);
+        continue;
+      }
+    }
+    V::store_i(cbcr + i, in_order(sums));
   }
-  const int covered = i;
+  const int blocked = ChromaBlocks<V>::value && u && !first ? i : 0;
   if constexpr (V::width > 1) {
     if (i < n)
       yuv_row_body<ScalarLanes, M>(row + pixel_stride(row) * size_t(i), y + i, cbcr + i, n - i, first, p,
                                    add ? add + 3 * size_t(i) : nullptr, d);
   }
-  return covered;
+  return blocked;
 }
 
 // Linear values to codes with the encode of mode M; the remainder on the scalar lanes.
@@ -500,17 +502,13 @@ void encode_srgb8_body(const float* linear, uint8_t* codes, int n) {
 // low halves and Cr from the high.
 inline void downsample_column_sums(const int32_t* sums, uint8_t* u, uint8_t* v, int count) {
   const int pairs = count / 2;  // whole 2x2 blocks: a plain loop the compiler vectorises
-  for (int c = 0; c < pairs; ++c) {
-    const uint32_t block = uint32_t(sums[2 * c]) + uint32_t(sums[2 * c + 1]), bias = 1 + uint32_t(c & 1);
+  const auto put = [u, v](int c, uint32_t block) {  // block c's four packed sums
+    const uint32_t bias = 1 + uint32_t(c & 1);
     u[c] = uint8_t(((block & 0xffff) + bias) >> 2);
     v[c] = uint8_t(((block >> 16) + bias) >> 2);
-  }
-  if (count & 1) {  // an odd width: the last column stands for two
-    const int c = pairs;
-    const uint32_t block = 2 * uint32_t(sums[count - 1]), bias = 1 + uint32_t(c & 1);
-    u[c] = uint8_t(((block & 0xffff) + bias) >> 2);
-    v[c] = uint8_t(((block >> 16) + bias) >> 2);
-  }
+  };
+  for (int c = 0; c < pairs; ++c) put(c, uint32_t(sums[2 * c]) + uint32_t(sums[2 * c + 1]));
+  if (count & 1) put(pairs, 2 * uint32_t(sums[count - 1]));  // an odd width: the last column stands for two
 }
 
 // Two rows to Y, U and V.
@@ -522,19 +520,15 @@ void to_yuv420_body(const Src* row0, const Src* row1, uint8_t* y0, uint8_t* y1, 
   with_tone_mode(p, [&](auto mode) {
     using Mode = decltype(mode);
     using W = ToneStepLanes<V, !Mode::mirror>;
-    uint8_t* const block_u = ChromaBlocks<W>::value ? u : nullptr;
-    uint8_t* const block_v = ChromaBlocks<W>::value ? v : nullptr;
     if constexpr (std::is_same_v<Src, float> && has_unordered_rgb<W>) {
       if (!p.add && !p.add_second_row) {
         yuv_row_body<W, Mode, true>(row0, y0, cbcr, count, true, p, nullptr, d);
-        blocked = yuv_row_body<W, Mode, true>(row1, y1, cbcr, count, false, p, nullptr, d, block_u, block_v);
-        if (!block_u) blocked = 0;
+        blocked = yuv_row_body<W, Mode, true>(row1, y1, cbcr, count, false, p, nullptr, d, u, v);
         return;
       }
     }
     yuv_row_body<W, Mode>(row0, y0, cbcr, count, true, p, p.add, d);
-    blocked = yuv_row_body<W, Mode>(row1, y1, cbcr, count, false, p, p.add_second_row, d, block_u, block_v);
-    if (!block_u) blocked = 0;
+    blocked = yuv_row_body<W, Mode>(row1, y1, cbcr, count, false, p, p.add_second_row, d, u, v);
   });
   // The rest (all of it without ChromaBlocks); `blocked` is a whole number of steps, so the
   // blocks' parity (c & 1) is the same counted from there.
