@@ -26,8 +26,7 @@ struct StreamSender::Pending {
 };
 
 struct StreamSender::Stream {
-  std::shared_ptr<Pending> pending;
-  int fd = -1;
+  std::shared_ptr<Pending> pending;  // its socket, and its caller's promise
   size_t opening_left = 0;                  // bytes of the opening boundary not yet sent
   std::shared_ptr<const std::string> part;  // the part being sent; null when idle
   size_t offset = 0;                        // bytes of `part` sent
@@ -107,14 +106,13 @@ void StreamSender::adopt_new_streams() {
   for (auto& pending : incoming) {
     auto s = std::make_unique<Stream>();
     s->pending = pending;
-    s->fd = pending->fd;
     s->opening_left = parts_.opening().size();
     s->last_start = s->last_progress = now;
     epoll_event ev{};
     ev.events = EPOLLOUT | EPOLLET;  // EPOLLERR and EPOLLHUP come regardless
     ev.data.ptr = s.get();
-    if (epoll_ctl(epoll_fd_, EPOLL_CTL_ADD, s->fd, &ev) != 0) {
-      spdlog::warn("stream on socket {} not sent: epoll_ctl: {}", s->fd, std::strerror(errno));
+    if (epoll_ctl(epoll_fd_, EPOLL_CTL_ADD, pending->fd, &ev) != 0) {
+      spdlog::warn("stream on socket {} not sent: epoll_ctl: {}", pending->fd, std::strerror(errno));
       s->gone = true;
     }
     flush(*s, now);  // the opening boundary; the scan after adoption starts the first part
@@ -147,7 +145,7 @@ void StreamSender::flush(Stream& s, Clock::time_point now) {
     msghdr msg{};
     msg.msg_iov = iov;
     msg.msg_iovlen = size_t(count);
-    const ssize_t sent = sendmsg(s.fd, &msg, MSG_NOSIGNAL | MSG_DONTWAIT);
+    const ssize_t sent = sendmsg(s.pending->fd, &msg, MSG_NOSIGNAL | MSG_DONTWAIT);
     if (sent < 0) {
       if (errno == EINTR) continue;
       if (errno != EAGAIN && errno != EWOULDBLOCK) s.gone = true;  // the client went (EPIPE, ECONNRESET)
@@ -162,7 +160,7 @@ void StreamSender::flush(Stream& s, Clock::time_point now) {
 }
 
 void StreamSender::finish(Stream& s) {
-  epoll_ctl(epoll_fd_, EPOLL_CTL_DEL, s.fd, nullptr);
+  epoll_ctl(epoll_fd_, EPOLL_CTL_DEL, s.pending->fd, nullptr);
   s.part.reset();
   {
     std::lock_guard lock(mutex_);
@@ -210,7 +208,7 @@ void StreamSender::loop() {
       if (!s.part) {
         next = std::min(next, s.last_start + options_.resend);
       } else if (now - s.last_progress >= options_.stall) {
-        spdlog::info("stream on socket {} ended: the client took nothing for {} ms", s.fd, options_.stall.count());
+        spdlog::info("stream on socket {} ended: the client took nothing for {} ms", s.pending->fd, options_.stall.count());
         s.gone = true;
       } else {
         next = std::min(next, s.last_progress + options_.stall);

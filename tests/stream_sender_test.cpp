@@ -120,6 +120,18 @@ struct StopAtEnd {
   ~StopAtEnd() { sender.stop(); }
 };
 
+// `count` streams handed to `sender`, each on a thread of its own until it ends.
+struct Streams {
+  std::vector<std::unique_ptr<SocketPair>> pairs;
+  std::vector<std::future<bool>> runs;
+  Streams(StreamSender& sender, int count) {
+    for (int i = 0; i < count; ++i) {
+      pairs.push_back(std::make_unique<SocketPair>());
+      runs.push_back(std::async(std::launch::async, [&sender, fd = pairs.back()->server] { return sender.run_stream(fd); }));
+    }
+  }
+};
+
 std::string jpeg_of(const EncodedFrame& f) { return std::string(f.jpeg.begin(), f.jpeg.end()); }
 
 TEST(StreamSender, AStreamGetsTheOpeningTheNewestFrameThenEachNewOneAndEndsWhenTheClientCloses) {
@@ -212,18 +224,13 @@ TEST(StreamSender, StopEndsEveryStreamAndRefusesNewOnes) {
   StreamParts parts("b0undary");
   StreamSender sender(hub, parts);
   hub.publish(frame_of(1, 1000));
-  std::vector<std::unique_ptr<SocketPair>> pairs;
-  std::vector<std::future<bool>> runs;
-  for (int i = 0; i < 5; ++i) {
-    pairs.push_back(std::make_unique<SocketPair>());
-    runs.push_back(std::async(std::launch::async, [&sender, fd = pairs.back()->server] { return sender.run_stream(fd); }));
-  }
+  Streams streams(sender, 5);
   StopAtEnd stop_at_end{sender};
   const auto t0 = Clock::now();
   while (sender.streams() < 5 && Clock::now() - t0 < scaled(5000ms)) std::this_thread::sleep_for(5ms);
   ASSERT_EQ(sender.streams(), 5);
   sender.stop();
-  for (auto& run : runs) {
+  for (auto& run : streams.runs) {
     ASSERT_EQ(run.wait_for(scaled(1000ms)), std::future_status::ready);
     EXPECT_TRUE(run.get());
   }
@@ -251,12 +258,7 @@ TEST(StreamSender, ManyStreamsEachGetWholePartsInOrder) {
   StreamParts parts("b0undary");
   StreamSender sender(hub, parts);
   constexpr int kStreams = 12;
-  std::vector<std::unique_ptr<SocketPair>> pairs;
-  std::vector<std::future<bool>> runs;
-  for (int i = 0; i < kStreams; ++i) {
-    pairs.push_back(std::make_unique<SocketPair>());
-    runs.push_back(std::async(std::launch::async, [&sender, fd = pairs.back()->server] { return sender.run_stream(fd); }));
-  }
+  Streams streams(sender, kStreams);
   StopAtEnd stop_at_end{sender};
   auto size_of = [](int64_t seq) { return size_t(20000 + (seq % 5) * 70000); };
   std::atomic<bool> publishing{true};
@@ -271,7 +273,7 @@ TEST(StreamSender, ManyStreamsEachGetWholePartsInOrder) {
   std::atomic<int> complete{0};
   for (int i = 0; i < kStreams; ++i)
     readers.emplace_back([&, i] {
-      if (read_until(pairs[size_t(i)]->client, got[size_t(i)], [](const Received& x) { return x.parts.size() >= 15; },
+      if (read_until(streams.pairs[size_t(i)]->client, got[size_t(i)], [](const Received& x) { return x.parts.size() >= 15; },
                      scaled(20000ms)))
         ++complete;
     });
@@ -287,8 +289,8 @@ TEST(StreamSender, ManyStreamsEachGetWholePartsInOrder) {
       EXPECT_EQ(jpeg, jpeg_of(*frame_of(seq, size_of(seq))));
     }
   }
-  for (auto& p : pairs) p->close_client();
-  for (auto& run : runs) EXPECT_EQ(run.wait_for(scaled(3000ms)), std::future_status::ready);
+  for (auto& p : streams.pairs) p->close_client();
+  for (auto& run : streams.runs) EXPECT_EQ(run.wait_for(scaled(3000ms)), std::future_status::ready);
 }
 
 }  // namespace
