@@ -134,6 +134,8 @@ Result<RgbeHeader> RgbeDecoder::decode_impl(std::span<const uint8_t> file, std::
   if (float_out && !transposed) float_out->resize(h.width, h.height);
 
   ScanlineCounts counts;
+  // Exactly 4 bytes a pixel: no scanline can hold an old-RLE repeat (see the class comment).
+  const bool markers_are_pixels = available == size_t(scanlines) * size_t(length) * 4;
   const uint8_t* const begin = file.data();
   const uint8_t* const end = begin + file.size();
   const uint8_t* pos = begin + h.data_offset;
@@ -141,7 +143,9 @@ Result<RgbeHeader> RgbeDecoder::decode_impl(std::span<const uint8_t> file, std::
     // Rows land in display order directly unless the file stores columns.
     const int row = transposed ? j : (h.orientation.y_negative ? j : h.height - 1 - j);
     uint8_t* line = (target == Target::rgbe || transposed) ? rgbe_target->row(row) : line_.data();
-    if (auto r = decode_scanline(pos, begin, end, source, j, length, line, counts); !r)
+    if (auto r = decode_scanline(pos, begin, end, source, j, length, line, markers_are_pixels,
+                                 counts);
+        !r)
       return r.error();
     if (transposed) continue;
     if (h.orientation.x_negative) reverse_pixels(line, length);
@@ -174,15 +178,16 @@ Result<RgbeHeader> RgbeDecoder::decode_impl(std::span<const uint8_t> file, std::
 
 Result<void> RgbeDecoder::decode_scanline(const uint8_t*& pos, const uint8_t* begin,
                                           const uint8_t* end, std::string_view source, int j,
-                                          int length, uint8_t* line, ScanlineCounts& counts) {
+                                          int length, uint8_t* line, bool markers_are_pixels,
+                                          ScanlineCounts& counts) {
   const size_t at = size_t(pos - begin);
   if (length < kMinRleLength || length > kMaxRleLength)
-    return decode_flat(pos, begin, end, source, j, length, line, counts);
+    return decode_flat(pos, begin, end, source, j, length, line, markers_are_pixels, counts);
   if (end - pos < 4)
     return Error{ErrorCode::truncated,
                  fmt::format("{}: scanline {} (byte {}): file ends before the scanline", source, j, at)};
   if (pos[0] != 2 || pos[1] != 2 || pos[2] >= 128)
-    return decode_flat(pos, begin, end, source, j, length, line, counts);
+    return decode_flat(pos, begin, end, source, j, length, line, markers_are_pixels, counts);
 
   const int declared = (pos[2] << 8) | pos[3];
   if (declared != length)
@@ -233,7 +238,37 @@ Result<void> RgbeDecoder::decode_scanline(const uint8_t*& pos, const uint8_t* be
 
 Result<void> RgbeDecoder::decode_flat(const uint8_t*& pos, const uint8_t* begin, const uint8_t* end,
                                       std::string_view source, int j, int length, uint8_t* line,
-                                      ScanlineCounts& counts) {
+                                      bool markers_are_pixels, ScanlineCounts& counts) {
+  const uint8_t* const start = pos;
+  const size_t literal_bytes = 4 * size_t(length);
+  if (!markers_are_pixels) {
+    auto r = decode_old_rle(pos, begin, end, source, j, length, line, counts);
+    // Only an impossible repeat (corrupt) may be a literal pixel; running out of bytes is not.
+    if (r.ok() || r.error().code != ErrorCode::corrupt) return r;
+    if (size_t(end - start) < literal_bytes)
+      return Error{ErrorCode::corrupt,
+                   fmt::format("{}; the {} bytes from the scanline's start (byte {}) are too few "
+                               "to read it as {} literal pixels",
+                               r.error().message, end - start, start - begin, length)};
+    pos = start;
+  } else if (size_t(end - pos) < literal_bytes) {
+    return Error{ErrorCode::truncated,
+                 fmt::format("{}: scanline {} (byte {}): file ends at pixel {} of {}", source, j,
+                             size_t(pos - begin), (end - pos) / 4, length)};
+  }
+  const int plain = kernels_.copy_until_repeat_marker(pos, line, length);
+  if (plain < length) {
+    std::memcpy(line + 4 * size_t(plain), pos + 4 * size_t(plain), 4 * size_t(length - plain));
+    ++counts.literal_markers;
+  }
+  pos += literal_bytes;
+  ++counts.flat;
+  return {};
+}
+
+Result<void> RgbeDecoder::decode_old_rle(const uint8_t*& pos, const uint8_t* begin,
+                                         const uint8_t* end, std::string_view source, int j,
+                                         int length, uint8_t* line, ScanlineCounts& counts) {
   bool repeats = false;
   int x = 0;
   int shift = 0;  // consecutive repeat pixels count in ever higher bytes

@@ -31,6 +31,9 @@ struct ScanlineCounts {
   int rle = 0;      // new run-length encoding
   int flat = 0;     // 4 bytes a pixel
   int old_rle = 0;  // flat with old-style (1, 1, 1, n) repeat pixels
+  // Flat scanlines whose (1, 1, 1, n) pixels were read as pixels, not repeats: the scanline
+  // cannot be old RLE (see RgbeDecoder), as written by tools that never escape them.
+  int literal_markers = 0;
   size_t trailing_bytes = 0;  // bytes after the last scanline
 };
 
@@ -43,6 +46,17 @@ void rgbe_image_to_float(const RgbeImage& in, const RgbeToFloatParams& params,
 
 // Holds the scratch buffers, so decoding frame after frame allocates nothing once warm.
 // Not thread-safe; use one decoder per thread.
+//
+// Flat scanlines and (1, 1, 1, n) pixels: Radiance reads such a pixel as an old-RLE repeat of
+// the pixel before it, n << 8k times for the k-th repeat in a row. Writers that never use old
+// RLE store it as a plain (dark) pixel. The decoder reads it as a pixel when old RLE is
+// impossible:
+// - the scanline data is exactly 4 bytes a pixel for the whole picture (a file with any
+//   repeat would be shorter), so every flat scanline is literal; or
+// - a marker has nothing to repeat (first pixel) or its repeat passes the end of the
+//   scanline, and the file holds 4 bytes a pixel for that scanline from its start: the
+//   scanline is read again as literal pixels.
+// Both are counted in ScanlineCounts::literal_markers. Otherwise such a marker is an error.
 class RgbeDecoder {
  public:
   explicit RgbeDecoder(const RgbeKernels& kernels, DecodeLimits limits = {});
@@ -73,10 +87,13 @@ class RgbeDecoder {
                                  const FloatDecodeOptions& options, ScanlineCounts* counts);
   Result<void> decode_scanline(const uint8_t*& pos, const uint8_t* begin, const uint8_t* end,
                                std::string_view source, int j, int length, uint8_t* line,
-                               ScanlineCounts& counts);
+                               bool markers_are_pixels, ScanlineCounts& counts);
   Result<void> decode_flat(const uint8_t*& pos, const uint8_t* begin, const uint8_t* end,
                            std::string_view source, int j, int length, uint8_t* line,
-                           ScanlineCounts& counts);
+                           bool markers_are_pixels, ScanlineCounts& counts);
+  Result<void> decode_old_rle(const uint8_t*& pos, const uint8_t* begin, const uint8_t* end,
+                              std::string_view source, int j, int length, uint8_t* line,
+                              ScanlineCounts& counts);
 
   const RgbeKernels& kernels_;
   DecodeLimits limits_;

@@ -48,13 +48,13 @@ void encode_channel(const uint8_t* line, int length, std::vector<uint8_t>& out) 
   }
 }
 
-void write_flat(uint8_t* line, int length, bool rle_length, std::vector<uint8_t>& out) {
+void write_flat(uint8_t* line, int length, bool rle_length, bool escape, std::vector<uint8_t>& out) {
   auto misread = [&](const uint8_t* p, int i) {
     const bool repeat_marker = p[0] == 1 && p[1] == 1 && p[2] == 1;
     const bool rle_marker = i == 0 && rle_length && p[0] == 2 && p[1] == 2 && p[2] < 128;
     return repeat_marker || rle_marker;
   };
-  for (int i = 0; i < length; ++i) {
+  for (int i = 0; escape && i < length; ++i) {
     uint8_t* p = line + 4 * i;
     while (misread(p, i)) {  // (1,1,1,E) can become (2,2,2,E-1): an RLE header at i == 0
       if (p[3] >= 2) {  // the same value with mantissas doubled and the exponent one lower
@@ -95,7 +95,7 @@ void write_rgbe(const RgbeImage& image, const RgbeWriteOptions& options, std::ve
       std::memcpy(&line[4 * size_t(i)], image.row(p.row) + 4 * size_t(p.col), 4);
     }
     if (!rle) {
-      write_flat(line.data(), length, rle_length, out);
+      write_flat(line.data(), length, rle_length, options.escape_flat_markers, out);
       continue;
     }
     out.push_back(2);

@@ -16,6 +16,9 @@ struct RgbeWriteOptions {
   Orientation orientation;
   std::optional<double> exposure;  // writes an EXPOSURE line (file values = true values * it)
   bool force_flat = false;         // flat scanlines even where RLE is possible
+  // Flat scanlines: rewrite pixels a reader would misread (below). False writes them as they
+  // are, as writers that never use old RLE do (for tests of how such files are read).
+  bool escape_flat_markers = true;
   std::string program = "RADIANCE";
   std::string software = "hdrcast";
   std::vector<std::string> extra_header_lines;

@@ -87,7 +87,8 @@ std::vector<BenchRow> bench_decode(const std::vector<DecodeBenchInput>& inputs,
     auto row = [&](std::string method, std::string output, double ms) {
       BenchRow r = BenchRow::make("decode", std::move(method), std::move(output), in.name, w, h, ms);
       r.extra["file_bytes"] = in.bytes.size();
-      r.extra["scanlines"] = {{"rle", counts.rle}, {"flat", counts.flat}, {"old_rle", counts.old_rle}};
+      r.extra["scanlines"] = {{"rle", counts.rle}, {"flat", counts.flat}, {"old_rle", counts.old_rle},
+                         {"literal_markers", counts.literal_markers}};
       return r;
     };
     auto float_row = [&](std::string method, double ms, const FloatImage& out, RgbeConvention own) {

@@ -58,7 +58,8 @@ Command add_info_command(CLI::App& app) {
         ++failures;
       } else {
         j.update(header_json(*r));
-        j["scanlines"] = {{"rle", counts.rle}, {"flat", counts.flat}, {"old_rle", counts.old_rle}};
+        j["scanlines"] = {{"rle", counts.rle}, {"flat", counts.flat}, {"old_rle", counts.old_rle},
+                         {"literal_markers", counts.literal_markers}};
         j["trailing_bytes"] = counts.trailing_bytes;
       }
       out.push_back(std::move(j));

@@ -56,7 +56,7 @@ gtest_discover_tests(hdrcast_io_tests TEST_FILTER "RgbeOpenImageIO*" TEST_SUFFIX
 # with each older kernel forced, so the whole decoder runs on the scalar path too (a kernel
 # the CPU lacks is skipped, not failed).
 gtest_discover_tests(hdrcast_tests DISCOVERY_TIMEOUT 60)
-set(HDRCAST_DECODER_SUITES "CubeMap*:ImageKey*:ToneMapper*:RgbeRoundTrip*:RgbeEncode*:RgbeDecode*:RgbeOrientation*:Isa/RgbeRegression*:RgbeRegressionValues*:RgbeTruncation*")
+set(HDRCAST_DECODER_SUITES "CubeMap*:ImageKey*:ToneMapper*:RgbeRoundTrip*:RgbeEncode*:RgbeDecode*:RgbeOrientation*:Isa/RgbeRegression*:RgbeRegressionValues*:RgbeLiteralMarkers*:RgbeTruncation*")
 foreach(isa scalar sse2 avx2)
   gtest_discover_tests(hdrcast_tests
     TEST_FILTER "Files/RgbeRegression*:${HDRCAST_DECODER_SUITES}"

@@ -61,6 +61,27 @@ TEST(Cli, InfoPrintsHeaderFactsAsJson) {
   EXPECT_EQ(j[0]["program"], "RADIANCE");
 }
 
+TEST(Cli, InfoCountsFlatScanlinesWhoseMarkersAreReadAsPixels) {
+  RgbeImage img;
+  img.resize(16, 4);
+  for (size_t i = 0; i < img.pixel_count(); ++i) {
+    uint8_t* p = &img.bytes[4 * i];
+    p[0] = p[1] = p[2] = i % 16 == 15 ? 1 : 5;  // each scanline ends in a (1, 1, 1, 128)
+    p[3] = 128;
+  }
+  RgbeWriteOptions o;
+  o.force_flat = true;
+  o.escape_flat_markers = false;
+  const std::string path = test::temp_path("cli-markers.hdr");
+  ASSERT_TRUE(write_rgbe_file(path, img, o).ok());
+  const CommandRun r = run("info " + path);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j[0]["scanlines"]["flat"], 4);
+  EXPECT_EQ(j[0]["scanlines"]["old_rle"], 0);
+  EXPECT_EQ(j[0]["scanlines"]["literal_markers"], 4);
+}
+
 TEST(Cli, InfoOnACorruptFileFailsWithOneLineNamingIt) {
   const std::string bad = test::data_dir() + "/regressions/stb317_run_past_end.hdr";
   const CommandRun r = run("info " + sample_file() + " " + bad);

@@ -88,6 +88,93 @@ TEST(RgbeRegressionValues, OldRleRepeatsGrowByABytePerConsecutiveRepeat) {
     ASSERT_EQ(std::vector<uint8_t>(img.row(0) + 4 * x, img.row(0) + 4 * x + 4), (std::vector<uint8_t>{50, 60, 70, 130})) << x;
 }
 
+// Flat files from writers that never escape (1, 1, 1, n) pixels (see RgbeDecoder): every peer
+// reads them as pixels, and so do we, wherever old RLE is impossible.
+RgbeImage gradient_with_markers(int width, int height) {
+  RgbeImage img;
+  img.resize(width, height);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      uint8_t* p = img.row(y) + 4 * x;
+      uint8_t v = uint8_t((x + 3 * y) % 200 + 1);  // 1: a marker
+      if (x == 0 && v == 2) v = 3;  // (2, 2, 2, E) first would be a new-RLE header: ambiguous
+      p[0] = p[1] = p[2] = v;
+      p[3] = uint8_t(100 + (x + 3 * y) / 200);
+    }
+  return img;
+}
+
+TEST(RgbeLiteralMarkers, AFlatFileOfExactlyFourBytesAPixelReadsEveryMarkerAsAPixel) {
+  HDRCAST_KERNELS_OR_SKIP(k);
+  // Rows 0 and 1 put a marker (1, 1, 1, 100) where a repeat would fit in the scanline: only
+  // the file's size says they are pixels.
+  const RgbeImage img = gradient_with_markers(512, 512);
+  RgbeWriteOptions o;
+  o.force_flat = true;
+  o.escape_flat_markers = false;
+  std::vector<uint8_t> file;
+  write_rgbe(img, o, file);
+  RgbeDecoder decoder(*k);
+  RgbeImage back;
+  ScanlineCounts counts;
+  auto h = decoder.decode(file, "gradient.hdr", back, &counts);
+  ASSERT_TRUE(h.ok()) << h.error().message;
+  EXPECT_EQ(back.bytes, img.bytes);
+  EXPECT_EQ(counts.flat, 512);
+  EXPECT_EQ(counts.old_rle, 0);
+  EXPECT_GT(counts.literal_markers, 100);  // a marker in most rows
+  FloatImage f;
+  ASSERT_TRUE(decoder.decode(file, "gradient.hdr", f).ok());
+  EXPECT_EQ(f.width, 512);
+}
+
+TEST(RgbeLiteralMarkers, AnImpossibleRepeatRereadsItsScanlineAsPixels) {
+  HDRCAST_KERNELS_OR_SKIP(k);
+  // Three scanlines of 8: valid old RLE (one pixel and a repeat of 7, 8 bytes), then a flat
+  // scanline ending in a repeat of 128 with 1 pixel left, then one starting with a marker.
+  // The file is not 4 bytes a pixel, so only the impossible markers are read as pixels.
+  const std::vector<uint8_t> a = {50, 60, 70, 130}, marker_end = {1, 1, 1, 128},
+                             marker_start = {1, 1, 1, 3}, c = {9, 8, 7, 129};
+  std::vector<uint8_t> data = a;
+  data.insert(data.end(), {1, 1, 1, 7});
+  for (int x = 0; x < 7; ++x) data.insert(data.end(), c.begin(), c.end());
+  data.insert(data.end(), marker_end.begin(), marker_end.end());
+  data.insert(data.end(), marker_start.begin(), marker_start.end());
+  for (int x = 0; x < 7; ++x) data.insert(data.end(), c.begin(), c.end());
+  const auto file = test::make_file({"FORMAT=32-bit_rle_rgbe"}, "-Y 3 +X 8", data);
+  RgbeDecoder decoder(*k);
+  RgbeImage img;
+  ScanlineCounts counts;
+  auto h = decoder.decode(file, "mixed.hdr", img, &counts);
+  ASSERT_TRUE(h.ok()) << h.error().message;
+  EXPECT_EQ(counts.old_rle, 1);
+  EXPECT_EQ(counts.flat, 2);
+  EXPECT_EQ(counts.literal_markers, 2);
+  EXPECT_EQ(counts.trailing_bytes, 0u);
+  auto pixel = [&](int y, int x) { return std::vector<uint8_t>(img.row(y) + 4 * x, img.row(y) + 4 * x + 4); };
+  for (int x = 0; x < 8; ++x) EXPECT_EQ(pixel(0, x), a) << x;
+  for (int x = 0; x < 7; ++x) EXPECT_EQ(pixel(1, x), c) << x;
+  EXPECT_EQ(pixel(1, 7), marker_end);
+  EXPECT_EQ(pixel(2, 0), marker_start);
+  for (int x = 1; x < 8; ++x) EXPECT_EQ(pixel(2, x), c) << x;
+}
+
+TEST(RgbeLiteralMarkers, AnImpossibleRepeatWithTooFewBytesForPixelsIsStillAnError) {
+  HDRCAST_KERNELS_OR_SKIP(k);
+  // One pixel and a repeat of 128 for a scanline of 8: 8 bytes, too few for 8 pixels.
+  const auto file = test::make_file({}, "-Y 1 +X 8", {50, 60, 70, 130, 1, 1, 1, 128});
+  RgbeDecoder decoder(*k);
+  RgbeImage img;
+  auto h = decoder.decode(file, "short.hdr", img);
+  ASSERT_FALSE(h.ok());
+  EXPECT_EQ(h.error().code, ErrorCode::corrupt);
+  EXPECT_NE(h.error().message.find("repeat of 128 passes the end of the scanline, 7 left"),
+            std::string::npos)
+      << h.error().message;
+  EXPECT_NE(h.error().message.find("too few to read it as 8 literal pixels"), std::string::npos)
+      << h.error().message;
+}
+
 // Cut a valid file at every length: each shorter file is an error naming a position, no crash.
 void expect_every_truncation_fails(const std::vector<uint8_t>& file, const RgbeKernels& k) {
   RgbeDecoder decoder(k);
