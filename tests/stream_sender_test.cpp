@@ -183,13 +183,17 @@ TEST(StreamSender, AStalledClientIsEndedAndDoesNotDelayAnother) {
       std::this_thread::sleep_for(10ms);
     }
   });
+  // The reading client reads on until the stalled stream has been ended: a reader that stopped
+  // at its 20th part would stall too and race the stalled one to the timeout.
+  auto stalled_ended = [&] { return stalled_run.wait_for(0ms) == std::future_status::ready; };
   Received r;
-  const bool got = read_until(reading.client, r, [](const Received& x) { return x.parts.size() >= 20; }, scaled(10000ms));
-  const bool stalled_ended = stalled_run.wait_for(scaled(5000ms)) == std::future_status::ready;
+  const bool got = read_until(
+      reading.client, r, [&](const Received& x) { return x.parts.size() >= 20 && stalled_ended(); },
+      scaled(15000ms));
   publishing.store(false);
   publisher.join();
-  ASSERT_TRUE(got) << "the reading client got " << r.parts.size() << " parts";
-  EXPECT_TRUE(stalled_ended);
+  ASSERT_TRUE(got) << "the reading client got " << r.parts.size() << " parts; the stalled stream "
+                   << (stalled_ended() ? "was" : "was not") << " ended";
   for (size_t i = 1; i < r.parts.size(); ++i) EXPECT_GT(r.parts[i].first, r.parts[i - 1].first);  // newer each time
   for (const auto& [frame, jpeg] : r.parts) EXPECT_EQ(jpeg, jpeg_of(*frame_of(frame - 1000, 1 << 20)));
   EXPECT_EQ(sender.streams(), 1);  // the reading one
