@@ -4,4 +4,4 @@ add_executable(hdrcast_bench
   rgbe_decode_bench.cpp
   tonemap_kernels_bench.cpp
 )
-target_link_libraries(hdrcast_bench PRIVATE hdrcast_server hdrcast_core benchmark::benchmark_main hdrcast_warnings)
+target_link_libraries(hdrcast_bench PRIVATE hdrcast_core benchmark::benchmark_main hdrcast_warnings)

@@ -1,9 +1,9 @@
 // Whole-frame decode of a procedural 1080p sky per instruction set, to RGBE bytes and to float.
 #include <benchmark/benchmark.h>
 
-#include "procedural_sky.h"
-#include "rgbe_decoder.h"
-#include "rgbe_writer.h"
+#include "generate/procedural_sky.h"
+#include "rgbe/decoder.h"
+#include "rgbe/writer.h"
 
 namespace hdrcast {
 namespace {

@@ -4,7 +4,7 @@
 #include <random>
 #include <vector>
 
-#include "rgbe_kernels.h"
+#include "rgbe/kernels.h"
 
 namespace hdrcast {
 namespace {

@@ -4,8 +4,8 @@
 #include <random>
 #include <vector>
 
-#include "key_kernels.h"
-#include "tonemap_kernels.h"
+#include "key/kernels.h"
+#include "tonemap/kernels.h"
 
 namespace hdrcast {
 namespace {

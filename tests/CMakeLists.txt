@@ -1,64 +1,81 @@
-# hdrcast_tests: GoogleTest suites; the decoder suites run once per kernel the CPU supports.
+# The GoogleTest suites, one executable per source tree (core, image_io, server, cli); the
+# decoder suites run once per kernel the CPU supports.
 include(GoogleTest)
 
-add_library(hdrcast_test_support STATIC test_support.cpp)
+add_library(hdrcast_test_support STATIC support/test_support.cpp)
 target_include_directories(hdrcast_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hdrcast_test_support PUBLIC hdrcast_core GTest::gtest hdrcast_warnings)
 target_compile_definitions(hdrcast_test_support PUBLIC
   HDRCAST_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   HDRCAST_EXE="$<TARGET_FILE:hdrcast>")
+# `hdrcast serve` as a child process, for the suites that test the service end to end.
+add_library(hdrcast_serve_support STATIC support/serve_process.cpp)
+target_link_libraries(hdrcast_serve_support PUBLIC hdrcast_test_support nlohmann_json::nlohmann_json
+  PkgConfig::HTTPLIB PRIVATE hdrcast_warnings)
+add_dependencies(hdrcast_serve_support hdrcast)
 
-# Core suites: no OpenImageIO, so each test process starts in milliseconds.
-add_executable(hdrcast_tests
-  adaptation_test.cpp
-  cube_map_test.cpp
-  effects_test.cpp
-  envmap_test.cpp
-  frame_sequence_test.cpp
-  image_key_test.cpp
-  live_params_test.cpp
-  row_runner_test.cpp
-  key_kernels_test.cpp
-  rgbe_header_test.cpp
-  rgbe_kernels_test.cpp
-  rgbe_orientation_test.cpp
-  rgbe_regression_test.cpp
-  rgbe_roundtrip_test.cpp
-  sample_sequences_test.cpp
-  scene_test.cpp
-  sequence_generator_test.cpp
-  tonemap_test.cpp
+# tests/core: no OpenImageIO, so each test process starts in milliseconds.
+add_executable(hdrcast_core_tests
+  core/base/row_runner_test.cpp
+  core/envmap/cube_map_test.cpp
+  core/envmap/shader_test.cpp
+  core/exposure/adaptation_test.cpp
+  core/exposure/live_params_test.cpp
+  core/generate/sequence_generator_test.cpp
+  core/key/image_key_test.cpp
+  core/key/kernels_test.cpp
+  core/rgbe/header_test.cpp
+  core/rgbe/kernels_test.cpp
+  core/rgbe/orientation_test.cpp
+  core/rgbe/regression_test.cpp
+  core/rgbe/roundtrip_test.cpp
+  core/scene/frame_sequence_test.cpp
+  core/scene/sample_sequences_test.cpp
+  core/scene/scene_test.cpp
+  core/tonemap/effects_test.cpp
+  core/tonemap/tone_mapper_test.cpp
 )
-target_link_libraries(hdrcast_tests PRIVATE hdrcast_test_support PkgConfig::TURBOJPEG GTest::gtest_main
+target_link_libraries(hdrcast_core_tests PRIVATE hdrcast_test_support PkgConfig::TURBOJPEG GTest::gtest_main
   hdrcast_warnings)
 
-# Suites that need OpenImageIO or the executable.
-add_executable(hdrcast_io_tests
-  cli_test.cpp
-  hostile_test.cpp
-  pipeline_order_test.cpp
-  playback_test.cpp
-  rgbe_openimageio_test.cpp
-  row_team_test.cpp
-  serve_process.cpp
-  serve_test.cpp
-  stream_parts_test.cpp
-  stream_sender_test.cpp
+# Our reader against OpenImageIO's, through the adapter (core/image_io).
+add_executable(hdrcast_image_io_tests core/rgbe/openimageio_test.cpp)
+target_link_libraries(hdrcast_image_io_tests PRIVATE hdrcast_test_support hdrcast_image_io GTest::gtest_main
+  hdrcast_warnings)
+
+# tests/server: the pipeline's threads and order, the HTTP pieces, and the service end to end.
+add_executable(hdrcast_server_tests
+  server/http/hostile_test.cpp
+  server/http/serve_test.cpp
+  server/http/stream_parts_test.cpp
+  server/http/stream_sender_test.cpp
+  server/pipeline/pipeline_order_test.cpp
+  server/pipeline/row_team_test.cpp
 )
-target_link_libraries(hdrcast_io_tests PRIVATE hdrcast_test_support hdrcast_image_io hdrcast_server
-  nlohmann_json::nlohmann_json GTest::gtest_main hdrcast_warnings PkgConfig::HTTPLIB PkgConfig::TURBOJPEG Threads::Threads)
-add_dependencies(hdrcast_io_tests hdrcast)
-gtest_discover_tests(hdrcast_io_tests DISCOVERY_TIMEOUT 60)
-gtest_discover_tests(hdrcast_io_tests TEST_FILTER "RgbeOpenImageIO*" TEST_SUFFIX ".scalar"
+target_link_libraries(hdrcast_server_tests PRIVATE hdrcast_serve_support hdrcast_server GTest::gtest_main
+  hdrcast_warnings PkgConfig::HTTPLIB PkgConfig::TURBOJPEG Threads::Threads)
+
+# tests/cli: the commands as a user runs them.
+add_executable(hdrcast_cli_tests
+  cli/cli_test.cpp
+  cli/playback_test.cpp
+)
+target_link_libraries(hdrcast_cli_tests PRIVATE hdrcast_serve_support hdrcast_cli GTest::gtest_main
+  hdrcast_warnings)
+
+gtest_discover_tests(hdrcast_server_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(hdrcast_cli_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(hdrcast_image_io_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(hdrcast_image_io_tests TEST_SUFFIX ".scalar"
   PROPERTIES ENVIRONMENT "HDRCAST_KERNEL=scalar" LABELS "kernel-scalar" DISCOVERY_TIMEOUT 60)
 
 # Every test once with the best kernel (AVX-512 where the CPU has it); the decoder suites again
 # with each older kernel forced, so the whole decoder runs on the scalar path too (a kernel
 # the CPU lacks is skipped, not failed).
-gtest_discover_tests(hdrcast_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(hdrcast_core_tests DISCOVERY_TIMEOUT 60)
 set(HDRCAST_DECODER_SUITES "CubeMap*:ImageKey*:ToneMapper*:RgbeRoundTrip*:RgbeEncode*:RgbeDecode*:RgbeOrientation*:Isa/RgbeRegression*:RgbeRegressionValues*:RgbeLiteralMarkers*:RgbeTruncation*")
 foreach(isa scalar sse2 avx2)
-  gtest_discover_tests(hdrcast_tests
+  gtest_discover_tests(hdrcast_core_tests
     TEST_FILTER "Files/RgbeRegression*:${HDRCAST_DECODER_SUITES}"
     TEST_SUFFIX ".${isa}"
     PROPERTIES ENVIRONMENT "HDRCAST_KERNEL=${isa}" LABELS "kernel-${isa}"

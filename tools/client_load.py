@@ -105,7 +105,7 @@ def run(exe, scene, fps, clients, seconds, warmup, extra):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
-    ap.add_argument("--exe", default="build/server/hdrcast")
+    ap.add_argument("--exe", default="build/hdrcast")
     ap.add_argument("--scene", help="scene to serve (default: 30 generated 1920x1080 sky-day frames)")
     ap.add_argument("--fps", type=float, default=60)
     ap.add_argument("--clients", default="1,100", help="comma-separated client counts; the first is the baseline")

@@ -80,9 +80,8 @@ ensure_real_environments() {
 ensure_samples() {
   local exe="$1" out="$HDRCAST_ROOT/sample_sequences/generated"
   local stamp
-  stamp="$(cat "$HDRCAST_ROOT"/core/generate_*.cpp "$HDRCAST_ROOT"/core/procedural_sky.cpp \
-    "$HDRCAST_ROOT"/core/rgbe_encode.cpp "$HDRCAST_ROOT"/core/rgbe_writer.cpp \
-    "$HDRCAST_ROOT"/core/sequence_generator.cpp | sha256sum | cut -c1-16)"
+  stamp="$(cat "$HDRCAST_ROOT"/core/generate/*.cpp "$HDRCAST_ROOT"/core/rgbe/encode.cpp \
+    "$HDRCAST_ROOT"/core/rgbe/writer.cpp | sha256sum | cut -c1-16)"
   if [ -f "$out/.stamp" ] && [ "$(cat "$out/.stamp")" = "$stamp" ]; then return 0; fi
   log "generating sample sequences into $out"
   rm -rf "$out"

@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <string>
 
-#include "params_json.h"
+#include "http/params_json.h"
 
 using namespace hdrcast;
 

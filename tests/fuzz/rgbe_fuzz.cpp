@@ -5,7 +5,7 @@
 #include <cstring>
 #include <span>
 
-#include "rgbe_decoder.h"
+#include "rgbe/decoder.h"
 
 using namespace hdrcast;
 

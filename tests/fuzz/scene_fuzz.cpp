@@ -3,7 +3,7 @@
 #include <cstdint>
 #include <string>
 
-#include "scene.h"
+#include "scene/scene.h"
 
 using namespace hdrcast;
 

@@ -1,0 +1,19 @@
+// AVX2 shade kernels: the shader of envmap_shader.h on kShadeChains vectors of
+// Avx2Lanes a step (independent chains, see lanes_pair.h).
+#include "envmap/body.h"
+#include "simd/lanes_avx2.h"
+#include "simd/lanes_pair.h"
+
+namespace hdrcast::shade_avx2 {
+namespace {
+void shade_row(const ShadeParams& p, const CubeMap& cube, int y, float* rgb) {
+  shading::shade_row_body<ChainLanes<Avx2Lanes, shading::kShadeChains>>(p, cube, y, rgb);
+}
+}  // namespace
+
+const ShadeKernels& kernels() {
+  static const ShadeKernels k{KernelIsa::avx2, shade_row};
+  return k;
+}
+
+}  // namespace hdrcast::shade_avx2

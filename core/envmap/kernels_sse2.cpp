@@ -1,0 +1,19 @@
+// SSE2 shade kernels: the shader of envmap_shader.h on kShadeChains vectors of
+// Sse2Lanes a step (independent chains, see lanes_pair.h).
+#include "envmap/body.h"
+#include "simd/lanes_pair.h"
+#include "simd/lanes_sse2.h"
+
+namespace hdrcast::shade_sse2 {
+namespace {
+void shade_row(const ShadeParams& p, const CubeMap& cube, int y, float* rgb) {
+  shading::shade_row_body<ChainLanes<Sse2Lanes, shading::kShadeChains>>(p, cube, y, rgb);
+}
+}  // namespace
+
+const ShadeKernels& kernels() {
+  static const ShadeKernels k{KernelIsa::sse2, shade_row};
+  return k;
+}
+
+}  // namespace hdrcast::shade_sse2

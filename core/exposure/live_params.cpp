@@ -1,0 +1,28 @@
+// Conversions between the scene and the live parameters.
+#include "exposure/live_params.h"
+
+namespace hdrcast {
+
+LiveParams LiveParams::from_scene(const Scene& s) {
+  LiveParams p;
+  p.middle_grey = s.tonemap.middle_grey;
+  p.white = s.tonemap.white;
+  p.exposure_bias = s.tonemap.exposure_bias;
+  p.mode = s.adaptation.mode;
+  p.speed_up = s.adaptation.speed_up;
+  p.speed_down = s.adaptation.speed_down;
+  p.quality = s.quality;
+  return p;
+}
+
+void LiveParams::apply_to(Scene& s) const {
+  s.tonemap.middle_grey = middle_grey;
+  s.tonemap.white = white;
+  s.tonemap.exposure_bias = exposure_bias;
+  s.adaptation.mode = mode;
+  s.adaptation.speed_up = speed_up;
+  s.adaptation.speed_down = speed_down;
+  s.quality = quality;
+}
+
+}  // namespace hdrcast

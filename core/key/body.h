@@ -1,0 +1,190 @@
+// The image-key body, written once over a lane type (lanes_*.h). Included by the three key
+// kernel files only; everything here has internal linkage.
+#pragma once
+
+#include <bit>
+#include <cfloat>
+#include <cstdint>
+
+#include "key/kernels.h"
+#include "simd/lanes_scalar.h"
+
+namespace hdrcast {
+namespace {
+
+#define HDRCAST_KEY_INLINE __attribute__((always_inline)) inline
+
+// log2(m) = (2 / ln 2) atanh(t) = sum c_k t^k, t = (m - 1) / (m + 1), c_k = 2 / (k ln 2): the
+// odd series of atanh, |t| <= 3 - 2 sqrt 2 after reduction of m to [sqrt(1/2), sqrt(2)].
+constexpr float kLog2C1 = 2.8853900817779268f;
+constexpr float kLog2C3 = 0.9617966939259756f;
+constexpr float kLog2C5 = 0.5770780163555854f;
+constexpr float kLog2C7 = 0.4121985831111324f;
+constexpr float kLog2C9 = 0.3205988979753252f;
+constexpr float kSqrt2 = 1.41421356237309505f;
+// The bits of the float after sqrt(1/2) = kSqrt2 / 2: reduced mantissas lie in [this, kSqrt2].
+constexpr int32_t kReducedMantissaFirstBits = 0x3f3504f4;
+static_assert(std::bit_cast<int32_t>(kSqrt2 * 0.5f) + 1 == kReducedMantissaFirstBits);
+// Exponent bytes below this are taken as this one: 2^(136 - E) must stay a normal float, and
+// such pixels are at most 2^-119, far below any delta.
+constexpr int kKeyMinExponentByte = 9;
+
+template <class V, bool Fast>
+struct KeyBody {
+  using F = typename V::F;
+  using I = typename V::I;
+
+  // log2 of positive, finite, normal x = m 2^e, m in (sqrt(1/2), sqrt(2)]: exponent and
+  // mantissa in one integer step, then the series. Subtracting the bits of the smallest
+  // reduced mantissa (the float after sqrt(1/2)) puts e in the top bits (an arithmetic
+  // shift: e may be negative) and m's offset from it in the low 23; it is the same m and e
+  // as taking m in [1, 2) and halving it above sqrt(2), in four integer operations.
+  static F log2(F x) {
+    const I lowest = V::seti(kReducedMantissaFirstBits);
+    const I shifted = V::subi(V::bits(x), lowest);
+    const I e = V::sra(shifted, 23);
+    const F m = V::from_bits(V::addi(V::andi(shifted, V::seti(0x007fffff)), lowest));
+    const F one = V::set(1.0f);
+    const F t = V::div(V::sub(m, one), V::add(m, one));
+    const F t2 = V::mul(t, t);
+    F poly;
+    if constexpr (Fast) {
+      poly = V::add(V::set(kLog2C1), V::mul(t2, V::set(kLog2C3)));
+    } else {
+      poly = V::add(V::set(kLog2C7), V::mul(t2, V::set(kLog2C9)));
+      poly = V::add(V::set(kLog2C5), V::mul(t2, poly));
+      poly = V::add(V::set(kLog2C3), V::mul(t2, poly));
+      poly = V::add(V::set(kLog2C1), V::mul(t2, poly));
+    }
+    return V::add(V::to_float(e), V::mul(t, poly));
+  }
+
+  // log2(delta + L), NaN and negative L as 0, +Inf as FLT_MAX. No clamp is needed for +Inf:
+  // log2 above reads its bits as 2^128 exactly, and log2(FLT_MAX) rounds to 128 as well.
+  static F log2_luminance(F r, F g, F b, const KeyLumParams& p) {
+    F l = V::add(V::add(V::mul(V::set(p.weights[0]), r), V::mul(V::set(p.weights[1]), g)),
+                 V::mul(V::set(p.weights[2]), b));
+    l = V::max(l, V::set(0.0f));  // maxps: the second operand (0) when l is NaN
+    return log2(V::add(l, V::set(p.delta)));
+  }
+
+  // log2(L + delta) = log2(lm + delta 2^(136 - E)) + (E - 136), 2^(136 - E) exact; E = 0 black.
+  static F log2_rgbe(I px, const KeyRgbeParams& p) {
+    const I e_raw = V::srl(px, 24);
+    const I e = V::maxi(e_raw, V::seti(kKeyMinExponentByte));
+    const I mask = V::seti(0xff);
+    const F off = V::set(p.mantissa_offset);
+    const F mr = V::add(V::to_float(V::andi(px, mask)), off);
+    const F mg = V::add(V::to_float(V::andi(V::srl(px, 8), mask)), off);
+    const F mb = V::add(V::to_float(V::andi(V::srl(px, 16), mask)), off);
+    F lm = V::add(V::add(V::mul(V::set(p.weights[0]), mr), V::mul(V::set(p.weights[1]), mg)),
+                  V::mul(V::set(p.weights[2]), mb));
+    lm = V::select(V::eqi(e_raw, V::seti(0)), V::set(0.0f), lm);
+    const F scale = V::from_bits(V::sll(V::subi(V::seti(263), e), 23));
+    const F x = V::add(lm, V::mul(V::set(p.delta), scale));
+    return V::add(KeyBody<V, false>::log2(x), V::to_float(V::subi(e, V::seti(136))));
+  }
+};
+
+// Three planes of V::width pixels whose lanes may be in any pixel order (a sum does not
+// care): the lane type's cheaper unordered split where it has one.
+template <class V>
+HDRCAST_KEY_INLINE void load_rgb_for_sum(const float* p, typename V::F& r, typename V::F& g, typename V::F& b) {
+  if constexpr (requires { V::load_rgb_unordered(p, r, g, b); }) {
+    V::load_rgb_unordered(p, r, g, b);
+  } else {
+    V::load_rgb(p, r, g, b);
+  }
+}
+
+template <class V, bool Fast>
+double sum_log2_float_body(const float* rgb, int count, int step, const KeyLumParams& p) {
+  typename V::Acc acc, acc2;
+  int i = 0;
+  // Two independent groups an iteration: the log2's division and series are long chains.
+  for (; step == 1 && i + 2 * V::width <= count; i += 2 * V::width) {
+    typename V::F r, g, b, r2, g2, b2;
+    load_rgb_for_sum<V>(rgb + 3 * size_t(i), r, g, b);
+    load_rgb_for_sum<V>(rgb + 3 * size_t(i + V::width), r2, g2, b2);
+    V::accumulate(acc, KeyBody<V, Fast>::log2_luminance(r, g, b, p));
+    V::accumulate(acc2, KeyBody<V, Fast>::log2_luminance(r2, g2, b2, p));
+  }
+  for (; i + V::width <= count; i += V::width) {
+    typename V::F r, g, b;
+    const float* px = rgb + 3 * size_t(i) * size_t(step);
+    if (step == 1) {
+      load_rgb_for_sum<V>(px, r, g, b);
+    } else {
+      V::load_rgb_strided(px, step, r, g, b);
+    }
+    V::accumulate(acc, KeyBody<V, Fast>::log2_luminance(r, g, b, p));
+  }
+  double sum = V::total(acc) + V::total(acc2);
+  for (; i < count; ++i) {  // the remainder on the scalar lanes
+    const float* px = rgb + 3 * size_t(i) * size_t(step);
+    sum += double(KeyBody<ScalarLanes, Fast>::log2_luminance(px[0], px[1], px[2], p));
+  }
+  return sum;
+}
+
+template <class V>
+double sum_log2_float_of(const float* rgb, int count, int step, const KeyLumParams& p) {
+  return p.fast ? sum_log2_float_body<V, true>(rgb, count, step, p) : sum_log2_float_body<V, false>(rgb, count, step, p);
+}
+
+template <class V, bool Fast>
+void log2_float_body(const float* rgb, int count, const KeyLumParams& p, float* out) {
+  int i = 0;
+  for (; i + V::width <= count; i += V::width) {
+    typename V::F r, g, b;
+    V::load_rgb(rgb + 3 * size_t(i), r, g, b);
+    V::store_f(out + i, KeyBody<V, Fast>::log2_luminance(r, g, b, p));
+  }
+  for (; i < count; ++i) {
+    const float* px = rgb + 3 * size_t(i);
+    out[i] = KeyBody<ScalarLanes, Fast>::log2_luminance(px[0], px[1], px[2], p);
+  }
+}
+
+template <class V>
+void log2_float_of(const float* rgb, int count, const KeyLumParams& p, float* out) {
+  if (p.fast) {
+    log2_float_body<V, true>(rgb, count, p, out);
+  } else {
+    log2_float_body<V, false>(rgb, count, p, out);
+  }
+}
+
+template <class V>
+double sum_log2_rgbe_of(const uint8_t* rgbe, int count, int step, const KeyRgbeParams& p) {
+  typename V::Acc acc, acc2;
+  int i = 0;
+  // Two independent groups an iteration, as for float frames.
+  for (; step == 1 && i + 2 * V::width <= count; i += 2 * V::width) {
+    const uint8_t* px = rgbe + 4 * size_t(i);
+    V::accumulate(acc, KeyBody<V, false>::log2_rgbe(V::load_rgbe(px), p));
+    V::accumulate(acc2, KeyBody<V, false>::log2_rgbe(V::load_rgbe(px + 4 * V::width), p));
+  }
+  // Every second pixel: two full loads and one in-register shuffle, where the lanes have it.
+  // The loads reach one pixel past the last one sampled, hence i + width < count.
+  if constexpr (requires { V::load_rgbe_even(rgbe); }) {
+    for (; step == 2 && i + V::width < count; i += V::width)
+      V::accumulate(acc, KeyBody<V, false>::log2_rgbe(V::load_rgbe_even(rgbe + 8 * size_t(i)), p));
+  }
+  for (; i + V::width <= count; i += V::width) {
+    const uint8_t* px = rgbe + 4 * size_t(i) * size_t(step);
+    V::accumulate(acc, KeyBody<V, false>::log2_rgbe(step == 1 ? V::load_rgbe(px) : V::load_rgbe_strided(px, step), p));
+  }
+  double sum = V::total(acc) + V::total(acc2);
+  for (; i < count; ++i)
+    sum += double(KeyBody<ScalarLanes, false>::log2_rgbe(ScalarLanes::load_rgbe(rgbe + 4 * size_t(i) * size_t(step)), p));
+  return sum;
+}
+
+template <class V>
+KeyKernels key_kernels_of(KernelIsa isa) {
+  return KeyKernels{isa, sum_log2_float_of<V>, sum_log2_rgbe_of<V>, log2_float_of<V>};
+}
+
+}  // namespace
+}  // namespace hdrcast

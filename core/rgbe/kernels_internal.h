@@ -1,0 +1,107 @@
+// Shared between the RGBE kernel files only: the per-pixel specification and the SIMD tables.
+#pragma once
+
+#include <cstdint>
+
+#include "rgbe/kernels.h"
+
+namespace hdrcast {
+
+static inline bool is_repeat_marker(const uint8_t* p) { return p[0] == 1 && p[1] == 1 && p[2] == 1; }
+
+// One pixel, the specification: exact value, then the optional per-channel scale.
+static inline void rgbe_pixel_to_float(const uint8_t* px, float* out, const RgbeToFloatParams& p) {
+  const int e = px[3];
+  const float f = e == 0 ? 0.0f : rgbe_exponent_scale(e);
+  for (int c = 0; c < 3; ++c) {
+    float v = (float(px[c]) + p.mantissa_offset) * f;  // both steps exact
+    if (p.scaled) v *= p.scale[c];
+    out[c] = v;
+  }
+}
+
+// The scalar loops from pixel `i` on: the whole scalar kernels, and every SIMD kernel's tail.
+static inline int copy_until_repeat_marker_from(const uint8_t* src, uint8_t* dst, int i, int count) {
+  for (; i < count; ++i) {
+    const uint8_t* p = src + 4 * i;
+    if (is_repeat_marker(p)) break;
+    for (int k = 0; k < 4; ++k) dst[4 * i + k] = p[k];
+  }
+  return i;
+}
+static inline void interleave_planes_from(const uint8_t* r, const uint8_t* g, const uint8_t* b,
+                                          const uint8_t* e, uint8_t* dst, int i, int count) {
+  for (; i < count; ++i) {
+    dst[4 * i + 0] = r[i];
+    dst[4 * i + 1] = g[i];
+    dst[4 * i + 2] = b[i];
+    dst[4 * i + 3] = e[i];
+  }
+}
+static inline void rgbe_to_float_from(const uint8_t* src, float* dst, int i, int count,
+                                      const RgbeToFloatParams& p) {
+  for (; i < count; ++i) rgbe_pixel_to_float(src + 4 * i, dst + 3 * i, p);
+}
+
+// Below this exponent byte 2^(E - 136) is subnormal, which the SIMD kernels cannot build
+// from exponent bits; groups holding one take the specification's route.
+constexpr int kSmallestNormalExponentByte = 10;
+
+// New RLE (FACTS 1): a code c > 128 is a run of c - 128 copies of the next byte; 1..128 is
+// that many literal bytes; 0 is corrupt; no code may pass the end of the channel. The checks
+// are the specification; Store says how a run or a literal reaches dst (see RgbeKernels).
+// In an unnamed namespace so each kernel file compiles its own copy for its own ISA.
+namespace {
+template <class Store>
+const uint8_t* expand_rle_channel_with(const uint8_t* src, const uint8_t* end, uint8_t* dst,
+                                       int count, RleFault* fault) {
+  const uint8_t* const start = src;
+  int x = 0;
+  while (x < count) {
+    if (src >= end) {
+      *fault = {RleFault::Kind::truncated, x, 0, int(src - start)};
+      return nullptr;
+    }
+    const int code = *src++;
+    if (code > 128) {
+      const int n = code - 128;
+      if (n > count - x) {
+        *fault = {RleFault::Kind::run_past_end, x, n, int(src - 1 - start)};
+        return nullptr;
+      }
+      if (src >= end) {
+        *fault = {RleFault::Kind::truncated, x, n, int(src - 1 - start)};
+        return nullptr;
+      }
+      Store::run(dst + x, *src++, n);
+      x += n;
+    } else if (code == 0) {
+      *fault = {RleFault::Kind::zero_count, x, 0, int(src - 1 - start)};
+      return nullptr;
+    } else {
+      const int n = code;
+      if (n > count - x) {
+        *fault = {RleFault::Kind::literal_past_end, x, n, int(src - 1 - start)};
+        return nullptr;
+      }
+      if (end - src < n) {
+        *fault = {RleFault::Kind::truncated, x, n, int(src - 1 - start)};
+        return nullptr;
+      }
+      Store::literal(dst + x, src, n, end);
+      src += n;
+      x += n;
+    }
+  }
+  return src;
+}
+}  // namespace
+
+namespace sse2 {
+const RgbeKernels& kernels();
+}
+namespace avx2 {
+const RgbeKernels& kernels();
+}
+
+}  // namespace hdrcast

@@ -1,0 +1,98 @@
+// Frame listing: pattern matching by scanning the folder once, never probing numbers one by one.
+#include "scene/frame_sequence.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+
+namespace hdrcast {
+namespace {
+
+struct Pattern {
+  std::string prefix, suffix;
+  int width = 0;  // digits of %0Nd; 0 for %d
+};
+
+// Only one %d or %0Nd conversion, in the file name part.
+std::optional<Pattern> parse_pattern(const std::string& name) {
+  const size_t pct = name.find('%');
+  if (pct == std::string::npos || name.find('%', pct + 1) != std::string::npos) return std::nullopt;
+  size_t i = pct + 1;
+  Pattern p;
+  if (i < name.size() && name[i] == '0') {
+    ++i;
+    while (i < name.size() && std::isdigit(static_cast<unsigned char>(name[i])))
+      p.width = p.width * 10 + (name[i++] - '0');
+    if (p.width < 1 || p.width > 9) return std::nullopt;
+  }
+  if (i >= name.size() || name[i] != 'd') return std::nullopt;
+  p.prefix = name.substr(0, pct);
+  p.suffix = name.substr(i + 1);
+  return p;
+}
+
+std::string format_number(const Pattern& p, int n) {
+  std::string digits = std::to_string(n);
+  if (int(digits.size()) < p.width) digits.insert(0, size_t(p.width) - digits.size(), '0');
+  return p.prefix + digits + p.suffix;
+}
+
+}  // namespace
+
+Result<std::vector<FrameRef>> resolve_frames(const Scene& scene, size_t max_frames) {
+  namespace fs = std::filesystem;
+  const fs::path spec = scene.base_dir.empty() || fs::path(scene.frames).is_absolute()
+                            ? fs::path(scene.frames)
+                            : fs::path(scene.base_dir) / scene.frames;
+  std::error_code ec;
+  std::vector<FrameRef> out;
+  const std::string name = spec.filename().string();
+  if (name.find('%') != std::string::npos) {
+    auto pattern = parse_pattern(name);
+    if (!pattern)
+      return Error{ErrorCode::usage, fmt::format("{}: field 'frames': '{}' must hold one %d or %0Nd",
+                                                 scene.source, scene.frames)};
+    const fs::path dir = spec.parent_path().empty() ? fs::path(".") : spec.parent_path();
+    std::map<int, std::string> found;
+    for (const auto& e : fs::directory_iterator(dir, ec)) {
+      const std::string f = e.path().filename().string();
+      if (f.size() <= pattern->prefix.size() + pattern->suffix.size() ||
+          f.compare(0, pattern->prefix.size(), pattern->prefix) != 0 ||
+          f.compare(f.size() - pattern->suffix.size(), pattern->suffix.size(), pattern->suffix) != 0)
+        continue;
+      const std::string digits =
+          f.substr(pattern->prefix.size(), f.size() - pattern->prefix.size() - pattern->suffix.size());
+      if (digits.empty() || digits.size() > 9 ||
+          !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
+        continue;
+      const int n = std::stoi(digits);
+      if (format_number(*pattern, n) == f) found[n] = e.path().string();
+    }
+    if (found.empty())
+      return Error{ErrorCode::io, fmt::format("{}: no frames match {}", scene.source, spec.string())};
+    const int first = found.begin()->first, last = found.rbegin()->first;
+    if (size_t(last - first) >= max_frames)
+      return Error{ErrorCode::limit, fmt::format("{}: frames {}..{} are more than {}", scene.source,
+                                                 first, last, max_frames)};
+    for (int n = first; n <= last; ++n) out.push_back({n, (dir / format_number(*pattern, n)).string()});
+    return out;
+  }
+  if (fs::is_directory(spec, ec)) {
+    std::vector<std::string> files;
+    for (const auto& e : fs::directory_iterator(spec, ec))
+      if (e.path().extension() == ".hdr") files.push_back(e.path().string());
+    std::sort(files.begin(), files.end());
+    for (size_t i = 0; i < files.size() && i < max_frames; ++i) out.push_back({int(i), files[i]});
+    if (out.empty())
+      return Error{ErrorCode::io, fmt::format("{}: no .hdr frames in {}", scene.source, spec.string())};
+    return out;
+  }
+  if (!fs::exists(spec, ec))
+    return Error{ErrorCode::io, fmt::format("{}: frames {} do not exist", scene.source, spec.string())};
+  out.push_back({0, spec.string()});
+  return out;
+}
+
+}  // namespace hdrcast

@@ -1,0 +1,161 @@
+// Whole-frame tone mapping over the row kernels, and the double-precision reference.
+#include "tonemap/tone_mapper.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "tonemap/effects.h"
+
+namespace hdrcast {
+
+void Yuv420Image::resize(int w, int h) {
+  width = w;
+  height = h;
+  y.resize(size_t(w) * size_t(h));
+  u.resize(size_t(chroma_width()) * size_t(chroma_height()));
+  v.resize(u.size());
+}
+
+double exposure_for(const ToneSettings& t, double adapted) {
+  const double bias = std::exp2(t.exposure_bias);
+  return t.mirror ? t.middle_grey / (adapted + 0.001) * bias : t.middle_grey / adapted * bias;
+}
+
+ToneKernelParams tone_kernel_params(const ToneSettings& t, double adapted, SrgbQuality quality) {
+  ToneKernelParams p;
+  p.exposure = float(std::min(exposure_for(t, adapted), 1e30));
+  p.white = float(t.white);
+  p.mirror = t.mirror;
+  p.srgb = quality;
+  return p;
+}
+
+void ToneMapper::to_rgbx(const FloatImage& in, const ToneKernelParams& params, std::vector<uint8_t>& out,
+                         const Bloom* bloom) {
+  out.resize(in.pixel_count() * 4);
+  ToneKernelParams p = params;
+  Worker& w = worker(0);
+  if (bloom) w.bloom_rows.resize(3 * size_t(in.width));
+  for (int y = 0; y < in.height; ++y) {
+    if (bloom) {
+      bloom->row(y, in.height, w.bloom_rows.data(), w.blend);
+      p.add = w.bloom_rows.data();
+    }
+    kernels_.float_to_rgbx(in.row(y), out.data() + size_t(y) * size_t(in.width) * 4, in.width, p);
+  }
+}
+
+void ToneMapper::to_rgbx(const RgbeImage& in, const RgbeToFloatParams& decode, const ToneKernelParams& p,
+                         std::vector<uint8_t>& out) {
+  out.resize(in.pixel_count() * 4);
+  for (int y = 0; y < in.height; ++y)
+    kernels_.rgbe_to_rgbx(in.row(y), out.data() + size_t(y) * size_t(in.width) * 4, in.width, p, decode);
+}
+
+template <class Image, class RowPair>
+void ToneMapper::yuv420_rows(const Image& in, Yuv420Image& out, const Bloom* bloom, RowRunner* rows, RowPair pair_kernel) {
+  out.resize(in.width, in.height);
+  SerialRows serial;
+  RowRunner& runner = rows ? *rows : serial;
+  for (int k = 0; k < runner.workers(); ++k) {  // sized before the bands run: no allocation inside
+    Worker& w = worker(k);
+    w.scratch.resize(size_t(in.width) + 1);
+    if (bloom) w.bloom_rows.resize(6 * size_t(in.width));
+  }
+  const int cw = out.chroma_width();
+  // Bands of 8 row pairs: small enough to share a frame evenly, large enough that claiming
+  // one costs nothing beside it.
+  runner.run((in.height + 1) / 2, 8, [&](int begin, int end, int k) {
+    Worker& w = workers_[size_t(k)];
+    const float* add[2] = {nullptr, nullptr};
+    for (int pair = begin; pair < end; ++pair) {
+      const int y = 2 * pair;
+      const int y1 = std::min(y + 1, in.height - 1);  // an odd last row pairs with itself
+      if (bloom) {
+        bloom->row(y, in.height, w.bloom_rows.data(), w.blend);
+        bloom->row(y1, in.height, w.bloom_rows.data() + 3 * size_t(in.width), w.blend);
+        add[0] = w.bloom_rows.data();
+        add[1] = w.bloom_rows.data() + 3 * size_t(in.width);
+      }
+      pair_kernel(in.row(y), in.row(y1), out.y.data() + size_t(y) * size_t(in.width),
+                  out.y.data() + size_t(y1) * size_t(in.width), out.u.data() + size_t(pair) * size_t(cw),
+                  out.v.data() + size_t(pair) * size_t(cw), add, w.scratch.data());
+    }
+  });
+}
+
+void ToneMapper::to_yuv420(const FloatImage& in, const ToneKernelParams& params, Yuv420Image& out,
+                           const Bloom* bloom, RowRunner* rows) {
+  yuv420_rows(in, out, bloom, rows,
+              [&](const float* r0, const float* r1, uint8_t* y0, uint8_t* y1, uint8_t* u, uint8_t* v,
+                  const float* const add[2], int32_t* scratch) {
+                ToneKernelParams p = params;
+                p.add = add[0];
+                p.add_second_row = add[1];
+                kernels_.float_to_yuv420(r0, r1, y0, y1, u, v, in.width, p, scratch);
+              });
+}
+
+void ToneMapper::to_yuv420(const RgbeImage& in, const RgbeToFloatParams& decode, const ToneKernelParams& params,
+                           Yuv420Image& out, RowRunner* rows) {
+  yuv420_rows(in, out, nullptr, rows,
+              [&](const uint8_t* r0, const uint8_t* r1, uint8_t* y0, uint8_t* y1, uint8_t* u, uint8_t* v,
+                  const float* const[2], int32_t* scratch) {
+                kernels_.rgbe_to_yuv420(r0, r1, y0, y1, u, v, in.width, params, decode, scratch);
+              });
+}
+
+ToneMapper::Worker& ToneMapper::worker(int k) {
+  if (workers_.size() <= size_t(k)) workers_.resize(size_t(k) + 1);
+  return workers_[size_t(k)];
+}
+
+double mean_luma(const Yuv420Image& f) {
+  uint64_t sum = 0;
+  for (uint8_t v : f.y) sum += v;
+  return f.y.empty() ? 0.0 : double(sum) / double(f.y.size());
+}
+
+double mean_luma_rgbx(const uint8_t* rgbx, int width, int height) {
+  const size_t n = size_t(width) * size_t(height);
+  uint64_t sum = 0;
+  for (size_t i = 0; i < n; ++i) {  // libjpeg's Y, as the YUV planes hold it
+    const uint8_t* p = rgbx + 4 * i;
+    sum += (19595u * p[0] + 38470u * p[1] + 7471u * p[2] + 32768u) >> 16;
+  }
+  return n ? double(sum) / double(n) : 0.0;
+}
+
+void reference_tonemap_rgbx(const FloatImage& in, const ToneKernelParams& p, std::vector<uint8_t>& out) {
+  out.resize(in.pixel_count() * 4);
+  auto code = [&](double c) {
+    c = std::clamp(std::isnan(c) ? 0.0 : c, 0.0, 1.0);
+    if (p.mirror) return int(std::floor(c * 255 + 0.5));
+    const double v = c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1 / 2.4) - 0.055;
+    return int(std::floor(v * 255 + 0.5));
+  };
+  for (size_t i = 0; i < in.pixel_count(); ++i) {
+    const float* px = &in.rgb[3 * i];
+    double c[3];
+    for (int k = 0; k < 3; ++k) c[k] = std::isnan(px[k]) ? 0.0 : double(px[k]);
+    if (p.mirror) {
+      for (double& v : c) {
+        const double x = std::clamp(v * double(p.exposure), 0.0, 1e30);
+        v = x / (1 + x);
+      }
+    } else {
+      double l = double(p.weights[0]) * c[0] + double(p.weights[1]) * c[1] + double(p.weights[2]) * c[2];
+      l = std::clamp(std::isnan(l) ? 0.0 : l, 0.0, 3.4028234663852886e38);
+      const double ls = std::min(l * double(p.exposure), 1e30);
+      const double w = double(p.white);
+      const double ld = w > 0 ? (ls < w ? ls * (1 + ls / (w * w)) / (1 + ls) : 1.0) : ls / (1 + ls);
+      const double s = l > 0 ? ld / l : 0.0;
+      for (double& v : c) v = v * s;
+    }
+    uint8_t* o = &out[4 * i];
+    for (int k = 0; k < 3; ++k) o[k] = uint8_t(code(c[k]));
+    o[3] = 255;
+  }
+}
+
+}  // namespace hdrcast

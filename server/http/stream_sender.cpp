@@ -1,0 +1,240 @@
+// StreamSender: an epoll loop over the streams' sockets, sending with MSG_DONTWAIT so the
+// sockets themselves stay as cpp-httplib set them; woken by an eventfd the hub signals.
+#include "http/stream_sender.h"
+
+#include <spdlog/spdlog.h>
+
+#include <sys/epoll.h>
+#include <sys/eventfd.h>
+#include <sys/socket.h>
+#include <sys/uio.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <future>
+
+namespace hdrcast {
+
+using Clock = std::chrono::steady_clock;
+
+// A stream handed over by run_stream, and the promise its caller waits on.
+struct StreamSender::Pending {
+  int fd = -1;
+  std::promise<void> done;
+};
+
+struct StreamSender::Stream {
+  std::shared_ptr<Pending> pending;  // its socket, and its caller's promise
+  size_t opening_left = 0;                  // bytes of the opening boundary not yet sent
+  std::shared_ptr<const std::string> part;  // the part being sent; null when idle
+  size_t offset = 0;                        // bytes of `part` sent
+  int64_t seen = 0;                         // EncodedFrame::sequence of the last part started
+  Clock::time_point last_start, last_progress;
+  bool gone = false;
+};
+
+StreamSender::StreamSender(FrameHub& hub, StreamParts& parts, StreamSenderOptions options)
+    : hub_(hub), parts_(parts), options_(options) {
+  epoll_fd_ = epoll_create1(EPOLL_CLOEXEC);
+  wake_fd_ = eventfd(0, EFD_CLOEXEC | EFD_NONBLOCK);
+  epoll_event ev{};
+  ev.events = EPOLLIN;
+  ev.data.ptr = nullptr;  // the wake eventfd; streams carry their Stream
+  if (epoll_fd_ < 0 || wake_fd_ < 0 || epoll_ctl(epoll_fd_, EPOLL_CTL_ADD, wake_fd_, &ev) != 0) {
+    spdlog::warn("stream sender unavailable ({}); each stream sends from its own thread", std::strerror(errno));
+    stopping_ = true;  // run_stream refuses, and the caller sends the stream itself
+    return;
+  }
+  hub_.set_listener([this] { wake(); });
+  thread_ = std::thread([this] { loop(); });
+  pthread_setname_np(thread_.native_handle(), "hdrcast-send");
+}
+
+StreamSender::~StreamSender() {
+  stop();
+  if (wake_fd_ >= 0) close(wake_fd_);
+  if (epoll_fd_ >= 0) close(epoll_fd_);
+}
+
+bool StreamSender::run_stream(int fd) {
+  auto pending = std::make_shared<Pending>();
+  pending->fd = fd;
+  std::future<void> done = pending->done.get_future();
+  {
+    std::lock_guard lock(mutex_);
+    if (stopping_) return false;
+    incoming_.push_back(pending);
+    ++count_;
+  }
+  wake();
+  done.wait();
+  return true;
+}
+
+void StreamSender::stop() {
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+  if (thread_.joinable()) {
+    hub_.set_listener({});
+    wake();
+    thread_.join();
+  }
+}
+
+int StreamSender::streams() const {
+  std::lock_guard lock(mutex_);
+  return count_;
+}
+
+void StreamSender::wake() const {
+  const uint64_t one = 1;
+  // A full counter (never, at 2^64 - 2) would still leave the fd readable: nothing is lost.
+  [[maybe_unused]] const ssize_t written = ::write(wake_fd_, &one, sizeof one);
+}
+
+void StreamSender::adopt_new_streams() {
+  std::vector<std::shared_ptr<Pending>> incoming;
+  {
+    std::lock_guard lock(mutex_);
+    incoming.swap(incoming_);
+  }
+  const Clock::time_point now = Clock::now();
+  for (auto& pending : incoming) {
+    auto s = std::make_unique<Stream>();
+    s->pending = pending;
+    s->opening_left = parts_.opening().size();
+    s->last_start = s->last_progress = now;
+    epoll_event ev{};
+    ev.events = EPOLLOUT | EPOLLET;  // EPOLLERR and EPOLLHUP come regardless
+    ev.data.ptr = s.get();
+    if (epoll_ctl(epoll_fd_, EPOLL_CTL_ADD, pending->fd, &ev) != 0) {
+      spdlog::warn("stream on socket {} not sent: epoll_ctl: {}", pending->fd, std::strerror(errno));
+      s->gone = true;
+    }
+    flush(*s, now);  // the opening boundary; the scan after adoption starts the first part
+    streams_.push_back(std::move(s));
+  }
+}
+
+void StreamSender::start_part(Stream& s, const std::shared_ptr<const EncodedFrame>& frame, Clock::time_point now) {
+  s.part = parts_.part_for(*frame);
+  s.offset = 0;
+  s.seen = frame->sequence;
+  s.last_start = s.last_progress = now;
+  flush(s, now);
+}
+
+// Sends what the socket takes now: the rest of the opening, then the rest of the part.
+void StreamSender::flush(Stream& s, Clock::time_point now) {
+  const std::string& opening = parts_.opening();
+  while (!s.gone) {
+    iovec iov[2];
+    int count = 0;
+    if (s.opening_left > 0)
+      iov[count++] = {const_cast<char*>(opening.data() + opening.size() - s.opening_left), s.opening_left};
+    if (s.part && s.offset < s.part->size())
+      iov[count++] = {const_cast<char*>(s.part->data() + s.offset), s.part->size() - s.offset};
+    if (count == 0) {
+      s.part.reset();  // sent whole: its buffer can go back to the free list
+      return;
+    }
+    msghdr msg{};
+    msg.msg_iov = iov;
+    msg.msg_iovlen = size_t(count);
+    const ssize_t sent = sendmsg(s.pending->fd, &msg, MSG_NOSIGNAL | MSG_DONTWAIT);
+    if (sent < 0) {
+      if (errno == EINTR) continue;
+      if (errno != EAGAIN && errno != EWOULDBLOCK) s.gone = true;  // the client went (EPIPE, ECONNRESET)
+      return;  // otherwise EPOLLOUT says when the socket takes more
+    }
+    size_t left = size_t(sent);
+    const size_t from_opening = std::min(left, s.opening_left);
+    s.opening_left -= from_opening;
+    s.offset += left - from_opening;
+    s.last_progress = now;
+  }
+}
+
+void StreamSender::finish(Stream& s) {
+  epoll_ctl(epoll_fd_, EPOLL_CTL_DEL, s.pending->fd, nullptr);
+  s.part.reset();
+  {
+    std::lock_guard lock(mutex_);
+    --count_;
+  }
+  s.pending->done.set_value();  // the caller may close the socket from here on
+}
+
+void StreamSender::loop() {
+  epoll_event events[64];
+  int timeout_ms = -1;
+  while (true) {
+    const int n = epoll_wait(epoll_fd_, events, 64, timeout_ms);
+    if (n < 0 && errno != EINTR) {
+      spdlog::error("stream sender: epoll_wait: {}", std::strerror(errno));
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    const Clock::time_point now = Clock::now();
+    for (int i = 0; i < n; ++i) {
+      if (!events[i].data.ptr) {
+        uint64_t count;
+        [[maybe_unused]] const ssize_t got = ::read(wake_fd_, &count, sizeof count);
+        continue;
+      }
+      Stream& s = *static_cast<Stream*>(events[i].data.ptr);
+      if (events[i].events & (EPOLLERR | EPOLLHUP)) s.gone = true;
+      else if (events[i].events & EPOLLOUT) flush(s, now);
+    }
+    {
+      std::lock_guard lock(mutex_);
+      if (stopping_) break;
+    }
+    if (hub_.stopped()) break;
+    adopt_new_streams();
+
+    // Each idle stream gets the newest frame once it is newer than its last, or the same one
+    // again after `resend`; a stream stuck on a part for `stall` is ended.
+    const auto frame = hub_.latest();
+    Clock::time_point next = now + std::chrono::hours(1);
+    for (auto& owned : streams_) {
+      Stream& s = *owned;
+      if (!s.gone && !s.part && frame && (frame->sequence > s.seen || now - s.last_start >= options_.resend))
+        start_part(s, frame, now);
+      if (s.gone) continue;
+      if (!s.part) {
+        next = std::min(next, s.last_start + options_.resend);
+      } else if (now - s.last_progress >= options_.stall) {
+        spdlog::info("stream on socket {} ended: the client took nothing for {} ms", s.pending->fd, options_.stall.count());
+        s.gone = true;
+      } else {
+        next = std::min(next, s.last_progress + options_.stall);
+      }
+    }
+    for (auto& owned : streams_)
+      if (owned->gone) finish(*owned);
+    std::erase_if(streams_, [](const std::unique_ptr<Stream>& s) { return s->gone; });
+    timeout_ms = -1;
+    if (!streams_.empty()) {
+      const auto wait = std::chrono::ceil<std::chrono::milliseconds>(next - Clock::now());
+      timeout_ms = int(std::clamp<int64_t>(wait.count(), 0, 3600 * 1000));
+    }
+  }
+  // Stopping (asked, or the hub stopped): every stream ends, so does any not yet adopted, and
+  // run_stream refuses from now on.
+  for (auto& owned : streams_) finish(*owned);
+  streams_.clear();
+  std::vector<std::shared_ptr<Pending>> incoming;
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+    incoming.swap(incoming_);
+    count_ -= int(incoming.size());
+  }
+  for (auto& pending : incoming) pending->done.set_value();
+}
+
+}  // namespace hdrcast

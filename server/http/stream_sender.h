@@ -1,0 +1,66 @@
+// One thread that sends every MJPEG stream: each stream's socket is non-blocking in one epoll
+// set, and the thread wakes once per new frame for all of them, instead of one thread per
+// stream waking per frame (a context switch each, which dominated the cost of 100 clients).
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "pipeline/frame_hub.h"
+#include "http/stream_parts.h"
+
+namespace hdrcast {
+
+struct StreamSenderOptions {
+  // The last frame goes out again after this long without a new one.
+  std::chrono::milliseconds resend{1000};
+  // A stream whose socket takes no byte of a pending part for this long is ended (a client
+  // that stopped reading), as cpp-httplib's write timeout ends a blocked write.
+  std::chrono::milliseconds stall{2000};
+};
+
+class StreamSender {
+ public:
+  StreamSender(FrameHub& hub, StreamParts& parts, StreamSenderOptions options = {});
+  ~StreamSender();  // stop()
+  StreamSender(const StreamSender&) = delete;
+  StreamSender& operator=(const StreamSender&) = delete;
+
+  // Sends the stream on the connected socket `fd` (its response headers already written): the
+  // opening boundary, the newest frame's part, then each newer one, skipping frames the client
+  // is too slow for. Blocks the caller until the client goes, stalls, or stop(); `fd` is back
+  // in blocking mode and still open when it returns. False if the sender had already stopped.
+  bool run_stream(int fd);
+  // Ends every stream and the thread; idempotent.
+  void stop();
+
+  int streams() const;  // streams being sent now
+
+ private:
+  struct Stream;
+  struct Pending;
+  void loop();
+  void wake() const;
+  void adopt_new_streams();
+  void start_part(Stream& s, const std::shared_ptr<const EncodedFrame>& frame, std::chrono::steady_clock::time_point now);
+  void flush(Stream& s, std::chrono::steady_clock::time_point now);
+  void finish(Stream& s);
+
+  FrameHub& hub_;
+  StreamParts& parts_;
+  const StreamSenderOptions options_;
+  int epoll_fd_ = -1;
+  int wake_fd_ = -1;  // eventfd: a new frame, a new stream, or stop
+  mutable std::mutex mutex_;  // guards incoming_, stopping_ and count_
+  std::vector<std::shared_ptr<Pending>> incoming_;
+  bool stopping_ = false;
+  int count_ = 0;
+  std::vector<std::unique_ptr<Stream>> streams_;  // the sender thread's alone
+  std::thread thread_;
+};
+
+}  // namespace hdrcast

@@ -1,0 +1,41 @@
+// FrameHub: one mutex around one shared pointer, and a condition variable.
+#include "pipeline/frame_hub.h"
+
+namespace hdrcast {
+
+void FrameHub::publish(std::shared_ptr<const EncodedFrame> frame) {
+  {
+    std::lock_guard lock(mutex_);
+    latest_ = std::move(frame);
+    if (listener_) listener_();
+  }
+  changed_.notify_all();
+}
+
+std::shared_ptr<const EncodedFrame> FrameHub::latest() const {
+  std::lock_guard lock(mutex_);
+  return latest_;
+}
+
+std::shared_ptr<const EncodedFrame> FrameHub::wait_newer(int64_t seen, std::chrono::milliseconds timeout) const {
+  std::unique_lock lock(mutex_);
+  changed_.wait_for(lock, timeout, [&] { return stopped_.load() || (latest_ && latest_->sequence > seen); });
+  if (stopped_.load()) return nullptr;
+  return latest_;
+}
+
+void FrameHub::stop() {
+  {
+    std::lock_guard lock(mutex_);
+    stopped_.store(true);
+    if (listener_) listener_();
+  }
+  changed_.notify_all();
+}
+
+void FrameHub::set_listener(std::function<void()> listener) {
+  std::lock_guard lock(mutex_);
+  listener_ = std::move(listener);
+}
+
+}  // namespace hdrcast

@@ -1,0 +1,30 @@
+// JPEG encoding with TurboJPEG: one handle and one output buffer reused frame after frame,
+// from the tone mapper's YUV 4:2:0 planes (no RGB to YUV pass) or from RGBX.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "base/error.h"
+#include "tonemap/tone_mapper.h"
+
+namespace hdrcast {
+
+class JpegEncoder {
+ public:
+  JpegEncoder();
+  ~JpegEncoder();
+  JpegEncoder(const JpegEncoder&) = delete;
+  JpegEncoder& operator=(const JpegEncoder&) = delete;
+
+  // Encodes into `out` (resized to the JPEG's length).
+  Result<void> encode(const Yuv420Image& frame, int quality, std::vector<uint8_t>& out);
+  Result<void> encode_rgbx(const uint8_t* rgbx, int width, int height, int quality, std::vector<uint8_t>& out);
+
+ private:
+  void* handle_;
+  unsigned char* buffer_ = nullptr;  // TurboJPEG's, sized by tjBufSize for the frame size
+  unsigned long capacity_ = 0;
+};
+
+}  // namespace hdrcast

@@ -1,0 +1,92 @@
+// The playback pipeline: named, pinned threads joined by moodycamel queues over pools of
+// preallocated buffers. "decode" reads and decodes frames (core 0); "map" computes the key,
+// adaptation and tone map, or renders the envmap scene (core 1); "encode" makes the JPEG and
+// publishes it, one encoder on each core taking frames in turn and publishing them in order.
+// Only the stages the scene needs run (plan()).
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "pipeline/frame_hub.h"
+#include "scene/frame_sequence.h"
+#include "base/kernel_isa.h"
+#include "exposure/live_params.h"
+#include "scene/scene.h"
+#include "scene/stage_plan.h"
+#include "pipeline/stage_stats.h"
+#include "pipeline/trace_log.h"
+
+namespace hdrcast {
+
+struct PipelineOptions {
+  bool realtime = true;          // pace output at the scene's fps; late frames are dropped
+  int64_t max_frames = -1;       // stop after this many output frames (-1: until stop())
+  bool encode_always = false;    // render and soak: encode every frame, watched or not
+  bool pin_threads = true;
+  // Helper threads (on the decode core) that take a share of the map stage's rows: the key,
+  // the shader and the tone map. 0: the map thread does all of it.
+  int row_helpers = 1;
+  // Keep frames as RGBE bytes from decode to tone map where the scene allows it
+  // (frames_stay_rgbe); false always decodes to float (the bench's comparison).
+  bool rgbe_frames = true;
+  // JPEG encoder threads, one pinned to each core in turn (at most one on a one-core
+  // machine). Each takes the next mapped frame; frames are published in order.
+  int encoders = 2;
+  KernelIsa isa = KernelIsa::scalar;
+  // Called for every output frame in order, on an encode thread, one call at a time (its
+  // JPEG empty when not encoded).
+  std::function<void(const EncodedFrame&, const TraceRow&)> on_frame;
+};
+
+struct PipelineSnapshot {
+  std::string scene;
+  StagePlan plan;
+  int64_t frame = 0, src_frame = 0, frames_in = 0, frames_out = 0, dropped = 0, encoded = 0;
+  double fps = 0, fps_in = 0, fps_out = 0;
+  double key = 0, target = 0, adapted = 0, exposure = 0, out_mean = 0;
+  bool paused = false, finished = false;
+  size_t source_frames = 0;
+  std::map<std::string, int64_t> failed;          // by reason
+  std::map<std::string, StageStats::Summary> stages;  // by stage name
+  int64_t nonfinite = 0;
+};
+
+class Pipeline {
+ public:
+  Pipeline(Scene scene, std::vector<FrameRef> frames, PipelineOptions options, FrameHub& hub,
+           LiveParamsStore& params);
+  ~Pipeline();
+  Pipeline(const Pipeline&) = delete;
+  Pipeline& operator=(const Pipeline&) = delete;
+
+  void start();
+  void stop();  // joins the threads; idempotent
+  // Blocks until max_frames were output, the sequence ended (no loop, not realtime) or stop().
+  void wait();
+  void pause();
+  void play();
+  void seek(int64_t src_frame);  // source frame index, clamped
+
+  const StagePlan& plan() const { return plan_; }
+  const Scene& scene() const { return scene_; }
+  TraceLog& trace() { return trace_; }
+  PipelineSnapshot snapshot() const;
+
+ private:
+  struct Impl;
+  Scene scene_;
+  StagePlan plan_;
+  TraceLog trace_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace hdrcast

@@ -1,0 +1,40 @@
+// Trace rows (SPEC section 5): the newest few thousand kept for /api/trace, and optionally
+// every row written to a CSV file as it comes.
+#pragma once
+
+#include <cstdint>
+#include <cstdio>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "base/error.h"
+
+namespace hdrcast {
+
+struct TraceRow {
+  int64_t frame = 0;
+  double t = 0;
+  int64_t src_frame = 0;
+  double key = 0, target = 0, adapted = 0, exposure = 0, out_mean = 0;
+  double decode_ms = 0, key_ms = 0, tonemap_ms = 0, render_ms = 0, encode_ms = 0;
+};
+
+class TraceLog {
+ public:
+  static constexpr const char* kCsvHeader =
+      "frame,t,src_frame,key,target,adapted,exposure,out_mean,decode_ms,key_ms,tonemap_ms,render_ms,encode_ms";
+  explicit TraceLog(size_t keep = 3600) : rows_(keep) {}
+  ~TraceLog();
+  Result<void> open_csv(const std::string& path);
+  void add(const TraceRow& row);
+  std::vector<TraceRow> last(size_t n) const;
+
+ private:
+  mutable std::mutex mutex_;
+  std::vector<TraceRow> rows_;  // a ring: nothing is allocated per row
+  size_t next_ = 0;             // rows added so far
+  std::FILE* csv_ = nullptr;
+};
+
+}  // namespace hdrcast

@@ -1,0 +1,64 @@
+// Frame listing: patterns with gaps, folders in name order, single files, and refusals.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "scene/frame_sequence.h"
+#include "support/test_support.h"
+
+namespace hdrcast {
+namespace {
+
+namespace fs = std::filesystem;
+
+Scene scene_for(const std::string& frames, const std::string& base) {
+  Scene s;
+  s.source = "scene.json";
+  s.frames = frames;
+  s.base_dir = base;
+  return s;
+}
+
+TEST(FrameSequence, PatternListsEveryNumberBetweenTheFirstAndLastWithGaps) {
+  const fs::path dir = test::temp_path("frames-pattern");
+  fs::create_directories(dir);
+  for (const char* n : {"0003.hdr", "0004.hdr", "0006.hdr", "04.hdr", "0005.txt", "x0007.hdr"})
+    std::ofstream(dir / n) << "x";
+  auto frames = resolve_frames(scene_for("%04d.hdr", dir.string()));
+  ASSERT_TRUE(frames.ok()) << frames.error().message;
+  ASSERT_EQ(frames->size(), 4u);  // 3, 4, 5 (missing), 6
+  EXPECT_EQ((*frames)[0].number, 3);
+  EXPECT_EQ((*frames)[2].number, 5);
+  EXPECT_FALSE(fs::exists((*frames)[2].path));
+  EXPECT_EQ(fs::path((*frames)[3].path).filename(), "0006.hdr");
+}
+
+TEST(FrameSequence, FolderIsReadInNameOrderAndAFileIsOneFrame) {
+  const fs::path dir = test::temp_path("frames-folder");
+  fs::create_directories(dir);
+  for (const char* n : {"b.hdr", "a.hdr", "c.exr"}) std::ofstream(dir / n) << "x";
+  auto frames = resolve_frames(scene_for(dir.string(), ""));
+  ASSERT_TRUE(frames.ok());
+  ASSERT_EQ(frames->size(), 2u);
+  EXPECT_EQ(fs::path((*frames)[0].path).filename(), "a.hdr");
+  auto one = resolve_frames(scene_for("b.hdr", dir.string()));
+  ASSERT_TRUE(one.ok());
+  EXPECT_EQ(one->size(), 1u);
+}
+
+TEST(FrameSequence, RefusesBadPatternsAndEmptySources) {
+  const fs::path dir = test::temp_path("frames-bad");
+  fs::create_directories(dir);
+  EXPECT_EQ(resolve_frames(scene_for("%04d.hdr", dir.string())).error().code, ErrorCode::io);
+  EXPECT_EQ(resolve_frames(scene_for("%s.hdr", dir.string())).error().code, ErrorCode::usage);
+  EXPECT_EQ(resolve_frames(scene_for("%d_%d.hdr", dir.string())).error().code, ErrorCode::usage);
+  EXPECT_EQ(resolve_frames(scene_for("missing.hdr", dir.string())).error().code, ErrorCode::io);
+  EXPECT_EQ(resolve_frames(scene_for(dir.string(), "")).error().code, ErrorCode::io);
+  std::ofstream(dir / "1.hdr") << "x";
+  std::ofstream(dir / "999999.hdr") << "x";
+  EXPECT_EQ(resolve_frames(scene_for("%d.hdr", dir.string()), 1000).error().code, ErrorCode::limit);
+}
+
+}  // namespace
+}  // namespace hdrcast

@@ -1,0 +1,128 @@
+// ServeProcess: fork and exec of the hdrcast executable, its stdout read for the port.
+#include "support/serve_process.h"
+
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <thread>
+
+#include "support/test_support.h"
+
+namespace hdrcast::test {
+
+using Clock = std::chrono::steady_clock;
+
+const std::string& tiny_scene() {
+  static const std::string dir = [] {
+    const std::string out = temp_path("serve-seq");
+    const std::string cmd = std::string(HDRCAST_EXE) + " generate sky-day --out " + out +
+                            " --size 96x48 --frames 12 > /dev/null 2>&1";
+    EXPECT_EQ(std::system(cmd.c_str()), 0);
+    return out + "/sky-day";
+  }();
+  return dir;
+}
+
+ServeProcess::ServeProcess(std::vector<std::string> extra, std::string scene) : log_(temp_path("serve.log")) {
+  int out[2];
+  EXPECT_EQ(pipe(out), 0);
+  if (scene.empty()) scene = tiny_scene();
+  pid_ = fork();
+  if (pid_ == 0) {
+    dup2(out[1], 1);
+    close(out[0]);
+    const int log = open(log_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(log, 2);
+    std::vector<std::string> args = {HDRCAST_EXE, "serve", scene, "--port", "0"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  close(out[1]);
+  // Stdout up to the "listening on" line.
+  std::string text;
+  char c;
+  const auto deadline = Clock::now() + std::chrono::seconds(30);
+  while (Clock::now() < deadline && read(out[0], &c, 1) == 1) {
+    text += c;
+    if (c == '\n' && text.find("listening on http://") != std::string::npos) break;
+  }
+  close(out[0]);
+  const auto at = text.find("127.0.0.1:");
+  if (at != std::string::npos) port_ = std::atoi(text.c_str() + at + 10);
+}
+
+ServeProcess::~ServeProcess() {
+  if (pid_ > 0 && !exited_) {
+    kill(pid_, SIGTERM);  // a clean stop, so a sanitizer's exit report gets written
+    int status = 0;
+    for (int i = 0; i < 300 && waitpid(pid_, &status, WNOHANG) != pid_; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    kill(pid_, SIGKILL);
+    waitpid(pid_, nullptr, WNOHANG);
+  }
+  // Whatever the server wrote to stderr must hold no sanitizer report.
+  const std::string text = read_file_text(log_);
+  for (const char* bad : {"Sanitizer", "runtime error:"})
+    if (text.find(bad) != std::string::npos) ADD_FAILURE() << "the server reported:\n" << text.substr(0, 4000);
+}
+
+httplib::Client ServeProcess::client() const {
+  httplib::Client c("127.0.0.1", port_);
+  c.set_read_timeout(5, 0);
+  return c;
+}
+
+std::pair<int, double> ServeProcess::terminate() {
+  const auto t0 = Clock::now();
+  kill(pid_, SIGTERM);
+  int status = 0;
+  for (int i = 0; i < 500; ++i) {
+    if (waitpid(pid_, &status, WNOHANG) == pid_) {
+      exited_ = true;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  const double secs = std::chrono::duration<double>(Clock::now() - t0).count();
+  return {exited_ && WIFEXITED(status) ? WEXITSTATUS(status) : -1, secs};
+}
+
+double time_scale() {
+  const char* v = std::getenv("HDRCAST_TEST_TIME_SCALE");
+  const double s = v ? std::atof(v) : 1.0;
+  return s >= 1 ? s : 1.0;
+}
+
+int status_of(const httplib::Result& r) { return r ? r->status : -1; }
+
+nlohmann::json get_json(httplib::Client& c, const std::string& path) {
+  auto r = c.Get(path);
+  if (!r) {
+    ADD_FAILURE() << "GET " << path << " failed: " << httplib::to_string(r.error());
+    return nlohmann::json::object();
+  }
+  try {
+    return nlohmann::json::parse(r->body);
+  } catch (const nlohmann::json::exception& e) {
+    ADD_FAILURE() << "GET " << path << ": not JSON: " << e.what();
+    return nlohmann::json::object();
+  }
+}
+
+int64_t ServeProcess::resident_bytes() const {
+  const std::string status = read_file_text("/proc/" + std::to_string(pid_) + "/status");
+  const auto at = status.find("VmRSS:");
+  return at == std::string::npos ? 0 : std::atoll(status.c_str() + at + 6) * 1024;
+}
+
+}  // namespace hdrcast::test

@@ -1,0 +1,80 @@
+// Implementation of the shared test helpers.
+#include "support/test_support.h"
+
+#include <fstream>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "base/kernel_isa.h"
+
+namespace hdrcast::test {
+
+const RgbeKernels* kernels_under_test() {
+  const char* env = std::getenv("HDRCAST_KERNEL");
+  if (env == nullptr) return &rgbe_kernels(best_kernel_isa());
+  auto isa = kernel_isa_from_string(env);
+  if (!isa || !cpu_supports(*isa)) return nullptr;
+  return &rgbe_kernels(*isa);
+}
+
+RgbeImage random_rgbe_image(int width, int height, uint32_t seed, PixelFormat f) {
+  std::mt19937 rng(seed);
+  RgbeImage img;
+  img.resize(width, height);
+  img.format = f;
+  for (int c = 0; c < 4; ++c) {
+    // Each channel alternates runs (1..300 long, so some pass 127) and literals.
+    size_t i = 0;
+    const size_t n = img.pixel_count();
+    while (i < n) {
+      const size_t len = 1 + rng() % (rng() % 4 == 0 ? 300 : 6);
+      const bool run = rng() % 2 == 0;
+      const uint8_t v = uint8_t(rng());
+      for (size_t k = 0; k < len && i < n; ++k, ++i) img.bytes[4 * i + c] = run ? v : uint8_t(rng());
+    }
+  }
+  return img;
+}
+
+FloatImage random_float_image(int width, int height, uint32_t seed, double log2_min, double log2_max) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> exponent(log2_min, log2_max), unit(0.0, 1.0);
+  FloatImage img;
+  img.resize(width, height);
+  for (size_t i = 0; i < img.pixel_count(); ++i) {
+    const double level = std::exp2(exponent(rng));
+    for (int c = 0; c < 3; ++c) img.rgb[3 * i + c] = float(level * (0.05 + unit(rng)));
+  }
+  return img;
+}
+
+std::vector<uint8_t> make_file(const std::vector<std::string>& header_lines,
+                               const std::string& resolution, const std::vector<uint8_t>& data) {
+  std::string head = "#?RADIANCE\n";
+  for (const auto& l : header_lines) head += l + "\n";
+  head += "\n" + resolution + "\n";
+  std::vector<uint8_t> out(head.begin(), head.end());
+  out.insert(out.end(), data.begin(), data.end());
+  return out;
+}
+
+std::string data_dir() { return HDRCAST_TEST_DATA_DIR; }
+
+std::string temp_path(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("hdrcast-test-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  return (dir / name).string();
+}
+
+std::string read_file_text(const std::string& path) {
+  std::ifstream f(path, std::ios::binary | std::ios::ate);
+  if (!f) return {};
+  std::string text(size_t(f.tellg()), '\0');
+  f.seekg(0);
+  f.read(text.data(), std::streamsize(text.size()));
+  return text;
+}
+
+}  // namespace hdrcast::test
