@@ -7,6 +7,7 @@ add_library(hdrcast_core STATIC
   rgbe/encode.cpp
   rgbe/header.cpp
   rgbe/kernels_avx2.cpp
+  rgbe/kernels_dispatch.cpp
   rgbe/kernels_scalar.cpp
   rgbe/kernels_sse2.cpp
   rgbe/orientation.cpp
@@ -14,6 +15,7 @@ add_library(hdrcast_core STATIC
   rgbe/xyz_to_rec709.cpp
   key/image_key.cpp
   key/kernels_avx2.cpp
+  key/kernels_dispatch.cpp
   key/kernels_avx512.cpp
   key/kernels_scalar.cpp
   key/kernels_sse2.cpp
@@ -22,12 +24,14 @@ add_library(hdrcast_core STATIC
   exposure/live_params.cpp
   tonemap/effects.cpp
   tonemap/kernels_avx2.cpp
+  tonemap/kernels_dispatch.cpp
   tonemap/kernels_avx512.cpp
   tonemap/kernels_scalar.cpp
   tonemap/kernels_sse2.cpp
   tonemap/tone_mapper.cpp
   envmap/cube_map.cpp
   envmap/kernels_avx2.cpp
+  envmap/kernels_dispatch.cpp
   envmap/kernels_avx512.cpp
   envmap/kernels_scalar.cpp
   envmap/kernels_sse2.cpp

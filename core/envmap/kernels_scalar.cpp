@@ -1,19 +1,9 @@
-// Scalar shade kernels (the specification), the double reference and the kernel table.
+// Scalar shade kernels (the specification) and the double reference.
 #include "envmap/body.h"
 #include "simd/lanes_double.h"
 #include "simd/lanes_scalar.h"
 
 namespace hdrcast {
-
-namespace shade_sse2 {
-const ShadeKernels& kernels();
-}
-namespace shade_avx2 {
-const ShadeKernels& kernels();
-}
-namespace shade_avx512 {
-const ShadeKernels& kernels();
-}
 
 namespace {
 void shade_row_scalar(const ShadeParams& p, const CubeMap& cube, int y, float* rgb) {
@@ -25,15 +15,11 @@ void shade_row_reference(const ShadeParams& p, const CubeMap& cube, int y, doubl
   shading::shade_row_body<DoubleLanes>(p, cube, y, rgb);
 }
 
-const ShadeKernels& shade_kernels(KernelIsa isa) {
-  static const ShadeKernels kScalar{KernelIsa::scalar, shade_row_scalar};
-  switch (isa) {
-    case KernelIsa::scalar: return kScalar;
-    case KernelIsa::sse2: return shade_sse2::kernels();
-    case KernelIsa::avx2: return shade_avx2::kernels();
-    case KernelIsa::avx512: return shade_avx512::kernels();
-  }
-  return kScalar;
+namespace shade_scalar {
+const ShadeKernels& kernels() {
+  static const ShadeKernels k{KernelIsa::scalar, shade_row_scalar};
+  return k;
 }
+}  // namespace shade_scalar
 
 }  // namespace hdrcast

@@ -97,6 +97,9 @@ const uint8_t* expand_rle_channel_with(const uint8_t* src, const uint8_t* end, u
 }
 }  // namespace
 
+namespace scalar {
+const RgbeKernels& kernels();
+}
 namespace sse2 {
 const RgbeKernels& kernels();
 }

@@ -39,17 +39,12 @@ void rgbe_to_float(const uint8_t* src, float* dst, int count, const RgbeToFloatP
 
 }  // namespace scalar
 
-const RgbeKernels& rgbe_kernels(KernelIsa isa) {
-  static const RgbeKernels kScalar{KernelIsa::scalar, scalar::expand_rle_channel,
-                                   scalar::copy_until_repeat_marker, scalar::interleave_planes,
-                                   scalar::rgbe_to_float};
-  switch (isa) {
-    case KernelIsa::scalar: return kScalar;
-    case KernelIsa::sse2: return sse2::kernels();
-    case KernelIsa::avx2:
-    case KernelIsa::avx512: return avx2::kernels();  // the decoder has no AVX-512 body
-  }
-  return kScalar;
+namespace scalar {
+const RgbeKernels& kernels() {
+  static const RgbeKernels k{KernelIsa::scalar, expand_rle_channel, copy_until_repeat_marker,
+                             interleave_planes, rgbe_to_float};
+  return k;
 }
+}  // namespace scalar
 
 }  // namespace hdrcast

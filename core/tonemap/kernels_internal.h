@@ -39,6 +39,9 @@ struct ToneKernelSet {
 
 }  // namespace
 
+namespace tone_scalar {
+const ToneKernels& kernels();
+}
 namespace tone_sse2 {
 const ToneKernels& kernels();
 }

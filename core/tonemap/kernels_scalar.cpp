@@ -78,20 +78,13 @@ const uint32_t* srgb8_lut() {
 }
 
 
-namespace {
-using Scalar = ToneKernelSet<ScalarLanes>;
+namespace tone_scalar {
+const ToneKernels& kernels() {
+  using Scalar = ToneKernelSet<ScalarLanes>;
+  static const ToneKernels k{KernelIsa::scalar, Scalar::float_to_rgbx, Scalar::rgbe_to_rgbx,
+                             Scalar::float_to_yuv420, Scalar::rgbe_to_yuv420, Scalar::encode_srgb8};
+  return k;
 }
-
-const ToneKernels& tone_kernels(KernelIsa isa) {
-  static const ToneKernels kScalar{KernelIsa::scalar, Scalar::float_to_rgbx, Scalar::rgbe_to_rgbx,
-                                   Scalar::float_to_yuv420, Scalar::rgbe_to_yuv420, Scalar::encode_srgb8};
-  switch (isa) {
-    case KernelIsa::scalar: return kScalar;
-    case KernelIsa::sse2: return tone_sse2::kernels();
-    case KernelIsa::avx2: return tone_avx2::kernels();
-    case KernelIsa::avx512: return tone_avx512::kernels();
-  }
-  return kScalar;
-}
+}  // namespace tone_scalar
 
 }  // namespace hdrcast
