@@ -27,7 +27,8 @@ void BM_rgbe_to_float(benchmark::State& state, KernelIsa isa) {
   const RgbeKernels& k = rgbe_kernels(isa);
   RgbeToFloatParams p;
   for (auto _ : state) {
-    for (int r = 0; r < rows; ++r) k.rgbe_to_float(src.data(), dst.data() + size_t(r) * width * 3, width, p);
+    for (int r = 0; r < rows; ++r)
+      k.rgbe_to_float(src.data(), dst.data() + size_t(r) * width * 3, width, p);
     benchmark::DoNotOptimize(dst.data());
   }
   state.SetItemsProcessed(state.iterations() * width * rows);
@@ -80,10 +81,14 @@ void BM_expand_rle_channel(benchmark::State& state, KernelIsa isa) {
 void register_all() {
   for (KernelIsa isa : supported_kernel_isas()) {
     const std::string n(to_string(isa));
-    benchmark::RegisterBenchmark(("rgbe_to_float/" + n).c_str(), BM_rgbe_to_float, isa)->Arg(1)->Arg(1080);
+    benchmark::RegisterBenchmark(("rgbe_to_float/" + n).c_str(), BM_rgbe_to_float, isa)
+        ->Arg(1)
+        ->Arg(1080);
     benchmark::RegisterBenchmark(("interleave_planes/" + n).c_str(), BM_interleave_planes, isa);
     benchmark::RegisterBenchmark(("expand_rle_channel/" + n).c_str(), BM_expand_rle_channel, isa)
-        ->Arg(4)->Arg(16)->Arg(64);
+        ->Arg(4)
+        ->Arg(16)
+        ->Arg(64);
   }
 }
 

@@ -49,8 +49,8 @@ void BM_tonemap_yuv_rows(benchmark::State& state, KernelIsa isa, int mode) {
   const ToneKernelParams p = row_params(mode);
   const ToneKernels& k = tone_kernels(isa);
   for (auto _ : state) {
-    k.float_to_yuv420(px.data(), px.data() + 3 * size_t(n), y.data(), y.data() + n, u.data(), v.data(), n, p,
-                      scratch.data());
+    k.float_to_yuv420(px.data(), px.data() + 3 * size_t(n), y.data(), y.data() + n, u.data(),
+                      v.data(), n, p, scratch.data());
     benchmark::DoNotOptimize(y.data());
     benchmark::DoNotOptimize(u.data());
   }
@@ -84,13 +84,14 @@ void register_all() {
     const std::string n(to_string(isa));
     for (int mode : {0, 1, 2}) {
       const char* m = mode == 0 ? "exact" : mode == 1 ? "fast" : "mirror";
-      benchmark::RegisterBenchmark(("tonemap_row/" + std::string(m) + "/" + n).c_str(), BM_tonemap_row, isa, mode);
-      benchmark::RegisterBenchmark(("tonemap_yuv_rows/" + std::string(m) + "/" + n).c_str(), BM_tonemap_yuv_rows, isa,
-                                   mode);
+      benchmark::RegisterBenchmark(("tonemap_row/" + std::string(m) + "/" + n).c_str(),
+                                   BM_tonemap_row, isa, mode);
+      benchmark::RegisterBenchmark(("tonemap_yuv_rows/" + std::string(m) + "/" + n).c_str(),
+                                   BM_tonemap_yuv_rows, isa, mode);
     }
     for (bool fast : {false, true})
-      benchmark::RegisterBenchmark(("key_row/" + std::string(fast ? "fast/" : "exact/") + n).c_str(), BM_key_row,
-                                   isa, fast);
+      benchmark::RegisterBenchmark(
+          ("key_row/" + std::string(fast ? "fast/" : "exact/") + n).c_str(), BM_key_row, isa, fast);
     benchmark::RegisterBenchmark(("key_rgbe_row/" + n).c_str(), BM_key_rgbe_row, isa);
   }
 }

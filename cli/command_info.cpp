@@ -33,40 +33,43 @@ nlohmann::json header_json(const RgbeHeader& h) {
 }  // namespace
 
 Command add_info_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("info", "Header facts of RGBE files as JSON (one object per file)");
+  auto* cmd =
+      app.add_subcommand("info", "Header facts of RGBE files as JSON (one object per file)");
   auto files = std::make_shared<std::vector<std::string>>();
   cmd->add_option("FILE", *files, "RGBE (.hdr) files")->required();
   return {cmd, [files]() {
-    auto isa = default_kernel_isa();
-    if (!isa) {
-      fmt::print(stderr, "hdrcast info: {}\n", isa.error().message);
-      return kExitUsage;
-    }
-    RgbeDecoder decoder(rgbe_kernels(*isa));
-    RgbeImage image;
-    nlohmann::json out = nlohmann::json::array();
-    int failures = 0;
-    for (const std::string& path : *files) {
-      ScanlineCounts counts;
-      auto r = decoder.decode_file(path, image, &counts);
-      nlohmann::json j;
-      j["file"] = path;
-      if (!r) {
-        fmt::print(stderr, "hdrcast info: {}\n", r.error().message);
-        j["error"] = r.error().message;
-        j["error_code"] = std::string(to_string(r.error().code));
-        ++failures;
-      } else {
-        j.update(header_json(*r));
-        j["scanlines"] = {{"rle", counts.rle}, {"flat", counts.flat}, {"old_rle", counts.old_rle},
-                         {"literal_markers", counts.literal_markers}};
-        j["trailing_bytes"] = counts.trailing_bytes;
-      }
-      out.push_back(std::move(j));
-    }
-    fmt::print("{}\n", out.dump(2));
-    return failures ? kExitFailure : kExitOk;
-  }};
+            auto isa = default_kernel_isa();
+            if (!isa) {
+              fmt::print(stderr, "hdrcast info: {}\n", isa.error().message);
+              return kExitUsage;
+            }
+            RgbeDecoder decoder(rgbe_kernels(*isa));
+            RgbeImage image;
+            nlohmann::json out = nlohmann::json::array();
+            int failures = 0;
+            for (const std::string& path : *files) {
+              ScanlineCounts counts;
+              auto r = decoder.decode_file(path, image, &counts);
+              nlohmann::json j;
+              j["file"] = path;
+              if (!r) {
+                fmt::print(stderr, "hdrcast info: {}\n", r.error().message);
+                j["error"] = r.error().message;
+                j["error_code"] = std::string(to_string(r.error().code));
+                ++failures;
+              } else {
+                j.update(header_json(*r));
+                j["scanlines"] = {{"rle", counts.rle},
+                                  {"flat", counts.flat},
+                                  {"old_rle", counts.old_rle},
+                                  {"literal_markers", counts.literal_markers}};
+                j["trailing_bytes"] = counts.trailing_bytes;
+              }
+              out.push_back(std::move(j));
+            }
+            fmt::print("{}\n", out.dump(2));
+            return failures ? kExitFailure : kExitOk;
+          }};
 }
 
 }  // namespace hdrcast

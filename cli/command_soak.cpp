@@ -1,13 +1,13 @@
 // `hdrcast soak SCENE [--frames N | --seconds S] [--realtime] [--report F.json] [--trace F.csv]`:
 // the whole pipeline without HTTP, and a report on its stability and resources.
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 #include <unistd.h>
 
 #include <chrono>
 #include <cmath>
 #include <fstream>
 #include <mutex>
+#include <nlohmann/json.hpp>
 
 #include "commands.h"
 #include "pipeline/frame_hub.h"
@@ -26,114 +26,126 @@ Command add_soak_command(CLI::App& app) {
     std::string report, trace;
   };
   auto o = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("soak", "Run the pipeline without HTTP and report on its stability");
+  auto* cmd =
+      app.add_subcommand("soak", "Run the pipeline without HTTP and report on its stability");
   add_playback_options(cmd, o->play, true);
-  auto* frames = cmd->add_option("--frames", o->frames, "Output frames to run")->check(CLI::Range(int64_t(1), int64_t(1) << 40));
-  cmd->add_option("--seconds", o->seconds, "Or run this long")->check(CLI::Range(0.01, 1e7))->excludes(frames);
+  auto* frames = cmd->add_option("--frames", o->frames, "Output frames to run")
+                     ->check(CLI::Range(int64_t(1), int64_t(1) << 40));
+  cmd->add_option("--seconds", o->seconds, "Or run this long")
+      ->check(CLI::Range(0.01, 1e7))
+      ->excludes(frames);
   cmd->add_flag("--realtime", o->realtime, "Pace at the scene's fps (late frames are dropped)");
   cmd->add_option("--report", o->report, "Write the report JSON here");
   cmd->add_option("--trace", o->trace, "Write the trace CSV here");
-  return {cmd, [o]() {
-    auto playback = resolve_playback(o->play);
-    if (!playback) {
-      fmt::print(stderr, "hdrcast soak: {}\n", playback.error().message);
-      return playback.error().code == ErrorCode::usage ? kExitUsage : kExitFailure;
-    }
-    FrameHub hub;
-    LiveParamsStore params(LiveParams::from_scene(playback->scene));
-    PipelineOptions options;
-    options.realtime = o->realtime;
-    options.encode_always = true;
-    options.isa = playback->isa;
-    options.max_frames = o->frames > 0 ? o->frames : (o->seconds > 0 ? -1 : int64_t(playback->frames.size()));
-    // Per frame, on the encode thread.
-    std::mutex m;
-    double adapted_min = INFINITY, adapted_max = -INFINITY, worst_step = 0, last_mean = NAN;
-    int64_t nonfinite = 0, count = 0;
-    int64_t rss_half = 0;
-    const auto t0 = std::chrono::steady_clock::now();
-    const bool progress = isatty(2);
-    auto last_progress = t0;
-    const int64_t total = options.max_frames;
-    options.on_frame = [&](const EncodedFrame&, const TraceRow& r) {
-      std::lock_guard lock(m);
-      ++count;
-      for (double v : {r.key, r.target, r.adapted, r.exposure, r.out_mean}) nonfinite += !std::isfinite(v);
-      if (std::isfinite(r.adapted)) {
-        adapted_min = std::min(adapted_min, r.adapted);
-        adapted_max = std::max(adapted_max, r.adapted);
-      }
-      if (std::isfinite(last_mean)) worst_step = std::max(worst_step, std::fabs(r.out_mean - last_mean));
-      last_mean = r.out_mean;
-      const auto now = std::chrono::steady_clock::now();
-      const double elapsed = std::chrono::duration<double>(now - t0).count();
-      const bool past_half = total > 0 ? count == total / 2 : elapsed >= o->seconds / 2;
-      if (past_half && rss_half == 0) rss_half = resident_bytes();
-      if (progress && now - last_progress > std::chrono::milliseconds(500)) {
-        last_progress = now;
-        fmt::print(stderr, "\rsoak: {} frames, {:.1f} s, {:.1f} fps", count, elapsed, double(count) / elapsed);
-      }
-    };
-    Pipeline pipeline(playback->scene, playback->frames, options, hub, params);
-    if (!o->trace.empty())
-      if (auto r = pipeline.trace().open_csv(o->trace); !r) {
-        fmt::print(stderr, "hdrcast soak: {}\n", r.error().message);
-        return kExitFailure;
-      }
-    const int threads_before = thread_count(), fds_before = open_descriptors();
-    pipeline.start();
-    if (o->seconds > 0) {
-      std::this_thread::sleep_for(std::chrono::duration<double>(o->seconds));
-    } else {
-      pipeline.wait();
-    }
-    pipeline.stop();
-    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (progress) fmt::print(stderr, "\n");
-    const int64_t rss_end = resident_bytes();
-    const PipelineSnapshot s = pipeline.snapshot();
-    int64_t failed = 0;
-    for (const auto& [k, v] : s.failed) failed += v;
-    nlohmann::json stages = nlohmann::json::object();
-    for (const auto& [name, st] : s.stages)
-      if (st.count > 0) stages[name] = {{"p50_ms", st.p50}, {"p99_ms", st.p99}, {"mean_ms", st.mean}, {"count", st.count}};
-    std::lock_guard lock(m);
-    nlohmann::json report = {
-        {"scene", s.scene},
-        {"stages_in_pipeline", s.plan.describe()},
-        {"kernel", std::string(to_string(playback->isa))},
-        {"realtime", o->realtime},
-        {"frames", count},
-        {"seconds", secs},
-        {"fps", double(count) / secs},
-        {"dropped", s.dropped},
-        {"decode_errors", failed},
-        {"decode_errors_by_reason", s.failed},
-        {"nonfinite_values", nonfinite},
-        {"adapted_min", std::isfinite(adapted_min) ? adapted_min : 0.0},
-        {"adapted_max", std::isfinite(adapted_max) ? adapted_max : 0.0},
-        {"worst_out_mean_step", worst_step},
-        {"stage_ms", stages},
-        {"peak_rss_bytes", peak_resident_bytes()},
-        {"rss_half_bytes", rss_half},
-        {"rss_end_bytes", rss_end},
-        {"rss_growth_second_half_bytes", rss_half > 0 ? rss_end - rss_half : 0},
-        {"threads_before", threads_before},
-        {"threads_after", thread_count()},
-        {"fds_before", fds_before},
-        {"fds_after", open_descriptors()}};
-    const std::string text = report.dump(2);
-    if (!o->report.empty()) {
-      std::ofstream f(o->report);
-      f << text << "\n";
-      if (!f) {
-        fmt::print(stderr, "hdrcast soak: cannot write {}\n", o->report);
-        return kExitFailure;
-      }
-    }
-    fmt::print("{}\n", text);
-    return nonfinite == 0 && count > 0 ? kExitOk : kExitFailure;
-  }};
+  return {
+      cmd, [o]() {
+        auto playback = resolve_playback(o->play);
+        if (!playback) {
+          fmt::print(stderr, "hdrcast soak: {}\n", playback.error().message);
+          return playback.error().code == ErrorCode::usage ? kExitUsage : kExitFailure;
+        }
+        FrameHub hub;
+        LiveParamsStore params(LiveParams::from_scene(playback->scene));
+        PipelineOptions options;
+        options.realtime = o->realtime;
+        options.encode_always = true;
+        options.isa = playback->isa;
+        options.max_frames =
+            o->frames > 0 ? o->frames : (o->seconds > 0 ? -1 : int64_t(playback->frames.size()));
+        // Per frame, on the encode thread.
+        std::mutex m;
+        double adapted_min = INFINITY, adapted_max = -INFINITY, worst_step = 0, last_mean = NAN;
+        int64_t nonfinite = 0, count = 0;
+        int64_t rss_half = 0;
+        const auto t0 = std::chrono::steady_clock::now();
+        const bool progress = isatty(2);
+        auto last_progress = t0;
+        const int64_t total = options.max_frames;
+        options.on_frame = [&](const EncodedFrame&, const TraceRow& r) {
+          std::lock_guard lock(m);
+          ++count;
+          for (double v : {r.key, r.target, r.adapted, r.exposure, r.out_mean})
+            nonfinite += !std::isfinite(v);
+          if (std::isfinite(r.adapted)) {
+            adapted_min = std::min(adapted_min, r.adapted);
+            adapted_max = std::max(adapted_max, r.adapted);
+          }
+          if (std::isfinite(last_mean))
+            worst_step = std::max(worst_step, std::fabs(r.out_mean - last_mean));
+          last_mean = r.out_mean;
+          const auto now = std::chrono::steady_clock::now();
+          const double elapsed = std::chrono::duration<double>(now - t0).count();
+          const bool past_half = total > 0 ? count == total / 2 : elapsed >= o->seconds / 2;
+          if (past_half && rss_half == 0) rss_half = resident_bytes();
+          if (progress && now - last_progress > std::chrono::milliseconds(500)) {
+            last_progress = now;
+            fmt::print(stderr, "\rsoak: {} frames, {:.1f} s, {:.1f} fps", count, elapsed,
+                       double(count) / elapsed);
+          }
+        };
+        Pipeline pipeline(playback->scene, playback->frames, options, hub, params);
+        if (!o->trace.empty())
+          if (auto r = pipeline.trace().open_csv(o->trace); !r) {
+            fmt::print(stderr, "hdrcast soak: {}\n", r.error().message);
+            return kExitFailure;
+          }
+        const int threads_before = thread_count(), fds_before = open_descriptors();
+        pipeline.start();
+        if (o->seconds > 0) {
+          std::this_thread::sleep_for(std::chrono::duration<double>(o->seconds));
+        } else {
+          pipeline.wait();
+        }
+        pipeline.stop();
+        const double secs =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (progress) fmt::print(stderr, "\n");
+        const int64_t rss_end = resident_bytes();
+        const PipelineSnapshot s = pipeline.snapshot();
+        int64_t failed = 0;
+        for (const auto& [k, v] : s.failed) failed += v;
+        nlohmann::json stages = nlohmann::json::object();
+        for (const auto& [name, st] : s.stages)
+          if (st.count > 0)
+            stages[name] = {
+                {"p50_ms", st.p50}, {"p99_ms", st.p99}, {"mean_ms", st.mean}, {"count", st.count}};
+        std::lock_guard lock(m);
+        nlohmann::json report = {
+            {"scene", s.scene},
+            {"stages_in_pipeline", s.plan.describe()},
+            {"kernel", std::string(to_string(playback->isa))},
+            {"realtime", o->realtime},
+            {"frames", count},
+            {"seconds", secs},
+            {"fps", double(count) / secs},
+            {"dropped", s.dropped},
+            {"decode_errors", failed},
+            {"decode_errors_by_reason", s.failed},
+            {"nonfinite_values", nonfinite},
+            {"adapted_min", std::isfinite(adapted_min) ? adapted_min : 0.0},
+            {"adapted_max", std::isfinite(adapted_max) ? adapted_max : 0.0},
+            {"worst_out_mean_step", worst_step},
+            {"stage_ms", stages},
+            {"peak_rss_bytes", peak_resident_bytes()},
+            {"rss_half_bytes", rss_half},
+            {"rss_end_bytes", rss_end},
+            {"rss_growth_second_half_bytes", rss_half > 0 ? rss_end - rss_half : 0},
+            {"threads_before", threads_before},
+            {"threads_after", thread_count()},
+            {"fds_before", fds_before},
+            {"fds_after", open_descriptors()}};
+        const std::string text = report.dump(2);
+        if (!o->report.empty()) {
+          std::ofstream f(o->report);
+          f << text << "\n";
+          if (!f) {
+            fmt::print(stderr, "hdrcast soak: cannot write {}\n", o->report);
+            return kExitFailure;
+          }
+        }
+        fmt::print("{}\n", text);
+        return nonfinite == 0 && count > 0 ? kExitOk : kExitFailure;
+      }};
 }
 
 }  // namespace hdrcast

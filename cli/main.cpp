@@ -13,9 +13,10 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "hdrcast 0.1.0");
   const std::vector<hdrcast::Command> commands = {
-      hdrcast::add_info_command(app), hdrcast::add_decode_command(app),
+      hdrcast::add_info_command(app),  hdrcast::add_decode_command(app),
       hdrcast::add_bench_command(app), hdrcast::add_generate_command(app),
-      hdrcast::add_serve_command(app), hdrcast::add_render_command(app), hdrcast::add_soak_command(app)};
+      hdrcast::add_serve_command(app), hdrcast::add_render_command(app),
+      hdrcast::add_soak_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {  // --help and --version

@@ -13,20 +13,26 @@ void add_playback_options(CLI::App* cmd, PlaybackOptions& o, bool scene_required
   cmd->add_option("--fps", o.fps, "Frames per second")->check(CLI::Range(0.1, 1000.0));
   cmd->add_flag("--loop", o.loop, "Loop the sequence");
   cmd->add_flag("--no-loop", o.no_loop, "Play the sequence once");
-  cmd->add_option("--middle-grey", o.middle_grey, "Middle grey (key value)")->check(CLI::Range(1e-4, 100.0));
-  cmd->add_option("--white", o.white, "Luminance mapped to white (0: none)")->check(CLI::Range(0.0, 1e6));
+  cmd->add_option("--middle-grey", o.middle_grey, "Middle grey (key value)")
+      ->check(CLI::Range(1e-4, 100.0));
+  cmd->add_option("--white", o.white, "Luminance mapped to white (0: none)")
+      ->check(CLI::Range(0.0, 1e6));
   cmd->add_option("--adapt", o.adapt, "Adaptation: none, clamp, exp or asym")
       ->check(CLI::IsMember({"none", "clamp", "exp", "asym"}));
-  cmd->add_option("--speed-up", o.speed_up, "Adaptation speed when brightening")->check(CLI::Range(1e-6, 1e4));
-  cmd->add_option("--speed-down", o.speed_down, "Adaptation speed when darkening")->check(CLI::Range(1e-6, 1e4));
+  cmd->add_option("--speed-up", o.speed_up, "Adaptation speed when brightening")
+      ->check(CLI::Range(1e-6, 1e4));
+  cmd->add_option("--speed-down", o.speed_down, "Adaptation speed when darkening")
+      ->check(CLI::Range(1e-6, 1e4));
   cmd->add_option("--quality", o.quality, "JPEG quality")->check(CLI::Range(1, 100));
   cmd->add_option("--size", o.size, "Output size WxH (envmap scenes)");
-  cmd->add_option("--kernel", o.kernel, "auto, scalar, sse2, avx2 or avx512")->check(CLI::IsMember({"auto", "scalar", "sse2", "avx2", "avx512"}));
+  cmd->add_option("--kernel", o.kernel, "auto, scalar, sse2, avx2 or avx512")
+      ->check(CLI::IsMember({"auto", "scalar", "sse2", "avx2", "avx512"}));
 }
 
 std::string default_scene_path() {
   const std::filesystem::path source = HDRCAST_SOURCE_DIR;
-  for (const auto& p : {source / "sample_sequences/default.json", std::filesystem::path("sample_sequences/default.json")}) {
+  for (const auto& p : {source / "sample_sequences/default.json",
+                        std::filesystem::path("sample_sequences/default.json")}) {
     std::error_code ec;
     if (std::filesystem::exists(p, ec)) return p.string();
   }
@@ -50,10 +56,14 @@ Result<Playback> resolve_playback(const PlaybackOptions& o) {
   if (o.size) {
     int w = 0, h = 0;
     char x = 0;
-    if (std::sscanf(o.size->c_str(), "%d%c%d", &w, &x, &h) != 3 || x != 'x' || w < 8 || h < 8 || w > 8192 || h > 8192)
-      return Error{ErrorCode::usage, fmt::format("--size: expected WxH between 8x8 and 8192x8192, got '{}'", *o.size)};
+    if (std::sscanf(o.size->c_str(), "%d%c%d", &w, &x, &h) != 3 || x != 'x' || w < 8 || h < 8 ||
+        w > 8192 || h > 8192)
+      return Error{
+          ErrorCode::usage,
+          fmt::format("--size: expected WxH between 8x8 and 8192x8192, got '{}'", *o.size)};
     if (s.view != ViewKind::envmap)
-      return Error{ErrorCode::usage, "--size: a direct-view scene plays its frames at their own size"};
+      return Error{ErrorCode::usage,
+                   "--size: a direct-view scene plays its frames at their own size"};
     s.envmap.width = w;
     s.envmap.height = h;
   }

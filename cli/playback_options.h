@@ -3,14 +3,13 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
-
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "base/error.h"
-#include "scene/frame_sequence.h"
 #include "base/kernel_isa.h"
+#include "scene/frame_sequence.h"
 #include "scene/scene.h"
 
 namespace hdrcast {

@@ -31,13 +31,19 @@ int64_t resident_bytes() {
   return int64_t(resident) * int64_t(sysconf(_SC_PAGESIZE));
 }
 
-int64_t peak_resident_bytes() { return status_kib("VmHWM:") * 1024; }
-int thread_count() { return int(status_kib("Threads:")); }
+int64_t peak_resident_bytes() {
+  return status_kib("VmHWM:") * 1024;
+}
+int thread_count() {
+  return int(status_kib("Threads:"));
+}
 
 int open_descriptors() {
   std::error_code ec;
   int n = 0;
-  for (auto it = std::filesystem::directory_iterator("/proc/self/fd", ec); !ec && it != std::filesystem::directory_iterator(); it.increment(ec)) ++n;
+  for (auto it = std::filesystem::directory_iterator("/proc/self/fd", ec);
+       !ec && it != std::filesystem::directory_iterator(); it.increment(ec))
+    ++n;
   return n;
 }
 

@@ -8,10 +8,10 @@
 #include <cstring>
 #include <filesystem>
 
-#include "bench/peers.h"
 #include "base/file_bytes.h"
-#include "image_io/float_image_io.h"
+#include "bench/peers.h"
 #include "generate/procedural_sky.h"
+#include "image_io/float_image_io.h"
 #include "rgbe/decoder.h"
 #include "rgbe/writer.h"
 
@@ -85,10 +85,13 @@ std::vector<BenchRow> bench_decode(const std::vector<DecodeBenchInput>& inputs,
     }
     const int w = header->width, h = header->height;
     auto row = [&](std::string method, std::string output, double ms) {
-      BenchRow r = BenchRow::make("decode", std::move(method), std::move(output), in.name, w, h, ms);
+      BenchRow r =
+          BenchRow::make("decode", std::move(method), std::move(output), in.name, w, h, ms);
       r.extra["file_bytes"] = in.bytes.size();
-      r.extra["scanlines"] = {{"rle", counts.rle}, {"flat", counts.flat}, {"old_rle", counts.old_rle},
-                         {"literal_markers", counts.literal_markers}};
+      r.extra["scanlines"] = {{"rle", counts.rle},
+                              {"flat", counts.flat},
+                              {"old_rle", counts.old_rle},
+                              {"literal_markers", counts.literal_markers}};
       return r;
     };
     auto float_row = [&](std::string method, double ms, const FloatImage& out, RgbeConvention own) {
@@ -103,18 +106,20 @@ std::vector<BenchRow> bench_decode(const std::vector<DecodeBenchInput>& inputs,
     {
       std::vector<uint8_t> a(rgbe.bytes.size()), b(rgbe.bytes.size());
       std::memcpy(a.data(), rgbe.bytes.data(), a.size());
-      rows.push_back(row("memcpy", "rgbe", median_ms([&] { std::memcpy(b.data(), a.data(), a.size()); },
-                                                   7, settings.min_seconds)));
+      rows.push_back(row(
+          "memcpy", "rgbe",
+          median_ms([&] { std::memcpy(b.data(), a.data(), a.size()); }, 7, settings.min_seconds)));
       std::vector<float> fa(rgbe.pixel_count() * 3, 1.0f), fb(fa.size());
-      rows.push_back(row("memcpy", "float", median_ms([&] {
-                           std::memcpy(fb.data(), fa.data(), fa.size() * sizeof(float));
-                         }, 7, settings.min_seconds)));
+      rows.push_back(
+          row("memcpy", "float",
+              median_ms([&] { std::memcpy(fb.data(), fa.data(), fa.size() * sizeof(float)); }, 7,
+                        settings.min_seconds)));
     }
     for (KernelIsa isa : supported_kernel_isas()) {
       RgbeDecoder decoder(rgbe_kernels(isa));
       RgbeImage out_rgbe;
-      const double ms_rgbe = median_ms([&] { (void)decoder.decode(in.bytes, in.name, out_rgbe); }, 7,
-                                       settings.min_seconds);
+      const double ms_rgbe = median_ms([&] { (void)decoder.decode(in.bytes, in.name, out_rgbe); },
+                                       7, settings.min_seconds);
       BenchRow r = row(std::string(to_string(isa)), "rgbe", ms_rgbe);
       r.error = out_rgbe.bytes == rgbe.bytes ? 0.0 : 1.0;
       r.error_kind = "bytes_differ";
@@ -123,8 +128,8 @@ std::vector<BenchRow> bench_decode(const std::vector<DecodeBenchInput>& inputs,
         FloatImage out;
         FloatDecodeOptions options;
         options.convention = c;
-        const double ms = median_ms([&] { (void)decoder.decode(in.bytes, in.name, out, options); }, 7,
-                                    settings.min_seconds);
+        const double ms = median_ms([&] { (void)decoder.decode(in.bytes, in.name, out, options); },
+                                    7, settings.min_seconds);
         const std::string method = c == RgbeConvention::radiance
                                        ? std::string(to_string(isa))
                                        : fmt::format("{}-rgbe-convention", to_string(isa));
@@ -134,8 +139,9 @@ std::vector<BenchRow> bench_decode(const std::vector<DecodeBenchInput>& inputs,
     if (!settings.peers) continue;
     FloatImage stb_out;
     if (stb_image_decode(in.bytes.data(), in.bytes.size(), &stb_out)) {
-      const double ms = median_ms([&] { stb_image_decode(in.bytes.data(), in.bytes.size(), nullptr); },
-                                  7, settings.min_seconds);
+      const double ms =
+          median_ms([&] { stb_image_decode(in.bytes.data(), in.bytes.size(), nullptr); }, 7,
+                    settings.min_seconds);
       rows.push_back(float_row("stb_image", ms, stb_out, RgbeConvention::rgbe));
     }
     // OpenImageIO reads from a file: put it in tmpfs so the read is a page-cache copy.
@@ -143,8 +149,8 @@ std::vector<BenchRow> bench_decode(const std::vector<DecodeBenchInput>& inputs,
     if (write_file_bytes(path, in.bytes)) {
       FloatImage oiio_out;
       if (read_float_image(path, oiio_out)) {
-        const double ms = median_ms([&] { (void)read_float_image(path, oiio_out); }, 7,
-                                    settings.min_seconds);
+        const double ms =
+            median_ms([&] { (void)read_float_image(path, oiio_out); }, 7, settings.min_seconds);
         BenchRow r = float_row("openimageio", ms, oiio_out, RgbeConvention::rgbe);
         r.extra["version"] = openimageio_version();
         rows.push_back(r);

@@ -39,7 +39,8 @@ std::vector<BenchRow> bench_key(double min_seconds) {
   std::vector<BenchRow> rows;
   double ref = 0;
   auto add = [&](std::string method, std::string output, double ms, double key) {
-    BenchRow r = BenchRow::make("key", std::move(method), std::move(output), f.name, f.rgb.width, f.rgb.height, ms);
+    BenchRow r = BenchRow::make("key", std::move(method), std::move(output), f.name, f.rgb.width,
+                                f.rgb.height, ms);
     r.error = std::abs(key - ref) / ref;
     r.error_kind = "rel_key";
     r.extra["key"] = key;
@@ -52,9 +53,11 @@ std::vector<BenchRow> bench_key(double min_seconds) {
   // The read floors: the time to read the float and the RGBE frame at all.
   volatile uint32_t sink = 0;
   for (const auto& [output, data, bytes] :
-       {std::tuple{"float", static_cast<const void*>(f.rgb.rgb.data()), f.rgb.rgb.size() * sizeof(float)},
+       {std::tuple{"float", static_cast<const void*>(f.rgb.rgb.data()),
+                   f.rgb.rgb.size() * sizeof(float)},
         std::tuple{"rgbe", static_cast<const void*>(f.rgbe.bytes.data()), f.rgbe.bytes.size()}}) {
-    const double ms = median_ms([&] { sink = sink | read_every_byte(data, bytes); }, 7, min_seconds);
+    const double ms =
+        median_ms([&] { sink = sink | read_every_byte(data, bytes); }, 7, min_seconds);
     BenchRow r = BenchRow::make("key", "read-floor", output, f.name, f.rgb.width, f.rgb.height, ms);
     r.error_kind = "none";
     r.extra["bytes"] = bytes;

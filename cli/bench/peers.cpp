@@ -55,9 +55,15 @@ struct ReusePool {
 
 ReusePool pool;
 
-void* pool_malloc(size_t n) { return pool.alloc(n); }
-void pool_free(void* p) { pool.release(p); }
-[[maybe_unused]] void* pool_realloc(void* p, size_t n) { return pool.grow(p, n); }
+void* pool_malloc(size_t n) {
+  return pool.alloc(n);
+}
+void pool_free(void* p) {
+  pool.release(p);
+}
+[[maybe_unused]] void* pool_realloc(void* p, size_t n) {
+  return pool.grow(p, n);
+}
 
 }  // namespace
 

@@ -11,9 +11,9 @@
 #include <filesystem>
 #include <vector>
 
+#include "generate/procedural_sky.h"
 #include "pipeline/frame_hub.h"
 #include "pipeline/pipeline.h"
-#include "generate/procedural_sky.h"
 #include "rgbe/writer.h"
 
 namespace hdrcast {
@@ -30,7 +30,8 @@ std::string write_sequence(int w, int h, int frames) {
   render_sky(p, w, h, sky);
   FloatImage frame;
   for (int i = 0; i < frames; ++i) {
-    const float scale = float(std::exp2(std::sin(i * 0.3) * 2));  // the key moves: adaptation has work to do
+    const float scale =
+        float(std::exp2(std::sin(i * 0.3) * 2));  // the key moves: adaptation has work to do
     frame = sky;
     for (float& v : frame.rgb) v *= scale;
     (void)write_rgbe_file((dir / fmt::format("{:04d}.hdr", i)).string(), frame);
@@ -71,7 +72,8 @@ std::vector<BenchRow> bench_pipeline(double min_seconds) {
                             Variant{1, 1, true, exact, "rgbe-frames-shared-rows"},
                             Variant{0, 2, true, exact, "rgbe-frames-two-encoders"},
                             Variant{1, 2, true, exact, "rgbe-frames-two-encoders-shared-rows"},
-                            Variant{1, 2, true, SrgbQuality::fast, "rgbe-frames-two-encoders-shared-rows-fast-srgb"}}) {
+                            Variant{1, 2, true, SrgbQuality::fast,
+                                    "rgbe-frames-two-encoders-shared-rows-fast-srgb"}}) {
       const int helpers = v.helpers;
       scene.tonemap.srgb = v.srgb;
       FrameHub hub;
@@ -95,7 +97,8 @@ std::vector<BenchRow> bench_pipeline(double min_seconds) {
       const auto t0 = std::chrono::steady_clock::now();
       pipeline.start();
       pipeline.wait();
-      const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double secs =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       pipeline.stop();
       const PipelineSnapshot s = pipeline.snapshot();
       // Frames per second in the steady state: from the output of the warm-up's last frame
@@ -105,20 +108,24 @@ std::vector<BenchRow> bench_pipeline(double min_seconds) {
       const size_t warm = std::min<size_t>(20, out_times.size() / 4);
       double fps = whole_fps;
       if (out_times.size() > warm + 1) {
-        const double steady = std::chrono::duration<double>(out_times.back() - out_times[warm]).count();
+        const double steady =
+            std::chrono::duration<double>(out_times.back() - out_times[warm]).count();
         if (steady > 0) fps = double(out_times.size() - 1 - warm) / steady;
       }
       if (alone_fps == 0) alone_fps = fps;
       BenchRow r = BenchRow::make("pipeline", fmt::format("hdrcast-{}-{}", to_string(isa), v.name),
                                   "jpeg", scene.name, c.w, c.h, 1000.0 / fps);
       r.error_kind = v.srgb == SrgbQuality::fast ? "max_8bit" : "none";
-      r.error = v.srgb == SrgbQuality::fast ? 1 : 0;  // the series' bound (bench tonemap measures it)
+      r.error =
+          v.srgb == SrgbQuality::fast ? 1 : 0;  // the series' bound (bench tonemap measures it)
       r.extra["fps"] = fps;
       r.extra["fps_whole_run"] = whole_fps;
       if (!out_times.empty()) {
-        r.extra["first_frame_ms"] = std::chrono::duration<double, std::milli>(out_times.front() - t0).count();
+        r.extra["first_frame_ms"] =
+            std::chrono::duration<double, std::milli>(out_times.front() - t0).count();
         if (out_times.size() > warm)
-          r.extra["warm_up_ms"] = std::chrono::duration<double, std::milli>(out_times[warm] - t0).count();
+          r.extra["warm_up_ms"] =
+              std::chrono::duration<double, std::milli>(out_times[warm] - t0).count();
       }
       r.extra["frames"] = s.frames_out;
       r.extra["quality"] = scene.quality;

@@ -9,8 +9,8 @@
 
 namespace hdrcast {
 
-BenchRow BenchRow::make(std::string stage, std::string method, std::string output, std::string input,
-                        int width, int height, double ms) {
+BenchRow BenchRow::make(std::string stage, std::string method, std::string output,
+                        std::string input, int width, int height, double ms) {
   BenchRow r;
   r.stage = std::move(stage);
   r.method = std::move(method);
@@ -23,10 +23,10 @@ BenchRow BenchRow::make(std::string stage, std::string method, std::string outpu
 }
 
 nlohmann::json BenchRow::to_json() const {
-  nlohmann::json j = {{"stage", stage},   {"method", method}, {"output", output},
-                      {"input", input},   {"width", width},   {"height", height},
-                      {"ms", ms},         {"mpx_s", mpx_s()}, {"error", error},
-                      {"error_kind", error_kind}};
+  nlohmann::json j = {
+      {"stage", stage}, {"method", method},        {"output", output}, {"input", input},
+      {"width", width}, {"height", height},        {"ms", ms},         {"mpx_s", mpx_s()},
+      {"error", error}, {"error_kind", error_kind}};
   for (auto& [k, v] : extra.items()) j[k] = v;
   return j;
 }
@@ -78,7 +78,8 @@ std::string bench_markdown(const std::vector<BenchRow>& rows) {
   std::vector<std::string> ratio_keys;
   for (const BenchRow& r : rows)
     for (auto& [k, v] : r.extra.items())
-      if (k.rfind("x_", 0) == 0 && std::find(ratio_keys.begin(), ratio_keys.end(), k) == ratio_keys.end())
+      if (k.rfind("x_", 0) == 0 &&
+          std::find(ratio_keys.begin(), ratio_keys.end(), k) == ratio_keys.end())
         ratio_keys.push_back(k);
   std::string out = "| stage | input | method | output | ms | Mpx/s | error | kind |";
   for (const auto& k : ratio_keys) out += fmt::format(" {} |", k);
@@ -111,23 +112,30 @@ std::string svg_panel(const std::vector<const BenchRow*>& rows, double top, doub
     }
   }
   if (emax <= 0) emin = emax = 1e-7;
-  const double lt0 = std::floor(std::log10(tmin)), lt1 = std::ceil(std::log10(tmax)) + (tmin == tmax);
+  const double lt0 = std::floor(std::log10(tmin)),
+               lt1 = std::ceil(std::log10(tmax)) + (tmin == tmax);
   const double le0 = std::floor(std::log10(emin)) - 1, le1 = std::ceil(std::log10(emax)) + 0.5;
-  auto px = [&](double ms) { return left + (std::log10(ms) - lt0) / (lt1 - lt0) * (w - left - right); };
+  auto px = [&](double ms) {
+    return left + (std::log10(ms) - lt0) / (lt1 - lt0) * (w - left - right);
+  };
   auto py = [&](double e) {
     const double l = e > 0 ? std::log10(e) : le0;
     return top + 20 + (le1 - l) / (le1 - le0) * (h - 20 - bottom);
   };
-  std::string s = fmt::format("<text x=\"{}\" y=\"{}\" font-weight=\"bold\">{} ({}, {}x{})</text>\n", left, top + 12,
-                              rows[0]->stage, rows[0]->error_kind, rows[0]->width, rows[0]->height);
+  std::string s =
+      fmt::format("<text x=\"{}\" y=\"{}\" font-weight=\"bold\">{} ({}, {}x{})</text>\n", left,
+                  top + 12, rows[0]->stage, rows[0]->error_kind, rows[0]->width, rows[0]->height);
   for (double l = lt0; l <= lt1; ++l)
-    s += fmt::format("<line x1=\"{0}\" x2=\"{0}\" y1=\"{1}\" y2=\"{2}\" stroke=\"#ddd\"/><text x=\"{0}\" "
-                     "y=\"{3}\" text-anchor=\"middle\">{4:g} ms</text>\n",
-                     px(std::pow(10, l)), top + 20, top + h - bottom, top + h - bottom + 15, std::pow(10, l));
+    s += fmt::format(
+        "<line x1=\"{0}\" x2=\"{0}\" y1=\"{1}\" y2=\"{2}\" stroke=\"#ddd\"/><text x=\"{0}\" "
+        "y=\"{3}\" text-anchor=\"middle\">{4:g} ms</text>\n",
+        px(std::pow(10, l)), top + 20, top + h - bottom, top + h - bottom + 15, std::pow(10, l));
   for (double l = le0; l <= le1; ++l)
-    s += fmt::format("<line x1=\"{0}\" x2=\"{1}\" y1=\"{2}\" y2=\"{2}\" stroke=\"#ddd\"/><text x=\"{3}\" "
-                     "y=\"{2}\" text-anchor=\"end\">{4}</text>\n",
-                     left, w - right, py(std::pow(10, l)), left - 5, l == le0 ? "exact" : fmt::format("1e{}", int(l)));
+    s += fmt::format(
+        "<line x1=\"{0}\" x2=\"{1}\" y1=\"{2}\" y2=\"{2}\" stroke=\"#ddd\"/><text x=\"{3}\" "
+        "y=\"{2}\" text-anchor=\"end\">{4}</text>\n",
+        left, w - right, py(std::pow(10, l)), left - 5,
+        l == le0 ? "exact" : fmt::format("1e{}", int(l)));
   // The front: sorted by time, each point more accurate than every faster one.
   std::vector<const BenchRow*> sorted = rows;
   std::sort(sorted.begin(), sorted.end(), [](auto* a, auto* b) { return a->ms < b->ms; });
@@ -139,15 +147,17 @@ std::string svg_panel(const std::vector<const BenchRow*>& rows, double top, doub
       best = r->error;
     }
   std::string path;
-  for (const BenchRow* r : front) path += fmt::format("{}{:.1f},{:.1f} ", path.empty() ? "M" : "L", px(r->ms), py(r->error));
+  for (const BenchRow* r : front)
+    path += fmt::format("{}{:.1f},{:.1f} ", path.empty() ? "M" : "L", px(r->ms), py(r->error));
   s += fmt::format("<path d=\"{}\" fill=\"none\" stroke=\"#36c\" stroke-width=\"1.5\"/>\n", path);
   for (const BenchRow* r : rows) {
     const bool on_front = std::find(front.begin(), front.end(), r) != front.end();
-    s += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"3.5\" fill=\"{}\" stroke=\"#36c\"/>\n", px(r->ms),
-                     py(r->error), on_front ? "#36c" : "white");
+    s +=
+        fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"3.5\" fill=\"{}\" stroke=\"#36c\"/>\n",
+                    px(r->ms), py(r->error), on_front ? "#36c" : "white");
     if (on_front)
-      s += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\">{} {}</text>\n", px(r->ms) + 6, py(r->error) - 5, r->method,
-                       r->output);
+      s += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\">{} {}</text>\n", px(r->ms) + 6,
+                       py(r->error) - 5, r->method, r->output);
   }
   return s;
 }
@@ -157,10 +167,12 @@ std::string svg_panel(const std::vector<const BenchRow*>& rows, double top, doub
 std::string bench_svg(const std::vector<BenchRow>& rows) {
   std::vector<std::string> stages;
   for (const BenchRow& r : rows)
-    if (r.ms > 0 && std::find(stages.begin(), stages.end(), r.stage) == stages.end()) stages.push_back(r.stage);
+    if (r.ms > 0 && std::find(stages.begin(), stages.end(), r.stage) == stages.end())
+      stages.push_back(r.stage);
   const double w = 760, panel = 330;
   std::string s = fmt::format(
-      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\" font-family=\"sans-serif\" "
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\" "
+      "font-family=\"sans-serif\" "
       "font-size=\"11\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n",
       w, std::max(1.0, double(stages.size())) * panel);
   for (size_t k = 0; k < stages.size(); ++k) {

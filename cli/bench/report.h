@@ -3,11 +3,10 @@
 
 #include <cstdint>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace hdrcast {
 
@@ -18,8 +17,8 @@ struct BenchRow {
   std::string input;   // what was measured, e.g. "sky-rle-1920x1080"
   int width = 0;
   int height = 0;
-  double ms = 0;       // median per frame
-  double error = 0;    // against the double-precision reference of the stage
+  double ms = 0;     // median per frame
+  double error = 0;  // against the double-precision reference of the stage
   std::string error_kind = "max_rel";
   nlohmann::json extra = nlohmann::json::object();  // stage-specific fields
 

@@ -67,13 +67,16 @@ std::vector<BenchRow> bench_shade(double min_seconds) {
     CubeMapBuilder builder(rgbe_kernels(isa));
     builder.build(env, 256, decode, true, cube);
     for (bool linear : {false, true}) {
-      const double ms = median_ms([&] { builder.build(env, 256, decode, linear, cube); }, 5, min_seconds);
-      BenchRow r = BenchRow::make("cubemap", std::string(to_string(isa)), linear ? "rgbe+float" : "rgbe", env_name,
-                                  env.width, env.height, ms);
+      const double ms =
+          median_ms([&] { builder.build(env, 256, decode, linear, cube); }, 5, min_seconds);
+      BenchRow r =
+          BenchRow::make("cubemap", std::string(to_string(isa)), linear ? "rgbe+float" : "rgbe",
+                         env_name, env.width, env.height, ms);
       r.error = 0;
       r.error_kind = "none";
       r.extra["face_size"] = 256;
-      r.extra["note"] = "texels are source pixels copied bit for bit; 'rgbe+float' also decodes them";
+      r.extra["note"] =
+          "texels are source pixels copied bit for bit; 'rgbe+float' also decodes them";
       rows.push_back(r);
     }
   }
@@ -83,9 +86,10 @@ std::vector<BenchRow> bench_shade(double min_seconds) {
     const EnvmapSettings s = view_1080p(mode);
     std::vector<uint8_t> ref;
     const double ref_ms = median_ms([&] { ref = reference_frame(s, cube, t); }, 1, 0);
-    const std::vector<uint8_t> exact_ref = mode == ShaderMode::exact ? ref : reference_frame(view_1080p(ShaderMode::exact), cube, t);
-    BenchRow rr = BenchRow::make("shade", fmt::format("reference-{}", to_string(mode)), "srgb8", frame_name, s.width,
-                                 s.height, ref_ms);
+    const std::vector<uint8_t> exact_ref =
+        mode == ShaderMode::exact ? ref : reference_frame(view_1080p(ShaderMode::exact), cube, t);
+    BenchRow rr = BenchRow::make("shade", fmt::format("reference-{}", to_string(mode)), "srgb8",
+                                 frame_name, s.width, s.height, ref_ms);
     rr.error = 0;
     rr.error_kind = "max_8bit";
     rr.extra["mode"] = std::string(to_string(mode));
@@ -97,13 +101,15 @@ std::vector<BenchRow> bench_shade(double min_seconds) {
       std::vector<uint8_t> out;
       const ToneKernelParams tone = tone_for(mode);
       const double shade_ms = median_ms([&] { renderer.render(cube, t, img); }, 5, min_seconds);
-      const double ms = median_ms([&] {
-        renderer.render(cube, t, img);
-        mapper.to_rgbx(img, tone, out);
-      }, 5, min_seconds);
+      const double ms = median_ms(
+          [&] {
+            renderer.render(cube, t, img);
+            mapper.to_rgbx(img, tone, out);
+          },
+          5, min_seconds);
       const Diff d = diff_rgbx8(out, ref), e = diff_rgbx8(out, exact_ref);
-      BenchRow r = BenchRow::make("shade", fmt::format("{}-{}", to_string(isa), to_string(mode)), "srgb8", frame_name,
-                                  s.width, s.height, ms);
+      BenchRow r = BenchRow::make("shade", fmt::format("{}-{}", to_string(isa), to_string(mode)),
+                                  "srgb8", frame_name, s.width, s.height, ms);
       r.error = d.max;
       r.error_kind = "max_8bit";
       r.extra["mode"] = std::string(to_string(mode));
@@ -122,8 +128,9 @@ std::vector<BenchRow> bench_shade(double min_seconds) {
     EnvmapRenderer renderer(s, shade_kernels(best_kernel_isa()));
     FloatImage img;
     const double ms = median_ms([&] { renderer.render(cube, t, img); }, 5, min_seconds);
-    BenchRow r = BenchRow::make("shade", fmt::format("{}-mirror-torus", to_string(best_kernel_isa())), "float",
-                                frame_name, s.width, s.height, ms);
+    BenchRow r =
+        BenchRow::make("shade", fmt::format("{}-mirror-torus", to_string(best_kernel_isa())),
+                       "float", frame_name, s.width, s.height, ms);
     r.error_kind = "none";
     r.extra["note"] = "shading only (no tone map); the torus is sphere-traced";
     rows.push_back(r);

@@ -42,8 +42,8 @@ std::vector<BenchRow> bench_tonemap(double min_seconds) {
   const double adapted = 0.5;
   std::vector<BenchRow> rows;
   auto add = [&](std::string method, std::string output, double ms, Diff d) {
-    BenchRow r =
-        BenchRow::make("tonemap", std::move(method), std::move(output), f.name, f.rgb.width, f.rgb.height, ms);
+    BenchRow r = BenchRow::make("tonemap", std::move(method), std::move(output), f.name,
+                                f.rgb.width, f.rgb.height, ms);
     r.error = d.max;
     r.error_kind = "max_8bit";
     r.extra["mean_8bit_error"] = d.mean;
@@ -52,10 +52,12 @@ std::vector<BenchRow> bench_tonemap(double min_seconds) {
   ToneSettings settings;
   const ToneKernelParams exact = tone_kernel_params(settings, adapted, SrgbQuality::exact);
   std::vector<uint8_t> ref;
-  add("reference", "srgb8", median_ms([&] { reference_tonemap_rgbx(f.rgb, exact, ref); }, 3, min_seconds), {});
+  add("reference", "srgb8",
+      median_ms([&] { reference_tonemap_rgbx(f.rgb, exact, ref); }, 3, min_seconds), {});
   // The reference's YUV planes: TurboJPEG's own conversion of the reference RGB.
   const int w = f.rgb.width, h = f.rgb.height;
-  std::vector<uint8_t> ry(size_t(w) * size_t(h)), ru(size_t((w + 1) / 2) * size_t((h + 1) / 2)), rv(ru.size());
+  std::vector<uint8_t> ry(size_t(w) * size_t(h)), ru(size_t((w + 1) / 2) * size_t((h + 1) / 2)),
+      rv(ru.size());
   tjhandle tj = tjInitCompress();
   unsigned char* planes[3] = {ry.data(), ru.data(), rv.data()};
   int strides[3] = {w, (w + 1) / 2, (w + 1) / 2};
@@ -68,9 +70,11 @@ std::vector<BenchRow> bench_tonemap(double min_seconds) {
       ToneKernelParams p = exact;
       p.srgb = q;
       const double ms = median_ms([&] { mapper.to_rgbx(f.rgb, p, out); }, 7, min_seconds);
-      add(fmt::format("{}-{}", q == SrgbQuality::exact ? "exact" : "fast", n), "srgb8", ms, diff_rgbx8(out, ref));
+      add(fmt::format("{}-{}", q == SrgbQuality::exact ? "exact" : "fast", n), "srgb8", ms,
+          diff_rgbx8(out, ref));
     }
-    const double ms_rgbe = median_ms([&] { mapper.to_rgbx(f.rgbe, f.decode, exact, out); }, 7, min_seconds);
+    const double ms_rgbe =
+        median_ms([&] { mapper.to_rgbx(f.rgbe, f.decode, exact, out); }, 7, min_seconds);
     add(fmt::format("from-rgbe-{}", n), "srgb8", ms_rgbe, diff_rgbx8(out, ref));
     rows.back().extra["note"] = "includes the RGBE decode: no float frame";
     Yuv420Image yuv;
@@ -81,8 +85,10 @@ std::vector<BenchRow> bench_tonemap(double min_seconds) {
       const double ms_yuv = median_ms([&] { mapper.to_yuv420(f.rgb, p, yuv); }, 7, min_seconds);
       add(fmt::format("{}-{}", qn, n), "yuv420", ms_yuv, diff_planes(yuv, ry, ru, rv));
       // What the pipeline runs on direct-view frames: RGBE bytes in, no float frame.
-      const double ms_rgbe_yuv = median_ms([&] { mapper.to_yuv420(f.rgbe, f.decode, p, yuv); }, 7, min_seconds);
-      add(fmt::format("{}-from-rgbe-{}", qn, n), "yuv420", ms_rgbe_yuv, diff_planes(yuv, ry, ru, rv));
+      const double ms_rgbe_yuv =
+          median_ms([&] { mapper.to_yuv420(f.rgbe, f.decode, p, yuv); }, 7, min_seconds);
+      add(fmt::format("{}-from-rgbe-{}", qn, n), "yuv420", ms_rgbe_yuv,
+          diff_planes(yuv, ry, ru, rv));
       rows.back().extra["note"] = "includes the RGBE decode: no float frame";
     }
   }
@@ -90,8 +96,12 @@ std::vector<BenchRow> bench_tonemap(double min_seconds) {
   std::vector<uint8_t> y2(ry.size()), u2(ru.size()), v2(rv.size());
   unsigned char* planes2[3] = {y2.data(), u2.data(), v2.data()};
   add("turbojpeg-rgb-to-yuv", "yuv420",
-      median_ms([&] { tjEncodeYUVPlanes(tj, ref.data(), w, 4 * w, h, TJPF_RGBX, planes2, strides, TJSAMP_420, 0); },
-                7, min_seconds),
+      median_ms(
+          [&] {
+            tjEncodeYUVPlanes(tj, ref.data(), w, 4 * w, h, TJPF_RGBX, planes2, strides, TJSAMP_420,
+                              0);
+          },
+          7, min_seconds),
       {});
   rows.back().extra["note"] = "the conversion alone, after an RGB tone map";
   rows.back().error_kind = "none";
@@ -108,16 +118,19 @@ std::vector<BenchRow> bench_tonemap(double min_seconds) {
   // The optional effects: their own cost, and the tone map with bloom added.
   Bloom bloom;
   const double bright_e = settings.middle_grey / (adapted + 0.001);
-  add("bloom-compute", "float", median_ms([&] { bloom.compute(f.rgb, bright_e, BloomSettings{}); }, 7, min_seconds), {});
+  add("bloom-compute", "float",
+      median_ms([&] { bloom.compute(f.rgb, bright_e, BloomSettings{}); }, 7, min_seconds), {});
   rows.back().extra["note"] = "quarter-size bright pass and 15-tap blur";
   rows.back().error_kind = "none";
   std::vector<uint8_t> with_bloom;
   add(fmt::format("exact+bloom-{}", to_string(best_kernel_isa())), "srgb8",
       median_ms([&] { best.to_rgbx(f.rgb, exact, with_bloom, &bloom); }, 7, min_seconds), {});
-  rows.back().extra["note"] = "bloom changes the picture on purpose: no error against the plain reference";
+  rows.back().extra["note"] =
+      "bloom changes the picture on purpose: no error against the plain reference";
   rows.back().error_kind = "none";
   FloatImage shifted = f.rgb;
-  add("blue-shift", "float", median_ms([&] { apply_blue_shift(shifted, 0.05); }, 7, min_seconds), {});
+  add("blue-shift", "float", median_ms([&] { apply_blue_shift(shifted, 0.05); }, 7, min_seconds),
+      {});
   rows.back().extra["note"] = "the 3x3 matrix at adapted 0.05 (k = 0.62)";
   rows.back().error_kind = "none";
   add_speedups(rows, {"reference"});

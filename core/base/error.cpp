@@ -5,13 +5,20 @@ namespace hdrcast {
 
 std::string_view to_string(ErrorCode code) {
   switch (code) {
-    case ErrorCode::io: return "io";
-    case ErrorCode::format: return "format";
-    case ErrorCode::corrupt: return "corrupt";
-    case ErrorCode::truncated: return "truncated";
-    case ErrorCode::limit: return "limit";
-    case ErrorCode::usage: return "usage";
-    case ErrorCode::unsupported: return "unsupported";
+    case ErrorCode::io:
+      return "io";
+    case ErrorCode::format:
+      return "format";
+    case ErrorCode::corrupt:
+      return "corrupt";
+    case ErrorCode::truncated:
+      return "truncated";
+    case ErrorCode::limit:
+      return "limit";
+    case ErrorCode::usage:
+      return "usage";
+    case ErrorCode::unsupported:
+      return "unsupported";
   }
   return "unknown";
 }

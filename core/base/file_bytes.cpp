@@ -13,7 +13,8 @@ namespace hdrcast {
 
 Result<void> read_file_bytes(const std::string& path, std::vector<uint8_t>& out, size_t max_bytes) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) return Error{ErrorCode::io, fmt::format("{}: cannot open: {}", path, std::strerror(errno))};
+  if (fd < 0)
+    return Error{ErrorCode::io, fmt::format("{}: cannot open: {}", path, std::strerror(errno))};
   struct stat st {};
   if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
     const int err = errno;
@@ -23,8 +24,8 @@ Result<void> read_file_bytes(const std::string& path, std::vector<uint8_t>& out,
   }
   if (uint64_t(st.st_size) > max_bytes) {
     ::close(fd);
-    return Error{ErrorCode::limit, fmt::format("{}: {} bytes is more than the limit of {} bytes", path,
-                                               uint64_t(st.st_size), max_bytes)};
+    return Error{ErrorCode::limit, fmt::format("{}: {} bytes is more than the limit of {} bytes",
+                                               path, uint64_t(st.st_size), max_bytes)};
   }
   out.resize(size_t(st.st_size));
   size_t done = 0;
@@ -36,8 +37,8 @@ Result<void> read_file_bytes(const std::string& path, std::vector<uint8_t>& out,
       ::close(fd);
       out.resize(done);
       if (n == 0) break;  // the file shrank while we read it: decode what is there
-      return Error{ErrorCode::io, fmt::format("{}: read failed at byte {}: {}", path, done,
-                                              std::strerror(err))};
+      return Error{ErrorCode::io,
+                   fmt::format("{}: read failed at byte {}: {}", path, done, std::strerror(err))};
     }
     done += size_t(n);
   }
@@ -48,7 +49,8 @@ Result<void> read_file_bytes(const std::string& path, std::vector<uint8_t>& out,
 Result<void> write_file_bytes(const std::string& path, const std::vector<uint8_t>& bytes) {
   const std::string tmp = path + ".tmp";
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) return Error{ErrorCode::io, fmt::format("{}: cannot create: {}", tmp, std::strerror(errno))};
+  if (fd < 0)
+    return Error{ErrorCode::io, fmt::format("{}: cannot create: {}", tmp, std::strerror(errno))};
   size_t done = 0;
   while (done < bytes.size()) {
     const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);

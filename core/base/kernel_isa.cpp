@@ -8,15 +8,20 @@
 namespace hdrcast {
 
 namespace {
-constexpr KernelIsa kAllIsas[] = {KernelIsa::scalar, KernelIsa::sse2, KernelIsa::avx2, KernelIsa::avx512};
+constexpr KernelIsa kAllIsas[] = {KernelIsa::scalar, KernelIsa::sse2, KernelIsa::avx2,
+                                  KernelIsa::avx512};
 }
 
 std::string_view to_string(KernelIsa isa) {
   switch (isa) {
-    case KernelIsa::scalar: return "scalar";
-    case KernelIsa::sse2: return "sse2";
-    case KernelIsa::avx2: return "avx2";
-    case KernelIsa::avx512: return "avx512";
+    case KernelIsa::scalar:
+      return "scalar";
+    case KernelIsa::sse2:
+      return "sse2";
+    case KernelIsa::avx2:
+      return "avx2";
+    case KernelIsa::avx512:
+      return "avx512";
   }
   return "unknown";
 }
@@ -29,9 +34,12 @@ std::optional<KernelIsa> kernel_isa_from_string(std::string_view name) {
 
 bool cpu_supports(KernelIsa isa) {
   switch (isa) {
-    case KernelIsa::scalar: return true;
-    case KernelIsa::sse2: return __builtin_cpu_supports("sse2");
-    case KernelIsa::avx2: return __builtin_cpu_supports("avx2");
+    case KernelIsa::scalar:
+      return true;
+    case KernelIsa::sse2:
+      return __builtin_cpu_supports("sse2");
+    case KernelIsa::avx2:
+      return __builtin_cpu_supports("avx2");
     case KernelIsa::avx512:  // libgcc also checks that the OS saves the ZMM and mask state
       return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
              __builtin_cpu_supports("avx512dq");
@@ -46,7 +54,9 @@ std::vector<KernelIsa> supported_kernel_isas() {
   return out;
 }
 
-KernelIsa best_kernel_isa() { return supported_kernel_isas().back(); }
+KernelIsa best_kernel_isa() {
+  return supported_kernel_isas().back();
+}
 
 Result<KernelIsa> resolve_kernel_isa(std::string_view name) {
   if (name.empty() || name == "auto") return best_kernel_isa();
@@ -55,7 +65,8 @@ Result<KernelIsa> resolve_kernel_isa(std::string_view name) {
     return Error{ErrorCode::usage,
                  fmt::format("kernel '{}' is not one of auto, scalar, sse2, avx2, avx512", name)};
   if (!cpu_supports(*isa))
-    return Error{ErrorCode::unsupported, fmt::format("kernel '{}' is not supported by this CPU", name)};
+    return Error{ErrorCode::unsupported,
+                 fmt::format("kernel '{}' is not supported by this CPU", name)};
   return *isa;
 }
 

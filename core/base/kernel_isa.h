@@ -1,4 +1,5 @@
-// Which instruction set the SIMD kernels use: detected once from the CPU, forced with HDRCAST_KERNEL.
+// Which instruction set the SIMD kernels use: detected once from the CPU, forced with
+// HDRCAST_KERNEL.
 #pragma once
 
 #include <optional>

@@ -3,9 +3,9 @@
 // shade kernel files only; everything here has internal linkage.
 #pragma once
 
-#include "simd/lanes_scalar.h"
 #include "envmap/kernels.h"
 #include "envmap/shading.h"
+#include "simd/lanes_scalar.h"
 
 namespace hdrcast {
 namespace {
@@ -43,7 +43,8 @@ HDRCAST_INLINE CubeCoords<V> cube_coords(const float3<V>& d, int stride) {
   const Float<V> m = select(x_major, d.x, select(y_major, d.y, d.z));
   const Mask<V> negative = sign_bit(m);
   const int32_t f = stride * stride;
-  const Int<V> pair = select(x_major, Int<V>{V::seti(0)}, select(y_major, Int<V>{V::seti(2 * f)}, Int<V>{V::seti(4 * f)}));
+  const Int<V> pair = select(x_major, Int<V>{V::seti(0)},
+                             select(y_major, Int<V>{V::seti(2 * f)}, Int<V>{V::seti(4 * f)}));
   const Int<V> face_base = select(negative, Int<V>{V::addi(pair.v, V::seti(f))}, pair);
   const Float<V> sc = flip_if(and_not(y_major, negative), select(x_major, negate(d.z), d.x));
   const Float<V> tc = select(y_major, flip_if(negative, d.z), negate(d.y));
@@ -104,7 +105,8 @@ HDRCAST_INLINE float3<V> texCUBE_bilinear(const CubeMap& cube, const float3<V>& 
 
 // HDRFormats' ScenePS: the model colour lit from above, blended with the environment.
 template <class V>
-HDRCAST_INLINE float3<V> ScenePS(const float3<V>& N, const float3<V>& env, const float3<V>& modelColor, Float<V> reflectivity) {
+HDRCAST_INLINE float3<V> ScenePS(const float3<V>& N, const float3<V>& env,
+                                 const float3<V>& modelColor, Float<V> reflectivity) {
   return lerp(saturate(modelColor * N.y), env, reflectivity);
 }
 
@@ -116,7 +118,8 @@ struct Hit {
 };
 
 template <class V>
-HDRCAST_INLINE Hit<V> hit_sphere(const float3<V>& o, const float3<V>& d, Float<V> c, double radius) {
+HDRCAST_INLINE Hit<V> hit_sphere(const float3<V>& o, const float3<V>& d, Float<V> c,
+                                 double radius) {
   const Float<V> b = dot(o, d);
   const Float<V> disc = b * b - c;  // c = |o|^2 - r^2, a uniform
   const Mask<V> mask = disc >= 0.0;
@@ -127,7 +130,8 @@ HDRCAST_INLINE Hit<V> hit_sphere(const float3<V>& o, const float3<V>& d, Float<V
 // The torus (ring radius R in the y = 0 plane, tube r) by sphere tracing its distance field
 // inside the bounding sphere; a lane stops once it is within `eps` of the surface.
 template <class V>
-HDRCAST_INLINE Hit<V> hit_torus(const float3<V>& o, const float3<V>& d, Float<V> c_bound, double R, double r) {
+HDRCAST_INLINE Hit<V> hit_torus(const float3<V>& o, const float3<V>& d, Float<V> c_bound, double R,
+                                double r) {
   const Float<V> b = dot(o, d);
   const Float<V> disc = b * b - c_bound;
   Mask<V> active = disc >= 0.0;
@@ -153,16 +157,19 @@ HDRCAST_INLINE Hit<V> hit_torus(const float3<V>& o, const float3<V>& d, Float<V>
 // One group of pixels starting at column x of a row whose ray directions are
 // row_dir + right * ndc_x.
 template <class V, bool Exact, class Out>
-HDRCAST_INLINE void shade_group(const ShadeParams& p, const CubeMap& cube, int x, const float3<V>& row_dir, Out* out) {
+HDRCAST_INLINE void shade_group(const ShadeParams& p, const CubeMap& cube, int x,
+                                const float3<V>& row_dir, Out* out) {
   const float3<V> eye = uniform3<V>(p.eye), right = uniform3<V>(p.right);
   const Float<V> px = Float<V>{V::lane_offsets()} + Float<V>(x);
   const Float<V> ndc_x = (px + 0.5) * (2.0 / p.width) - 1.0;
   const float3<V> viewVec = normalize(row_dir + right * ndc_x);
   const double o2 = p.eye[0] * p.eye[0] + p.eye[1] * p.eye[1] + p.eye[2] * p.eye[2];
-  const Hit<V> h = p.shape == ShapeKind::sphere
-                       ? hit_sphere(eye, viewVec, Float<V>(o2 - p.radius * p.radius), p.radius)
-                       : hit_torus(eye, viewVec, Float<V>(o2 - (p.radius + p.minor_radius) * (p.radius + p.minor_radius)),
-                                   p.radius, p.minor_radius);
+  const Hit<V> h =
+      p.shape == ShapeKind::sphere
+          ? hit_sphere(eye, viewVec, Float<V>(o2 - p.radius * p.radius), p.radius)
+          : hit_torus(eye, viewVec,
+                      Float<V>(o2 - (p.radius + p.minor_radius) * (p.radius + p.minor_radius)),
+                      p.radius, p.minor_radius);
   // One fetch a pixel: the reflection on the object, the view ray in the background.
   const float3<V> R = reflect(viewVec, h.normal);
   const float3<V> look = select(h.mask, R, viewVec);
@@ -171,18 +178,21 @@ HDRCAST_INLINE void shade_group(const ShadeParams& p, const CubeMap& cube, int x
     env = texCUBE_bilinear(cube, look);
   else
     env = DecodeRGBE8(texCUBE(cube, look));
-  const float3<V> object = ScenePS(h.normal, env, uniform3<V>(p.model_color), Float<V>(p.reflectivity));
+  const float3<V> object =
+      ScenePS(h.normal, env, uniform3<V>(p.model_color), Float<V>(p.reflectivity));
   const float3<V> back = p.background ? env : float3<V>{0.0f, 0.0f, 0.0f};
   const float3<V> c = select(h.mask, object, back);
   V::store_rgb(out, c.x.v, c.y.v, c.z.v);
 }
 
 template <class V, bool Exact, class Out>
-void shade_span(const ShadeParams& p, const CubeMap& cube, int y, int x_begin, int x_end, Out* rgb) {
+void shade_span(const ShadeParams& p, const CubeMap& cube, int y, int x_begin, int x_end,
+                Out* rgb) {
   const Float<V> ndc_y = 1.0 - (Float<V>(y) + 0.5) * (2.0 / p.height);
   const float3<V> row_dir = uniform3<V>(p.forward) + uniform3<V>(p.up) * ndc_y;
   int x = x_begin;
-  for (; x + V::width <= x_end; x += V::width) shade_group<V, Exact>(p, cube, x, row_dir, rgb + 3 * size_t(x));
+  for (; x + V::width <= x_end; x += V::width)
+    shade_group<V, Exact>(p, cube, x, row_dir, rgb + 3 * size_t(x));
   if constexpr (V::width > 1)
     if (x < x_end) shade_span<ScalarLanes, Exact>(p, cube, y, x, x_end, rgb);
 }

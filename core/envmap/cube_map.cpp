@@ -13,12 +13,24 @@ namespace hdrcast {
 
 void cube_face_direction(int face, double sc, double tc, double d[3]) {
   switch (face) {
-    case 0: d[0] = 1, d[1] = -tc, d[2] = -sc; break;
-    case 1: d[0] = -1, d[1] = -tc, d[2] = sc; break;
-    case 2: d[0] = sc, d[1] = 1, d[2] = tc; break;
-    case 3: d[0] = sc, d[1] = -1, d[2] = -tc; break;
-    case 4: d[0] = sc, d[1] = -tc, d[2] = 1; break;
-    default: d[0] = -sc, d[1] = -tc, d[2] = -1; break;
+    case 0:
+      d[0] = 1, d[1] = -tc, d[2] = -sc;
+      break;
+    case 1:
+      d[0] = -1, d[1] = -tc, d[2] = sc;
+      break;
+    case 2:
+      d[0] = sc, d[1] = 1, d[2] = tc;
+      break;
+    case 3:
+      d[0] = sc, d[1] = -1, d[2] = -tc;
+      break;
+    case 4:
+      d[0] = sc, d[1] = -tc, d[2] = 1;
+      break;
+    default:
+      d[0] = -sc, d[1] = -tc, d[2] = -1;
+      break;
   }
 }
 
@@ -57,8 +69,8 @@ void equirect_pixel(const double d[3], int w, int h, int& x, int& y) {
   y = std::clamp(int(std::floor(theta / pi * h)), 0, h - 1);
 }
 
-void CubeMapBuilder::build(const RgbeImage& env, int face, const RgbeToFloatParams& decode, bool linear,
-                           CubeMap& out) {
+void CubeMapBuilder::build(const RgbeImage& env, int face, const RgbeToFloatParams& decode,
+                           bool linear, CubeMap& out) {
   const RgbeImage* src = &env;
   RgbeToFloatParams params = decode;
   if (env.format == PixelFormat::xyze) {  // point sampling needs RGB texels: convert, re-encode
@@ -86,7 +98,8 @@ void CubeMapBuilder::build(const RgbeImage& env, int face, const RgbeToFloatPara
   out.stride = stride;
   out.rgbe.resize(table_.size());
   const uint8_t* bytes = src->bytes.data();
-  for (size_t k = 0; k < table_.size(); ++k) std::memcpy(&out.rgbe[k], bytes + 4 * size_t(table_[k]), 4);
+  for (size_t k = 0; k < table_.size(); ++k)
+    std::memcpy(&out.rgbe[k], bytes + 4 * size_t(table_[k]), 4);
   if (linear) {
     out.linear.resize(3 * out.rgbe.size());
     kernels_.rgbe_to_float(reinterpret_cast<const uint8_t*>(out.rgbe.data()), out.linear.data(),

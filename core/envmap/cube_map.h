@@ -17,8 +17,8 @@ namespace hdrcast {
 constexpr int kCubeFaces = 6;
 
 struct CubeMap {
-  int face = 0;    // texels along a face edge
-  int stride = 0;  // face + 2: a face's rows with their border
+  int face = 0;                // texels along a face edge
+  int stride = 0;              // face + 2: a face's rows with their border
   std::vector<uint32_t> rgbe;  // kCubeFaces * stride * stride texel words, bytes r, g, b, E
   std::vector<float> linear;   // 3 floats a texel, the same layout; empty unless asked for
 
@@ -49,13 +49,14 @@ class CubeMapBuilder {
   // Each texel is the source pixel its centre direction falls in, copied bit for bit (no
   // re-encoding). XYZE sources are converted to RGB first. `linear` also decodes every
   // texel with `decode` (the exact mode).
-  void build(const RgbeImage& env, int face, const RgbeToFloatParams& decode, bool linear, CubeMap& out);
+  void build(const RgbeImage& env, int face, const RgbeToFloatParams& decode, bool linear,
+             CubeMap& out);
 
  private:
   const RgbeKernels& kernels_;
   std::vector<uint32_t> table_;  // source pixel of each texel
   int table_width_ = 0, table_height_ = 0, table_face_ = 0;
-  RgbeImage rgb_;                // an XYZE source converted
+  RgbeImage rgb_;  // an XYZE source converted
   FloatImage scratch_;
 };
 

@@ -2,8 +2,8 @@
 // double-precision reference. All come from one shader written once (envmap_shader.h).
 #pragma once
 
-#include "envmap/cube_map.h"
 #include "base/kernel_isa.h"
+#include "envmap/cube_map.h"
 #include "scene/scene.h"
 
 namespace hdrcast {
@@ -13,11 +13,11 @@ struct ShadeParams {
   int width = 0, height = 0;
   double eye[3] = {0, 0, 3};
   double forward[3] = {0, 0, -1};  // unit, towards the object's centre
-  double right[3] = {1, 0, 0};     // scaled by tan(fov / 2) * aspect: ndc x in [-1, 1] spans the view
-  double up[3] = {0, 1, 0};        // scaled by tan(fov / 2)
+  double right[3] = {1, 0, 0};  // scaled by tan(fov / 2) * aspect: ndc x in [-1, 1] spans the view
+  double up[3] = {0, 1, 0};     // scaled by tan(fov / 2)
   ShapeKind shape = ShapeKind::sphere;
-  double radius = 1.0;             // sphere radius, or the torus's ring radius
-  double minor_radius = 0.35;      // the torus's tube
+  double radius = 1.0;         // sphere radius, or the torus's ring radius
+  double minor_radius = 0.35;  // the torus's tube
   double model_color[3] = {0, 0, 0.4};
   double reflectivity = 0.2;
   bool background = true;

@@ -18,10 +18,14 @@ const ShadeKernels& kernels();
 
 const ShadeKernels& shade_kernels(KernelIsa isa) {
   switch (isa) {
-    case KernelIsa::scalar: return shade_scalar::kernels();
-    case KernelIsa::sse2: return shade_sse2::kernels();
-    case KernelIsa::avx2: return shade_avx2::kernels();
-    case KernelIsa::avx512: return shade_avx512::kernels();
+    case KernelIsa::scalar:
+      return shade_scalar::kernels();
+    case KernelIsa::sse2:
+      return shade_sse2::kernels();
+    case KernelIsa::avx2:
+      return shade_avx2::kernels();
+    case KernelIsa::avx512:
+      return shade_avx512::kernels();
   }
   return shade_scalar::kernels();
 }

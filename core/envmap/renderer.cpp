@@ -54,7 +54,8 @@ void render_envmap_reference(const EnvmapSettings& settings, const CubeMap& cube
                              std::vector<double>& out) {
   const ShadeParams p = shade_params(settings, t);
   out.resize(size_t(p.width) * size_t(p.height) * 3);
-  for (int y = 0; y < p.height; ++y) shade_row_reference(p, cube, y, out.data() + size_t(y) * size_t(p.width) * 3);
+  for (int y = 0; y < p.height; ++y)
+    shade_row_reference(p, cube, y, out.data() + size_t(y) * size_t(p.width) * 3);
 }
 
 ToneSettings envmap_tone_settings(const Scene& scene) {

@@ -4,11 +4,11 @@
 
 #include <vector>
 
-#include "envmap/cube_map.h"
-#include "base/row_runner.h"
 #include "base/image.h"
-#include "scene/scene.h"
+#include "base/row_runner.h"
+#include "envmap/cube_map.h"
 #include "envmap/kernels.h"
+#include "scene/scene.h"
 
 namespace hdrcast {
 

@@ -20,7 +20,9 @@ AdaptationParams AdaptationParams::from_scene(const Scene& s) {
   return p;
 }
 
-double closing_fraction(double dt, double speed) { return -std::expm1(-dt * speed * std::log(2.0)); }
+double closing_fraction(double dt, double speed) {
+  return -std::expm1(-dt * speed * std::log(2.0));
+}
 
 namespace {
 
@@ -75,7 +77,8 @@ AdaptationStep Adaptation::advance(double key, double dt, const AdaptationParams
     step.target = step.adapted = key;
     return step;
   }
-  const int n = dt > 0 ? std::clamp(int(std::ceil(dt * kSubstepsPerSecond - 1e-9)), 1, kMaxSubsteps) : 1;
+  const int n =
+      dt > 0 ? std::clamp(int(std::ceil(dt * kSubstepsPerSecond - 1e-9)), 1, kMaxSubsteps) : 1;
   for (int i = 0; i < n; ++i) substep(std::log2(key), dt / n, p);
   step.target = std::clamp(std::exp2(smoothed_log2_), kMinLuminance, kMaxLuminance);
   step.adapted = adapted_;

@@ -11,8 +11,8 @@ struct AdaptationParams {
   double speed_up = 0.8745;  // exp: 1/s (gap shrinks by 2^(-dt*speed)); asym: stops/s
   double speed_down = 0.8745;
   double clamp_stops = 0.0144;  // clamp: stops per nominal frame (pfstools' 1 %)
-  double nominal_fps = 30.0;  // clamp: the frame rate its per-frame limit refers to
-  double fixed_key = 0.18;    // none
+  double nominal_fps = 30.0;    // clamp: the frame rate its per-frame limit refers to
+  double fixed_key = 0.18;      // none
   bool cut_detection = false;
   double cut_stops = 3.0;
   // Time constant (s) of a first-order low-pass on log2(key) ahead of every mode, so a strobe
@@ -23,9 +23,9 @@ struct AdaptationParams {
 };
 
 struct AdaptationStep {
-  double target = 0;   // what adaptation aims at: the key, sanitised and smoothed
-  double adapted = 0;  // the damped value after this step
-  bool cut = false;    // a scene cut was detected and the state jumped
+  double target = 0;      // what adaptation aims at: the key, sanitised and smoothed
+  double adapted = 0;     // the damped value after this step
+  bool cut = false;       // a scene cut was detected and the state jumped
   bool rejected = false;  // the key was not finite and positive; the previous target was kept
 };
 

@@ -6,7 +6,8 @@
 namespace hdrcast {
 
 template <class MeasureKey>
-FrameExposure ExposureController::step(double dt, const Scene& scene, bool key_changed, MeasureKey measure) {
+FrameExposure ExposureController::step(double dt, const Scene& scene, bool key_changed,
+                                       MeasureKey measure) {
   FrameExposure f;
   const AdaptationParams params = AdaptationParams::from_scene(scene);
   if (scene.adaptation.mode != AdaptMode::none) {
@@ -29,14 +30,17 @@ FrameExposure ExposureController::step(double dt, const Scene& scene, bool key_c
   return f;
 }
 
-FrameExposure ExposureController::advance(const FloatImage& frame, double dt, const Scene& scene, bool key_changed,
-                                          RowRunner* rows) {
-  return step(dt, scene, key_changed, [&](const KeyOptions& o) { return meter_.measure(frame, o, rows); });
+FrameExposure ExposureController::advance(const FloatImage& frame, double dt, const Scene& scene,
+                                          bool key_changed, RowRunner* rows) {
+  return step(dt, scene, key_changed,
+              [&](const KeyOptions& o) { return meter_.measure(frame, o, rows); });
 }
 
-FrameExposure ExposureController::advance(const RgbeImage& frame, const RgbeToFloatParams& decode, double dt,
-                                          const Scene& scene, bool key_changed, RowRunner* rows) {
-  return step(dt, scene, key_changed, [&](const KeyOptions& o) { return meter_.measure(frame, decode, o, rows); });
+FrameExposure ExposureController::advance(const RgbeImage& frame, const RgbeToFloatParams& decode,
+                                          double dt, const Scene& scene, bool key_changed,
+                                          RowRunner* rows) {
+  return step(dt, scene, key_changed,
+              [&](const KeyOptions& o) { return meter_.measure(frame, decode, o, rows); });
 }
 
 }  // namespace hdrcast

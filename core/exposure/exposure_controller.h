@@ -23,13 +23,16 @@ class ExposureController {
   // `scene` carries the live parameters of this frame. `key_changed` is false when the
   // frame is the same as last time (a one-frame environment): the key is not measured again.
   // `rows`, when given, shares the key's rows among its workers.
-  FrameExposure advance(const FloatImage& frame, double dt, const Scene& scene, bool key_changed = true,
-                        RowRunner* rows = nullptr);
+  FrameExposure advance(const FloatImage& frame, double dt, const Scene& scene,
+                        bool key_changed = true, RowRunner* rows = nullptr);
   // The same with the key straight from RGBE bytes (plain exact mean: robust metering and
   // sdk64 need the float frame).
-  FrameExposure advance(const RgbeImage& frame, const RgbeToFloatParams& decode, double dt, const Scene& scene,
-                        bool key_changed = true, RowRunner* rows = nullptr);
-  void reset() { adaptation_.reset(); last_key_ = 0; }
+  FrameExposure advance(const RgbeImage& frame, const RgbeToFloatParams& decode, double dt,
+                        const Scene& scene, bool key_changed = true, RowRunner* rows = nullptr);
+  void reset() {
+    adaptation_.reset();
+    last_key_ = 0;
+  }
 
  private:
   template <class MeasureKey>

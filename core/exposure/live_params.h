@@ -27,7 +27,9 @@ class LiveParamsStore {
  public:
   explicit LiveParamsStore(const LiveParams& initial)
       : current_(std::make_shared<const LiveParams>(initial)) {}
-  std::shared_ptr<const LiveParams> snapshot() const { return current_.load(std::memory_order_acquire); }
+  std::shared_ptr<const LiveParams> snapshot() const {
+    return current_.load(std::memory_order_acquire);
+  }
   void publish(const LiveParams& next) {
     current_.store(std::make_shared<const LiveParams>(next), std::memory_order_release);
   }

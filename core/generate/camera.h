@@ -18,9 +18,9 @@ struct PinholeCamera {
     const double cy = std::cos(yaw_deg * pi / 180), sy = std::sin(yaw_deg * pi / 180);
     const double cp = std::cos(pitch_deg * pi / 180), sp = std::sin(pitch_deg * pi / 180);
     // Camera looks along +x at yaw 0; pitch tilts up.
-    const double fx = cp * cy, fy = sp, fz = cp * sy;           // forward
-    const double rx = -sy, rz = cy;                              // right (horizontal)
-    const double ux = -sp * cy, uy = cp, uz = -sp * sy;          // up
+    const double fx = cp * cy, fy = sp, fz = cp * sy;    // forward
+    const double rx = -sy, rz = cy;                      // right (horizontal)
+    const double ux = -sp * cy, uy = cp, uz = -sp * sy;  // up
     double dx = fx + u * rx + v * ux, dy = fy + v * uy, dz = fz + u * rz + v * uz;
     const double n = std::sqrt(dx * dx + dy * dy + dz * dz);
     d[0] = dx / n;

@@ -3,10 +3,10 @@
 #include <cmath>
 
 #include "generate/camera.h"
-#include "key/image_key.h"
 #include "generate/procedural_sky.h"
-#include "rgbe/encode.h"
 #include "generate/sequence_generator.h"
+#include "key/image_key.h"
+#include "rgbe/encode.h"
 
 namespace hdrcast {
 namespace {
@@ -50,8 +50,11 @@ void configure(const GeneratorRequest&, Scene& s) {
 }  // namespace
 
 SequenceGenerator cuts_generator() {
-  return {"cuts", "a hard cut every second between shots whose keys differ by 1e3 to 1e6",
-          256, 128, 150, 30.0, false, render, configure};
+  return {"cuts",   "a hard cut every second between shots whose keys differ by 1e3 to 1e6",
+          256,      128,
+          150,      30.0,
+          false,    render,
+          configure};
 }
 
 }  // namespace hdrcast

@@ -3,8 +3,8 @@
 #include <cstring>
 
 #include "generate/procedural_sky.h"
-#include "rgbe/encode.h"
 #include "generate/sequence_generator.h"
+#include "rgbe/encode.h"
 
 namespace hdrcast {
 namespace {
@@ -12,10 +12,10 @@ namespace {
 enum class Kind { black, tiny, largest, hot_pixel, zero_mantissa, subnormal, quadrants };
 
 // The order of frames; the sequence repeats it when asked for more.
-constexpr Kind kOrder[] = {Kind::black,   Kind::tiny,    Kind::largest,   Kind::hot_pixel,
-                           Kind::zero_mantissa, Kind::black, Kind::largest, Kind::black,
-                           Kind::largest, Kind::tiny,    Kind::largest,   Kind::tiny,
-                           Kind::subnormal, Kind::hot_pixel, Kind::black, Kind::quadrants};
+constexpr Kind kOrder[] = {Kind::black,         Kind::tiny,      Kind::largest, Kind::hot_pixel,
+                           Kind::zero_mantissa, Kind::black,     Kind::largest, Kind::black,
+                           Kind::largest,       Kind::tiny,      Kind::largest, Kind::tiny,
+                           Kind::subnormal,     Kind::hot_pixel, Kind::black,   Kind::quadrants};
 
 void fill(RgbeImage& img, int x0, int y0, int x1, int y1, Kind kind, uint64_t seed) {
   for (int y = y0; y < y1; ++y)
@@ -24,13 +24,17 @@ void fill(RgbeImage& img, int x0, int y0, int x1, int y1, Kind kind, uint64_t se
       const double h = hash_unit(uint64_t(x), uint64_t(y), seed);
       switch (kind) {
         case Kind::black:
-        case Kind::hot_pixel: std::memset(p, 0, 4); break;
+        case Kind::hot_pixel:
+          std::memset(p, 0, 4);
+          break;
         case Kind::tiny: {
           const float v = float(1e-30 * (0.5 + h));
           float_to_rgbe(v, v * 0.9f, v * 1.1f, p);
           break;
         }
-        case Kind::largest: std::memset(p, 255, 4); break;
+        case Kind::largest:
+          std::memset(p, 255, 4);
+          break;
         case Kind::zero_mantissa:
           p[0] = p[1] = p[2] = 0;
           p[3] = uint8_t(1 + int(h * 254));
@@ -41,7 +45,8 @@ void fill(RgbeImage& img, int x0, int y0, int x1, int y1, Kind kind, uint64_t se
           p[2] = 200;
           p[3] = uint8_t(1 + int(h * 9));
           break;
-        case Kind::quadrants: break;
+        case Kind::quadrants:
+          break;
       }
     }
 }
@@ -62,13 +67,23 @@ void render(const GeneratorRequest& r, int index, RgbeImage& out) {
   if (kind == Kind::hot_pixel) std::memset(out.row(r.height / 2) + 4 * (r.width / 2), 255, 4);
 }
 
-void configure(const GeneratorRequest&, Scene& s) { s.adaptation.mode = AdaptMode::exp; }
+void configure(const GeneratorRequest&, Scene& s) {
+  s.adaptation.mode = AdaptMode::exp;
+}
 
 }  // namespace
 
 SequenceGenerator extremes_generator() {
-  return {"extremes", "black, 1e-30, the largest value, a lone hot pixel, zero mantissas, subnormals, alternating",
-          64, 32, 16, 30.0, false, render, configure};
+  return {
+      "extremes",
+      "black, 1e-30, the largest value, a lone hot pixel, zero mantissas, subnormals, alternating",
+      64,
+      32,
+      16,
+      30.0,
+      false,
+      render,
+      configure};
 }
 
 }  // namespace hdrcast

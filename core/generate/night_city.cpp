@@ -2,8 +2,8 @@
 #include <cmath>
 
 #include "generate/procedural_sky.h"
-#include "rgbe/encode.h"
 #include "generate/sequence_generator.h"
+#include "rgbe/encode.h"
 
 namespace hdrcast {
 namespace {
@@ -31,7 +31,8 @@ void render(const GeneratorRequest& r, int index, RgbeImage& out) {
           const int wi = int(std::floor(wx / 7)), wj = int(std::floor(y / 9.0));
           const bool window = std::fmod(wx, 7) > 2 && std::fmod(y, 9.0) > 3 &&
                               hash_unit(uint64_t(wi), uint64_t(wj), r.seed) > 0.7;
-          const double l = window ? 0.8 + 1.5 * hash_unit(uint64_t(wi), uint64_t(wj), r.seed + 1) : 0.01;
+          const double l =
+              window ? 0.8 + 1.5 * hash_unit(uint64_t(wi), uint64_t(wj), r.seed + 1) : 0.01;
           c[0] = l * 1.2;
           c[1] = l;
           c[2] = l * 0.6;
@@ -72,8 +73,15 @@ void configure(const GeneratorRequest&, Scene& s) {
 }  // namespace
 
 SequenceGenerator night_city_generator() {
-  return {"night-city", "dark street, lamps of 1e4 and single-pixel glints: hot pixels, bloom and blue shift",
-          320, 180, 90, 30.0, false, render, configure};
+  return {"night-city",
+          "dark street, lamps of 1e4 and single-pixel glints: hot pixels, bloom and blue shift",
+          320,
+          180,
+          90,
+          30.0,
+          false,
+          render,
+          configure};
 }
 
 }  // namespace hdrcast

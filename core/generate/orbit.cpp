@@ -1,8 +1,8 @@
 // orbit: one environment frame and a camera orbiting a mirror sphere (view "envmap"): the
 // pipeline decodes once and renders every frame.
 #include "generate/procedural_sky.h"
-#include "rgbe/encode.h"
 #include "generate/sequence_generator.h"
+#include "rgbe/encode.h"
 
 namespace hdrcast {
 namespace {
@@ -34,8 +34,15 @@ void configure(const GeneratorRequest&, Scene& s) {
 }  // namespace
 
 SequenceGenerator orbit_generator() {
-  return {"orbit", "one environment frame (procedural or --from) and a camera orbiting a mirror sphere",
-          1024, 512, 1, 30.0, true, render, configure};
+  return {"orbit",
+          "one environment frame (procedural or --from) and a camera orbiting a mirror sphere",
+          1024,
+          512,
+          1,
+          30.0,
+          true,
+          render,
+          configure};
 }
 
 }  // namespace hdrcast

@@ -14,12 +14,15 @@ uint64_t mix64(uint64_t z) {  // splitmix64 finaliser
   return z ^ (z >> 31);
 }
 
-double smooth(double t) { return t * t * (3 - 2 * t); }
+double smooth(double t) {
+  return t * t * (3 - 2 * t);
+}
 
 }  // namespace
 
 double hash_unit(uint64_t a, uint64_t b, uint64_t seed) {
-  const uint64_t h = mix64(a * 0x9e3779b97f4a7c15ULL ^ mix64(b + 0x632be59bd9b4e019ULL) ^ mix64(seed));
+  const uint64_t h =
+      mix64(a * 0x9e3779b97f4a7c15ULL ^ mix64(b + 0x632be59bd9b4e019ULL) ^ mix64(seed));
   return double(h >> 11) * (1.0 / 9007199254740992.0);
 }
 
@@ -68,8 +71,9 @@ Rgb sky_radiance(const SkyParams& p, const double d[3]) {
     b += glow * 0.8;
     // Clouds on a plane above the viewer: seamless all round, thinning towards the horizon.
     const double u = d[0] / (d[1] + 0.08) * 1.5, v = d[2] / (d[1] + 0.08) * 1.5;
-    const double cloud = smooth(std::clamp(
-        (fractal_noise(u, v, 5, p.seed) - (1 - p.cloudiness)) * 3, 0.0, 1.0)) * std::min(1.0, d[1] * 6);
+    const double cloud =
+        smooth(std::clamp((fractal_noise(u, v, 5, p.seed) - (1 - p.cloudiness)) * 3, 0.0, 1.0)) *
+        std::min(1.0, d[1] * 6);
     const double cloud_light = sky_level * (0.9 + 3 * std::max(0.0, cos_sun));
     r = r * (1 - cloud) + cloud_light * cloud;
     g = g * (1 - cloud) + cloud_light * cloud * 0.98;

@@ -10,10 +10,10 @@ namespace hdrcast {
 struct SkyParams {
   double sun_elevation_deg = 35.0;  // -10 (before dawn) .. 90 (zenith)
   double sun_azimuth_deg = 120.0;
-  double sun_radiance = 2.0e4;      // sun disk, about 1e5 times the shadowed ground at noon
-  double sun_radius_deg = 0.27;     // the real sun; generators widen it to stay a few pixels
-  double cloudiness = 0.45;         // 0 clear .. 1 overcast
-  double grain = 0.01;              // relative sensor noise, as real captures have
+  double sun_radiance = 2.0e4;   // sun disk, about 1e5 times the shadowed ground at noon
+  double sun_radius_deg = 0.27;  // the real sun; generators widen it to stay a few pixels
+  double cloudiness = 0.45;      // 0 clear .. 1 overcast
+  double grain = 0.01;           // relative sensor noise, as real captures have
   uint64_t seed = 1;
 };
 

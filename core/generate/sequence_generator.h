@@ -11,7 +11,7 @@
 namespace hdrcast {
 
 struct GeneratorRequest {
-  int width = 0;   // 0: the generator's default
+  int width = 0;  // 0: the generator's default
   int height = 0;
   int frames = 0;
   double fps = 0;

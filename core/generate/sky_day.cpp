@@ -2,8 +2,8 @@
 #include <algorithm>
 
 #include "generate/procedural_sky.h"
-#include "rgbe/encode.h"
 #include "generate/sequence_generator.h"
+#include "rgbe/encode.h"
 
 namespace hdrcast {
 namespace {
@@ -27,8 +27,12 @@ void configure(const GeneratorRequest&, Scene& s) {
 }  // namespace
 
 SequenceGenerator sky_day_generator() {
-  return {"sky-day", "equirectangular sky, sun climbing from dawn to noon; direct view or environment",
-          512, 256, 120, 30.0, false, render, configure};
+  return {
+      "sky-day", "equirectangular sky, sun climbing from dawn to noon; direct view or environment",
+      512,       256,
+      120,       30.0,
+      false,     render,
+      configure};
 }
 
 }  // namespace hdrcast

@@ -2,8 +2,8 @@
 #include <cmath>
 
 #include "generate/procedural_sky.h"
-#include "rgbe/encode.h"
 #include "generate/sequence_generator.h"
+#include "rgbe/encode.h"
 
 namespace hdrcast {
 namespace {
@@ -21,8 +21,8 @@ void render(const GeneratorRequest& r, int index, RgbeImage& out) {
     for (int x = 0; x < r.width; ++x) {
       const double u = (x + 0.5) / r.width, v = (y + 0.5) / r.height;
       const bool floor = v > 0.65;
-      const double albedo =
-          (floor ? 0.25 : 0.55) * (0.6 + 0.8 * fractal_noise(u * 12, v * (floor ? 30 : 8), 4, r.seed));
+      const double albedo = (floor ? 0.25 : 0.55) *
+                            (0.6 + 0.8 * fractal_noise(u * 12, v * (floor ? 30 : 8), 4, r.seed));
       const double dx = u - 0.5, dy = v - 0.1;  // the strobe hangs near the ceiling
       const double falloff = 1 / (1 + 25 * (dx * dx + dy * dy));
       const bool lamp = dx * dx + dy * dy < 0.0009;
@@ -36,13 +36,18 @@ void render(const GeneratorRequest& r, int index, RgbeImage& out) {
   encode_rgbe_image(img, out);
 }
 
-void configure(const GeneratorRequest&, Scene& s) { s.adaptation.mode = AdaptMode::exp; }
+void configure(const GeneratorRequest&, Scene& s) {
+  s.adaptation.mode = AdaptMode::exp;
+}
 
 }  // namespace
 
 SequenceGenerator strobe_generator() {
   return {"strobe", "a room lit by a 10 Hz flash, at 30 fps: lit and unlit keys about 100x apart",
-          256, 144, 90, 30.0, false, render, configure};
+          256,      144,
+          90,       30.0,
+          false,    render,
+          configure};
 }
 
 }  // namespace hdrcast

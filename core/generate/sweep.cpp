@@ -4,8 +4,8 @@
 #include <numbers>
 
 #include "generate/procedural_sky.h"
-#include "rgbe/encode.h"
 #include "generate/sequence_generator.h"
+#include "rgbe/encode.h"
 
 namespace hdrcast {
 namespace {
@@ -24,13 +24,18 @@ void render(const GeneratorRequest& r, int index, RgbeImage& out) {
   encode_rgbe_image(base, out, std::exp2(stops));
 }
 
-void configure(const GeneratorRequest&, Scene& s) { s.adaptation.mode = AdaptMode::exp; }
+void configure(const GeneratorRequest&, Scene& s) {
+  s.adaptation.mode = AdaptMode::exp;
+}
 
 }  // namespace
 
 SequenceGenerator sweep_generator() {
-  return {"sweep", "a slow exposure sweep, eight stops up and down, over --from FILE or the sky",
-          512, 256, 240, 30.0, true, render, configure};
+  return {"sweep",  "a slow exposure sweep, eight stops up and down, over --from FILE or the sky",
+          512,      256,
+          240,      30.0,
+          true,     render,
+          configure};
 }
 
 }  // namespace hdrcast

@@ -5,8 +5,8 @@
 
 #include "generate/camera.h"
 #include "generate/procedural_sky.h"
-#include "rgbe/encode.h"
 #include "generate/sequence_generator.h"
+#include "rgbe/encode.h"
 
 namespace hdrcast {
 namespace {
@@ -38,7 +38,8 @@ void render(const GeneratorRequest& r, int index, RgbeImage& out) {
     exit_radius = 10;
   } else if (t < 0.72) {
     exit_radius = 10;
-    mouth_radius = 0.05 + std::pow((t - 0.67) / 0.05, 2) * 1.6;  // the next tunnel swallows the view
+    mouth_radius =
+        0.05 + std::pow((t - 0.67) / 0.05, 2) * 1.6;  // the next tunnel swallows the view
   } else {
     outside_visible = false;
   }
@@ -51,7 +52,8 @@ void render(const GeneratorRequest& r, int index, RgbeImage& out) {
   img.resize(r.width, r.height);
   for (int y = 0; y < r.height; ++y)
     for (int x = 0; x < r.width; ++x) {
-      const double u = (x + 0.5 - r.width / 2.0) / r.height, v = (y + 0.5 - r.height / 2.0) / r.height;
+      const double u = (x + 0.5 - r.width / 2.0) / r.height,
+                   v = (y + 0.5 - r.height / 2.0) / r.height;
       const double rho = std::sqrt(u * u + v * v);
       const bool daylight = outside_visible && rho < exit_radius && rho >= mouth_radius;
       double c[3];
@@ -68,7 +70,8 @@ void render(const GeneratorRequest& r, int index, RgbeImage& out) {
         c[1] = l;
         c[2] = l * 0.7;
       }
-      const double grain = 1 + 0.01 * (hash_unit(uint64_t(x), uint64_t(y) + uint64_t(index) * 7919, r.seed) * 2 - 1);
+      const double grain =
+          1 + 0.01 * (hash_unit(uint64_t(x), uint64_t(y) + uint64_t(index) * 7919, r.seed) * 2 - 1);
       float* p = img.row(y) + 3 * size_t(x);
       for (int k = 0; k < 3; ++k) p[k] = float(c[k] * grain);
     }
@@ -84,8 +87,15 @@ void configure(const GeneratorRequest&, Scene& s) {
 }  // namespace
 
 SequenceGenerator tunnel_exit_generator() {
-  return {"tunnel-exit", "dark tunnel (~0.01) to daylight (~1000) in a few frames and back: the stiff step",
-          320, 180, 120, 30.0, false, render, configure};
+  return {"tunnel-exit",
+          "dark tunnel (~0.01) to daylight (~1000) in a few frames and back: the stiff step",
+          320,
+          180,
+          120,
+          30.0,
+          false,
+          render,
+          configure};
 }
 
 }  // namespace hdrcast

@@ -15,13 +15,12 @@ namespace hdrcast {
 
 Result<void> read_float_image(const std::string& path, FloatImage& out) {
   auto in = OIIO::ImageInput::open(path);
-  if (!in)
-    return Error{ErrorCode::io, fmt::format("{}: cannot read: {}", path, OIIO::geterror())};
+  if (!in) return Error{ErrorCode::io, fmt::format("{}: cannot read: {}", path, OIIO::geterror())};
   const OIIO::ImageSpec& spec = in->spec();
   if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 || spec.depth != 1)
-    return Error{ErrorCode::format, fmt::format("{}: not a 2D image ({} x {} x {}, {} channels)",
-                                                path, spec.width, spec.height, spec.depth,
-                                                spec.nchannels)};
+    return Error{ErrorCode::format,
+                 fmt::format("{}: not a 2D image ({} x {} x {}, {} channels)", path, spec.width,
+                             spec.height, spec.depth, spec.nchannels)};
   out.resize(spec.width, spec.height);
   const int channels = std::min(spec.nchannels, 3);
   const OIIO::stride_t xstride = 3 * sizeof(float);
@@ -69,6 +68,8 @@ Result<void> write_float_image(const std::string& path, const FloatImage& image)
   return {};
 }
 
-std::string openimageio_version() { return OIIO_VERSION_STRING; }
+std::string openimageio_version() {
+  return OIIO_VERSION_STRING;
+}
 
 }  // namespace hdrcast

@@ -89,7 +89,8 @@ struct KeyBody {
 // Three planes of V::width pixels whose lanes may be in any pixel order (a sum does not
 // care): the lane type's cheaper unordered split where it has one.
 template <class V>
-HDRCAST_KEY_INLINE void load_rgb_for_sum(const float* p, typename V::F& r, typename V::F& g, typename V::F& b) {
+HDRCAST_KEY_INLINE void load_rgb_for_sum(const float* p, typename V::F& r, typename V::F& g,
+                                         typename V::F& b) {
   if constexpr (requires { V::load_rgb_unordered(p, r, g, b); }) {
     V::load_rgb_unordered(p, r, g, b);
   } else {
@@ -129,7 +130,8 @@ double sum_log2_float_body(const float* rgb, int count, int step, const KeyLumPa
 
 template <class V>
 double sum_log2_float_of(const float* rgb, int count, int step, const KeyLumParams& p) {
-  return p.fast ? sum_log2_float_body<V, true>(rgb, count, step, p) : sum_log2_float_body<V, false>(rgb, count, step, p);
+  return p.fast ? sum_log2_float_body<V, true>(rgb, count, step, p)
+                : sum_log2_float_body<V, false>(rgb, count, step, p);
 }
 
 template <class V, bool Fast>
@@ -173,11 +175,13 @@ double sum_log2_rgbe_of(const uint8_t* rgbe, int count, int step, const KeyRgbeP
   }
   for (; i + V::width <= count; i += V::width) {
     const uint8_t* px = rgbe + 4 * size_t(i) * size_t(step);
-    V::accumulate(acc, KeyBody<V, false>::log2_rgbe(step == 1 ? V::load_rgbe(px) : V::load_rgbe_strided(px, step), p));
+    V::accumulate(acc, KeyBody<V, false>::log2_rgbe(
+                           step == 1 ? V::load_rgbe(px) : V::load_rgbe_strided(px, step), p));
   }
   double sum = V::total(acc) + V::total(acc2);
   for (; i < count; ++i)
-    sum += double(KeyBody<ScalarLanes, false>::log2_rgbe(ScalarLanes::load_rgbe(rgbe + 4 * size_t(i) * size_t(step)), p));
+    sum += double(KeyBody<ScalarLanes, false>::log2_rgbe(
+        ScalarLanes::load_rgbe(rgbe + 4 * size_t(i) * size_t(step)), p));
   return sum;
 }
 

@@ -5,7 +5,6 @@
 #include <cfloat>
 #include <cmath>
 
-
 namespace hdrcast {
 namespace {
 
@@ -23,9 +22,12 @@ KeyLumParams lum_params(const KeyOptions& o) {
 
 std::string_view to_string(KeyMethod m) {
   switch (m) {
-    case KeyMethod::exact: return "exact";
-    case KeyMethod::fast: return "fast";
-    case KeyMethod::sdk64: return "sdk64";
+    case KeyMethod::exact:
+      return "exact";
+    case KeyMethod::fast:
+      return "fast";
+    case KeyMethod::sdk64:
+      return "sdk64";
   }
   return "?";
 }
@@ -81,10 +83,13 @@ double KeyMeter::measure(const FloatImage& image, const KeyOptions& o, RowRunner
       for (int cx = 0; cx < 64; ++cx)
         for (int sy = 0; sy < 3; ++sy)
           for (int sx = 0; sx < 3; ++sx) {
-            const int x = std::min(image.width - 1, int((cx + (2 * sx + 1) / 6.0) * image.width / 64));
-            const int y = std::min(image.height - 1, int((cy + (2 * sy + 1) / 6.0) * image.height / 64));
+            const int x =
+                std::min(image.width - 1, int((cx + (2 * sx + 1) / 6.0) * image.width / 64));
+            const int y =
+                std::min(image.height - 1, int((cy + (2 * sy + 1) / 6.0) * image.height / 64));
             float v;
-            kernels_.log2_float(image.row(y) + 3 * size_t(x), 1, p, &v);  // one pixel: the scalar lanes
+            kernels_.log2_float(image.row(y) + 3 * size_t(x), 1, p,
+                                &v);  // one pixel: the scalar lanes
             sum += double(v);
           }
     return std::exp2(sum / (64.0 * 64.0 * 9.0));
@@ -141,8 +146,8 @@ double KeyMeter::robust_mean_log2(double ignore_dark, double ignore_bright) cons
   return n > 0 ? sum / n : 0.0;
 }
 
-double KeyMeter::measure(const RgbeImage& image, const RgbeToFloatParams& decode, const KeyOptions& o,
-                         RowRunner* rows) {
+double KeyMeter::measure(const RgbeImage& image, const RgbeToFloatParams& decode,
+                         const KeyOptions& o, RowRunner* rows) {
   if (image.pixel_count() == 0) return o.delta;
   KeyRgbeParams p;
   p.mantissa_offset = decode.mantissa_offset;
@@ -150,7 +155,8 @@ double KeyMeter::measure(const RgbeImage& image, const RgbeToFloatParams& decode
   // In an XYZE picture Y is the luminance itself.
   const bool xyz = image.format == PixelFormat::xyze;
   const double w[3] = {xyz ? 0.0 : kLumR, xyz ? 1.0 : kLumG, xyz ? 0.0 : kLumB};
-  for (int c = 0; c < 3; ++c) p.weights[c] = float(w[c] * double(decode.scaled ? decode.scale[c] : 1.0f));
+  for (int c = 0; c < 3; ++c)
+    p.weights[c] = float(w[c] * double(decode.scaled ? decode.scale[c] : 1.0f));
   const int k = std::max(1, o.subsample);
   return shared_rows_key(image.height, image.width, k, rows, [&](int y, int samples) {
     return kernels_.sum_log2_rgbe(image.row(y), samples, k, p);

@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "base/image.h"
-#include "key/kernels.h"
 #include "base/row_runner.h"
+#include "key/kernels.h"
 #include "rgbe/kernels.h"
 
 namespace hdrcast {

@@ -18,10 +18,14 @@ const KeyKernels& kernels();
 
 const KeyKernels& key_kernels(KernelIsa isa) {
   switch (isa) {
-    case KernelIsa::scalar: return key_scalar::kernels();
-    case KernelIsa::sse2: return key_sse2::kernels();
-    case KernelIsa::avx2: return key_avx2::kernels();
-    case KernelIsa::avx512: return key_avx512::kernels();
+    case KernelIsa::scalar:
+      return key_scalar::kernels();
+    case KernelIsa::sse2:
+      return key_sse2::kernels();
+    case KernelIsa::avx2:
+      return key_avx2::kernels();
+    case KernelIsa::avx512:
+      return key_avx512::kernels();
   }
   return key_scalar::kernels();
 }

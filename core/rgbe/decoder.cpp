@@ -12,8 +12,8 @@
 namespace hdrcast {
 namespace {
 
-constexpr int kMinRleLength = 8;       // Radiance's MINELEN
-constexpr int kMaxRleLength = 0x7fff;  // Radiance's MAXELEN
+constexpr int kMinRleLength = 8;             // Radiance's MINELEN
+constexpr int kMaxRleLength = 0x7fff;        // Radiance's MAXELEN
 constexpr int kPlaneSlack = kRleStoreSlack;  // room for the kernels' whole-vector stores
 
 // The fewest bytes any encoding needs for a scanline of `length` pixels: old RLE, one real
@@ -113,10 +113,11 @@ Result<RgbeHeader> RgbeDecoder::decode_impl(std::span<const uint8_t> file, std::
   const size_t available = file.size() - h.data_offset;
   const size_t needed = size_t(scanlines) * min_scanline_bytes(length);
   if (available < needed)
-    return Error{ErrorCode::truncated,
-                 fmt::format("{}: byte {}: {} x {} needs at least {} bytes of scanlines, the file has "
-                             "{} (truncated, or a decompression bomb)",
-                             source, h.data_offset, h.width, h.height, needed, available)};
+    return Error{
+        ErrorCode::truncated,
+        fmt::format("{}: byte {}: {} x {} needs at least {} bytes of scanlines, the file has "
+                    "{} (truncated, or a decompression bomb)",
+                    source, h.data_offset, h.width, h.height, needed, available)};
 
   planes_.resize(4 * size_t(length + kPlaneSlack));
   line_.resize(size_t(length) * 4);
@@ -143,8 +144,8 @@ Result<RgbeHeader> RgbeDecoder::decode_impl(std::span<const uint8_t> file, std::
     // Rows land in display order directly unless the file stores columns.
     const int row = transposed ? j : (h.orientation.y_negative ? j : h.height - 1 - j);
     uint8_t* line = (target == Target::rgbe || transposed) ? rgbe_target->row(row) : line_.data();
-    if (auto r = decode_scanline(pos, begin, end, source, j, length, line, markers_are_pixels,
-                                 counts);
+    if (auto r =
+            decode_scanline(pos, begin, end, source, j, length, line, markers_are_pixels, counts);
         !r)
       return r.error();
     if (transposed) continue;
@@ -184,23 +185,25 @@ Result<void> RgbeDecoder::decode_scanline(const uint8_t*& pos, const uint8_t* be
   if (length < kMinRleLength || length > kMaxRleLength)
     return decode_flat(pos, begin, end, source, j, length, line, markers_are_pixels, counts);
   if (end - pos < 4)
-    return Error{ErrorCode::truncated,
-                 fmt::format("{}: scanline {} (byte {}): file ends before the scanline", source, j, at)};
+    return Error{
+        ErrorCode::truncated,
+        fmt::format("{}: scanline {} (byte {}): file ends before the scanline", source, j, at)};
   if (pos[0] != 2 || pos[1] != 2 || pos[2] >= 128)
     return decode_flat(pos, begin, end, source, j, length, line, markers_are_pixels, counts);
 
   const int declared = (pos[2] << 8) | pos[3];
   if (declared != length)
-    return Error{ErrorCode::corrupt,
-                 fmt::format("{}: scanline {} (byte {}): RLE scanline declares {} pixels, the picture "
-                             "has {} per scanline",
-                             source, j, at, declared, length)};
+    return Error{
+        ErrorCode::corrupt,
+        fmt::format("{}: scanline {} (byte {}): RLE scanline declares {} pixels, the picture "
+                    "has {} per scanline",
+                    source, j, at, declared, length)};
   pos += 4;
   const size_t stride = size_t(length + kPlaneSlack);
   for (int c = 0; c < 4; ++c) {
     RleFault fault;
-    const uint8_t* next = kernels_.expand_rle_channel(pos, end, planes_.data() + c * stride, length,
-                                                      &fault);
+    const uint8_t* next =
+        kernels_.expand_rle_channel(pos, end, planes_.data() + c * stride, length, &fault);
     if (next == nullptr) {
       const size_t code_at = size_t(pos - begin) + size_t(fault.offset);
       const int left = length - fault.position;
@@ -224,7 +227,8 @@ Result<void> RgbeDecoder::decode_scanline(const uint8_t*& pos, const uint8_t* be
           what = fmt::format("literal of {} passes the end of channel {}, {} left", fault.count,
                              channel_name(c), left);
           break;
-        case RleFault::Kind::none: break;
+        case RleFault::Kind::none:
+          break;
       }
       return Error{code, fmt::format("{}: scanline {} (byte {}): {}", source, j, code_at, what)};
     }
@@ -287,7 +291,9 @@ Result<void> RgbeDecoder::decode_old_rle(const uint8_t*& pos, const uint8_t* beg
     // pos is an old-RLE repeat pixel (1, 1, 1, n): repeat the previous pixel n << shift times.
     const size_t at = size_t(pos - begin);
     // Saturates: any count past 2^40 is past the end of any scanline anyway.
-    const uint64_t n = pos[3] == 0 ? 0 : shift >= 32 ? uint64_t(1) << 40 : uint64_t(pos[3]) << shift;
+    const uint64_t n = pos[3] == 0   ? 0
+                       : shift >= 32 ? uint64_t(1) << 40
+                                     : uint64_t(pos[3]) << shift;
     if (x == 0)
       return Error{ErrorCode::corrupt,
                    fmt::format("{}: scanline {} (byte {}): repeat pixel at the start of the "

@@ -28,7 +28,7 @@ void float_to_rgbe(float r, float g, float b, uint8_t out[4]) {
     return;
   }
   int e = 0;
-  std::frexp(d, &e);  // d = f * 2^e, 0.5 <= f < 1
+  std::frexp(d, &e);     // d = f * 2^e, 0.5 <= f < 1
   e = std::min(e, 127);  // E = 255 is the largest exponent; brighter values saturate
   out[0] = mantissa(cr, e);
   out[1] = mantissa(cg, e);
@@ -43,7 +43,8 @@ void encode_rgbe_image(const FloatImage& in, RgbeImage& out, double scale) {
   uint8_t* dst = out.bytes.data();
   const size_t n = in.pixel_count();
   if (scale == 1.0) {
-    for (size_t i = 0; i < n; ++i) float_to_rgbe(src[3 * i], src[3 * i + 1], src[3 * i + 2], dst + 4 * i);
+    for (size_t i = 0; i < n; ++i)
+      float_to_rgbe(src[3 * i], src[3 * i + 1], src[3 * i + 2], dst + 4 * i);
     return;
   }
   for (size_t i = 0; i < n; ++i)

@@ -12,7 +12,8 @@ namespace {
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
   return s;
 }
 
@@ -81,7 +82,8 @@ class HeaderParser {
 
  private:
   Error error(ErrorCode code, size_t at, std::string_view what) const {
-    return Error{code, fmt::format("{}: header line {} (byte {}): {}", source_, line_number_, at, what)};
+    return Error{code,
+                 fmt::format("{}: header line {} (byte {}): {}", source_, line_number_, at, what)};
   }
   Error fail(ErrorCode code, size_t at, std::string_view what) const {
     return Error{code, fmt::format("{}: byte {}: {}", source_, at, what)};
@@ -101,9 +103,10 @@ class HeaderParser {
       ++i;
     }
     if (i >= file_.size()) {
-      line_error_ = error(ErrorCode::truncated, file_.size(),
-                          resolution ? "file ends before the end of the resolution line"
-                                     : "file ends inside the header (no blank line before the end)");
+      line_error_ =
+          error(ErrorCode::truncated, file_.size(),
+                resolution ? "file ends before the end of the resolution line"
+                           : "file ends inside the header (no blank line before the end)");
       return std::nullopt;
     }
     if (!resolution && i >= kMaxHeaderBytes) {
@@ -131,8 +134,9 @@ class HeaderParser {
       } else if (value == "32-bit_rle_xyze") {
         header_.format = PixelFormat::xyze;
       } else {
-        return error(ErrorCode::unsupported, line_start_,
-                     fmt::format("FORMAT {} is not 32-bit_rle_rgbe or 32-bit_rle_xyze", quoted(value)));
+        return error(
+            ErrorCode::unsupported, line_start_,
+            fmt::format("FORMAT {} is not 32-bit_rle_rgbe or 32-bit_rle_xyze", quoted(value)));
       }
     } else if (name == "EXPOSURE") {
       auto v = parse_double(value);
@@ -156,7 +160,8 @@ class HeaderParser {
                        fmt::format("COLORCORR expects positive numbers, got {}", quoted(words[c])));
         header_.color_correction[c] *= *v;
         if (!std::isfinite(header_.color_correction[c]) || header_.color_correction[c] <= 0)
-          return error(ErrorCode::format, line_start_, "product of COLORCORR lines is out of range");
+          return error(ErrorCode::format, line_start_,
+                       "product of COLORCORR lines is out of range");
       }
     } else if (name == "PRIMARIES") {
       auto words = split_words(value);
@@ -199,13 +204,15 @@ class HeaderParser {
     auto words = split_words(trim(line));
     if (words.size() != 4) return bad("wrong number of fields");
     auto axis = [](std::string_view w, char& sign, char& name) {
-      if (w.size() != 2 || (w[0] != '+' && w[0] != '-') || (w[1] != 'X' && w[1] != 'Y')) return false;
+      if (w.size() != 2 || (w[0] != '+' && w[0] != '-') || (w[1] != 'X' && w[1] != 'Y'))
+        return false;
       sign = w[0];
       name = w[1];
       return true;
     };
     char s1, a1, s2, a2;
-    if (!axis(words[0], s1, a1) || !axis(words[2], s2, a2)) return bad("axes must be +X, -X, +Y or -Y");
+    if (!axis(words[0], s1, a1) || !axis(words[2], s2, a2))
+      return bad("axes must be +X, -X, +Y or -Y");
     if (a1 == a2) return bad("both axes are the same");
     auto n1 = parse_int(words[1]);
     auto n2 = parse_int(words[3]);
@@ -218,11 +225,12 @@ class HeaderParser {
     const int64_t h = o.y_first ? *n1 : *n2;
     if (w > limits_.max_width || h > limits_.max_height ||
         uint64_t(w) * uint64_t(h) > limits_.max_pixels)
-      return Error{ErrorCode::limit,
-                   fmt::format("{}: resolution line (byte {}): {} x {} exceeds the limit of {} x {} "
-                               "and {} pixels",
-                               source_, line_start_, w, h, limits_.max_width, limits_.max_height,
-                               limits_.max_pixels)};
+      return Error{
+          ErrorCode::limit,
+          fmt::format("{}: resolution line (byte {}): {} x {} exceeds the limit of {} x {} "
+                      "and {} pixels",
+                      source_, line_start_, w, h, limits_.max_width, limits_.max_height,
+                      limits_.max_pixels)};
     header_.orientation = o;
     header_.width = int(w);
     header_.height = int(h);

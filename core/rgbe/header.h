@@ -1,4 +1,5 @@
-// The Radiance picture header: signature, variables, resolution line, and the limits that guard decoding.
+// The Radiance picture header: signature, variables, resolution line, and the limits that guard
+// decoding.
 #pragma once
 
 #include <array>
@@ -42,8 +43,8 @@ struct RgbeHeader {
   std::optional<double> gamma;
   std::string software;
   Orientation orientation;
-  int width = 0;   // display width
-  int height = 0;  // display height
+  int width = 0;           // display width
+  int height = 0;          // display height
   size_t data_offset = 0;  // first byte of the first scanline
 
   int scanline_count() const { return orientation.y_first ? height : width; }

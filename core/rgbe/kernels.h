@@ -47,8 +47,8 @@ struct RgbeKernels {
   int (*copy_until_repeat_marker)(const uint8_t* src, uint8_t* dst, int count);
 
   // Interleaves four planes of `count` bytes into RGBE pixels.
-  void (*interleave_planes)(const uint8_t* r, const uint8_t* g, const uint8_t* b,
-                            const uint8_t* e, uint8_t* dst, int count);
+  void (*interleave_planes)(const uint8_t* r, const uint8_t* g, const uint8_t* b, const uint8_t* e,
+                            uint8_t* dst, int count);
 
   // Converts `count` RGBE pixels to float RGB (3 floats a pixel).
   void (*rgbe_to_float)(const uint8_t* src, float* dst, int count, const RgbeToFloatParams& params);

@@ -70,10 +70,10 @@ void interleave_planes(const uint8_t* r, const uint8_t* g, const uint8_t* b, con
     const __m256i rg_hi = _mm256_unpackhi_epi8(vr, vg);  // pixels 8-15 | 24-31
     const __m256i be_lo = _mm256_unpacklo_epi8(vb, ve);
     const __m256i be_hi = _mm256_unpackhi_epi8(vb, ve);
-    const __m256i a = _mm256_unpacklo_epi16(rg_lo, be_lo);  // 0-3 | 16-19
+    const __m256i a = _mm256_unpacklo_epi16(rg_lo, be_lo);   // 0-3 | 16-19
     const __m256i bq = _mm256_unpackhi_epi16(rg_lo, be_lo);  // 4-7 | 20-23
-    const __m256i c = _mm256_unpacklo_epi16(rg_hi, be_hi);  // 8-11 | 24-27
-    const __m256i d = _mm256_unpackhi_epi16(rg_hi, be_hi);  // 12-15 | 28-31
+    const __m256i c = _mm256_unpacklo_epi16(rg_hi, be_hi);   // 8-11 | 24-27
+    const __m256i d = _mm256_unpackhi_epi16(rg_hi, be_hi);   // 12-15 | 28-31
     __m256i* out = reinterpret_cast<__m256i*>(dst + 4 * i);
     _mm256_storeu_si256(out + 0, _mm256_permute2x128_si256(a, bq, 0x20));
     _mm256_storeu_si256(out + 1, _mm256_permute2x128_si256(c, d, 0x20));

@@ -6,10 +6,13 @@ namespace hdrcast {
 
 const RgbeKernels& rgbe_kernels(KernelIsa isa) {
   switch (isa) {
-    case KernelIsa::scalar: return scalar::kernels();
-    case KernelIsa::sse2: return sse2::kernels();
+    case KernelIsa::scalar:
+      return scalar::kernels();
+    case KernelIsa::sse2:
+      return sse2::kernels();
     case KernelIsa::avx2:
-    case KernelIsa::avx512: return avx2::kernels();  // the decoder has no AVX-512 body
+    case KernelIsa::avx512:
+      return avx2::kernels();  // the decoder has no AVX-512 body
   }
   return scalar::kernels();
 }

@@ -7,7 +7,9 @@
 
 namespace hdrcast {
 
-static inline bool is_repeat_marker(const uint8_t* p) { return p[0] == 1 && p[1] == 1 && p[2] == 1; }
+static inline bool is_repeat_marker(const uint8_t* p) {
+  return p[0] == 1 && p[1] == 1 && p[2] == 1;
+}
 
 // One pixel, the specification: exact value, then the optional per-channel scale.
 static inline void rgbe_pixel_to_float(const uint8_t* px, float* out, const RgbeToFloatParams& p) {
@@ -21,7 +23,8 @@ static inline void rgbe_pixel_to_float(const uint8_t* px, float* out, const Rgbe
 }
 
 // The scalar loops from pixel `i` on: the whole scalar kernels, and every SIMD kernel's tail.
-static inline int copy_until_repeat_marker_from(const uint8_t* src, uint8_t* dst, int i, int count) {
+static inline int copy_until_repeat_marker_from(const uint8_t* src, uint8_t* dst, int i,
+                                                int count) {
   for (; i < count; ++i) {
     const uint8_t* p = src + 4 * i;
     if (is_repeat_marker(p)) break;

@@ -7,7 +7,9 @@
 
 namespace hdrcast {
 
-float rgbe_exponent_scale(int e) { return std::ldexp(1.0f, e - kRgbeExponentBias); }
+float rgbe_exponent_scale(int e) {
+  return std::ldexp(1.0f, e - kRgbeExponentBias);
+}
 
 namespace scalar {
 
@@ -22,7 +24,6 @@ const uint8_t* expand_rle_channel(const uint8_t* src, const uint8_t* end, uint8_
                                   RleFault* fault) {
   return expand_rle_channel_with<ByteStore>(src, end, dst, count, fault);
 }
-
 
 int copy_until_repeat_marker(const uint8_t* src, uint8_t* dst, int count) {
   return copy_until_repeat_marker_from(src, dst, 0, count);

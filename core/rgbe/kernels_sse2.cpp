@@ -78,7 +78,8 @@ void rgbe_to_float(const uint8_t* src, float* dst, int count, const RgbeToFloatP
   const __m128i smallest = _mm_set1_epi32(kSmallestNormalExponentByte);
   const __m128i exponent_offset = _mm_set1_epi32(127 - kRgbeExponentBias);
   const __m128 offset = _mm_set1_ps(p.mantissa_offset);
-  const __m128 scale[3] = {_mm_set1_ps(p.scale[0]), _mm_set1_ps(p.scale[1]), _mm_set1_ps(p.scale[2])};
+  const __m128 scale[3] = {_mm_set1_ps(p.scale[0]), _mm_set1_ps(p.scale[1]),
+                           _mm_set1_ps(p.scale[2])};
   int i = 0;
   for (; i + 4 <= count; i += 4) {
     const __m128i px = _mm_loadu_si128(reinterpret_cast<const __m128i*>(src + 4 * i));
@@ -98,8 +99,8 @@ void rgbe_to_float(const uint8_t* src, float* dst, int count, const RgbeToFloatP
       if (p.scaled) ch[c] = _mm_mul_ps(ch[c], scale[c]);
     }
     // Four pixels of r, g, b to r0 g0 b0 r1 | g1 b1 r2 g2 | b2 r3 g3 b3.
-    const __m128 rg_lo = _mm_unpacklo_ps(ch[0], ch[1]);                     // r0 g0 r1 g1
-    const __m128 rg_hi = _mm_unpackhi_ps(ch[0], ch[1]);                     // r2 g2 r3 g3
+    const __m128 rg_lo = _mm_unpacklo_ps(ch[0], ch[1]);                      // r0 g0 r1 g1
+    const __m128 rg_hi = _mm_unpackhi_ps(ch[0], ch[1]);                      // r2 g2 r3 g3
     const __m128 x = _mm_shuffle_ps(ch[2], rg_lo, _MM_SHUFFLE(3, 2, 1, 0));  // b0 b1 r1 g1
     const __m128 y = _mm_shuffle_ps(ch[2], rg_hi, _MM_SHUFFLE(3, 2, 3, 2));  // b2 b3 r3 g3
     float* out = dst + 3 * i;

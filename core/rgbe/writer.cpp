@@ -15,7 +15,9 @@ constexpr int kMinRun = 4;
 constexpr int kMaxRun = 127;
 constexpr int kMaxLiteral = 128;
 
-void put(std::vector<uint8_t>& out, std::string_view s) { out.insert(out.end(), s.begin(), s.end()); }
+void put(std::vector<uint8_t>& out, std::string_view s) {
+  out.insert(out.end(), s.begin(), s.end());
+}
 
 // One channel (every 4th byte of `line`) as runs and literals.
 void encode_channel(const uint8_t* line, int length, std::vector<uint8_t>& out) {
@@ -48,7 +50,8 @@ void encode_channel(const uint8_t* line, int length, std::vector<uint8_t>& out) 
   }
 }
 
-void write_flat(uint8_t* line, int length, bool rle_length, bool escape, std::vector<uint8_t>& out) {
+void write_flat(uint8_t* line, int length, bool rle_length, bool escape,
+                std::vector<uint8_t>& out) {
   auto misread = [&](const uint8_t* p, int i) {
     const bool repeat_marker = p[0] == 1 && p[1] == 1 && p[2] == 1;
     const bool rle_marker = i == 0 && rle_length && p[0] == 2 && p[1] == 2 && p[2] < 128;
@@ -57,7 +60,7 @@ void write_flat(uint8_t* line, int length, bool rle_length, bool escape, std::ve
   for (int i = 0; escape && i < length; ++i) {
     uint8_t* p = line + 4 * i;
     while (misread(p, i)) {  // (1,1,1,E) can become (2,2,2,E-1): an RLE header at i == 0
-      if (p[3] >= 2) {  // the same value with mantissas doubled and the exponent one lower
+      if (p[3] >= 2) {       // the same value with mantissas doubled and the exponent one lower
         p[0] = uint8_t(p[0] * 2);
         p[1] = uint8_t(p[1] * 2);
         p[2] = uint8_t(p[2] * 2);
@@ -72,10 +75,12 @@ void write_flat(uint8_t* line, int length, bool rle_length, bool escape, std::ve
 
 }  // namespace
 
-void write_rgbe(const RgbeImage& image, const RgbeWriteOptions& options, std::vector<uint8_t>& out) {
+void write_rgbe(const RgbeImage& image, const RgbeWriteOptions& options,
+                std::vector<uint8_t>& out) {
   out.clear();
   put(out, "#?" + options.program + "\n");
-  put(out, image.format == PixelFormat::xyze ? "FORMAT=32-bit_rle_xyze\n" : "FORMAT=32-bit_rle_rgbe\n");
+  put(out,
+      image.format == PixelFormat::xyze ? "FORMAT=32-bit_rle_xyze\n" : "FORMAT=32-bit_rle_rgbe\n");
   if (options.exposure) put(out, fmt::format("EXPOSURE={:.9g}\n", *options.exposure));
   if (!options.software.empty()) put(out, "SOFTWARE=" + options.software + "\n");
   for (const std::string& line : options.extra_header_lines) put(out, line + "\n");
@@ -106,7 +111,8 @@ void write_rgbe(const RgbeImage& image, const RgbeWriteOptions& options, std::ve
   }
 }
 
-void write_rgbe(const FloatImage& image, const RgbeWriteOptions& options, std::vector<uint8_t>& out) {
+void write_rgbe(const FloatImage& image, const RgbeWriteOptions& options,
+                std::vector<uint8_t>& out) {
   RgbeImage encoded;
   encode_rgbe_image(image, encoded, options.exposure.value_or(1.0));
   write_rgbe(encoded, options, out);

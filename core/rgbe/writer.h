@@ -32,7 +32,8 @@ struct RgbeWriteOptions {
 void write_rgbe(const RgbeImage& image, const RgbeWriteOptions& options, std::vector<uint8_t>& out);
 
 // Encodes float RGB (times options.exposure when given) and writes it.
-void write_rgbe(const FloatImage& image, const RgbeWriteOptions& options, std::vector<uint8_t>& out);
+void write_rgbe(const FloatImage& image, const RgbeWriteOptions& options,
+                std::vector<uint8_t>& out);
 
 Result<void> write_rgbe_file(const std::string& path, const FloatImage& image,
                              const RgbeWriteOptions& options = {});

@@ -19,7 +19,9 @@ std::array<double, 3> apply(const Mat& m, std::array<double, 3> v) {
           m[6] * v[0] + m[7] * v[1] + m[8] * v[2]};
 }
 
-Mat diag(std::array<double, 3> d) { return {d[0], 0, 0, 0, d[1], 0, 0, 0, d[2]}; }
+Mat diag(std::array<double, 3> d) {
+  return {d[0], 0, 0, 0, d[1], 0, 0, 0, d[2]};
+}
 
 Mat build() {
   // IEC 61966-2-1 (sRGB, Rec.709 primaries, D65) XYZ to linear RGB.

@@ -52,18 +52,20 @@ Result<std::vector<FrameRef>> resolve_frames(const Scene& scene, size_t max_fram
   if (name.find('%') != std::string::npos) {
     auto pattern = parse_pattern(name);
     if (!pattern)
-      return Error{ErrorCode::usage, fmt::format("{}: field 'frames': '{}' must hold one %d or %0Nd",
-                                                 scene.source, scene.frames)};
+      return Error{ErrorCode::usage,
+                   fmt::format("{}: field 'frames': '{}' must hold one %d or %0Nd", scene.source,
+                               scene.frames)};
     const fs::path dir = spec.parent_path().empty() ? fs::path(".") : spec.parent_path();
     std::map<int, std::string> found;
     for (const auto& e : fs::directory_iterator(dir, ec)) {
       const std::string f = e.path().filename().string();
       if (f.size() <= pattern->prefix.size() + pattern->suffix.size() ||
           f.compare(0, pattern->prefix.size(), pattern->prefix) != 0 ||
-          f.compare(f.size() - pattern->suffix.size(), pattern->suffix.size(), pattern->suffix) != 0)
+          f.compare(f.size() - pattern->suffix.size(), pattern->suffix.size(), pattern->suffix) !=
+              0)
         continue;
-      const std::string digits =
-          f.substr(pattern->prefix.size(), f.size() - pattern->prefix.size() - pattern->suffix.size());
+      const std::string digits = f.substr(
+          pattern->prefix.size(), f.size() - pattern->prefix.size() - pattern->suffix.size());
       if (digits.empty() || digits.size() > 9 ||
           !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
         continue;
@@ -71,12 +73,14 @@ Result<std::vector<FrameRef>> resolve_frames(const Scene& scene, size_t max_fram
       if (format_number(*pattern, n) == f) found[n] = e.path().string();
     }
     if (found.empty())
-      return Error{ErrorCode::io, fmt::format("{}: no frames match {}", scene.source, spec.string())};
+      return Error{ErrorCode::io,
+                   fmt::format("{}: no frames match {}", scene.source, spec.string())};
     const int first = found.begin()->first, last = found.rbegin()->first;
     if (size_t(last - first) >= max_frames)
       return Error{ErrorCode::limit, fmt::format("{}: frames {}..{} are more than {}", scene.source,
                                                  first, last, max_frames)};
-    for (int n = first; n <= last; ++n) out.push_back({n, (dir / format_number(*pattern, n)).string()});
+    for (int n = first; n <= last; ++n)
+      out.push_back({n, (dir / format_number(*pattern, n)).string()});
     return out;
   }
   if (fs::is_directory(spec, ec)) {
@@ -86,11 +90,13 @@ Result<std::vector<FrameRef>> resolve_frames(const Scene& scene, size_t max_fram
     std::sort(files.begin(), files.end());
     for (size_t i = 0; i < files.size() && i < max_frames; ++i) out.push_back({int(i), files[i]});
     if (out.empty())
-      return Error{ErrorCode::io, fmt::format("{}: no .hdr frames in {}", scene.source, spec.string())};
+      return Error{ErrorCode::io,
+                   fmt::format("{}: no .hdr frames in {}", scene.source, spec.string())};
     return out;
   }
   if (!fs::exists(spec, ec))
-    return Error{ErrorCode::io, fmt::format("{}: frames {} do not exist", scene.source, spec.string())};
+    return Error{ErrorCode::io,
+                 fmt::format("{}: frames {} do not exist", scene.source, spec.string())};
   out.push_back({0, spec.string()});
   return out;
 }

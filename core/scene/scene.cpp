@@ -79,8 +79,8 @@ class Fields {
     const json* v = take(key);
     if (!v) return;
     bool ok = v->is_array() && v->size() == 3;
-    for (size_t i = 0; ok && i < 3; ++i) ok = (*v)[i].is_number() && (*v)[i].get<double>() >= 0 &&
-                                             (*v)[i].get<double>() <= 1e6;
+    for (size_t i = 0; ok && i < 3; ++i)
+      ok = (*v)[i].is_number() && (*v)[i].get<double>() >= 0 && (*v)[i].get<double>() <= 1e6;
     if (!ok) fail(key, fmt::format("expected three numbers in [0, 1e6], got {}", shown(*v)));
     for (size_t i = 0; i < 3; ++i) out[i] = (*v)[i].get<double>();
   }
@@ -88,7 +88,8 @@ class Fields {
     const json* v = take(key);
     if (!v) return;
     int64_t a = 0, b = 0;
-    if (v->is_array() && v->size() == 2 && (*v)[0].is_number_integer() && (*v)[1].is_number_integer()) {
+    if (v->is_array() && v->size() == 2 && (*v)[0].is_number_integer() &&
+        (*v)[1].is_number_integer()) {
       a = (*v)[0].get<int64_t>();
       b = (*v)[1].get<int64_t>();
     } else if (v->is_string()) {
@@ -98,7 +99,8 @@ class Fields {
       if (!(in >> a >> x >> b) || x != 'x' || (in >> rest)) a = 0;
     }
     if (a < 16 || b < 16 || a > 8192 || b > 8192)
-      fail(key, fmt::format("expected \"WxH\" or [W, H] with 16 <= W, H <= 8192, got {}", shown(*v)));
+      fail(key,
+           fmt::format("expected \"WxH\" or [W, H] with 16 <= W, H <= 8192, got {}", shown(*v)));
     w = int(a);
     h = int(b);
   }
@@ -116,8 +118,8 @@ class Fields {
       if (std::find(known_.begin(), known_.end(), it.key()) == known_.end()) {
         std::string list;
         for (const auto& k : known_) list += (list.empty() ? "" : ", ") + k;
-        throw SceneError{fmt::format("{}: unknown field '{}' (known here: {})", source_,
-                                     field(it.key()), list)};
+        throw SceneError{
+            fmt::format("{}: unknown field '{}' (known here: {})", source_, field(it.key()), list)};
       }
   }
 
@@ -127,9 +129,12 @@ class Fields {
     auto it = obj_.find(key);
     return it == obj_.end() ? nullptr : &*it;
   }
-  std::string field(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  std::string field(const std::string& key) const {
+    return path_.empty() ? key : path_ + "." + key;
+  }
   [[noreturn]] void fail(const std::string& key, const std::string& what) const {
-    throw SceneError{fmt::format("{}: field '{}': {}", source_, key.empty() ? path_ : field(key), what)};
+    throw SceneError{
+        fmt::format("{}: field '{}': {}", source_, key.empty() ? path_ : field(key), what)};
   }
 
   const json& obj_;
@@ -152,7 +157,8 @@ void read_scene(Fields& f, Scene& s) {
     k->finish();
   }
   if (auto a = f.object("adaptation")) {
-    a->choice("mode", s.adaptation.mode, {AdaptMode::none, AdaptMode::clamp, AdaptMode::exp, AdaptMode::asym});
+    a->choice("mode", s.adaptation.mode,
+              {AdaptMode::none, AdaptMode::clamp, AdaptMode::exp, AdaptMode::asym});
     if (s.adaptation.mode == AdaptMode::asym) {  // HDRP's defaults: faster into the light
       s.adaptation.speed_up = 3.0;
       s.adaptation.speed_down = 1.0;
@@ -215,10 +221,13 @@ void read_scene(Fields& f, Scene& s) {
   if (s.view == ViewKind::direct)
     for (const char* k : {"size", "camera", "object", "environment"})
       if (f.has(k))
-        throw SceneError{fmt::format("{}: field '{}' is only for \"view\": \"envmap\"", s.source, k)};
-  if (v.camera.distance <= v.object.radius + (v.object.shape == ShapeKind::torus ? v.object.minor_radius : 0))
-    throw SceneError{fmt::format("{}: field 'camera.distance': {:g} puts the camera inside the object",
-                                 s.source, v.camera.distance)};
+        throw SceneError{
+            fmt::format("{}: field '{}' is only for \"view\": \"envmap\"", s.source, k)};
+  if (v.camera.distance <=
+      v.object.radius + (v.object.shape == ShapeKind::torus ? v.object.minor_radius : 0))
+    throw SceneError{
+        fmt::format("{}: field 'camera.distance': {:g} puts the camera inside the object", s.source,
+                    v.camera.distance)};
 }
 
 bool has_hdr_files(const std::filesystem::path& dir) {
@@ -230,19 +239,31 @@ bool has_hdr_files(const std::filesystem::path& dir) {
 
 }  // namespace
 
-std::string_view to_string(ViewKind v) { return v == ViewKind::direct ? "direct" : "envmap"; }
+std::string_view to_string(ViewKind v) {
+  return v == ViewKind::direct ? "direct" : "envmap";
+}
 std::string_view to_string(AdaptMode m) {
   switch (m) {
-    case AdaptMode::none: return "none";
-    case AdaptMode::clamp: return "clamp";
-    case AdaptMode::exp: return "exp";
-    case AdaptMode::asym: return "asym";
+    case AdaptMode::none:
+      return "none";
+    case AdaptMode::clamp:
+      return "clamp";
+    case AdaptMode::exp:
+      return "exp";
+    case AdaptMode::asym:
+      return "asym";
   }
   return "?";
 }
-std::string_view to_string(ShapeKind s) { return s == ShapeKind::sphere ? "sphere" : "torus"; }
-std::string_view to_string(ShaderMode s) { return s == ShaderMode::mirror ? "mirror" : "exact"; }
-std::string_view to_string(SrgbQuality q) { return q == SrgbQuality::fast ? "fast" : "exact"; }
+std::string_view to_string(ShapeKind s) {
+  return s == ShapeKind::sphere ? "sphere" : "torus";
+}
+std::string_view to_string(ShaderMode s) {
+  return s == ShaderMode::mirror ? "mirror" : "exact";
+}
+std::string_view to_string(SrgbQuality q) {
+  return q == SrgbQuality::fast ? "fast" : "exact";
+}
 std::optional<AdaptMode> adapt_mode_from_string(std::string_view s) {
   for (AdaptMode m : {AdaptMode::none, AdaptMode::clamp, AdaptMode::exp, AdaptMode::asym})
     if (s == to_string(m)) return m;
@@ -260,8 +281,9 @@ Result<Scene> parse_scene(std::string_view json_text, const std::string& source,
   try {
     doc = json::parse(json_text);
   } catch (const json::parse_error& e) {
-    return Error{ErrorCode::format, fmt::format("{}: byte {}: not valid JSON: {}", source, e.byte,
-                                                std::string(e.what()).substr(std::string(e.what()).find(':') + 2))};
+    return Error{ErrorCode::format,
+                 fmt::format("{}: byte {}: not valid JSON: {}", source, e.byte,
+                             std::string(e.what()).substr(std::string(e.what()).find(':') + 2))};
   } catch (const json::exception& e) {  // e.g. a number beyond double's range (out_of_range)
     return Error{ErrorCode::format, fmt::format("{}: not usable JSON: {}", source, e.what())};
   }
@@ -286,7 +308,8 @@ Result<Scene> load_scene(const std::string& spec) {
     std::stringstream text;
     text << in.rdbuf();
     if (text.str().size() > (1u << 20))
-      return Error{ErrorCode::limit, fmt::format("{}: scene file larger than 1 MiB", file.string())};
+      return Error{ErrorCode::limit,
+                   fmt::format("{}: scene file larger than 1 MiB", file.string())};
     return parse_scene(text.str(), file.string(), file.parent_path().string());
   };
   auto from_frames = [&](const std::string& frames, const std::string& name) {
@@ -296,7 +319,8 @@ Result<Scene> load_scene(const std::string& spec) {
     s.name = name;
     return s;
   };
-  if (spec.find('%') != std::string::npos) return from_frames(spec, p.parent_path().filename().string());
+  if (spec.find('%') != std::string::npos)
+    return from_frames(spec, p.parent_path().filename().string());
   if (fs::is_directory(p, ec)) {
     if (fs::is_regular_file(p / "scene.json", ec)) return read_file(p / "scene.json");
     if (has_hdr_files(p)) return from_frames(p.string(), fs::absolute(p).filename().string());
@@ -307,7 +331,8 @@ Result<Scene> load_scene(const std::string& spec) {
     if (p.extension() == ".json") return read_file(p);
     if (p.extension() == ".hdr") return from_frames(p.string(), p.stem().string());
     return Error{ErrorCode::usage, fmt::format("{}: a scene is a .json file, a folder, a .hdr file "
-                                               "or a printf pattern such as frames/%04d.hdr", spec)};
+                                               "or a printf pattern such as frames/%04d.hdr",
+                                               spec)};
   }
   return Error{ErrorCode::io, fmt::format("{}: no such scene file, folder or frame", spec)};
 }
@@ -319,31 +344,45 @@ std::string scene_to_json(const Scene& s) {
   j["fps"] = s.fps;
   j["loop"] = s.loop;
   j["view"] = std::string(to_string(s.view));
-  j["key"] = {{"delta", s.key.delta}, {"subsample", s.key.subsample},
-              {"ignore_dark", s.key.ignore_dark}, {"ignore_bright", s.key.ignore_bright}};
+  j["key"] = {{"delta", s.key.delta},
+              {"subsample", s.key.subsample},
+              {"ignore_dark", s.key.ignore_dark},
+              {"ignore_bright", s.key.ignore_bright}};
   const auto& a = s.adaptation;
-  j["adaptation"] = {{"mode", std::string(to_string(a.mode))}, {"speed_up", a.speed_up},
-                     {"speed_down", a.speed_down}, {"clamp_stops", a.clamp_stops},
-                     {"fixed_key", a.fixed_key}, {"cut_detection", a.cut_detection},
-                     {"cut_stops", a.cut_stops}, {"smoothing", a.smoothing}};
-  j["tonemap"] = {{"middle_grey", s.tonemap.middle_grey}, {"white", s.tonemap.white},
-                  {"exposure_bias", s.tonemap.exposure_bias}, {"mirror", s.tonemap.mirror},
+  j["adaptation"] = {{"mode", std::string(to_string(a.mode))},
+                     {"speed_up", a.speed_up},
+                     {"speed_down", a.speed_down},
+                     {"clamp_stops", a.clamp_stops},
+                     {"fixed_key", a.fixed_key},
+                     {"cut_detection", a.cut_detection},
+                     {"cut_stops", a.cut_stops},
+                     {"smoothing", a.smoothing}};
+  j["tonemap"] = {{"middle_grey", s.tonemap.middle_grey},
+                  {"white", s.tonemap.white},
+                  {"exposure_bias", s.tonemap.exposure_bias},
+                  {"mirror", s.tonemap.mirror},
                   {"srgb", to_string(s.tonemap.srgb)}};
   j["encode"] = {{"quality", s.quality}};
   if (s.bloom)
-    j["bloom"] = {{"threshold", s.bloom->threshold}, {"offset", s.bloom->offset},
+    j["bloom"] = {{"threshold", s.bloom->threshold},
+                  {"offset", s.bloom->offset},
                   {"strength", s.bloom->strength}};
   j["blue_shift"] = s.blue_shift;
   if (s.view == ViewKind::envmap) {
     const auto& v = s.envmap;
     j["size"] = fmt::format("{}x{}", v.width, v.height);
-    j["camera"] = {{"distance", v.camera.distance}, {"elevation_deg", v.camera.elevation_deg},
+    j["camera"] = {{"distance", v.camera.distance},
+                   {"elevation_deg", v.camera.elevation_deg},
                    {"degrees_per_second", v.camera.degrees_per_second},
-                   {"start_deg", v.camera.start_deg}, {"fov_deg", v.camera.fov_deg}};
-    j["object"] = {{"shape", std::string(to_string(v.object.shape))}, {"radius", v.object.radius},
-                   {"minor_radius", v.object.minor_radius}, {"color", v.object.color},
+                   {"start_deg", v.camera.start_deg},
+                   {"fov_deg", v.camera.fov_deg}};
+    j["object"] = {{"shape", std::string(to_string(v.object.shape))},
+                   {"radius", v.object.radius},
+                   {"minor_radius", v.object.minor_radius},
+                   {"color", v.object.color},
                    {"reflectivity", v.object.reflectivity}};
-    j["environment"] = {{"face_size", v.face_size}, {"mode", std::string(to_string(v.mode))},
+    j["environment"] = {{"face_size", v.face_size},
+                        {"mode", std::string(to_string(v.mode))},
                         {"background", v.background}};
   }
   return j.dump(2);

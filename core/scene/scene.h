@@ -24,9 +24,9 @@ std::string_view to_string(SrgbQuality q);
 std::optional<AdaptMode> adapt_mode_from_string(std::string_view s);
 
 struct KeySettings {
-  double delta = 1e-4;         // exp(mean(log(delta + L)))
-  int subsample = 1;           // every k-th pixel in x and y
-  double ignore_dark = 0.0;    // robust metering: fractions of the log histogram left out
+  double delta = 1e-4;       // exp(mean(log(delta + L)))
+  int subsample = 1;         // every k-th pixel in x and y
+  double ignore_dark = 0.0;  // robust metering: fractions of the log histogram left out
   double ignore_bright = 0.0;
 };
 
@@ -37,11 +37,11 @@ struct AdaptationSettings {
   // linear-far, exponential-near rule; HDRP's 3 up and 1 down by default).
   double speed_up = 0.8745;
   double speed_down = 0.8745;
-  double clamp_stops = 0.0144; // clamp: the most the key may move per frame, in stops (1 %)
-  double fixed_key = 0.18;     // none: the adapted luminance used for every frame
-  bool cut_detection = false;  // jump to the new key on a scene cut
-  double cut_stops = 3.0;      // a change larger than this between frames is a cut
-  double smoothing = 0.2;      // s: low-pass on log2(key) ahead of every mode (anti-pumping)
+  double clamp_stops = 0.0144;  // clamp: the most the key may move per frame, in stops (1 %)
+  double fixed_key = 0.18;      // none: the adapted luminance used for every frame
+  bool cut_detection = false;   // jump to the new key on a scene cut
+  double cut_stops = 3.0;       // a change larger than this between frames is a cut
+  double smoothing = 0.2;       // s: low-pass on log2(key) ahead of every mode (anti-pumping)
 };
 
 struct ToneSettings {
@@ -55,7 +55,7 @@ struct ToneSettings {
 };
 
 struct BloomSettings {
-  double threshold = 5.0;      // the SDK's bright-pass threshold and offset
+  double threshold = 5.0;  // the SDK's bright-pass threshold and offset
   double offset = 10.0;
   double strength = 1.0;
 };
@@ -71,26 +71,26 @@ struct CameraSettings {
 struct ObjectSettings {
   ShapeKind shape = ShapeKind::sphere;
   double radius = 1.0;
-  double minor_radius = 0.35;  // torus tube
+  double minor_radius = 0.35;                     // torus tube
   std::array<double, 3> color = {0.0, 0.0, 0.4};  // the SDK's modelColor
-  double reflectivity = 0.2;   // the SDK's lerp(model, env, 0.2)
+  double reflectivity = 0.2;                      // the SDK's lerp(model, env, 0.2)
 };
 
 struct EnvmapSettings {
   int width = 1280;
   int height = 720;
-  int face_size = 256;         // cube map face, texels
+  int face_size = 256;  // cube map face, texels
   ShaderMode mode = ShaderMode::mirror;
-  bool background = true;      // draw the environment behind the object
+  bool background = true;  // draw the environment behind the object
   CameraSettings camera;
   ObjectSettings object;
 };
 
 struct Scene {
   std::string name;
-  std::string source;          // the scene file, or what the scene was made from
-  std::string frames;          // printf pattern, one file or a folder, relative to base_dir
-  std::string base_dir;        // folder that relative paths start from
+  std::string source;    // the scene file, or what the scene was made from
+  std::string frames;    // printf pattern, one file or a folder, relative to base_dir
+  std::string base_dir;  // folder that relative paths start from
   double fps = 30.0;
   bool loop = true;
   ViewKind view = ViewKind::direct;

@@ -7,23 +7,37 @@ namespace hdrcast {
 
 std::string_view to_string(Stage s) {
   switch (s) {
-    case Stage::decode: return "decode";
-    case Stage::decode_once: return "decode_once";
-    case Stage::key: return "key";
-    case Stage::key_once: return "key_once";
-    case Stage::adapt: return "adapt";
-    case Stage::bloom: return "bloom";
-    case Stage::tonemap: return "tonemap";
-    case Stage::blue_shift: return "blue_shift";
-    case Stage::cubemap: return "cubemap";
-    case Stage::cubemap_once: return "cubemap_once";
-    case Stage::shade: return "shade";
-    case Stage::encode: return "encode";
+    case Stage::decode:
+      return "decode";
+    case Stage::decode_once:
+      return "decode_once";
+    case Stage::key:
+      return "key";
+    case Stage::key_once:
+      return "key_once";
+    case Stage::adapt:
+      return "adapt";
+    case Stage::bloom:
+      return "bloom";
+    case Stage::tonemap:
+      return "tonemap";
+    case Stage::blue_shift:
+      return "blue_shift";
+    case Stage::cubemap:
+      return "cubemap";
+    case Stage::cubemap_once:
+      return "cubemap_once";
+    case Stage::shade:
+      return "shade";
+    case Stage::encode:
+      return "encode";
   }
   return "?";
 }
 
-bool StagePlan::has(Stage s) const { return std::find(stages.begin(), stages.end(), s) != stages.end(); }
+bool StagePlan::has(Stage s) const {
+  return std::find(stages.begin(), stages.end(), s) != stages.end();
+}
 
 std::string StagePlan::describe() const {
   std::string out;
@@ -55,8 +69,8 @@ StagePlan plan_stages(const Scene& scene, size_t frame_count) {
 }
 
 bool frames_stay_rgbe(const Scene& scene) {
-  return scene.view == ViewKind::direct && !scene.blue_shift && !scene.bloom && scene.key.ignore_dark <= 0 &&
-         scene.key.ignore_bright <= 0;
+  return scene.view == ViewKind::direct && !scene.blue_shift && !scene.bloom &&
+         scene.key.ignore_dark <= 0 && scene.key.ignore_bright <= 0;
 }
 
 }  // namespace hdrcast

@@ -56,16 +56,22 @@ struct Avx2Lanes {
   static F lookup(const float* table, I index) {
     const F lo = _mm256_permutevar8x32_ps(_mm256_loadu_ps(table), index);
     const F hi = _mm256_permutevar8x32_ps(_mm256_loadu_ps(table + 8), index);
-    return _mm256_blendv_ps(lo, hi, _mm256_castsi256_ps(_mm256_cmpgt_epi32(index, _mm256_set1_epi32(7))));
+    return _mm256_blendv_ps(lo, hi,
+                            _mm256_castsi256_ps(_mm256_cmpgt_epi32(index, _mm256_set1_epi32(7))));
   }
 
   // An eight-entry table indexed by the low three bits: one permute.
-  static F lookup8(const float* table, I index) { return _mm256_permutevar8x32_ps(_mm256_loadu_ps(table), index); }
+  static F lookup8(const float* table, I index) {
+    return _mm256_permutevar8x32_ps(_mm256_loadu_ps(table), index);
+  }
 
   static void load_rgb(const float* p, F& r, F& g, F& b) {
-    const __m256 v0 = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(p)), _mm_loadu_ps(p + 12), 1);
-    const __m256 v1 = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(p + 4)), _mm_loadu_ps(p + 16), 1);
-    const __m256 v2 = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(p + 8)), _mm_loadu_ps(p + 20), 1);
+    const __m256 v0 =
+        _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(p)), _mm_loadu_ps(p + 12), 1);
+    const __m256 v1 =
+        _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(p + 4)), _mm_loadu_ps(p + 16), 1);
+    const __m256 v2 =
+        _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(p + 8)), _mm_loadu_ps(p + 20), 1);
     const __m256 t0 = _mm256_shuffle_ps(v0, v1, _MM_SHUFFLE(1, 0, 3, 0));
     const __m256 t1 = _mm256_shuffle_ps(v1, v2, _MM_SHUFFLE(1, 0, 3, 2));
     r = _mm256_shuffle_ps(t0, t1, _MM_SHUFFLE(3, 0, 1, 0));
@@ -74,12 +80,20 @@ struct Avx2Lanes {
     g = _mm256_shuffle_ps(t2, t3, _MM_SHUFFLE(2, 0, 2, 0));
     b = _mm256_shuffle_ps(t2, t3, _MM_SHUFFLE(3, 1, 3, 1));
   }
-  static I load_rgbe(const uint8_t* p) { return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)); }
-  static void store_i(int32_t* dst, I v) { _mm256_storeu_si256(reinterpret_cast<__m256i*>(dst), v); }
+  static I load_rgbe(const uint8_t* p) {
+    return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p));
+  }
+  static void store_i(int32_t* dst, I v) {
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(dst), v);
+  }
   static void store_f(float* dst, F v) { _mm256_storeu_ps(dst, v); }
   static F load_f(const float* src) { return _mm256_loadu_ps(src); }
-  static I load_i(const int32_t* src) { return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(src)); }
-  static void store_u32(uint8_t* dst, I v) { _mm256_storeu_si256(reinterpret_cast<__m256i*>(dst), v); }
+  static I load_i(const int32_t* src) {
+    return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(src));
+  }
+  static void store_u32(uint8_t* dst, I v) {
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(dst), v);
+  }
   static void store_u8(uint8_t* dst, I v) {  // values 0..255
     const __m128i lo = _mm256_castsi256_si128(v), hi = _mm256_extracti128_si256(v, 1);
     const __m128i w = _mm_packs_epi32(lo, hi);
@@ -102,10 +116,10 @@ struct Avx2Lanes {
   static void load_rgb_strided(const float* p, int step, F& r, F& g, F& b) {
     const size_t s = 3 * size_t(step);
     r = _mm256_setr_ps(p[0], p[s], p[2 * s], p[3 * s], p[4 * s], p[5 * s], p[6 * s], p[7 * s]);
-    g = _mm256_setr_ps(p[1], p[s + 1], p[2 * s + 1], p[3 * s + 1], p[4 * s + 1], p[5 * s + 1], p[6 * s + 1],
-                       p[7 * s + 1]);
-    b = _mm256_setr_ps(p[2], p[s + 2], p[2 * s + 2], p[3 * s + 2], p[4 * s + 2], p[5 * s + 2], p[6 * s + 2],
-                       p[7 * s + 2]);
+    g = _mm256_setr_ps(p[1], p[s + 1], p[2 * s + 1], p[3 * s + 1], p[4 * s + 1], p[5 * s + 1],
+                       p[6 * s + 1], p[7 * s + 1]);
+    b = _mm256_setr_ps(p[2], p[s + 2], p[2 * s + 2], p[3 * s + 2], p[4 * s + 2], p[5 * s + 2],
+                       p[6 * s + 2], p[7 * s + 2]);
   }
   // Pixels 0, 2, .., 14 of the next 16, in some lane order (for sums): one in-lane shuffle.
   static I load_rgbe_even(const uint8_t* p) {
@@ -130,8 +144,10 @@ struct Avx2Lanes {
   static I gather_i(const int32_t* base, I index) { return _mm256_i32gather_epi32(base, index, 4); }
   static F gather_f(const float* base, I index) { return _mm256_i32gather_ps(base, index, 4); }
   static void store_rgb(float* p, F r, F g, F b) {  // SSE2's interleave on each 128-bit half
-    Sse2Lanes::store_rgb(p, _mm256_castps256_ps128(r), _mm256_castps256_ps128(g), _mm256_castps256_ps128(b));
-    Sse2Lanes::store_rgb(p + 12, _mm256_extractf128_ps(r, 1), _mm256_extractf128_ps(g, 1), _mm256_extractf128_ps(b, 1));
+    Sse2Lanes::store_rgb(p, _mm256_castps256_ps128(r), _mm256_castps256_ps128(g),
+                         _mm256_castps256_ps128(b));
+    Sse2Lanes::store_rgb(p + 12, _mm256_extractf128_ps(r, 1), _mm256_extractf128_ps(g, 1),
+                         _mm256_extractf128_ps(b, 1));
   }
 };
 

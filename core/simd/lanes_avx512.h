@@ -101,12 +101,19 @@ struct Avx512Lanes {
   static F sqrt(F a) { return _mm512_sqrt_ps(a); }
   // a - floor(a) (exact): one vreduceps.
   static F fraction(F a) { return _mm512_reduce_ps(a, _MM_FROUND_TO_NEG_INF); }
-  static F abs(F a) { return _mm512_castsi512_ps(_mm512_and_si512(_mm512_castps_si512(a), _mm512_set1_epi32(0x7fffffff))); }
-  static F lane_offsets() { return _mm512_setr_ps(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15); }
+  static F abs(F a) {
+    return _mm512_castsi512_ps(
+        _mm512_and_si512(_mm512_castps_si512(a), _mm512_set1_epi32(0x7fffffff)));
+  }
+  static F lane_offsets() {
+    return _mm512_setr_ps(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  }
 
   // An eight-entry table indexed by the low three bits: the table twice, one permute.
   // A 16-entry table indexed by the low four bits.
-  static F lookup16(const float* table, I index) { return _mm512_permutexvar_ps(index, _mm512_loadu_ps(table)); }
+  static F lookup16(const float* table, I index) {
+    return _mm512_permutexvar_ps(index, _mm512_loadu_ps(table));
+  }
   static F lookup8(const float* table, I index) {
     return _mm512_permutexvar_ps(index, _mm512_broadcast_f32x8(_mm256_loadu_ps(table)));
   }
@@ -179,13 +186,16 @@ struct Avx512Lanes {
   static void store_chroma_blocks(uint8_t* u, uint8_t* v, I a, I b) {
     alignas(64) static constexpr auto even = avx512_block_index(Unordered, 0);
     alignas(64) static constexpr auto odd = avx512_block_index(Unordered, 1);
-    const I blocks = _mm512_add_epi32(_mm512_permutex2var_epi32(a, _mm512_load_si512(even.data()), b),
-                                      _mm512_permutex2var_epi32(a, _mm512_load_si512(odd.data()), b));
-    const I bias = _mm512_set_epi64(0x0002000200010001, 0x0002000200010001, 0x0002000200010001, 0x0002000200010001,
-                                    0x0002000200010001, 0x0002000200010001, 0x0002000200010001, 0x0002000200010001);
+    const I blocks =
+        _mm512_add_epi32(_mm512_permutex2var_epi32(a, _mm512_load_si512(even.data()), b),
+                         _mm512_permutex2var_epi32(a, _mm512_load_si512(odd.data()), b));
+    const I bias = _mm512_set_epi64(0x0002000200010001, 0x0002000200010001, 0x0002000200010001,
+                                    0x0002000200010001, 0x0002000200010001, 0x0002000200010001,
+                                    0x0002000200010001, 0x0002000200010001);
     const I means = _mm512_srli_epi16(_mm512_add_epi32(blocks, bias), 2);
     _mm_storeu_si128(reinterpret_cast<__m128i*>(u), _mm512_cvtepi32_epi8(means));
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(v), _mm512_cvtepi32_epi8(_mm512_srli_epi32(means, 16)));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(v),
+                     _mm512_cvtepi32_epi8(_mm512_srli_epi32(means, 16)));
   }
   static void store_i(int32_t* dst, I v) { _mm512_storeu_si512(dst, v); }
   static void store_f(float* dst, F v) { _mm512_storeu_ps(dst, v); }
@@ -206,21 +216,47 @@ struct Avx512Lanes {
   static double total(const Acc& a) {
     alignas(64) double lanes[8];
     _mm512_store_pd(lanes, _mm512_add_pd(a.lo, a.hi));
-    return ((lanes[0] + lanes[1]) + (lanes[2] + lanes[3])) + ((lanes[4] + lanes[5]) + (lanes[6] + lanes[7]));
+    return ((lanes[0] + lanes[1]) + (lanes[2] + lanes[3])) +
+           ((lanes[4] + lanes[5]) + (lanes[6] + lanes[7]));
   }
 
  private:
   // Plane c (0 r, 1 g, 2 b) of 16 pixels: element 3k + c for lane k, k = 0 .. 15.
   template <int C>
   static F plane(F v0, F v1, F v2) {
-    alignas(64) static constexpr int32_t first[16] = {
-        C, C + 3, C + 6, C + 9, C + 12, C + 15, C + 18, C + 21, C + 24, C + 27, C + 30 < 32 ? C + 30 : 0,
-        C + 33 < 32 ? C + 33 : 0, 0, 0, 0, 0};
+    alignas(64) static constexpr int32_t first[16] = {C,
+                                                      C + 3,
+                                                      C + 6,
+                                                      C + 9,
+                                                      C + 12,
+                                                      C + 15,
+                                                      C + 18,
+                                                      C + 21,
+                                                      C + 24,
+                                                      C + 27,
+                                                      C + 30 < 32 ? C + 30 : 0,
+                                                      C + 33 < 32 ? C + 33 : 0,
+                                                      0,
+                                                      0,
+                                                      0,
+                                                      0};
     // Lanes whose element lies in the third load take it from there (16 + element - 32).
-    alignas(64) static constexpr int32_t second[16] = {
-        0, 1, 2, 3, 4, 5, 6, 7, 8, 9,
-        C + 30 < 32 ? 10 : 16 + C + 30 - 32, C + 33 < 32 ? 11 : 16 + C + 33 - 32,
-        16 + C + 36 - 32, 16 + C + 39 - 32, 16 + C + 42 - 32, 16 + C + 45 - 32};
+    alignas(64) static constexpr int32_t second[16] = {0,
+                                                       1,
+                                                       2,
+                                                       3,
+                                                       4,
+                                                       5,
+                                                       6,
+                                                       7,
+                                                       8,
+                                                       9,
+                                                       C + 30 < 32 ? 10 : 16 + C + 30 - 32,
+                                                       C + 33 < 32 ? 11 : 16 + C + 33 - 32,
+                                                       16 + C + 36 - 32,
+                                                       16 + C + 39 - 32,
+                                                       16 + C + 42 - 32,
+                                                       16 + C + 45 - 32};
     const F ab = _mm512_permutex2var_ps(v0, _mm512_load_si512(first), v1);
     return _mm512_permutex2var_ps(ab, _mm512_load_si512(second), v2);
   }
@@ -230,15 +266,19 @@ struct Avx512Lanes {
   static F interleaved(F r, F g, F b) {
     // r is source 0 (index = pixel), g source 1 (16 + pixel); b lanes marked and filled next.
     alignas(64) static constexpr int32_t rg[16] = {
-#define HDRCAST_RG(k) (((16 * J + (k)) % 3) == 0 ? (16 * J + (k)) / 3 : ((16 * J + (k)) % 3) == 1 ? 16 + (16 * J + (k)) / 3 : 0)
-        HDRCAST_RG(0),  HDRCAST_RG(1),  HDRCAST_RG(2),  HDRCAST_RG(3),  HDRCAST_RG(4),  HDRCAST_RG(5),
-        HDRCAST_RG(6),  HDRCAST_RG(7),  HDRCAST_RG(8),  HDRCAST_RG(9),  HDRCAST_RG(10), HDRCAST_RG(11),
+#define HDRCAST_RG(k)                                    \
+  (((16 * J + (k)) % 3) == 0   ? (16 * J + (k)) / 3      \
+   : ((16 * J + (k)) % 3) == 1 ? 16 + (16 * J + (k)) / 3 \
+                               : 0)
+        HDRCAST_RG(0),  HDRCAST_RG(1),  HDRCAST_RG(2),  HDRCAST_RG(3),
+        HDRCAST_RG(4),  HDRCAST_RG(5),  HDRCAST_RG(6),  HDRCAST_RG(7),
+        HDRCAST_RG(8),  HDRCAST_RG(9),  HDRCAST_RG(10), HDRCAST_RG(11),
         HDRCAST_RG(12), HDRCAST_RG(13), HDRCAST_RG(14), HDRCAST_RG(15)};
 #undef HDRCAST_RG
     alignas(64) static constexpr int32_t withb[16] = {
 #define HDRCAST_B(k) (((16 * J + (k)) % 3) == 2 ? 16 + (16 * J + (k)) / 3 : (k))
-        HDRCAST_B(0),  HDRCAST_B(1),  HDRCAST_B(2),  HDRCAST_B(3),  HDRCAST_B(4),  HDRCAST_B(5),
-        HDRCAST_B(6),  HDRCAST_B(7),  HDRCAST_B(8),  HDRCAST_B(9),  HDRCAST_B(10), HDRCAST_B(11),
+        HDRCAST_B(0),  HDRCAST_B(1),  HDRCAST_B(2),  HDRCAST_B(3), HDRCAST_B(4),  HDRCAST_B(5),
+        HDRCAST_B(6),  HDRCAST_B(7),  HDRCAST_B(8),  HDRCAST_B(9), HDRCAST_B(10), HDRCAST_B(11),
         HDRCAST_B(12), HDRCAST_B(13), HDRCAST_B(14), HDRCAST_B(15)};
 #undef HDRCAST_B
     const F t = _mm512_permutex2var_ps(r, _mm512_load_si512(rg), g);

@@ -17,7 +17,9 @@ struct DoubleLanes {
   using M = bool;
 
   template <class T>
-  static F set(T v) { return double(v); }  // float constants too, widened on purpose
+  static F set(T v) {
+    return double(v);
+  }  // float constants too, widened on purpose
   static I seti(int32_t v) { return v; }
   static F add(F a, F b) { return a + b; }
   static F sub(F a, F b) { return a - b; }

@@ -28,14 +28,22 @@ struct PairLanes {
 
   static F set(float v) { return {V::set(v), V::set(v)}; }
   static I seti(int32_t v) { return {V::seti(v), V::seti(v)}; }
-#define HDRCAST_PAIR_F2(name) \
-  static F name(F x, F y) { return {V::name(x.a, y.a), V::name(x.b, y.b)}; }
-#define HDRCAST_PAIR_I2(name) \
-  static I name(I x, I y) { return {V::name(x.a, y.a), V::name(x.b, y.b)}; }
-#define HDRCAST_PAIR_M2(name) \
-  static M name(M x, M y) { return {V::name(x.a, y.a), V::name(x.b, y.b)}; }
-#define HDRCAST_PAIR_CMP(name) \
-  static M name(F x, F y) { return {V::name(x.a, y.a), V::name(x.b, y.b)}; }
+#define HDRCAST_PAIR_F2(name)                      \
+  static F name(F x, F y) {                        \
+    return {V::name(x.a, y.a), V::name(x.b, y.b)}; \
+  }
+#define HDRCAST_PAIR_I2(name)                      \
+  static I name(I x, I y) {                        \
+    return {V::name(x.a, y.a), V::name(x.b, y.b)}; \
+  }
+#define HDRCAST_PAIR_M2(name)                      \
+  static M name(M x, M y) {                        \
+    return {V::name(x.a, y.a), V::name(x.b, y.b)}; \
+  }
+#define HDRCAST_PAIR_CMP(name)                     \
+  static M name(F x, F y) {                        \
+    return {V::name(x.a, y.a), V::name(x.b, y.b)}; \
+  }
   HDRCAST_PAIR_F2(add)
   HDRCAST_PAIR_F2(sub)
   HDRCAST_PAIR_F2(mul)
@@ -58,59 +66,112 @@ struct PairLanes {
 #undef HDRCAST_PAIR_I2
 #undef HDRCAST_PAIR_M2
 #undef HDRCAST_PAIR_CMP
-  static M lti(I x, I y) { return {V::lti(x.a, y.a), V::lti(x.b, y.b)}; }
-  static F sqrt(F x) { return {V::sqrt(x.a), V::sqrt(x.b)}; }
-  static F abs(F x) { return {V::abs(x.a), V::abs(x.b)}; }
-  static F fraction(F x)
-    requires requires(typename V::F v) { V::fraction(v); }
-  {
-    return {V::fraction(x.a), V::fraction(x.b)};
+  static M lti(I x, I y) {
+    return {V::lti(x.a, y.a), V::lti(x.b, y.b)};
   }
-  static F fused_mul_add(F x, F y, F z)
-    requires requires(typename V::F v) { V::fused_mul_add(v, v, v); }
-  {
-    return {V::fused_mul_add(x.a, y.a, z.a), V::fused_mul_add(x.b, y.b, z.b)};
+  static F sqrt(F x) {
+    return {V::sqrt(x.a), V::sqrt(x.b)};
   }
-  static bool any(M m) { return V::any(V::or_m(m.a, m.b)); }
-  static F select(M m, F x, F y) { return {V::select(m.a, x.a, y.a), V::select(m.b, x.b, y.b)}; }
-  static I select_i(M m, I x, I y) { return {V::select_i(m.a, x.a, y.a), V::select_i(m.b, x.b, y.b)}; }
-  static I bits(F x) { return {V::bits(x.a), V::bits(x.b)}; }
-  static F from_bits(I x) { return {V::from_bits(x.a), V::from_bits(x.b)}; }
-  static I srl(I x, int n) { return {V::srl(x.a, n), V::srl(x.b, n)}; }
-  static I sra(I x, int n) { return {V::sra(x.a, n), V::sra(x.b, n)}; }
-  static I sll(I x, int n) { return {V::sll(x.a, n), V::sll(x.b, n)}; }
-  static I mask_bits(M m) { return {V::mask_bits(m.a), V::mask_bits(m.b)}; }
-  static F to_float(I x) { return {V::to_float(x.a), V::to_float(x.b)}; }
-  static I trunc(F x) { return {V::trunc(x.a), V::trunc(x.b)}; }
-  static I round_to_int(F x) { return {V::round_to_int(x.a), V::round_to_int(x.b)}; }
-  static F lane_offsets() { return {V::lane_offsets(), V::add(V::lane_offsets(), V::set(float(V::width)))}; }
-  static I gather_i(const int32_t* base, I i) { return {V::gather_i(base, i.a), V::gather_i(base, i.b)}; }
-  static F gather_f(const float* base, I i) { return {V::gather_f(base, i.a), V::gather_f(base, i.b)}; }
-  static M eqi(I x, I y) { return {V::eqi(x.a, y.a), V::eqi(x.b, y.b)}; }
-  static I madd16(I x, I y) { return {V::madd16(x.a, y.a), V::madd16(x.b, y.b)}; }
-  static I maxi(I x, I y) { return {V::maxi(x.a, y.a), V::maxi(x.b, y.b)}; }
-  static F lookup8(const float* table, I i) { return {V::lookup8(table, i.a), V::lookup8(table, i.b)}; }
-  static F lookup16(const float* table, I i) { return {V::lookup16(table, i.a), V::lookup16(table, i.b)}; }
-  static F mantissa(F x) { return {V::mantissa(x.a), V::mantissa(x.b)}; }
+  static F abs(F x) {
+    return {V::abs(x.a), V::abs(x.b)};
+  }
+  static F fraction(F x) requires requires(typename V::F v) {
+    V::fraction(v);
+  }
+  { return {V::fraction(x.a), V::fraction(x.b)}; }
+  static F fused_mul_add(F x, F y, F z) requires requires(typename V::F v) {
+    V::fused_mul_add(v, v, v);
+  }
+  { return {V::fused_mul_add(x.a, y.a, z.a), V::fused_mul_add(x.b, y.b, z.b)}; }
+  static bool any(M m) {
+    return V::any(V::or_m(m.a, m.b));
+  }
+  static F select(M m, F x, F y) {
+    return {V::select(m.a, x.a, y.a), V::select(m.b, x.b, y.b)};
+  }
+  static I select_i(M m, I x, I y) {
+    return {V::select_i(m.a, x.a, y.a), V::select_i(m.b, x.b, y.b)};
+  }
+  static I bits(F x) {
+    return {V::bits(x.a), V::bits(x.b)};
+  }
+  static F from_bits(I x) {
+    return {V::from_bits(x.a), V::from_bits(x.b)};
+  }
+  static I srl(I x, int n) {
+    return {V::srl(x.a, n), V::srl(x.b, n)};
+  }
+  static I sra(I x, int n) {
+    return {V::sra(x.a, n), V::sra(x.b, n)};
+  }
+  static I sll(I x, int n) {
+    return {V::sll(x.a, n), V::sll(x.b, n)};
+  }
+  static I mask_bits(M m) {
+    return {V::mask_bits(m.a), V::mask_bits(m.b)};
+  }
+  static F to_float(I x) {
+    return {V::to_float(x.a), V::to_float(x.b)};
+  }
+  static I trunc(F x) {
+    return {V::trunc(x.a), V::trunc(x.b)};
+  }
+  static I round_to_int(F x) {
+    return {V::round_to_int(x.a), V::round_to_int(x.b)};
+  }
+  static F lane_offsets() {
+    return {V::lane_offsets(), V::add(V::lane_offsets(), V::set(float(V::width)))};
+  }
+  static I gather_i(const int32_t* base, I i) {
+    return {V::gather_i(base, i.a), V::gather_i(base, i.b)};
+  }
+  static F gather_f(const float* base, I i) {
+    return {V::gather_f(base, i.a), V::gather_f(base, i.b)};
+  }
+  static M eqi(I x, I y) {
+    return {V::eqi(x.a, y.a), V::eqi(x.b, y.b)};
+  }
+  static I madd16(I x, I y) {
+    return {V::madd16(x.a, y.a), V::madd16(x.b, y.b)};
+  }
+  static I maxi(I x, I y) {
+    return {V::maxi(x.a, y.a), V::maxi(x.b, y.b)};
+  }
+  static F lookup8(const float* table, I i) {
+    return {V::lookup8(table, i.a), V::lookup8(table, i.b)};
+  }
+  static F lookup16(const float* table, I i) {
+    return {V::lookup16(table, i.a), V::lookup16(table, i.b)};
+  }
+  static F mantissa(F x) {
+    return {V::mantissa(x.a), V::mantissa(x.b)};
+  }
   static void load_rgb(const float* p, F& r, F& g, F& b) {
     V::load_rgb(p, r.a, g.a, b.a);
     V::load_rgb(p + 3 * V::width, r.b, g.b, b.b);
   }
   // Where V has the unordered split (lanes_avx512.h): each half as V does it.
-  static void load_rgb_unordered(const float* p, F& r, F& g, F& b)
-    requires requires(typename V::F x) { V::load_rgb_unordered(p, x, x, x); }
+  static void load_rgb_unordered(const float* p, F& r, F& g, F& b) requires
+      requires(typename V::F x) {
+    V::load_rgb_unordered(p, x, x, x);
+  }
   {
     V::load_rgb_unordered(p, r.a, g.a, b.a);
     V::load_rgb_unordered(p + 3 * V::width, r.b, g.b, b.b);
   }
-  static I to_pixel_order(I words)
-    requires requires(typename V::I x) { V::to_pixel_order(x); }
-  {
-    return {V::to_pixel_order(words.a), V::to_pixel_order(words.b)};
+  static I to_pixel_order(I words) requires requires(typename V::I x) {
+    V::to_pixel_order(x);
   }
-  static I load_rgbe(const uint8_t* p) { return {V::load_rgbe(p), V::load_rgbe(p + 4 * V::width)}; }
-  static I load_i(const int32_t* p) { return {V::load_i(p), V::load_i(p + V::width)}; }
-  static F load_f(const float* p) { return {V::load_f(p), V::load_f(p + V::width)}; }
+  { return {V::to_pixel_order(words.a), V::to_pixel_order(words.b)}; }
+  static I load_rgbe(const uint8_t* p) {
+    return {V::load_rgbe(p), V::load_rgbe(p + 4 * V::width)};
+  }
+  static I load_i(const int32_t* p) {
+    return {V::load_i(p), V::load_i(p + V::width)};
+  }
+  static F load_f(const float* p) {
+    return {V::load_f(p), V::load_f(p + V::width)};
+  }
   static void store_i(int32_t* p, I v) {
     V::store_i(p, v.a);
     V::store_i(p + V::width, v.b);

@@ -93,7 +93,9 @@ struct ScalarLanes {
   static M andnot_m(M a, M b) { return !a && b; }
   static I select_i(M m, I a, I b) { return m ? a : b; }
   static F lane_offsets() { return 0.0f; }
-  static I round_to_int(F a) { return I(std::lrint(a)); }  // cvtps2dq: the current mode, nearest-even
+  static I round_to_int(F a) {
+    return I(std::lrint(a));
+  }  // cvtps2dq: the current mode, nearest-even
   static I xori(I a, I b) { return a ^ b; }
   // pmaddwd: the two signed 16-bit halves of a times those of b, summed.
   static I madd16(I a, I b) {

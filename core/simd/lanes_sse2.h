@@ -38,7 +38,8 @@ struct Sse2Lanes {
   static I sra(I a, int n) { return _mm_srai_epi32(a, n); }
   // m in [1, 2) of positive normal x = m 2^e (any finite value for other x).
   static F mantissa(F x) {
-    return _mm_or_ps(_mm_and_ps(x, _mm_castsi128_ps(_mm_set1_epi32(0x007fffff))), _mm_castsi128_ps(_mm_set1_epi32(0x3f800000)));
+    return _mm_or_ps(_mm_and_ps(x, _mm_castsi128_ps(_mm_set1_epi32(0x007fffff))),
+                     _mm_castsi128_ps(_mm_set1_epi32(0x3f800000)));
   }
   static I sll(I a, int n) { return _mm_slli_epi32(a, n); }
   static I andi(I a, I b) { return _mm_and_si128(a, b); }
@@ -54,7 +55,9 @@ struct Sse2Lanes {
     _mm_store_si128(reinterpret_cast<__m128i*>(k), index);
     return _mm_setr_ps(table[k[0]], table[k[1]], table[k[2]], table[k[3]]);
   }
-  static F lookup8(const float* table, I index) { return lookup(table, _mm_and_si128(index, _mm_set1_epi32(7))); }
+  static F lookup8(const float* table, I index) {
+    return lookup(table, _mm_and_si128(index, _mm_set1_epi32(7)));
+  }
 
   static void load_rgb(const float* p, F& r, F& g, F& b) {
     const __m128 v0 = _mm_loadu_ps(p), v1 = _mm_loadu_ps(p + 4), v2 = _mm_loadu_ps(p + 8);
@@ -66,11 +69,15 @@ struct Sse2Lanes {
     g = _mm_shuffle_ps(t2, t3, _MM_SHUFFLE(2, 0, 2, 0));
     b = _mm_shuffle_ps(t2, t3, _MM_SHUFFLE(3, 1, 3, 1));
   }
-  static I load_rgbe(const uint8_t* p) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p)); }
+  static I load_rgbe(const uint8_t* p) {
+    return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
+  }
   static void store_i(int32_t* dst, I v) { _mm_storeu_si128(reinterpret_cast<__m128i*>(dst), v); }
   static void store_f(float* dst, F v) { _mm_storeu_ps(dst, v); }
   static F load_f(const float* src) { return _mm_loadu_ps(src); }
-  static I load_i(const int32_t* src) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(src)); }
+  static I load_i(const int32_t* src) {
+    return _mm_loadu_si128(reinterpret_cast<const __m128i*>(src));
+  }
   static void store_u32(uint8_t* dst, I v) { _mm_storeu_si128(reinterpret_cast<__m128i*>(dst), v); }
   static void store_u8(uint8_t* dst, I v) {  // values 0..255
     const __m128i w = _mm_packs_epi32(v, v);
@@ -129,8 +136,9 @@ struct Sse2Lanes {
   }
   static F gather_f(const float* base, I index) { return lookup(base, index); }
   static void store_rgb(float* p, F r, F g, F b) {  // the inverse of load_rgb's shuffles
-    const __m128 rg_lo = _mm_unpacklo_ps(r, g), rg_hi = _mm_unpackhi_ps(r, g);  // r0 g0 r1 g1 | r2 g2 r3 g3
-    const __m128 b0r1 = _mm_shuffle_ps(b, rg_lo, _MM_SHUFFLE(2, 2, 0, 0));      // b0 b0 r1 r1
+    const __m128 rg_lo = _mm_unpacklo_ps(r, g),
+                 rg_hi = _mm_unpackhi_ps(r, g);  // r0 g0 r1 g1 | r2 g2 r3 g3
+    const __m128 b0r1 = _mm_shuffle_ps(b, rg_lo, _MM_SHUFFLE(2, 2, 0, 0));       // b0 b0 r1 r1
     _mm_storeu_ps(p, _mm_shuffle_ps(rg_lo, b0r1, _MM_SHUFFLE(2, 0, 1, 0)));      // r0 g0 b0 r1
     const __m128 g1b1 = _mm_shuffle_ps(rg_lo, b, _MM_SHUFFLE(1, 1, 3, 3));       // g1 g1 b1 b1
     _mm_storeu_ps(p + 4, _mm_shuffle_ps(g1b1, rg_hi, _MM_SHUFFLE(1, 0, 2, 0)));  // g1 b1 r2 g2

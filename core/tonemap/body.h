@@ -18,24 +18,39 @@
 namespace hdrcast {
 namespace {
 
-// m^(5/12) on [1, 2) in x = m - 1 for the fast method (tools/fit_srgb_polynomial.py: 1.1e-4 relative).
+// m^(5/12) on [1, 2) in x = m - 1 for the fast method (tools/fit_srgb_polynomial.py: 1.1e-4
+// relative).
 constexpr float kPow3[4] = {1.00010681f, 0.413177788f, -0.102112412f, 0.0237328149f};
 // 255 * 1.055 * 2^(5e/12) for the exponents e = -8 .. -1 of c, at index (127 + e) & 7 (an
 // eight-entry table is one permute on AVX2), and for e = -9 apart (printed by python3).
-alignas(32) constexpr float kPowScale8[8] = {35.627758f, 47.5573502f, 63.4814453f, 84.7375641f,
-                                         113.111076f, 150.985184f, 201.541031f, 26.6906605f};
+alignas(32) constexpr float kPowScale8[8] = {35.627758f,  47.5573502f, 63.4814453f, 84.7375641f,
+                                             113.111076f, 150.985184f, 201.541031f, 26.6906605f};
 constexpr float kPowScaleMinus9 = 19.9954033f;
 // The same factors at index (127 + e) & 15, e = -9 .. 0 (6 .. 15), for one 16-entry permute;
 // e = 0 is c = 1 alone (255 * 1.055), so that table needs no clamp below 1.
-alignas(64) constexpr float kPowScale16[16] = {0, 0, 0, 0, 0, 0, kPowScaleMinus9, kPowScale8[7],
-                                           kPowScale8[0], kPowScale8[1], kPowScale8[2], kPowScale8[3],
-                                           kPowScale8[4], kPowScale8[5], kPowScale8[6], 269.025f};
+alignas(64) constexpr float kPowScale16[16] = {0,
+                                               0,
+                                               0,
+                                               0,
+                                               0,
+                                               0,
+                                               kPowScaleMinus9,
+                                               kPowScale8[7],
+                                               kPowScale8[0],
+                                               kPowScale8[1],
+                                               kPowScale8[2],
+                                               kPowScale8[3],
+                                               kPowScale8[4],
+                                               kPowScale8[5],
+                                               kPowScale8[6],
+                                               269.025f};
 constexpr float kSrgbLinearLimit = 0.0031308f;
 // m^(5/12) on [1, 2) to 1.8e-6 relative, for the exact method (tools/fit_srgb_polynomial.py).
 // With the table above, srgb_value<5> is within 3.9e-4 of the double value over every float
 // in [2^-14, 1]; a value whose fraction is within kSrgbTieGuard of a rounding boundary may
 // round either way and goes to the table. tests/tonemap_test.cpp checks every float.
-constexpr float kPow5[6] = {1.00000179f, 0.416538090f, -0.119946599f, 0.0566142723f, -0.0235101506f, 0.00514348829f};
+constexpr float kPow5[6] = {1.00000179f,   0.416538090f,   -0.119946599f,
+                            0.0566142723f, -0.0235101506f, 0.00514348829f};
 constexpr float kSrgbTieGuard = 5e-4f;
 
 // The flags a row is mapped with, as compile-time constants: each combination gets its own
@@ -147,9 +162,11 @@ struct ToneBody {
     if constexpr (V::permute16) {
       t = V::lookup16(kPowScale16, V::srl(bits, 23));
     } else {
-      t = V::select(V::lt(cp, V::set(0x1p-8f)), V::set(kPowScaleMinus9), V::lookup8(kPowScale8, V::srl(bits, 23)));
+      t = V::select(V::lt(cp, V::set(0x1p-8f)), V::set(kPowScaleMinus9),
+                    V::lookup8(kPowScale8, V::srl(bits, 23)));
     }
-    const F power = mul_add<Fused>(poly, t, V::set(0.5f - 255.0f * 0.055f + bias));  // at most 255.5 + bias
+    const F power =
+        mul_add<Fused>(poly, t, V::set(0.5f - 255.0f * 0.055f + bias));  // at most 255.5 + bias
     // The linear segment (codes up to 10) only when some value of the group is on it.
     if (!maybe_linear) return power;
     const auto on_linear = V::le(c, V::set(kSrgbLinearLimit));
@@ -172,8 +189,10 @@ struct ToneBody {
   // The exact table (srgb8_lut): one lookup and one compare per value.
   HDRCAST_TONE_INLINE static I table_code(F c, const uint32_t* lut) {
     const I bits = V::bits(V::max(c, V::from_bits(V::seti(int32_t(kSrgbLutFirstBits)))));
-    const I entry = V::gather_i(reinterpret_cast<const int32_t*>(lut), V::srl(V::subi(bits, V::seti(int32_t(kSrgbLutFirstBits))), 15));
-    const I below = V::mask_bits(V::lti(V::andi(bits, V::seti(0x7fff)), V::andi(entry, V::seti(0xffff))));
+    const I entry = V::gather_i(reinterpret_cast<const int32_t*>(lut),
+                                V::srl(V::subi(bits, V::seti(int32_t(kSrgbLutFirstBits))), 15));
+    const I below =
+        V::mask_bits(V::lti(V::andi(bits, V::seti(0x7fff)), V::andi(entry, V::seti(0xffff))));
     return V::addi(V::srl(entry, 16), below);  // below is -1 or 0
   }
 
@@ -202,10 +221,12 @@ struct ToneBody {
 
   // `code` where no lane is `near`, else the table's code, decided for each vector of V alone
   // (a chain of them, lanes_pair.h, splits down to its vectors).
-  HDRCAST_TONE_INLINE static I table_code_where(typename V::M near, F c, I code, const uint32_t* lut) {
+  HDRCAST_TONE_INLINE static I table_code_where(typename V::M near, F c, I code,
+                                                const uint32_t* lut) {
     if constexpr (requires { typename V::Half; }) {
       using H = ToneBody<typename V::Half, M>;
-      return {H::table_code_where(near.a, c.a, code.a, lut), H::table_code_where(near.b, c.b, code.b, lut)};
+      return {H::table_code_where(near.a, c.a, code.a, lut),
+              H::table_code_where(near.b, c.b, code.b, lut)};
     } else {
       return V::any(near) ? table_code(c, lut) : code;
     }
@@ -222,13 +243,15 @@ struct ToneBody {
   }
 
   // The 8-bit codes of one group: the curve, the bloom row when there is one, the encode.
-  HDRCAST_TONE_INLINE static void codes(F r, F g, F b, const Vecs& k, const float* add, const uint32_t* lut, I& qr, I& qg, I& qb) {
+  HDRCAST_TONE_INLINE static void codes(F r, F g, F b, const Vecs& k, const float* add,
+                                        const uint32_t* lut, I& qr, I& qg, I& qb) {
     curve(r, g, b, k);
     if (add) add_row(add, r, g, b);
     // One test for the linear segment for the three channels (they are rarely on it); the
     // mirror has no sRGB curve and skips it.
     bool maybe_linear = false;
-    if constexpr (!M::mirror) maybe_linear = V::any(V::le(V::min(V::min(r, g), b), V::set(kSrgbLinearLimit)));
+    if constexpr (!M::mirror)
+      maybe_linear = V::any(V::le(V::min(V::min(r, g), b), V::set(kSrgbLinearLimit)));
     qr = encode(r, lut, maybe_linear);
     qg = encode(g, lut, maybe_linear);
     qb = encode(b, lut, maybe_linear);
@@ -253,7 +276,8 @@ struct ToneBody {
   static void decode_rgbe(I px, F& r, F& g, F& b, const RgbeToFloatParams& d) {
     const I e = V::srl(px, 24);
     const auto tiny = V::lti(e, V::seti(10));
-    const F f = V::select(tiny, V::set(0.0f), V::from_bits(V::sll(V::addi(e, V::seti(127 - 136)), 23)));
+    const F f =
+        V::select(tiny, V::set(0.0f), V::from_bits(V::sll(V::addi(e, V::seti(127 - 136)), 23)));
     const I mask = V::seti(0xff);
     const F off = V::set(d.mantissa_offset);
     r = V::mul(V::add(V::to_float(V::andi(px, mask)), off), f);
@@ -283,7 +307,8 @@ struct ToneBody {
     const I chroma_bias = V::seti((128 << 16) + 32767);
     y = V::srl(V::addi(V::addi(V::madd16(rg, ky1), V::madd16(bg, ky2)), V::seti(32768)), 16);
     const I cb = V::srl(V::addi(V::addi(V::madd16(rg, kcb), V::sll(b, 15)), chroma_bias), 16);
-    const I cr_high = V::andi(V::addi(V::addi(V::madd16(gb, kcr), V::sll(r, 15)), chroma_bias), V::seti(int32_t(0xffff0000u)));
+    const I cr_high = V::andi(V::addi(V::addi(V::madd16(gb, kcr), V::sll(r, 15)), chroma_bias),
+                              V::seti(int32_t(0xffff0000u)));
     cbcr = V::ori(cb, cr_high);
   }
 };
@@ -293,8 +318,9 @@ struct ToneBody {
 // operations in a row), so one vector a step leaves the core waiting on latency, and more
 // chains than the registers hold spill. Measured on a Zen 5 core with the L1-resident row of
 // bench/tonemap_kernels_bench.cpp, ns per 1920-pixel row for 1, 2, 4 and 8 chains:
-//   exact AVX-512 2855, 1997, 1481, 1499; AVX2 6638, 4540, 3594, 4074; SSE2 14437, 11689, 8755, 9550
-//   mirror (1, 2, 4 chains) AVX-512 607, 546, 518; AVX2 1291, 1207, 1176; SSE2 2266, 2194, 2132
+//   exact AVX-512 2855, 1997, 1481, 1499; AVX2 6638, 4540, 3594, 4074; SSE2 14437, 11689, 8755,
+//   9550 mirror (1, 2, 4 chains) AVX-512 607, 546, 518; AVX2 1291, 1207, 1176; SSE2 2266, 2194,
+//   2132
 // So four for the series on every width (eight were no faster on the row and slower on whole
 // frames), two for the short mirror.
 template <class V>
@@ -337,7 +363,9 @@ void codes_body(uint32_t* out, int n, const ToneKernelParams& p, Load load, Load
   }
   if constexpr (V::width > 1) {
     if (i < n) {
-      auto shifted = [load_one, i](int j, float& r, float& g, float& b) { load_one(i + j, r, g, b); };
+      auto shifted = [load_one, i](int j, float& r, float& g, float& b) {
+        load_one(i + j, r, g, b);
+      };
       ToneKernelParams rest = p;
       if (rest.add) rest.add += 3 * size_t(i);
       codes_body<ScalarLanes, M>(out + i, n - i, rest, shifted, shifted);
@@ -371,7 +399,9 @@ void float_to_rgbx_body(const float* rgb, uint8_t* out, int count, const ToneKer
   with_tone_mode(p, [&](auto mode) {
     codes_body<V, decltype(mode)>(
         reinterpret_cast<uint32_t*>(out), count, p,
-        [rgb](int i, typename V::F& r, typename V::F& g, typename V::F& b) { V::load_rgb(rgb + 3 * size_t(i), r, g, b); },
+        [rgb](int i, typename V::F& r, typename V::F& g, typename V::F& b) {
+          V::load_rgb(rgb + 3 * size_t(i), r, g, b);
+        },
         load_one);
   });
 }
@@ -387,7 +417,8 @@ void rgbe_to_rgbx_body(const uint8_t* rgbe, uint8_t* out, int count, const ToneK
           ToneBody<V>::decode_rgbe(V::load_rgbe(rgbe + 4 * size_t(i)), r, g, b, d);
         },
         [rgbe, d](int i, float& r, float& g, float& b) {
-          ToneBody<ScalarLanes>::decode_rgbe(ScalarLanes::load_rgbe(rgbe + 4 * size_t(i)), r, g, b, d);
+          ToneBody<ScalarLanes>::decode_rgbe(ScalarLanes::load_rgbe(rgbe + 4 * size_t(i)), r, g, b,
+                                             d);
         });
   });
 }
@@ -403,19 +434,25 @@ void load_pixels(const uint8_t* row, size_t i, typename V::F& r, typename V::F& 
                  const RgbeToFloatParams& d) {
   ToneBody<V>::decode_rgbe(V::load_rgbe(row + 4 * i), r, g, b, d);
 }
-constexpr size_t pixel_stride(const float*) { return 3; }
-constexpr size_t pixel_stride(const uint8_t*) { return 4; }
+constexpr size_t pixel_stride(const float*) {
+  return 3;
+}
+constexpr size_t pixel_stride(const uint8_t*) {
+  return 4;
+}
 
 // Whether lanes V make the 2x2 chroma means of a step in registers (two vectors of
 // Avx512Lanes at a time), and the step that does: the second row's column sums go straight to
 // U and V instead of back to the scratch row and through downsample_column_sums.
 template <class H>
-concept makes_chroma_blocks_of_two =
-    requires(uint8_t* p, typename H::I x) { H::template store_chroma_blocks<false>(p, p, x, x); };
+concept makes_chroma_blocks_of_two = requires(uint8_t* p, typename H::I x) {
+  H::template store_chroma_blocks<false>(p, p, x, x);
+};
 template <class V>
 struct ChromaBlocks : std::false_type {};
 template <class H>
-struct ChromaBlocks<PairLanes<H>> : std::bool_constant<makes_chroma_blocks_of_two<H> || ChromaBlocks<H>::value> {};
+struct ChromaBlocks<PairLanes<H>>
+    : std::bool_constant<makes_chroma_blocks_of_two<H> || ChromaBlocks<H>::value> {};
 
 template <bool Unordered, class H>
 void store_chroma_blocks(uint8_t* u, uint8_t* v, const typename PairLanes<H>::I& sums) {
@@ -438,8 +475,9 @@ void store_chroma_blocks(uint8_t* u, uint8_t* v, const typename PairLanes<H>::I&
 // the scalar remainder leaves its sums for downsample_column_sums. Returns the pixels whose
 // chroma means it wrote (0 without `u`, or without ChromaBlocks<V>), a whole number of steps.
 template <class V, class M, bool Unordered = false, class Src>
-int yuv_row_body(const Src* row, uint8_t* y, int32_t* cbcr, int n, bool first, const ToneKernelParams& p,
-                 const float* add, const RgbeToFloatParams& decode, uint8_t* u = nullptr, uint8_t* v = nullptr) {
+int yuv_row_body(const Src* row, uint8_t* y, int32_t* cbcr, int n, bool first,
+                 const ToneKernelParams& p, const float* add, const RgbeToFloatParams& decode,
+                 uint8_t* u = nullptr, uint8_t* v = nullptr) {
   using B = ToneBody<V, M>;
   using I = typename V::I;
   const typename B::Vecs k(p);
@@ -477,8 +515,8 @@ int yuv_row_body(const Src* row, uint8_t* y, int32_t* cbcr, int n, bool first, c
   const int blocked = ChromaBlocks<V>::value && u && !first ? i : 0;
   if constexpr (V::width > 1) {
     if (i < n)
-      yuv_row_body<ScalarLanes, M>(row + pixel_stride(row) * size_t(i), y + i, cbcr + i, n - i, first, p,
-                                   add ? add + 3 * size_t(i) : nullptr, d);
+      yuv_row_body<ScalarLanes, M>(row + pixel_stride(row) * size_t(i), y + i, cbcr + i, n - i,
+                                   first, p, add ? add + 3 * size_t(i) : nullptr, d);
   }
   return blocked;
 }
@@ -508,13 +546,15 @@ inline void downsample_column_sums(const int32_t* sums, uint8_t* u, uint8_t* v, 
     v[c] = uint8_t(((block >> 16) + bias) >> 2);
   };
   for (int c = 0; c < pairs; ++c) put(c, uint32_t(sums[2 * c]) + uint32_t(sums[2 * c + 1]));
-  if (count & 1) put(pairs, 2 * uint32_t(sums[count - 1]));  // an odd width: the last column stands for two
+  if (count & 1)
+    put(pairs, 2 * uint32_t(sums[count - 1]));  // an odd width: the last column stands for two
 }
 
 // Two rows to Y, U and V.
 template <class V, class Src>
-void to_yuv420_body(const Src* row0, const Src* row1, uint8_t* y0, uint8_t* y1, uint8_t* u, uint8_t* v, int count,
-                    const ToneKernelParams& p, const RgbeToFloatParams& d, int32_t* scratch) {
+void to_yuv420_body(const Src* row0, const Src* row1, uint8_t* y0, uint8_t* y1, uint8_t* u,
+                    uint8_t* v, int count, const ToneKernelParams& p, const RgbeToFloatParams& d,
+                    int32_t* scratch) {
   int32_t* cbcr = scratch;
   int blocked = 0;  // pixels whose chroma means the second row wrote already
   with_tone_mode(p, [&](auto mode) {

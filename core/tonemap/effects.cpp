@@ -8,14 +8,17 @@
 
 namespace hdrcast {
 
-double blue_shift_amount(double adapted) { return std::clamp(1.0 - (adapted + 1.5) / 4.1, 0.0, 1.0); }
+double blue_shift_amount(double adapted) {
+  return std::clamp(1.0 - (adapted + 1.5) / 4.1, 0.0, 1.0);
+}
 
 std::array<float, 9> blue_shift_matrix(double adapted) {
   const double k = blue_shift_amount(adapted);
   const double tint[3] = {1.05, 0.97, 1.27}, lum[3] = {kLumR, kLumG, kLumB};
   std::array<float, 9> m{};
   for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) m[size_t(3 * i + j)] = float((i == j ? 1 - k : 0.0) + k * tint[i] * lum[j]);
+    for (int j = 0; j < 3; ++j)
+      m[size_t(3 * i + j)] = float((i == j ? 1 - k : 0.0) + k * tint[i] * lum[j]);
   return m;
 }
 
@@ -69,7 +72,8 @@ void Bloom::compute(const FloatImage& scene, double e, const BloomSettings& s) {
     for (int x = 0; x < w; ++x)
       for (int c = 0; c < 3; ++c) {
         float acc = 0;
-        for (int k = 0; k < 15; ++k) acc += weights[k] * small_.row(y)[3 * size_t(std::clamp(x + k - 7, 0, w - 1)) + c];
+        for (int k = 0; k < 15; ++k)
+          acc += weights[k] * small_.row(y)[3 * size_t(std::clamp(x + k - 7, 0, w - 1)) + c];
         tmp_.row(y)[3 * size_t(x) + c] = acc;
       }
   blurred_.resize(w, h);

@@ -16,9 +16,9 @@ enum class SrgbQuality {
 };
 
 struct ToneKernelParams {
-  float exposure = 1.0f;        // Ls = exposure * L
-  float white = 4.0f;           // Ls mapped to 1 (Reinhard 2002 eq. 4); <= 0: Ld = Ls / (1 + Ls)
-  bool mirror = false;          // the SDK: per channel c = e*c / (1 + e*c), no sRGB curve
+  float exposure = 1.0f;  // Ls = exposure * L
+  float white = 4.0f;     // Ls mapped to 1 (Reinhard 2002 eq. 4); <= 0: Ld = Ls / (1 + Ls)
+  bool mirror = false;    // the SDK: per channel c = e*c / (1 + e*c), no sRGB curve
   SrgbQuality srgb = SrgbQuality::exact;
   float weights[3] = {0.2126f, 0.7152f, 0.0722f};
   // Optional: 3 floats a pixel added to the display values after the curve (bloom), for the

@@ -6,8 +6,8 @@ namespace hdrcast::tone_avx512 {
 
 const ToneKernels& kernels() {
   using K = ToneKernelSet<Avx512Lanes>;
-  static const ToneKernels k{KernelIsa::avx512, K::float_to_rgbx, K::rgbe_to_rgbx, K::float_to_yuv420,
-                             K::rgbe_to_yuv420, K::encode_srgb8};
+  static const ToneKernels k{KernelIsa::avx512,  K::float_to_rgbx,  K::rgbe_to_rgbx,
+                             K::float_to_yuv420, K::rgbe_to_yuv420, K::encode_srgb8};
   return k;
 }
 

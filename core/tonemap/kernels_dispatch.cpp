@@ -6,10 +6,14 @@ namespace hdrcast {
 
 const ToneKernels& tone_kernels(KernelIsa isa) {
   switch (isa) {
-    case KernelIsa::scalar: return tone_scalar::kernels();
-    case KernelIsa::sse2: return tone_sse2::kernels();
-    case KernelIsa::avx2: return tone_avx2::kernels();
-    case KernelIsa::avx512: return tone_avx512::kernels();
+    case KernelIsa::scalar:
+      return tone_scalar::kernels();
+    case KernelIsa::sse2:
+      return tone_sse2::kernels();
+    case KernelIsa::avx2:
+      return tone_avx2::kernels();
+    case KernelIsa::avx512:
+      return tone_avx512::kernels();
   }
   return tone_scalar::kernels();
 }

@@ -22,17 +22,19 @@ struct ToneKernelSet {
     if (p.mirror) return rgbe_to_rgbx_body<ToneStepLanes<V, false>>(rgbe, out, n, p, d);
     rgbe_to_rgbx_body<ToneStepLanes<V, true>>(rgbe, out, n, p, d);
   }
-  static void float_to_yuv420(const float* r0, const float* r1, uint8_t* y0, uint8_t* y1, uint8_t* u,
-                              uint8_t* v, int n, const ToneKernelParams& p, int32_t* scratch) {
+  static void float_to_yuv420(const float* r0, const float* r1, uint8_t* y0, uint8_t* y1,
+                              uint8_t* u, uint8_t* v, int n, const ToneKernelParams& p,
+                              int32_t* scratch) {
     to_yuv420_body<V>(r0, r1, y0, y1, u, v, n, p, RgbeToFloatParams{}, scratch);
   }
-  static void rgbe_to_yuv420(const uint8_t* r0, const uint8_t* r1, uint8_t* y0, uint8_t* y1, uint8_t* u,
-                             uint8_t* v, int n, const ToneKernelParams& p, const RgbeToFloatParams& d,
-                             int32_t* scratch) {
+  static void rgbe_to_yuv420(const uint8_t* r0, const uint8_t* r1, uint8_t* y0, uint8_t* y1,
+                             uint8_t* u, uint8_t* v, int n, const ToneKernelParams& p,
+                             const RgbeToFloatParams& d, int32_t* scratch) {
     to_yuv420_body<V>(r0, r1, y0, y1, u, v, n, p, d, scratch);
   }
   static void encode_srgb8(const float* linear, uint8_t* codes, int n, SrgbQuality q) {
-    if (q == SrgbQuality::exact) return encode_srgb8_body<V, ToneMode<false, true, false>>(linear, codes, n);
+    if (q == SrgbQuality::exact)
+      return encode_srgb8_body<V, ToneMode<false, true, false>>(linear, codes, n);
     encode_srgb8_body<V, ToneMode<false, false, false>>(linear, codes, n);
   }
 };

@@ -26,7 +26,8 @@ std::array<float, 255> build_thresholds() {
   std::array<float, 255> t{};
   for (int k = 1; k <= 255; ++k) {
     const double v = (k - 0.5) / 255;
-    const double x = v <= 12.92 * double(kSrgbLinearLimit) ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4);
+    const double x =
+        v <= 12.92 * double(kSrgbLinearLimit) ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4);
     float f = float(x);
     while (f > 0 && srgb8_double(std::nextafter(f, 0.0f)) >= k) f = std::nextafter(f, 0.0f);
     while (srgb8_double(f) < k) f = std::nextafter(f, 2.0f);
@@ -77,11 +78,10 @@ const uint32_t* srgb8_lut() {
   return lut.data();
 }
 
-
 namespace tone_scalar {
 const ToneKernels& kernels() {
   using Scalar = ToneKernelSet<ScalarLanes>;
-  static const ToneKernels k{KernelIsa::scalar, Scalar::float_to_rgbx, Scalar::rgbe_to_rgbx,
+  static const ToneKernels k{KernelIsa::scalar,       Scalar::float_to_rgbx,  Scalar::rgbe_to_rgbx,
                              Scalar::float_to_yuv420, Scalar::rgbe_to_yuv420, Scalar::encode_srgb8};
   return k;
 }

@@ -30,8 +30,8 @@ ToneKernelParams tone_kernel_params(const ToneSettings& t, double adapted, SrgbQ
   return p;
 }
 
-void ToneMapper::to_rgbx(const FloatImage& in, const ToneKernelParams& params, std::vector<uint8_t>& out,
-                         const Bloom* bloom) {
+void ToneMapper::to_rgbx(const FloatImage& in, const ToneKernelParams& params,
+                         std::vector<uint8_t>& out, const Bloom* bloom) {
   out.resize(in.pixel_count() * 4);
   ToneKernelParams p = params;
   Worker& w = worker(0);
@@ -45,15 +45,17 @@ void ToneMapper::to_rgbx(const FloatImage& in, const ToneKernelParams& params, s
   }
 }
 
-void ToneMapper::to_rgbx(const RgbeImage& in, const RgbeToFloatParams& decode, const ToneKernelParams& p,
-                         std::vector<uint8_t>& out) {
+void ToneMapper::to_rgbx(const RgbeImage& in, const RgbeToFloatParams& decode,
+                         const ToneKernelParams& p, std::vector<uint8_t>& out) {
   out.resize(in.pixel_count() * 4);
   for (int y = 0; y < in.height; ++y)
-    kernels_.rgbe_to_rgbx(in.row(y), out.data() + size_t(y) * size_t(in.width) * 4, in.width, p, decode);
+    kernels_.rgbe_to_rgbx(in.row(y), out.data() + size_t(y) * size_t(in.width) * 4, in.width, p,
+                          decode);
 }
 
 template <class Image, class RowPair>
-void ToneMapper::yuv420_rows(const Image& in, Yuv420Image& out, const Bloom* bloom, RowRunner* rows, RowPair pair_kernel) {
+void ToneMapper::yuv420_rows(const Image& in, Yuv420Image& out, const Bloom* bloom, RowRunner* rows,
+                             RowPair pair_kernel) {
   out.resize(in.width, in.height);
   SerialRows serial;
   RowRunner& runner = rows ? *rows : serial;
@@ -78,7 +80,8 @@ void ToneMapper::yuv420_rows(const Image& in, Yuv420Image& out, const Bloom* blo
         add[1] = w.bloom_rows.data() + 3 * size_t(in.width);
       }
       pair_kernel(in.row(y), in.row(y1), out.y.data() + size_t(y) * size_t(in.width),
-                  out.y.data() + size_t(y1) * size_t(in.width), out.u.data() + size_t(pair) * size_t(cw),
+                  out.y.data() + size_t(y1) * size_t(in.width),
+                  out.u.data() + size_t(pair) * size_t(cw),
                   out.v.data() + size_t(pair) * size_t(cw), add, w.scratch.data());
     }
   });
@@ -87,8 +90,8 @@ void ToneMapper::yuv420_rows(const Image& in, Yuv420Image& out, const Bloom* blo
 void ToneMapper::to_yuv420(const FloatImage& in, const ToneKernelParams& params, Yuv420Image& out,
                            const Bloom* bloom, RowRunner* rows) {
   yuv420_rows(in, out, bloom, rows,
-              [&](const float* r0, const float* r1, uint8_t* y0, uint8_t* y1, uint8_t* u, uint8_t* v,
-                  const float* const add[2], int32_t* scratch) {
+              [&](const float* r0, const float* r1, uint8_t* y0, uint8_t* y1, uint8_t* u,
+                  uint8_t* v, const float* const add[2], int32_t* scratch) {
                 ToneKernelParams p = params;
                 p.add = add[0];
                 p.add_second_row = add[1];
@@ -96,11 +99,11 @@ void ToneMapper::to_yuv420(const FloatImage& in, const ToneKernelParams& params,
               });
 }
 
-void ToneMapper::to_yuv420(const RgbeImage& in, const RgbeToFloatParams& decode, const ToneKernelParams& params,
-                           Yuv420Image& out, RowRunner* rows) {
+void ToneMapper::to_yuv420(const RgbeImage& in, const RgbeToFloatParams& decode,
+                           const ToneKernelParams& params, Yuv420Image& out, RowRunner* rows) {
   yuv420_rows(in, out, nullptr, rows,
-              [&](const uint8_t* r0, const uint8_t* r1, uint8_t* y0, uint8_t* y1, uint8_t* u, uint8_t* v,
-                  const float* const[2], int32_t* scratch) {
+              [&](const uint8_t* r0, const uint8_t* r1, uint8_t* y0, uint8_t* y1, uint8_t* u,
+                  uint8_t* v, const float* const[2], int32_t* scratch) {
                 kernels_.rgbe_to_yuv420(r0, r1, y0, y1, u, v, in.width, params, decode, scratch);
               });
 }
@@ -126,7 +129,8 @@ double mean_luma_rgbx(const uint8_t* rgbx, int width, int height) {
   return n ? double(sum) / double(n) : 0.0;
 }
 
-void reference_tonemap_rgbx(const FloatImage& in, const ToneKernelParams& p, std::vector<uint8_t>& out) {
+void reference_tonemap_rgbx(const FloatImage& in, const ToneKernelParams& p,
+                            std::vector<uint8_t>& out) {
   out.resize(in.pixel_count() * 4);
   auto code = [&](double c) {
     c = std::clamp(std::isnan(c) ? 0.0 : c, 0.0, 1.0);
@@ -144,7 +148,8 @@ void reference_tonemap_rgbx(const FloatImage& in, const ToneKernelParams& p, std
         v = x / (1 + x);
       }
     } else {
-      double l = double(p.weights[0]) * c[0] + double(p.weights[1]) * c[1] + double(p.weights[2]) * c[2];
+      double l =
+          double(p.weights[0]) * c[0] + double(p.weights[1]) * c[1] + double(p.weights[2]) * c[2];
       l = std::clamp(std::isnan(l) ? 0.0 : l, 0.0, 3.4028234663852886e38);
       const double ls = std::min(l * double(p.exposure), 1e30);
       const double w = double(p.white);

@@ -55,7 +55,8 @@ class ToneMapper {
   };
   Worker& worker(int k);
   template <class Image, class RowPair>
-  void yuv420_rows(const Image& in, Yuv420Image& out, const Bloom* bloom, RowRunner* rows, RowPair pair_kernel);
+  void yuv420_rows(const Image& in, Yuv420Image& out, const Bloom* bloom, RowRunner* rows,
+                   RowPair pair_kernel);
   const ToneKernels& kernels_;
   std::vector<Worker> workers_;
 };
@@ -65,6 +66,7 @@ double mean_luma(const Yuv420Image& frame);
 double mean_luma_rgbx(const uint8_t* rgbx, int width, int height);
 
 // The same mapping in double with the exact sRGB curve: the reference of the stage.
-void reference_tonemap_rgbx(const FloatImage& in, const ToneKernelParams& p, std::vector<uint8_t>& out);
+void reference_tonemap_rgbx(const FloatImage& in, const ToneKernelParams& p,
+                            std::vector<uint8_t>& out);
 
 }  // namespace hdrcast

@@ -43,7 +43,8 @@ int find_connection_socket(const std::string& peer_ip, int peer_port, int local_
     if (end == entry->d_name || *end != '\0' || fd == dirfd(dir)) continue;
     sockaddr_storage peer{}, own{};
     socklen_t peer_size = sizeof peer, own_size = sizeof own;
-    if (getpeername(int(fd), reinterpret_cast<sockaddr*>(&peer), &peer_size) != 0) continue;  // not a connected socket
+    if (getpeername(int(fd), reinterpret_cast<sockaddr*>(&peer), &peer_size) != 0)
+      continue;  // not a connected socket
     if (getsockname(int(fd), reinterpret_cast<sockaddr*>(&own), &own_size) != 0) continue;
     std::string ip, own_ip;
     int port = 0, own_port = 0;

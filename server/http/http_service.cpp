@@ -2,21 +2,20 @@
 // thread only waits for it to end. Every stream takes the newest frame from the hub, so a slow
 // client skips frames and delays no one.
 #include "http/http_service.h"
-#include "http/lifo_thread_pool.h"
 
 #include <fmt/format.h>
 #include <httplib.h>
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
-
 #include <sys/socket.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <thread>
 
 #include "http/connection_socket.h"
+#include "http/lifo_thread_pool.h"
 #include "http/params_json.h"
 #include "http/stream_parts.h"
 #include "http/stream_sender.h"
@@ -39,12 +38,14 @@ std::string base64(const std::string& in) {
   std::string out;
   size_t i = 0;
   for (; i + 2 < in.size(); i += 3) {
-    const uint32_t v = uint32_t(uint8_t(in[i])) << 16 | uint32_t(uint8_t(in[i + 1])) << 8 | uint8_t(in[i + 2]);
+    const uint32_t v =
+        uint32_t(uint8_t(in[i])) << 16 | uint32_t(uint8_t(in[i + 1])) << 8 | uint8_t(in[i + 2]);
     for (int k = 18; k >= 0; k -= 6) out += kAlphabet[(v >> k) & 63];
   }
   if (i < in.size()) {
     const bool two = i + 1 < in.size();
-    const uint32_t v = uint32_t(uint8_t(in[i])) << 16 | (two ? uint32_t(uint8_t(in[i + 1])) << 8 : 0);
+    const uint32_t v =
+        uint32_t(uint8_t(in[i])) << 16 | (two ? uint32_t(uint8_t(in[i + 1])) << 8 : 0);
     out += kAlphabet[(v >> 18) & 63];
     out += kAlphabet[(v >> 12) & 63];
     out += two ? kAlphabet[(v >> 6) & 63] : '=';
@@ -98,7 +99,8 @@ struct HttpService::Impl {
       if (name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789._-") != std::string::npos ||
           name.find("..") != std::string::npos)
         return false;
-      std::ifstream f(std::filesystem::path(options.web_root) / name, std::ios::binary | std::ios::ate);
+      std::ifstream f(std::filesystem::path(options.web_root) / name,
+                      std::ios::binary | std::ios::ate);
       if (!f) return false;
       std::string body(size_t(f.tellg()), '\0');
       f.seekg(0);
@@ -163,22 +165,29 @@ struct HttpService::Impl {
     counter("hdrcast_frames_out_total", "Frames mapped and handed to the encoder.", s.frames_out);
     counter("hdrcast_frames_encoded_total", "Frames encoded to JPEG.", s.encoded);
     counter("hdrcast_frames_dropped_total", "Frames dropped for being late.", s.dropped);
-    out += "# HELP hdrcast_frames_failed_total Frames skipped as unreadable, by reason.\n# TYPE hdrcast_frames_failed_total counter\n";
+    out +=
+        "# HELP hdrcast_frames_failed_total Frames skipped as unreadable, by reason.\n# TYPE "
+        "hdrcast_frames_failed_total counter\n";
     if (s.failed.empty()) out += "hdrcast_frames_failed_total{reason=\"none\"} 0\n";
-    for (const auto& [k, v] : s.failed) out += fmt::format("hdrcast_frames_failed_total{{reason=\"{}\"}} {}\n", k, v);
+    for (const auto& [k, v] : s.failed)
+      out += fmt::format("hdrcast_frames_failed_total{{reason=\"{}\"}} {}\n", k, v);
     gauge("hdrcast_clients", "Streams attached.", hub.watchers());
-    gauge("hdrcast_sender_streams", "Streams the sender thread sends (any others send from their own thread).",
+    gauge("hdrcast_sender_streams",
+          "Streams the sender thread sends (any others send from their own thread).",
           sender.streams());
     gauge("hdrcast_key", "Log-average luminance of the newest frame.", s.key);
     gauge("hdrcast_adapted_luminance", "Temporally adapted luminance.", s.adapted);
     gauge("hdrcast_exposure", "Scale applied by the tone map.", s.exposure);
     gauge("hdrcast_fps_out", "Output frames per second (smoothed).", s.fps_out);
-    out += "# HELP hdrcast_stage_duration_ms Time per frame in each stage.\n# TYPE hdrcast_stage_duration_ms histogram\n";
+    out +=
+        "# HELP hdrcast_stage_duration_ms Time per frame in each stage.\n# TYPE "
+        "hdrcast_stage_duration_ms histogram\n";
     for (const auto& [name, st] : s.stages) {
       for (size_t i = 0; i < StageStats::kBucketsMs.size(); ++i)
-        out += fmt::format("hdrcast_stage_duration_ms_bucket{{stage=\"{}\",le=\"{:g}\"}} {}\n", name,
-                           StageStats::kBucketsMs[i], st.buckets[i]);
-      out += fmt::format("hdrcast_stage_duration_ms_bucket{{stage=\"{}\",le=\"+Inf\"}} {}\n", name, st.count);
+        out += fmt::format("hdrcast_stage_duration_ms_bucket{{stage=\"{}\",le=\"{:g}\"}} {}\n",
+                           name, StageStats::kBucketsMs[i], st.buckets[i]);
+      out += fmt::format("hdrcast_stage_duration_ms_bucket{{stage=\"{}\",le=\"+Inf\"}} {}\n", name,
+                         st.count);
       out += fmt::format("hdrcast_stage_duration_ms_sum{{stage=\"{}\"}} {}\n", name, st.sum_ms);
       out += fmt::format("hdrcast_stage_duration_ms_count{{stage=\"{}\"}} {}\n", name, st.count);
     }
@@ -190,7 +199,8 @@ struct HttpService::Impl {
     if (options.auth.empty()) return;
     const std::string expected = "Basic " + base64(options.auth);
     server.set_pre_routing_handler([expected](const httplib::Request& req, httplib::Response& res) {
-      if (req.get_header_value("Authorization") == expected) return httplib::Server::HandlerResponse::Unhandled;
+      if (req.get_header_value("Authorization") == expected)
+        return httplib::Server::HandlerResponse::Unhandled;
       res.status = 401;
       res.set_header("WWW-Authenticate", "Basic realm=\"hdrcast\", charset=\"UTF-8\"");
       res.set_content(json{{"error", "authentication required"}}.dump(), "application/json");
@@ -204,17 +214,24 @@ struct HttpService::Impl {
       const char* pattern;
       const char* allow;
     };
-    static const Allowed paths[] = {
-        {"/", "GET"},           {"/stream.mjpg", "GET"}, {"/snapshot.jpg", "GET"}, {"/api/state", "GET"},
-        {"/api/params", "GET, POST"}, {"/api/control", "POST"}, {"/api/trace", "GET"}, {"/metrics", "GET"},
-        {R"(/[a-z0-9._-]+\.(js|css|svg|html))", "GET"}};
+    static const Allowed paths[] = {{"/", "GET"},
+                                    {"/stream.mjpg", "GET"},
+                                    {"/snapshot.jpg", "GET"},
+                                    {"/api/state", "GET"},
+                                    {"/api/params", "GET, POST"},
+                                    {"/api/control", "POST"},
+                                    {"/api/trace", "GET"},
+                                    {"/metrics", "GET"},
+                                    {R"(/[a-z0-9._-]+\.(js|css|svg|html))", "GET"}};
     for (const Allowed& a : paths) {
       const std::string allow = a.allow;
       auto refuse = [allow](const httplib::Request& req, httplib::Response& res) {
         res.status = 405;
         res.set_header("Allow", allow);
-        res.set_content(json{{"error", fmt::format("{} is not allowed here (allowed: {})", req.method, allow)}}.dump(),
-                        "application/json");
+        res.set_content(
+            json{{"error", fmt::format("{} is not allowed here (allowed: {})", req.method, allow)}}
+                .dump(),
+            "application/json");
       };
       if (allow.find("POST") == std::string::npos) server.Post(a.pattern, refuse);
       if (allow.find("GET") == std::string::npos) server.Get(a.pattern, refuse);
@@ -229,9 +246,10 @@ struct HttpService::Impl {
     server.Get("/", [this](const httplib::Request&, httplib::Response& res) {
       if (!serve_asset("index.html", res)) send_error(res, 500, "the page is missing");
     });
-    server.Get(R"(/([a-z0-9._-]+\.(js|css|svg|html)))", [this](const httplib::Request& req, httplib::Response& res) {
-      if (!serve_asset(req.matches[1], res)) send_error(res, 404, "no such file");
-    });
+    server.Get(R"(/([a-z0-9._-]+\.(js|css|svg|html)))",
+               [this](const httplib::Request& req, httplib::Response& res) {
+                 if (!serve_asset(req.matches[1], res)) send_error(res, 404, "no such file");
+               });
     server.Get("/stream.mjpg", [this](const httplib::Request& req, httplib::Response& res) {
       if (streams.fetch_add(1) >= options.max_clients) {
         streams.fetch_sub(1);
@@ -279,7 +297,9 @@ struct HttpService::Impl {
       if (!frame) return send_error(res, 503, "no frame yet");
       res.set_header("Cache-Control", "no-store");
       res.set_header("X-Frame", std::to_string(frame->frame));
-      res.set_content(std::string(reinterpret_cast<const char*>(frame->jpeg.data()), frame->jpeg.size()), "image/jpeg");
+      res.set_content(
+          std::string(reinterpret_cast<const char*>(frame->jpeg.data()), frame->jpeg.size()),
+          "image/jpeg");
     });
     server.Get("/api/state", [this](const httplib::Request&, httplib::Response& res) {
       res.set_content(state_json().dump(), "application/json");
@@ -302,14 +322,19 @@ struct HttpService::Impl {
         return send_error(res, 400, fmt::format("the body is not JSON: {}", e.what()));
       }
       if (!j.is_object() || !j.contains("action") || !j["action"].is_string())
-        return send_error(res, 400, "expected {\"action\": \"pause\" | \"play\" | \"seek\", \"frame\": N}");
+        return send_error(res, 400,
+                          "expected {\"action\": \"pause\" | \"play\" | \"seek\", \"frame\": N}");
       for (const auto& [k, v] : j.items())
-        if (k != "action" && k != "frame") return send_error(res, 400, fmt::format("unknown key '{}'", k));
+        if (k != "action" && k != "frame")
+          return send_error(res, 400, fmt::format("unknown key '{}'", k));
       const std::string action = j["action"];
-      if (action == "pause") pipeline.pause();
-      else if (action == "play") pipeline.play();
+      if (action == "pause")
+        pipeline.pause();
+      else if (action == "play")
+        pipeline.play();
       else if (action == "seek") {
-        if (!j.contains("frame") || !j["frame"].is_number_integer() || j["frame"].get<int64_t>() < 0)
+        if (!j.contains("frame") || !j["frame"].is_number_integer() ||
+            j["frame"].get<int64_t>() < 0)
           return send_error(res, 400, "'seek' needs \"frame\": a source frame index >= 0");
         pipeline.seek(j["frame"].get<int64_t>());
       } else {
@@ -327,10 +352,19 @@ struct HttpService::Impl {
       }
       json rows = json::array();
       for (const TraceRow& r : pipeline.trace().last(last))
-        rows.push_back({{"frame", r.frame}, {"t", r.t}, {"src_frame", r.src_frame}, {"key", r.key},
-                        {"target", r.target}, {"adapted", r.adapted}, {"exposure", r.exposure},
-                        {"out_mean", r.out_mean}, {"decode_ms", r.decode_ms}, {"key_ms", r.key_ms},
-                        {"tonemap_ms", r.tonemap_ms}, {"render_ms", r.render_ms}, {"encode_ms", r.encode_ms}});
+        rows.push_back({{"frame", r.frame},
+                        {"t", r.t},
+                        {"src_frame", r.src_frame},
+                        {"key", r.key},
+                        {"target", r.target},
+                        {"adapted", r.adapted},
+                        {"exposure", r.exposure},
+                        {"out_mean", r.out_mean},
+                        {"decode_ms", r.decode_ms},
+                        {"key_ms", r.key_ms},
+                        {"tonemap_ms", r.tonemap_ms},
+                        {"render_ms", r.render_ms},
+                        {"encode_ms", r.encode_ms}});
       res.set_content(rows.dump(), "application/json");
     });
     server.Get("/metrics", [this](const httplib::Request&, httplib::Response& res) {
@@ -339,24 +373,31 @@ struct HttpService::Impl {
     wrong_methods();
     server.set_error_handler([](const httplib::Request&, httplib::Response& res) {
       if (res.body.empty()) {
-        res.set_content(json{{"error", fmt::format("HTTP {}", res.status)}}.dump(), "application/json");
+        res.set_content(json{{"error", fmt::format("HTTP {}", res.status)}}.dump(),
+                        "application/json");
       }
     });
   }
 };
 
-HttpService::HttpService(Pipeline& pipeline, FrameHub& hub, LiveParamsStore& params, HttpOptions options)
+HttpService::HttpService(Pipeline& pipeline, FrameHub& hub, LiveParamsStore& params,
+                         HttpOptions options)
     : impl_(std::make_unique<Impl>(pipeline, hub, params, std::move(options))) {}
 
-HttpService::~HttpService() { stop(); }
+HttpService::~HttpService() {
+  stop();
+}
 
 Result<int> HttpService::bind() {
   Impl& m = *impl_;
   int port = m.options.port;
-  if (port == 0) port = m.server.bind_to_any_port(m.options.host);
-  else if (!m.server.bind_to_port(m.options.host, port)) port = -1;
+  if (port == 0)
+    port = m.server.bind_to_any_port(m.options.host);
+  else if (!m.server.bind_to_port(m.options.host, port))
+    port = -1;
   if (port <= 0)
-    return Error{ErrorCode::io, fmt::format("cannot listen on {}:{}", m.options.host, m.options.port)};
+    return Error{ErrorCode::io,
+                 fmt::format("cannot listen on {}:{}", m.options.host, m.options.port)};
   if (m.listen_socket >= 0) ::listen(m.listen_socket, 1024);
   return port;
 }

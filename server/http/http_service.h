@@ -6,19 +6,19 @@
 #include <string>
 
 #include "base/error.h"
-#include "pipeline/frame_hub.h"
 #include "exposure/live_params.h"
+#include "pipeline/frame_hub.h"
 #include "pipeline/pipeline.h"
 
 namespace hdrcast {
 
 struct HttpOptions {
   std::string host = "127.0.0.1";
-  int port = 8080;           // 0: any free port
-  int max_clients = 128;     // streams at once; one more gets 503
-  std::string web_root;      // serve the page from this folder instead of the built-in copy
-  bool kiosk = false;        // `/` shows the stream alone
-  std::string auth;          // "user:password": HTTP basic authentication on every route
+  int port = 8080;        // 0: any free port
+  int max_clients = 128;  // streams at once; one more gets 503
+  std::string web_root;   // serve the page from this folder instead of the built-in copy
+  bool kiosk = false;     // `/` shows the stream alone
+  std::string auth;       // "user:password": HTTP basic authentication on every route
 };
 
 class HttpService {

@@ -14,7 +14,9 @@ LifoThreadPool::LifoThreadPool(size_t threads) {
   for (size_t i = threads; i-- > 0;) idle_.push_back(workers_[i].get());
 }
 
-LifoThreadPool::~LifoThreadPool() { shutdown(); }
+LifoThreadPool::~LifoThreadPool() {
+  shutdown();
+}
 
 void LifoThreadPool::enqueue(std::function<void()> job) {
   std::lock_guard lock(mutex_);

@@ -2,9 +2,9 @@
 #include "http/params_json.h"
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <optional>
 
 namespace hdrcast {
@@ -13,8 +13,8 @@ namespace {
 using json = nlohmann::json;
 
 // A number field in [lo, hi] (open at lo when lo_open).
-std::optional<std::string> take_number(const json& v, const char* key, double lo, double hi, bool lo_open,
-                                       double& out) {
+std::optional<std::string> take_number(const json& v, const char* key, double lo, double hi,
+                                       bool lo_open, double& out) {
   if (!v.is_number()) return fmt::format("'{}' must be a number", key);
   const double x = v.get<double>();
   if (!std::isfinite(x) || x > hi || (lo_open ? x <= lo : x < lo))
@@ -36,21 +36,34 @@ Result<LiveParams> parse_params_update(const std::string& body, const LiveParams
   LiveParams p = current;
   for (const auto& [key, v] : j.items()) {
     std::optional<std::string> bad;
-    if (key == "middle_grey") bad = take_number(v, "middle_grey", 0, 100, true, p.middle_grey);
-    else if (key == "white") bad = take_number(v, "white", 0, 1e6, false, p.white);
-    else if (key == "exposure_bias") bad = take_number(v, "exposure_bias", -20, 20, false, p.exposure_bias);
-    else if (key == "speed_up") bad = take_number(v, "speed_up", 0, 10000, true, p.speed_up);
-    else if (key == "speed_down") bad = take_number(v, "speed_down", 0, 10000, true, p.speed_down);
+    if (key == "middle_grey")
+      bad = take_number(v, "middle_grey", 0, 100, true, p.middle_grey);
+    else if (key == "white")
+      bad = take_number(v, "white", 0, 1e6, false, p.white);
+    else if (key == "exposure_bias")
+      bad = take_number(v, "exposure_bias", -20, 20, false, p.exposure_bias);
+    else if (key == "speed_up")
+      bad = take_number(v, "speed_up", 0, 10000, true, p.speed_up);
+    else if (key == "speed_down")
+      bad = take_number(v, "speed_down", 0, 10000, true, p.speed_down);
     else if (key == "quality") {
-      if (!v.is_number_integer()) bad = "'quality' must be an integer";
-      else if (v.get<int64_t>() < 1 || v.get<int64_t>() > 100) bad = "'quality' must be in [1, 100]";
-      else p.quality = v.get<int>();
+      if (!v.is_number_integer())
+        bad = "'quality' must be an integer";
+      else if (v.get<int64_t>() < 1 || v.get<int64_t>() > 100)
+        bad = "'quality' must be in [1, 100]";
+      else
+        p.quality = v.get<int>();
     } else if (key == "adapt") {
       const auto m = v.is_string() ? adapt_mode_from_string(v.get<std::string>()) : std::nullopt;
-      if (!m) bad = "'adapt' must be one of \"none\", \"clamp\", \"exp\", \"asym\"";
-      else p.mode = *m;
+      if (!m)
+        bad = "'adapt' must be one of \"none\", \"clamp\", \"exp\", \"asym\"";
+      else
+        p.mode = *m;
     } else {
-      bad = fmt::format("unknown key '{}' (keys: middle_grey, white, exposure_bias, adapt, speed_up, speed_down, quality)", key);
+      bad = fmt::format(
+          "unknown key '{}' (keys: middle_grey, white, exposure_bias, adapt, speed_up, speed_down, "
+          "quality)",
+          key);
     }
     if (bad) return Error{ErrorCode::format, *bad};
   }
@@ -58,8 +71,12 @@ Result<LiveParams> parse_params_update(const std::string& body, const LiveParams
 }
 
 std::string params_to_json(const LiveParams& p) {
-  return json{{"middle_grey", p.middle_grey}, {"white", p.white},       {"exposure_bias", p.exposure_bias},
-              {"adapt", std::string(to_string(p.mode))}, {"speed_up", p.speed_up}, {"speed_down", p.speed_down},
+  return json{{"middle_grey", p.middle_grey},
+              {"white", p.white},
+              {"exposure_bias", p.exposure_bias},
+              {"adapt", std::string(to_string(p.mode))},
+              {"speed_up", p.speed_up},
+              {"speed_down", p.speed_down},
               {"quality", p.quality}}
       .dump();
 }

@@ -26,7 +26,8 @@ std::shared_ptr<const std::string> StreamParts::part_for(const EncodedFrame& fra
   if (!buffer) buffer = std::make_unique<std::string>();
   std::string& part = *buffer;
   part.clear();
-  fmt::format_to(std::back_inserter(part), "Content-Type: image/jpeg\r\nContent-Length: {}\r\nX-Frame: {}\r\n\r\n",
+  fmt::format_to(std::back_inserter(part),
+                 "Content-Type: image/jpeg\r\nContent-Length: {}\r\nX-Frame: {}\r\n\r\n",
                  frame.jpeg.size(), frame.frame);
   part.append(reinterpret_cast<const char*>(frame.jpeg.data()), frame.jpeg.size());
   fmt::format_to(std::back_inserter(part), "\r\n--{}\r\n", boundary_);

@@ -3,7 +3,6 @@
 #include "http/stream_sender.h"
 
 #include <spdlog/spdlog.h>
-
 #include <sys/epoll.h>
 #include <sys/eventfd.h>
 #include <sys/socket.h>
@@ -26,7 +25,7 @@ struct StreamSender::Pending {
 };
 
 struct StreamSender::Stream {
-  std::shared_ptr<Pending> pending;  // its socket, and its caller's promise
+  std::shared_ptr<Pending> pending;         // its socket, and its caller's promise
   size_t opening_left = 0;                  // bytes of the opening boundary not yet sent
   std::shared_ptr<const std::string> part;  // the part being sent; null when idle
   size_t offset = 0;                        // bytes of `part` sent
@@ -43,7 +42,8 @@ StreamSender::StreamSender(FrameHub& hub, StreamParts& parts, StreamSenderOption
   ev.events = EPOLLIN;
   ev.data.ptr = nullptr;  // the wake eventfd; streams carry their Stream
   if (epoll_fd_ < 0 || wake_fd_ < 0 || epoll_ctl(epoll_fd_, EPOLL_CTL_ADD, wake_fd_, &ev) != 0) {
-    spdlog::warn("stream sender unavailable ({}); each stream sends from its own thread", std::strerror(errno));
+    spdlog::warn("stream sender unavailable ({}); each stream sends from its own thread",
+                 std::strerror(errno));
     stopping_ = true;  // run_stream refuses, and the caller sends the stream itself
     return;
   }
@@ -112,7 +112,8 @@ void StreamSender::adopt_new_streams() {
     ev.events = EPOLLOUT | EPOLLET;  // EPOLLERR and EPOLLHUP come regardless
     ev.data.ptr = s.get();
     if (epoll_ctl(epoll_fd_, EPOLL_CTL_ADD, pending->fd, &ev) != 0) {
-      spdlog::warn("stream on socket {} not sent: epoll_ctl: {}", pending->fd, std::strerror(errno));
+      spdlog::warn("stream on socket {} not sent: epoll_ctl: {}", pending->fd,
+                   std::strerror(errno));
       s->gone = true;
     }
     flush(*s, now);  // the opening boundary; the scan after adoption starts the first part
@@ -120,7 +121,8 @@ void StreamSender::adopt_new_streams() {
   }
 }
 
-void StreamSender::start_part(Stream& s, const std::shared_ptr<const EncodedFrame>& frame, Clock::time_point now) {
+void StreamSender::start_part(Stream& s, const std::shared_ptr<const EncodedFrame>& frame,
+                              Clock::time_point now) {
   s.part = parts_.part_for(*frame);
   s.offset = 0;
   s.seen = frame->sequence;
@@ -135,7 +137,8 @@ void StreamSender::flush(Stream& s, Clock::time_point now) {
     iovec iov[2];
     int count = 0;
     if (s.opening_left > 0)
-      iov[count++] = {const_cast<char*>(opening.data() + opening.size() - s.opening_left), s.opening_left};
+      iov[count++] = {const_cast<char*>(opening.data() + opening.size() - s.opening_left),
+                      s.opening_left};
     if (s.part && s.offset < s.part->size())
       iov[count++] = {const_cast<char*>(s.part->data() + s.offset), s.part->size() - s.offset};
     if (count == 0) {
@@ -148,8 +151,9 @@ void StreamSender::flush(Stream& s, Clock::time_point now) {
     const ssize_t sent = sendmsg(s.pending->fd, &msg, MSG_NOSIGNAL | MSG_DONTWAIT);
     if (sent < 0) {
       if (errno == EINTR) continue;
-      if (errno != EAGAIN && errno != EWOULDBLOCK) s.gone = true;  // the client went (EPIPE, ECONNRESET)
-      return;  // otherwise EPOLLOUT says when the socket takes more
+      if (errno != EAGAIN && errno != EWOULDBLOCK)
+        s.gone = true;  // the client went (EPIPE, ECONNRESET)
+      return;           // otherwise EPOLLOUT says when the socket takes more
     }
     size_t left = size_t(sent);
     const size_t from_opening = std::min(left, s.opening_left);
@@ -186,8 +190,10 @@ void StreamSender::loop() {
         continue;
       }
       Stream& s = *static_cast<Stream*>(events[i].data.ptr);
-      if (events[i].events & (EPOLLERR | EPOLLHUP)) s.gone = true;
-      else if (events[i].events & EPOLLOUT) flush(s, now);
+      if (events[i].events & (EPOLLERR | EPOLLHUP))
+        s.gone = true;
+      else if (events[i].events & EPOLLOUT)
+        flush(s, now);
     }
     {
       std::lock_guard lock(mutex_);
@@ -202,13 +208,15 @@ void StreamSender::loop() {
     Clock::time_point next = now + std::chrono::hours(1);
     for (auto& owned : streams_) {
       Stream& s = *owned;
-      if (!s.gone && !s.part && frame && (frame->sequence > s.seen || now - s.last_start >= options_.resend))
+      if (!s.gone && !s.part && frame &&
+          (frame->sequence > s.seen || now - s.last_start >= options_.resend))
         start_part(s, frame, now);
       if (s.gone) continue;
       if (!s.part) {
         next = std::min(next, s.last_start + options_.resend);
       } else if (now - s.last_progress >= options_.stall) {
-        spdlog::info("stream on socket {} ended: the client took nothing for {} ms", s.pending->fd, options_.stall.count());
+        spdlog::info("stream on socket {} ended: the client took nothing for {} ms", s.pending->fd,
+                     options_.stall.count());
         s.gone = true;
       } else {
         next = std::min(next, s.last_progress + options_.stall);

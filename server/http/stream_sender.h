@@ -10,8 +10,8 @@
 #include <thread>
 #include <vector>
 
-#include "pipeline/frame_hub.h"
 #include "http/stream_parts.h"
+#include "pipeline/frame_hub.h"
 
 namespace hdrcast {
 
@@ -46,7 +46,8 @@ class StreamSender {
   void loop();
   void wake() const;
   void adopt_new_streams();
-  void start_part(Stream& s, const std::shared_ptr<const EncodedFrame>& frame, std::chrono::steady_clock::time_point now);
+  void start_part(Stream& s, const std::shared_ptr<const EncodedFrame>& frame,
+                  std::chrono::steady_clock::time_point now);
   void flush(Stream& s, std::chrono::steady_clock::time_point now);
   void finish(Stream& s);
 
@@ -54,7 +55,7 @@ class StreamSender {
   StreamParts& parts_;
   const StreamSenderOptions options_;
   int epoll_fd_ = -1;
-  int wake_fd_ = -1;  // eventfd: a new frame, a new stream, or stop
+  int wake_fd_ = -1;          // eventfd: a new frame, a new stream, or stop
   mutable std::mutex mutex_;  // guards incoming_, stopping_ and count_
   std::vector<std::shared_ptr<Pending>> incoming_;
   bool stopping_ = false;

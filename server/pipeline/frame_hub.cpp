@@ -17,9 +17,11 @@ std::shared_ptr<const EncodedFrame> FrameHub::latest() const {
   return latest_;
 }
 
-std::shared_ptr<const EncodedFrame> FrameHub::wait_newer(int64_t seen, std::chrono::milliseconds timeout) const {
+std::shared_ptr<const EncodedFrame> FrameHub::wait_newer(int64_t seen,
+                                                         std::chrono::milliseconds timeout) const {
   std::unique_lock lock(mutex_);
-  changed_.wait_for(lock, timeout, [&] { return stopped_.load() || (latest_ && latest_->sequence > seen); });
+  changed_.wait_for(lock, timeout,
+                    [&] { return stopped_.load() || (latest_ && latest_->sequence > seen); });
   if (stopped_.load()) return nullptr;
   return latest_;
 }

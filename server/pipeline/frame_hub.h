@@ -27,7 +27,8 @@ class FrameHub {
   std::shared_ptr<const EncodedFrame> latest() const;
   // The newest frame once its sequence is above `seen`, or the current one after `timeout`
   // (null if there is none yet); null at once after stop().
-  std::shared_ptr<const EncodedFrame> wait_newer(int64_t seen, std::chrono::milliseconds timeout) const;
+  std::shared_ptr<const EncodedFrame> wait_newer(int64_t seen,
+                                                 std::chrono::milliseconds timeout) const;
   void stop();
   bool stopped() const { return stopped_.load(); }
   // Called under the hub's lock after each publish and on stop, so it must be quick and must not

@@ -12,14 +12,14 @@
 #include <utility>
 
 #include "envmap/cube_map.h"
-#include "tonemap/effects.h"
 #include "envmap/renderer.h"
 #include "exposure/exposure_controller.h"
 #include "pipeline/jpeg_encoder.h"
 #include "pipeline/rate_meter.h"
-#include "rgbe/decoder.h"
 #include "pipeline/row_team.h"
 #include "pipeline/thread_placement.h"
+#include "rgbe/decoder.h"
+#include "tonemap/effects.h"
 #include "tonemap/tone_mapper.h"
 
 namespace hdrcast {
@@ -31,7 +31,9 @@ constexpr int kMappedSlots = 4;
 constexpr int kEncodedFrames = 6;
 constexpr auto kPoll = std::chrono::milliseconds(50);
 
-double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
 
 // Why a frame failed, as /api/state counts it.
 std::string failure_reason(const Error& e, const std::string& path) {
@@ -44,14 +46,14 @@ std::string failure_reason(const Error& e, const std::string& path) {
 }  // namespace
 
 struct DecodedSlot {
-  int64_t pos = 0;       // output position this frame was decoded for
-  int64_t src = 0;       // index into the frame list
+  int64_t pos = 0;  // output position this frame was decoded for
+  int64_t src = 0;  // index into the frame list
   uint64_t generation = 0;
-  bool end = false;      // marker: the sequence ended (no loop)
+  bool end = false;  // marker: the sequence ended (no loop)
   double decode_ms = 0;
   std::chrono::steady_clock::time_point decode_start;
-  FloatImage rgb;        // direct view, and the envmap's key
-  RgbeImage rgbe;        // envmap: the environment's texels; direct view: the frame (frames_stay_rgbe)
+  FloatImage rgb;  // direct view, and the envmap's key
+  RgbeImage rgbe;  // envmap: the environment's texels; direct view: the frame (frames_stay_rgbe)
   bool has_float = true;  // rgb holds the frame (else rgbe alone does)
   RgbeToFloatParams decode;
 };
@@ -90,10 +92,10 @@ struct Pipeline::Impl {
     std::shared_ptr<EncodedFrame> frame;
   };
   std::array<Waiting, kMappedSlots> waiting;
-  int64_t next_commit = 0;      // the output index published next
-  int64_t sequence = 0;         // EncodedFrame::sequence of the last published JPEG
-  int encoders_left = 0;        // the last encoder to finish calls finish()
-  std::mutex pool_mutex;        // the choice of a free EncodedFrame
+  int64_t next_commit = 0;  // the output index published next
+  int64_t sequence = 0;     // EncodedFrame::sequence of the last published JPEG
+  int encoders_left = 0;    // the last encoder to finish calls finish()
+  std::mutex pool_mutex;    // the choice of a free EncodedFrame
   std::atomic<bool> stopping{false}, started{false}, finished{false};
   std::mutex done_mutex;
   std::condition_variable done_cv;
@@ -118,7 +120,7 @@ struct Pipeline::Impl {
   std::map<std::string, int64_t> failed;
   std::set<std::pair<int64_t, std::string>> logged;
   std::map<std::string, StageStats> stats;  // fixed keys, created up front
-  Scene frame_scene;  // the map thread's working copy of the scene
+  Scene frame_scene;                        // the map thread's working copy of the scene
   mutable std::mutex exposure_mutex;
   FrameExposure last_exposure;
   double last_out_mean = 0;
@@ -139,14 +141,17 @@ struct Pipeline::Impl {
     }
     encoders = std::thread::hardware_concurrency() >= 2 ? std::clamp(options.encoders, 1, 2) : 1;
     encoders_left = encoders;
-    for (int i = 0; i < kEncodedFrames; ++i) encoded_pool.push_back(std::make_shared<EncodedFrame>());
-    for (const char* s : {"decode", "key", "tonemap", "render", "encode", "frame", "latency"}) stats[s];
+    for (int i = 0; i < kEncodedFrames; ++i)
+      encoded_pool.push_back(std::make_shared<EncodedFrame>());
+    for (const char* s : {"decode", "key", "tonemap", "render", "encode", "frame", "latency"})
+      stats[s];
   }
 
   double period() const { return 1.0 / owner.scene_.fps; }
   Clock::time_point due(int64_t pos) {
     std::lock_guard lock(clock_mutex);
-    return origin + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(double(pos - origin_pos) * period()));
+    return origin + std::chrono::duration_cast<Clock::duration>(
+                        std::chrono::duration<double>(double(pos - origin_pos) * period()));
   }
   void reset_clock(int64_t pos) {
     std::lock_guard lock(clock_mutex);
@@ -156,7 +161,8 @@ struct Pipeline::Impl {
   // A frame more than one period past its time is late (the drop policy).
   bool late(int64_t pos) {
     if (!options.realtime || paused.load()) return false;
-    return Clock::now() > due(pos) + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period()));
+    return Clock::now() > due(pos) + std::chrono::duration_cast<Clock::duration>(
+                                         std::chrono::duration<double>(period()));
   }
 
   void fail(int64_t src, const std::string& reason, const std::string& message) {
@@ -213,7 +219,8 @@ struct Pipeline::Impl {
           const StageStats::Summary d = stats.at("decode").summary();
           decode_lead = d.count >= 8 ? std::min(period(), d.p99 / 1000.0 + 0.002) : period();
         }
-        sleep_until(due(pos) - std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(decode_lead)));
+        sleep_until(due(pos) - std::chrono::duration_cast<Clock::duration>(
+                                   std::chrono::duration<double>(decode_lead)));
         if (stopping) break;
       }
       const FrameRef& ref = frames[size_t(src)];
@@ -278,7 +285,8 @@ struct Pipeline::Impl {
     // Shares the map stage's rows with the decode core (when there are two cores): what the
     // decode and encode threads leave idle there goes to this frame's key, shading and tone map.
     const int helpers = std::thread::hardware_concurrency() >= 2 ? options.row_helpers : 0;
-    std::unique_ptr<RowTeam> team = helpers > 0 ? std::make_unique<RowTeam>(helpers, 0, options.pin_threads) : nullptr;
+    std::unique_ptr<RowTeam> team =
+        helpers > 0 ? std::make_unique<RowTeam>(helpers, 0, options.pin_threads) : nullptr;
     DecodedSlot* current = nullptr;  // the frame on screen (kept while held)
     bool current_used = false;       // its key and cube are computed
     bool resync = true;              // the next new frame restarts the clock
@@ -286,7 +294,8 @@ struct Pipeline::Impl {
     uint64_t gen = 0;
     int64_t out_index = 0;
     Clock::time_point last_map{};
-    const auto period_d = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period()));
+    const auto period_d =
+        std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period()));
     while (!stopping) {
       if (options.max_frames >= 0 && out_index >= options.max_frames) break;
       if (resume.exchange(false)) at_end = false;
@@ -294,7 +303,8 @@ struct Pipeline::Impl {
       if (!hold) {
         DecodedSlot* next = nullptr;
         if (!full_decoded.wait_dequeue_timed(next, kPoll)) continue;
-        if (next->generation < generation.load()) {  // decoded before a seek: not shown, not counted
+        if (next->generation <
+            generation.load()) {  // decoded before a seek: not shown, not counted
           free_decoded.enqueue(next);
           continue;
         }
@@ -346,19 +356,21 @@ struct Pipeline::Impl {
                             ? period()
                             : std::chrono::duration<double>(now - last_map).count();
       last_map = now;
-      map_frame(*current, !current_used, dt, out_index, controller, mapper, cube_builder, cube, renderer, bloom, work,
-                team.get(), *out);
+      map_frame(*current, !current_used, dt, out_index, controller, mapper, cube_builder, cube,
+                renderer, bloom, work, team.get(), *out);
       current_used = true;
       ++out_index;
       full_mapped.enqueue(out);
     }
     if (current) free_decoded.enqueue(current);
-    for (int i = 0; i < encoders; ++i) full_mapped.enqueue(nullptr);  // tells each encoder to finish
+    for (int i = 0; i < encoders; ++i)
+      full_mapped.enqueue(nullptr);  // tells each encoder to finish
   }
 
-  void map_frame(DecodedSlot& in, bool fresh, double dt, int64_t out_index, ExposureController& controller,
-                 ToneMapper& mapper, CubeMapBuilder& cube_builder, CubeMap& cube, const EnvmapRenderer& renderer,
-                 Bloom& bloom, FloatImage& work, RowRunner* rows, MappedSlot& out) {
+  void map_frame(DecodedSlot& in, bool fresh, double dt, int64_t out_index,
+                 ExposureController& controller, ToneMapper& mapper, CubeMapBuilder& cube_builder,
+                 CubeMap& cube, const EnvmapRenderer& renderer, Bloom& bloom, FloatImage& work,
+                 RowRunner* rows, MappedSlot& out) {
     const auto frame_start = Clock::now();
     // The scene with this frame's live parameters: a copy kept by the map thread, so a frame
     // assigns numbers only and allocates nothing.
@@ -369,7 +381,8 @@ struct Pipeline::Impl {
     row = TraceRow{};
     row.frame = out_index;
     row.src_frame = int64_t(frames[size_t(in.src)].number);
-    row.t = options.realtime ? std::chrono::duration<double>(frame_start - start_time).count() : double(out_index) * period();
+    row.t = options.realtime ? std::chrono::duration<double>(frame_start - start_time).count()
+                             : double(out_index) * period();
     row.decode_ms = fresh ? in.decode_ms : 0;
     auto t0 = Clock::now();
     const bool from_rgbe = !envmap && !in.has_float;
@@ -380,7 +393,9 @@ struct Pipeline::Impl {
     const FloatImage* image = &in.rgb;
     if (envmap) {
       t0 = Clock::now();
-      if (fresh) cube_builder.build(in.rgbe, sc.envmap.face_size, in.decode, sc.envmap.mode == ShaderMode::exact, cube);
+      if (fresh)
+        cube_builder.build(in.rgbe, sc.envmap.face_size, in.decode,
+                           sc.envmap.mode == ShaderMode::exact, cube);
       renderer.render(cube, row.t, work, rows);
       image = &work;
       row.render_ms = ms_since(t0);
@@ -471,7 +486,8 @@ struct Pipeline::Impl {
 
   // Traces, publishes and counts the frame next in order (commit_mutex held).
   void publish(MappedSlot& m, std::shared_ptr<EncodedFrame> frame) {
-    stats.at("frame").record(m.row.decode_ms + m.row.key_ms + m.row.tonemap_ms + m.row.render_ms + m.row.encode_ms);
+    stats.at("frame").record(m.row.decode_ms + m.row.key_ms + m.row.tonemap_ms + m.row.render_ms +
+                             m.row.encode_ms);
     owner.trace_.add(m.row);
     if (frame) {
       frame->sequence = ++sequence;
@@ -486,13 +502,15 @@ struct Pipeline::Impl {
   }
 };
 
-Pipeline::Pipeline(Scene scene, std::vector<FrameRef> frames, PipelineOptions options, FrameHub& hub,
-                   LiveParamsStore& params)
+Pipeline::Pipeline(Scene scene, std::vector<FrameRef> frames, PipelineOptions options,
+                   FrameHub& hub, LiveParamsStore& params)
     : scene_(std::move(scene)), plan_(plan_stages(scene_, frames.size())) {
   impl_ = std::make_unique<Impl>(*this, std::move(frames), std::move(options), hub, params);
 }
 
-Pipeline::~Pipeline() { stop(); }
+Pipeline::~Pipeline() {
+  stop();
+}
 
 void Pipeline::start() {
   Impl& m = *impl_;
@@ -506,7 +524,8 @@ void Pipeline::start() {
   for (int i = 0; i < m.encoders; ++i) {
     m.encode_threads.emplace_back([&m] { m.encode_loop(); });
     // The first beside the decoder, the second beside the map thread.
-    name_and_pin(m.encode_threads.back(), i == 0 ? "hdrcast-encode" : "hdrcast-encode2", i % 2, m.options.pin_threads);
+    name_and_pin(m.encode_threads.back(), i == 0 ? "hdrcast-encode" : "hdrcast-encode2", i % 2,
+                 m.options.pin_threads);
   }
 }
 
@@ -530,8 +549,12 @@ void Pipeline::wait() {
   m.done_cv.wait(lock, [&] { return m.finished.load(); });
 }
 
-void Pipeline::pause() { impl_->paused = true; }
-void Pipeline::play() { impl_->paused = false; }
+void Pipeline::pause() {
+  impl_->paused = true;
+}
+void Pipeline::play() {
+  impl_->paused = false;
+}
 void Pipeline::seek(int64_t src_frame) {
   Impl& m = *impl_;
   const int64_t n = int64_t(m.frames.size());

@@ -16,21 +16,21 @@
 #include <thread>
 #include <vector>
 
-#include "pipeline/frame_hub.h"
-#include "scene/frame_sequence.h"
 #include "base/kernel_isa.h"
 #include "exposure/live_params.h"
-#include "scene/scene.h"
-#include "scene/stage_plan.h"
+#include "pipeline/frame_hub.h"
 #include "pipeline/stage_stats.h"
 #include "pipeline/trace_log.h"
+#include "scene/frame_sequence.h"
+#include "scene/scene.h"
+#include "scene/stage_plan.h"
 
 namespace hdrcast {
 
 struct PipelineOptions {
-  bool realtime = true;          // pace output at the scene's fps; late frames are dropped
-  int64_t max_frames = -1;       // stop after this many output frames (-1: until stop())
-  bool encode_always = false;    // render and soak: encode every frame, watched or not
+  bool realtime = true;        // pace output at the scene's fps; late frames are dropped
+  int64_t max_frames = -1;     // stop after this many output frames (-1: until stop())
+  bool encode_always = false;  // render and soak: encode every frame, watched or not
   bool pin_threads = true;
   // Helper threads (on the decode core) that take a share of the map stage's rows: the key,
   // the shader and the tone map. 0: the map thread does all of it.
@@ -55,7 +55,7 @@ struct PipelineSnapshot {
   double key = 0, target = 0, adapted = 0, exposure = 0, out_mean = 0;
   bool paused = false, finished = false;
   size_t source_frames = 0;
-  std::map<std::string, int64_t> failed;          // by reason
+  std::map<std::string, int64_t> failed;              // by reason
   std::map<std::string, StageStats::Summary> stages;  // by stage name
   int64_t nonfinite = 0;
 };

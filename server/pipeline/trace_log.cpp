@@ -15,7 +15,9 @@ TraceLog::~TraceLog() {
 
 Result<void> TraceLog::open_csv(const std::string& path) {
   std::FILE* f = std::fopen(path.c_str(), "w");
-  if (!f) return Error{ErrorCode::io, fmt::format("{}: cannot write the trace: {}", path, std::strerror(errno))};
+  if (!f)
+    return Error{ErrorCode::io,
+                 fmt::format("{}: cannot write the trace: {}", path, std::strerror(errno))};
   fmt::print(f, "{}\n", kCsvHeader);
   std::lock_guard lock(mutex_);
   csv_ = f;
@@ -26,9 +28,11 @@ void TraceLog::add(const TraceRow& r) {
   std::lock_guard lock(mutex_);
   rows_[next_++ % rows_.size()] = r;
   if (csv_)
-    fmt::print(csv_, "{},{:.6f},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f}\n", r.frame, r.t,
-               r.src_frame, r.key, r.target, r.adapted, r.exposure, r.out_mean, r.decode_ms, r.key_ms, r.tonemap_ms,
-               r.render_ms, r.encode_ms);
+    fmt::print(
+        csv_,
+        "{},{:.6f},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f}\n",
+        r.frame, r.t, r.src_frame, r.key, r.target, r.adapted, r.exposure, r.out_mean, r.decode_ms,
+        r.key_ms, r.tonemap_ms, r.render_ms, r.encode_ms);
 }
 
 std::vector<TraceRow> TraceLog::last(size_t n) const {

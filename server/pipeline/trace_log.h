@@ -23,7 +23,8 @@ struct TraceRow {
 class TraceLog {
  public:
   static constexpr const char* kCsvHeader =
-      "frame,t,src_frame,key,target,adapted,exposure,out_mean,decode_ms,key_ms,tonemap_ms,render_ms,encode_ms";
+      "frame,t,src_frame,key,target,adapted,exposure,out_mean,decode_ms,key_ms,tonemap_ms,render_"
+      "ms,encode_ms";
   explicit TraceLog(size_t keep = 3600) : rows_(keep) {}
   ~TraceLog();
   Result<void> open_csv(const std::string& path);

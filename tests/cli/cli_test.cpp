@@ -8,10 +8,10 @@
 
 #include "base/file_bytes.h"
 #include "image_io/float_image_io.h"
-#include "scene/frame_sequence.h"
-#include "scene/scene.h"
 #include "rgbe/decoder.h"
 #include "rgbe/writer.h"
+#include "scene/frame_sequence.h"
+#include "scene/scene.h"
 #include "support/test_support.h"
 
 namespace hdrcast {
@@ -121,7 +121,8 @@ TEST(Cli, BadUsageExitsWithTwo) {
   EXPECT_EQ(run("frobnicate").code, 2);
   EXPECT_EQ(run("decode " + sample_file()).code, 2);  // --out missing
   EXPECT_EQ(run("decode x.hdr --out y.pfm --convention fancy").code, 2);
-  const CommandRun k = run("decode " + sample_file() + " --out " + test::temp_path("k.pfm") + " --kernel mmx");
+  const CommandRun k =
+      run("decode " + sample_file() + " --out " + test::temp_path("k.pfm") + " --kernel mmx");
   EXPECT_EQ(k.code, 2);
   EXPECT_NE(k.err.find("mmx"), std::string::npos);
   const CommandRun env = run("info " + sample_file(), "HDRCAST_KERNEL=quantum");
@@ -133,7 +134,8 @@ TEST(Cli, BadUsageExitsWithTwo) {
 
 TEST(Cli, GenerateWritesFramesAndASceneThatLoads) {
   const std::string out = test::temp_path("gen");
-  const CommandRun r = run("generate strobe extremes --out " + out + " --size 40x20 --frames 4 --seed 3");
+  const CommandRun r =
+      run("generate strobe extremes --out " + out + " --size 40x20 --frames 4 --seed 3");
   ASSERT_EQ(r.code, 0) << r.err;
   for (const char* name : {"strobe", "extremes"}) {
     const std::string dir = out + "/" + name;
@@ -161,7 +163,7 @@ TEST(Cli, GenerateWritesFramesAndASceneThatLoads) {
   EXPECT_EQ(list.code, 0);
   EXPECT_NE(list.out.find("tunnel-exit"), std::string::npos);
   EXPECT_EQ(run("generate nosuch --out " + out).code, 2);
-  EXPECT_EQ(run("generate sky-day").code, 2);  // no --out
+  EXPECT_EQ(run("generate sky-day").code, 2);                           // no --out
   EXPECT_EQ(run("generate strobe --from x.exr --out " + out).code, 2);  // strobe takes no --from
   EXPECT_EQ(run("generate sweep --from /nonexistent.exr --out " + out).code, 1);
 }

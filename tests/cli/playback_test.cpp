@@ -2,11 +2,11 @@
 // claim, bad files mixed into a sequence (reported by reason, skipped, playback goes on), and
 // an envmap scene through the shade stage.
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 #include <turbojpeg.h>
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "support/serve_process.h"
@@ -20,7 +20,8 @@ using json = nlohmann::json;
 
 int run(const std::string& args, std::string* out = nullptr) {
   const std::string out_file = test::temp_path("run.out");
-  const int status = std::system((std::string(HDRCAST_EXE) + " " + args + " > " + out_file + " 2>/dev/null").c_str());
+  const int status = std::system(
+      (std::string(HDRCAST_EXE) + " " + args + " > " + out_file + " 2>/dev/null").c_str());
   if (out) {
     std::ifstream f(out_file);
     std::stringstream ss;
@@ -32,7 +33,9 @@ int run(const std::string& args, std::string* out = nullptr) {
 
 std::string generate(const std::string& name, const std::string& size, int frames) {
   const std::string out = test::temp_path("gen-" + name);
-  EXPECT_EQ(run("generate " + name + " --out " + out + " --size " + size + " --frames " + std::to_string(frames)), 0);
+  EXPECT_EQ(run("generate " + name + " --out " + out + " --size " + size + " --frames " +
+                std::to_string(frames)),
+            0);
   return out + "/" + name;
 }
 
@@ -54,10 +57,11 @@ double jpeg_mean_luma(const std::string& path, int& w, int& h) {
   const std::string bytes = test::read_file_text(path);
   tjhandle tj = tjInitDecompress();
   int sub = 0, cs = 0;
-  tjDecompressHeader3(tj, reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), &w, &h, &sub, &cs);
+  tjDecompressHeader3(tj, reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), &w,
+                      &h, &sub, &cs);
   std::vector<unsigned char> gray(size_t(w) * size_t(h));
-  const int r = tjDecompress2(tj, reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), gray.data(), w, 0, h,
-                              TJPF_GRAY, 0);
+  const int r = tjDecompress2(tj, reinterpret_cast<const unsigned char*>(bytes.data()),
+                              bytes.size(), gray.data(), w, 0, h, TJPF_GRAY, 0);
   tjDestroy(tj);
   EXPECT_EQ(r, 0) << path;
   double sum = 0;
@@ -88,7 +92,8 @@ TEST(Render, WritesEveryFrameAndATraceWhoseOutMeanIsTheJpegs) {
     const double mean = jpeg_mean_luma(out + name, w, h);
     EXPECT_EQ(w, 80);
     EXPECT_EQ(h, 48);
-    EXPECT_NEAR(mean, std::stod(r[7]), 1.5) << "out_mean is the output's mean luma, frame " << i - 1;
+    EXPECT_NEAR(mean, std::stod(r[7]), 1.5)
+        << "out_mean is the output's mean luma, frame " << i - 1;
   }
   EXPECT_EQ(rows[1][11], "0.0000") << "no render stage in a direct-view scene";
 }
@@ -103,7 +108,8 @@ TEST(Soak, BadFilesAreCountedByReasonAndPlaybackGoesOn) {
   fs::resize_file(path(3), fs::file_size(path(3)) / 2);  // truncated
   std::ofstream(path(5), std::ios::trunc).close();       // zero bytes
   fs::remove(path(7));                                   // missing (a gap in the numbering)
-  std::ofstream(path(9), std::ios::trunc) << "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 32 +X 64\n\x02\x02\x7f\x7f garbage";
+  std::ofstream(path(9), std::ios::trunc)
+      << "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 32 +X 64\n\x02\x02\x7f\x7f garbage";
   const std::string report_path = test::temp_path("soak.json");
   std::string out;
   ASSERT_EQ(run("soak " + seq + " --frames 40 --report " + report_path, &out), 0) << out;
@@ -116,8 +122,9 @@ TEST(Soak, BadFilesAreCountedByReasonAndPlaybackGoesOn) {
   EXPECT_TRUE(reasons.contains("missing")) << reasons.dump();
   EXPECT_TRUE(reasons.contains("empty")) << reasons.dump();
   EXPECT_TRUE(reasons.contains("truncated") || reasons.contains("corrupt")) << reasons.dump();
-  for (const char* k : {"seconds", "fps", "dropped", "adapted_min", "adapted_max", "worst_out_mean_step", "stage_ms",
-                        "peak_rss_bytes", "rss_growth_second_half_bytes"})
+  for (const char* k :
+       {"seconds", "fps", "dropped", "adapted_min", "adapted_max", "worst_out_mean_step",
+        "stage_ms", "peak_rss_bytes", "rss_growth_second_half_bytes"})
     EXPECT_TRUE(r.contains(k)) << k;
   EXPECT_GT(r["adapted_min"].get<double>(), 0);
   EXPECT_LE(r["adapted_min"].get<double>(), r["adapted_max"].get<double>());
@@ -150,7 +157,8 @@ TEST(Soak, LongRunOnExtremeFramesStaysFiniteFlatAndBounded) {
 TEST(Render, EnvmapSceneRunsTheShadeStageOnAOneFrameEnvironment) {
   const std::string env = generate("orbit", "128x64", 1);
   const std::string scene = test::temp_path("envmap.json");
-  std::ofstream(scene) << R"({"name": "t", "frames": ")" << env << R"(/0000.hdr", "view": "envmap", "size": "64x48",
+  std::ofstream(scene) << R"({"name": "t", "frames": ")" << env
+                       << R"(/0000.hdr", "view": "envmap", "size": "64x48",
     "camera": {"degrees_per_second": 90}, "environment": {"face_size": 16, "mode": "exact"}})";
   const std::string out = test::temp_path("envmap-out"), trace = test::temp_path("envmap.csv");
   ASSERT_EQ(run("render " + scene + " --out " + out + " --frames 4 --trace " + trace), 0);

@@ -29,7 +29,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   options.convention = size % 2 ? RgbeConvention::rgbe : RgbeConvention::radiance;
   options.raw = size % 3 == 0;
   FloatImage fa, fb;
-  const auto fra = scalar.decode(file, "fuzz", fa, options), frb = simd.decode(file, "fuzz", fb, options);
+  const auto fra = scalar.decode(file, "fuzz", fa, options),
+             frb = simd.decode(file, "fuzz", fb, options);
   if (fra.ok() != ra.ok() || frb.ok() != ra.ok()) __builtin_trap();
   if (fra.ok() && (fa.rgb.size() != fb.rgb.size() ||
                    std::memcmp(fa.rgb.data(), fb.rgb.data(), fa.rgb.size() * sizeof(float)) != 0))

@@ -19,7 +19,8 @@ inline RgbeImage uniform_environment(int w, int h, const uint8_t rgbe[4]) {
 }
 
 // Each pixel encodes f(direction of its centre), f giving linear RGB.
-inline RgbeImage environment_of(int w, int h, const std::function<void(const double d[3], double rgb[3])>& f) {
+inline RgbeImage environment_of(int w, int h,
+                                const std::function<void(const double d[3], double rgb[3])>& f) {
   RgbeImage img;
   img.resize(w, h);
   for (int y = 0; y < h; ++y)

@@ -29,7 +29,8 @@ const std::string& tiny_scene() {
   return dir;
 }
 
-ServeProcess::ServeProcess(std::vector<std::string> extra, std::string scene) : log_(temp_path("serve.log")) {
+ServeProcess::ServeProcess(std::vector<std::string> extra, std::string scene)
+    : log_(temp_path("serve.log")) {
   int out[2];
   EXPECT_EQ(pipe(out), 0);
   if (scene.empty()) scene = tiny_scene();
@@ -73,7 +74,8 @@ ServeProcess::~ServeProcess() {
   // Whatever the server wrote to stderr must hold no sanitizer report.
   const std::string text = read_file_text(log_);
   for (const char* bad : {"Sanitizer", "runtime error:"})
-    if (text.find(bad) != std::string::npos) ADD_FAILURE() << "the server reported:\n" << text.substr(0, 4000);
+    if (text.find(bad) != std::string::npos)
+      ADD_FAILURE() << "the server reported:\n" << text.substr(0, 4000);
 }
 
 httplib::Client ServeProcess::client() const {
@@ -103,7 +105,9 @@ double time_scale() {
   return s >= 1 ? s : 1.0;
 }
 
-int status_of(const httplib::Result& r) { return r ? r->status : -1; }
+int status_of(const httplib::Result& r) {
+  return r ? r->status : -1;
+}
 
 nlohmann::json get_json(httplib::Client& c, const std::string& path) {
   auto r = c.Get(path);

@@ -6,9 +6,8 @@
 #include <httplib.h>
 #include <sys/types.h>
 
-#include <nlohmann/json.hpp>
-
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 #include <vector>

@@ -1,11 +1,11 @@
 // Implementation of the shared test helpers.
 #include "support/test_support.h"
 
-#include <fstream>
 #include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 
 #include "base/kernel_isa.h"
 
@@ -32,13 +32,15 @@ RgbeImage random_rgbe_image(int width, int height, uint32_t seed, PixelFormat f)
       const size_t len = 1 + rng() % (rng() % 4 == 0 ? 300 : 6);
       const bool run = rng() % 2 == 0;
       const uint8_t v = uint8_t(rng());
-      for (size_t k = 0; k < len && i < n; ++k, ++i) img.bytes[4 * i + c] = run ? v : uint8_t(rng());
+      for (size_t k = 0; k < len && i < n; ++k, ++i)
+        img.bytes[4 * i + c] = run ? v : uint8_t(rng());
     }
   }
   return img;
 }
 
-FloatImage random_float_image(int width, int height, uint32_t seed, double log2_min, double log2_max) {
+FloatImage random_float_image(int width, int height, uint32_t seed, double log2_min,
+                              double log2_max) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> exponent(log2_min, log2_max), unit(0.0, 1.0);
   FloatImage img;
@@ -60,10 +62,13 @@ std::vector<uint8_t> make_file(const std::vector<std::string>& header_lines,
   return out;
 }
 
-std::string data_dir() { return HDRCAST_TEST_DATA_DIR; }
+std::string data_dir() {
+  return HDRCAST_TEST_DATA_DIR;
+}
 
 std::string temp_path(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("hdrcast-test-" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("hdrcast-test-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   return (dir / name).string();
 }

@@ -12,7 +12,9 @@
 
 namespace hdrcast {
 // Test names and failure messages say "avx2", not a byte dump.
-inline void PrintTo(KernelIsa isa, std::ostream* os) { *os << to_string(isa); }
+inline void PrintTo(KernelIsa isa, std::ostream* os) {
+  *os << to_string(isa);
+}
 }  // namespace hdrcast
 
 namespace hdrcast::test {
@@ -20,12 +22,13 @@ namespace hdrcast::test {
 // The kernels the decoder suites use: HDRCAST_KERNEL if set (ctest runs the suites once per
 // ISA), else the best. Skips the calling test when the CPU lacks the forced ISA.
 const RgbeKernels* kernels_under_test();
-#define HDRCAST_KERNELS_OR_SKIP(var)                                             \
-  const ::hdrcast::RgbeKernels* var = ::hdrcast::test::kernels_under_test();     \
+#define HDRCAST_KERNELS_OR_SKIP(var)                                         \
+  const ::hdrcast::RgbeKernels* var = ::hdrcast::test::kernels_under_test(); \
   if (var == nullptr) GTEST_SKIP() << "HDRCAST_KERNEL names an ISA this CPU lacks"
 
 // Pixels with long runs, short literals and random bytes in every channel (seeded).
-RgbeImage random_rgbe_image(int width, int height, uint32_t seed, PixelFormat f = PixelFormat::rgbe);
+RgbeImage random_rgbe_image(int width, int height, uint32_t seed,
+                            PixelFormat f = PixelFormat::rgbe);
 // Random float RGB over a wide range of magnitudes (seeded).
 FloatImage random_float_image(int width, int height, uint32_t seed, double log2_min = -20,
                               double log2_max = 20);
@@ -34,8 +37,8 @@ FloatImage random_float_image(int width, int height, uint32_t seed, double log2_
 std::vector<uint8_t> make_file(const std::vector<std::string>& header_lines,
                                const std::string& resolution, const std::vector<uint8_t>& data);
 
-std::string data_dir();  // tests/data in the source tree
+std::string data_dir();                               // tests/data in the source tree
 std::string read_file_text(const std::string& path);  // the whole file, empty if unreadable
-std::string temp_path(const std::string& name);  // a fresh path in a per-process folder
+std::string temp_path(const std::string& name);       // a fresh path in a per-process folder
 
 }  // namespace hdrcast::test

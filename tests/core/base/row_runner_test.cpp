@@ -1,5 +1,7 @@
 // Sharing a frame's rows (RowRunner) changes nothing: the key, the tone map (with bloom) and
 // the shader give the same bits when bands run out of order on several workers.
+#include "base/row_runner.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -7,13 +9,12 @@
 #include <set>
 
 #include "envmap/cube_map.h"
-#include "tonemap/effects.h"
 #include "envmap/renderer.h"
-#include "support/envmap_support.h"
-#include "key/image_key.h"
 #include "generate/procedural_sky.h"
-#include "base/row_runner.h"
+#include "key/image_key.h"
+#include "support/envmap_support.h"
 #include "support/test_support.h"
+#include "tonemap/effects.h"
 #include "tonemap/tone_mapper.h"
 
 namespace hdrcast {
@@ -98,7 +99,8 @@ TEST(RowRunner, SharedRgbeKeyAndToneMapAreTheSerialOnes) {
   const RgbeToFloatParams d;
   KeyMeter serial_key(key_kernels(k->isa)), shared_key(key_kernels(k->isa));
   ShuffledRows rows{11};
-  EXPECT_EQ(serial_key.measure(img, d, KeyOptions{}), shared_key.measure(img, d, KeyOptions{}, &rows));
+  EXPECT_EQ(serial_key.measure(img, d, KeyOptions{}),
+            shared_key.measure(img, d, KeyOptions{}, &rows));
   ToneMapper serial(tone_kernels(k->isa)), shared(tone_kernels(k->isa));
   const ToneKernelParams p = tone_kernel_params(ToneSettings{}, 0.5);
   Yuv420Image a, b;
@@ -112,7 +114,8 @@ TEST(RowRunner, SharedRgbeKeyAndToneMapAreTheSerialOnes) {
 TEST(RowRunner, SharedShaderRowsAreTheSerialImage) {
   CubeMapBuilder builder(rgbe_kernels(KernelIsa::scalar));
   CubeMap cube;
-  builder.build(test::environment_of(64, 32, test::direction_colour), 16, RgbeToFloatParams{}, true, cube);
+  builder.build(test::environment_of(64, 32, test::direction_colour), 16, RgbeToFloatParams{}, true,
+                cube);
   EnvmapSettings s;
   s.width = 61;
   s.height = 37;

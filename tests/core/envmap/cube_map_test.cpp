@@ -1,14 +1,15 @@
 // Cube maps: face addressing, texels taken from the right source pixel (borders included),
 // faces that meet without seams, and XYZE sources.
+#include "envmap/cube_map.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 #include <random>
 
-#include "envmap/cube_map.h"
-#include "support/envmap_support.h"
 #include "rgbe/decoder.h"
+#include "support/envmap_support.h"
 #include "support/test_support.h"
 
 namespace hdrcast {
@@ -24,7 +25,7 @@ uint32_t word_at(const RgbeImage& img, int x, int y) {
 void source_pixel(const double d[3], int w, int h, int& x, int& y) {
   const double len = std::hypot(d[0], d[1], d[2]);
   const double lat = std::asin(std::clamp(d[1] / len, -1.0, 1.0));  // latitude, + up
-  const double lon = std::atan2(d[2], d[0]);                           // in (-pi, pi]
+  const double lon = std::atan2(d[2], d[0]);                        // in (-pi, pi]
   const double pi = std::numbers::pi;
   y = std::clamp(int(std::floor((pi / 2 - lat) / pi * h)), 0, h - 1);
   x = std::clamp(int(std::floor((lon < 0 ? lon + 2 * pi : lon) / (2 * pi) * w)), 0, w - 1);
@@ -88,7 +89,8 @@ TEST(CubeMap, EveryTexelIsTheSourcePixelAtItsCentreBordersIncluded) {
         const size_t k = cube.index(f, tx, ty);
         ASSERT_EQ(cube.rgbe[k], word_at(env, x, y)) << "face " << f << " texel " << tx << "," << ty;
         float rgb[3];
-        kernels->rgbe_to_float(reinterpret_cast<const uint8_t*>(&cube.rgbe[k]), rgb, 1, RgbeToFloatParams{});
+        kernels->rgbe_to_float(reinterpret_cast<const uint8_t*>(&cube.rgbe[k]), rgb, 1,
+                               RgbeToFloatParams{});
         for (int c = 0; c < 3; ++c) ASSERT_EQ(cube.linear[3 * k + size_t(c)], rgb[c]);
       }
 }
@@ -114,7 +116,8 @@ TEST(CubeMap, BordersAgreeWithTheNeighbouringFace) {
         cube_face_direction(f, (b[0] + 0.5) / face * 2 - 1, (b[1] + 0.5) / face * 2 - 1, d);
         cube_face_coords(d, nf, u, v);
         ASSERT_NE(nf, f);
-        const int nx = std::clamp(int(u * face), 0, face - 1), ny = std::clamp(int(v * face), 0, face - 1);
+        const int nx = std::clamp(int(u * face), 0, face - 1),
+                  ny = std::clamp(int(v * face), 0, face - 1);
         const size_t a = cube.index(f, b[0], b[1]), n = cube.index(nf, nx, ny);
         for (int c = 0; c < 3; ++c) {
           const double x = cube.linear[3 * a + size_t(c)], y = cube.linear[3 * n + size_t(c)];
@@ -143,7 +146,9 @@ TEST(CubeMap, XyzeSourcesBecomeRgbTexels) {
   rgbe_image_to_float(env, RgbeToFloatParams{}, *kernels, rgb);
   const float* want = rgb.row(y) + 3 * size_t(x);
   const float* got = &cube.linear[3 * cube.index(0, 0, 0)];
-  for (int c = 0; c < 3; ++c) EXPECT_NEAR(got[c], want[c], 0.01 * double(std::max(want[0], std::max(want[1], want[2]))) + 1e-30);
+  for (int c = 0; c < 3; ++c)
+    EXPECT_NEAR(got[c], want[c],
+                0.01 * double(std::max(want[0], std::max(want[1], want[2]))) + 1e-30);
 }
 
 TEST(CubeMap, ReusedBuilderFollowsSizeChanges) {

@@ -9,8 +9,8 @@
 #include <numbers>
 
 #include "envmap/renderer.h"
-#include "support/envmap_support.h"
 #include "generate/procedural_sky.h"
+#include "support/envmap_support.h"
 #include "support/test_support.h"
 #include "tonemap/tone_mapper.h"
 
@@ -37,7 +37,8 @@ EnvmapSettings small_view(int w, int h, ShaderMode mode) {
   return s;
 }
 
-CubeMap cube_of(const RgbeImage& env, int face, const RgbeKernels& kernels = rgbe_kernels(KernelIsa::scalar)) {
+CubeMap cube_of(const RgbeImage& env, int face,
+                const RgbeKernels& kernels = rgbe_kernels(KernelIsa::scalar)) {
   CubeMapBuilder builder(kernels);
   CubeMap cube;
   builder.build(env, face, RgbeToFloatParams{}, true, cube);
@@ -59,7 +60,8 @@ TEST_P(ShaderTest, UniformEnvironmentGivesTheAnalyticColour) {
     EnvmapRenderer(s, kernels()).render(cube, 0.0, img);
     // Mirror decodes m / 255 * 2^(E - 128); exact (m + 0.5) / 256 * 2^(E - 128).
     double env[3];
-    for (int c = 0; c < 3; ++c) env[c] = (mode == ShaderMode::mirror ? texel[c] / 255.0 : (texel[c] + 0.5) / 256) * 4;
+    for (int c = 0; c < 3; ++c)
+      env[c] = (mode == ShaderMode::mirror ? texel[c] / 255.0 : (texel[c] + 0.5) / 256) * 4;
     int object = 0, back = 0;
     for (int y = 0; y < s.height; ++y)
       for (int x = 0; x < s.width; ++x) {
@@ -75,8 +77,10 @@ TEST_P(ShaderTest, UniformEnvironmentGivesTheAnalyticColour) {
           ++object;
           const double t = -b - std::sqrt(disc);
           const double ny = p.eye[1] + t * d[1];
-          const double want[3] = {0.2 * env[0], 0.2 * env[1], 0.8 * std::clamp(0.4 * ny, 0.0, 1.0) + 0.2 * env[2]};
-          for (int c = 0; c < 3; ++c) ASSERT_NEAR(px[c], want[c], 1e-5) << x << "," << y << " channel " << c;
+          const double want[3] = {0.2 * env[0], 0.2 * env[1],
+                                  0.8 * std::clamp(0.4 * ny, 0.0, 1.0) + 0.2 * env[2]};
+          for (int c = 0; c < 3; ++c)
+            ASSERT_NEAR(px[c], want[c], 1e-5) << x << "," << y << " channel " << c;
         }
       }
     EXPECT_GT(object, 100);
@@ -139,16 +143,19 @@ TEST_P(ShaderTest, CentreOfTheSphereReflectsWhatIsBehindTheCamera) {
     EnvmapRenderer(s, kernels()).render(cube, 0.0, img);
     const float* centre = img.row(32) + 3 * 32;
     double behind[3], want[3];
-    for (int k = 0; k < 3; ++k) behind[k] = p.eye[k] / s.camera.distance;  // from the object to the camera
+    for (int k = 0; k < 3; ++k)
+      behind[k] = p.eye[k] / s.camera.distance;  // from the object to the camera
     test::direction_colour(behind, want);
-    for (int c = 0; c < 3; ++c) EXPECT_NEAR(centre[c], want[c], 0.03 * want[c]) << to_string(mode) << " " << c;
+    for (int c = 0; c < 3; ++c)
+      EXPECT_NEAR(centre[c], want[c], 0.03 * want[c]) << to_string(mode) << " " << c;
     if (mode == ShaderMode::mirror) {  // exactly the texel that direction selects
       int face;
       double u, v;
       cube_face_coords(behind, face, u, v);
       uint8_t t[4];
       std::memcpy(t, &cube.rgbe[cube.index(face, int(u * 64), int(v * 64))], 4);
-      for (int c = 0; c < 3; ++c) EXPECT_NEAR(centre[c], t[c] / 255.0 * std::exp2(t[3] - 128), 1e-6 * want[c]);
+      for (int c = 0; c < 3; ++c)
+        EXPECT_NEAR(centre[c], t[c] / 255.0 * std::exp2(t[3] - 128), 1e-6 * want[c]);
     }
   }
 }
@@ -180,7 +187,8 @@ std::vector<uint8_t> tone_mapped(const FloatImage& img, ShaderMode mode) {
   return out;
 }
 
-std::vector<uint8_t> reference_mapped(const std::vector<double>& rgb, int w, int h, ShaderMode mode) {
+std::vector<uint8_t> reference_mapped(const std::vector<double>& rgb, int w, int h,
+                                      ShaderMode mode) {
   FloatImage img;
   img.resize(w, h);
   for (size_t i = 0; i < rgb.size(); ++i) img.rgb[i] = float(rgb[i]);
@@ -252,7 +260,9 @@ TEST_P(ShaderTest, WithoutBackgroundOnlyTheObjectIsLit) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Isa, ShaderTest, ::testing::ValuesIn(supported_kernel_isas()),
-                         [](const auto& param_info) { return std::string(to_string(param_info.param)); });
+                         [](const auto& param_info) {
+                           return std::string(to_string(param_info.param));
+                         });
 
 // A 64x64 frame of the procedural sky, tone mapped, against the committed one. Regenerate
 // with HDRCAST_UPDATE_GOLDEN=1 after an intended change (and say why in the commit).
@@ -268,7 +278,8 @@ void check_golden(ShaderMode mode, const std::string& name) {
   EnvmapRenderer(s, shade_kernels(KernelIsa::scalar)).render(cube, 1.5, img);
   const auto rgbx = tone_mapped(img, mode);
   std::vector<uint8_t> rgb;
-  for (size_t i = 0; i < rgbx.size(); i += 4) rgb.insert(rgb.end(), rgbx.begin() + long(i), rgbx.begin() + long(i) + 3);
+  for (size_t i = 0; i < rgbx.size(); i += 4)
+    rgb.insert(rgb.end(), rgbx.begin() + long(i), rgbx.begin() + long(i) + 3);
   const std::string path = test::data_dir() + "/golden/" + name;
   const std::string header = "P6\n64 64\n255\n";
   if (std::getenv("HDRCAST_UPDATE_GOLDEN")) {
@@ -292,8 +303,12 @@ void check_golden(ShaderMode mode, const std::string& name) {
   EXPECT_LE(differ, rgb.size() / 100) << name;
 }
 
-TEST(ShaderGolden, Mirror64) { check_golden(ShaderMode::mirror, "envmap_mirror_64.ppm"); }
-TEST(ShaderGolden, Exact64) { check_golden(ShaderMode::exact, "envmap_exact_64.ppm"); }
+TEST(ShaderGolden, Mirror64) {
+  check_golden(ShaderMode::mirror, "envmap_mirror_64.ppm");
+}
+TEST(ShaderGolden, Exact64) {
+  check_golden(ShaderMode::exact, "envmap_exact_64.ppm");
+}
 
 }  // namespace
 }  // namespace hdrcast

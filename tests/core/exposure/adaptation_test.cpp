@@ -1,9 +1,9 @@
 // Adaptation on stiff and extreme input: steps of 1e6, any time step, strobes, NaN, black, cuts.
+#include "exposure/adaptation.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
-
-#include "exposure/adaptation.h"
 
 namespace hdrcast {
 namespace {
@@ -97,7 +97,7 @@ TEST(Adaptation, FrameRateDoesNotChangeTheCurve) {
     slow.advance(0.01, 0, p);
     fast.advance(0.01, 0, p);
     double a = 0, b = 0;
-    for (int i = 0; i < 60; ++i) a = slow.advance(100, 1.0 / 30, p).adapted;   // 2 s at 30 fps
+    for (int i = 0; i < 60; ++i) a = slow.advance(100, 1.0 / 30, p).adapted;    // 2 s at 30 fps
     for (int i = 0; i < 240; ++i) b = fast.advance(100, 1.0 / 120, p).adapted;  // 2 s at 120 fps
     EXPECT_NEAR(std::log2(a / b), 0.0, 1e-9) << to_string(mode);
   }
@@ -148,7 +148,8 @@ TEST(Adaptation, BlackFramesCannotDriveTheStateToZero) {
     const AdaptationParams p = params(mode);
     a.advance(1000, 0, p);
     double v = 0;
-    for (int i = 0; i < 30 * 3600; ++i) v = a.advance(1e-4, 1.0 / 30, p).adapted;  // an hour of black
+    for (int i = 0; i < 30 * 3600; ++i)
+      v = a.advance(1e-4, 1.0 / 30, p).adapted;  // an hour of black
     EXPECT_GE(v, 1e-4 * (1 - 1e-9)) << to_string(mode);
     EXPECT_TRUE(std::isfinite(std::log2(v)));
   }

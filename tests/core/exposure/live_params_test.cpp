@@ -1,12 +1,13 @@
 // Live parameters swap whole (no torn snapshot under a concurrent writer), and the exposure
 // controller gives the trace's values per frame and leaves out the key when it should.
+#include "exposure/live_params.h"
+
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <thread>
 
 #include "exposure/exposure_controller.h"
-#include "exposure/live_params.h"
 #include "support/test_support.h"
 
 namespace hdrcast {
@@ -29,7 +30,8 @@ TEST(LiveParams, ASnapshotIsNeverHalfOfAnUpdate) {
   size_t reads = 0, torn = 0;
   while (!stop || reads < 1000) {
     const auto s = store.snapshot();
-    torn += !(s->middle_grey == s->white && s->white == s->exposure_bias && s->exposure_bias == s->speed_down);
+    torn += !(s->middle_grey == s->white && s->white == s->exposure_bias &&
+              s->exposure_bias == s->speed_down);
     ++reads;
   }
   writer.join();

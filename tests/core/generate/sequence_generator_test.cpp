@@ -1,4 +1,6 @@
 // The sample-sequence generators: same bytes for a seed, and the luminance each one claims.
+#include "generate/sequence_generator.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -6,7 +8,6 @@
 
 #include "key/image_key.h"
 #include "rgbe/decoder.h"
-#include "generate/sequence_generator.h"
 
 namespace hdrcast {
 namespace {
@@ -40,7 +41,8 @@ FloatImage decoded(const SequenceGenerator& g, const GeneratorRequest& r, int in
   RgbeImage rgbe;
   g.render(r, index, rgbe);
   FloatImage f;
-  rgbe_image_to_float(rgbe, rgbe_float_params(RgbeHeader{}, {}), rgbe_kernels(KernelIsa::scalar), f);
+  rgbe_image_to_float(rgbe, rgbe_float_params(RgbeHeader{}, {}), rgbe_kernels(KernelIsa::scalar),
+                      f);
   return f;
 }
 
@@ -78,7 +80,8 @@ TEST(SequenceGenerators, SkyDaySunIsAbout1e5TimesTheShadowedGroundAtNoon) {
   for (int y = noon.height / 2 + 2; y < noon.height; ++y)
     for (int x = 0; x < noon.width; ++x) {
       const float* p = noon.row(y) + 3 * x;
-      ground_min = std::min(ground_min, kLumR * double(p[0]) + kLumG * double(p[1]) + kLumB * double(p[2]));
+      ground_min =
+          std::min(ground_min, kLumR * double(p[0]) + kLumG * double(p[1]) + kLumB * double(p[2]));
     }
   const double ratio = max_luminance(noon) / ground_min;
   EXPECT_GT(ratio, 1e5);
@@ -89,7 +92,8 @@ TEST(SequenceGenerators, SkyDaySunIsAbout1e5TimesTheShadowedGroundAtNoon) {
 
 TEST(SequenceGenerators, TunnelExitSpans1e5InAFewFrames) {
   const auto k = keys(gen("tunnel-exit"), request(80, 45, 120));
-  const double lo = *std::min_element(k.begin(), k.end()), hi = *std::max_element(k.begin(), k.end());
+  const double lo = *std::min_element(k.begin(), k.end()),
+               hi = *std::max_element(k.begin(), k.end());
   EXPECT_LT(lo, 0.02);
   EXPECT_GT(hi, 500);
   EXPECT_GT(hi / lo, 1e5);
@@ -139,7 +143,8 @@ TEST(SequenceGenerators, CutsEverySecondBetweenKeys1e3To1e6Apart) {
   const auto k = keys(gen("cuts"), request(64, 32, 150));
   for (int shot = 0; shot < 5; ++shot) {
     for (int i = shot * 30 + 1; i < shot * 30 + 30; ++i)
-      EXPECT_NEAR(k[size_t(i)] / k[size_t(i - 1)], 1.0, 0.2) << "frame " << i << " is inside a shot";
+      EXPECT_NEAR(k[size_t(i)] / k[size_t(i - 1)], 1.0, 0.2)
+          << "frame " << i << " is inside a shot";
     if (shot == 0) continue;
     const double jump = std::max(k[size_t(shot * 30)] / k[size_t(shot * 30 - 1)],
                                  k[size_t(shot * 30 - 1)] / k[size_t(shot * 30)]);
@@ -160,14 +165,17 @@ TEST(SequenceGenerators, ExtremesHoldTheValuesTheyNameAsRgbeBytes) {
   g.render(r, 0, f);
   EXPECT_EQ(count_if_pixel([](const uint8_t* p) { return p[3] != 0; }), 0u);  // all black
   g.render(r, 2, f);
-  EXPECT_EQ(count_if_pixel([](const uint8_t* p) { return p[0] == 255 && p[3] == 255; }), f.pixel_count());
+  EXPECT_EQ(count_if_pixel([](const uint8_t* p) { return p[0] == 255 && p[3] == 255; }),
+            f.pixel_count());
   g.render(r, 3, f);
   EXPECT_EQ(count_if_pixel([](const uint8_t* p) { return p[3] != 0; }), 1u);  // one hot pixel
   g.render(r, 4, f);
-  EXPECT_EQ(count_if_pixel([](const uint8_t* p) { return p[0] == 0 && p[1] == 0 && p[2] == 0 && p[3] > 0; }),
+  EXPECT_EQ(count_if_pixel(
+                [](const uint8_t* p) { return p[0] == 0 && p[1] == 0 && p[2] == 0 && p[3] > 0; }),
             f.pixel_count());
   g.render(r, 12, f);
-  EXPECT_EQ(count_if_pixel([](const uint8_t* p) { return p[3] >= 1 && p[3] <= 9; }), f.pixel_count());
+  EXPECT_EQ(count_if_pixel([](const uint8_t* p) { return p[3] >= 1 && p[3] <= 9; }),
+            f.pixel_count());
   const FloatImage tiny = decoded(g, r, 1);
   EXPECT_NEAR(max_luminance(tiny), 1.5e-30, 0.3e-30);
   const FloatImage largest = decoded(g, r, 2);

@@ -1,10 +1,11 @@
 // The key's methods against the double reference, on random, real-looking and extreme frames.
+#include "key/image_key.h"
+
 #include <gtest/gtest.h>
 
 #include <cfloat>
 #include <cmath>
 
-#include "key/image_key.h"
 #include "generate/procedural_sky.h"
 #include "rgbe/decoder.h"
 #include "rgbe/encode.h"
@@ -13,7 +14,9 @@
 namespace hdrcast {
 namespace {
 
-double rel(double a, double b) { return std::abs(a - b) / b; }
+double rel(double a, double b) {
+  return std::abs(a - b) / b;
+}
 
 FloatImage uniform(int w, int h, float v) {
   FloatImage f;
@@ -84,7 +87,8 @@ TEST(ImageKey, ExtremeFramesGiveFiniteSensibleKeys) {
   hot.rgb[3 * (16 * 64 + 32)] = FLT_MAX;  // one pixel at the largest value in black
   const double hot_key = meter.measure(hot, o);
   EXPECT_TRUE(std::isfinite(hot_key));
-  EXPECT_NEAR(std::log2(hot_key), (std::log2(1e-4) * 2047 + std::log2(0.2126 * double(FLT_MAX))) / 2048, 1e-4);
+  EXPECT_NEAR(std::log2(hot_key),
+              (std::log2(1e-4) * 2047 + std::log2(0.2126 * double(FLT_MAX))) / 2048, 1e-4);
   FloatImage nan = uniform(8, 8, NAN);
   EXPECT_NEAR(meter.measure(nan, o), 1e-4, 1e-10);  // NaN counts as black, never propagates
   EXPECT_TRUE(std::isfinite(meter.measure(uniform(8, 8, INFINITY), o)));

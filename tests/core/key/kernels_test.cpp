@@ -1,4 +1,6 @@
 // Every SIMD key kernel against the scalar specification, and the specification against double.
+#include "key/kernels.h"
+
 #include <gtest/gtest.h>
 
 #include <cfloat>
@@ -6,7 +8,6 @@
 #include <cstring>
 #include <random>
 
-#include "key/kernels.h"
 #include "rgbe/encode.h"
 #include "support/test_support.h"
 
@@ -40,8 +41,9 @@ TEST_P(KeyKernelTest, Log2OfEveryPixelIsBitIdentical) {
       spec().log2_float(px.data(), count, p, b.data());
       for (int i = 0; i <= count; ++i)
         ASSERT_EQ(0, std::memcmp(&a[size_t(i)], &b[size_t(i)], 4))
-            << "pixel " << i << " of " << count << ": (" << px[3 * size_t(i) % px.size()] << ", ...) kernel "
-            << a[size_t(i)] << " scalar " << b[size_t(i)] << (fast ? " fast" : "");
+            << "pixel " << i << " of " << count << ": (" << px[3 * size_t(i) % px.size()]
+            << ", ...) kernel " << a[size_t(i)] << " scalar " << b[size_t(i)]
+            << (fast ? " fast" : "");
       for (int i = 0; i < count; ++i) ASSERT_TRUE(std::isfinite(a[size_t(i)]));
     }
   }
@@ -71,7 +73,8 @@ TEST_P(KeyKernelTest, RgbeSumsAgreeWithTheSpecificationIncludingBlackAndTinyExpo
       for (int count : {5, 8, 9, 33, 3000 / step - 1}) {
         const double a = simd().sum_log2_rgbe(px.data(), count, step, p);
         const double b = spec().sum_log2_rgbe(px.data(), count, step, p);
-        ASSERT_NEAR(a, b, 1e-9 * std::max(1.0, std::abs(b))) << "step " << step << " count " << count;
+        ASSERT_NEAR(a, b, 1e-9 * std::max(1.0, std::abs(b)))
+            << "step " << step << " count " << count;
       }
   }
 }
@@ -105,12 +108,15 @@ TEST_P(KeyKernelTest, InfiniteLuminanceCountsAsTheLargestFloat) {
       ASSERT_EQ(a[size_t(i)], b[size_t(i)]) << i << (fast ? " fast" : "");
       ASSERT_NEAR(a[size_t(i)], 128.0f, 1e-5f);
     }
-    EXPECT_EQ(simd().sum_log2_float(inf.data(), 32, 1, p), simd().sum_log2_float(largest.data(), 32, 1, p));
+    EXPECT_EQ(simd().sum_log2_float(inf.data(), 32, 1, p),
+              simd().sum_log2_float(largest.data(), 32, 1, p));
   }
 }
 
 INSTANTIATE_TEST_SUITE_P(Isa, KeyKernelTest, ::testing::ValuesIn(supported_kernel_isas()),
-                         [](const auto& param_info) { return std::string(to_string(param_info.param)); });
+                         [](const auto& param_info) {
+                           return std::string(to_string(param_info.param));
+                         });
 
 // The specification's own error: log2 of a value against std::log2 in double.
 TEST(KeySpecification, Log2SeriesErrorIsWithinItsStatedBound) {

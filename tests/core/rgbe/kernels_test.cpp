@@ -1,11 +1,12 @@
 // Every SIMD RGBE kernel against the scalar specification: all values, tails, misalignment, faults.
+#include "rgbe/kernels.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstring>
 #include <random>
 
-#include "rgbe/kernels.h"
 #include "support/test_support.h"
 
 namespace hdrcast {
@@ -180,7 +181,9 @@ std::vector<KernelIsa> simd_isas() {
 }
 
 INSTANTIATE_TEST_SUITE_P(Isa, RgbeKernelTest, ::testing::ValuesIn(simd_isas()),
-                         [](const auto& param_info) { return std::string(to_string(param_info.param)); });
+                         [](const auto& param_info) {
+                           return std::string(to_string(param_info.param));
+                         });
 
 }  // namespace
 }  // namespace hdrcast

@@ -1,4 +1,5 @@
-// Against OpenImageIO: its files read by us, and our files read by it, bit for bit (m/256 convention).
+// Against OpenImageIO: its files read by us, and our files read by it, bit for bit (m/256
+// convention).
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -15,7 +16,8 @@ void expect_bit_equal(const FloatImage& a, const FloatImage& b) {
   ASSERT_EQ(a.width, b.width);
   ASSERT_EQ(a.height, b.height);
   for (size_t i = 0; i < a.rgb.size(); ++i)
-    ASSERT_EQ(0, std::memcmp(&a.rgb[i], &b.rgb[i], 4)) << "float " << i << ": " << a.rgb[i] << " vs " << b.rgb[i];
+    ASSERT_EQ(0, std::memcmp(&a.rgb[i], &b.rgb[i], 4))
+        << "float " << i << ": " << a.rgb[i] << " vs " << b.rgb[i];
 }
 
 TEST(RgbeOpenImageIO, FilesWrittenByOpenImageIOReadTheSame) {

@@ -1,4 +1,5 @@
-// Known peer-decoder bugs as committed files, and every truncation of small files: errors, no crash.
+// Known peer-decoder bugs as committed files, and every truncation of small files: errors, no
+// crash.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -18,7 +19,9 @@ struct Regression {
   const char* phrase;  // and a phrase of the message
 };
 
-void PrintTo(const Regression& r, std::ostream* os) { *os << r.file; }
+void PrintTo(const Regression& r, std::ostream* os) {
+  *os << r.file;
+}
 
 class RgbeRegression : public ::testing::TestWithParam<Regression> {};
 
@@ -45,17 +48,24 @@ TEST_P(RgbeRegression, IsAnsweredAsExpected) {
 INSTANTIATE_TEST_SUITE_P(
     Files, RgbeRegression,
     ::testing::Values(
-        Regression{"stb317_run_past_end.hdr", false, ErrorCode::corrupt, "run of 100 passes the end of channel R, 8 left"},
-        Regression{"stb317_literal_past_end.hdr", false, ErrorCode::corrupt, "literal of 50 passes the end of channel G"},
-        Regression{"stb318_size_overflow.hdr", false, ErrorCode::limit, "65536 x 65536 exceeds the limit"},
+        Regression{"stb317_run_past_end.hdr", false, ErrorCode::corrupt,
+                   "run of 100 passes the end of channel R, 8 left"},
+        Regression{"stb317_literal_past_end.hdr", false, ErrorCode::corrupt,
+                   "literal of 50 passes the end of channel G"},
+        Regression{"stb318_size_overflow.hdr", false, ErrorCode::limit,
+                   "65536 x 65536 exceeds the limit"},
         Regression{"cve_2021_42715_zero_count.hdr", false, ErrorCode::corrupt, "code 0"},
         Regression{"cve_2021_42715_truncated_rle.hdr", false, ErrorCode::truncated, "scanline 3"},
         Regression{"stb1865_flat_after_rle.hdr", true, ErrorCode::corrupt, ""},
-        Regression{"directxtex_truncated_header.hdr", false, ErrorCode::truncated, "inside the header"},
-        Regression{"directxtex_truncated_resolution.hdr", false, ErrorCode::truncated, "resolution line"},
+        Regression{"directxtex_truncated_header.hdr", false, ErrorCode::truncated,
+                   "inside the header"},
+        Regression{"directxtex_truncated_resolution.hdr", false, ErrorCode::truncated,
+                   "resolution line"},
         Regression{"oiio5342_bomb.hdr", false, ErrorCode::truncated, "decompression bomb"},
-        Regression{"imagemagick90_length_mismatch.hdr", false, ErrorCode::corrupt, "declares 32767 pixels"},
-        Regression{"old_rle_repeat_past_end.hdr", false, ErrorCode::corrupt, "repeat of 200 passes the end"},
+        Regression{"imagemagick90_length_mismatch.hdr", false, ErrorCode::corrupt,
+                   "declares 32767 pixels"},
+        Regression{"old_rle_repeat_past_end.hdr", false, ErrorCode::corrupt,
+                   "repeat of 200 passes the end"},
         Regression{"old_rle_repeat_at_start.hdr", false, ErrorCode::corrupt, "no pixel to repeat"},
         Regression{"old_rle_valid_shift.hdr", true, ErrorCode::corrupt, ""}),
     [](const auto& param_info) {
@@ -68,12 +78,17 @@ TEST(RgbeRegressionValues, FlatScanlineAfterRleKeepsBothRows) {
   RgbeDecoder decoder(*k);
   RgbeImage img;
   ScanlineCounts counts;
-  ASSERT_TRUE(decoder.decode_file(test::data_dir() + "/regressions/stb1865_flat_after_rle.hdr", img, &counts).ok());
+  ASSERT_TRUE(
+      decoder
+          .decode_file(test::data_dir() + "/regressions/stb1865_flat_after_rle.hdr", img, &counts)
+          .ok());
   EXPECT_EQ(counts.rle, 1);
   EXPECT_EQ(counts.flat, 1);
   for (int x = 0; x < 8; ++x) {
-    EXPECT_EQ(std::vector<uint8_t>(img.row(0) + 4 * x, img.row(0) + 4 * x + 4), (std::vector<uint8_t>{200, 100, 50, 129}));
-    EXPECT_EQ(std::vector<uint8_t>(img.row(1) + 4 * x, img.row(1) + 4 * x + 4), (std::vector<uint8_t>{10, 20, 30, 131}));
+    EXPECT_EQ(std::vector<uint8_t>(img.row(0) + 4 * x, img.row(0) + 4 * x + 4),
+              (std::vector<uint8_t>{200, 100, 50, 129}));
+    EXPECT_EQ(std::vector<uint8_t>(img.row(1) + 4 * x, img.row(1) + 4 * x + 4),
+              (std::vector<uint8_t>{10, 20, 30, 131}));
   }
 }
 
@@ -82,10 +97,14 @@ TEST(RgbeRegressionValues, OldRleRepeatsGrowByABytePerConsecutiveRepeat) {
   RgbeDecoder decoder(*k);
   RgbeImage img;
   ScanlineCounts counts;
-  ASSERT_TRUE(decoder.decode_file(test::data_dir() + "/regressions/old_rle_valid_shift.hdr", img, &counts).ok());
+  ASSERT_TRUE(
+      decoder.decode_file(test::data_dir() + "/regressions/old_rle_valid_shift.hdr", img, &counts)
+          .ok());
   EXPECT_EQ(counts.old_rle, 1);
   for (int x = 0; x < 300; ++x)
-    ASSERT_EQ(std::vector<uint8_t>(img.row(0) + 4 * x, img.row(0) + 4 * x + 4), (std::vector<uint8_t>{50, 60, 70, 130})) << x;
+    ASSERT_EQ(std::vector<uint8_t>(img.row(0) + 4 * x, img.row(0) + 4 * x + 4),
+              (std::vector<uint8_t>{50, 60, 70, 130}))
+        << x;
 }
 
 // Flat files from writers that never escape (1, 1, 1, n) pixels (see RgbeDecoder): every peer
@@ -151,7 +170,9 @@ TEST(RgbeLiteralMarkers, AnImpossibleRepeatRereadsItsScanlineAsPixels) {
   EXPECT_EQ(counts.flat, 2);
   EXPECT_EQ(counts.literal_markers, 2);
   EXPECT_EQ(counts.trailing_bytes, 0u);
-  auto pixel = [&](int y, int x) { return std::vector<uint8_t>(img.row(y) + 4 * x, img.row(y) + 4 * x + 4); };
+  auto pixel = [&](int y, int x) {
+    return std::vector<uint8_t>(img.row(y) + 4 * x, img.row(y) + 4 * x + 4);
+  };
   for (int x = 0; x < 8; ++x) EXPECT_EQ(pixel(0, x), a) << x;
   for (int x = 0; x < 7; ++x) EXPECT_EQ(pixel(1, x), c) << x;
   EXPECT_EQ(pixel(1, 7), marker_end);

@@ -33,7 +33,8 @@ void expect_roundtrip(const RgbeImage& img, const RgbeWriteOptions& options, con
   }
   for (size_t i = 0; i < img.pixel_count(); ++i)
     ASSERT_EQ(0, std::memcmp(&back.bytes[4 * i], &img.bytes[4 * i], 4))
-        << "pixel " << i << " of " << img.width << "x" << img.height << " " << options.orientation.axes();
+        << "pixel " << i << " of " << img.width << "x" << img.height << " "
+        << options.orientation.axes();
 }
 
 // Random content without pixels a flat scanline would misread (tested on their own below).
@@ -80,9 +81,9 @@ TEST(RgbeRoundTrip, LongRunsAndShortLiteralsSurvive) {
   for (int x = 0; x < 1000; ++x)
     for (int y = 0; y < 4; ++y) {
       uint8_t* p = img.row(y) + 4 * x;
-      p[0] = uint8_t(x < 600 ? 7 : x % 3);           // a run of 600: split into 127s
-      p[1] = uint8_t((x / 2) % 2 ? 9 : 200);         // runs of two: literals
-      p[2] = uint8_t(x % 128 == 0 ? 1 : (x / 4) % 5); // runs of exactly four
+      p[0] = uint8_t(x < 600 ? 7 : x % 3);             // a run of 600: split into 127s
+      p[1] = uint8_t((x / 2) % 2 ? 9 : 200);           // runs of two: literals
+      p[2] = uint8_t(x % 128 == 0 ? 1 : (x / 4) % 5);  // runs of exactly four
       p[3] = 130;
     }
   expect_roundtrip(img, {}, *k, "rle");
@@ -125,7 +126,7 @@ TEST(RgbeRoundTrip, FloatEncodeDecodeKeepsRadiancePrecision) {
       // One mantissa step of the largest channel, halved by the Radiance +0.5 centring.
       const double err = std::abs(double(back.rgb[3 * i + c]) - double(s[c]));
       ASSERT_LE(err, max / 256.0) << "pixel " << i << " channel " << c << ": " << s[c] << " -> "
-                                   << back.rgb[3 * i + c];
+                                  << back.rgb[3 * i + c];
     }
   }
 }
@@ -153,8 +154,10 @@ TEST(RgbeEncode, ExtremesSaturateOrVanishInsteadOfWrapping) {
 TEST(RgbeDecode, ExposureAndColorCorrectionAreDividedOutUnlessRaw) {
   HDRCAST_KERNELS_OR_SKIP(k);
   std::vector<uint8_t> data;
-  for (int i = 0; i < 8; ++i) data.insert(data.end(), {128, 128, 128, 129});  // 1.0 in rgbe convention
-  const auto file = test::make_file({"EXPOSURE=2", "COLORCORR=1 2 4", "EXPOSURE=2"}, "-Y 1 +X 8", data);
+  for (int i = 0; i < 8; ++i)
+    data.insert(data.end(), {128, 128, 128, 129});  // 1.0 in rgbe convention
+  const auto file =
+      test::make_file({"EXPOSURE=2", "COLORCORR=1 2 4", "EXPOSURE=2"}, "-Y 1 +X 8", data);
   RgbeDecoder decoder(*k);
   FloatImage img;
   ASSERT_TRUE(decoder.decode(file, "e.hdr", img, {RgbeConvention::rgbe, false}).ok());

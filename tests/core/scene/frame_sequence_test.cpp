@@ -1,10 +1,11 @@
 // Frame listing: patterns with gaps, folders in name order, single files, and refusals.
+#include "scene/frame_sequence.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 
-#include "scene/frame_sequence.h"
 #include "support/test_support.h"
 
 namespace hdrcast {

@@ -5,10 +5,10 @@
 #include <filesystem>
 #include <map>
 
-#include "scene/frame_sequence.h"
-#include "rgbe/decoder.h"
-#include "scene/scene.h"
 #include "generate/sequence_generator.h"
+#include "rgbe/decoder.h"
+#include "scene/frame_sequence.h"
+#include "scene/scene.h"
 #include "scene/stage_plan.h"
 #include "support/test_support.h"
 
@@ -17,7 +17,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string samples_dir() { return test::data_dir() + "/../../sample_sequences"; }
+std::string samples_dir() {
+  return test::data_dir() + "/../../sample_sequences";
+}
 
 // The generator behind each committed scene, and the stages it must plan.
 struct Expectation {
@@ -32,7 +34,8 @@ const std::map<std::string, Expectation>& expectations() {
       {"sky-day", {"sky-day", kDirect}},
       {"tunnel-exit", {"tunnel-exit", kDirect}},
       {"strobe", {"strobe", kDirect}},
-      {"night-city", {"night-city", "decode -> key -> adapt -> blue_shift -> bloom -> tonemap -> encode"}},
+      {"night-city",
+       {"night-city", "decode -> key -> adapt -> blue_shift -> bloom -> tonemap -> encode"}},
       {"cuts", {"cuts", kDirect}},
       {"extremes", {"extremes", kDirect}},
       {"orbit", {"orbit", kOrbit}},
@@ -43,7 +46,9 @@ const std::map<std::string, Expectation>& expectations() {
   return e;
 }
 
-bool samples_required() { return std::getenv("HDRCAST_REQUIRE_SAMPLES") != nullptr; }
+bool samples_required() {
+  return std::getenv("HDRCAST_REQUIRE_SAMPLES") != nullptr;
+}
 
 TEST(SampleSequences, EverySceneFileParsesAgreesWithItsGeneratorAndPlansItsStages) {
   int seen = 0;

@@ -1,16 +1,20 @@
-// Scene files: defaults, every field, and an error naming file and field for each kind of bad input.
+// Scene files: defaults, every field, and an error naming file and field for each kind of bad
+// input.
+#include "scene/scene.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 
-#include "scene/scene.h"
 #include "support/test_support.h"
 
 namespace hdrcast {
 namespace {
 
-Result<Scene> parse(const std::string& json) { return parse_scene(json, "s.json", "/base"); }
+Result<Scene> parse(const std::string& json) {
+  return parse_scene(json, "s.json", "/base");
+}
 
 TEST(Scene, EmptyObjectGivesEveryDefault) {
   auto s = parse("{}");
@@ -85,7 +89,8 @@ TEST(Scene, AsymModeDefaultsToFasterBrightening) {
 }
 
 TEST(Scene, SerialisedSceneParsesBackToTheSame) {
-  auto s = parse(R"({"view": "envmap", "name": "x", "bloom": {}, "adaptation": {"mode": "clamp"}})");
+  auto s =
+      parse(R"({"view": "envmap", "name": "x", "bloom": {}, "adaptation": {"mode": "clamp"}})");
   ASSERT_TRUE(s.ok());
   auto again = parse_scene(scene_to_json(*s), "again.json", "/base");
   ASSERT_TRUE(again.ok()) << again.error().message;
@@ -97,7 +102,9 @@ struct BadScene {
   const char* json;
   const char* phrase;
 };
-void PrintTo(const BadScene& b, std::ostream* os) { *os << b.name; }
+void PrintTo(const BadScene& b, std::ostream* os) {
+  *os << b.name;
+}
 
 class SceneErrors : public ::testing::TestWithParam<BadScene> {};
 
@@ -115,29 +122,42 @@ INSTANTIATE_TEST_SUITE_P(
         BadScene{"not_json", "{\"fps\": 30,", "not valid JSON"},
         BadScene{"not_object", "[1, 2]", "expected an object"},
         BadScene{"unknown_top", R"({"fsp": 30})", "unknown field 'fsp'"},
-        BadScene{"unknown_nested", R"({"adaptation": {"sped_up": 3}})", "unknown field 'adaptation.sped_up'"},
+        BadScene{"unknown_nested", R"({"adaptation": {"sped_up": 3}})",
+                 "unknown field 'adaptation.sped_up'"},
         BadScene{"wrong_type_number", R"({"fps": "fast"})", "field 'fps': expected a number"},
         BadScene{"wrong_type_bool", R"({"loop": 1})", "field 'loop': expected true or false"},
-        BadScene{"wrong_type_object", R"({"tonemap": 0.18})", "field 'tonemap': expected an object"},
-        BadScene{"wrong_type_string", R"({"frames": 7})", "field 'frames': expected a non-empty string"},
+        BadScene{"wrong_type_object", R"({"tonemap": 0.18})",
+                 "field 'tonemap': expected an object"},
+        BadScene{"wrong_type_string", R"({"frames": 7})",
+                 "field 'frames': expected a non-empty string"},
         BadScene{"empty_string", R"({"name": ""})", "field 'name'"},
         BadScene{"fps_zero", R"({"fps": 0})", "field 'fps': expected a number in (0, 1000]"},
         BadScene{"fps_huge", R"({"fps": 1e9})", "field 'fps'"},
-        BadScene{"negative_grey", R"({"tonemap": {"middle_grey": -1}})", "field 'tonemap.middle_grey'"},
-        BadScene{"quality_range", R"({"encode": {"quality": 101}})", "field 'encode.quality': expected a whole number in [1, 100]"},
+        BadScene{"negative_grey", R"({"tonemap": {"middle_grey": -1}})",
+                 "field 'tonemap.middle_grey'"},
+        BadScene{"quality_range", R"({"encode": {"quality": 101}})",
+                 "field 'encode.quality': expected a whole number in [1, 100]"},
         BadScene{"quality_fraction", R"({"encode": {"quality": 85.5}})", "field 'encode.quality'"},
-        BadScene{"bad_mode", R"({"adaptation": {"mode": "fast"}})", "expected one of none, clamp, exp, asym"},
-        BadScene{"bad_view", R"({"view": "panorama"})", "field 'view': expected one of direct, envmap"},
+        BadScene{"bad_mode", R"({"adaptation": {"mode": "fast"}})",
+                 "expected one of none, clamp, exp, asym"},
+        BadScene{"bad_view", R"({"view": "panorama"})",
+                 "field 'view': expected one of direct, envmap"},
         BadScene{"subsample_zero", R"({"key": {"subsample": 0}})", "field 'key.subsample'"},
         BadScene{"delta_zero", R"({"key": {"delta": 0}})", "field 'key.delta'"},
-        BadScene{"bad_size", R"({"view": "envmap", "size": "big"})", "field 'size': expected \"WxH\""},
+        BadScene{"bad_size", R"({"view": "envmap", "size": "big"})",
+                 "field 'size': expected \"WxH\""},
         BadScene{"tiny_size", R"({"view": "envmap", "size": [2, 2]})", "field 'size'"},
-        BadScene{"bad_color", R"({"view": "envmap", "object": {"color": [1, 2]}})", "field 'object.color'"},
-        BadScene{"negative_color", R"({"view": "envmap", "object": {"color": [1, -2, 0]}})", "field 'object.color'"},
-        BadScene{"envmap_field_in_direct", R"({"camera": {"distance": 4}})", "field 'camera' is only for"},
-        BadScene{"camera_inside", R"({"view": "envmap", "camera": {"distance": 0.5}})", "inside the object"},
+        BadScene{"bad_color", R"({"view": "envmap", "object": {"color": [1, 2]}})",
+                 "field 'object.color'"},
+        BadScene{"negative_color", R"({"view": "envmap", "object": {"color": [1, -2, 0]}})",
+                 "field 'object.color'"},
+        BadScene{"envmap_field_in_direct", R"({"camera": {"distance": 4}})",
+                 "field 'camera' is only for"},
+        BadScene{"camera_inside", R"({"view": "envmap", "camera": {"distance": 0.5}})",
+                 "inside the object"},
         BadScene{"bloom_not_object", R"({"bloom": true})", "field 'bloom': expected an object"},
-        BadScene{"unknown_in_bloom", R"({"bloom": {"radius": 3}})", "unknown field 'bloom.radius'"}));
+        BadScene{"unknown_in_bloom", R"({"bloom": {"radius": 3}})",
+                 "unknown field 'bloom.radius'"}));
 
 TEST(SceneLoad, TakesAFileAFolderFramesAPatternOrOneHdr) {
   namespace fs = std::filesystem;

@@ -1,11 +1,12 @@
 // Blue shift and bloom: what they change, what they leave alone, and the same in every kernel.
+#include "tonemap/effects.h"
+
 #include <gtest/gtest.h>
 #include <turbojpeg.h>
 
 #include <cfloat>
 #include <cmath>
 
-#include "tonemap/effects.h"
 #include "key/image_key.h"
 #include "support/test_support.h"
 #include "tonemap/tone_mapper.h"
@@ -51,7 +52,9 @@ TEST(Bloom, SpreadsLightAroundAHotPixelAndNothingWhenNothingIsBright) {
   std::vector<uint8_t> plain, bloomed;
   mapper.to_rgbx(scene, p, plain);
   mapper.to_rgbx(scene, p, bloomed, &bloom);
-  auto at = [&](const std::vector<uint8_t>& v, int x, int y) { return int(v[4 * (size_t(y) * 128 + size_t(x))]); };
+  auto at = [&](const std::vector<uint8_t>& v, int x, int y) {
+    return int(v[4 * (size_t(y) * 128 + size_t(x))]);
+  };
   EXPECT_GT(at(bloomed, 64 + 8, 32), at(plain, 64 + 8, 32) + 10);  // a glow 8 pixels away
   EXPECT_EQ(at(bloomed, 5, 5), at(plain, 5, 5));                   // none far away
   // A scene with nothing above the threshold: the same bytes with or without bloom.
@@ -82,14 +85,20 @@ TEST(Bloom, IsBitIdenticalAcrossKernelsAndMatchesTurboJpegThroughYuv) {
     EXPECT_EQ(out, spec) << to_string(isa);
     Yuv420Image yuv;
     mapper.to_yuv420(scene, p, yuv, &bloom);
-    std::vector<uint8_t> y(size_t(tjPlaneWidth(0, 77, TJSAMP_420) * tjPlaneHeight(0, 41, TJSAMP_420)));
-    std::vector<uint8_t> u(size_t(tjPlaneWidth(1, 77, TJSAMP_420) * tjPlaneHeight(1, 41, TJSAMP_420))), v(u.size());
+    std::vector<uint8_t> y(
+        size_t(tjPlaneWidth(0, 77, TJSAMP_420) * tjPlaneHeight(0, 41, TJSAMP_420)));
+    std::vector<uint8_t> u(
+        size_t(tjPlaneWidth(1, 77, TJSAMP_420) * tjPlaneHeight(1, 41, TJSAMP_420))),
+        v(u.size());
     unsigned char* planes[3] = {y.data(), u.data(), v.data()};
-    int strides[3] = {tjPlaneWidth(0, 77, TJSAMP_420), tjPlaneWidth(1, 77, TJSAMP_420), tjPlaneWidth(1, 77, TJSAMP_420)};
-    ASSERT_EQ(0, tjEncodeYUVPlanes(tj, out.data(), 77, 4 * 77, 41, TJPF_RGBX, planes, strides, TJSAMP_420, 0));
+    int strides[3] = {tjPlaneWidth(0, 77, TJSAMP_420), tjPlaneWidth(1, 77, TJSAMP_420),
+                      tjPlaneWidth(1, 77, TJSAMP_420)};
+    ASSERT_EQ(0, tjEncodeYUVPlanes(tj, out.data(), 77, 4 * 77, 41, TJPF_RGBX, planes, strides,
+                                   TJSAMP_420, 0));
     for (int row = 0; row < 41; ++row)
       for (int x = 0; x < 77; ++x)
-        ASSERT_EQ(yuv.y[size_t(row * 77 + x)], y[size_t(row * strides[0] + x)]) << to_string(isa) << " " << x << "," << row;
+        ASSERT_EQ(yuv.y[size_t(row * 77 + x)], y[size_t(row * strides[0] + x)])
+            << to_string(isa) << " " << x << "," << row;
   }
   tjDestroy(tj);
 }

@@ -1,5 +1,7 @@
 // Tone mapping: kernels against the scalar specification, against the double reference, on
 // overflow-prone and hostile input, and its YUV planes against TurboJPEG's own conversion.
+#include "tonemap/tone_mapper.h"
+
 #include <gtest/gtest.h>
 #include <turbojpeg.h>
 
@@ -11,7 +13,6 @@
 #include "rgbe/decoder.h"
 #include "rgbe/encode.h"
 #include "support/test_support.h"
-#include "tonemap/tone_mapper.h"
 
 namespace hdrcast {
 namespace {
@@ -46,7 +47,8 @@ std::vector<ToneKernelParams> parameter_grid() {
 std::vector<int> row_lengths() {
   std::vector<int> n;
   for (int count = 0; count <= 20; ++count) n.push_back(count);
-  for (int count : {27, 34, 41, 48, 55, 62, 63, 64, 65, 127, 128, 129, 200, 263}) n.push_back(count);
+  for (int count : {27, 34, 41, 48, 55, 62, 63, 64, 65, 127, 128, 129, 200, 263})
+    n.push_back(count);
   return n;
 }
 constexpr int kLongestRow = 263;
@@ -73,7 +75,8 @@ TEST_P(ToneKernelTest, RgbePathIsBitIdentical) {
   std::mt19937 rng(2);
   std::vector<uint8_t> rgbe(4 * kLongestRow);
   for (auto& b : rgbe) b = uint8_t(rng());
-  for (size_t i = 0; i < kLongestRow; i += 6) rgbe[4 * i + 3] = uint8_t(rng() % 12);  // E < 10 and black
+  for (size_t i = 0; i < kLongestRow; i += 6)
+    rgbe[4 * i + 3] = uint8_t(rng() % 12);  // E < 10 and black
   RgbeToFloatParams d;
   d.scaled = true;
   d.scale[1] = 0.5f;
@@ -91,12 +94,13 @@ TEST_P(ToneKernelTest, Yuv420IsBitIdenticalForOddAndEvenWidths) {
   const auto px = hostile_pixels(2 * w, 3);
   for (const ToneKernelParams& p : {ToneKernelParams{}, parameter_grid()[7], parameter_grid()[30]})
     for (int count : {1, 2, 3, 8, 15, 16, 17, 70, 127, 128, 200, 263}) {
-      std::vector<int32_t> scratch(size_t(count) + 1);  // exactly the contract: ASan sees an overrun
+      std::vector<int32_t> scratch(size_t(count) +
+                                   1);  // exactly the contract: ASan sees an overrun
       std::vector<uint8_t> ya(2 * w), yb(2 * w), ua(cw), ub(cw), va(cw), vb(cw);
-      simd().float_to_yuv420(px.data(), px.data() + 3 * w, ya.data(), ya.data() + w, ua.data(), va.data(), count, p,
-                             scratch.data());
-      spec().float_to_yuv420(px.data(), px.data() + 3 * w, yb.data(), yb.data() + w, ub.data(), vb.data(), count, p,
-                             scratch.data());
+      simd().float_to_yuv420(px.data(), px.data() + 3 * w, ya.data(), ya.data() + w, ua.data(),
+                             va.data(), count, p, scratch.data());
+      spec().float_to_yuv420(px.data(), px.data() + 3 * w, yb.data(), yb.data() + w, ub.data(),
+                             vb.data(), count, p, scratch.data());
       ASSERT_EQ(ya, yb) << count;
       ASSERT_EQ(ua, ub) << count;
       ASSERT_EQ(va, vb) << count;
@@ -121,13 +125,14 @@ TEST_P(ToneKernelTest, RgbeYuv420IsBitIdenticalAndEqualsTheFloatPath) {
   for (const ToneKernelParams& p : {ToneKernelParams{}, parameter_grid()[7], parameter_grid()[30]})
     for (int count : {1, 2, 3, 8, 15, 16, 17, 70, 127, 128, 200, 263}) {
       std::vector<int32_t> scratch(size_t(count) + 1);
-      std::vector<uint8_t> ya(2 * w), yb(2 * w), yc(2 * w), ua(cw), ub(cw), uc(cw), va(cw), vb(cw), vc(cw);
-      simd().rgbe_to_yuv420(rgbe.data(), rgbe.data() + 4 * w, ya.data(), ya.data() + w, ua.data(), va.data(), count,
-                            p, d, scratch.data());
-      spec().rgbe_to_yuv420(rgbe.data(), rgbe.data() + 4 * w, yb.data(), yb.data() + w, ub.data(), vb.data(), count,
-                            p, d, scratch.data());
-      spec().float_to_yuv420(px.data(), px.data() + 3 * w, yc.data(), yc.data() + w, uc.data(), vc.data(), count, p,
-                             scratch.data());
+      std::vector<uint8_t> ya(2 * w), yb(2 * w), yc(2 * w), ua(cw), ub(cw), uc(cw), va(cw), vb(cw),
+          vc(cw);
+      simd().rgbe_to_yuv420(rgbe.data(), rgbe.data() + 4 * w, ya.data(), ya.data() + w, ua.data(),
+                            va.data(), count, p, d, scratch.data());
+      spec().rgbe_to_yuv420(rgbe.data(), rgbe.data() + 4 * w, yb.data(), yb.data() + w, ub.data(),
+                            vb.data(), count, p, d, scratch.data());
+      spec().float_to_yuv420(px.data(), px.data() + 3 * w, yc.data(), yc.data() + w, uc.data(),
+                             vc.data(), count, p, scratch.data());
       ASSERT_EQ(ya, yb) << count;
       ASSERT_EQ(ua, ub) << count;
       ASSERT_EQ(va, vb) << count;
@@ -138,7 +143,9 @@ TEST_P(ToneKernelTest, RgbeYuv420IsBitIdenticalAndEqualsTheFloatPath) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Isa, ToneKernelTest, ::testing::ValuesIn(supported_kernel_isas()),
-                         [](const auto& param_info) { return std::string(to_string(param_info.param)); });
+                         [](const auto& param_info) {
+                           return std::string(to_string(param_info.param));
+                         });
 
 struct CodeDiff {
   int max = 0;
@@ -181,8 +188,9 @@ TEST(ToneMapper, NoFiniteInputOverflowsAndHostileInputGivesBlackOrWhite) {
   HDRCAST_KERNELS_OR_SKIP(k);
   FloatImage img;
   img.resize(6, 1);
-  const float values[6][3] = {{FLT_MAX, FLT_MAX, FLT_MAX}, {NAN, NAN, NAN}, {-5, -5, -5},
-                              {INFINITY, 0, 0},           {1e-38f, 1e-38f, 1e-38f}, {FLT_MAX, 0, 0}};
+  const float values[6][3] = {
+      {FLT_MAX, FLT_MAX, FLT_MAX}, {NAN, NAN, NAN}, {-5, -5, -5}, {INFINITY, 0, 0},
+      {1e-38f, 1e-38f, 1e-38f},    {FLT_MAX, 0, 0}};
   for (int i = 0; i < 6; ++i)
     for (int c = 0; c < 3; ++c) img.rgb[size_t(3 * i + c)] = values[i][c];
   ToneMapper mapper(tone_kernels(k->isa));
@@ -197,7 +205,7 @@ TEST(ToneMapper, NoFiniteInputOverflowsAndHostileInputGivesBlackOrWhite) {
       EXPECT_EQ(out[4], 0);  // NaN: black
       EXPECT_EQ(out[8], 0);  // negative: black
       if (exposure >= 1.0f) {
-        EXPECT_EQ(out[0], 255);  // the largest float: white, not NaN
+        EXPECT_EQ(out[0], 255);   // the largest float: white, not NaN
         EXPECT_EQ(out[20], 255);  // a saturated red at the largest float: full red
         EXPECT_EQ(out[21], 0);
       }
@@ -210,8 +218,15 @@ TEST(ToneMapper, WhitePointMapsToFullWhiteAndHueIsKept) {
   FloatImage img;
   img.resize(3, 1);
   const float grey_at_white = 4.0f / 0.5f;  // Ls = exposure * L = white
-  const float rgb[9] = {grey_at_white, grey_at_white, grey_at_white, 0.98f * grey_at_white,
-                        0.98f * grey_at_white, 0.98f * grey_at_white, 0.4f, 0.2f, 0.1f};
+  const float rgb[9] = {grey_at_white,
+                        grey_at_white,
+                        grey_at_white,
+                        0.98f * grey_at_white,
+                        0.98f * grey_at_white,
+                        0.98f * grey_at_white,
+                        0.4f,
+                        0.2f,
+                        0.1f};
   std::copy(rgb, rgb + 9, img.rgb.begin());
   ToneKernelParams p;
   p.exposure = 0.5f;
@@ -281,15 +296,19 @@ TEST(ToneMapper, Yuv420PlanesEqualTurboJpegsOwnConversionOfOurRgb) {
     std::vector<uint8_t> py(size_t(yw * yh)), pu(size_t(cw * ch)), pv(size_t(cw * ch));
     unsigned char* planes[3] = {py.data(), pu.data(), pv.data()};
     int strides[3] = {yw, cw, cw};
-    ASSERT_EQ(0, tjEncodeYUVPlanes(tj, rgbx.data(), w, 4 * w, h, TJPF_RGBX, planes, strides, TJSAMP_420, 0))
+    ASSERT_EQ(0, tjEncodeYUVPlanes(tj, rgbx.data(), w, 4 * w, h, TJPF_RGBX, planes, strides,
+                                   TJSAMP_420, 0))
         << tjGetErrorStr2(tj);
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x)
-        ASSERT_EQ(ours.y[size_t(y * w + x)], py[size_t(y * yw + x)]) << w << "x" << h << " Y at " << x << "," << y;
+        ASSERT_EQ(ours.y[size_t(y * w + x)], py[size_t(y * yw + x)])
+            << w << "x" << h << " Y at " << x << "," << y;
     for (int y = 0; y < ours.chroma_height(); ++y)
       for (int x = 0; x < ours.chroma_width(); ++x) {
-        ASSERT_EQ(ours.u[size_t(y * ours.chroma_width() + x)], pu[size_t(y * cw + x)]) << "U at " << x << "," << y;
-        ASSERT_EQ(ours.v[size_t(y * ours.chroma_width() + x)], pv[size_t(y * cw + x)]) << "V at " << x << "," << y;
+        ASSERT_EQ(ours.u[size_t(y * ours.chroma_width() + x)], pu[size_t(y * cw + x)])
+            << "U at " << x << "," << y;
+        ASSERT_EQ(ours.v[size_t(y * ours.chroma_width() + x)], pv[size_t(y * cw + x)])
+            << "V at " << x << "," << y;
       }
     EXPECT_EQ(mean_luma(ours), mean_luma_rgbx(rgbx.data(), w, h));
   }
@@ -308,7 +327,8 @@ TEST(SrgbExact, EqualsTheDoubleCurveAtEveryThresholdAndOnASweep) {
     const double v = x <= 0.0031308 ? 12.92 * x : 1.055 * std::pow(x, 1 / 2.4) - 0.055;
     return int(std::floor(v * 255 + 0.5));
   };
-  for (float c = 0; c <= 1.0f; c = std::nextafter(c, 2.0f) + c * 1e-5f) ASSERT_EQ(srgb8_exact(c), by_double(c)) << c;
+  for (float c = 0; c <= 1.0f; c = std::nextafter(c, 2.0f) + c * 1e-5f)
+    ASSERT_EQ(srgb8_exact(c), by_double(c)) << c;
   EXPECT_EQ(srgb8_exact(-1.0f), 0);
   EXPECT_EQ(srgb8_exact(NAN), 0);
   EXPECT_EQ(srgb8_exact(2.0f), 255);
@@ -323,7 +343,10 @@ std::vector<uint32_t> first_bits_of_each_code() {
       const uint32_t mid = lo + (hi - lo) / 2;
       float c;
       std::memcpy(&c, &mid, 4);
-      if (srgb8_exact(c) >= k) hi = mid; else lo = mid + 1;
+      if (srgb8_exact(c) >= k)
+        hi = mid;
+      else
+        lo = mid + 1;
     }
     first[size_t(k)] = lo;
   }
@@ -370,12 +393,12 @@ TEST_P(ToneKernelTest, ValuesAtEveryCodeBoundaryTakeTheTableAndMatchTheSpecifica
   // The same pixels as two rows of YUV 4:2:0.
   const int half = count / 2;
   std::vector<int32_t> scratch(size_t(half) + 1);
-  std::vector<uint8_t> ya(2 * size_t(half)), yb(ya.size()), ua(size_t(half + 1) / 2), ub(ua.size()), va(ua.size()),
-      vb(ua.size());
-  simd().float_to_yuv420(px.data(), px.data() + 3 * size_t(half), ya.data(), ya.data() + half, ua.data(), va.data(),
-                         half, p, scratch.data());
-  spec().float_to_yuv420(px.data(), px.data() + 3 * size_t(half), yb.data(), yb.data() + half, ub.data(), vb.data(),
-                         half, p, scratch.data());
+  std::vector<uint8_t> ya(2 * size_t(half)), yb(ya.size()), ua(size_t(half + 1) / 2), ub(ua.size()),
+      va(ua.size()), vb(ua.size());
+  simd().float_to_yuv420(px.data(), px.data() + 3 * size_t(half), ya.data(), ya.data() + half,
+                         ua.data(), va.data(), half, p, scratch.data());
+  spec().float_to_yuv420(px.data(), px.data() + 3 * size_t(half), yb.data(), yb.data() + half,
+                         ub.data(), vb.data(), half, p, scratch.data());
   ASSERT_EQ(ya, yb);
   ASSERT_EQ(ua, ub);
   ASSERT_EQ(va, vb);
@@ -435,10 +458,12 @@ TEST(SrgbExact, EncodeOfEveryKernelIsExactForEveryFloatInTheCurve) {
       tone_kernels(isa).encode_srgb8(c.data(), got.data(), int(n), SrgbQuality::exact);
       if (std::memcmp(got.data(), want.data(), n) != 0) {
         for (uint32_t i = 0; i < n; ++i)
-          ASSERT_EQ(int(got[i]), int(want[i])) << to_string(isa) << " at " << c[i] << " (bits " << start + i << ")";
+          ASSERT_EQ(int(got[i]), int(want[i]))
+              << to_string(isa) << " at " << c[i] << " (bits " << start + i << ")";
       }
       tone_kernels(isa).encode_srgb8(c.data(), got.data(), int(n), SrgbQuality::fast);
-      for (uint32_t i = 0; i < n; i += 97) ASSERT_LE(std::abs(int(got[i]) - int(want[i])), 1) << c[i];
+      for (uint32_t i = 0; i < n; i += 97)
+        ASSERT_LE(std::abs(int(got[i]) - int(want[i])), 1) << c[i];
     }
     tried += n;
   }
@@ -454,7 +479,8 @@ TEST(SrgbExact, EncodeOfEveryKernelIsExactForEveryFloatInTheCurve) {
   for (KernelIsa isa : isas) {
     std::vector<uint8_t> out(below.size());
     tone_kernels(isa).encode_srgb8(below.data(), out.data(), int(below.size()), SrgbQuality::exact);
-    for (size_t i = 0; i < below.size(); ++i) ASSERT_EQ(int(out[i]), srgb8_exact(below[i])) << below[i];
+    for (size_t i = 0; i < below.size(); ++i)
+      ASSERT_EQ(int(out[i]), srgb8_exact(below[i])) << below[i];
   }
 }
 

@@ -7,7 +7,6 @@
 #include <gtest/gtest.h>
 #include <httplib.h>
 #include <netinet/in.h>
-#include <nlohmann/json.hpp>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -15,6 +14,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <thread>
 
 #include "support/serve_process.h"
@@ -71,7 +71,8 @@ struct Watcher {
       c.set_read_timeout(5, 0);
       c.Get("/stream.mjpg", [this](const char* data, size_t n) {
         const std::string_view chunk(data, n);
-        for (size_t at = chunk.find("Content-Length"); at != std::string_view::npos; at = chunk.find("Content-Length", at + 1))
+        for (size_t at = chunk.find("Content-Length"); at != std::string_view::npos;
+             at = chunk.find("Content-Length", at + 1))
           ++parts;
         return !stop.load();
       });
@@ -189,12 +190,18 @@ TEST(Hostile, SlowlorisDoesNotKeepOthersOutAndIsCutOffWhenItPauses) {
 TEST(Hostile, OversizedBodiesAndHeadersGetAStatus) {
   ServeProcess s;
   const std::string big(1 << 20, 'a');
-  const int body = raw_status(s.port(), "POST /api/params HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
-                                        "Content-Length: " + std::to_string(big.size()) + "\r\n\r\n" + big);
+  const int body =
+      raw_status(s.port(),
+                 "POST /api/params HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+                 "Content-Length: " +
+                     std::to_string(big.size()) + "\r\n\r\n" + big);
   EXPECT_EQ(body, 413);
-  const int header = raw_status(s.port(), "GET /api/state HTTP/1.1\r\nHost: x\r\nX-Big: " + std::string(100000, 'b') + "\r\n\r\n");
-  EXPECT_TRUE(header == 400 || header == 431 || header == 0) << header;  // httplib answers 400 or closes
-  const int uri = raw_status(s.port(), "GET /" + std::string(20000, 'c') + " HTTP/1.1\r\nHost: x\r\n\r\n");
+  const int header = raw_status(s.port(), "GET /api/state HTTP/1.1\r\nHost: x\r\nX-Big: " +
+                                              std::string(100000, 'b') + "\r\n\r\n");
+  EXPECT_TRUE(header == 400 || header == 431 || header == 0)
+      << header;  // httplib answers 400 or closes
+  const int uri =
+      raw_status(s.port(), "GET /" + std::string(20000, 'c') + " HTTP/1.1\r\nHost: x\r\n\r\n");
   EXPECT_TRUE(uri == 414 || uri == 400 || uri == 0) << uri;
   EXPECT_EQ(raw_status(s.port(), "BLAH\r\n\r\n"), 400);
   httplib::Client c("127.0.0.1", s.port());
@@ -207,11 +214,14 @@ TEST(Hostile, PathTraversalFindsNothing) {
   std::ofstream(root + "/index.html") << "<html>page</html>";
   std::ofstream(test::temp_path("secret.txt")) << "SECRET";
   for (bool from_disk : {false, true}) {
-    ServeProcess s(from_disk ? std::vector<std::string>{"--web-root", root} : std::vector<std::string>{});
-    for (const char* path : {"/../secret.txt", "/%2e%2e/secret.txt", "/..%2fsecret.txt", "/%2e%2e%2fsecret.txt",
-                             "/web/../../secret.txt", "/....//secret.txt", "/..\\secret.txt", "/%252e%252e/secret.txt",
-                             "//etc/passwd", "/index.html/../../secret.txt", "/.hidden.js"}) {
-      const int status = raw_status(s.port(), std::string("GET ") + path + " HTTP/1.1\r\nHost: x\r\n\r\n");
+    ServeProcess s(from_disk ? std::vector<std::string>{"--web-root", root}
+                             : std::vector<std::string>{});
+    for (const char* path :
+         {"/../secret.txt", "/%2e%2e/secret.txt", "/..%2fsecret.txt", "/%2e%2e%2fsecret.txt",
+          "/web/../../secret.txt", "/....//secret.txt", "/..\\secret.txt", "/%252e%252e/secret.txt",
+          "//etc/passwd", "/index.html/../../secret.txt", "/.hidden.js"}) {
+      const int status =
+          raw_status(s.port(), std::string("GET ") + path + " HTTP/1.1\r\nHost: x\r\n\r\n");
       EXPECT_TRUE(status == 404 || status == 400) << path << " gave " << status;
     }
     httplib::Client c("127.0.0.1", s.port());
@@ -244,8 +254,10 @@ TEST(Hostile, EveryApiFieldRefusesMalformedValues) {
   auto first = c.Get("/api/params");
   ASSERT_TRUE(first);
   const std::string before = first->body;
-  const char* fields[] = {"middle_grey", "white", "exposure_bias", "adapt", "speed_up", "speed_down", "quality"};
-  const char* values[] = {"null", "true", "\"\"", "[]", "{}", "-1e400", "1e400", "-1", "0", "1e9", "\"exp \"", "NaN", "0.5.5"};
+  const char* fields[] = {"middle_grey", "white",      "exposure_bias", "adapt",
+                          "speed_up",    "speed_down", "quality"};
+  const char* values[] = {"null", "true", "\"\"", "[]",       "{}",  "-1e400", "1e400",
+                          "-1",   "0",    "1e9",  "\"exp \"", "NaN", "0.5.5"};
   int refused = 0, total = 0;
   for (const char* f : fields)
     for (const char* v : values) {
@@ -262,7 +274,8 @@ TEST(Hostile, EveryApiFieldRefusesMalformedValues) {
       }
     }
   EXPECT_GT(refused, total * 8 / 10);
-  for (const char* body : {"{\"action\": 5}", "{\"action\": \"seek\", \"frame\": -3}", "{\"action\": \"seek\", \"frame\": \"x\"}",
+  for (const char* body : {"{\"action\": 5}", "{\"action\": \"seek\", \"frame\": -3}",
+                           "{\"action\": \"seek\", \"frame\": \"x\"}",
                            "{\"action\": \"pause\", \"extra\": 1}", "\"pause\"", "{"})
     EXPECT_EQ(test::status_of(c.Post("/api/control", body, "application/json")), 400) << body;
   for (const char* q : {"?last=abc", "?last=", "?last=99999999999", "?last=-5"})
@@ -278,7 +291,9 @@ TEST(Hostile, EveryApiFieldRefusesMalformedValues) {
 TEST(Hostile, FramesChangingOnDiskDuringPlaybackAreSkippedAndCounted) {
   const std::string out = test::temp_path("changing");
   ASSERT_EQ(std::system((std::string(HDRCAST_EXE) + " generate sky-day --out " + out +
-                         " --size 320x160 --frames 12 > /dev/null 2>&1").c_str()), 0);
+                         " --size 320x160 --frames 12 > /dev/null 2>&1")
+                            .c_str()),
+            0);
   const std::string dir = out + "/sky-day";
   auto frame = [&](int i) {
     char n[16];
@@ -300,8 +315,10 @@ TEST(Hostile, FramesChangingOnDiskDuringPlaybackAreSkippedAndCounted) {
           std::this_thread::sleep_for(std::chrono::milliseconds(2));
         }
       }
-      if (k % 2) std::filesystem::remove(frame(8));
-      else std::ofstream(frame(8), std::ios::binary) << good8;
+      if (k % 2)
+        std::filesystem::remove(frame(8));
+      else
+        std::ofstream(frame(8), std::ios::binary) << good8;
       std::ofstream(frame(10), std::ios::trunc).close();
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }

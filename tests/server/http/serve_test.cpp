@@ -5,7 +5,6 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <httplib.h>
-#include <nlohmann/json.hpp>
 #include <signal.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
@@ -13,9 +12,10 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <chrono>
 #include <fstream>
 #include <iterator>
-#include <chrono>
+#include <nlohmann/json.hpp>
 #include <thread>
 
 #include "support/serve_process.h"
@@ -60,9 +60,12 @@ std::vector<Part> read_parts(const Server& s, size_t count, double seconds = 10)
 bool jpeg_size(const std::string& jpeg, int& w, int& h) {
   tjhandle tj = tjInitDecompress();
   int sub = 0, cs = 0;
-  const int r = tjDecompressHeader3(tj, reinterpret_cast<const unsigned char*>(jpeg.data()), jpeg.size(), &w, &h, &sub, &cs);
+  const int r = tjDecompressHeader3(tj, reinterpret_cast<const unsigned char*>(jpeg.data()),
+                                    jpeg.size(), &w, &h, &sub, &cs);
   std::vector<unsigned char> rgb(size_t(std::max(w, 1)) * size_t(std::max(h, 1)) * 3);
-  const int d = r == 0 ? tjDecompress2(tj, reinterpret_cast<const unsigned char*>(jpeg.data()), jpeg.size(), rgb.data(), w, 0, h, TJPF_RGB, 0) : -1;
+  const int d = r == 0 ? tjDecompress2(tj, reinterpret_cast<const unsigned char*>(jpeg.data()),
+                                       jpeg.size(), rgb.data(), w, 0, h, TJPF_RGB, 0)
+                       : -1;
   tjDestroy(tj);
   return r == 0 && d == 0;
 }
@@ -95,9 +98,10 @@ TEST(Serve, PageSnapshotStateAndMetrics) {
   auto metrics_response = c.Get("/metrics");
   ASSERT_TRUE(metrics_response);
   const std::string metrics = metrics_response->body;
-  for (const char* m : {"hdrcast_frames_in_total", "hdrcast_frames_out_total", "hdrcast_frames_dropped_total",
-                        "hdrcast_frames_failed_total", "hdrcast_clients", "hdrcast_adapted_luminance",
-                        "hdrcast_stage_duration_ms_bucket{stage=\"tonemap\",le=\"+Inf\"}"})
+  for (const char* m :
+       {"hdrcast_frames_in_total", "hdrcast_frames_out_total", "hdrcast_frames_dropped_total",
+        "hdrcast_frames_failed_total", "hdrcast_clients", "hdrcast_adapted_luminance",
+        "hdrcast_stage_duration_ms_bucket{stage=\"tonemap\",le=\"+Inf\"}"})
     EXPECT_NE(metrics.find(m), std::string::npos) << m;
   const json trace = test::get_json(c, "/api/trace?last=5");
   ASSERT_EQ(trace.size(), 5u);
@@ -143,39 +147,49 @@ TEST(Serve, ParamsRoundTripAndBadInputChangesNothing) {
   Server s;
   auto c = s.client();
   const json before = test::get_json(c, "/api/params");
-  for (const char* k : {"middle_grey", "white", "exposure_bias", "adapt", "speed_up", "speed_down", "quality"})
+  for (const char* k :
+       {"middle_grey", "white", "exposure_bias", "adapt", "speed_up", "speed_down", "quality"})
     EXPECT_TRUE(before.contains(k)) << k;
-  auto ok = c.Post("/api/params", R"({"middle_grey": 0.36, "adapt": "asym", "quality": 70})", "application/json");
+  auto ok = c.Post("/api/params", R"({"middle_grey": 0.36, "adapt": "asym", "quality": 70})",
+                   "application/json");
   ASSERT_TRUE(ok);
   ASSERT_EQ(ok->status, 200);
   const json after = test::get_json(c, "/api/params");
   EXPECT_DOUBLE_EQ(after["middle_grey"].get<double>(), 0.36);
   EXPECT_EQ(after["adapt"], "asym");
   EXPECT_EQ(after["quality"], 70);
-  for (const char* bad : {R"({"middle_grey": "bright"})", R"({"white": -1})", R"({"adapt": "fast"})", R"({"quality": 7.5})",
-                          R"({"colour": 1})", R"([1, 2])", "{not json", R"({"middle_grey": 1e400})", R"({"middle_grey": 0.5, "speed_up": 0})"}) {
+  for (const char* bad :
+       {R"({"middle_grey": "bright"})", R"({"white": -1})", R"({"adapt": "fast"})",
+        R"({"quality": 7.5})", R"({"colour": 1})", R"([1, 2])", "{not json",
+        R"({"middle_grey": 1e400})", R"({"middle_grey": 0.5, "speed_up": 0})"}) {
     auto r = c.Post("/api/params", bad, "application/json");
     ASSERT_TRUE(r);
     EXPECT_EQ(r->status, 400) << bad;
     EXPECT_TRUE(json::parse(r->body).contains("error")) << bad;
   }
   EXPECT_EQ(test::get_json(c, "/api/params"), after) << "a refused update changed something";
-  EXPECT_EQ(test::status_of(c.Post("/api/control", R"({"action": "jump"})", "application/json")), 400);
-  EXPECT_EQ(test::status_of(c.Post("/api/control", R"({"action": "seek"})", "application/json")), 400);
-  EXPECT_EQ(test::status_of(c.Post("/api/control", R"({"action": "seek", "frame": 5})", "application/json")), 200);
+  EXPECT_EQ(test::status_of(c.Post("/api/control", R"({"action": "jump"})", "application/json")),
+            400);
+  EXPECT_EQ(test::status_of(c.Post("/api/control", R"({"action": "seek"})", "application/json")),
+            400);
+  EXPECT_EQ(test::status_of(
+                c.Post("/api/control", R"({"action": "seek", "frame": 5})", "application/json")),
+            200);
 }
 
 TEST(Serve, PausedStreamStillResendsAboutOnceASecond) {
   Server s;
   auto c = s.client();
-  ASSERT_EQ(test::status_of(c.Post("/api/control", R"({"action": "pause"})", "application/json")), 200);
+  ASSERT_EQ(test::status_of(c.Post("/api/control", R"({"action": "pause"})", "application/json")),
+            200);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   EXPECT_TRUE(test::get_json(c, "/api/state")["paused"].get<bool>());
   const auto t0 = Clock::now();
   const auto parts = read_parts(s, 3, 8);
   EXPECT_GE(parts.size(), 3u);
   EXPECT_LT(std::chrono::duration<double>(Clock::now() - t0).count(), 6.0 * test::time_scale());
-  ASSERT_EQ(test::status_of(c.Post("/api/control", R"({"action": "play"})", "application/json")), 200);
+  ASSERT_EQ(test::status_of(c.Post("/api/control", R"({"action": "play"})", "application/json")),
+            200);
   EXPECT_FALSE(test::get_json(c, "/api/state")["paused"].get<bool>());
 }
 
@@ -206,7 +220,8 @@ TEST(Serve, FiftyClientsReceiveFramesBesideOneThatNeverReads) {
   EXPECT_LT(secs, 10.0 * test::time_scale());
   auto c = s.client();
   const json state = test::get_json(c, "/api/state");
-  EXPECT_GT(state["fps_out"].get<double>(), 20.0 / test::time_scale()) << "the pipeline slowed down";
+  EXPECT_GT(state["fps_out"].get<double>(), 20.0 / test::time_scale())
+      << "the pipeline slowed down";
   close(stalled);
 }
 
@@ -240,7 +255,8 @@ TEST(Serve, SigtermStopsCleanlyWithinASecond) {
   const auto [status, secs] = s.terminate();
   watcher.join();
   EXPECT_EQ(status, 0);
-  EXPECT_LT(secs, 1.0 * test::time_scale()) << "SPEC: within a second (scaled for sanitizer builds)";
+  EXPECT_LT(secs, 1.0 * test::time_scale())
+      << "SPEC: within a second (scaled for sanitizer builds)";
 }
 
 }  // namespace

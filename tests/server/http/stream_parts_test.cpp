@@ -23,7 +23,8 @@ EncodedFrame frame_of(int64_t sequence, size_t bytes) {
 std::string expected_part(const EncodedFrame& f) {
   return "Content-Type: image/jpeg\r\nContent-Length: " + std::to_string(f.jpeg.size()) +
          "\r\nX-Frame: " + std::to_string(f.frame) + "\r\n\r\n" +
-         std::string(reinterpret_cast<const char*>(f.jpeg.data()), f.jpeg.size()) + "\r\n--b0undary\r\n";
+         std::string(reinterpret_cast<const char*>(f.jpeg.data()), f.jpeg.size()) +
+         "\r\n--b0undary\r\n";
 }
 
 TEST(StreamParts, PartIsTheHeadersTheJpegAndTheNextBoundary) {

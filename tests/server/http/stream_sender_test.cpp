@@ -75,7 +75,8 @@ struct Received {
       if (end == std::string::npos) return;
       const std::string head = bytes.substr(parsed, end - parsed);
       long long length = -1, frame = -1;
-      if (std::sscanf(head.c_str(), "Content-Type: image/jpeg\r\nContent-Length: %lld\r\nX-Frame: %lld", &length,
+      if (std::sscanf(head.c_str(),
+                      "Content-Type: image/jpeg\r\nContent-Length: %lld\r\nX-Frame: %lld", &length,
                       &frame) != 2 ||
           length < 0) {
         malformed = true;
@@ -100,7 +101,8 @@ bool read_until(int fd, Received& r, Done done, std::chrono::milliseconds limit)
   const auto deadline = Clock::now() + limit;
   char buffer[1 << 16];
   while (!done(r)) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
     if (left.count() <= 0) return false;
     pollfd p{fd, POLLIN, 0};
     if (poll(&p, 1, int(left.count())) <= 0) continue;
@@ -127,12 +129,16 @@ struct Streams {
   Streams(StreamSender& sender, int count) {
     for (int i = 0; i < count; ++i) {
       pairs.push_back(std::make_unique<SocketPair>());
-      runs.push_back(std::async(std::launch::async, [&sender, fd = pairs.back()->server] { return sender.run_stream(fd); }));
+      runs.push_back(std::async(std::launch::async, [&sender, fd = pairs.back()->server] {
+        return sender.run_stream(fd);
+      }));
     }
   }
 };
 
-std::string jpeg_of(const EncodedFrame& f) { return std::string(f.jpeg.begin(), f.jpeg.end()); }
+std::string jpeg_of(const EncodedFrame& f) {
+  return std::string(f.jpeg.begin(), f.jpeg.end());
+}
 
 TEST(StreamSender, AStreamGetsTheOpeningTheNewestFrameThenEachNewOneAndEndsWhenTheClientCloses) {
   FrameHub hub;
@@ -146,14 +152,16 @@ TEST(StreamSender, AStreamGetsTheOpeningTheNewestFrameThenEachNewOneAndEndsWhenT
   StopAtEnd stop_at_end{sender};
 
   Received r;
-  ASSERT_TRUE(read_until(pair.client, r, [](const Received& x) { return x.parts.size() >= 1; }, scaled(5000ms)));
+  ASSERT_TRUE(read_until(
+      pair.client, r, [](const Received& x) { return x.parts.size() >= 1; }, scaled(5000ms)));
   EXPECT_EQ(r.parts[0].first, f1->frame);
   EXPECT_EQ(r.parts[0].second, jpeg_of(*f1));
   EXPECT_EQ(sender.streams(), 1);
 
   const auto f2 = frame_of(2, 5000);
   hub.publish(f2);
-  ASSERT_TRUE(read_until(pair.client, r, [](const Received& x) { return x.parts.size() >= 2; }, scaled(5000ms)));
+  ASSERT_TRUE(read_until(
+      pair.client, r, [](const Received& x) { return x.parts.size() >= 2; }, scaled(5000ms)));
   EXPECT_EQ(r.parts[1].first, f2->frame);
   EXPECT_EQ(r.parts[1].second, jpeg_of(*f2));
 
@@ -171,8 +179,10 @@ TEST(StreamSender, AStalledClientIsEndedAndDoesNotDelayAnother) {
   SocketPair stalled, reading;
   ASSERT_GE(stalled.server, 0);
   ASSERT_GE(reading.server, 0);
-  auto stalled_run = std::async(std::launch::async, [&] { return sender.run_stream(stalled.server); });
-  auto reading_run = std::async(std::launch::async, [&] { return sender.run_stream(reading.server); });
+  auto stalled_run =
+      std::async(std::launch::async, [&] { return sender.run_stream(stalled.server); });
+  auto reading_run =
+      std::async(std::launch::async, [&] { return sender.run_stream(reading.server); });
   StopAtEnd stop_at_end{sender};
 
   // Frames of 1 MB, far more than a socket buffer: the stalled stream is stuck on its first.
@@ -194,8 +204,10 @@ TEST(StreamSender, AStalledClientIsEndedAndDoesNotDelayAnother) {
   publisher.join();
   ASSERT_TRUE(got) << "the reading client got " << r.parts.size() << " parts; the stalled stream "
                    << (stalled_ended() ? "was" : "was not") << " ended";
-  for (size_t i = 1; i < r.parts.size(); ++i) EXPECT_GT(r.parts[i].first, r.parts[i - 1].first);  // newer each time
-  for (const auto& [frame, jpeg] : r.parts) EXPECT_EQ(jpeg, jpeg_of(*frame_of(frame - 1000, 1 << 20)));
+  for (size_t i = 1; i < r.parts.size(); ++i)
+    EXPECT_GT(r.parts[i].first, r.parts[i - 1].first);  // newer each time
+  for (const auto& [frame, jpeg] : r.parts)
+    EXPECT_EQ(jpeg, jpeg_of(*frame_of(frame - 1000, 1 << 20)));
   EXPECT_EQ(sender.streams(), 1);  // the reading one
   reading.close_client();
   EXPECT_EQ(reading_run.wait_for(scaled(3000ms)), std::future_status::ready);
@@ -212,7 +224,8 @@ TEST(StreamSender, WithoutANewFrameTheLastOneGoesOutAgain) {
   StopAtEnd stop_at_end{sender};
   Received r;
   const auto t0 = Clock::now();
-  ASSERT_TRUE(read_until(pair.client, r, [](const Received& x) { return x.parts.size() >= 3; }, scaled(5000ms)));
+  ASSERT_TRUE(read_until(
+      pair.client, r, [](const Received& x) { return x.parts.size() >= 3; }, scaled(5000ms)));
   const auto took = Clock::now() - t0;
   EXPECT_GE(took, 350ms);  // two re-sends, 200 ms apart, after the first
   for (const auto& [frame, jpeg] : r.parts) {
@@ -231,7 +244,8 @@ TEST(StreamSender, StopEndsEveryStreamAndRefusesNewOnes) {
   Streams streams(sender, 5);
   StopAtEnd stop_at_end{sender};
   const auto t0 = Clock::now();
-  while (sender.streams() < 5 && Clock::now() - t0 < scaled(5000ms)) std::this_thread::sleep_for(5ms);
+  while (sender.streams() < 5 && Clock::now() - t0 < scaled(5000ms))
+    std::this_thread::sleep_for(5ms);
   ASSERT_EQ(sender.streams(), 5);
   sender.stop();
   for (auto& run : streams.runs) {
@@ -250,7 +264,8 @@ TEST(StreamSender, TheHubStoppingEndsTheStreams) {
   auto running = std::async(std::launch::async, [&] { return sender.run_stream(pair.server); });
   StopAtEnd stop_at_end{sender};
   Received r;
-  ASSERT_TRUE(read_until(pair.client, r, [](const Received& x) { return x.opening_ok; }, scaled(5000ms)));
+  ASSERT_TRUE(read_until(
+      pair.client, r, [](const Received& x) { return x.opening_ok; }, scaled(5000ms)));
   hub.stop();
   EXPECT_EQ(running.wait_for(scaled(1000ms)), std::future_status::ready);
 }
@@ -277,8 +292,9 @@ TEST(StreamSender, ManyStreamsEachGetWholePartsInOrder) {
   std::atomic<int> complete{0};
   for (int i = 0; i < kStreams; ++i)
     readers.emplace_back([&, i] {
-      if (read_until(streams.pairs[size_t(i)]->client, got[size_t(i)], [](const Received& x) { return x.parts.size() >= 15; },
-                     scaled(20000ms)))
+      if (read_until(
+              streams.pairs[size_t(i)]->client, got[size_t(i)],
+              [](const Received& x) { return x.parts.size() >= 15; }, scaled(20000ms)))
         ++complete;
     });
   for (auto& t : readers) t.join();

@@ -9,9 +9,9 @@
 #include <filesystem>
 #include <mutex>
 
+#include "generate/procedural_sky.h"
 #include "pipeline/frame_hub.h"
 #include "pipeline/pipeline.h"
-#include "generate/procedural_sky.h"
 #include "rgbe/writer.h"
 
 namespace hdrcast {
@@ -68,8 +68,9 @@ TEST_P(PipelineOrder, EveryFrameIsPublishedOnceInOrder) {
     adapted.push_back(row.adapted);
     int w = 0, h = 0, sub = 0, space = 0;
     if (f.jpeg.empty() ||
-        tjDecompressHeader3(tj, f.jpeg.data(), (unsigned long)f.jpeg.size(), &w, &h, &sub, &space) != 0 || w != 160 ||
-        h != 90 || f.frame != row.frame)
+        tjDecompressHeader3(tj, f.jpeg.data(), (unsigned long)f.jpeg.size(), &w, &h, &sub,
+                            &space) != 0 ||
+        w != 160 || h != 90 || f.frame != row.frame)
       ++bad_jpegs;
     inside = false;
   };
@@ -96,7 +97,9 @@ TEST_P(PipelineOrder, EveryFrameIsPublishedOnceInOrder) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Encoders, PipelineOrder, ::testing::Values(1, 2),
-                         [](const auto& param_info) { return fmt::format("{}_encoders", param_info.param); });
+                         [](const auto& param_info) {
+                           return fmt::format("{}_encoders", param_info.param);
+                         });
 
 }  // namespace
 }  // namespace hdrcast

@@ -1,5 +1,7 @@
 // RowTeam and LifoThreadPool, the server's two thread pools: every band and job runs exactly
 // once, concurrent callers never see each other's work, and idle threads stay cold.
+#include "pipeline/row_team.h"
+
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -9,7 +11,6 @@
 #include <vector>
 
 #include "http/lifo_thread_pool.h"
-#include "pipeline/row_team.h"
 
 namespace hdrcast {
 namespace {
@@ -17,7 +18,8 @@ namespace {
 TEST(RowTeam, EveryBandRunsOnceAndWorkersAreInRange) {
   RowTeam team(1, 0, false);
   ASSERT_EQ(team.workers(), 2);
-  for (int round = 0; round < 5000; ++round) {  // many runs back to back: a stale claim from the last run must never land in the next
+  for (int round = 0; round < 5000; ++round) {  // many runs back to back: a stale claim from the
+                                                // last run must never land in the next
     const int count = 1 + round % 97, band = 1 + round % 7;
     const size_t n = size_t(count);
     std::vector<std::atomic<int>> hits(n);
@@ -27,7 +29,8 @@ TEST(RowTeam, EveryBandRunsOnceAndWorkersAreInRange) {
       EXPECT_LE(e - b, band);
       for (int k = b; k < e; ++k) ++hits[size_t(k)];
     });
-    for (int k = 0; k < count; ++k) ASSERT_EQ(hits[size_t(k)].load(), 1) << "round " << round << " item " << k;
+    for (int k = 0; k < count; ++k)
+      ASSERT_EQ(hits[size_t(k)].load(), 1) << "round " << round << " item " << k;
     ASSERT_EQ(bad_worker.load(), 0);
   }
   EXPECT_EQ(team.total_bands() > 0, true);
@@ -40,7 +43,8 @@ TEST(RowTeam, HelperTakesBandsWhenItHasACoreAndNoWorkerRunsTwoBandsAtOnce) {
   for (int round = 0; round < 50; ++round)
     team.run(64, 1, [&](int, int, int worker) {
       if (busy[worker].fetch_add(1) != 0) ++overlap;
-      std::this_thread::sleep_for(std::chrono::microseconds(200));  // long enough for the helper to join in
+      std::this_thread::sleep_for(
+          std::chrono::microseconds(200));  // long enough for the helper to join in
       busy[worker].fetch_sub(1);
     });
   EXPECT_EQ(overlap.load(), 0);
