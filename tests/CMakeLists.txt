@@ -32,6 +32,7 @@ add_executable(hdrcast_core_tests
   core/scene/frame_sequence_test.cpp
   core/scene/sample_sequences_test.cpp
   core/scene/scene_test.cpp
+  core/scene/stage_plan_test.cpp
   core/tonemap/effects_test.cpp
   core/tonemap/tone_mapper_test.cpp
 )
@@ -46,6 +47,7 @@ target_link_libraries(hdrcast_image_io_tests PRIVATE hdrcast_test_support hdrcas
 # tests/server: the pipeline's threads and order, the HTTP pieces, and the service end to end.
 add_executable(hdrcast_server_tests
   server/http/hostile_test.cpp
+  server/http/lifo_thread_pool_test.cpp
   server/http/serve_test.cpp
   server/http/stream_parts_test.cpp
   server/http/stream_sender_test.cpp

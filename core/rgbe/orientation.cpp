@@ -27,10 +27,4 @@ std::string Orientation::resolution_line(int width, int height) const {
                  : fmt::format("{}X {} {}Y {}", xs, width, ys, height);
 }
 
-std::optional<Orientation> Orientation::from_axes(std::string_view axes) {
-  for (const Orientation& o : all())
-    if (o.axes() == axes) return o;
-  return std::nullopt;
-}
-
 }  // namespace hdrcast

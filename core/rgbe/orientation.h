@@ -2,9 +2,7 @@
 #pragma once
 
 #include <array>
-#include <optional>
 #include <string>
-#include <string_view>
 
 namespace hdrcast {
 
@@ -24,8 +22,6 @@ struct Orientation {
   std::string axes() const;
   // The full resolution line for a width x height display image, without the newline.
   std::string resolution_line(int width, int height) const;
-  // Parses an axes string "-Y +X" (as printed by axes()).
-  static std::optional<Orientation> from_axes(std::string_view axes);
 
   // Where pixel `i` of file scanline `j` lands in a display image of width x height
   // (row 0 at the top, column 0 at the left). Radiance's pix2loc, then y flipped to rows.

@@ -40,19 +40,30 @@ ensure_packages() {
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 }
 
-# configure_and_build DIR [CMAKE_ARGS...]: configures once, then builds incrementally.
+# configure_and_build DIR [CMAKE_ARGS...] [-- TARGET...]: configures once (the log in
+# DIR/configure.log), then builds the targets (default: all) incrementally.
 configure_and_build() {
   local dir="$1"
   shift
+  local args=() targets=()
+  while [ $# -gt 0 ] && [ "$1" != "--" ]; do args+=("$1"); shift; done
+  [ $# -gt 0 ] && shift && targets=("$@")
+  set -- "${args[@]}"
   if [ ! -f "$dir/build.ninja" ]; then
     log "configuring $dir $*"
-    cmake -S "$HDRCAST_ROOT" -B "$dir" -G Ninja "$@" >"$dir.configure.log" 2>&1 || {
-      cat "$dir.configure.log" >&2
+    mkdir -p "$dir"
+    cmake -S "$HDRCAST_ROOT" -B "$dir" -G Ninja "$@" >"$dir/configure.log" 2>&1 || {
+      cat "$dir/configure.log" >&2
       return 1
     }
   fi
-  log "building $dir"
-  cmake --build "$dir" --parallel "$(nproc)"
+  if [ ${#targets[@]} -gt 0 ]; then
+    log "building $dir (${targets[*]})"
+    cmake --build "$dir" --parallel "$(nproc)" --target "${targets[@]}"
+  else
+    log "building $dir"
+    cmake --build "$dir" --parallel "$(nproc)"
+  fi
 }
 
 # Unpacks the eight CC0 equirectangular HDRIs of Debian's blender-data into third_party_data/

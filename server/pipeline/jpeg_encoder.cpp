@@ -41,18 +41,4 @@ Result<void> JpegEncoder::encode(const Yuv420Image& f, int quality, std::vector<
   return {};
 }
 
-Result<void> JpegEncoder::encode_rgbx(const uint8_t* rgbx, int w, int h, int quality,
-                                      std::vector<uint8_t>& out) {
-  if (!handle_) return Error{ErrorCode::io, "TurboJPEG: no compressor"};
-  if (!reserve(buffer_, capacity_, w, h))
-    return Error{ErrorCode::io, "TurboJPEG: cannot allocate the output"};
-  unsigned long size = capacity_;
-  if (tjCompress2(handle_, rgbx, w, 4 * w, h, TJPF_RGBX, &buffer_, &size, TJSAMP_420, quality,
-                  TJFLAG_NOREALLOC | TJFLAG_FASTDCT) != 0)
-    return Error{ErrorCode::io, std::string("TurboJPEG: ") + tjGetErrorStr2(handle_)};
-  out.resize(size);
-  std::memcpy(out.data(), buffer_, size);
-  return {};
-}
-
 }  // namespace hdrcast

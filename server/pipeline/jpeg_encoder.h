@@ -19,8 +19,6 @@ class JpegEncoder {
 
   // Encodes into `out` (resized to the JPEG's length).
   Result<void> encode(const Yuv420Image& frame, int quality, std::vector<uint8_t>& out);
-  Result<void> encode_rgbx(const uint8_t* rgbx, int width, int height, int quality,
-                           std::vector<uint8_t>& out);
 
  private:
   void* handle_;

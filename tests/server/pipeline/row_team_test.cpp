@@ -1,5 +1,5 @@
-// RowTeam and LifoThreadPool, the server's two thread pools: every band and job runs exactly
-// once, concurrent callers never see each other's work, and idle threads stay cold.
+// RowTeam, the map stage's row helpers: every band runs exactly once, on a worker in range,
+// and concurrent callers never see each other's work.
 #include "pipeline/row_team.h"
 
 #include <gtest/gtest.h>
@@ -9,8 +9,6 @@
 #include <future>
 #include <thread>
 #include <vector>
-
-#include "http/lifo_thread_pool.h"
 
 namespace hdrcast {
 namespace {
@@ -61,39 +59,6 @@ TEST(RowTeam, NoHelpersMeansTheCallerRunsEverything) {
   });
   EXPECT_EQ(sum, 45);
   team.run(0, 3, [&](int, int, int) { ADD_FAILURE() << "no items, no bands"; });
-}
-
-TEST(LifoThreadPool, OneJobAtATimeRunsOnOneWarmThread) {
-  LifoThreadPool pool(32);
-  for (int i = 0; i < 200; ++i) {
-    std::promise<void> done;
-    pool.enqueue([&] { done.set_value(); });
-    done.get_future().wait();
-    std::this_thread::sleep_for(std::chrono::microseconds(50));  // the thread is back on the stack
-  }
-  EXPECT_LE(pool.threads_used(), 2u);  // a thread may still be returning when the next job comes
-  pool.shutdown();
-}
-
-TEST(LifoThreadPool, ABurstLargerThanThePoolWaitsAndEveryJobRuns) {
-  std::atomic<int> ran{0}, running{0}, most{0};
-  {
-    LifoThreadPool pool(8);
-    for (int i = 0; i < 100; ++i)
-      pool.enqueue([&] {
-        const int now = ++running;
-        int m = most.load();
-        while (now > m && !most.compare_exchange_weak(m, now)) {
-        }
-        std::this_thread::sleep_for(std::chrono::milliseconds(1));
-        --running;
-        ++ran;
-      });
-    pool.shutdown();  // runs what is queued first
-    EXPECT_EQ(pool.threads_used(), 8u);
-  }
-  EXPECT_EQ(ran.load(), 100);
-  EXPECT_LE(most.load(), 8);
 }
 
 }  // namespace

@@ -1,0 +1,49 @@
+// LifoThreadPool, the HTTP workers: every job runs once, a burst waits for a thread, and one job
+// at a time keeps to one warm thread.
+#include "http/lifo_thread_pool.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <future>
+#include <thread>
+
+namespace hdrcast {
+namespace {
+
+TEST(LifoThreadPool, OneJobAtATimeRunsOnOneWarmThread) {
+  LifoThreadPool pool(32);
+  for (int i = 0; i < 200; ++i) {
+    std::promise<void> done;
+    pool.enqueue([&] { done.set_value(); });
+    done.get_future().wait();
+    std::this_thread::sleep_for(std::chrono::microseconds(50));  // the thread is back on the stack
+  }
+  EXPECT_LE(pool.threads_used(), 2u);  // a thread may still be returning when the next job comes
+  pool.shutdown();
+}
+
+TEST(LifoThreadPool, ABurstLargerThanThePoolWaitsAndEveryJobRuns) {
+  std::atomic<int> ran{0}, running{0}, most{0};
+  {
+    LifoThreadPool pool(8);
+    for (int i = 0; i < 100; ++i)
+      pool.enqueue([&] {
+        const int now = ++running;
+        int m = most.load();
+        while (now > m && !most.compare_exchange_weak(m, now)) {
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        --running;
+        ++ran;
+      });
+    pool.shutdown();  // runs what is queued first
+    EXPECT_EQ(pool.threads_used(), 8u);
+  }
+  EXPECT_EQ(ran.load(), 100);
+  EXPECT_LE(most.load(), 8);
+}
+
+}  // namespace
+}  // namespace hdrcast
