@@ -16,10 +16,12 @@ add_library(hdrcast_server STATIC
   pipeline/row_team.cpp
   pipeline/stage_stats.cpp
   pipeline/trace_log.cpp
+  http/basic_auth.cpp
   http/connection_socket.cpp
   http/http_service.cpp
   http/lifo_thread_pool.cpp
   http/params_json.cpp
+  http/state_json.cpp
   http/stream_parts.cpp
   http/stream_sender.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp

@@ -49,6 +49,7 @@ add_executable(hdrcast_server_tests
   server/http/hostile_test.cpp
   server/http/lifo_thread_pool_test.cpp
   server/http/serve_test.cpp
+  server/http/state_json_test.cpp
   server/http/stream_parts_test.cpp
   server/http/stream_sender_test.cpp
   server/pipeline/pipeline_order_test.cpp
