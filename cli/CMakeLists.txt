@@ -18,6 +18,7 @@ add_library(hdrcast_cli STATIC
   command_soak.cpp
   playback_options.cpp
   process_stats.cpp
+  soak_stats.cpp
 )
 target_include_directories(hdrcast_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hdrcast_cli

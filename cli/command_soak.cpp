@@ -14,6 +14,7 @@
 #include "pipeline/pipeline.h"
 #include "playback_options.h"
 #include "process_stats.h"
+#include "soak_stats.h"
 
 namespace hdrcast {
 
@@ -54,8 +55,7 @@ Command add_soak_command(CLI::App& app) {
             o->frames > 0 ? o->frames : (o->seconds > 0 ? -1 : int64_t(playback->frames.size()));
         // Per frame, on the encode thread.
         std::mutex m;
-        double adapted_min = INFINITY, adapted_max = -INFINITY, worst_step = 0, last_mean = NAN;
-        int64_t nonfinite = 0, count = 0;
+        SoakStats stats;
         int64_t rss_half = 0;
         const auto t0 = std::chrono::steady_clock::now();
         const bool progress = isatty(2);
@@ -63,16 +63,8 @@ Command add_soak_command(CLI::App& app) {
         const int64_t total = options.max_frames;
         options.on_frame = [&](const EncodedFrame&, const TraceRow& r) {
           std::lock_guard lock(m);
-          ++count;
-          for (double v : {r.key, r.target, r.adapted, r.exposure, r.out_mean})
-            nonfinite += !std::isfinite(v);
-          if (std::isfinite(r.adapted)) {
-            adapted_min = std::min(adapted_min, r.adapted);
-            adapted_max = std::max(adapted_max, r.adapted);
-          }
-          if (std::isfinite(last_mean))
-            worst_step = std::max(worst_step, std::fabs(r.out_mean - last_mean));
-          last_mean = r.out_mean;
+          stats.add(r);
+          const int64_t count = stats.frames();
           const auto now = std::chrono::steady_clock::now();
           const double elapsed = std::chrono::duration<double>(now - t0).count();
           const bool past_half = total > 0 ? count == total / 2 : elapsed >= o->seconds / 2;
@@ -115,16 +107,12 @@ Command add_soak_command(CLI::App& app) {
             {"stages_in_pipeline", s.plan.describe()},
             {"kernel", std::string(to_string(playback->isa))},
             {"realtime", o->realtime},
-            {"frames", count},
+            {"frames", stats.frames()},
             {"seconds", secs},
-            {"fps", double(count) / secs},
+            {"fps", double(stats.frames()) / secs},
             {"dropped", s.dropped},
             {"decode_errors", failed},
             {"decode_errors_by_reason", s.failed},
-            {"nonfinite_values", nonfinite},
-            {"adapted_min", std::isfinite(adapted_min) ? adapted_min : 0.0},
-            {"adapted_max", std::isfinite(adapted_max) ? adapted_max : 0.0},
-            {"worst_out_mean_step", worst_step},
             {"stage_ms", stages},
             {"peak_rss_bytes", peak_resident_bytes()},
             {"rss_half_bytes", rss_half},
@@ -134,6 +122,7 @@ Command add_soak_command(CLI::App& app) {
             {"threads_after", thread_count()},
             {"fds_before", fds_before},
             {"fds_after", open_descriptors()}};
+        report.update(stats.to_json());
         const std::string text = report.dump(2);
         if (!o->report.empty()) {
           std::ofstream f(o->report);
@@ -144,7 +133,7 @@ Command add_soak_command(CLI::App& app) {
           }
         }
         fmt::print("{}\n", text);
-        return nonfinite == 0 && count > 0 ? kExitOk : kExitFailure;
+        return stats.passed() ? kExitOk : kExitFailure;
       }};
 }
 

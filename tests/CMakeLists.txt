@@ -62,6 +62,7 @@ target_link_libraries(hdrcast_server_tests PRIVATE hdrcast_serve_support hdrcast
 add_executable(hdrcast_cli_tests
   cli/cli_test.cpp
   cli/playback_test.cpp
+  cli/soak_stats_test.cpp
 )
 target_link_libraries(hdrcast_cli_tests PRIVATE hdrcast_serve_support hdrcast_cli GTest::gtest_main
   hdrcast_warnings)
