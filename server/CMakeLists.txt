@@ -10,9 +10,15 @@ add_custom_command(
   COMMENT "Embedding web/"
   VERBATIM)
 add_library(hdrcast_server STATIC
+  pipeline/decode_stage.cpp
+  pipeline/encode_stage.cpp
   pipeline/frame_hub.cpp
+  pipeline/in_order_publisher.cpp
   pipeline/jpeg_encoder.cpp
+  pipeline/map_stage.cpp
+  pipeline/pacing.cpp
   pipeline/pipeline.cpp
+  pipeline/pipeline_state.cpp
   pipeline/row_team.cpp
   pipeline/stage_stats.cpp
   pipeline/trace_log.cpp

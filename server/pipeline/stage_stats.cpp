@@ -5,6 +5,26 @@
 
 namespace hdrcast {
 
+std::string_view to_string(Timing t) {
+  switch (t) {
+    case Timing::decode:
+      return "decode";
+    case Timing::key:
+      return "key";
+    case Timing::tonemap:
+      return "tonemap";
+    case Timing::render:
+      return "render";
+    case Timing::encode:
+      return "encode";
+    case Timing::frame:
+      return "frame";
+    case Timing::latency:
+      return "latency";
+  }
+  return "?";
+}
+
 void StageStats::record(double ms) {
   std::lock_guard lock(mutex_);
   window_[next_ % window_.size()] = ms;

@@ -5,7 +5,7 @@
 #include <array>
 #include <cstdint>
 #include <mutex>
-#include <string>
+#include <string_view>
 #include <vector>
 
 namespace hdrcast {
@@ -30,6 +30,31 @@ class StageStats {
   uint64_t count_ = 0;
   double sum_ = 0;
   std::array<uint64_t, kBucketsMs.size()> buckets_{};
+};
+
+// What the pipeline times: its stages, and two totals per frame.
+enum class Timing {
+  decode,
+  key,
+  tonemap,
+  render,  // cube map and shader (envmap scenes)
+  encode,
+  frame,    // the sum of a frame's stage times
+  latency,  // from decode start to the JPEG published
+};
+constexpr std::array<Timing, 7> kTimings = {Timing::decode, Timing::key,    Timing::tonemap,
+                                            Timing::render, Timing::encode, Timing::frame,
+                                            Timing::latency};
+std::string_view to_string(Timing t);
+
+// One StageStats per Timing.
+class StageTimings {
+ public:
+  StageStats& operator[](Timing t) { return stats_[size_t(t)]; }
+  const StageStats& operator[](Timing t) const { return stats_[size_t(t)]; }
+
+ private:
+  std::array<StageStats, kTimings.size()> stats_;
 };
 
 }  // namespace hdrcast

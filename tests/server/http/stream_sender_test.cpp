@@ -200,6 +200,8 @@ TEST(StreamSender, AStalledClientIsEndedAndDoesNotDelayAnother) {
   const bool got = read_until(
       reading.client, r, [&](const Received& x) { return x.parts.size() >= 20 && stalled_ended(); },
       scaled(15000ms));
+  // Counted before anything slow: once no one reads it, the reading stream stalls as well.
+  const int streams_left = sender.streams();
   publishing.store(false);
   publisher.join();
   ASSERT_TRUE(got) << "the reading client got " << r.parts.size() << " parts; the stalled stream "
@@ -208,7 +210,7 @@ TEST(StreamSender, AStalledClientIsEndedAndDoesNotDelayAnother) {
     EXPECT_GT(r.parts[i].first, r.parts[i - 1].first);  // newer each time
   for (const auto& [frame, jpeg] : r.parts)
     EXPECT_EQ(jpeg, jpeg_of(*frame_of(frame - 1000, 1 << 20)));
-  EXPECT_EQ(sender.streams(), 1);  // the reading one
+  EXPECT_EQ(streams_left, 1);  // the reading one
   reading.close_client();
   EXPECT_EQ(reading_run.wait_for(scaled(3000ms)), std::future_status::ready);
 }

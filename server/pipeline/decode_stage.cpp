@@ -1,0 +1,116 @@
+// The decode stage: pacing of decodes, skips, seeks, the end of a sequence, failures by reason.
+#include "pipeline/decode_stage.h"
+
+#include <filesystem>
+#include <thread>
+
+namespace hdrcast {
+namespace {
+
+// Why a frame failed, as /api/state counts it.
+std::string failure_reason(const Error& e, const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return "missing";
+  if (std::filesystem::file_size(path, ec) == 0 && !ec) return "empty";
+  return std::string(to_string(e.code));
+}
+
+}  // namespace
+
+DecodeStage::DecodeStage(PipelineState& state)
+    : s_(state), decoder_(rgbe_kernels(state.options.isa)), lead_(state.period()) {}
+
+void DecodeStage::run() {
+  int64_t pos = 0, src = 0;
+  uint64_t gen = 0;
+  while (!s_.stop.stopped()) {
+    if (int64_t seek = s_.seek_to.exchange(-1); seek >= 0) {
+      src = seek;
+      gen = ++s_.generation;
+    }
+    DecodedSlot* slot = nullptr;
+    if (!s_.decoded.free.wait_dequeue_timed(slot, kPoll)) continue;
+    const bool at_end = src >= int64_t(s_.frames.size());
+    if (at_end && !s_.scene.loop) {
+      slot->end = true;
+      slot->generation = gen;
+      slot->pos = pos;
+      s_.decoded.full.enqueue(slot);
+      // Wait for a seek (or the stop) before decoding again.
+      while (!s_.stop.stopped() && s_.seek_to.load() < 0) std::this_thread::sleep_for(kPoll);
+      continue;
+    }
+    if (at_end) src = 0;
+    if (s_.late(pos) && !s_.single) {  // already too late to be shown: skip it undecoded
+      ++s_.dropped;
+      ++pos;
+      ++src;
+      s_.decoded.free.enqueue(slot);
+      continue;
+    }
+    if (s_.options.realtime && !s_.single && !s_.paused.load()) {
+      wait_for_turn(pos);
+      if (s_.stop.stopped()) break;
+    }
+    if (!decode_into(*slot, src)) {
+      s_.decoded.free.enqueue(slot);
+      ++src;
+      if (s_.single) {  // nothing else to show: wait, then try again
+        for (int i = 0; i < 20 && !s_.stop.stopped(); ++i) std::this_thread::sleep_for(kPoll);
+        src = 0;
+      }
+      continue;
+    }
+    s_.timings[Timing::decode].record(slot->decode_ms);
+    slot->end = false;
+    slot->pos = pos++;
+    slot->src = src++;
+    slot->generation = gen;
+    ++s_.frames_in;
+    s_.rate_in.tick();
+    s_.decoded.full.enqueue(slot);
+    if (s_.single) {  // decoded once; the map stage keeps it
+      while (!s_.stop.stopped()) std::this_thread::sleep_for(kPoll);
+      return;
+    }
+  }
+}
+
+// Decode just in time, so the latency from decode start to JPEG out stays short (the pool
+// would let it run 3 frames ahead). The lead is the decode's p99 over the last frames plus
+// 2 ms, at most one period: the frame is ready when its turn comes.
+void DecodeStage::wait_for_turn(int64_t pos) {
+  if (decoded_since_lead_++ % 32 == 0) {
+    const StageStats::Summary d = s_.timings[Timing::decode].summary();
+    lead_ = d.count >= 8 ? std::min(s_.period(), d.p99 / 1000.0 + 0.002) : s_.period();
+  }
+  s_.stop.sleep_until(s_.clock.due(pos) - std::chrono::duration_cast<Clock::duration>(
+                                              std::chrono::duration<double>(lead_)));
+}
+
+bool DecodeStage::decode_into(DecodedSlot& slot, int64_t src) {
+  const FrameRef& ref = s_.frames[size_t(src)];
+  const FloatDecodeOptions float_options{};
+  const auto t0 = Clock::now();
+  slot.decode_start = t0;
+  const bool bytes = s_.envmap || s_.stay_rgbe;
+  Result<RgbeHeader> header = bytes ? decoder_.decode_file(ref.path, slot.rgbe)
+                                    : decoder_.decode_file(ref.path, slot.rgb, float_options);
+  slot.has_float = !bytes;
+  if (header && bytes) {
+    slot.decode = rgbe_float_params(*header, float_options);
+    // The envmap's key is of the float frame; XYZE needs its conversion to RGB.
+    if (s_.envmap || slot.rgbe.format != PixelFormat::rgbe) {
+      rgbe_image_to_float(slot.rgbe, slot.decode, decoder_.kernels(), slot.rgb);
+      slot.has_float = true;
+    }
+  }
+  slot.decode_ms = ms_since(t0);
+  if (!header) {
+    s_.fail(src, failure_reason(header.error(), ref.path), header.error().message);
+    return false;
+  }
+  return true;
+}
+
+}  // namespace hdrcast

@@ -1,0 +1,27 @@
+// The decode stage (thread hdrcast-decode): reads and decodes each frame when its turn is
+// near, into a free decoded slot; skips frames already too late; follows seeks.
+#pragma once
+
+#include "pipeline/pipeline_state.h"
+#include "rgbe/decoder.h"
+
+namespace hdrcast {
+
+class DecodeStage {
+ public:
+  explicit DecodeStage(PipelineState& state);
+  void run();  // until the stop
+
+ private:
+  // Decodes `ref` into `slot`; false (the failure counted) if the file cannot be read.
+  bool decode_into(DecodedSlot& slot, int64_t src);
+  // Paced: sleeps until just before position `pos` is due (by the decode's own p99).
+  void wait_for_turn(int64_t pos);
+
+  PipelineState& s_;
+  RgbeDecoder decoder_;
+  double lead_;  // seconds before its turn a frame's decode starts
+  int64_t decoded_since_lead_ = 0;
+};
+
+}  // namespace hdrcast

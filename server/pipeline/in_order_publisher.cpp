@@ -1,0 +1,43 @@
+// InOrderPublisher: frames out one at a time, in output order.
+#include "pipeline/in_order_publisher.h"
+
+#include <utility>
+
+namespace hdrcast {
+
+InOrderPublisher::InOrderPublisher(PipelineState& state, TraceLog& trace)
+    : s_(state), trace_(trace), encoders_left_(state.encoders) {}
+
+void InOrderPublisher::done(MappedSlot& m, std::shared_ptr<EncodedFrame> frame) {
+  std::lock_guard lock(mutex_);
+  waiting_[size_t(m.row.frame % kMappedSlots)] = Waiting{&m, std::move(frame)};
+  while (true) {
+    Waiting& next = waiting_[size_t(next_ % kMappedSlots)];
+    if (!next.slot) break;
+    Waiting w = std::exchange(next, Waiting{});
+    publish(*w.slot, std::move(w.frame));
+  }
+}
+
+void InOrderPublisher::publish(MappedSlot& m, std::shared_ptr<EncodedFrame> frame) {
+  s_.timings[Timing::frame].record(m.row.decode_ms + m.row.key_ms + m.row.tonemap_ms +
+                                   m.row.render_ms + m.row.encode_ms);
+  trace_.add(m.row);
+  if (frame) {
+    frame->sequence = ++sequence_;
+    s_.hub.publish(frame);
+    s_.timings[Timing::latency].record(ms_since(m.decode_start));
+  }
+  if (s_.options.on_frame) s_.options.on_frame(frame ? *frame : EncodedFrame{}, m.row);
+  ++s_.frames_out;
+  s_.rate_out.tick();
+  s_.mapped.free.enqueue(&m);
+  ++next_;
+}
+
+void InOrderPublisher::encoder_ended() {
+  std::lock_guard lock(mutex_);
+  if (--encoders_left_ == 0) s_.finish();
+}
+
+}  // namespace hdrcast

@@ -1,0 +1,159 @@
+// The map stage: when each frame is shown, held or dropped, and how it is mapped.
+#include "pipeline/map_stage.h"
+
+#include <cmath>
+#include <thread>
+
+namespace hdrcast {
+
+MapStage::MapStage(PipelineState& state)
+    : s_(state),
+      controller_(key_kernels(state.options.isa)),
+      mapper_(tone_kernels(state.options.isa)),
+      cube_builder_(rgbe_kernels(state.options.isa)),
+      renderer_(state.scene.envmap, shade_kernels(state.options.isa)),
+      frame_scene_(state.scene) {
+  const int helpers = std::thread::hardware_concurrency() >= 2 ? s_.options.row_helpers : 0;
+  if (helpers > 0) team_ = std::make_unique<RowTeam>(helpers, 0, s_.options.pin_threads);
+}
+
+void MapStage::run() {
+  const bool realtime = s_.options.realtime;
+  DecodedSlot* current = nullptr;  // the frame on screen (kept while held)
+  bool current_used = false;       // its key and cube are computed
+  bool resync = true;              // the next new frame restarts the clock
+  bool at_end = false;             // the sequence ended (no loop): the last frame stays
+  uint64_t gen = 0;
+  int64_t out_index = 0;
+  Clock::time_point last_map{};
+  while (!s_.stop.stopped()) {
+    if (s_.options.max_frames >= 0 && out_index >= s_.options.max_frames) break;
+    if (s_.resume.exchange(false)) at_end = false;
+    const bool hold = s_.paused.load() || at_end || (s_.single && current);
+    if (!hold) {
+      DecodedSlot* next = nullptr;
+      if (!s_.decoded.full.wait_dequeue_timed(next, kPoll)) continue;
+      if (next->generation < s_.generation.load()) {  // decoded before a seek: not shown
+        s_.decoded.free.enqueue(next);
+        continue;
+      }
+      if (next->end) {
+        s_.decoded.free.enqueue(next);
+        if (!realtime) break;  // render and soak: the sequence is done
+        at_end = true;
+        continue;
+      }
+      if (resync || next->generation != gen) {
+        gen = next->generation;
+        s_.clock.reset(next->pos);
+        resync = false;
+      }
+      if (s_.late(next->pos)) {
+        ++s_.dropped;
+        s_.decoded.free.enqueue(next);
+        continue;
+      }
+      if (realtime) s_.stop.sleep_until(s_.clock.due(next->pos));
+      if (current && !s_.single) s_.decoded.free.enqueue(current);
+      current = next;
+      current_used = false;
+    } else {
+      // Held (paused, ended, or a one-frame source): the same frame again at the scene's
+      // rate, so adaptation and live changes go on.
+      resync = true;
+      if (!current) {
+        s_.stop.sleep_until(Clock::now() + kPoll);
+        continue;
+      }
+      if (realtime) s_.stop.sleep_until(last_map + s_.clock.period_duration());
+    }
+    if (s_.stop.stopped()) break;
+    MappedSlot* out = nullptr;
+    if (realtime) {
+      if (!s_.mapped.free.try_dequeue(out)) {  // the encoder is behind: drop this output
+        ++s_.dropped;
+        last_map = Clock::now();
+        continue;
+      }
+    } else {
+      while (!s_.stop.stopped() && !s_.mapped.free.wait_dequeue_timed(out, kPoll)) {
+      }
+      if (!out) break;
+    }
+    const auto now = Clock::now();
+    const double dt = !realtime || last_map == Clock::time_point{}
+                          ? s_.period()
+                          : std::chrono::duration<double>(now - last_map).count();
+    last_map = now;
+    map_frame(*current, !current_used, dt, out_index, *out);
+    current_used = true;
+    ++out_index;
+    s_.mapped.full.enqueue(out);
+  }
+  if (current) s_.decoded.free.enqueue(current);
+  for (int i = 0; i < s_.encoders; ++i) s_.mapped.full.enqueue(nullptr);  // each encoder ends
+}
+
+void MapStage::map_frame(DecodedSlot& in, bool fresh, double dt, int64_t out_index,
+                         MappedSlot& out) {
+  const auto frame_start = Clock::now();
+  Scene& sc = frame_scene_;
+  s_.params.snapshot()->apply_to(sc);
+  RowRunner* rows = team_.get();
+  TraceRow& row = out.row;
+  row = TraceRow{};
+  row.frame = out_index;
+  row.src_frame = int64_t(s_.frames[size_t(in.src)].number);
+  row.t = s_.options.realtime ? std::chrono::duration<double>(frame_start - s_.start_time).count()
+                              : double(out_index) * s_.period();
+  row.decode_ms = fresh ? in.decode_ms : 0;
+  auto t0 = Clock::now();
+  const bool from_rgbe = !s_.envmap && !in.has_float;
+  const FrameExposure fe = from_rgbe ? controller_.advance(in.rgbe, in.decode, dt, sc, fresh, rows)
+                                     : controller_.advance(in.rgb, dt, sc, fresh, rows);
+  row.key_ms = sc.adaptation.mode == AdaptMode::none || !fresh ? 0 : ms_since(t0);
+  if (row.key_ms > 0) s_.timings[Timing::key].record(row.key_ms);
+  const FloatImage* image = &in.rgb;
+  if (s_.envmap) {
+    t0 = Clock::now();
+    if (fresh)
+      cube_builder_.build(in.rgbe, sc.envmap.face_size, in.decode,
+                          sc.envmap.mode == ShaderMode::exact, cube_);
+    renderer_.render(cube_, row.t, work_, rows);
+    image = &work_;
+    row.render_ms = ms_since(t0);
+    s_.timings[Timing::render].record(row.render_ms);
+  }
+  t0 = Clock::now();
+  ToneSettings tone = s_.envmap ? envmap_tone_settings(sc) : sc.tonemap;
+  if (!s_.envmap && (sc.blue_shift || sc.bloom)) {
+    if (sc.blue_shift) {
+      work_ = in.rgb;  // the decoded frame stays as decoded (it may be shown again)
+      apply_blue_shift(work_, fe.adapted);
+      image = &work_;
+    }
+    if (sc.bloom) bloom_.compute(*image, fe.exposure, *sc.bloom);
+  }
+  const ToneKernelParams tone_params = tone_kernel_params(tone, fe.adapted, tone.srgb);
+  if (from_rgbe)
+    mapper_.to_yuv420(in.rgbe, in.decode, tone_params, out.yuv, rows);
+  else
+    mapper_.to_yuv420(*image, tone_params, out.yuv, !s_.envmap && sc.bloom ? &bloom_ : nullptr,
+                      rows);
+  row.out_mean = mean_luma(out.yuv);
+  row.tonemap_ms = ms_since(t0);
+  s_.timings[Timing::tonemap].record(row.tonemap_ms);
+  row.key = fe.key;
+  row.target = fe.target;
+  row.adapted = fe.adapted;
+  row.exposure = fe.exposure;
+  for (double v : {row.key, row.target, row.adapted, row.exposure, row.out_mean})
+    if (!std::isfinite(v)) ++s_.nonfinite;
+  out.quality = sc.quality;
+  out.decode_start = fresh ? in.decode_start : frame_start;
+  s_.last_src = row.src_frame;
+  s_.last_frame = row.frame;
+  s_.set_last_exposure(fe, row.out_mean);
+}
+
+}  // namespace hdrcast

@@ -1,0 +1,124 @@
+// What the pipeline's stages share: the frames and options, the slot pools and the queues
+// between the threads, the controls the HTTP threads write, the pacing clock, and the counters
+// and timings that /api/state reads.
+#pragma once
+
+#include <concurrentqueue/blockingconcurrentqueue.h>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "base/image.h"
+#include "exposure/exposure_controller.h"
+#include "pipeline/pacing.h"
+#include "pipeline/pipeline.h"
+#include "pipeline/rate_meter.h"
+#include "rgbe/kernels.h"
+#include "tonemap/tone_mapper.h"
+
+namespace hdrcast {
+
+constexpr int kDecodedSlots = 4;
+constexpr int kMappedSlots = 4;
+constexpr int kEncodedFrames = 6;
+constexpr auto kPoll = std::chrono::milliseconds(50);
+
+// A decoded frame, from the decode thread to the map thread.
+struct DecodedSlot {
+  int64_t pos = 0;  // output position this frame was decoded for
+  int64_t src = 0;  // index into the frame list
+  uint64_t generation = 0;
+  bool end = false;  // marker: the sequence ended (no loop)
+  double decode_ms = 0;
+  Clock::time_point decode_start;
+  FloatImage rgb;  // direct view, and the envmap's key
+  RgbeImage rgbe;  // envmap: the environment's texels; direct view: the frame (frames_stay_rgbe)
+  bool has_float = true;  // rgb holds the frame (else rgbe alone does)
+  RgbeToFloatParams decode;
+};
+
+// A mapped frame (YUV planes and its trace row), from the map thread to an encoder.
+struct MappedSlot {
+  Yuv420Image yuv;
+  TraceRow row;
+  int quality = 85;
+  Clock::time_point decode_start;  // of the frame's source, for the latency
+};
+
+// Slots of one kind: the pool that owns them and the free and full queues they travel in.
+template <class Slot>
+struct SlotQueues {
+  explicit SlotQueues(int count) {
+    for (int i = 0; i < count; ++i) {
+      pool.push_back(std::make_unique<Slot>());
+      free.enqueue(pool.back().get());
+    }
+  }
+  std::vector<std::unique_ptr<Slot>> pool;
+  moodycamel::BlockingConcurrentQueue<Slot*> free, full;
+};
+
+struct PipelineState {
+  PipelineState(const Scene& scene, std::vector<FrameRef> frames, PipelineOptions options,
+                FrameHub& hub, LiveParamsStore& params);
+
+  const Scene& scene;
+  const std::vector<FrameRef> frames;
+  const PipelineOptions options;
+  FrameHub& hub;
+  LiveParamsStore& params;
+  const bool envmap, single, stay_rgbe;
+  const int encoders;  // JPEG encoder threads
+
+  SlotQueues<DecodedSlot> decoded{kDecodedSlots};
+  SlotQueues<MappedSlot> mapped{kMappedSlots};  // a null in `full` tells an encoder to finish
+
+  // Control, written by the HTTP threads.
+  std::atomic<bool> paused{false};
+  std::atomic<int64_t> seek_to{-1};
+  std::atomic<uint64_t> generation{0};
+  std::atomic<bool> resume{false};  // a seek after the end
+
+  StopSignal stop;
+  PacingClock clock;
+  Clock::time_point start_time;
+  double period() const { return clock.period(); }
+  // A frame past its time in a paced run (the drop policy).
+  bool late(int64_t pos) const { return options.realtime && clock.late(pos, paused.load()); }
+
+  // Counters and timings.
+  std::atomic<int64_t> frames_in{0}, frames_out{0}, dropped{0}, encoded{0}, nonfinite{0};
+  std::atomic<int64_t> last_src{0}, last_frame{0};
+  RateMeter rate_in, rate_out;
+  StageTimings timings;
+  // A frame skipped as unreadable: counted by reason, logged once per frame and reason.
+  void fail(int64_t src, const std::string& reason, const std::string& message);
+  std::map<std::string, int64_t> failures() const;
+  // The exposure of the newest mapped frame.
+  void set_last_exposure(const FrameExposure& fe, double out_mean);
+  std::pair<FrameExposure, double> last_exposure() const;
+
+  // The run is over (every encoder finished, or stop()).
+  void finish();
+  void wait_finished();
+  std::atomic<bool> finished{false};
+
+ private:
+  mutable std::mutex failed_mutex_;
+  std::map<std::string, int64_t> failed_;
+  std::set<std::pair<int64_t, std::string>> logged_;
+  mutable std::mutex exposure_mutex_;
+  FrameExposure last_exposure_;
+  double last_out_mean_ = 0;
+  std::mutex done_mutex_;
+  std::condition_variable done_cv_;
+};
+
+}  // namespace hdrcast
