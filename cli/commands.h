@@ -6,7 +6,7 @@
 
 namespace hdrcast {
 
-// Exit codes (SPEC section 3).
+// Exit codes (docs/SPEC.md §3).
 constexpr int kExitOk = 0;
 constexpr int kExitFailure = 1;
 constexpr int kExitUsage = 2;

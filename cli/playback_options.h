@@ -1,5 +1,5 @@
 // What serve, render and soak share: the SCENE argument, the options that override the scene
-// (SPEC section 3) and the kernel choice, resolved into a scene and its frame list.
+// (docs/SPEC.md §3) and the kernel choice, resolved into a scene and its frame list.
 #pragma once
 
 #include <CLI/CLI.hpp>

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Writes tests/data/regressions/*.hdr: one small file per known RGBE decoder bug (FACTS section 1).
+"""Writes tests/data/regressions/*.hdr: one small file per known RGBE decoder bug (docs/design/reader.md).
 
 Each file reproduces the input that broke a peer decoder; rgbe_regression_test.cpp says what
 hdrcast must answer for each. Run from the repository root; the output is committed.

@@ -1,5 +1,5 @@
 // The environment-mapping pixel shader, written once over a lane type in the shading layer,
-// as the seed's ps_2_0 effect and the SDK's HDRFormats ScenePS write it. Included by the
+// as the article's ps_2_0 effect and the SDK's HDRFormats ScenePS write it. Included by the
 // shade kernel files only; everything here has internal linkage.
 #pragma once
 
@@ -75,7 +75,7 @@ HDRCAST_INLINE float4<V> texCUBE(const CubeMap& cube, const float3<V>& dir) {
   return {unorm8(word, 0), unorm8(word, 1), unorm8(word, 2), unorm8(word, 3)};
 }
 
-// The seed's DecodeRGBE8, line for line.
+// The article's DecodeRGBE8, line for line.
 template <class V>
 HDRCAST_INLINE float3<V> DecodeRGBE8(const float4<V>& rgbe) {
   const Float<V> fExp = rgbe.w * 255.0 - 128.0;

@@ -105,7 +105,7 @@ void Adaptation::substep(double k2, double h, const AdaptationParams& p) {
     const double speed = gap > 0 ? p.speed_up : p.speed_down;
     const double left = asym_gap_after(std::abs(gap), h, speed);
     adapted_ = target * std::exp2(gap > 0 ? -left : left);
-  } else {  // clamp: the seed's per-frame limit, as a rate at the nominal frame rate
+  } else {  // clamp: the article's per-frame limit, as a rate at the nominal frame rate
     const double gap = std::log2(target / adapted_);
     const double limit = p.clamp_stops * h * p.nominal_fps;
     adapted_ *= std::exp2(std::clamp(gap, -limit, limit));

@@ -14,7 +14,7 @@
 
 namespace hdrcast {
 
-// How mantissa and exponent bytes become linear values (SPEC section 7).
+// How mantissa and exponent bytes become linear values (docs/SPEC.md §7).
 enum class RgbeConvention {
   radiance,  // (m + 0.5) / 256 * 2^(E-128): Radiance's colr_color, the default
   rgbe,      // m / 256 * 2^(E-128): rgbe.c, stb_image, OpenImageIO

@@ -50,10 +50,10 @@ static inline void rgbe_to_float_from(const uint8_t* src, float* dst, int i, int
 // from exponent bits; groups holding one take the specification's route.
 constexpr int kSmallestNormalExponentByte = 10;
 
-// New RLE (FACTS 1): a code c > 128 is a run of c - 128 copies of the next byte; 1..128 is
-// that many literal bytes; 0 is corrupt; no code may pass the end of the channel. The checks
-// are the specification; Store says how a run or a literal reaches dst (see RgbeKernels).
-// In an unnamed namespace so each kernel file compiles its own copy for its own ISA.
+// New RLE (docs/design/reader.md): a code c > 128 is a run of c - 128 copies of the next
+// byte; 1..128 is that many literal bytes; 0 is corrupt; no code may pass the end of the channel.
+// The checks are the specification; Store says how a run or a literal reaches dst (see
+// RgbeKernels). In an unnamed namespace so each kernel file compiles its own copy for its own ISA.
 namespace {
 template <class Store>
 const uint8_t* expand_rle_channel_with(const uint8_t* src, const uint8_t* end, uint8_t* dst,

@@ -1,4 +1,4 @@
-// A scene: what to play and how (SPEC section 6). Every field has a default; the parser names
+// A scene: what to play and how (docs/SPEC.md §6). Every field has a default; the parser names
 // the file and the field for an unknown field, a wrong type or a value out of range.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Which stages a scene's pipeline builds: only those the scene uses (SPEC section 6).
+// Which stages a scene's pipeline builds: only those the scene uses (docs/SPEC.md §6).
 #pragma once
 
 #include <string>

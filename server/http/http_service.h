@@ -1,4 +1,4 @@
-// The HTTP interface of `serve` (SPEC section 4) on cpp-httplib: the page, the MJPEG stream,
+// The HTTP interface of `serve` (docs/SPEC.md §4) on cpp-httplib: the page, the MJPEG stream,
 // snapshots, state, live parameters, control, trace and Prometheus metrics.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Trace rows (SPEC section 5): the newest few thousand kept for /api/trace, and optionally
+// Trace rows (docs/SPEC.md §5): the newest few thousand kept for /api/trace, and optionally
 // every row written to a CSV file as it comes.
 #pragma once
 

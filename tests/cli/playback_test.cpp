@@ -1,4 +1,4 @@
-// `render` and `soak` end to end: the files SPEC section 5 describes with the values they
+// `render` and `soak` end to end: the files docs/SPEC.md §5 describes with the values they
 // claim, bad files mixed into a sequence (reported by reason, skipped, playback goes on), and
 // an envmap scene through the shade stage.
 #include <gtest/gtest.h>

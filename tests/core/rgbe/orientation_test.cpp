@@ -41,7 +41,7 @@ TEST(RgbeOrientation, EachResolutionLinePlacesPixelsAsPix2locSays) {
 }
 
 TEST(RgbeOrientation, DisplayPositionMatchesTheLiteralPix2loc) {
-  // pix2loc as FACTS section 1 states it, written out separately from the product's version.
+  // pix2loc as docs/design/reader.md states it, written out separately from the product's version.
   for (const Orientation& o : Orientation::all()) {
     const int w = 5, h = 4;
     const int scanlines = o.y_first ? h : w, length = o.y_first ? w : h;

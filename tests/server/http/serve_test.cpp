@@ -256,7 +256,7 @@ TEST(Serve, SigtermStopsCleanlyWithinASecond) {
   watcher.join();
   EXPECT_EQ(status, 0);
   EXPECT_LT(secs, 1.0 * test::time_scale())
-      << "SPEC: within a second (scaled for sanitizer builds)";
+      << "docs/SPEC.md §3: within a second (scaled for sanitizer builds)";
 }
 
 }  // namespace
