@@ -4,7 +4,7 @@
 #include "simd/lanes_avx2.h"
 #include "simd/lanes_pair.h"
 
-namespace hdrcast::shade_avx2 {
+namespace hdrcast::envmap_avx2 {
 namespace {
 void shade_row(const ShadeParams& p, const CubeMap& cube, int y, float* rgb) {
   shading::shade_row_body<ChainLanes<Avx2Lanes, shading::kShadeChains>>(p, cube, y, rgb);
@@ -16,4 +16,4 @@ const ShadeKernels& kernels() {
   return k;
 }
 
-}  // namespace hdrcast::shade_avx2
+}  // namespace hdrcast::envmap_avx2

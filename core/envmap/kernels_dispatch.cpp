@@ -3,31 +3,31 @@
 
 namespace hdrcast {
 
-namespace shade_scalar {
+namespace envmap_scalar {
 const ShadeKernels& kernels();
 }
-namespace shade_sse2 {
+namespace envmap_sse2 {
 const ShadeKernels& kernels();
 }
-namespace shade_avx2 {
+namespace envmap_avx2 {
 const ShadeKernels& kernels();
 }
-namespace shade_avx512 {
+namespace envmap_avx512 {
 const ShadeKernels& kernels();
 }
 
 const ShadeKernels& shade_kernels(KernelIsa isa) {
   switch (isa) {
     case KernelIsa::scalar:
-      return shade_scalar::kernels();
+      return envmap_scalar::kernels();
     case KernelIsa::sse2:
-      return shade_sse2::kernels();
+      return envmap_sse2::kernels();
     case KernelIsa::avx2:
-      return shade_avx2::kernels();
+      return envmap_avx2::kernels();
     case KernelIsa::avx512:
-      return shade_avx512::kernels();
+      return envmap_avx512::kernels();
   }
-  return shade_scalar::kernels();
+  return envmap_scalar::kernels();
 }
 
 }  // namespace hdrcast

@@ -15,11 +15,11 @@ void shade_row_reference(const ShadeParams& p, const CubeMap& cube, int y, doubl
   shading::shade_row_body<DoubleLanes>(p, cube, y, rgb);
 }
 
-namespace shade_scalar {
+namespace envmap_scalar {
 const ShadeKernels& kernels() {
   static const ShadeKernels k{KernelIsa::scalar, shade_row_scalar};
   return k;
 }
-}  // namespace shade_scalar
+}  // namespace envmap_scalar
 
 }  // namespace hdrcast

@@ -4,7 +4,7 @@
 #include "simd/lanes_pair.h"
 #include "simd/lanes_sse2.h"
 
-namespace hdrcast::shade_sse2 {
+namespace hdrcast::envmap_sse2 {
 namespace {
 void shade_row(const ShadeParams& p, const CubeMap& cube, int y, float* rgb) {
   shading::shade_row_body<ChainLanes<Sse2Lanes, shading::kShadeChains>>(p, cube, y, rgb);
@@ -16,4 +16,4 @@ const ShadeKernels& kernels() {
   return k;
 }
 
-}  // namespace hdrcast::shade_sse2
+}  // namespace hdrcast::envmap_sse2

@@ -7,7 +7,7 @@
 
 #include "rgbe/kernels_internal.h"
 
-namespace hdrcast::avx2 {
+namespace hdrcast::rgbe_avx2 {
 namespace {
 
 // A code covers at most 128 bytes, so every run and literal stores exactly 128: the same
@@ -139,4 +139,4 @@ const RgbeKernels& kernels() {
   return k;
 }
 
-}  // namespace hdrcast::avx2
+}  // namespace hdrcast::rgbe_avx2

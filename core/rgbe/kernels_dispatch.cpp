@@ -7,14 +7,14 @@ namespace hdrcast {
 const RgbeKernels& rgbe_kernels(KernelIsa isa) {
   switch (isa) {
     case KernelIsa::scalar:
-      return scalar::kernels();
+      return rgbe_scalar::kernels();
     case KernelIsa::sse2:
-      return sse2::kernels();
+      return rgbe_sse2::kernels();
     case KernelIsa::avx2:
     case KernelIsa::avx512:
-      return avx2::kernels();  // the decoder has no AVX-512 body
+      return rgbe_avx2::kernels();  // the decoder has no AVX-512 body
   }
-  return scalar::kernels();
+  return rgbe_scalar::kernels();
 }
 
 }  // namespace hdrcast

@@ -100,13 +100,13 @@ const uint8_t* expand_rle_channel_with(const uint8_t* src, const uint8_t* end, u
 }
 }  // namespace
 
-namespace scalar {
+namespace rgbe_scalar {
 const RgbeKernels& kernels();
 }
-namespace sse2 {
+namespace rgbe_sse2 {
 const RgbeKernels& kernels();
 }
-namespace avx2 {
+namespace rgbe_avx2 {
 const RgbeKernels& kernels();
 }
 

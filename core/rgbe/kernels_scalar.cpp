@@ -11,7 +11,7 @@ float rgbe_exponent_scale(int e) {
   return std::ldexp(1.0f, e - kRgbeExponentBias);
 }
 
-namespace scalar {
+namespace rgbe_scalar {
 
 struct ByteStore {
   static void run(uint8_t* d, uint8_t v, int n) { std::memset(d, v, size_t(n)); }
@@ -38,14 +38,14 @@ void rgbe_to_float(const uint8_t* src, float* dst, int count, const RgbeToFloatP
   rgbe_to_float_from(src, dst, 0, count, p);
 }
 
-}  // namespace scalar
+}  // namespace rgbe_scalar
 
-namespace scalar {
+namespace rgbe_scalar {
 const RgbeKernels& kernels() {
   static const RgbeKernels k{KernelIsa::scalar, expand_rle_channel, copy_until_repeat_marker,
                              interleave_planes, rgbe_to_float};
   return k;
 }
-}  // namespace scalar
+}  // namespace rgbe_scalar
 
 }  // namespace hdrcast

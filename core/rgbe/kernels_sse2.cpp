@@ -5,7 +5,7 @@
 
 #include "rgbe/kernels_internal.h"
 
-namespace hdrcast::sse2 {
+namespace hdrcast::rgbe_sse2 {
 namespace {
 
 // A code covers at most 128 bytes, so every run and literal stores exactly 128 (eight
@@ -119,4 +119,4 @@ const RgbeKernels& kernels() {
   return k;
 }
 
-}  // namespace hdrcast::sse2
+}  // namespace hdrcast::rgbe_sse2

@@ -2,7 +2,7 @@
 #include "simd/lanes_avx2.h"
 #include "tonemap/kernels_internal.h"
 
-namespace hdrcast::tone_avx2 {
+namespace hdrcast::tonemap_avx2 {
 
 const ToneKernels& kernels() {
   using K = ToneKernelSet<Avx2Lanes>;
@@ -11,4 +11,4 @@ const ToneKernels& kernels() {
   return k;
 }
 
-}  // namespace hdrcast::tone_avx2
+}  // namespace hdrcast::tonemap_avx2

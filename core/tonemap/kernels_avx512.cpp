@@ -2,7 +2,7 @@
 #include "simd/lanes_avx512.h"
 #include "tonemap/kernels_internal.h"
 
-namespace hdrcast::tone_avx512 {
+namespace hdrcast::tonemap_avx512 {
 
 const ToneKernels& kernels() {
   using K = ToneKernelSet<Avx512Lanes>;
@@ -11,4 +11,4 @@ const ToneKernels& kernels() {
   return k;
 }
 
-}  // namespace hdrcast::tone_avx512
+}  // namespace hdrcast::tonemap_avx512

@@ -7,15 +7,15 @@ namespace hdrcast {
 const ToneKernels& tone_kernels(KernelIsa isa) {
   switch (isa) {
     case KernelIsa::scalar:
-      return tone_scalar::kernels();
+      return tonemap_scalar::kernels();
     case KernelIsa::sse2:
-      return tone_sse2::kernels();
+      return tonemap_sse2::kernels();
     case KernelIsa::avx2:
-      return tone_avx2::kernels();
+      return tonemap_avx2::kernels();
     case KernelIsa::avx512:
-      return tone_avx512::kernels();
+      return tonemap_avx512::kernels();
   }
-  return tone_scalar::kernels();
+  return tonemap_scalar::kernels();
 }
 
 }  // namespace hdrcast

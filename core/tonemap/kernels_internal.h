@@ -41,16 +41,16 @@ struct ToneKernelSet {
 
 }  // namespace
 
-namespace tone_scalar {
+namespace tonemap_scalar {
 const ToneKernels& kernels();
 }
-namespace tone_sse2 {
+namespace tonemap_sse2 {
 const ToneKernels& kernels();
 }
-namespace tone_avx2 {
+namespace tonemap_avx2 {
 const ToneKernels& kernels();
 }
-namespace tone_avx512 {
+namespace tonemap_avx512 {
 const ToneKernels& kernels();
 }
 

@@ -78,13 +78,13 @@ const uint32_t* srgb8_lut() {
   return lut.data();
 }
 
-namespace tone_scalar {
+namespace tonemap_scalar {
 const ToneKernels& kernels() {
   using Scalar = ToneKernelSet<ScalarLanes>;
   static const ToneKernels k{KernelIsa::scalar,       Scalar::float_to_rgbx,  Scalar::rgbe_to_rgbx,
                              Scalar::float_to_yuv420, Scalar::rgbe_to_yuv420, Scalar::encode_srgb8};
   return k;
 }
-}  // namespace tone_scalar
+}  // namespace tonemap_scalar
 
 }  // namespace hdrcast

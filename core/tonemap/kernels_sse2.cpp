@@ -2,7 +2,7 @@
 #include "simd/lanes_sse2.h"
 #include "tonemap/kernels_internal.h"
 
-namespace hdrcast::tone_sse2 {
+namespace hdrcast::tonemap_sse2 {
 
 const ToneKernels& kernels() {
   using K = ToneKernelSet<Sse2Lanes>;
@@ -11,4 +11,4 @@ const ToneKernels& kernels() {
   return k;
 }
 
-}  // namespace hdrcast::tone_sse2
+}  // namespace hdrcast::tonemap_sse2
