@@ -2,7 +2,7 @@
 """Fits m^(5/12) on [1, 2) by Chebyshev interpolation, in the power basis of x = m - 1.
 
 The tone mapper's sRGB encode is c^(1/2.4) = 2^(5e/12) * m^(5/12) for c = m * 2^e. This prints
-the coefficients for core/tonemap_kernel.h and the worst relative error of each degree, and
+the coefficients for core/tonemap/body.h and the worst relative error of each degree, and
 counts how many 8-bit sRGB codes (over a dense sweep of c) come out different from the exact
 double-precision encode. Pure Python: run it, paste the constants.
 """

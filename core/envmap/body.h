@@ -11,7 +11,7 @@ namespace hdrcast {
 namespace {
 namespace shading {
 
-// Vectors a shade kernel runs a step as independent chains (lanes_pair.h ChainLanes): the
+// Vectors a shade kernel runs a step as independent chains (simd/lanes_pair.h ChainLanes): the
 // shader is one long dependent chain a pixel. `hdrcast bench shade`, sphere 1080p on a Zen 5
 // core, four chains against two in two alternating runs: mirror 1.39-1.42x (AVX-512),
 // 1.49-1.50x (AVX2), 1.42-1.44x (SSE2); exact 1.22-1.42x, 1.21-1.36x, 1.23-1.36x.

@@ -1,5 +1,5 @@
 // The environment-mapping shader as a table of row kernels per instruction set, plus the
-// double-precision reference. All come from one shader written once (envmap_shader.h).
+// double-precision reference. All come from one shader written once (envmap/body.h).
 #pragma once
 
 #include "base/kernel_isa.h"

@@ -1,5 +1,5 @@
-// AVX2 shade kernels: the shader of envmap_shader.h on kShadeChains vectors of
-// Avx2Lanes a step (independent chains, see lanes_pair.h).
+// AVX2 shade kernels: the shader of envmap/body.h on kShadeChains vectors of
+// Avx2Lanes a step (independent chains, see simd/lanes_pair.h).
 #include "envmap/body.h"
 #include "simd/lanes_avx2.h"
 #include "simd/lanes_pair.h"

@@ -1,5 +1,5 @@
-// AVX-512 shade kernels: the shader of envmap_shader.h on kShadeChains vectors of
-// Avx512Lanes a step (independent chains, see lanes_pair.h).
+// AVX-512 shade kernels: the shader of envmap/body.h on kShadeChains vectors of
+// Avx512Lanes a step (independent chains, see simd/lanes_pair.h).
 #include "envmap/body.h"
 #include "simd/lanes_avx512.h"
 #include "simd/lanes_pair.h"

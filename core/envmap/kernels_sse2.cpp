@@ -1,5 +1,5 @@
-// SSE2 shade kernels: the shader of envmap_shader.h on kShadeChains vectors of
-// Sse2Lanes a step (independent chains, see lanes_pair.h).
+// SSE2 shade kernels: the shader of envmap/body.h on kShadeChains vectors of
+// Sse2Lanes a step (independent chains, see simd/lanes_pair.h).
 #include "envmap/body.h"
 #include "simd/lanes_pair.h"
 #include "simd/lanes_sse2.h"

@@ -1,7 +1,7 @@
-// A small HLSL-like shading layer over a lane type (lanes_*.h): float, float2, float3, float4,
+// A small HLSL-like shading layer over a lane type (simd/lanes_*.h): float, float2, float3, float4,
 // dot, normalize, reflect, lerp, saturate, exp2, so a pixel shader reads like its HLSL and
 // compiles for one lane (the specification), 4 (SSE2) and 8 (AVX2) lanes, and for double
-// (lanes_double.h, the reference). For kernel files only: everything has internal linkage.
+// (simd/lanes_double.h, the reference). For kernel files only: everything has internal linkage.
 #pragma once
 
 #include <cmath>

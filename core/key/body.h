@@ -1,5 +1,5 @@
-// The image-key body, written once over a lane type (lanes_*.h). Included by the three key
-// kernel files only; everything here has internal linkage.
+// The image-key body, written once over a lane type (simd/lanes_*.h). Included by the key
+// kernel files only (one per instruction set); everything here has internal linkage.
 #pragma once
 
 #include <bit>

@@ -178,7 +178,7 @@ struct Avx512Lanes {
     for (int k = 0; k < 16; ++k) __builtin_memcpy(&w[k], p + 4 * size_t(k) * size_t(step), 4);
     return _mm512_load_si512(w);
   }
-  // libjpeg's 2x2 means of 32 pixels' packed Cb and Cr column sums (tonemap_kernel.h: Cb in
+  // libjpeg's 2x2 means of 32 pixels' packed Cb and Cr column sums (tonemap/body.h: Cb in
   // the low 16 bits, Cr in the high), lane order as avx512_block_index says: 16 bytes of U and
   // 16 of V, (a + b + 1 + (c & 1)) >> 2 for each block c. Every sum of four is at most 1020,
   // so the halves never carry into each other.

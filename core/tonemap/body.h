@@ -1,5 +1,5 @@
-// The tone-mapping body, written once over a lane type (lanes_*.h). Included by the three
-// tonemap kernel files only; everything here has internal linkage.
+// The tone-mapping body, written once over a lane type (simd/lanes_*.h). Included by the
+// tonemap kernel files only (one per instruction set); everything here has internal linkage.
 #pragma once
 
 #include <algorithm>
@@ -220,7 +220,7 @@ struct ToneBody {
   }
 
   // `code` where no lane is `near`, else the table's code, decided for each vector of V alone
-  // (a chain of them, lanes_pair.h, splits down to its vectors).
+  // (a chain of them, simd/lanes_pair.h, splits down to its vectors).
   HDRCAST_TONE_INLINE static I table_code_where(typename V::M near, F c, I code,
                                                 const uint32_t* lut) {
     if constexpr (requires { typename V::Half; }) {
@@ -313,7 +313,7 @@ struct ToneBody {
   }
 };
 
-// How many vectors of V a row runs a step (lanes_pair.h), as independent chains. The curve
+// How many vectors of V a row runs a step (simd/lanes_pair.h), as independent chains. The curve
 // and the sRGB series are one long dependent chain each (a divide, then some twenty
 // operations in a row), so one vector a step leaves the core waiting on latency, and more
 // chains than the registers hold spill. Measured on a Zen 5 core with the L1-resident row of
@@ -468,7 +468,7 @@ void store_chroma_blocks(uint8_t* u, uint8_t* v, const typename PairLanes<H>::I&
 // stored (`first`) or added to what the row above left (the column sums libjpeg's 2x2 mean
 // divides). The codes go straight from the
 // registers into the colour conversion; the remainder on the scalar lanes. `Unordered` (float
-// rows where V has the split, lanes_avx512.h): the planes come in load_rgb_unordered's lane
+// rows where V has the split, simd/lanes_avx512.h): the planes come in load_rgb_unordered's lane
 // order, which the first row's sums keep (the second row's lanes match them); Y, and the
 // sums once complete, go back to pixel order. With `u` and `v` (the second row, where
 // ChromaBlocks<V>), the vector steps write their chroma means there instead of the sums, and

@@ -10,7 +10,7 @@ namespace {
 
 // The kernels of one lane type; each row's remainder runs on the scalar lanes (inside the
 // bodies), so every instance computes every pixel the same way. A row runs tone_chains
-// vectors a step (tonemap_kernel.h); the YUV body makes the same choice.
+// vectors a step (tonemap/body.h); the YUV body makes the same choice.
 template <class V>
 struct ToneKernelSet {
   static void float_to_rgbx(const float* rgb, uint8_t* out, int n, const ToneKernelParams& p) {

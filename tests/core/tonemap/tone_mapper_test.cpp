@@ -404,7 +404,7 @@ TEST_P(ToneKernelTest, ValuesAtEveryCodeBoundaryTakeTheTableAndMatchTheSpecifica
   ASSERT_EQ(va, vb);
 }
 
-// The exact kernels' table, read as tonemap_kernels.h documents it, against srgb8_exact: on
+// The exact kernels' table, read as tonemap/kernels.h documents it, against srgb8_exact: on
 // every 61st float of [0, 1] and on the 7 floats either side of every code threshold.
 TEST(SrgbExact, TableGivesTheExactCodeForEveryFloatTried) {
   const uint32_t* lut = srgb8_lut();
