@@ -16,6 +16,7 @@ add_dependencies(hdrcast_serve_support hdrcast)
 
 # tests/core: no OpenImageIO, so each test process starts in milliseconds.
 add_executable(hdrcast_core_tests
+  core/base/kernel_dispatch_test.cpp
   core/base/row_runner_test.cpp
   core/envmap/cube_map_test.cpp
   core/envmap/shader_test.cpp

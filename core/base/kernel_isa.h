@@ -27,4 +27,29 @@ Result<KernelIsa> resolve_kernel_isa(std::string_view name);
 // An unsupported or unknown HDRCAST_KERNEL is an error.
 Result<KernelIsa> default_kernel_isa();
 
+// A kernel family's table for each instruction set, as its kernel files define them; the
+// family's kernels_dispatch.cpp picks one. (A family without an AVX-512 body names its AVX2
+// table there.)
+template <class Table>
+struct KernelTables {
+  const Table& (*scalar)();
+  const Table& (*sse2)();
+  const Table& (*avx2)();
+  const Table& (*avx512)();
+
+  const Table& pick(KernelIsa isa) const {
+    switch (isa) {
+      case KernelIsa::scalar:
+        return scalar();
+      case KernelIsa::sse2:
+        return sse2();
+      case KernelIsa::avx2:
+        return avx2();
+      case KernelIsa::avx512:
+        return avx512();
+    }
+    return scalar();
+  }
+};
+
 }  // namespace hdrcast

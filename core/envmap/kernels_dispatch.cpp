@@ -17,17 +17,9 @@ const ShadeKernels& kernels();
 }
 
 const ShadeKernels& shade_kernels(KernelIsa isa) {
-  switch (isa) {
-    case KernelIsa::scalar:
-      return envmap_scalar::kernels();
-    case KernelIsa::sse2:
-      return envmap_sse2::kernels();
-    case KernelIsa::avx2:
-      return envmap_avx2::kernels();
-    case KernelIsa::avx512:
-      return envmap_avx512::kernels();
-  }
-  return envmap_scalar::kernels();
+  static constexpr KernelTables<ShadeKernels> kTables{envmap_scalar::kernels, envmap_sse2::kernels,
+                                                      envmap_avx2::kernels, envmap_avx512::kernels};
+  return kTables.pick(isa);
 }
 
 }  // namespace hdrcast

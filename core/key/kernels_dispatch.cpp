@@ -17,17 +17,9 @@ const KeyKernels& kernels();
 }
 
 const KeyKernels& key_kernels(KernelIsa isa) {
-  switch (isa) {
-    case KernelIsa::scalar:
-      return key_scalar::kernels();
-    case KernelIsa::sse2:
-      return key_sse2::kernels();
-    case KernelIsa::avx2:
-      return key_avx2::kernels();
-    case KernelIsa::avx512:
-      return key_avx512::kernels();
-  }
-  return key_scalar::kernels();
+  static constexpr KernelTables<KeyKernels> kTables{key_scalar::kernels, key_sse2::kernels,
+                                                    key_avx2::kernels, key_avx512::kernels};
+  return kTables.pick(isa);
 }
 
 }  // namespace hdrcast

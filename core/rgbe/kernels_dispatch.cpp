@@ -5,16 +5,10 @@
 namespace hdrcast {
 
 const RgbeKernels& rgbe_kernels(KernelIsa isa) {
-  switch (isa) {
-    case KernelIsa::scalar:
-      return rgbe_scalar::kernels();
-    case KernelIsa::sse2:
-      return rgbe_sse2::kernels();
-    case KernelIsa::avx2:
-    case KernelIsa::avx512:
-      return rgbe_avx2::kernels();  // the decoder has no AVX-512 body
-  }
-  return rgbe_scalar::kernels();
+  // The decoder has no AVX-512 body: AVX-512 machines run its AVX2 table.
+  static constexpr KernelTables<RgbeKernels> kTables{rgbe_scalar::kernels, rgbe_sse2::kernels,
+                                                     rgbe_avx2::kernels, rgbe_avx2::kernels};
+  return kTables.pick(isa);
 }
 
 }  // namespace hdrcast

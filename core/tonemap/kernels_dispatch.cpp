@@ -5,17 +5,10 @@
 namespace hdrcast {
 
 const ToneKernels& tone_kernels(KernelIsa isa) {
-  switch (isa) {
-    case KernelIsa::scalar:
-      return tonemap_scalar::kernels();
-    case KernelIsa::sse2:
-      return tonemap_sse2::kernels();
-    case KernelIsa::avx2:
-      return tonemap_avx2::kernels();
-    case KernelIsa::avx512:
-      return tonemap_avx512::kernels();
-  }
-  return tonemap_scalar::kernels();
+  static constexpr KernelTables<ToneKernels> kTables{tonemap_scalar::kernels, tonemap_sse2::kernels,
+                                                     tonemap_avx2::kernels,
+                                                     tonemap_avx512::kernels};
+  return kTables.pick(isa);
 }
 
 }  // namespace hdrcast
