@@ -33,6 +33,13 @@ const char* channel_name(int c) {
   return names[c];
 }
 
+// A flat scanline whose file ends before its pixel `x`.
+Error file_ends_in_scanline(std::string_view source, int j, size_t at, ptrdiff_t x, int length) {
+  const std::string what = fmt::format("{}: scanline {} (byte {}): file ends at pixel {} of {}",
+                                       source, j, at, x, length);
+  return Error{ErrorCode::truncated, what};
+}
+
 void reverse_pixels(uint8_t* line, int length) {
   uint32_t* p = reinterpret_cast<uint32_t*>(line);
   std::reverse(p, p + length);
@@ -256,9 +263,7 @@ Result<void> RgbeDecoder::decode_flat(const uint8_t*& pos, const uint8_t* begin,
                                r.error().message, end - start, start - begin, length)};
     pos = start;
   } else if (size_t(end - pos) < literal_bytes) {
-    return Error{ErrorCode::truncated,
-                 fmt::format("{}: scanline {} (byte {}): file ends at pixel {} of {}", source, j,
-                             size_t(pos - begin), (end - pos) / 4, length)};
+    return file_ends_in_scanline(source, j, size_t(pos - begin), (end - pos) / 4, length);
   }
   const int plain = kernels_.copy_until_repeat_marker(pos, line, length);
   if (plain < length) {
@@ -278,10 +283,7 @@ Result<void> RgbeDecoder::decode_old_rle(const uint8_t*& pos, const uint8_t* beg
   int shift = 0;  // consecutive repeat pixels count in ever higher bytes
   while (x < length) {
     const int available = int(std::min<ptrdiff_t>((end - pos) / 4, length - x));
-    if (available == 0)
-      return Error{ErrorCode::truncated,
-                   fmt::format("{}: scanline {} (byte {}): file ends at pixel {} of {}", source, j,
-                               size_t(pos - begin), x, length)};
+    if (available == 0) return file_ends_in_scanline(source, j, size_t(pos - begin), x, length);
     const int copied = kernels_.copy_until_repeat_marker(pos, line + 4 * size_t(x), available);
     pos += 4 * size_t(copied);
     x += copied;

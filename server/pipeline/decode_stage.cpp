@@ -1,6 +1,7 @@
 // The decode stage: pacing of decodes, skips, seeks, the end of a sequence, failures by reason.
 #include "pipeline/decode_stage.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <thread>
 
