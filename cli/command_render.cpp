@@ -22,7 +22,9 @@ Command add_render_command(CLI::App& app) {
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("render", "Write a scene's frames as JPEG files, headless");
-  add_playback_options(cmd, o->play, true);
+  cmd->add_option("SCENE", o->play.scene, "Scene file, folder, .hdr file or printf pattern")
+      ->required();
+  add_playback_options(cmd, o->play);
   cmd->add_option("--out", o->out, "Folder for %06d.jpg")->required();
   cmd->add_option("--frames", o->frames, "Frames to write (default: the sequence once)")
       ->check(CLI::Range(int64_t(1), int64_t(1) << 40));

@@ -1,30 +1,46 @@
-// `hdrcast serve [SCENE] [--host H] [--port P] [--kiosk] [opts]`: the pipeline behind the HTTP
-// service until SIGINT or SIGTERM.
+// `hdrcast serve [SOURCE...] [--host H] [--port P] [--kiosk] [opts]`: the channels of the
+// sources behind the HTTP service until SIGINT or SIGTERM.
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <csignal>
 
+#include "channels/channel_manager.h"
 #include "commands.h"
 #include "http/http_service.h"
 #include "playback_options.h"
+#include "scene/channel_library.h"
 
 namespace hdrcast {
 
 Command add_serve_command(CLI::App& app) {
   struct Options {
+    std::vector<std::string> sources;
     PlaybackOptions play;
     HttpOptions http;
+    ChannelManagerOptions channels;
+    double idle_stop_s = 30;
   };
   auto o = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("serve", "Play a scene to browsers as MJPEG over HTTP");
-  add_playback_options(cmd, o->play, false);
+  auto* cmd = app.add_subcommand("serve", "Play scenes to browsers as MJPEG over HTTP");
+  cmd->add_option("SOURCE", o->sources,
+                  "Scene file, sequence folder, .hdr file, printf pattern, or a library folder "
+                  "whose scenes and sequence folders are each a channel (default: the sample "
+                  "library)");
+  add_playback_options(cmd, o->play);
   cmd->add_option("--host", o->http.host,
                   "Address to listen on (default 127.0.0.1: this machine only)");
   cmd->add_option("--port", o->http.port, "Port (0: any free port)")->check(CLI::Range(0, 65535));
   cmd->add_flag("--kiosk", o->http.kiosk, "The page shows the stream alone, full window");
   cmd->add_option("--max-clients", o->http.max_clients, "Streams at once; more get 503")
       ->check(CLI::Range(1, 1000));
+  cmd->add_option("--default", o->channels.default_channel,
+                  "The channel the routes at / play (default: the first)");
+  cmd->add_option("--idle-stop", o->idle_stop_s,
+                  "Stop a channel no one has watched for this many seconds (0: never)")
+      ->check(CLI::Range(0.0, 86400.0));
+  cmd->add_option("--max-active", o->channels.max_active, "Channels running at once")
+      ->check(CLI::Range(1, 256));
   cmd->add_option("--auth", o->http.auth,
                   "Require HTTP basic authentication, as user:password (for use off loopback)")
       ->check([](const std::string& v) {
@@ -33,11 +49,23 @@ Command add_serve_command(CLI::App& app) {
   cmd->add_option("--web-root", o->http.web_root, "Serve the page from this folder (development)")
       ->check(CLI::ExistingDirectory);
   return {cmd, [o]() {
-            auto playback = resolve_playback(o->play);
-            if (!playback) {
-              fmt::print(stderr, "hdrcast serve: {}\n", playback.error().message);
-              return playback.error().code == ErrorCode::usage ? kExitUsage : kExitFailure;
-            }
+            auto fail = [](const Error& e) {
+              fmt::print(stderr, "hdrcast serve: {}\n", e.message);
+              return e.code == ErrorCode::usage ? kExitUsage : kExitFailure;
+            };
+            const bool samples = o->sources.empty();
+            auto library =
+                load_channel_library(samples ? std::vector{sample_library_path()} : o->sources);
+            if (!library) return fail(library.error());
+            for (const std::string& why : library->skipped) spdlog::warn("skipped: {}", why);
+            for (LibraryChannel& c : library->channels)
+              if (auto r = apply_overrides(o->play, c.scene); !r) return fail(r.error());
+            auto isa = resolve_kernel(o->play);
+            if (!isa) return fail(isa.error());
+            ChannelManagerOptions copt = o->channels;
+            copt.isa = *isa;
+            copt.idle_stop = std::chrono::milliseconds(int64_t(o->idle_stop_s * 1000));
+            if (samples && copt.default_channel.empty()) copt.default_channel = "sky-day";
             // SIGINT and SIGTERM go to this thread only (sigwait below): block them before any
             // thread starts.
             sigset_t signals;
@@ -46,21 +74,21 @@ Command add_serve_command(CLI::App& app) {
             sigaddset(&signals, SIGTERM);
             pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
-            FrameHub hub;
-            LiveParamsStore params(LiveParams::from_scene(playback->scene));
-            PipelineOptions options;
-            options.isa = playback->isa;
-            Pipeline pipeline(playback->scene, playback->frames, options, hub, params);
-            HttpService http(pipeline, hub, params, o->http);
+            ChannelManager channels(std::move(library->channels), copt);
+            if (auto r = channels.validate(); !r) return fail(r.error());
+            HttpService http(channels, o->http);
             auto port = http.bind();
-            if (!port) {
-              fmt::print(stderr, "hdrcast serve: {}\n", port.error().message);
-              return kExitFailure;
-            }
-            spdlog::info("scene {} ({} frames, {} fps), kernel {}", playback->scene.name,
-                         playback->frames.size(), playback->scene.fps, to_string(playback->isa));
-            spdlog::info("stages: {}", pipeline.plan().describe());
-            pipeline.start();
+            if (!port) return fail(port.error());
+            for (const auto& c : channels.channels())
+              spdlog::info("channel {}: {} ({} frames, {}x{}, {} fps)", c->name(),
+                           c->entry().scene.source, c->entry().frame_count, c->entry().width,
+                           c->entry().height, c->entry().scene.fps);
+            spdlog::info("kernel {}; default channel {}; at most {} running", to_string(*isa),
+                         channels.default_channel().name(), copt.max_active);
+            // The default channel starts now: the first viewer of `/` need not wait for it.
+            if (auto r = channels.use(channels.default_channel()); !r)
+              spdlog::warn("channel {}: {}", channels.default_channel().name(), r.error().message);
+            channels.start_idle_stopper();
             http.start();
             fmt::print("listening on http://{}:{}/\n", o->http.host, *port);
             std::fflush(stdout);
@@ -68,7 +96,7 @@ Command add_serve_command(CLI::App& app) {
             sigwait(&signals, &sig);
             spdlog::info("signal {}: stopping", sig);
             http.stop();
-            pipeline.stop();
+            channels.stop_all();
             return kExitOk;
           }};
 }

@@ -29,7 +29,9 @@ Command add_soak_command(CLI::App& app) {
   auto o = std::make_shared<Options>();
   auto* cmd =
       app.add_subcommand("soak", "Run the pipeline without HTTP and report on its stability");
-  add_playback_options(cmd, o->play, true);
+  cmd->add_option("SCENE", o->play.scene, "Scene file, folder, .hdr file or printf pattern")
+      ->required();
+  add_playback_options(cmd, o->play);
   auto* frames = cmd->add_option("--frames", o->frames, "Output frames to run")
                      ->check(CLI::Range(int64_t(1), int64_t(1) << 40));
   cmd->add_option("--seconds", o->seconds, "Or run this long")

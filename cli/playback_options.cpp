@@ -7,9 +7,7 @@
 
 namespace hdrcast {
 
-void add_playback_options(CLI::App* cmd, PlaybackOptions& o, bool scene_required) {
-  auto* s = cmd->add_option("SCENE", o.scene, "Scene file, folder, .hdr file or printf pattern");
-  if (scene_required) s->required();
+void add_playback_options(CLI::App* cmd, PlaybackOptions& o) {
   cmd->add_option("--fps", o.fps, "Frames per second")->check(CLI::Range(0.1, 1000.0));
   cmd->add_flag("--loop", o.loop, "Loop the sequence");
   cmd->add_flag("--no-loop", o.no_loop, "Play the sequence once");
@@ -29,20 +27,16 @@ void add_playback_options(CLI::App* cmd, PlaybackOptions& o, bool scene_required
       ->check(CLI::IsMember({"auto", "scalar", "sse2", "avx2", "avx512"}));
 }
 
-std::string default_scene_path() {
+std::string sample_library_path() {
   const std::filesystem::path source = HDRCAST_SOURCE_DIR;
-  for (const auto& p : {source / "sample_sequences/default.json",
-                        std::filesystem::path("sample_sequences/default.json")}) {
+  for (const auto& p : {source / "sample_sequences", std::filesystem::path("sample_sequences")}) {
     std::error_code ec;
-    if (std::filesystem::exists(p, ec)) return p.string();
+    if (std::filesystem::is_directory(p, ec)) return p.string();
   }
-  return "sample_sequences/default.json";
+  return "sample_sequences";
 }
 
-Result<Playback> resolve_playback(const PlaybackOptions& o) {
-  auto scene = load_scene(o.scene.empty() ? default_scene_path() : o.scene);
-  if (!scene) return scene.error();
-  Scene& s = *scene;
+Result<void> apply_overrides(const PlaybackOptions& o, Scene& s) {
   if (o.fps) s.fps = *o.fps;
   if (o.loop && o.no_loop) return Error{ErrorCode::usage, "--loop and --no-loop: choose one"};
   if (o.loop) s.loop = true;
@@ -62,16 +56,28 @@ Result<Playback> resolve_playback(const PlaybackOptions& o) {
           ErrorCode::usage,
           fmt::format("--size: expected WxH between 8x8 and 8192x8192, got '{}'", *o.size)};
     if (s.view != ViewKind::envmap)
-      return Error{ErrorCode::usage,
-                   "--size: a direct-view scene plays its frames at their own size"};
+      return Error{
+          ErrorCode::usage,
+          fmt::format("--size: {} is a direct-view scene, played at its frames' own size", s.name)};
     s.envmap.width = w;
     s.envmap.height = h;
   }
-  auto isa = o.kernel == "auto" ? default_kernel_isa() : resolve_kernel_isa(o.kernel);
+  return {};
+}
+
+Result<KernelIsa> resolve_kernel(const PlaybackOptions& o) {
+  return o.kernel == "auto" ? default_kernel_isa() : resolve_kernel_isa(o.kernel);
+}
+
+Result<Playback> resolve_playback(const PlaybackOptions& o) {
+  auto scene = load_scene(o.scene);
+  if (!scene) return scene.error();
+  if (auto r = apply_overrides(o, *scene); !r) return r.error();
+  auto isa = resolve_kernel(o);
   if (!isa) return isa.error();
-  auto frames = resolve_frames(s);
+  auto frames = resolve_frames(*scene);
   if (!frames) return frames.error();
-  return Playback{std::move(s), std::move(*frames), *isa};
+  return Playback{std::move(*scene), std::move(*frames), *isa};
 }
 
 }  // namespace hdrcast

@@ -1,5 +1,5 @@
-// What serve, render and soak share: the SCENE argument, the options that override the scene
-// (docs/SPEC.md §3) and the kernel choice, resolved into a scene and its frame list.
+// What serve, render and soak share: the options that override a scene (docs/SPEC.md §3) and
+// the kernel choice, and for render and soak the SCENE resolved into a scene and its frames.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -15,7 +15,7 @@
 namespace hdrcast {
 
 struct PlaybackOptions {
-  std::string scene;  // empty: the default sample scene
+  std::string scene;  // render and soak: the SCENE argument
   std::optional<double> fps, middle_grey, white, speed_up, speed_down;
   bool loop = false, no_loop = false;  // --loop, --no-loop: override the scene's
   std::optional<std::string> adapt, size;
@@ -23,7 +23,8 @@ struct PlaybackOptions {
   std::string kernel = "auto";
 };
 
-void add_playback_options(CLI::App* cmd, PlaybackOptions& o, bool scene_required);
+// The overrides and --kernel (each command adds its own positional arguments).
+void add_playback_options(CLI::App* cmd, PlaybackOptions& o);
 
 struct Playback {
   Scene scene;
@@ -31,11 +32,14 @@ struct Playback {
   KernelIsa isa;
 };
 
-// The scene with the overrides applied, its frames and the kernel; errors name the option.
+// The overrides applied to `scene`; errors name the option.
+Result<void> apply_overrides(const PlaybackOptions& o, Scene& scene);
+Result<KernelIsa> resolve_kernel(const PlaybackOptions& o);
+
+// o.scene with the overrides applied, its frames and the kernel.
 Result<Playback> resolve_playback(const PlaybackOptions& o);
 
-// The default scene: sample_sequences/default.json next to the executable's source tree, or
-// in the working directory.
-std::string default_scene_path();
+// The sample library: sample_sequences/ of the source tree, or of the working directory.
+std::string sample_library_path();
 
 }  // namespace hdrcast

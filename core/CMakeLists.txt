@@ -36,6 +36,7 @@ add_library(hdrcast_core STATIC
   envmap/kernels_scalar.cpp
   envmap/kernels_sse2.cpp
   envmap/renderer.cpp
+  scene/channel_library.cpp
   scene/frame_sequence.cpp
   scene/scene.cpp
   scene/stage_plan.cpp

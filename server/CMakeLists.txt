@@ -1,4 +1,5 @@
-# server: the pipeline (threads from decode to JPEG) and the HTTP service in front of it.
+# server: the pipeline (threads from decode to JPEG), the channels that start and stop
+# pipelines on demand, and the HTTP service in front of them.
 # The web page is built in: web/ becomes a generated source file.
 file(GLOB HDRCAST_WEB_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/web/*)
 string(REPLACE ";" "|" HDRCAST_WEB_FILE_LIST "${HDRCAST_WEB_FILES}")  # one argument
@@ -10,6 +11,9 @@ add_custom_command(
   COMMENT "Embedding web/"
   VERBATIM)
 add_library(hdrcast_server STATIC
+  channels/channel.cpp
+  channels/channel_manager.cpp
+  channels/thumbnail.cpp
   pipeline/decode_stage.cpp
   pipeline/encode_stage.cpp
   pipeline/frame_hub.cpp

@@ -11,7 +11,7 @@ target_compile_definitions(hdrcast_test_support PUBLIC
 # `hdrcast serve` as a child process, for the suites that test the service end to end.
 add_library(hdrcast_serve_support STATIC support/serve_process.cpp)
 target_link_libraries(hdrcast_serve_support PUBLIC hdrcast_test_support nlohmann_json::nlohmann_json
-  PkgConfig::HTTPLIB PRIVATE hdrcast_warnings)
+  PkgConfig::HTTPLIB PRIVATE hdrcast_warnings PkgConfig::TURBOJPEG)
 add_dependencies(hdrcast_serve_support hdrcast)
 
 # tests/core: no OpenImageIO, so each test process starts in milliseconds.
@@ -30,6 +30,7 @@ add_executable(hdrcast_core_tests
   core/rgbe/orientation_test.cpp
   core/rgbe/regression_test.cpp
   core/rgbe/roundtrip_test.cpp
+  core/scene/channel_library_test.cpp
   core/scene/frame_sequence_test.cpp
   core/scene/sample_sequences_test.cpp
   core/scene/scene_test.cpp
@@ -47,6 +48,8 @@ target_link_libraries(hdrcast_image_io_tests PRIVATE hdrcast_test_support hdrcas
 
 # tests/server: the pipeline's threads and order, the HTTP pieces, and the service end to end.
 add_executable(hdrcast_server_tests
+  server/channels/channel_manager_test.cpp
+  server/channels/channels_serve_test.cpp
   server/http/hostile_test.cpp
   server/http/lifo_thread_pool_test.cpp
   server/http/serve_test.cpp
@@ -96,4 +99,8 @@ if(HDRCAST_BROWSER_TESTS)
     COMMAND ${HDRCAST_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/stream_test.mjs $<TARGET_FILE:hdrcast>
             ${PROJECT_SOURCE_DIR}/sample_sequences/sky-day.json ${CMAKE_BINARY_DIR}/browser-screenshot.png)
   set_tests_properties(Browser.StreamArrivesAndAControlChangesIt PROPERTIES TIMEOUT 120 LABELS browser)
+  add_test(NAME Browser.LibraryCardsOpenTheirChannel
+    COMMAND ${HDRCAST_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/library_test.mjs $<TARGET_FILE:hdrcast>
+            ${PROJECT_SOURCE_DIR}/sample_sequences ${CMAKE_BINARY_DIR}/browser-library.png)
+  set_tests_properties(Browser.LibraryCardsOpenTheirChannel PROPERTIES TIMEOUT 120 LABELS browser)
 endif()

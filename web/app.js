@@ -48,7 +48,8 @@ async function refreshState() {
   try {
     const s = await getJson("api/state");
     if (s.kiosk && !kiosk) document.body.classList.add("kiosk");
-    $("scene").textContent = s.scene;
+    $("scene").textContent = s.channel || s.scene;
+    document.title = (s.channel || s.scene) + " · hdrcast";
     $("pipeline").textContent = s.pipeline;
     $("seek").max = Math.max(0, s.source_frames - 1);
     if (document.activeElement !== $("seek")) $("seek").value = s.src_frame;
@@ -86,6 +87,11 @@ async function refreshPlot() {
 }
 
 if (kiosk) document.body.classList.add("kiosk");
+// A channel's page (/c/NAME/) links back to the library, which lists more than one channel.
+if (location.pathname.startsWith("/c/")) {
+  $("back").hidden = false;
+  $("back").href = new URL("../../", location.href).pathname;
+}
 connect();
 if (!kiosk) {
   loadParams().catch(() => {});

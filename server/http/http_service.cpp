@@ -1,7 +1,9 @@
-// Routes of `serve`, one named handler each, registered from one table (routes()). One thread
-// sends every stream (stream_sender.h); each stream's worker thread only waits for it to end.
-// Every stream takes the newest frame from the hub, so a slow client skips frames and delays
-// no one.
+// Routes of `serve`, one named handler each, registered from two tables: the service's
+// (service_routes()) and each channel's (channel_routes(), at /c/NAME/ and at / for the default
+// channel). A channel name in a path is looked up among the channels, never used as a path.
+// One thread sends every stream (stream_sender.h); each stream's worker thread only waits for
+// it to end. Every stream takes the newest frame from its channel's hub, so a slow client skips
+// frames and delays no one.
 #include "http/http_service.h"
 
 #include <fmt/format.h>
@@ -15,6 +17,7 @@
 #include <span>
 #include <thread>
 
+#include "channels/channel_manager.h"
 #include "http/basic_auth.h"
 #include "http/connection_socket.h"
 #include "http/lifo_thread_pool.h"
@@ -31,7 +34,8 @@ using json = nlohmann::json;
 using Request = httplib::Request;
 using Response = httplib::Response;
 constexpr const char* kBoundary = "hdrcastframe";
-constexpr const char* kAssetPattern = R"(/([a-z0-9._-]+\.(js|css|svg|html)))";
+constexpr const char* kAssetPattern = R"(([a-z0-9._-]+\.(js|css|svg|html)))";
+constexpr const char* kChannelPrefix = "/c/([^/]+)/";
 
 void send_error(Response& res, int status, const std::string& message) {
   res.status = status;
@@ -41,44 +45,58 @@ void send_error(Response& res, int status, const std::string& message) {
 }  // namespace
 
 struct HttpService::Impl {
-  Pipeline& pipeline;
-  FrameHub& hub;
-  LiveParamsStore& params;
+  ChannelManager& channels;
   HttpOptions options;
   httplib::Server server;
   std::thread thread;
   std::atomic<int> streams{0};
-  StreamParts parts{kBoundary};
-  StreamSender sender{hub, parts};
-  std::mutex params_mutex;  // read-modify-write of the live parameters
+  StreamSender sender;
+  std::mutex thumbnail_mutex;  // one poster made at a time
   socket_t listen_socket = -1;
 
   enum class Method { get, post };
-  struct Route {
+  using ServiceHandler = void (Impl::*)(const Request&, Response&);
+  using ChannelHandler = void (Impl::*)(Channel&, const Request&, Response&);
+  struct ServiceRoute {
     Method method;
     const char* pattern;
-    void (Impl::*handle)(const Request&, Response&);
+    ServiceHandler handle;
   };
-  // Every route of the service. A known path asked with a method it does not take gets 405
-  // with the methods it does (refuse_other_methods).
-  static std::span<const Route> routes() {
-    static const Route table[] = {
-        {Method::get, "/", &Impl::page},
-        {Method::get, kAssetPattern, &Impl::asset},
-        {Method::get, "/stream.mjpg", &Impl::stream},
-        {Method::get, "/snapshot.jpg", &Impl::snapshot},
-        {Method::get, "/api/state", &Impl::state},
-        {Method::get, "/api/params", &Impl::get_params},
-        {Method::post, "/api/params", &Impl::post_params},
-        {Method::post, "/api/control", &Impl::control},
-        {Method::get, "/api/trace", &Impl::trace},
+  struct ChannelRoute {
+    Method method;
+    const char* path;  // after "/" (the default channel) or "/c/NAME/"
+    ChannelHandler handle;
+  };
+  // The routes of the service as a whole.
+  static std::span<const ServiceRoute> service_routes() {
+    static const ServiceRoute table[] = {
+        {Method::get, "/", &Impl::front_page},
+        {Method::get, "/api/channels", &Impl::channel_list},
         {Method::get, "/metrics", &Impl::metrics},
+        {Method::get, "/c/([^/]+)", &Impl::to_channel_page},
+    };
+    return table;
+  }
+  // The routes of each channel. A known path asked with a method it does not take gets 405
+  // with the methods it does (refuse_other_methods).
+  static std::span<const ChannelRoute> channel_routes() {
+    static const ChannelRoute table[] = {
+        {Method::get, "", &Impl::channel_page},
+        {Method::get, kAssetPattern, &Impl::asset},
+        {Method::get, "stream.mjpg", &Impl::stream},
+        {Method::get, "snapshot.jpg", &Impl::snapshot},
+        {Method::get, "thumbnail.jpg", &Impl::thumbnail},
+        {Method::get, "api/state", &Impl::state},
+        {Method::get, "api/params", &Impl::get_params},
+        {Method::post, "api/params", &Impl::post_params},
+        {Method::post, "api/control", &Impl::control},
+        {Method::get, "api/trace", &Impl::trace},
     };
     return table;
   }
 
-  Impl(Pipeline& p, FrameHub& h, LiveParamsStore& lp, HttpOptions o)
-      : pipeline(p), hub(h), params(lp), options(std::move(o)) {
+  Impl(ChannelManager& c, HttpOptions o) : channels(c), options(std::move(o)) {
+    for (const auto& channel : channels.channels()) sender.watch(channel->hub());
     const size_t workers = size_t(options.max_clients) + 16;
     server.new_task_queue = [workers] { return new LifoThreadPool(workers); };
     server.set_write_timeout(2, 0);
@@ -93,16 +111,32 @@ struct HttpService::Impl {
       listen_socket = sock;
     });
     require_authorization();
-    for (const Route& r : routes()) {
-      auto handler = [this, handle = r.handle](const Request& req, Response& res) {
-        (this->*handle)(req, res);
-      };
-      if (r.method == Method::get)
-        server.Get(r.pattern, handler);
+    std::vector<std::pair<std::string, Method>> registered;
+    auto add = [&](Method method, const std::string& pattern, httplib::Server::Handler handler) {
+      if (method == Method::get)
+        server.Get(pattern, std::move(handler));
       else
-        server.Post(r.pattern, handler);
+        server.Post(pattern, std::move(handler));
+      registered.emplace_back(pattern, method);
+    };
+    for (const ServiceRoute& r : service_routes())
+      add(r.method, r.pattern, [this, handle = r.handle](const Request& req, Response& res) {
+        (this->*handle)(req, res);
+      });
+    for (const ChannelRoute& r : channel_routes()) {
+      add(r.method, std::string("/") + r.path,
+          [this, handle = r.handle](const Request& req, Response& res) {
+            (this->*handle)(channels.default_channel(), req, res);
+          });
+      add(r.method, std::string(kChannelPrefix) + r.path,
+          [this, handle = r.handle](const Request& req, Response& res) {
+            Channel* channel = channels.find(std::string(req.matches[1]));
+            if (!channel)
+              return send_error(res, 404, "no such channel (GET /api/channels lists them)");
+            (this->*handle)(*channel, req, res);
+          });
     }
-    refuse_other_methods();
+    refuse_other_methods(registered);
     server.set_error_handler([](const Request&, Response& res) {
       if (res.body.empty())
         res.set_content(json{{"error", fmt::format("HTTP {}", res.status)}}.dump(),
@@ -124,15 +158,15 @@ struct HttpService::Impl {
         });
   }
 
-  // 405 with an Allow header for each path of routes() asked with a method it does not take.
-  void refuse_other_methods() {
+  // 405 with an Allow header for each registered path asked with a method it does not take.
+  void refuse_other_methods(const std::vector<std::pair<std::string, Method>>& registered) {
     std::vector<std::pair<std::string, std::string>> allowed;  // pattern, "GET, POST"
-    for (const Route& r : routes()) {
-      const char* name = r.method == Method::get ? "GET" : "POST";
+    for (const auto& [pattern, method] : registered) {
+      const char* name = method == Method::get ? "GET" : "POST";
       auto it = std::find_if(allowed.begin(), allowed.end(),
-                             [&](const auto& a) { return a.first == r.pattern; });
+                             [&](const auto& a) { return a.first == pattern; });
       if (it == allowed.end())
-        allowed.emplace_back(r.pattern, name);
+        allowed.emplace_back(pattern, name);
       else
         it->second += std::string(", ") + name;
     }
@@ -151,13 +185,40 @@ struct HttpService::Impl {
   }
 
   ServiceFigures service_figures() const {
-    const auto frame = hub.latest();
-    return {.clients = hub.watchers(),
+    return {.clients = streams.load(),
             .max_clients = options.max_clients,
             .sender_streams = sender.streams(),
             .kiosk = options.kiosk,
-            .width = frame ? frame->width : 0,
-            .height = frame ? frame->height : 0};
+            .active = channels.active(),
+            .max_active = channels.options().max_active};
+  }
+
+  static ChannelReport report(Channel& c) {
+    ChannelReport r;
+    r.name = c.name();
+    r.snapshot = c.snapshot();
+    r.running = c.running();
+    r.viewers = c.viewers();
+    r.width = c.entry().width;
+    r.height = c.entry().height;
+    if (const auto frame = c.hub().latest()) {
+      r.width = frame->width;
+      r.height = frame->height;
+    }
+    return r;
+  }
+
+  std::vector<ChannelReport> reports() const {
+    std::vector<ChannelReport> out;
+    for (const auto& c : channels.channels()) out.push_back(report(*c));
+    return out;
+  }
+
+  // Starts the channel for a viewer; false (and 503 with the reason) if it cannot start.
+  bool use(Channel& c, Response& res, bool attach = false) {
+    auto r = channels.use(c, attach);
+    if (!r) send_error(res, 503, r.error().message);
+    return r.ok();
   }
 
   // A file of the page: from --web-root if given, else the copy built in.
@@ -183,21 +244,48 @@ struct HttpService::Impl {
     return true;
   }
 
-  void page(const Request&, Response& res) {
+  // `/`: the library, unless there is one channel or this is a kiosk: then the default
+  // channel's page.
+  void front_page(const Request& req, Response& res) {
+    if (options.kiosk || channels.channels().size() == 1)
+      return channel_page(channels.default_channel(), req, res);
+    if (!serve_asset("library.html", res)) send_error(res, 500, "the library page is missing");
+  }
+
+  void to_channel_page(const Request& req, Response& res) {
+    if (!channels.find(std::string(req.matches[1])))
+      return send_error(res, 404, "no such channel (GET /api/channels lists them)");
+    res.set_redirect(fmt::format("/c/{}/", std::string(req.matches[1])), 301);
+  }
+
+  void channel_list(const Request&, Response& res) {
+    res.set_content(
+        channels_json(reports(), channels.default_channel().name(), service_figures()).dump(),
+        "application/json");
+  }
+
+  // The channel's page starts it (a viewer is coming); a channel that cannot start still gets
+  // its page, whose stream then says why.
+  void channel_page(Channel& c, const Request&, Response& res) {
+    (void)channels.use(c);
     if (!serve_asset("index.html", res)) send_error(res, 500, "the page is missing");
   }
 
-  void asset(const Request& req, Response& res) {
-    if (!serve_asset(req.matches[1], res)) send_error(res, 404, "no such file");
+  void asset(Channel&, const Request& req, Response& res) {
+    if (!serve_asset(req.matches[req.matches.size() - 2], res))
+      send_error(res, 404, "no such file");
   }
 
-  void stream(const Request& req, Response& res) {
+  void stream(Channel& c, const Request& req, Response& res) {
     if (streams.fetch_add(1) >= options.max_clients) {
       streams.fetch_sub(1);
       send_error(res, 503, fmt::format("too many clients (at most {})", options.max_clients));
       return;
     }
-    hub.attach();
+    if (!use(c, res, true)) {
+      streams.fetch_sub(1);
+      return;
+    }
     res.set_header("Cache-Control", "no-store, no-cache, must-revalidate");
     res.set_header("Pragma", "no-cache");
     res.set_header("Connection", "close");
@@ -205,15 +293,17 @@ struct HttpService::Impl {
     auto first = std::make_shared<bool>(true);
     res.set_content_provider(
         fmt::format("multipart/x-mixed-replace;boundary={}", kBoundary),
-        [this, seen, first, ip = req.remote_addr, port = req.remote_port, local = req.local_port](
-            size_t, httplib::DataSink& sink) {
+        [this, &c, seen, first, ip = req.remote_addr, port = req.remote_port,
+         local = req.local_port](size_t, httplib::DataSink& sink) {
+          FrameHub& hub = c.hub();
           if (*first) {
             *first = false;
             // The sender thread sends the stream when this connection's socket can be found;
             // once it ends, so does the connection. Otherwise this thread sends it.
             const int fd = find_connection_socket(ip, port, local);
-            if (fd >= 0 && sender.run_stream(fd)) return false;
-            if (!sink.write(parts.opening().data(), parts.opening().size())) return false;
+            if (fd >= 0 && sender.run_stream(fd, hub, c.parts())) return false;
+            const std::string& opening = c.parts().opening();
+            if (!sink.write(opening.data(), opening.size())) return false;
           }
           // A new frame, or the last one again after a second without one.
           const auto frame = hub.wait_newer(*seen, std::chrono::milliseconds(1000));
@@ -221,20 +311,24 @@ struct HttpService::Impl {
           if (!frame) return true;
           *seen = frame->sequence;
           // The frame's part, built once for every stream: one write.
-          const auto part = parts.part_for(*frame);
+          const auto part = c.parts().part_for(*frame);
           return sink.write(part->data(), part->size());
         },
-        [this](bool) {
-          hub.detach();
+        [this, &c](bool) {
+          channels.detach(c);
           streams.fetch_sub(1);
         });
   }
 
-  void snapshot(const Request&, Response& res) {
+  // The newest frame; with no stream attached, the next one encoded (a stopped channel starts
+  // and answers with its first frame).
+  void snapshot(Channel& c, const Request&, Response& res) {
+    if (!use(c, res)) return;
+    FrameHub& hub = c.hub();
     auto frame = hub.latest();
     if (hub.watchers() == 0) {  // nothing is being encoded: ask for the next frame
       hub.want_frame();
-      frame = hub.wait_newer(frame ? frame->sequence : 0, std::chrono::milliseconds(1500));
+      frame = hub.wait_newer(frame ? frame->sequence : 0, std::chrono::milliseconds(3000));
     }
     if (!frame) return send_error(res, 503, "no frame yet");
     res.set_header("Cache-Control", "no-store");
@@ -244,23 +338,34 @@ struct HttpService::Impl {
         "image/jpeg");
   }
 
-  void state(const Request&, Response& res) {
-    res.set_content(state_json(pipeline.snapshot(), service_figures()).dump(), "application/json");
+  // A small picture for the library: live while the channel streams, else its poster. Does not
+  // start the channel.
+  void thumbnail(Channel& c, const Request&, Response& res) {
+    std::lock_guard lock(thumbnail_mutex);
+    auto jpeg = c.thumbnail();
+    if (!jpeg) return send_error(res, 503, jpeg.error().message);
+    res.set_header("Cache-Control", "no-cache");
+    res.set_content(std::string(reinterpret_cast<const char*>((*jpeg)->data()), (*jpeg)->size()),
+                    "image/jpeg");
   }
 
-  void get_params(const Request&, Response& res) {
-    res.set_content(params_to_json(*params.snapshot()), "application/json");
+  void state(Channel& c, const Request&, Response& res) {
+    res.set_content(state_json(report(c), service_figures()).dump(), "application/json");
   }
 
-  void post_params(const Request& req, Response& res) {
-    std::lock_guard lock(params_mutex);
-    auto next = parse_params_update(req.body, *params.snapshot());
+  void get_params(Channel& c, const Request&, Response& res) {
+    res.set_content(params_to_json(*c.params().snapshot()), "application/json");
+  }
+
+  void post_params(Channel& c, const Request& req, Response& res) {
+    std::lock_guard lock(c.params_mutex());
+    auto next = parse_params_update(req.body, *c.params().snapshot());
     if (!next) return send_error(res, 400, next.error().message);
-    params.publish(*next);
+    c.params().publish(*next);
     res.set_content(params_to_json(*next), "application/json");
   }
 
-  void control(const Request& req, Response& res) {
+  void control(Channel& c, const Request& req, Response& res) {
     json j;
     try {
       j = json::parse(req.body);
@@ -274,21 +379,22 @@ struct HttpService::Impl {
       if (k != "action" && k != "frame")
         return send_error(res, 400, fmt::format("unknown key '{}'", k));
     const std::string action = j["action"];
-    if (action == "pause") {
-      pipeline.pause();
-    } else if (action == "play") {
-      pipeline.play();
-    } else if (action == "seek") {
-      if (!j.contains("frame") || !j["frame"].is_number_integer() || j["frame"].get<int64_t>() < 0)
-        return send_error(res, 400, "'seek' needs \"frame\": a source frame index >= 0");
-      pipeline.seek(j["frame"].get<int64_t>());
-    } else {
+    if (action != "pause" && action != "play" && action != "seek")
       return send_error(res, 400, fmt::format("unknown action '{}' (pause, play, seek)", action));
-    }
+    if (action == "seek" &&
+        (!j.contains("frame") || !j["frame"].is_number_integer() || j["frame"].get<int64_t>() < 0))
+      return send_error(res, 400, "'seek' needs \"frame\": a source frame index >= 0");
+    if (!use(c, res)) return;
+    if (action == "pause")
+      c.pause();
+    else if (action == "play")
+      c.play();
+    else
+      c.seek(j["frame"].get<int64_t>());
     res.set_content(json{{"ok", true}, {"action", action}}.dump(), "application/json");
   }
 
-  void trace(const Request& req, Response& res) {
+  void trace(Channel& c, const Request& req, Response& res) {
     size_t last = 600;
     if (req.has_param("last")) {
       const std::string v = req.get_param_value("last");
@@ -296,18 +402,16 @@ struct HttpService::Impl {
         return send_error(res, 400, "'last' must be a whole number up to 9999999");
       last = std::stoul(v);
     }
-    res.set_content(trace_json(pipeline.trace().last(last)).dump(), "application/json");
+    res.set_content(trace_json(c.trace(last)).dump(), "application/json");
   }
 
   void metrics(const Request&, Response& res) {
-    res.set_content(metrics_text(pipeline.snapshot(), service_figures()),
-                    "text/plain; version=0.0.4");
+    res.set_content(metrics_text(reports(), service_figures()), "text/plain; version=0.0.4");
   }
 };
 
-HttpService::HttpService(Pipeline& pipeline, FrameHub& hub, LiveParamsStore& params,
-                         HttpOptions options)
-    : impl_(std::make_unique<Impl>(pipeline, hub, params, std::move(options))) {}
+HttpService::HttpService(ChannelManager& channels, HttpOptions options)
+    : impl_(std::make_unique<Impl>(channels, std::move(options))) {}
 
 HttpService::~HttpService() {
   stop();
@@ -335,7 +439,7 @@ void HttpService::start() {
 
 void HttpService::stop() {
   Impl& m = *impl_;
-  m.hub.stop();
+  for (const auto& channel : m.channels.channels()) channel->hub().stop();
   m.sender.stop();
   m.server.stop();
   if (m.thread.joinable()) m.thread.join();

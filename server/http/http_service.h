@@ -1,14 +1,14 @@
-// The HTTP interface of `serve` (docs/SPEC.md §4) on cpp-httplib: the page, the MJPEG stream,
-// snapshots, state, live parameters, control, trace and Prometheus metrics.
+// The HTTP interface of `serve` (docs/SPEC.md §4) on cpp-httplib: the library page and channel
+// list, and for every channel (under /c/NAME/, and at / for the default one) the page, the
+// MJPEG stream, snapshots, thumbnail, state, live parameters, control and trace; Prometheus
+// metrics of all.
 #pragma once
 
 #include <memory>
 #include <string>
 
 #include "base/error.h"
-#include "exposure/live_params.h"
-#include "pipeline/frame_hub.h"
-#include "pipeline/pipeline.h"
+#include "channels/channel_manager.h"
 
 namespace hdrcast {
 
@@ -17,18 +17,18 @@ struct HttpOptions {
   int port = 8080;        // 0: any free port
   int max_clients = 128;  // streams at once; one more gets 503
   std::string web_root;   // serve the page from this folder instead of the built-in copy
-  bool kiosk = false;     // `/` shows the stream alone
+  bool kiosk = false;     // `/` shows the default channel's stream alone
   std::string auth;       // "user:password": HTTP basic authentication on every route
 };
 
 class HttpService {
  public:
-  HttpService(Pipeline& pipeline, FrameHub& hub, LiveParamsStore& params, HttpOptions options);
+  HttpService(ChannelManager& channels, HttpOptions options);
   ~HttpService();
   // Binds; returns the port (the chosen one for port 0).
   Result<int> bind();
   void start();  // serves on a background thread
-  void stop();   // closes the listener and ends every stream; idempotent
+  void stop();   // closes the listener and ends every stream; idempotent (channels run on)
 
  private:
   struct Impl;

@@ -1,13 +1,16 @@
-// /api/state, /api/trace and /metrics bodies from a pipeline snapshot.
+// /api/state, /api/trace, /api/channels and /metrics bodies from channel reports.
 #include "http/state_json.h"
 
 #include <fmt/format.h>
+
+#include <functional>
 
 namespace hdrcast {
 
 using json = nlohmann::json;
 
-json state_json(const PipelineSnapshot& s, const ServiceFigures& service) {
+json state_json(const ChannelReport& c, const ServiceFigures& service) {
+  const PipelineSnapshot& s = c.snapshot;
   json stages = json::object();
   for (const auto& [name, st] : s.stages)
     stages[name] = {{"p50", st.p50}, {"p99", st.p99}, {"mean", st.mean}, {"count", st.count}};
@@ -15,7 +18,9 @@ json state_json(const PipelineSnapshot& s, const ServiceFigures& service) {
   for (Stage stage : s.plan.stages) stage_names.push_back(std::string(to_string(stage)));
   int64_t failed_total = 0;
   for (const auto& [k, v] : s.failed) failed_total += v;
-  return {{"scene", s.scene},
+  return {{"channel", c.name},
+          {"running", c.running},
+          {"scene", s.scene},
           {"stages", stage_names},
           {"pipeline", s.plan.describe()},
           {"frame", s.frame},
@@ -30,7 +35,7 @@ json state_json(const PipelineSnapshot& s, const ServiceFigures& service) {
           {"adapted", s.adapted},
           {"exposure", s.exposure},
           {"out_mean", s.out_mean},
-          {"clients", service.clients},
+          {"clients", c.viewers},
           {"max_clients", service.max_clients},
           {"frames_in", s.frames_in},
           {"frames_out", s.frames_out},
@@ -40,8 +45,8 @@ json state_json(const PipelineSnapshot& s, const ServiceFigures& service) {
           {"nonfinite", s.nonfinite},
           {"paused", s.paused},
           {"kiosk", service.kiosk},
-          {"width", service.width},
-          {"height", service.height}};
+          {"width", c.width},
+          {"height", c.height}};
 }
 
 json trace_json(const std::vector<TraceRow>& rows) {
@@ -63,44 +68,94 @@ json trace_json(const std::vector<TraceRow>& rows) {
   return out;
 }
 
-std::string metrics_text(const PipelineSnapshot& s, const ServiceFigures& service) {
+json channels_json(const std::vector<ChannelReport>& channels, const std::string& default_channel,
+                   const ServiceFigures& service) {
+  json list = json::array();
+  for (const ChannelReport& c : channels)
+    list.push_back({{"name", c.name},
+                    {"scene", c.snapshot.scene},
+                    {"width", c.width},
+                    {"height", c.height},
+                    {"fps", c.snapshot.fps},
+                    {"frames", c.snapshot.source_frames},
+                    {"running", c.running},
+                    {"viewers", c.viewers},
+                    {"url", fmt::format("/c/{}/", c.name)},
+                    {"thumbnail", fmt::format("/c/{}/thumbnail.jpg", c.name)}});
+  return {{"default", default_channel},
+          {"active", service.active},
+          {"max_active", service.max_active},
+          {"channels", list}};
+}
+
+std::string metrics_text(const std::vector<ChannelReport>& channels,
+                         const ServiceFigures& service) {
   std::string out;
-  auto counter = [&](const char* name, const char* help, int64_t v) {
-    out += fmt::format("# HELP {0} {1}\n# TYPE {0} counter\n{0} {2}\n", name, help, v);
+  auto family = [&](const char* name, const char* type, const char* help) {
+    out += fmt::format("# HELP {0} {1}\n# TYPE {0} {2}\n", name, help, type);
   };
-  auto gauge = [&](const char* name, const char* help, double v) {
-    out += fmt::format("# HELP {0} {1}\n# TYPE {0} gauge\n{0} {2}\n", name, help, v);
+  // One sample per channel (running channels only, for the pipeline's series).
+  auto per_channel = [&](const char* name, const char* type, const char* help, bool running_only,
+                         const std::function<double(const ChannelReport&)>& value) {
+    family(name, type, help);
+    for (const ChannelReport& c : channels)
+      if (c.running || !running_only)
+        out += fmt::format("{}{{channel=\"{}\"}} {}\n", name, c.name, value(c));
   };
-  counter("hdrcast_frames_in_total", "Frames decoded.", s.frames_in);
-  counter("hdrcast_frames_out_total", "Frames mapped and handed to the encoder.", s.frames_out);
-  counter("hdrcast_frames_encoded_total", "Frames encoded to JPEG.", s.encoded);
-  counter("hdrcast_frames_dropped_total", "Frames dropped for being late.", s.dropped);
-  out +=
-      "# HELP hdrcast_frames_failed_total Frames skipped as unreadable, by reason.\n# TYPE "
-      "hdrcast_frames_failed_total counter\n";
-  if (s.failed.empty()) out += "hdrcast_frames_failed_total{reason=\"none\"} 0\n";
-  for (const auto& [k, v] : s.failed)
-    out += fmt::format("hdrcast_frames_failed_total{{reason=\"{}\"}} {}\n", k, v);
-  gauge("hdrcast_clients", "Streams attached.", service.clients);
-  gauge("hdrcast_sender_streams",
+  auto total = [&](const char* name, const char* type, const char* help, double v) {
+    family(name, type, help);
+    out += fmt::format("{} {}\n", name, v);
+  };
+  using R = const ChannelReport&;
+  per_channel("hdrcast_channel_running", "gauge", "1 while the channel's pipeline runs.", false,
+              [](R c) { return c.running ? 1.0 : 0.0; });
+  per_channel("hdrcast_clients", "gauge", "Streams attached, by channel.", false,
+              [](R c) { return double(c.viewers); });
+  per_channel("hdrcast_frames_in_total", "counter", "Frames decoded in this run.", true,
+              [](R c) { return double(c.snapshot.frames_in); });
+  per_channel("hdrcast_frames_out_total", "counter",
+              "Frames mapped and handed to the encoder in this run.", true,
+              [](R c) { return double(c.snapshot.frames_out); });
+  per_channel("hdrcast_frames_encoded_total", "counter", "Frames encoded to JPEG in this run.",
+              true, [](R c) { return double(c.snapshot.encoded); });
+  per_channel("hdrcast_frames_dropped_total", "counter", "Frames dropped for being late.", true,
+              [](R c) { return double(c.snapshot.dropped); });
+  family("hdrcast_frames_failed_total", "counter", "Frames skipped as unreadable, by reason.");
+  for (const ChannelReport& c : channels) {
+    if (!c.running) continue;
+    if (c.snapshot.failed.empty())
+      out +=
+          fmt::format("hdrcast_frames_failed_total{{channel=\"{}\",reason=\"none\"}} 0\n", c.name);
+    for (const auto& [k, v] : c.snapshot.failed)
+      out += fmt::format("hdrcast_frames_failed_total{{channel=\"{}\",reason=\"{}\"}} {}\n", c.name,
+                         k, v);
+  }
+  per_channel("hdrcast_key", "gauge", "Log-average luminance of the newest frame.", true,
+              [](R c) { return c.snapshot.key; });
+  per_channel("hdrcast_adapted_luminance", "gauge", "Temporally adapted luminance.", true,
+              [](R c) { return c.snapshot.adapted; });
+  per_channel("hdrcast_exposure", "gauge", "Scale applied by the tone map.", true,
+              [](R c) { return c.snapshot.exposure; });
+  per_channel("hdrcast_fps_out", "gauge", "Output frames per second (smoothed).", true,
+              [](R c) { return c.snapshot.fps_out; });
+  family("hdrcast_stage_duration_ms", "histogram", "Time per frame in each stage.");
+  for (const ChannelReport& c : channels) {
+    if (!c.running) continue;
+    for (const auto& [name, st] : c.snapshot.stages) {
+      const std::string labels = fmt::format("channel=\"{}\",stage=\"{}\"", c.name, name);
+      for (size_t i = 0; i < StageStats::kBucketsMs.size(); ++i)
+        out += fmt::format("hdrcast_stage_duration_ms_bucket{{{},le=\"{:g}\"}} {}\n", labels,
+                           StageStats::kBucketsMs[i], st.buckets[i]);
+      out +=
+          fmt::format("hdrcast_stage_duration_ms_bucket{{{},le=\"+Inf\"}} {}\n", labels, st.count);
+      out += fmt::format("hdrcast_stage_duration_ms_sum{{{}}} {}\n", labels, st.sum_ms);
+      out += fmt::format("hdrcast_stage_duration_ms_count{{{}}} {}\n", labels, st.count);
+    }
+  }
+  total("hdrcast_channels_active", "gauge", "Channels running.", service.active);
+  total("hdrcast_sender_streams", "gauge",
         "Streams the sender thread sends (any others send from their own thread).",
         service.sender_streams);
-  gauge("hdrcast_key", "Log-average luminance of the newest frame.", s.key);
-  gauge("hdrcast_adapted_luminance", "Temporally adapted luminance.", s.adapted);
-  gauge("hdrcast_exposure", "Scale applied by the tone map.", s.exposure);
-  gauge("hdrcast_fps_out", "Output frames per second (smoothed).", s.fps_out);
-  out +=
-      "# HELP hdrcast_stage_duration_ms Time per frame in each stage.\n# TYPE "
-      "hdrcast_stage_duration_ms histogram\n";
-  for (const auto& [name, st] : s.stages) {
-    for (size_t i = 0; i < StageStats::kBucketsMs.size(); ++i)
-      out += fmt::format("hdrcast_stage_duration_ms_bucket{{stage=\"{}\",le=\"{:g}\"}} {}\n", name,
-                         StageStats::kBucketsMs[i], st.buckets[i]);
-    out += fmt::format("hdrcast_stage_duration_ms_bucket{{stage=\"{}\",le=\"+Inf\"}} {}\n", name,
-                       st.count);
-    out += fmt::format("hdrcast_stage_duration_ms_sum{{stage=\"{}\"}} {}\n", name, st.sum_ms);
-    out += fmt::format("hdrcast_stage_duration_ms_count{{stage=\"{}\"}} {}\n", name, st.count);
-  }
   return out;
 }
 

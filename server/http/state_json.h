@@ -1,5 +1,6 @@
-// The bodies of the read-only API routes: /api/state and /api/trace as JSON, /metrics as
-// Prometheus text. Pure functions of a pipeline snapshot and a few service figures.
+// The bodies of the read-only API routes: a channel's /api/state and /api/trace and the
+// service's /api/channels as JSON, /metrics as Prometheus text with every series labelled by
+// channel. Pure functions of pipeline snapshots and a few service figures.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -11,17 +12,30 @@
 
 namespace hdrcast {
 
-// What the service adds to the pipeline's snapshot.
+// One channel as the routes report it.
+struct ChannelReport {
+  std::string name;
+  bool running = false;
+  int viewers = 0;            // streams attached to its hub
+  int width = 0, height = 0;  // output size (0 when unknown)
+  PipelineSnapshot snapshot;  // a stopped channel's holds its scene, plan and frame count
+};
+
+// What the service adds.
 struct ServiceFigures {
-  int clients = 0;         // streams attached to the hub
+  int clients = 0;         // streams of every channel
   int max_clients = 0;     // the stream limit
   int sender_streams = 0;  // streams on the sender thread
   bool kiosk = false;
-  int width = 0, height = 0;  // of the newest frame (0 before the first)
+  int active = 0;      // channels running
+  int max_active = 0;  // at most
 };
 
-nlohmann::json state_json(const PipelineSnapshot& s, const ServiceFigures& service);
+nlohmann::json state_json(const ChannelReport& c, const ServiceFigures& service);
 nlohmann::json trace_json(const std::vector<TraceRow>& rows);
-std::string metrics_text(const PipelineSnapshot& s, const ServiceFigures& service);
+// Each channel's name, scene, size, fps, frames, state, viewers and URLs.
+nlohmann::json channels_json(const std::vector<ChannelReport>& channels,
+                             const std::string& default_channel, const ServiceFigures& service);
+std::string metrics_text(const std::vector<ChannelReport>& channels, const ServiceFigures& service);
 
 }  // namespace hdrcast

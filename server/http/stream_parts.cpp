@@ -45,4 +45,11 @@ std::shared_ptr<const std::string> StreamParts::part_for(const EncodedFrame& fra
   return current_;
 }
 
+void StreamParts::clear() {
+  std::lock_guard lock(mutex_);
+  current_.reset();
+  std::lock_guard free_lock(free_->mutex);
+  free_->buffers.clear();
+}
+
 }  // namespace hdrcast

@@ -20,6 +20,8 @@ class StreamParts {
   std::shared_ptr<const std::string> part_for(const EncodedFrame& frame);
   // What a stream starts with: the first boundary line.
   const std::string& opening() const { return opening_; }
+  // Lets go of the current part and the free buffers (parts still being sent stay theirs).
+  void clear();
 
  private:
   // Buffers no part holds; a part's buffer comes back when its last stream lets go of it.

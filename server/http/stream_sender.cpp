@@ -21,6 +21,8 @@ using Clock = std::chrono::steady_clock;
 // A stream handed over by run_stream, and the promise its caller waits on.
 struct StreamSender::Pending {
   int fd = -1;
+  FrameHub* hub = nullptr;
+  StreamParts* parts = nullptr;
   std::promise<void> done;
 };
 
@@ -34,8 +36,7 @@ struct StreamSender::Stream {
   bool gone = false;
 };
 
-StreamSender::StreamSender(FrameHub& hub, StreamParts& parts, StreamSenderOptions options)
-    : hub_(hub), parts_(parts), options_(options) {
+StreamSender::StreamSender(StreamSenderOptions options) : options_(options) {
   epoll_fd_ = epoll_create1(EPOLL_CLOEXEC);
   wake_fd_ = eventfd(0, EFD_CLOEXEC | EFD_NONBLOCK);
   epoll_event ev{};
@@ -47,7 +48,6 @@ StreamSender::StreamSender(FrameHub& hub, StreamParts& parts, StreamSenderOption
     stopping_ = true;  // run_stream refuses, and the caller sends the stream itself
     return;
   }
-  hub_.set_listener([this] { wake(); });
   thread_ = std::thread([this] { loop(); });
   pthread_setname_np(thread_.native_handle(), "hdrcast-send");
 }
@@ -58,9 +58,18 @@ StreamSender::~StreamSender() {
   if (epoll_fd_ >= 0) close(epoll_fd_);
 }
 
-bool StreamSender::run_stream(int fd) {
+void StreamSender::watch(FrameHub& hub) {
+  std::lock_guard lock(mutex_);
+  if (stopping_ || std::find(watched_.begin(), watched_.end(), &hub) != watched_.end()) return;
+  watched_.push_back(&hub);
+  hub.set_listener([this] { wake(); });
+}
+
+bool StreamSender::run_stream(int fd, FrameHub& hub, StreamParts& parts) {
   auto pending = std::make_shared<Pending>();
   pending->fd = fd;
+  pending->hub = &hub;
+  pending->parts = &parts;
   std::future<void> done = pending->done.get_future();
   {
     std::lock_guard lock(mutex_);
@@ -74,12 +83,14 @@ bool StreamSender::run_stream(int fd) {
 }
 
 void StreamSender::stop() {
+  std::vector<FrameHub*> watched;
   {
     std::lock_guard lock(mutex_);
     stopping_ = true;
+    watched.swap(watched_);
   }
+  for (FrameHub* hub : watched) hub->set_listener({});
   if (thread_.joinable()) {
-    hub_.set_listener({});
     wake();
     thread_.join();
   }
@@ -106,7 +117,7 @@ void StreamSender::adopt_new_streams() {
   for (auto& pending : incoming) {
     auto s = std::make_unique<Stream>();
     s->pending = pending;
-    s->opening_left = parts_.opening().size();
+    s->opening_left = pending->parts->opening().size();
     s->last_start = s->last_progress = now;
     epoll_event ev{};
     ev.events = EPOLLOUT | EPOLLET;  // EPOLLERR and EPOLLHUP come regardless
@@ -123,7 +134,7 @@ void StreamSender::adopt_new_streams() {
 
 void StreamSender::start_part(Stream& s, const std::shared_ptr<const EncodedFrame>& frame,
                               Clock::time_point now) {
-  s.part = parts_.part_for(*frame);
+  s.part = s.pending->parts->part_for(*frame);
   s.offset = 0;
   s.seen = frame->sequence;
   s.last_start = s.last_progress = now;
@@ -132,7 +143,7 @@ void StreamSender::start_part(Stream& s, const std::shared_ptr<const EncodedFram
 
 // Sends what the socket takes now: the rest of the opening, then the rest of the part.
 void StreamSender::flush(Stream& s, Clock::time_point now) {
-  const std::string& opening = parts_.opening();
+  const std::string& opening = s.pending->parts->opening();
   while (!s.gone) {
     iovec iov[2];
     int count = 0;
@@ -199,15 +210,21 @@ void StreamSender::loop() {
       std::lock_guard lock(mutex_);
       if (stopping_) break;
     }
-    if (hub_.stopped()) break;
     adopt_new_streams();
 
-    // Each idle stream gets the newest frame once it is newer than its last, or the same one
-    // again after `resend`; a stream stuck on a part for `stall` is ended.
-    const auto frame = hub_.latest();
+    // Each idle stream gets its hub's newest frame once it is newer than its last, or the same
+    // one again after `resend`; a stream stuck on a part for `stall` is ended, and so is every
+    // stream of a hub that stopped. Streams of one hub usually sit together: one look per run.
     Clock::time_point next = now + std::chrono::hours(1);
+    FrameHub* looked_at = nullptr;
+    std::shared_ptr<const EncodedFrame> frame;
     for (auto& owned : streams_) {
       Stream& s = *owned;
+      if (s.pending->hub != looked_at) {
+        looked_at = s.pending->hub;
+        frame = looked_at->latest();
+      }
+      if (looked_at->stopped()) s.gone = true;
       if (!s.gone && !s.part && frame &&
           (frame->sequence > s.seen || now - s.last_start >= options_.resend))
         start_part(s, frame, now);
@@ -231,7 +248,7 @@ void StreamSender::loop() {
       timeout_ms = int(std::clamp<int64_t>(wait.count(), 0, 3600 * 1000));
     }
   }
-  // Stopping (asked, or the hub stopped): every stream ends, so does any not yet adopted, and
+  // Stopping: every stream ends, so does any not yet adopted, and
   // run_stream refuses from now on.
   for (auto& owned : streams_) finish(*owned);
   streams_.clear();

@@ -1,6 +1,7 @@
-// One thread that sends every MJPEG stream: each stream's socket is non-blocking in one epoll
-// set, and the thread wakes once per new frame for all of them, instead of one thread per
-// stream waking per frame (a context switch each, which dominated the cost of 100 clients).
+// One thread that sends every MJPEG stream of every channel: each stream's socket is
+// non-blocking in one epoll set, and the thread wakes once per new frame for all of them,
+// instead of one thread per stream waking per frame (a context switch each, which dominated the
+// cost of 100 clients).
 #pragma once
 
 #include <chrono>
@@ -25,16 +26,21 @@ struct StreamSenderOptions {
 
 class StreamSender {
  public:
-  StreamSender(FrameHub& hub, StreamParts& parts, StreamSenderOptions options = {});
+  explicit StreamSender(StreamSenderOptions options = {});
   ~StreamSender();  // stop()
   StreamSender(const StreamSender&) = delete;
   StreamSender& operator=(const StreamSender&) = delete;
 
-  // Sends the stream on the connected socket `fd` (its response headers already written): the
-  // opening boundary, the newest frame's part, then each newer one, skipping frames the client
-  // is too slow for. Blocks the caller until the client goes, stalls, or stop(); `fd` is back
-  // in blocking mode and still open when it returns. False if the sender had already stopped.
-  bool run_stream(int fd);
+  // The hub wakes the sender on each publish and on its stop (it takes the hub's listener, until
+  // stop()). Every hub a stream comes from must be watched, and outlive the sender's stop().
+  void watch(FrameHub& hub);
+
+  // Sends the stream of `hub`'s frames, as parts made by `parts`, on the connected socket `fd`
+  // (its response headers already written): the opening boundary, the newest frame's part, then
+  // each newer one, skipping frames the client is too slow for. Blocks the caller until the
+  // client goes, stalls, the hub stops, or stop(); `fd` is back in blocking mode and still open
+  // when it returns. False if the sender had already stopped.
+  bool run_stream(int fd, FrameHub& hub, StreamParts& parts);
   // Ends every stream and the thread; idempotent.
   void stop();
 
@@ -51,8 +57,6 @@ class StreamSender {
   void flush(Stream& s, std::chrono::steady_clock::time_point now);
   void finish(Stream& s);
 
-  FrameHub& hub_;
-  StreamParts& parts_;
   const StreamSenderOptions options_;
   int epoll_fd_ = -1;
   int wake_fd_ = -1;          // eventfd: a new frame, a new stream, or stop
@@ -60,6 +64,7 @@ class StreamSender {
   std::vector<std::shared_ptr<Pending>> incoming_;
   bool stopping_ = false;
   int count_ = 0;
+  std::vector<FrameHub*> watched_;                // guarded by mutex_
   std::vector<std::unique_ptr<Stream>> streams_;  // the sender thread's alone
   std::thread thread_;
 };

@@ -26,6 +26,11 @@ std::shared_ptr<const EncodedFrame> FrameHub::wait_newer(int64_t seen,
   return latest_;
 }
 
+void FrameHub::clear() {
+  std::lock_guard lock(mutex_);
+  latest_.reset();
+}
+
 void FrameHub::stop() {
   {
     std::lock_guard lock(mutex_);

@@ -16,7 +16,7 @@ namespace hdrcast {
 
 struct EncodedFrame {
   std::vector<uint8_t> jpeg;
-  int64_t sequence = 0;  // publish count, 1 for the first
+  int64_t sequence = 0;  // from FrameHub::next_sequence(): rises over every run on one hub
   int64_t frame = 0;     // output frame number
   int width = 0, height = 0;
 };
@@ -24,6 +24,11 @@ struct EncodedFrame {
 class FrameHub {
  public:
   void publish(std::shared_ptr<const EncodedFrame> frame);
+  // The sequence number for the next frame published: 1, 2, ... for the hub's life, so a
+  // stream's "newer than the last I sent" holds across restarts of the pipeline behind it.
+  int64_t next_sequence() { return ++sequence_; }
+  // Lets go of the newest frame (a stopped channel keeps no frame buffer).
+  void clear();
   std::shared_ptr<const EncodedFrame> latest() const;
   // The newest frame once its sequence is above `seen`, or the current one after `timeout`
   // (null if there is none yet); null at once after stop().
@@ -51,6 +56,7 @@ class FrameHub {
   std::atomic<bool> stopped_{false};
   std::atomic<int> watchers_{0};
   std::atomic<bool> wanted_{false};
+  std::atomic<int64_t> sequence_{0};
 };
 
 }  // namespace hdrcast

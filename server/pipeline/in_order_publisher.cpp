@@ -24,7 +24,7 @@ void InOrderPublisher::publish(MappedSlot& m, std::shared_ptr<EncodedFrame> fram
                                    m.row.render_ms + m.row.encode_ms);
   trace_.add(m.row);
   if (frame) {
-    frame->sequence = ++sequence_;
+    frame->sequence = s_.hub.next_sequence();
     s_.hub.publish(frame);
     s_.timings[Timing::latency].record(ms_since(m.decode_start));
   }

@@ -34,8 +34,7 @@ class InOrderPublisher {
   };
   std::mutex mutex_;
   std::array<Waiting, kMappedSlots> waiting_;
-  int64_t next_ = 0;      // the output index published next
-  int64_t sequence_ = 0;  // EncodedFrame::sequence of the last published JPEG
+  int64_t next_ = 0;  // the output index published next
   int encoders_left_;
 };
 

@@ -2,29 +2,13 @@
 // `hdrcast serve`. Frames must arrive in the <img>, a control must change what the stream
 // shows, the figures must fill in, kiosk mode must hide the panel; a screenshot is saved.
 // Usage: node stream_test.mjs HDRCAST_EXE SCENE SCREENSHOT.png
-import { spawn } from "node:child_process";
-import { chromium } from "playwright-core";
+import { launchBrowser, startServer, within } from "./harness.mjs";
 
 const [, , exe, scene, screenshot] = process.argv;
 const fail = (msg) => { console.error("FAIL: " + msg); process.exitCode = 1; };
 
-const server = spawn(exe, ["serve", scene, "--port", "0"], { stdio: ["ignore", "pipe", "inherit"] });
-const url = await new Promise((resolve, reject) => {
-  let out = "";
-  const timer = setTimeout(() => reject(new Error("no 'listening on' line")), 20000);
-  server.stdout.on("data", (d) => {
-    out += d;
-    const m = out.match(/listening on (http:\/\/\S+)/);
-    if (m) { clearTimeout(timer); resolve(m[1]); }
-  });
-  server.on("exit", (code) => reject(new Error("serve exited with " + code)));
-});
-
-const browser = await chromium.launch({
-  executablePath: process.env.CHROMIUM || "/usr/bin/chromium",
-  args: ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
-         "--disable-component-update", "--disable-sync"],
-});
+const { server, url } = await startServer(exe, ["serve", scene, "--port", "0"]);
+const browser = await launchBrowser();
 try {
   const page = await browser.newPage({ viewport: { width: 1280, height: 720 } });
   await page.goto(url);
@@ -41,15 +25,6 @@ try {
     for (let i = 0; i < d.length; i += 4) s += d[i] + d[i + 1] + d[i + 2];
     return s / (d.length / 4 * 3);
   });
-  // Polls `probe` until it returns true or `seconds` pass (a loaded CI machine is slow, not wrong).
-  const within = async (seconds, probe) => {
-    const end = Date.now() + seconds * 1000;
-    while (Date.now() < end) {
-      if (await probe()) return true;
-      await page.waitForTimeout(250);
-    }
-    return false;
-  };
   // Frames keep arriving: the server counts this page as a client and encodes for it.
   const s0 = await (await fetch(url + "api/state")).json();
   let s1 = s0;

@@ -5,11 +5,15 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
+#include <turbojpeg.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <thread>
 
 #include "support/test_support.h"
@@ -121,6 +125,69 @@ nlohmann::json get_json(httplib::Client& c, const std::string& path) {
     ADD_FAILURE() << "GET " << path << ": not JSON: " << e.what();
     return nlohmann::json::object();
   }
+}
+
+std::vector<Part> read_parts(const ServeProcess& s, size_t count, double seconds,
+                             const std::string& path) {
+  std::string buffer;
+  std::vector<Part> parts;
+  const auto deadline = Clock::now() + std::chrono::duration<double>(seconds);
+  auto c = s.client();
+  c.Get(path, [&](const char* data, size_t n) {
+    buffer.append(data, n);
+    while (true) {
+      const auto head_end = buffer.find("\r\n\r\n");
+      if (head_end == std::string::npos) break;
+      const auto len_at = buffer.find("Content-Length: ");
+      if (len_at == std::string::npos || len_at > head_end) break;
+      const size_t len = std::stoul(buffer.substr(len_at + 16));
+      if (buffer.size() < head_end + 4 + len) break;
+      parts.push_back({buffer.substr(0, head_end), buffer.substr(head_end + 4, len)});
+      buffer.erase(0, head_end + 4 + len);
+    }
+    return parts.size() < count && Clock::now() < deadline;
+  });
+  return parts;
+}
+
+bool jpeg_size(const std::string& jpeg, int& w, int& h) {
+  tjhandle tj = tjInitDecompress();
+  int sub = 0, cs = 0;
+  const int r = tjDecompressHeader3(tj, reinterpret_cast<const unsigned char*>(jpeg.data()),
+                                    jpeg.size(), &w, &h, &sub, &cs);
+  std::vector<unsigned char> rgb(size_t(std::max(w, 1)) * size_t(std::max(h, 1)) * 3);
+  const int d = r == 0 ? tjDecompress2(tj, reinterpret_cast<const unsigned char*>(jpeg.data()),
+                                       jpeg.size(), rgb.data(), w, 0, h, TJPF_RGB, 0)
+                       : -1;
+  tjDestroy(tj);
+  return r == 0 && d == 0;
+}
+
+int ServeProcess::thread_count() const {
+  const std::string status = read_file_text("/proc/" + std::to_string(pid_) + "/status");
+  const auto at = status.find("Threads:");
+  return at == std::string::npos ? 0 : std::atoi(status.c_str() + at + 8);
+}
+
+const std::string& tiny_library() {
+  static const std::string dir = [] {
+    const std::string out = temp_path("serve-library");
+    struct Sequence {
+      const char* generator;
+      const char* size;
+    };
+    for (const Sequence& q : {Sequence{"sky-day", "96x48"}, Sequence{"strobe", "64x36"},
+                              Sequence{"tunnel-exit", "80x40"}, Sequence{"night-city", "48x24"}}) {
+      const std::string cmd = std::string(HDRCAST_EXE) + " generate " + q.generator + " --out " +
+                              out + " --size " + q.size + " --frames 12 > /dev/null 2>&1";
+      EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    }
+    std::filesystem::create_directories(out + "/scenes");
+    std::ofstream(out + "/scenes/dusk.json")
+        << R"({"name": "dusk", "frames": "../night-city/%04d.hdr", "fps": 30})";
+    return out;
+  }();
+  return dir;
 }
 
 int64_t ServeProcess::resident_bytes() const {

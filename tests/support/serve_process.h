@@ -17,6 +17,11 @@ namespace hdrcast::test {
 // The sequence every served test plays: sky-day at 96x48, 12 frames, made once per process.
 const std::string& tiny_scene();
 
+// A library folder of four tiny channels, made once per process: the sequence folders
+// sky-day (96x48), strobe (64x36) and tunnel-exit (80x40), and scenes/dusk.json, which plays
+// the folder night-city (48x24), so that folder is no channel of its own. 12 frames each.
+const std::string& tiny_library();
+
 // How much slower this build runs than Release (HDRCAST_TEST_TIME_SCALE, set by scripts/test
 // for the sanitizer passes; 1 otherwise). Time limits in the served tests are multiplied by
 // it and rate floors divided by it.
@@ -28,6 +33,21 @@ int status_of(const httplib::Result& r);
 // gives an empty object.
 nlohmann::json get_json(httplib::Client& c, const std::string& path);
 
+class ServeProcess;
+
+// One part of an MJPEG stream.
+struct Part {
+  std::string headers;
+  std::string jpeg;
+};
+
+// Reads `count` parts of the stream at `path` (or for `seconds`), splitting on the boundary.
+std::vector<Part> read_parts(const ServeProcess& s, size_t count, double seconds = 10,
+                             const std::string& path = "/stream.mjpg");
+
+// Whether `jpeg` decodes whole; its size in w and h.
+bool jpeg_size(const std::string& jpeg, int& w, int& h);
+
 class ServeProcess {
  public:
   // Serves `scene` (default: tiny_scene()) with the extra arguments.
@@ -38,6 +58,7 @@ class ServeProcess {
   // SIGTERM; returns the exit status (-1 if it did not exit within 5 s) and how long it took.
   std::pair<int, double> terminate();
   int64_t resident_bytes() const;  // the server's VmRSS
+  int thread_count() const;        // the server's threads now
 
  private:
   std::string log_;

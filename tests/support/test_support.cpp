@@ -6,8 +6,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "base/kernel_isa.h"
+#include "rgbe/writer.h"
 
 namespace hdrcast::test {
 
@@ -66,6 +68,17 @@ std::string data_dir() {
   return HDRCAST_TEST_DATA_DIR;
 }
 
+bool write_random_sequence(const std::string& dir, int w, int h, int count) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  for (int i = 0; i < count; ++i) {
+    char name[16];
+    std::snprintf(name, sizeof name, "/%04d.hdr", i);
+    if (!write_rgbe_file(dir + name, random_rgbe_image(w, h, uint32_t(i)), {}).ok()) return false;
+  }
+  return true;
+}
+
 std::string temp_path(const std::string& name) {
   const auto dir =
       std::filesystem::temp_directory_path() / ("hdrcast-test-" + std::to_string(::getpid()));
@@ -74,12 +87,10 @@ std::string temp_path(const std::string& name) {
 }
 
 std::string read_file_text(const std::string& path) {
-  std::ifstream f(path, std::ios::binary | std::ios::ate);
+  std::ifstream f(path, std::ios::binary);
   if (!f) return {};
-  std::string text(size_t(f.tellg()), '\0');
-  f.seekg(0);
-  f.read(text.data(), std::streamsize(text.size()));
-  return text;
+  // Read to the end rather than by the size: files under /proc say they are empty.
+  return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
 }
 
 }  // namespace hdrcast::test

@@ -37,6 +37,9 @@ FloatImage random_float_image(int width, int height, uint32_t seed, double log2_
 std::vector<uint8_t> make_file(const std::vector<std::string>& header_lines,
                                const std::string& resolution, const std::vector<uint8_t>& data);
 
+// A folder of `count` random frames of w x h, 0000.hdr upwards (false if a write failed).
+bool write_random_sequence(const std::string& dir, int w, int h, int count);
+
 std::string data_dir();                               // tests/data in the source tree
 std::string read_file_text(const std::string& path);  // the whole file, empty if unreadable
 std::string temp_path(const std::string& name);       // a fresh path in a per-process folder

@@ -30,7 +30,6 @@ const std::map<std::string, Expectation>& expectations() {
   static const char* kDirect = "decode -> key -> adapt -> tonemap -> encode";
   static const char* kOrbit = "decode_once -> key_once -> adapt -> cubemap_once -> shade -> encode";
   static const std::map<std::string, Expectation> e = {
-      {"default", {"sky-day", kDirect}},
       {"sky-day", {"sky-day", kDirect}},
       {"tunnel-exit", {"tunnel-exit", kDirect}},
       {"strobe", {"strobe", kDirect}},

@@ -8,7 +8,6 @@
 #include <signal.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
-#include <turbojpeg.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -29,46 +28,9 @@ using Clock = std::chrono::steady_clock;
 
 using Server = test::ServeProcess;
 
-struct Part {
-  std::string headers;
-  std::string jpeg;
-};
-
-// Reads `count` parts of /stream.mjpg (or for `seconds`), splitting on the boundary.
-std::vector<Part> read_parts(const Server& s, size_t count, double seconds = 10) {
-  std::string buffer;
-  std::vector<Part> parts;
-  const auto deadline = Clock::now() + std::chrono::duration<double>(seconds);
-  auto c = s.client();
-  c.Get("/stream.mjpg", [&](const char* data, size_t n) {
-    buffer.append(data, n);
-    while (true) {
-      const auto head_end = buffer.find("\r\n\r\n");
-      if (head_end == std::string::npos) break;
-      const auto len_at = buffer.find("Content-Length: ");
-      if (len_at == std::string::npos || len_at > head_end) break;
-      const size_t len = std::stoul(buffer.substr(len_at + 16));
-      if (buffer.size() < head_end + 4 + len) break;
-      parts.push_back({buffer.substr(0, head_end), buffer.substr(head_end + 4, len)});
-      buffer.erase(0, head_end + 4 + len);
-    }
-    return parts.size() < count && Clock::now() < deadline;
-  });
-  return parts;
-}
-
-bool jpeg_size(const std::string& jpeg, int& w, int& h) {
-  tjhandle tj = tjInitDecompress();
-  int sub = 0, cs = 0;
-  const int r = tjDecompressHeader3(tj, reinterpret_cast<const unsigned char*>(jpeg.data()),
-                                    jpeg.size(), &w, &h, &sub, &cs);
-  std::vector<unsigned char> rgb(size_t(std::max(w, 1)) * size_t(std::max(h, 1)) * 3);
-  const int d = r == 0 ? tjDecompress2(tj, reinterpret_cast<const unsigned char*>(jpeg.data()),
-                                       jpeg.size(), rgb.data(), w, 0, h, TJPF_RGB, 0)
-                       : -1;
-  tjDestroy(tj);
-  return r == 0 && d == 0;
-}
+using test::jpeg_size;
+using test::Part;
+using test::read_parts;
 
 TEST(Serve, PageSnapshotStateAndMetrics) {
   Server s;
@@ -101,7 +63,7 @@ TEST(Serve, PageSnapshotStateAndMetrics) {
   for (const char* m :
        {"hdrcast_frames_in_total", "hdrcast_frames_out_total", "hdrcast_frames_dropped_total",
         "hdrcast_frames_failed_total", "hdrcast_clients", "hdrcast_adapted_luminance",
-        "hdrcast_stage_duration_ms_bucket{stage=\"tonemap\",le=\"+Inf\"}"})
+        "hdrcast_stage_duration_ms_bucket{channel=\"sky-day\",stage=\"tonemap\",le=\"+Inf\"}"})
     EXPECT_NE(metrics.find(m), std::string::npos) << m;
   const json trace = test::get_json(c, "/api/trace?last=5");
   ASSERT_EQ(trace.size(), 5u);

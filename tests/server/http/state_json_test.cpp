@@ -1,5 +1,6 @@
-// The read-only API bodies from a made-up snapshot: state JSON fields, trace rows, and the
-// Prometheus text (failed frames by reason, cumulative histogram buckets).
+// The read-only API bodies from made-up channel reports: state JSON fields, trace rows, the
+// channel list, and the Prometheus text (every series by channel, failed frames by reason,
+// cumulative histogram buckets, stopped channels without pipeline series).
 #include "http/state_json.h"
 
 #include <gtest/gtest.h>
@@ -22,14 +23,28 @@ PipelineSnapshot sample_snapshot() {
   return s;
 }
 
+ChannelReport sample_report(const std::string& name = "sky", bool running = true) {
+  ChannelReport r;
+  r.name = name;
+  r.running = running;
+  r.viewers = 3;
+  r.width = 96;
+  r.height = 48;
+  r.snapshot = sample_snapshot();
+  return r;
+}
+
 TEST(StateJson, CarriesThePipelineAndTheServiceFigures) {
-  const auto j = state_json(sample_snapshot(), {.clients = 3, .max_clients = 8, .width = 96});
+  const auto j = state_json(sample_report(), {.clients = 5, .max_clients = 8});
+  EXPECT_EQ(j["channel"], "sky");
+  EXPECT_EQ(j["running"], true);
   EXPECT_EQ(j["scene"], "sky-day");
   EXPECT_EQ(j["stages"], nlohmann::json::array({"decode", "key", "tonemap"}));
   EXPECT_EQ(j["frame"], 42);
   EXPECT_EQ(j["clients"], 3);
   EXPECT_EQ(j["max_clients"], 8);
   EXPECT_EQ(j["width"], 96);
+  EXPECT_EQ(j["height"], 48);
   EXPECT_EQ(j["failed"]["total"], 5);
   EXPECT_EQ(j["failed"]["reasons"]["missing"], 3);
   EXPECT_EQ(j["stage_ms"]["decode"]["p50"], 1.5);
@@ -47,19 +62,44 @@ TEST(StateJson, TraceRowsKeepTheirOrderAndFields) {
   EXPECT_EQ(j[1].size(), 13u);  // every column of the trace
 }
 
-TEST(MetricsText, FailedFramesByReasonAndCumulativeBuckets) {
-  const std::string m = metrics_text(sample_snapshot(), {.clients = 3, .sender_streams = 2});
-  EXPECT_NE(m.find("hdrcast_frames_failed_total{reason=\"corrupt\"} 2\n"), std::string::npos);
-  EXPECT_NE(m.find("hdrcast_frames_failed_total{reason=\"missing\"} 3\n"), std::string::npos);
-  EXPECT_NE(m.find("\nhdrcast_clients 3\n"), std::string::npos);
+TEST(ChannelsJson, ListsEveryChannelWithItsUrls) {
+  auto stopped = sample_report("night", false);
+  stopped.viewers = 0;
+  const auto j = channels_json({sample_report(), stopped}, "sky", {.active = 1, .max_active = 4});
+  EXPECT_EQ(j["default"], "sky");
+  EXPECT_EQ(j["active"], 1);
+  EXPECT_EQ(j["max_active"], 4);
+  ASSERT_EQ(j["channels"].size(), 2u);
+  EXPECT_EQ(j["channels"][1]["name"], "night");
+  EXPECT_EQ(j["channels"][1]["running"], false);
+  EXPECT_EQ(j["channels"][1]["url"], "/c/night/");
+  EXPECT_EQ(j["channels"][1]["thumbnail"], "/c/night/thumbnail.jpg");
+  EXPECT_EQ(j["channels"][0]["viewers"], 3);
+  EXPECT_EQ(j["channels"][0]["width"], 96);
+}
+
+TEST(MetricsText, EverySeriesByChannelAndCumulativeBuckets) {
+  const std::string m =
+      metrics_text({sample_report(), sample_report("night", false)}, {.sender_streams = 2});
+  EXPECT_NE(m.find("hdrcast_frames_failed_total{channel=\"sky\",reason=\"corrupt\"} 2\n"),
+            std::string::npos);
+  EXPECT_NE(m.find("hdrcast_frames_failed_total{channel=\"sky\",reason=\"missing\"} 3\n"),
+            std::string::npos);
+  EXPECT_NE(m.find("\nhdrcast_clients{channel=\"sky\"} 3\n"), std::string::npos);
+  EXPECT_NE(m.find("\nhdrcast_channel_running{channel=\"night\"} 0\n"), std::string::npos);
+  EXPECT_EQ(m.find("hdrcast_frames_in_total{channel=\"night\"}"), std::string::npos)
+      << "a stopped channel has no pipeline series";
   EXPECT_NE(m.find("\nhdrcast_sender_streams 2\n"), std::string::npos);
-  EXPECT_NE(m.find("hdrcast_stage_duration_ms_bucket{stage=\"decode\",le=\"1\"} 0\n"),
+  const std::string decode = "{channel=\"sky\",stage=\"decode\"";
+  EXPECT_NE(m.find("hdrcast_stage_duration_ms_bucket" + decode + ",le=\"1\"} 0\n"),
             std::string::npos);
-  EXPECT_NE(m.find("hdrcast_stage_duration_ms_bucket{stage=\"decode\",le=\"2\"} 7\n"),
+  EXPECT_NE(m.find("hdrcast_stage_duration_ms_bucket" + decode + ",le=\"2\"} 7\n"),
             std::string::npos);
-  EXPECT_NE(m.find("hdrcast_stage_duration_ms_bucket{stage=\"decode\",le=\"+Inf\"} 7\n"),
+  EXPECT_NE(m.find("hdrcast_stage_duration_ms_bucket" + decode + ",le=\"+Inf\"} 7\n"),
             std::string::npos);
-  EXPECT_NE(m.find("hdrcast_stage_duration_ms_count{stage=\"decode\"} 7\n"), std::string::npos);
+  EXPECT_NE(m.find("hdrcast_stage_duration_ms_count" + decode + "} 7\n"), std::string::npos);
+  // Each family's HELP and TYPE once, however many channels.
+  EXPECT_EQ(m.find("# TYPE hdrcast_clients"), m.rfind("# TYPE hdrcast_clients"));
 }
 
 }  // namespace

@@ -126,11 +126,11 @@ struct StopAtEnd {
 struct Streams {
   std::vector<std::unique_ptr<SocketPair>> pairs;
   std::vector<std::future<bool>> runs;
-  Streams(StreamSender& sender, int count) {
+  Streams(StreamSender& sender, int count, FrameHub& hub, StreamParts& parts) {
     for (int i = 0; i < count; ++i) {
       pairs.push_back(std::make_unique<SocketPair>());
-      runs.push_back(std::async(std::launch::async, [&sender, fd = pairs.back()->server] {
-        return sender.run_stream(fd);
+      runs.push_back(std::async(std::launch::async, [&, fd = pairs.back()->server] {
+        return sender.run_stream(fd, hub, parts);
       }));
     }
   }
@@ -143,12 +143,14 @@ std::string jpeg_of(const EncodedFrame& f) {
 TEST(StreamSender, AStreamGetsTheOpeningTheNewestFrameThenEachNewOneAndEndsWhenTheClientCloses) {
   FrameHub hub;
   StreamParts parts("b0undary");
-  StreamSender sender(hub, parts);
+  StreamSender sender;
+  sender.watch(hub);
   SocketPair pair;
   ASSERT_GE(pair.server, 0);
   const auto f1 = frame_of(1, 300000);  // larger than the socket buffer: sent in pieces
   hub.publish(f1);
-  auto running = std::async(std::launch::async, [&] { return sender.run_stream(pair.server); });
+  auto running =
+      std::async(std::launch::async, [&] { return sender.run_stream(pair.server, hub, parts); });
   StopAtEnd stop_at_end{sender};
 
   Received r;
@@ -175,14 +177,15 @@ TEST(StreamSender, AStreamGetsTheOpeningTheNewestFrameThenEachNewOneAndEndsWhenT
 TEST(StreamSender, AStalledClientIsEndedAndDoesNotDelayAnother) {
   FrameHub hub;
   StreamParts parts("b0undary");
-  StreamSender sender(hub, parts, {.resend = 1000ms, .stall = scaled(400ms)});
+  StreamSender sender({.resend = 1000ms, .stall = scaled(400ms)});
+  sender.watch(hub);
   SocketPair stalled, reading;
   ASSERT_GE(stalled.server, 0);
   ASSERT_GE(reading.server, 0);
   auto stalled_run =
-      std::async(std::launch::async, [&] { return sender.run_stream(stalled.server); });
+      std::async(std::launch::async, [&] { return sender.run_stream(stalled.server, hub, parts); });
   auto reading_run =
-      std::async(std::launch::async, [&] { return sender.run_stream(reading.server); });
+      std::async(std::launch::async, [&] { return sender.run_stream(reading.server, hub, parts); });
   StopAtEnd stop_at_end{sender};
 
   // Frames of 1 MB, far more than a socket buffer: the stalled stream is stuck on its first.
@@ -218,11 +221,13 @@ TEST(StreamSender, AStalledClientIsEndedAndDoesNotDelayAnother) {
 TEST(StreamSender, WithoutANewFrameTheLastOneGoesOutAgain) {
   FrameHub hub;
   StreamParts parts("b0undary");
-  StreamSender sender(hub, parts, {.resend = 200ms, .stall = 2000ms});
+  StreamSender sender({.resend = 200ms, .stall = 2000ms});
+  sender.watch(hub);
   SocketPair pair;
   const auto f = frame_of(1, 2000);
   hub.publish(f);
-  auto running = std::async(std::launch::async, [&] { return sender.run_stream(pair.server); });
+  auto running =
+      std::async(std::launch::async, [&] { return sender.run_stream(pair.server, hub, parts); });
   StopAtEnd stop_at_end{sender};
   Received r;
   const auto t0 = Clock::now();
@@ -241,9 +246,10 @@ TEST(StreamSender, WithoutANewFrameTheLastOneGoesOutAgain) {
 TEST(StreamSender, StopEndsEveryStreamAndRefusesNewOnes) {
   FrameHub hub;
   StreamParts parts("b0undary");
-  StreamSender sender(hub, parts);
+  StreamSender sender;
+  sender.watch(hub);
   hub.publish(frame_of(1, 1000));
-  Streams streams(sender, 5);
+  Streams streams(sender, 5, hub, parts);
   StopAtEnd stop_at_end{sender};
   const auto t0 = Clock::now();
   while (sender.streams() < 5 && Clock::now() - t0 < scaled(5000ms))
@@ -255,15 +261,17 @@ TEST(StreamSender, StopEndsEveryStreamAndRefusesNewOnes) {
     EXPECT_TRUE(run.get());
   }
   SocketPair late;
-  EXPECT_FALSE(sender.run_stream(late.server));  // at once: the caller sends it itself
+  EXPECT_FALSE(sender.run_stream(late.server, hub, parts));  // at once: the caller sends it itself
 }
 
 TEST(StreamSender, TheHubStoppingEndsTheStreams) {
   FrameHub hub;
   StreamParts parts("b0undary");
-  StreamSender sender(hub, parts);
+  StreamSender sender;
+  sender.watch(hub);
   SocketPair pair;
-  auto running = std::async(std::launch::async, [&] { return sender.run_stream(pair.server); });
+  auto running =
+      std::async(std::launch::async, [&] { return sender.run_stream(pair.server, hub, parts); });
   StopAtEnd stop_at_end{sender};
   Received r;
   ASSERT_TRUE(read_until(
@@ -272,14 +280,56 @@ TEST(StreamSender, TheHubStoppingEndsTheStreams) {
   EXPECT_EQ(running.wait_for(scaled(1000ms)), std::future_status::ready);
 }
 
+// Streams of two channels' hubs on one sender: each gets its own hub's frames, and one hub
+// stopping ends its streams alone.
+TEST(StreamSender, StreamsOfTwoHubsGetTheirOwnFramesAndEndWithTheirHub) {
+  FrameHub hub_a, hub_b;
+  StreamParts parts_a("b0undary"), parts_b("b0undary");
+  StreamSender sender;
+  sender.watch(hub_a);
+  sender.watch(hub_b);
+  auto fa = frame_of(1, 3000), fb = frame_of(1, 5000);
+  std::const_pointer_cast<EncodedFrame>(fb)->frame = 77;
+  hub_a.publish(fa);
+  hub_b.publish(fb);
+  SocketPair a, b;
+  auto run_a =
+      std::async(std::launch::async, [&] { return sender.run_stream(a.server, hub_a, parts_a); });
+  auto run_b =
+      std::async(std::launch::async, [&] { return sender.run_stream(b.server, hub_b, parts_b); });
+  StopAtEnd stop_at_end{sender};
+  Received ra, rb;
+  ASSERT_TRUE(read_until(
+      a.client, ra, [](const Received& x) { return x.parts.size() >= 1; }, scaled(5000ms)));
+  ASSERT_TRUE(read_until(
+      b.client, rb, [](const Received& x) { return x.parts.size() >= 1; }, scaled(5000ms)));
+  EXPECT_EQ(ra.parts[0].second, jpeg_of(*fa));
+  EXPECT_EQ(rb.parts[0].first, 77);
+  EXPECT_EQ(rb.parts[0].second, jpeg_of(*fb));
+  auto fb2 = frame_of(2, 4000);
+  hub_b.publish(fb2);
+  ASSERT_TRUE(read_until(
+      b.client, rb, [](const Received& x) { return x.parts.size() >= 2; }, scaled(5000ms)));
+  EXPECT_EQ(rb.parts[1].second, jpeg_of(*fb2));
+  hub_a.stop();
+  EXPECT_EQ(run_a.wait_for(scaled(2000ms)), std::future_status::ready);
+  EXPECT_EQ(sender.streams(), 1) << "the other hub's stream goes on";
+  auto fb3 = frame_of(3, 4500);
+  hub_b.publish(fb3);
+  ASSERT_TRUE(read_until(
+      b.client, rb, [](const Received& x) { return x.parts.size() >= 3; }, scaled(5000ms)));
+  EXPECT_EQ(rb.parts[2].second, jpeg_of(*fb3));
+}
+
 // Many streams while frames of changing sizes keep coming: each gets whole parts of ever newer
 // frames, exactly their bytes.
 TEST(StreamSender, ManyStreamsEachGetWholePartsInOrder) {
   FrameHub hub;
   StreamParts parts("b0undary");
-  StreamSender sender(hub, parts);
+  StreamSender sender;
+  sender.watch(hub);
   constexpr int kStreams = 12;
-  Streams streams(sender, kStreams);
+  Streams streams(sender, kStreams, hub, parts);
   StopAtEnd stop_at_end{sender};
   auto size_of = [](int64_t seq) { return size_t(20000 + (seq % 5) * 70000); };
   std::atomic<bool> publishing{true};

@@ -1,0 +1,200 @@
+// Library folders walked to a bounded depth; each channel's frames listed and its first frame's
+// header read once, for the size the channel list shows.
+#include "scene/channel_library.h"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+
+#include "rgbe/header.h"
+#include "scene/frame_sequence.h"
+
+namespace hdrcast {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kMaxDepth = 4;             // folders below a library folder that are searched
+constexpr size_t kMaxChannels = 10'000;  // a bound on what one library may hold
+
+bool is_name_char(char c) {
+  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' ||
+         c == '_' || c == '-';
+}
+
+bool holds_hdr_files(const fs::path& dir) {
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
+    if (it->path().extension() == ".hdr") return true;
+  return false;
+}
+
+// The folder a scene's frames are in (a pattern's or a file's parent; a folder itself).
+fs::path frames_folder(const Scene& s) {
+  fs::path spec = s.base_dir.empty() || fs::path(s.frames).is_absolute()
+                      ? fs::path(s.frames)
+                      : fs::path(s.base_dir) / s.frames;
+  std::error_code ec;
+  if (s.frames.find('%') != std::string::npos || !fs::is_directory(spec, ec))
+    spec = spec.parent_path();
+  const fs::path canonical = fs::weakly_canonical(spec.empty() ? fs::path(".") : spec, ec);
+  return ec ? spec : canonical;
+}
+
+// The output size: an envmap scene's own; a direct view's first readable frame's header.
+std::pair<int, int> output_size(const Scene& s, const std::vector<FrameRef>& frames) {
+  if (s.view == ViewKind::envmap) return {s.envmap.width, s.envmap.height};
+  for (const FrameRef& f : frames) {
+    std::ifstream in(f.path, std::ios::binary);
+    if (!in) continue;
+    std::vector<uint8_t> head(kMaxHeaderBytes + 64);
+    in.read(reinterpret_cast<char*>(head.data()), std::streamsize(head.size()));
+    head.resize(size_t(in.gcount()));
+    auto header = parse_rgbe_header(head, f.path);
+    if (header) return {header->width, header->height};
+    break;  // an unreadable first frame: the size is unknown until it plays
+  }
+  return {0, 0};
+}
+
+Result<LibraryChannel> make_channel(Scene scene) {
+  auto frames = resolve_frames(scene);
+  if (!frames) return frames.error();
+  LibraryChannel c;
+  c.name = channel_name_for(scene.name);
+  c.frame_count = frames->size();
+  std::tie(c.width, c.height) = output_size(scene, *frames);
+  c.scene = std::move(scene);
+  return c;
+}
+
+struct Found {
+  std::vector<fs::path> scene_files;  // *.json
+  // Folders holding scene.json (as `hdrcast generate` writes them) or .hdr files.
+  std::vector<fs::path> sequence_folders;
+};
+
+void walk(const fs::path& dir, int depth, Found& found) {
+  std::error_code ec;
+  std::vector<fs::path> entries;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.empty() || name[0] == '.') continue;  // hidden: editors' and renderers' temporaries
+    entries.push_back(it->path());
+    if (entries.size() > kMaxChannels) break;
+  }
+  std::sort(entries.begin(), entries.end());
+  for (const fs::path& p : entries) {
+    if (fs::is_directory(p, ec)) {
+      if (fs::is_regular_file(p / "scene.json", ec) || holds_hdr_files(p))
+        found.sequence_folders.push_back(p);
+      else if (depth < kMaxDepth)
+        walk(p, depth + 1, found);
+    } else if (p.extension() == ".json" && fs::is_regular_file(p, ec)) {
+      found.scene_files.push_back(p);
+    }
+  }
+}
+
+// Every channel of one library folder.
+void read_library_folder(const fs::path& dir, ChannelLibrary& out,
+                         std::vector<std::string>& sources) {
+  Found found;
+  walk(dir, 0, found);
+  std::set<fs::path> played;  // folders some scene file beside them plays
+  std::vector<std::pair<Scene, std::string>> scenes;
+  for (const fs::path& file : found.scene_files) {
+    auto scene = load_scene(file.string());
+    if (!scene) {
+      out.skipped.push_back(scene.error().message);
+      continue;
+    }
+    played.insert(frames_folder(*scene));
+    scenes.emplace_back(std::move(*scene), file.string());
+  }
+  for (const fs::path& folder : found.sequence_folders) {
+    std::error_code ec;
+    const fs::path canonical = fs::weakly_canonical(folder, ec);
+    if (played.count(ec ? folder : canonical)) continue;
+    auto scene = load_scene(folder.string());
+    if (!scene) {
+      out.skipped.push_back(scene.error().message);
+      continue;
+    }
+    scenes.emplace_back(std::move(*scene), folder.string());
+  }
+  for (auto& [scene, source] : scenes) {
+    auto channel = make_channel(std::move(scene));
+    if (!channel) {
+      out.skipped.push_back(channel.error().message);
+      continue;
+    }
+    if (out.channels.size() >= kMaxChannels) {
+      out.skipped.push_back(fmt::format("{}: more than {} channels", dir.string(), kMaxChannels));
+      return;
+    }
+    out.channels.push_back(std::move(*channel));
+    sources.push_back(source);
+  }
+}
+
+}  // namespace
+
+std::string channel_name_for(std::string_view scene_name) {
+  std::string out;
+  for (char c : scene_name) {
+    if (is_name_char(c))
+      out += c;
+    else if (out.empty() || out.back() != '-')
+      out += '-';
+  }
+  if (out.size() > 64) out.resize(64);
+  if (out.empty() || out == "." || out == "..") out = "channel";
+  if (out[0] == '.') out[0] = '-';
+  return out;
+}
+
+bool is_library_folder(const std::string& path) {
+  std::error_code ec;
+  const fs::path p(path);
+  return path.find('%') == std::string::npos && fs::is_directory(p, ec) &&
+         !fs::is_regular_file(p / "scene.json", ec) && !holds_hdr_files(p);
+}
+
+Result<ChannelLibrary> load_channel_library(const std::vector<std::string>& sources) {
+  ChannelLibrary out;
+  std::vector<std::string> source_of;  // beside out.channels: the file or folder it came from
+  for (const std::string& source : sources) {
+    if (is_library_folder(source)) {
+      read_library_folder(source, out, source_of);
+      continue;
+    }
+    auto scene = load_scene(source);
+    if (!scene) return scene.error();
+    auto channel = make_channel(std::move(*scene));
+    if (!channel) return channel.error();
+    out.channels.push_back(std::move(*channel));
+    source_of.push_back(source);
+  }
+  std::map<std::string, size_t> by_name;
+  for (size_t i = 0; i < out.channels.size(); ++i) {
+    auto [it, inserted] = by_name.emplace(out.channels[i].name, i);
+    if (!inserted)
+      return Error{ErrorCode::usage,
+                   fmt::format("two channels are named '{}': {} and {} (rename one scene)",
+                               out.channels[i].name, source_of[it->second], source_of[i])};
+  }
+  if (out.channels.empty())
+    return Error{ErrorCode::usage,
+                 fmt::format("no channel to serve: {} hold no playable scene or sequence{}",
+                             fmt::join(sources, ", "),
+                             out.skipped.empty() ? "" : fmt::format(" ({})", out.skipped.front()))};
+  return out;
+}
+
+}  // namespace hdrcast

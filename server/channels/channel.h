@@ -1,0 +1,88 @@
+// One channel of the service: a library entry, its hub and stream parts, its live parameters
+// and controls (kept while it is stopped), and the pipeline behind it while it runs. Started
+// and stopped by the ChannelManager; a stopped channel holds no thread and no frame buffer.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "base/error.h"
+#include "base/kernel_isa.h"
+#include "exposure/live_params.h"
+#include "http/stream_parts.h"
+#include "pipeline/frame_hub.h"
+#include "pipeline/pipeline.h"
+#include "scene/channel_library.h"
+
+namespace hdrcast {
+
+using SteadyClock = std::chrono::steady_clock;
+
+class Channel {
+ public:
+  Channel(LibraryChannel entry, KernelIsa isa, const std::string& boundary);
+  ~Channel();  // stop()
+  Channel(const Channel&) = delete;
+  Channel& operator=(const Channel&) = delete;
+
+  const std::string& name() const { return entry_.name; }
+  const LibraryChannel& entry() const { return entry_; }
+  FrameHub& hub() { return hub_; }
+  StreamParts& parts() { return parts_; }
+  LiveParamsStore& params() { return params_; }
+  std::mutex& params_mutex() { return params_mutex_; }  // read-modify-write of the params
+
+  bool running() const;
+  int viewers() const { return hub_.watchers(); }
+  // Lists the frames afresh and starts the pipeline; nothing if it runs already.
+  Result<void> start();
+  // Joins the pipeline's threads and frees its buffers and the hub's frame; idempotent.
+  void stop();
+
+  void touch() { last_use_.store(SteadyClock::now().time_since_epoch().count()); }
+  SteadyClock::time_point last_use() const {
+    return SteadyClock::time_point(SteadyClock::duration(last_use_.load()));
+  }
+
+  // Controls: kept across a stop, applied again at the next start.
+  void pause();
+  void play();
+  void seek(int64_t src_frame);
+
+  // The pipeline's snapshot while it runs; a stopped channel's from its scene.
+  PipelineSnapshot snapshot() const;
+  std::vector<TraceRow> trace(size_t last) const;
+  int starts() const;  // runs so far
+
+  // A small JPEG of the channel: from the newest frame while it streams (made again at most
+  // every two seconds), else a poster (its middle frame, tone mapped once and kept).
+  Result<std::shared_ptr<const std::vector<uint8_t>>> thumbnail();
+
+ private:
+  Result<std::shared_ptr<const std::vector<uint8_t>>> make_poster();
+
+  const LibraryChannel entry_;
+  const KernelIsa isa_;
+  const StagePlan plan_;
+  FrameHub hub_;
+  StreamParts parts_;
+  LiveParamsStore params_;
+  std::mutex params_mutex_;
+  std::atomic<SteadyClock::rep> last_use_{0};
+
+  mutable std::mutex mutex_;  // guards what follows
+  std::unique_ptr<Pipeline> pipeline_;
+  bool paused_ = false;
+  int starts_ = 0;
+
+  std::mutex thumbnail_mutex_;  // guards what follows
+  std::shared_ptr<const std::vector<uint8_t>> poster_, live_;
+  int64_t live_sequence_ = 0;
+  SteadyClock::time_point live_made_;
+};
+
+}  // namespace hdrcast

@@ -1,0 +1,38 @@
+// What the browser tests share: a real `hdrcast serve` on a free port, headless Debian
+// Chromium, and polling for a condition (a loaded CI machine is slow, not wrong).
+import { spawn } from "node:child_process";
+import { chromium } from "playwright-core";
+
+// Starts `exe args...` and resolves to { server, url } once it prints its "listening on" line.
+export async function startServer(exe, args) {
+  const server = spawn(exe, args, { stdio: ["ignore", "pipe", "inherit"] });
+  const url = await new Promise((resolve, reject) => {
+    let out = "";
+    const timer = setTimeout(() => reject(new Error("no 'listening on' line")), 20000);
+    server.stdout.on("data", (d) => {
+      out += d;
+      const m = out.match(/listening on (http:\/\/\S+)/);
+      if (m) { clearTimeout(timer); resolve(m[1]); }
+    });
+    server.on("exit", (code) => reject(new Error("serve exited with " + code)));
+  });
+  return { server, url };
+}
+
+export function launchBrowser() {
+  return chromium.launch({
+    executablePath: process.env.CHROMIUM || "/usr/bin/chromium",
+    args: ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
+           "--disable-component-update", "--disable-sync"],
+  });
+}
+
+// Polls `probe` until it returns true or `seconds` pass.
+export async function within(seconds, probe) {
+  const end = Date.now() + seconds * 1000;
+  while (Date.now() < end) {
+    if (await probe()) return true;
+    await new Promise((r) => setTimeout(r, 250));
+  }
+  return false;
+}

@@ -1,0 +1,115 @@
+// Channel libraries on folders made here: names made safe for URLs, a library folder's scene
+// files and sequence folders as channels (folders a scene plays are not channels of their
+// own), broken scenes skipped with the reason, a clash naming both sources, and the committed
+// sample library without a clash.
+#include "scene/channel_library.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "support/test_support.h"
+
+namespace hdrcast {
+namespace {
+
+namespace fs = std::filesystem;
+
+void write_sequence(const fs::path& dir, int w, int h, int count = 2) {
+  ASSERT_TRUE(test::write_random_sequence(dir.string(), w, h, count));
+}
+
+void write_text(const fs::path& file, const std::string& text) {
+  fs::create_directories(file.parent_path());
+  std::ofstream(file) << text;
+}
+
+std::vector<std::string> names_of(const ChannelLibrary& library) {
+  std::vector<std::string> out;
+  for (const auto& c : library.channels) out.push_back(c.name);
+  return out;
+}
+
+TEST(ChannelLibrary, NamesAreSafeInAUrlPath) {
+  EXPECT_EQ(channel_name_for("sky-day"), "sky-day");
+  EXPECT_EQ(channel_name_for("Night City 2"), "Night-City-2");
+  EXPECT_EQ(channel_name_for("a/../b"), "a-..-b");
+  EXPECT_EQ(channel_name_for(".."), "channel");
+  EXPECT_EQ(channel_name_for(""), "channel");
+  EXPECT_EQ(channel_name_for(".hidden"), "-hidden");
+  EXPECT_EQ(channel_name_for("%2e%2e"), "-2e-2e");
+  EXPECT_EQ(channel_name_for(std::string(200, 'x')).size(), 64u);
+}
+
+TEST(ChannelLibrary, AFolderOfScenesAndSequencesIsALibrary) {
+  const fs::path lib = test::temp_path("library");
+  write_sequence(lib / "beach", 16, 8);
+  write_sequence(lib / "deep/deeper/cave", 12, 6, 3);
+  write_sequence(lib / "frames-of-dusk", 20, 10);
+  write_text(lib / "scenes/dusk.json",
+             R"({"name": "dusk", "frames": "../frames-of-dusk/%04d.hdr", "fps": 12})");
+  write_text(lib / "scenes/broken.json", R"({"name": "broken", "fps": "fast"})");
+  write_text(lib / ".hidden/x.json", R"({"name": "x"})");
+  EXPECT_TRUE(is_library_folder(lib.string()));
+  EXPECT_FALSE(is_library_folder((lib / "beach").string()));
+
+  auto library = load_channel_library({lib.string()});
+  ASSERT_TRUE(library.ok()) << library.error().message;
+  // Scene files first, then sequence folders, each by path; frames-of-dusk is dusk's.
+  EXPECT_EQ(names_of(*library), (std::vector<std::string>{"dusk", "beach", "cave"}));
+  const LibraryChannel& dusk = library->channels[0];
+  EXPECT_EQ(dusk.frame_count, 2u);
+  EXPECT_EQ(dusk.width, 20);
+  EXPECT_EQ(dusk.height, 10);
+  EXPECT_EQ(dusk.scene.fps, 12);
+  EXPECT_EQ(library->channels[2].frame_count, 3u);
+  ASSERT_EQ(library->skipped.size(), 1u);
+  EXPECT_NE(library->skipped[0].find("broken.json"), std::string::npos) << library->skipped[0];
+}
+
+TEST(ChannelLibrary, SourcesMixAndAClashNamesBothFiles) {
+  const fs::path root = test::temp_path("clash");
+  write_sequence(root / "a/sky", 8, 8);
+  write_sequence(root / "b/sky", 8, 8);
+  write_sequence(root / "c", 8, 4);
+  auto mixed = load_channel_library({(root / "a").string(), (root / "c").string()});
+  ASSERT_TRUE(mixed.ok()) << mixed.error().message;
+  EXPECT_EQ(names_of(*mixed), (std::vector<std::string>{"sky", "c"}));
+
+  auto clash = load_channel_library({(root / "a").string(), (root / "b").string()});
+  ASSERT_FALSE(clash.ok());
+  EXPECT_NE(clash.error().message.find("'sky'"), std::string::npos) << clash.error().message;
+  EXPECT_NE(clash.error().message.find((root / "a/sky").string()), std::string::npos);
+  EXPECT_NE(clash.error().message.find((root / "b/sky").string()), std::string::npos);
+}
+
+TEST(ChannelLibrary, AScenePlayingNothingIsAnErrorAloneAndSkippedInALibrary) {
+  const fs::path root = test::temp_path("empty-scene");
+  write_text(root / "lib/gone.json", R"({"name": "gone", "frames": "nowhere/%04d.hdr"})");
+  write_sequence(root / "lib/here", 8, 8);
+  auto alone = load_channel_library({(root / "lib/gone.json").string()});
+  EXPECT_FALSE(alone.ok());
+  auto library = load_channel_library({(root / "lib").string()});
+  ASSERT_TRUE(library.ok()) << library.error().message;
+  EXPECT_EQ(names_of(*library), std::vector<std::string>{"here"});
+  EXPECT_EQ(library->skipped.size(), 1u);
+  auto empty = load_channel_library({(root / "lib/nowhere").string()});
+  EXPECT_FALSE(empty.ok());
+}
+
+TEST(ChannelLibrary, TheSampleLibraryHasNoClashAndNoFolderOfItsScenesAsAChannel) {
+  auto library = load_channel_library({test::data_dir() + "/../../sample_sequences"});
+  ASSERT_TRUE(library.ok()) << library.error().message;
+  std::set<std::string> names;
+  for (const auto& c : library->channels) {
+    EXPECT_TRUE(names.insert(c.name).second) << c.name;
+    EXPECT_NE(c.scene.source.find(".json"), std::string::npos)
+        << c.name << " comes from " << c.scene.source << ", not from a scene file";
+  }
+  EXPECT_TRUE(names.count("extremes"));  // its frames are committed
+}
+
+}  // namespace
+}  // namespace hdrcast

@@ -1,0 +1,256 @@
+// `hdrcast serve LIBRARY` as browsers and scripts see it: every channel's routes under
+// /c/NAME/, the routes at / for the default channel, /api/channels, on-demand start and idle
+// stop (the server's threads counted), --max-active, per-channel parameters, thumbnails,
+// labelled metrics, unknown and hostile channel names, and a name clash at start-up.
+#include <gtest/gtest.h>
+#include <httplib.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "support/serve_process.h"
+#include "support/test_support.h"
+
+namespace hdrcast {
+namespace {
+
+using json = nlohmann::json;
+using Clock = std::chrono::steady_clock;
+using namespace std::chrono_literals;
+using test::ServeProcess;
+
+json channel_entry(httplib::Client& c, const std::string& name) {
+  const json list = test::get_json(c, "/api/channels");  // kept: the loop reads into it
+  for (const json& e : list["channels"])
+    if (e["name"] == name) return e;
+  return {};
+}
+
+// Waits for `done` up to a limit scaled for the sanitizer builds.
+template <class Done>
+bool wait_for(Done done, double seconds = 20) {
+  const auto deadline = Clock::now() + std::chrono::duration<double>(seconds * test::time_scale());
+  while (!done()) {
+    if (Clock::now() > deadline) return false;
+    std::this_thread::sleep_for(20ms);
+  }
+  return true;
+}
+
+TEST(ServeChannels, EveryChannelHasItsRoutesAndTheRootMeansTheDefault) {
+  ServeProcess s({"--default", "strobe"}, test::tiny_library());
+  ASSERT_GT(s.port(), 0);
+  auto c = s.client();
+  const json list = test::get_json(c, "/api/channels");
+  EXPECT_EQ(list["default"], "strobe");
+  std::vector<std::string> names;
+  for (const json& e : list["channels"]) names.push_back(e["name"]);
+  EXPECT_EQ(names, (std::vector<std::string>{"dusk", "sky-day", "strobe", "tunnel-exit"}))
+      << "night-city is dusk's frames, no channel of its own";
+  const json dusk = channel_entry(c, "dusk");
+  EXPECT_EQ(dusk["width"], 48);
+  EXPECT_EQ(dusk["height"], 24);
+  EXPECT_EQ(dusk["frames"], 12);
+  EXPECT_EQ(dusk["fps"], 30.0);
+  EXPECT_EQ(dusk["url"], "/c/dusk/");
+  EXPECT_EQ(dusk["running"], false);
+
+  struct Want {
+    const char* name;
+    int width, height;
+  };
+  for (const Want& w : {Want{"sky-day", 96, 48}, Want{"strobe", 64, 36},
+                        Want{"tunnel-exit", 80, 40}, Want{"dusk", 48, 24}}) {
+    SCOPED_TRACE(w.name);
+    const std::string base = std::string("/c/") + w.name + "/";
+    auto page = c.Get(base);
+    ASSERT_TRUE(page);
+    EXPECT_EQ(page->status, 200);
+    EXPECT_NE(page->body.find("stream"), std::string::npos);
+    EXPECT_EQ(test::status_of(c.Get(base + "app.js")), 200);
+    auto snap = c.Get(base + "snapshot.jpg");
+    ASSERT_TRUE(snap);
+    ASSERT_EQ(snap->status, 200);
+    int width = 0, height = 0;
+    ASSERT_TRUE(test::jpeg_size(snap->body, width, height));
+    EXPECT_EQ(width, w.width);
+    EXPECT_EQ(height, w.height);
+    const json state = test::get_json(c, base + "api/state");
+    EXPECT_EQ(state["channel"], w.name);
+    EXPECT_EQ(state["running"], true);
+    const auto parts = test::read_parts(s, 2, 10 * test::time_scale(), base + "stream.mjpg");
+    ASSERT_EQ(parts.size(), 2u);
+    ASSERT_TRUE(test::jpeg_size(parts[1].jpeg, width, height));
+    EXPECT_EQ(width, w.width);
+    EXPECT_EQ(test::get_json(c, base + "api/trace?last=2").size(), 2u);
+  }
+  // The routes of today mean the default channel.
+  EXPECT_EQ(test::get_json(c, "/api/state")["channel"], "strobe");
+  auto snap = c.Get("/snapshot.jpg");
+  ASSERT_TRUE(snap);
+  int width = 0, height = 0;
+  ASSERT_TRUE(test::jpeg_size(snap->body, width, height));
+  EXPECT_EQ(width, 64);
+  auto root = c.Get("/");
+  ASSERT_TRUE(root);
+  EXPECT_EQ(root->status, 200);
+  EXPECT_NE(root->body.find("id=\"library\""), std::string::npos)
+      << "several channels: the library";
+  const std::string metrics = c.Get("/metrics")->body;
+  for (const char* name : {"dusk", "sky-day", "strobe", "tunnel-exit"})
+    EXPECT_NE(metrics.find(std::string("hdrcast_frames_out_total{channel=\"") + name + "\"}"),
+              std::string::npos)
+        << name;
+}
+
+TEST(ServeChannels, UnknownAndHostileNamesGet404AndNothingElse) {
+  ServeProcess s({}, test::tiny_library());
+  auto c = s.client();
+  for (const char* path :
+       {"/c/nope/", "/c/nope/stream.mjpg", "/c/nope/snapshot.jpg", "/c/nope/api/state",
+        "/c/..%2F..%2Fetc/api/state", "/c/%2e%2e/snapshot.jpg", "/c/scenes/api/state",
+        "/c/night-city/stream.mjpg", "/c/sky-day%00/api/state", "/c/SKY-DAY/api/state"}) {
+    auto r = c.Get(path);
+    ASSERT_TRUE(r) << path;
+    EXPECT_EQ(r->status, 404) << path;
+    EXPECT_NE(r->body.find("error"), std::string::npos) << path;
+  }
+  EXPECT_EQ(test::status_of(c.Post("/c/nope/api/params", "{}", "application/json")), 404);
+  auto moved = c.Get("/c/strobe");
+  ASSERT_TRUE(moved);
+  EXPECT_EQ(moved->status, 301);
+  EXPECT_EQ(moved->get_header_value("Location"), "/c/strobe/");
+  EXPECT_EQ(test::status_of(c.Put("/c/strobe/api/state", "{}", "application/json")), 405);
+  EXPECT_EQ(test::status_of(c.Get("/api/state")), 200) << "the server survived";
+}
+
+TEST(ServeChannels, AViewerStartsAChannelAndIdlingStopsItAndFreesItsThreads) {
+  ServeProcess s({"--idle-stop", "1"}, test::tiny_library());
+  auto c = s.client();
+  // The default channel (dusk, the first) starts with the server, and stops once idle.
+  ASSERT_TRUE(wait_for([&] { return channel_entry(c, "dusk")["running"] == false; }));
+  ASSERT_TRUE(wait_for([&] { return test::get_json(c, "/api/channels")["active"] == 0; }));
+  const int idle_threads = s.thread_count();
+  EXPECT_EQ(channel_entry(c, "tunnel-exit")["running"], false);
+
+  std::atomic<bool> watching{true};
+  std::atomic<size_t> parts_seen{0};
+  std::thread viewer([&] {
+    std::string buffer;
+    auto v = s.client();
+    v.Get("/c/tunnel-exit/stream.mjpg", [&](const char* data, size_t n) {
+      buffer.append(data, n);
+      size_t at = 0, count = 0;
+      while ((at = buffer.find("Content-Type: image/jpeg", at)) != std::string::npos) ++count, ++at;
+      parts_seen = count;
+      return watching.load();
+    });
+  });
+  ASSERT_TRUE(wait_for([&] { return parts_seen.load() >= 3; }));
+  json entry = channel_entry(c, "tunnel-exit");
+  EXPECT_EQ(entry["running"], true);
+  EXPECT_EQ(entry["viewers"], 1);
+  EXPECT_GE(s.thread_count(), idle_threads + 4) << "its pipeline's threads";
+  // Watched for longer than the idle time: it keeps running, and frames keep coming.
+  const size_t before = parts_seen.load();
+  std::this_thread::sleep_for(1500ms);
+  EXPECT_TRUE(wait_for([&] { return parts_seen.load() > before + 3; }));
+  EXPECT_EQ(channel_entry(c, "tunnel-exit")["running"], true);
+  watching = false;
+  viewer.join();
+  ASSERT_TRUE(wait_for([&] { return channel_entry(c, "tunnel-exit")["running"] == false; }));
+  EXPECT_EQ(channel_entry(c, "tunnel-exit")["viewers"], 0);
+  EXPECT_TRUE(wait_for([&] { return s.thread_count() <= idle_threads; }))
+      << s.thread_count() << " threads, " << idle_threads << " when idle";
+  // A snapshot of a stopped channel starts it and is a real frame.
+  auto snap = c.Get("/c/tunnel-exit/snapshot.jpg");
+  ASSERT_TRUE(snap);
+  ASSERT_EQ(snap->status, 200);
+  int w = 0, h = 0;
+  EXPECT_TRUE(test::jpeg_size(snap->body, w, h));
+  EXPECT_EQ(w, 80);
+}
+
+TEST(ServeChannels, PastMaxActiveAViewerGets503SayingWhy) {
+  ServeProcess s({"--max-active", "1", "--idle-stop", "30"}, test::tiny_library());
+  auto c = s.client();
+  std::atomic<bool> watching{true};
+  std::atomic<bool> got_frame{false};
+  std::thread viewer([&] {
+    auto v = s.client();
+    v.Get("/c/strobe/stream.mjpg", [&](const char*, size_t) {
+      got_frame = true;
+      return watching.load();
+    });
+  });
+  ASSERT_TRUE(
+      wait_for([&] { return got_frame.load() && channel_entry(c, "strobe")["viewers"] == 1; }));
+  for (const char* path : {"/c/sky-day/stream.mjpg", "/c/sky-day/snapshot.jpg"}) {
+    auto r = c.Get(path);
+    ASSERT_TRUE(r) << path;
+    EXPECT_EQ(r->status, 503) << path;
+    EXPECT_NE(r->body.find("--max-active"), std::string::npos) << r->body;
+    EXPECT_TRUE(json::accept(r->body)) << r->body;
+  }
+  EXPECT_EQ(channel_entry(c, "sky-day")["running"], false);
+  EXPECT_EQ(channel_entry(c, "strobe")["running"], true) << "the watched channel plays on";
+  watching = false;
+  viewer.join();
+  ASSERT_TRUE(wait_for([&] { return channel_entry(c, "strobe")["viewers"] == 0; }));
+  EXPECT_EQ(test::status_of(c.Get("/c/sky-day/snapshot.jpg")), 200)
+      << "strobe, unwatched now, makes room";
+  EXPECT_EQ(channel_entry(c, "strobe")["running"], false);
+}
+
+TEST(ServeChannels, ParametersAndControlsOfOneChannelLeaveTheOthersAlone) {
+  ServeProcess s({}, test::tiny_library());
+  auto c = s.client();
+  auto r =
+      c.Post("/c/strobe/api/params", R"({"middle_grey": 0.5, "quality": 40})", "application/json");
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200) << r->body;
+  EXPECT_EQ(test::get_json(c, "/c/strobe/api/params")["middle_grey"], 0.5);
+  EXPECT_EQ(test::get_json(c, "/c/sky-day/api/params")["middle_grey"], 0.18);
+  EXPECT_EQ(test::get_json(c, "/api/params")["middle_grey"], 0.18) << "the default is dusk";
+  ASSERT_EQ(test::status_of(
+                c.Post("/c/strobe/api/control", R"({"action": "pause"})", "application/json")),
+            200);
+  EXPECT_EQ(test::get_json(c, "/c/strobe/api/state")["paused"], true);
+  EXPECT_EQ(test::get_json(c, "/c/sky-day/api/state")["paused"], false);
+}
+
+TEST(ServeChannels, ThumbnailsAreSmallJpegsAndDoNotStartAChannel) {
+  ServeProcess s({}, test::tiny_library());
+  auto c = s.client();
+  for (const char* name : {"sky-day", "strobe"}) {
+    auto r = c.Get(std::string("/c/") + name + "/thumbnail.jpg");
+    ASSERT_TRUE(r);
+    ASSERT_EQ(r->status, 200) << r->body;
+    EXPECT_EQ(r->get_header_value("Content-Type"), "image/jpeg");
+    int w = 0, h = 0;
+    EXPECT_TRUE(test::jpeg_size(r->body, w, h));
+    EXPECT_GT(w, 0);
+    EXPECT_LE(w, 320);
+    EXPECT_EQ(channel_entry(c, name)["running"], false) << name;
+  }
+}
+
+TEST(ServeChannels, TwoChannelsOfOneNameStopTheServerNamingBoth) {
+  const std::string root = test::temp_path("clash");
+  ASSERT_TRUE(test::write_random_sequence(root + "/a/sky", 8, 8, 2));
+  ASSERT_TRUE(test::write_random_sequence(root + "/b/sky", 8, 8, 2));
+  const std::string out = root + "/err.txt";
+  const std::string cmd = std::string(HDRCAST_EXE) + " serve " + root + "/a " + root +
+                          "/b --port 0 > /dev/null 2> " + out;
+  const int status = std::system(cmd.c_str());
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  const std::string text = test::read_file_text(out);
+  EXPECT_NE(text.find(root + "/a/sky"), std::string::npos) << text;
+  EXPECT_NE(text.find(root + "/b/sky"), std::string::npos) << text;
+}
+
+}  // namespace
+}  // namespace hdrcast
