@@ -47,18 +47,18 @@ Result<void> Channel::start() {
 }
 
 void Channel::stop() {
-  std::unique_ptr<Pipeline> stopping;
-  {
-    std::lock_guard lock(mutex_);
-    stopping = std::move(pipeline_);
-  }
-  if (!stopping) return;
-  stopping->stop();
-  stopping.reset();
+  // Under the lock throughout: once running() is false the threads are gone and the buffers
+  // freed. No pipeline thread takes this lock, so the joins cannot wait on it.
+  std::lock_guard lock(mutex_);
+  if (!pipeline_) return;
+  pipeline_->stop();
+  pipeline_.reset();
   hub_.clear();
   parts_.clear();
-  std::lock_guard lock(thumbnail_mutex_);
-  live_.reset();
+  {
+    std::lock_guard thumbnail_lock(thumbnail_mutex_);
+    live_.reset();
+  }
   spdlog::info("channel {}: stopped", entry_.name);
 }
 

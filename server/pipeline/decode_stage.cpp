@@ -42,6 +42,12 @@ void DecodeStage::run() {
       continue;
     }
     if (at_end) src = 0;
+    // Behind (paced and overloaded): while a decoded frame still waits for the map stage, one
+    // decoded now would only be dropped behind it, its work taken from other channels. Wait
+    // for the map stage to take it, then decode the frame due by then.
+    while (s_.options.realtime && !s_.single && !s_.stop.stopped() &&
+           s_.decoded.full.size_approx() > 0 && s_.late(pos))
+      std::this_thread::sleep_for(std::chrono::microseconds(500));
     if (s_.late(pos) && !s_.single) {  // already too late to be shown: skip it undecoded
       ++s_.dropped;
       ++pos;

@@ -48,7 +48,9 @@ void MapStage::run() {
         s_.clock.reset(next->pos);
         resync = false;
       }
-      if (s_.late(next->pos)) {
+      // A late frame is dropped only for a newer one already decoded: an overloaded machine
+      // shows the newest frame it has, late, rather than drop every frame and show none.
+      if (s_.late(next->pos) && s_.decoded.full.size_approx() > 0) {
         ++s_.dropped;
         s_.decoded.free.enqueue(next);
         continue;

@@ -131,7 +131,7 @@ std::vector<Part> read_parts(const ServeProcess& s, size_t count, double seconds
                              const std::string& path) {
   std::string buffer;
   std::vector<Part> parts;
-  const auto deadline = Clock::now() + std::chrono::duration<double>(seconds);
+  const auto deadline = Clock::now() + std::chrono::duration<double>(seconds * time_scale());
   auto c = s.client();
   c.Get(path, [&](const char* data, size_t n) {
     buffer.append(data, n);

@@ -41,7 +41,8 @@ struct Part {
   std::string jpeg;
 };
 
-// Reads `count` parts of the stream at `path` (or for `seconds`), splitting on the boundary.
+// Reads `count` parts of the stream at `path` (or for `seconds`, times time_scale()), splitting
+// on the boundary.
 std::vector<Part> read_parts(const ServeProcess& s, size_t count, double seconds = 10,
                              const std::string& path = "/stream.mjpg");
 

@@ -29,6 +29,37 @@ json channel_entry(httplib::Client& c, const std::string& name) {
   return {};
 }
 
+// A stream client on a thread of its own until the test ends, however it ends (a joinable
+// thread left behind would abort the process and orphan the server).
+class Viewer {
+ public:
+  Viewer(const ServeProcess& s, std::string path) {
+    thread_ = std::thread([this, &s, path = std::move(path)] {
+      std::string tail;
+      auto v = s.client();
+      v.Get(path, [&](const char* data, size_t n) {
+        std::string chunk = tail + std::string(data, n);
+        for (size_t at = 0; (at = chunk.find("Content-Type: image/jpeg", at)) != std::string::npos;
+             ++at)
+          ++parts_;
+        tail = chunk.substr(chunk.size() > 23 ? chunk.size() - 23 : 0);
+        return watching_.load();
+      });
+    });
+  }
+  ~Viewer() { leave(); }
+  void leave() {
+    watching_ = false;
+    if (thread_.joinable()) thread_.join();
+  }
+  size_t parts() const { return parts_.load(); }
+
+ private:
+  std::atomic<bool> watching_{true};
+  std::atomic<size_t> parts_{0};
+  std::thread thread_;
+};
+
 // Waits for `done` up to a limit scaled for the sanitizer builds.
 template <class Done>
 bool wait_for(Done done, double seconds = 20) {
@@ -81,7 +112,7 @@ TEST(ServeChannels, EveryChannelHasItsRoutesAndTheRootMeansTheDefault) {
     const json state = test::get_json(c, base + "api/state");
     EXPECT_EQ(state["channel"], w.name);
     EXPECT_EQ(state["running"], true);
-    const auto parts = test::read_parts(s, 2, 10 * test::time_scale(), base + "stream.mjpg");
+    const auto parts = test::read_parts(s, 2, 10, base + "stream.mjpg");
     ASSERT_EQ(parts.size(), 2u);
     ASSERT_TRUE(test::jpeg_size(parts[1].jpeg, width, height));
     EXPECT_EQ(width, w.width);
@@ -136,31 +167,18 @@ TEST(ServeChannels, AViewerStartsAChannelAndIdlingStopsItAndFreesItsThreads) {
   const int idle_threads = s.thread_count();
   EXPECT_EQ(channel_entry(c, "tunnel-exit")["running"], false);
 
-  std::atomic<bool> watching{true};
-  std::atomic<size_t> parts_seen{0};
-  std::thread viewer([&] {
-    std::string buffer;
-    auto v = s.client();
-    v.Get("/c/tunnel-exit/stream.mjpg", [&](const char* data, size_t n) {
-      buffer.append(data, n);
-      size_t at = 0, count = 0;
-      while ((at = buffer.find("Content-Type: image/jpeg", at)) != std::string::npos) ++count, ++at;
-      parts_seen = count;
-      return watching.load();
-    });
-  });
-  ASSERT_TRUE(wait_for([&] { return parts_seen.load() >= 3; }));
+  Viewer viewer(s, "/c/tunnel-exit/stream.mjpg");
+  ASSERT_TRUE(wait_for([&] { return viewer.parts() >= 3; }));
   json entry = channel_entry(c, "tunnel-exit");
   EXPECT_EQ(entry["running"], true);
   EXPECT_EQ(entry["viewers"], 1);
   EXPECT_GE(s.thread_count(), idle_threads + 4) << "its pipeline's threads";
   // Watched for longer than the idle time: it keeps running, and frames keep coming.
-  const size_t before = parts_seen.load();
+  const size_t before = viewer.parts();
   std::this_thread::sleep_for(1500ms);
-  EXPECT_TRUE(wait_for([&] { return parts_seen.load() > before + 3; }));
+  EXPECT_TRUE(wait_for([&] { return viewer.parts() > before + 3; }));
   EXPECT_EQ(channel_entry(c, "tunnel-exit")["running"], true);
-  watching = false;
-  viewer.join();
+  viewer.leave();
   ASSERT_TRUE(wait_for([&] { return channel_entry(c, "tunnel-exit")["running"] == false; }));
   EXPECT_EQ(channel_entry(c, "tunnel-exit")["viewers"], 0);
   EXPECT_TRUE(wait_for([&] { return s.thread_count() <= idle_threads; }))
@@ -177,17 +195,9 @@ TEST(ServeChannels, AViewerStartsAChannelAndIdlingStopsItAndFreesItsThreads) {
 TEST(ServeChannels, PastMaxActiveAViewerGets503SayingWhy) {
   ServeProcess s({"--max-active", "1", "--idle-stop", "30"}, test::tiny_library());
   auto c = s.client();
-  std::atomic<bool> watching{true};
-  std::atomic<bool> got_frame{false};
-  std::thread viewer([&] {
-    auto v = s.client();
-    v.Get("/c/strobe/stream.mjpg", [&](const char*, size_t) {
-      got_frame = true;
-      return watching.load();
-    });
-  });
+  Viewer viewer(s, "/c/strobe/stream.mjpg");
   ASSERT_TRUE(
-      wait_for([&] { return got_frame.load() && channel_entry(c, "strobe")["viewers"] == 1; }));
+      wait_for([&] { return viewer.parts() > 0 && channel_entry(c, "strobe")["viewers"] == 1; }));
   for (const char* path : {"/c/sky-day/stream.mjpg", "/c/sky-day/snapshot.jpg"}) {
     auto r = c.Get(path);
     ASSERT_TRUE(r) << path;
@@ -197,8 +207,7 @@ TEST(ServeChannels, PastMaxActiveAViewerGets503SayingWhy) {
   }
   EXPECT_EQ(channel_entry(c, "sky-day")["running"], false);
   EXPECT_EQ(channel_entry(c, "strobe")["running"], true) << "the watched channel plays on";
-  watching = false;
-  viewer.join();
+  viewer.leave();
   ASSERT_TRUE(wait_for([&] { return channel_entry(c, "strobe")["viewers"] == 0; }));
   EXPECT_EQ(test::status_of(c.Get("/c/sky-day/snapshot.jpg")), 200)
       << "strobe, unwatched now, makes room";

@@ -91,7 +91,7 @@ TEST(Serve, TheSenderThreadSendsTheStream) {
   Server s;
   ASSERT_GT(s.port(), 0);
   std::vector<Part> parts;
-  std::thread reader([&] { parts = read_parts(s, 1000, 3 * test::time_scale()); });
+  std::thread reader([&] { parts = read_parts(s, 1000, 3); });
   auto c = s.client();
   bool on_sender = false;
   const auto deadline = Clock::now() + std::chrono::duration<double>(2.5 * test::time_scale());
