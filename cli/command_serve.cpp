@@ -4,8 +4,11 @@
 #include <spdlog/spdlog.h>
 
 #include <csignal>
+#include <memory>
+#include <optional>
 
 #include "channels/channel_manager.h"
+#include "channels/playlist.h"
 #include "commands.h"
 #include "http/http_service.h"
 #include "playback_options.h"
@@ -20,6 +23,8 @@ Command add_serve_command(CLI::App& app) {
     HttpOptions http;
     ChannelManagerOptions channels;
     double idle_stop_s = 30;
+    std::vector<std::string> playlist;
+    std::optional<double> dwell_s;
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("serve", "Play scenes to browsers as MJPEG over HTTP");
@@ -41,6 +46,14 @@ Command add_serve_command(CLI::App& app) {
       ->check(CLI::Range(0.0, 86400.0));
   cmd->add_option("--max-active", o->channels.max_active, "Channels running at once")
       ->check(CLI::Range(1, 256));
+  cmd->add_option("--playlist", o->playlist,
+                  "Channels the routes at / play in turn, as NAME,NAME,...: the kiosk page and "
+                  "/stream.mjpg go from one to the next without reconnecting")
+      ->delimiter(',');
+  cmd->add_option("--dwell", o->dwell_s,
+                  "Seconds each playlist item stays on (default: one pass of its sequence, at "
+                  "least 10 s)")
+      ->check(CLI::Range(0.1, 86400.0));
   cmd->add_option("--auth", o->http.auth,
                   "Require HTTP basic authentication, as user:password (for use off loopback)")
       ->check([](const std::string& v) {
@@ -76,7 +89,22 @@ Command add_serve_command(CLI::App& app) {
 
             ChannelManager channels(std::move(library->channels), copt);
             if (auto r = channels.validate(); !r) return fail(r.error());
-            HttpService http(channels, o->http);
+            std::vector<Channel*> items;
+            for (const std::string& name : o->playlist) {
+              Channel* c = channels.find(name);
+              if (!c)
+                return fail(Error{ErrorCode::usage,
+                                  fmt::format("--playlist: no channel named '{}'", name)});
+              items.push_back(c);
+            }
+            if (o->dwell_s && items.empty())
+              return fail(Error{ErrorCode::usage, "--dwell: only with --playlist"});
+            std::optional<std::chrono::milliseconds> dwell;
+            if (o->dwell_s) dwell = std::chrono::milliseconds(int64_t(*o->dwell_s * 1000));
+            std::unique_ptr<Playlist> playlist;
+            if (!items.empty())
+              playlist = std::make_unique<Playlist>(channels, items, dwell, copt.boundary);
+            HttpService http(channels, o->http, playlist.get());
             auto port = http.bind();
             if (!port) return fail(port.error());
             for (const auto& c : channels.channels())
@@ -85,8 +113,11 @@ Command add_serve_command(CLI::App& app) {
                            c->entry().height, c->entry().scene.fps);
             spdlog::info("kernel {}; default channel {}; at most {} running", to_string(*isa),
                          channels.default_channel().name(), copt.max_active);
-            // The default channel starts now: the first viewer of `/` need not wait for it.
-            if (auto r = channels.use(channels.default_channel()); !r)
+            // The default channel (or the playlist's first) starts now: the first viewer of `/`
+            // need not wait for it.
+            if (playlist)
+              playlist->start();
+            else if (auto r = channels.use(channels.default_channel()); !r)
               spdlog::warn("channel {}: {}", channels.default_channel().name(), r.error().message);
             channels.start_idle_stopper();
             http.start();
@@ -96,6 +127,7 @@ Command add_serve_command(CLI::App& app) {
             sigwait(&signals, &sig);
             spdlog::info("signal {}: stopping", sig);
             http.stop();
+            if (playlist) playlist->stop();
             channels.stop_all();
             return kExitOk;
           }};

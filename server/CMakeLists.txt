@@ -13,6 +13,7 @@ add_custom_command(
 add_library(hdrcast_server STATIC
   channels/channel.cpp
   channels/channel_manager.cpp
+  channels/playlist.cpp
   channels/thumbnail.cpp
   pipeline/decode_stage.cpp
   pipeline/encode_stage.cpp

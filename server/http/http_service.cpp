@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <span>
 #include <thread>
@@ -47,6 +48,7 @@ void send_error(Response& res, int status, const std::string& message) {
 struct HttpService::Impl {
   ChannelManager& channels;
   HttpOptions options;
+  Playlist* playlist;
   httplib::Server server;
   std::thread thread;
   std::atomic<int> streams{0};
@@ -95,8 +97,10 @@ struct HttpService::Impl {
     return table;
   }
 
-  Impl(ChannelManager& c, HttpOptions o) : channels(c), options(std::move(o)) {
+  Impl(ChannelManager& c, HttpOptions o, Playlist* p)
+      : channels(c), options(std::move(o)), playlist(p) {
     for (const auto& channel : channels.channels()) sender.watch(channel->hub());
+    if (playlist) sender.watch(playlist->hub());
     const size_t workers = size_t(options.max_clients) + 16;
     server.new_task_queue = [workers] { return new LifoThreadPool(workers); };
     server.set_write_timeout(2, 0);
@@ -126,7 +130,9 @@ struct HttpService::Impl {
     for (const ChannelRoute& r : channel_routes()) {
       add(r.method, std::string("/") + r.path,
           [this, handle = r.handle](const Request& req, Response& res) {
-            (this->*handle)(channels.default_channel(), req, res);
+            if (playlist && handle == &Impl::stream) return playlist_stream(req, res);
+            if (playlist && handle == &Impl::state) return playlist_state(req, res);
+            (this->*handle)(root_channel(), req, res);
           });
       add(r.method, std::string(kChannelPrefix) + r.path,
           [this, handle = r.handle](const Request& req, Response& res) {
@@ -193,6 +199,11 @@ struct HttpService::Impl {
             .max_active = channels.options().max_active};
   }
 
+  // The channel the routes at / mean: the playlist's on air, else the default.
+  Channel& root_channel() const {
+    return playlist ? playlist->on_air() : channels.default_channel();
+  }
+
   static ChannelReport report(Channel& c) {
     ChannelReport r;
     r.name = c.name();
@@ -248,7 +259,7 @@ struct HttpService::Impl {
   // channel's page.
   void front_page(const Request& req, Response& res) {
     if (options.kiosk || channels.channels().size() == 1)
-      return channel_page(channels.default_channel(), req, res);
+      return channel_page(root_channel(), req, res);
     if (!serve_asset("library.html", res)) send_error(res, 500, "the library page is missing");
   }
 
@@ -277,15 +288,48 @@ struct HttpService::Impl {
   }
 
   void stream(Channel& c, const Request& req, Response& res) {
-    if (streams.fetch_add(1) >= options.max_clients) {
-      streams.fetch_sub(1);
-      send_error(res, 503, fmt::format("too many clients (at most {})", options.max_clients));
-      return;
-    }
+    if (!take_stream_slot(res)) return;
     if (!use(c, res, true)) {
       streams.fetch_sub(1);
       return;
     }
+    send_stream(req, res, c.hub(), c.parts(), [this, &c] {
+      channels.detach(c);
+      streams.fetch_sub(1);
+    });
+  }
+
+  // The playlist's stream: its parts come from whichever channel is on air.
+  void playlist_stream(const Request& req, Response& res) {
+    if (!take_stream_slot(res)) return;
+    playlist->hub().attach();
+    send_stream(req, res, playlist->hub(), playlist->parts(), [this] {
+      playlist->hub().detach();
+      streams.fetch_sub(1);
+    });
+  }
+
+  void playlist_state(const Request&, Response& res) {
+    json j = state_json(report(playlist->on_air()), service_figures());
+    const PlaylistStatus p = playlist->status();
+    j["playlist"] = {{"items", p.items},
+                     {"on", p.on},
+                     {"next", p.next},
+                     {"seconds_left", p.seconds_left},
+                     {"switches", p.switches}};
+    res.set_content(j.dump(), "application/json");
+  }
+
+  bool take_stream_slot(Response& res) {
+    if (streams.fetch_add(1) < options.max_clients) return true;
+    streams.fetch_sub(1);
+    send_error(res, 503, fmt::format("too many clients (at most {})", options.max_clients));
+    return false;
+  }
+
+  // The MJPEG response of `hub`'s frames; `done` runs when the stream ends.
+  void send_stream(const Request& req, Response& res, FrameHub& hub, StreamParts& parts,
+                   std::function<void()> done) {
     res.set_header("Cache-Control", "no-store, no-cache, must-revalidate");
     res.set_header("Pragma", "no-cache");
     res.set_header("Connection", "close");
@@ -293,16 +337,15 @@ struct HttpService::Impl {
     auto first = std::make_shared<bool>(true);
     res.set_content_provider(
         fmt::format("multipart/x-mixed-replace;boundary={}", kBoundary),
-        [this, &c, seen, first, ip = req.remote_addr, port = req.remote_port,
+        [this, &hub, &parts, seen, first, ip = req.remote_addr, port = req.remote_port,
          local = req.local_port](size_t, httplib::DataSink& sink) {
-          FrameHub& hub = c.hub();
           if (*first) {
             *first = false;
             // The sender thread sends the stream when this connection's socket can be found;
             // once it ends, so does the connection. Otherwise this thread sends it.
             const int fd = find_connection_socket(ip, port, local);
-            if (fd >= 0 && sender.run_stream(fd, hub, c.parts())) return false;
-            const std::string& opening = c.parts().opening();
+            if (fd >= 0 && sender.run_stream(fd, hub, parts)) return false;
+            const std::string& opening = parts.opening();
             if (!sink.write(opening.data(), opening.size())) return false;
           }
           // A new frame, or the last one again after a second without one.
@@ -311,13 +354,10 @@ struct HttpService::Impl {
           if (!frame) return true;
           *seen = frame->sequence;
           // The frame's part, built once for every stream: one write.
-          const auto part = c.parts().part_for(*frame);
+          const auto part = parts.part_for(*frame);
           return sink.write(part->data(), part->size());
         },
-        [this, &c](bool) {
-          channels.detach(c);
-          streams.fetch_sub(1);
-        });
+        [done = std::move(done)](bool) { done(); });
   }
 
   // The newest frame; with no stream attached, the next one encoded (a stopped channel starts
@@ -410,8 +450,8 @@ struct HttpService::Impl {
   }
 };
 
-HttpService::HttpService(ChannelManager& channels, HttpOptions options)
-    : impl_(std::make_unique<Impl>(channels, std::move(options))) {}
+HttpService::HttpService(ChannelManager& channels, HttpOptions options, Playlist* playlist)
+    : impl_(std::make_unique<Impl>(channels, std::move(options), playlist)) {}
 
 HttpService::~HttpService() {
   stop();
@@ -440,6 +480,7 @@ void HttpService::start() {
 void HttpService::stop() {
   Impl& m = *impl_;
   for (const auto& channel : m.channels.channels()) channel->hub().stop();
+  if (m.playlist) m.playlist->hub().stop();
   m.sender.stop();
   m.server.stop();
   if (m.thread.joinable()) m.thread.join();

@@ -9,6 +9,7 @@
 
 #include "base/error.h"
 #include "channels/channel_manager.h"
+#include "channels/playlist.h"
 
 namespace hdrcast {
 
@@ -23,7 +24,9 @@ struct HttpOptions {
 
 class HttpService {
  public:
-  HttpService(ChannelManager& channels, HttpOptions options);
+  // With a playlist, the routes at / follow it: its stream goes from channel to channel, the
+  // others mean the channel on air.
+  HttpService(ChannelManager& channels, HttpOptions options, Playlist* playlist = nullptr);
   ~HttpService();
   // Binds; returns the port (the chosen one for port 0).
   Result<int> bind();

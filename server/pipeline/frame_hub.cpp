@@ -6,10 +6,22 @@ namespace hdrcast {
 void FrameHub::publish(std::shared_ptr<const EncodedFrame> frame) {
   {
     std::lock_guard lock(mutex_);
+    // Under this hub's lock, so set_relay(nullptr) returning means no relay is under way. The
+    // locks are always taken in the direction of the relay.
+    if (relay_ && frame) {
+      auto copy = std::make_shared<EncodedFrame>(*frame);
+      copy->sequence = relay_->next_sequence();
+      relay_->publish(std::move(copy));
+    }
     latest_ = std::move(frame);
     if (listener_) listener_();
   }
   changed_.notify_all();
+}
+
+void FrameHub::set_relay(FrameHub* to) {
+  std::lock_guard lock(mutex_);
+  relay_ = to;
 }
 
 std::shared_ptr<const EncodedFrame> FrameHub::latest() const {

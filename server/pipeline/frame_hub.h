@@ -39,6 +39,10 @@ class FrameHub {
   // Called under the hub's lock after each publish and on stop, so it must be quick and must not
   // call back into the hub (the stream sender writes to an eventfd). Empty to remove.
   void set_listener(std::function<void()> listener);
+  // Every frame published here is published again on `to` (a copy numbered by `to`), until
+  // set_relay(nullptr): a playlist's hub takes the frames of the channel on air. `to` must
+  // not relay back.
+  void set_relay(FrameHub* to);
 
   // Streams currently attached, and requests for a fresh frame (a snapshot with no stream).
   void attach() { ++watchers_; }
@@ -53,6 +57,7 @@ class FrameHub {
   mutable std::condition_variable changed_;
   std::shared_ptr<const EncodedFrame> latest_;
   std::function<void()> listener_;
+  FrameHub* relay_ = nullptr;
   std::atomic<bool> stopped_{false};
   std::atomic<int> watchers_{0};
   std::atomic<bool> wanted_{false};

@@ -247,13 +247,46 @@ TEST(ServeChannels, ThumbnailsAreSmallJpegsAndDoNotStartAChannel) {
   }
 }
 
+TEST(ServeChannels, APlaylistStreamGoesFromChannelToChannelOnOneConnection) {
+  ServeProcess s({"--kiosk", "--playlist", "sky-day,strobe", "--dwell", "1"}, test::tiny_library());
+  ASSERT_GT(s.port(), 0);
+  auto c = s.client();
+  const json state = test::get_json(c, "/api/state");
+  ASSERT_TRUE(state.contains("playlist")) << state.dump();
+  EXPECT_EQ(state["playlist"]["items"], json::parse(R"(["sky-day", "strobe"])"));
+  const std::string on = state["playlist"]["on"], next = state["playlist"]["next"];
+  EXPECT_NE(on, next);
+  EXPECT_EQ(state["channel"], on);
+  // One connection, read until it has shown sky-day (96 wide), strobe (64), then sky-day again.
+  const auto parts = test::read_parts(s, 90, 20);
+  std::vector<int> widths;
+  for (const auto& p : parts) {
+    int w = 0, h = 0;
+    ASSERT_TRUE(test::jpeg_size(p.jpeg, w, h));
+    if (widths.empty() || widths.back() != w) widths.push_back(w);
+  }
+  ASSERT_GE(widths.size(), 3u) << parts.size() << " parts, all of one channel";
+  for (int w : widths) EXPECT_TRUE(w == 96 || w == 64) << w;
+  for (size_t i = 1; i < widths.size(); ++i) EXPECT_NE(widths[i], widths[i - 1]);
+  EXPECT_GE(test::get_json(c, "/api/state")["playlist"]["switches"].get<int>(), 2);
+  // A channel of the playlist keeps its own routes.
+  EXPECT_EQ(test::status_of(c.Get("/c/strobe/api/state")), 200);
+}
+
+TEST(ServeChannels, APlaylistOfAnUnknownChannelIsAUsageError) {
+  const std::string cmd = "timeout 60 " + std::string(HDRCAST_EXE) + " serve " +
+                          test::tiny_library() +
+                          " --playlist sky-day,nope --port 0 > /dev/null 2>&1";
+  EXPECT_EQ(WEXITSTATUS(std::system(cmd.c_str())), 2);
+}
+
 TEST(ServeChannels, TwoChannelsOfOneNameStopTheServerNamingBoth) {
   const std::string root = test::temp_path("clash");
   ASSERT_TRUE(test::write_random_sequence(root + "/a/sky", 8, 8, 2));
   ASSERT_TRUE(test::write_random_sequence(root + "/b/sky", 8, 8, 2));
   const std::string out = root + "/err.txt";
-  const std::string cmd = std::string(HDRCAST_EXE) + " serve " + root + "/a " + root +
-                          "/b --port 0 > /dev/null 2> " + out;
+  const std::string cmd = "timeout 60 " + std::string(HDRCAST_EXE) + " serve " + root + "/a " +
+                          root + "/b --port 0 > /dev/null 2> " + out;
   const int status = std::system(cmd.c_str());
   EXPECT_EQ(WEXITSTATUS(status), 2);
   const std::string text = test::read_file_text(out);

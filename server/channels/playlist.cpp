@@ -1,0 +1,124 @@
+// Playlist: the switch starts the next channel and waits (a little) for its first frame before
+// it takes the relay, so the stream shows the old channel until the new one has a picture.
+#include "channels/playlist.h"
+
+#include <pthread.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+
+namespace hdrcast {
+
+namespace {
+constexpr auto kMinimumDwell = std::chrono::seconds(10);
+constexpr auto kFirstFrameWait = std::chrono::seconds(3);
+}  // namespace
+
+Playlist::Playlist(ChannelManager& channels, std::vector<Channel*> items,
+                   std::optional<std::chrono::milliseconds> dwell, const std::string& boundary)
+    : channels_(channels), items_(std::move(items)), dwell_(dwell), parts_(boundary) {}
+
+Playlist::~Playlist() {
+  stop();
+}
+
+std::chrono::milliseconds Playlist::dwell_of(const Channel& c) const {
+  if (dwell_) return *dwell_;
+  const auto pass = std::chrono::milliseconds(
+      int64_t(1000.0 * double(c.entry().frame_count) / std::max(c.entry().scene.fps, 1e-3)));
+  return std::max<std::chrono::milliseconds>(pass, kMinimumDwell);
+}
+
+bool Playlist::prepare(Channel& c) {
+  if (auto r = channels_.use(c, true); !r) {
+    spdlog::warn("playlist: channel {} cannot go on air: {}", c.name(), r.error().message);
+    return false;
+  }
+  // The stream keeps the old picture until the new channel has one (or a few seconds pass).
+  const auto latest = c.hub().latest();
+  c.hub().wait_newer(latest ? latest->sequence : 0, kFirstFrameWait);
+  return true;
+}
+
+void Playlist::put_on_air(Channel& c, size_t index) {
+  Channel* previous = attached_;
+  if (previous) previous->hub().set_relay(nullptr);
+  c.hub().set_relay(&hub_);
+  attached_ = &c;
+  if (previous) channels_.detach(*previous);  // after the attach of c: one playlist of one
+  index_ = index;
+  switch_at_ = SteadyClock::now() + dwell_of(c);
+  spdlog::info("playlist: {} on air for {} s", c.name(), dwell_of(c).count() / 1000.0);
+}
+
+void Playlist::start() {
+  if (thread_.joinable() || items_.empty()) return;
+  const bool ready = prepare(*items_[0]);
+  std::lock_guard lock(mutex_);
+  if (ready) {
+    put_on_air(*items_[0], 0);
+  } else {
+    switch_at_ = SteadyClock::now() + std::chrono::seconds(1);  // the next one, soon
+  }
+  thread_ = std::thread([this] { run(); });
+  pthread_setname_np(thread_.native_handle(), "hdrcast-list");
+}
+
+void Playlist::run() {
+  std::unique_lock lock(mutex_);
+  while (!stopping_) {
+    if (wake_.wait_until(lock, switch_at_, [this] { return stopping_; })) break;
+    if (SteadyClock::now() < switch_at_) continue;
+    const size_t index = (index_ + 1) % items_.size();
+    Channel& next = *items_[index];
+    lock.unlock();  // api/state reads the status meanwhile
+    const bool ready = prepare(next);
+    lock.lock();
+    if (stopping_) {
+      if (ready) channels_.detach(next);
+      break;
+    }
+    if (!ready) {
+      index_ = index;  // passed over; the one after it, soon
+      switch_at_ = SteadyClock::now() + std::chrono::seconds(1);
+      continue;
+    }
+    put_on_air(next, index);
+    ++switches_;
+  }
+}
+
+void Playlist::stop() {
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+  wake_.notify_all();
+  if (thread_.joinable()) thread_.join();
+  std::lock_guard lock(mutex_);
+  if (attached_) {
+    attached_->hub().set_relay(nullptr);
+    channels_.detach(*attached_);
+    attached_ = nullptr;
+  }
+  hub_.stop();
+}
+
+Channel& Playlist::on_air() const {
+  std::lock_guard lock(mutex_);
+  return attached_ ? *attached_ : *items_[index_];
+}
+
+PlaylistStatus Playlist::status() const {
+  std::lock_guard lock(mutex_);
+  PlaylistStatus s;
+  for (const Channel* c : items_) s.items.push_back(c->name());
+  s.on = attached_ ? attached_->name() : "";
+  s.next = items_[(index_ + 1) % items_.size()]->name();
+  s.seconds_left =
+      std::max(0.0, std::chrono::duration<double>(switch_at_ - SteadyClock::now()).count());
+  s.switches = switches_;
+  return s;
+}
+
+}  // namespace hdrcast
