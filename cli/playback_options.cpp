@@ -11,6 +11,8 @@ void add_playback_options(CLI::App* cmd, PlaybackOptions& o) {
   cmd->add_option("--fps", o.fps, "Frames per second")->check(CLI::Range(0.1, 1000.0));
   cmd->add_flag("--loop", o.loop, "Loop the sequence");
   cmd->add_flag("--no-loop", o.no_loop, "Play the sequence once");
+  cmd->add_flag("--follow", o.follow,
+                "Follow a sequence folder that grows while it plays (a renderer writing frames)");
   cmd->add_option("--middle-grey", o.middle_grey, "Middle grey (key value)")
       ->check(CLI::Range(1e-4, 100.0));
   cmd->add_option("--white", o.white, "Luminance mapped to white (0: none)")
@@ -41,6 +43,7 @@ Result<void> apply_overrides(const PlaybackOptions& o, Scene& s) {
   if (o.loop && o.no_loop) return Error{ErrorCode::usage, "--loop and --no-loop: choose one"};
   if (o.loop) s.loop = true;
   if (o.no_loop) s.loop = false;
+  if (o.follow) s.follow = true;
   if (o.middle_grey) s.tonemap.middle_grey = *o.middle_grey;
   if (o.white) s.tonemap.white = *o.white;
   if (o.adapt) s.adaptation.mode = *adapt_mode_from_string(*o.adapt);

@@ -18,6 +18,7 @@ struct PlaybackOptions {
   std::string scene;  // render and soak: the SCENE argument
   std::optional<double> fps, middle_grey, white, speed_up, speed_down;
   bool loop = false, no_loop = false;  // --loop, --no-loop: override the scene's
+  bool follow = false;                 // --follow
   std::optional<std::string> adapt, size;
   std::optional<int> quality;
   std::string kernel = "auto";

@@ -17,7 +17,9 @@ add_library(hdrcast_server STATIC
   channels/thumbnail.cpp
   pipeline/decode_stage.cpp
   pipeline/encode_stage.cpp
+  pipeline/folder_watch.cpp
   pipeline/frame_hub.cpp
+  pipeline/frame_list.cpp
   pipeline/in_order_publisher.cpp
   pipeline/jpeg_encoder.cpp
   pipeline/map_stage.cpp

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 
 #include "rgbe/header.h"
@@ -34,16 +35,12 @@ bool holds_hdr_files(const fs::path& dir) {
   return false;
 }
 
-// The folder a scene's frames are in (a pattern's or a file's parent; a folder itself).
-fs::path frames_folder(const Scene& s) {
-  fs::path spec = s.base_dir.empty() || fs::path(s.frames).is_absolute()
-                      ? fs::path(s.frames)
-                      : fs::path(s.base_dir) / s.frames;
+// The folder a scene's frames are in, canonical so that two spellings of it compare equal.
+fs::path canonical_frames_folder(const Scene& s) {
+  const fs::path folder(frames_folder(s));
   std::error_code ec;
-  if (s.frames.find('%') != std::string::npos || !fs::is_directory(spec, ec))
-    spec = spec.parent_path();
-  const fs::path canonical = fs::weakly_canonical(spec.empty() ? fs::path(".") : spec, ec);
-  return ec ? spec : canonical;
+  const fs::path canonical = fs::weakly_canonical(folder, ec);
+  return ec ? folder : canonical;
 }
 
 // The output size: an envmap scene's own; a direct view's first readable frame's header.
@@ -62,7 +59,9 @@ std::pair<int, int> output_size(const Scene& s, const std::vector<FrameRef>& fra
   return {0, 0};
 }
 
-Result<LibraryChannel> make_channel(Scene scene) {
+Result<LibraryChannel> make_channel(Scene scene, const SceneAdjustment& adjust) {
+  if (adjust)
+    if (auto r = adjust(scene); !r) return r.error();
   auto frames = resolve_frames(scene);
   if (!frames) return frames.error();
   LibraryChannel c;
@@ -102,8 +101,9 @@ void walk(const fs::path& dir, int depth, Found& found) {
 }
 
 // Every channel of one library folder.
-void read_library_folder(const fs::path& dir, ChannelLibrary& out,
-                         std::vector<std::string>& sources) {
+// A failed adjustment is no skip: it ends the load (`failure`).
+void read_library_folder(const fs::path& dir, const SceneAdjustment& adjust, ChannelLibrary& out,
+                         std::vector<std::string>& sources, std::optional<Error>& failure) {
   Found found;
   walk(dir, 0, found);
   std::set<fs::path> played;  // folders some scene file beside them plays
@@ -114,7 +114,7 @@ void read_library_folder(const fs::path& dir, ChannelLibrary& out,
       out.skipped.push_back(scene.error().message);
       continue;
     }
-    played.insert(frames_folder(*scene));
+    played.insert(canonical_frames_folder(*scene));
     scenes.emplace_back(std::move(*scene), file.string());
   }
   for (const fs::path& folder : found.sequence_folders) {
@@ -129,7 +129,12 @@ void read_library_folder(const fs::path& dir, ChannelLibrary& out,
     scenes.emplace_back(std::move(*scene), folder.string());
   }
   for (auto& [scene, source] : scenes) {
-    auto channel = make_channel(std::move(scene));
+    if (adjust)
+      if (auto r = adjust(scene); !r) {
+        failure = r.error();
+        return;
+      }
+    auto channel = make_channel(std::move(scene), {});
     if (!channel) {
       out.skipped.push_back(channel.error().message);
       continue;
@@ -166,17 +171,20 @@ bool is_library_folder(const std::string& path) {
          !fs::is_regular_file(p / "scene.json", ec) && !holds_hdr_files(p);
 }
 
-Result<ChannelLibrary> load_channel_library(const std::vector<std::string>& sources) {
+Result<ChannelLibrary> load_channel_library(const std::vector<std::string>& sources,
+                                            const SceneAdjustment& adjust) {
   ChannelLibrary out;
   std::vector<std::string> source_of;  // beside out.channels: the file or folder it came from
   for (const std::string& source : sources) {
     if (is_library_folder(source)) {
-      read_library_folder(source, out, source_of);
+      std::optional<Error> failure;
+      read_library_folder(source, adjust, out, source_of, failure);
+      if (failure) return *failure;
       continue;
     }
     auto scene = load_scene(source);
     if (!scene) return scene.error();
-    auto channel = make_channel(std::move(*scene));
+    auto channel = make_channel(std::move(*scene), adjust);
     if (!channel) return channel.error();
     out.channels.push_back(std::move(*channel));
     source_of.push_back(source);

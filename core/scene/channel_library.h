@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -39,6 +40,10 @@ bool is_library_folder(const std::string& path);
 // skipped and listed. Folders that a scene file plays are its frames, not channels of their
 // own (even when they hold a scene.json). Two channels with one name are an error that names
 // both sources.
-Result<ChannelLibrary> load_channel_library(const std::vector<std::string>& sources);
+// `adjust`, if given, changes each scene before its frames are listed (the command line's
+// overrides); its error stops the load.
+using SceneAdjustment = std::function<Result<void>(Scene&)>;
+Result<ChannelLibrary> load_channel_library(const std::vector<std::string>& sources,
+                                            const SceneAdjustment& adjust = {});
 
 }  // namespace hdrcast

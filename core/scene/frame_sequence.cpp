@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <map>
+#include <optional>
 
 namespace hdrcast {
 namespace {
@@ -39,13 +40,77 @@ std::string format_number(const Pattern& p, int n) {
   return p.prefix + digits + p.suffix;
 }
 
+std::filesystem::path frames_spec(const Scene& scene) {
+  namespace fs = std::filesystem;
+  return scene.base_dir.empty() || fs::path(scene.frames).is_absolute()
+             ? fs::path(scene.frames)
+             : fs::path(scene.base_dir) / scene.frames;
+}
+
+// The frame number `f` stands for under the pattern, if it matches.
+std::optional<int> pattern_number(const Pattern& pattern, const std::string& f) {
+  if (f.size() <= pattern.prefix.size() + pattern.suffix.size() ||
+      f.compare(0, pattern.prefix.size(), pattern.prefix) != 0 ||
+      f.compare(f.size() - pattern.suffix.size(), pattern.suffix.size(), pattern.suffix) != 0)
+    return std::nullopt;
+  const std::string digits =
+      f.substr(pattern.prefix.size(), f.size() - pattern.prefix.size() - pattern.suffix.size());
+  if (digits.empty() || digits.size() > 9 ||
+      !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
+    return std::nullopt;
+  const int n = std::stoi(digits);
+  if (format_number(pattern, n) != f) return std::nullopt;
+  return n;
+}
+
 }  // namespace
+
+std::string frames_folder(const Scene& scene) {
+  namespace fs = std::filesystem;
+  fs::path spec = frames_spec(scene);
+  std::error_code ec;
+  if (scene.frames.find('%') != std::string::npos || !fs::is_directory(spec, ec))
+    spec = spec.parent_path();
+  return spec.empty() ? std::string(".") : spec.string();
+}
+
+bool add_frame_file(const Scene& scene, const std::string& name, std::vector<FrameRef>& frames,
+                    size_t max_frames) {
+  namespace fs = std::filesystem;
+  const fs::path spec = frames_spec(scene);
+  const fs::path dir(frames_folder(scene));
+  if (spec.filename().string().find('%') != std::string::npos) {
+    auto pattern = parse_pattern(spec.filename().string());
+    if (!pattern) return false;
+    const auto n = pattern_number(*pattern, name);
+    if (!n) return false;
+    if (frames.empty()) {
+      frames.push_back({*n, (dir / name).string()});
+      return true;
+    }
+    const int last = frames.back().number;
+    if (*n <= last || size_t(*n - frames.front().number) >= max_frames)
+      return false;  // listed (a gap it fills is decoded now it exists), or too far
+    for (int k = last + 1; k <= *n; ++k)
+      frames.push_back({k, (dir / format_number(*pattern, k)).string()});
+    return true;
+  }
+  std::error_code ec;
+  if (!fs::is_directory(spec, ec) || fs::path(name).extension() != ".hdr" ||
+      frames.size() >= max_frames)
+    return false;
+  const std::string path = (dir / name).string();
+  auto at = std::lower_bound(frames.begin(), frames.end(), path,
+                             [](const FrameRef& f, const std::string& p) { return f.path < p; });
+  if (at != frames.end() && at->path == path) return false;
+  frames.insert(at, {0, path});
+  for (size_t i = 0; i < frames.size(); ++i) frames[i].number = int(i);
+  return true;
+}
 
 Result<std::vector<FrameRef>> resolve_frames(const Scene& scene, size_t max_frames) {
   namespace fs = std::filesystem;
-  const fs::path spec = scene.base_dir.empty() || fs::path(scene.frames).is_absolute()
-                            ? fs::path(scene.frames)
-                            : fs::path(scene.base_dir) / scene.frames;
+  const fs::path spec = frames_spec(scene);
   std::error_code ec;
   std::vector<FrameRef> out;
   const std::string name = spec.filename().string();
@@ -57,21 +122,10 @@ Result<std::vector<FrameRef>> resolve_frames(const Scene& scene, size_t max_fram
                                scene.frames)};
     const fs::path dir = spec.parent_path().empty() ? fs::path(".") : spec.parent_path();
     std::map<int, std::string> found;
-    for (const auto& e : fs::directory_iterator(dir, ec)) {
-      const std::string f = e.path().filename().string();
-      if (f.size() <= pattern->prefix.size() + pattern->suffix.size() ||
-          f.compare(0, pattern->prefix.size(), pattern->prefix) != 0 ||
-          f.compare(f.size() - pattern->suffix.size(), pattern->suffix.size(), pattern->suffix) !=
-              0)
-        continue;
-      const std::string digits = f.substr(
-          pattern->prefix.size(), f.size() - pattern->prefix.size() - pattern->suffix.size());
-      if (digits.empty() || digits.size() > 9 ||
-          !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
-        continue;
-      const int n = std::stoi(digits);
-      if (format_number(*pattern, n) == f) found[n] = e.path().string();
-    }
+    for (const auto& e : fs::directory_iterator(dir, ec))
+      if (const auto n = pattern_number(*pattern, e.path().filename().string()))
+        found[*n] = e.path().string();
+    if (found.empty() && scene.follow && fs::is_directory(dir, ec)) return out;
     if (found.empty())
       return Error{ErrorCode::io,
                    fmt::format("{}: no frames match {}", scene.source, spec.string())};
@@ -89,7 +143,7 @@ Result<std::vector<FrameRef>> resolve_frames(const Scene& scene, size_t max_fram
       if (e.path().extension() == ".hdr") files.push_back(e.path().string());
     std::sort(files.begin(), files.end());
     for (size_t i = 0; i < files.size() && i < max_frames; ++i) out.push_back({int(i), files[i]});
-    if (out.empty())
+    if (out.empty() && !scene.follow)
       return Error{ErrorCode::io,
                    fmt::format("{}: no .hdr frames in {}", scene.source, spec.string())};
     return out;

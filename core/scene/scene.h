@@ -93,6 +93,9 @@ struct Scene {
   std::string base_dir;  // folder that relative paths start from
   double fps = 30.0;
   bool loop = true;
+  // A sequence folder that grows while it plays (a renderer writing frames): new frames are
+  // played as they are closed or renamed into place; the end waits for the next one.
+  bool follow = false;
   ViewKind view = ViewKind::direct;
   KeySettings key;
   AdaptationSettings adaptation;

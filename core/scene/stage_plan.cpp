@@ -47,7 +47,7 @@ std::string StagePlan::describe() const {
 
 StagePlan plan_stages(const Scene& scene, size_t frame_count) {
   StagePlan p;
-  const bool single = frame_count == 1;
+  const bool single = frame_count == 1 && !scene.follow;  // a followed folder grows
   const bool fixed_exposure = scene.adaptation.mode == AdaptMode::none;
   p.stages.push_back(single ? Stage::decode_once : Stage::decode);
   if (!fixed_exposure) {

@@ -88,6 +88,7 @@ PipelineSnapshot Channel::snapshot() const {
   s.fps = entry_.scene.fps;
   s.paused = paused_;
   s.source_frames = entry_.frame_count;
+  s.live = entry_.scene.follow;
   return s;
 }
 

@@ -32,13 +32,24 @@ void DecodeStage::run() {
     DecodedSlot* slot = nullptr;
     if (!s_.decoded.free.wait_dequeue_timed(slot, kPoll)) continue;
     const bool at_end = src >= int64_t(s_.frames.size());
-    if (at_end && !s_.scene.loop) {
+    if (at_end && (!s_.scene.loop || s_.live)) {
       slot->end = true;
       slot->generation = gen;
       slot->pos = pos;
       s_.decoded.full.enqueue(slot);
-      // Wait for a seek (or the stop) before decoding again.
-      while (!s_.stop.stopped() && s_.seek_to.load() < 0) std::this_thread::sleep_for(kPoll);
+      // Wait for a seek, a new frame of a followed folder, or the stop, before decoding again.
+      bool grew = false;
+      while (!s_.stop.stopped() && s_.seek_to.load() < 0 && !grew) {
+        if (s_.live)
+          grew = s_.frames.wait_for_more(size_t(src), kPoll);
+        else
+          std::this_thread::sleep_for(kPoll);
+      }
+      if (grew) {  // on from the new frame, due now, as after a seek
+        gen = ++s_.generation;
+        s_.resume = true;
+      }
+      s_.clock.reset(pos);  // the wait was no lateness
       continue;
     }
     if (at_end) src = 0;
@@ -96,7 +107,7 @@ void DecodeStage::wait_for_turn(int64_t pos) {
 }
 
 bool DecodeStage::decode_into(DecodedSlot& slot, int64_t src) {
-  const FrameRef& ref = s_.frames[size_t(src)];
+  const FrameRef ref = s_.frames.at(size_t(src));
   const FloatDecodeOptions float_options{};
   const auto t0 = Clock::now();
   slot.decode_start = t0;

@@ -105,7 +105,7 @@ void MapStage::map_frame(DecodedSlot& in, bool fresh, double dt, int64_t out_ind
   TraceRow& row = out.row;
   row = TraceRow{};
   row.frame = out_index;
-  row.src_frame = int64_t(s_.frames[size_t(in.src)].number);
+  row.src_frame = int64_t(s_.frames.at(size_t(in.src)).number);
   row.t = s_.options.realtime ? std::chrono::duration<double>(frame_start - s_.start_time).count()
                               : double(out_index) * s_.period();
   row.decode_ms = fresh ? in.decode_ms : 0;

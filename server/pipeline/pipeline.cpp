@@ -2,10 +2,13 @@
 // their placement on the cores, and the controls and snapshot the HTTP side uses.
 #include "pipeline/pipeline.h"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 
 #include "pipeline/decode_stage.h"
 #include "pipeline/encode_stage.h"
+#include "pipeline/folder_watch.h"
 #include "pipeline/in_order_publisher.h"
 #include "pipeline/map_stage.h"
 #include "pipeline/pipeline_state.h"
@@ -19,6 +22,7 @@ struct Pipeline::Impl {
   InOrderPublisher publisher;
   std::atomic<bool> started{false};
   std::thread decode_thread, map_thread;
+  FolderWatch watch;  // a followed folder's
   std::vector<std::thread> encode_threads;
 
   Impl(const Scene& scene, std::vector<FrameRef> frames, PipelineOptions options, FrameHub& hub,
@@ -44,6 +48,14 @@ void Pipeline::start() {
   s.clock.reset(0);
   s.start_time = Clock::now();
   const bool pin = s.options.pin_threads;
+  if (s.live)
+    if (auto r = m.watch.start(frames_folder(scene_),
+                               [&s](const std::string& name) {
+                                 if (s.frames.add_file(name))
+                                   spdlog::info("followed folder: {} added", name);
+                               });
+        !r)
+      spdlog::warn("{}", r.error().message);
   m.decode_thread = std::thread([&s] { DecodeStage(s).run(); });
   m.map_thread = std::thread([&s] { MapStage(s).run(); });
   name_and_pin(m.decode_thread, "hdrcast-decode", 0, pin);
@@ -59,6 +71,7 @@ void Pipeline::start() {
 void Pipeline::stop() {
   Impl& m = *impl_;
   m.state.stop.stop();
+  m.watch.stop();
   if (m.map_thread.joinable()) m.map_thread.join();
   for (auto& t : m.encode_threads)
     if (t.joinable()) t.join();
@@ -79,6 +92,7 @@ void Pipeline::play() {
 void Pipeline::seek(int64_t src_frame) {
   PipelineState& s = impl_->state;
   const int64_t n = int64_t(s.frames.size());
+  if (n == 0) return;  // a followed folder with no frame yet
   s.seek_to = std::clamp<int64_t>(src_frame, 0, n - 1);
   s.resume = true;
 }
@@ -100,6 +114,7 @@ PipelineSnapshot Pipeline::snapshot() const {
   s.paused = m.paused;
   s.finished = m.finished;
   s.source_frames = m.frames.size();
+  s.live = m.live;
   s.nonfinite = m.nonfinite;
   const auto [exposure, out_mean] = m.last_exposure();
   s.key = exposure.key;

@@ -54,7 +54,8 @@ struct PipelineSnapshot {
   double fps = 0, fps_in = 0, fps_out = 0;
   double key = 0, target = 0, adapted = 0, exposure = 0, out_mean = 0;
   bool paused = false, finished = false;
-  size_t source_frames = 0;
+  size_t source_frames = 0;                           // known now (a followed folder's grow)
+  bool live = false;                                  // the source is a followed folder
   std::map<std::string, int64_t> failed;              // by reason
   std::map<std::string, StageStats::Summary> stages;  // by stage name
   int64_t nonfinite = 0;

@@ -11,13 +11,14 @@ namespace hdrcast {
 PipelineState::PipelineState(const Scene& sc, std::vector<FrameRef> f, PipelineOptions o,
                              FrameHub& h, LiveParamsStore& p)
     : scene(sc),
-      frames(std::move(f)),
+      frames(sc, std::move(f)),
       options(std::move(o)),
       hub(h),
       params(p),
       envmap(sc.view == ViewKind::envmap),
-      single(frames.size() == 1),
+      single(frames.size() == 1 && !sc.follow),
       stay_rgbe(options.rgbe_frames && frames_stay_rgbe(sc)),
+      live(sc.follow),
       encoders(std::thread::hardware_concurrency() >= 2 ? std::clamp(options.encoders, 1, 2) : 1),
       clock(sc.fps) {}
 

@@ -17,6 +17,7 @@
 
 #include "base/image.h"
 #include "exposure/exposure_controller.h"
+#include "pipeline/frame_list.h"
 #include "pipeline/pacing.h"
 #include "pipeline/pipeline.h"
 #include "pipeline/rate_meter.h"
@@ -70,11 +71,12 @@ struct PipelineState {
                 FrameHub& hub, LiveParamsStore& params);
 
   const Scene& scene;
-  const std::vector<FrameRef> frames;
+  FrameList frames;  // grows while a followed folder does
   const PipelineOptions options;
   FrameHub& hub;
   LiveParamsStore& params;
   const bool envmap, single, stay_rgbe;
+  const bool live;     // scene.follow
   const int encoders;  // JPEG encoder threads
 
   SlotQueues<DecodedSlot> decoded{kDecodedSlots};

@@ -8,9 +8,12 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <thread>
 
+#include "rgbe/writer.h"
 #include "support/serve_process.h"
 #include "support/test_support.h"
 
@@ -278,6 +281,70 @@ TEST(ServeChannels, APlaylistOfAnUnknownChannelIsAUsageError) {
                           test::tiny_library() +
                           " --playlist sky-day,nope --port 0 > /dev/null 2>&1";
   EXPECT_EQ(WEXITSTATUS(std::system(cmd.c_str())), 2);
+}
+
+// A frame written in two halves with a pause between, as a slow renderer writes it.
+void write_slowly(const std::string& path, const std::vector<uint8_t>& bytes,
+                  std::chrono::milliseconds pause) {
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  ASSERT_NE(f, nullptr) << path;
+  const size_t half = bytes.size() / 2;
+  std::fwrite(bytes.data(), 1, half, f);
+  std::fflush(f);
+  std::this_thread::sleep_for(pause);
+  std::fwrite(bytes.data() + half, 1, bytes.size() - half, f);
+  std::fclose(f);
+}
+
+TEST(ServeChannels, ALiveFolderIsFollowedAndNoFrameIsReadHalfWritten) {
+  const std::string root = test::temp_path("live");
+  ASSERT_TRUE(test::write_random_sequence(root + "/frames", 40, 20, 2));
+  std::ofstream(root + "/live.json")
+      << R"({"name": "live", "frames": "frames/%04d.hdr", "follow": true, "fps": 30})";
+  ServeProcess s({}, root + "/live.json");
+  ASSERT_GT(s.port(), 0);
+  auto c = s.client();
+  Viewer viewer(s, "/stream.mjpg");  // watched throughout
+  ASSERT_TRUE(wait_for([&] { return viewer.parts() > 0; }));
+  json state = test::get_json(c, "/api/state");
+  EXPECT_EQ(state["live"], true);
+  EXPECT_EQ(state["source_frames"], 2);
+  EXPECT_EQ(channel_entry(c, "live")["live"], true);
+  // Frames 2 to 5 come while it plays: written slowly in place, or (4) written under a hidden
+  // name and renamed into place.
+  for (int k = 2; k <= 5; ++k) {
+    std::vector<uint8_t> bytes;
+    write_rgbe(test::random_rgbe_image(40, 20, uint32_t(100 + k)), {}, bytes);
+    char name[32];
+    std::snprintf(name, sizeof name, "/frames/%04d.hdr", k);
+    if (k == 4) {
+      write_slowly(root + "/frames/.partial.hdr", bytes, 300ms);
+      std::filesystem::rename(root + "/frames/.partial.hdr", root + name);
+    } else {
+      write_slowly(root + name, bytes, 300ms);
+    }
+    ASSERT_TRUE(wait_for([&] { return test::get_json(c, "/api/state")["source_frames"] == k + 1; }))
+        << "frame " << k << " was not picked up";
+  }
+  // Every frame is shown, none was read half-written.
+  std::set<int64_t> shown;
+  ASSERT_TRUE(wait_for([&] {
+    for (const json& row : test::get_json(c, "/api/trace?last=2000"))
+      shown.insert(row["src_frame"].get<int64_t>());
+    return shown.count(5) > 0;
+  }));
+  for (int k = 0; k <= 5; ++k) EXPECT_TRUE(shown.count(k)) << "frame " << k << " never shown";
+  state = test::get_json(c, "/api/state");
+  EXPECT_EQ(state["failed"]["total"], 0) << state["failed"].dump();
+  // A frame that disappears is skipped and counted.
+  std::filesystem::remove(root + "/frames/0003.hdr");
+  ASSERT_EQ(test::status_of(
+                c.Post("/api/control", R"({"action": "seek", "frame": 2})", "application/json")),
+            200);
+  EXPECT_TRUE(wait_for([&] {
+    return test::get_json(c, "/api/state")["failed"]["reasons"].value("missing", 0) >= 1;
+  }));
+  EXPECT_GT(viewer.parts(), 10u);
 }
 
 TEST(ServeChannels, TwoChannelsOfOneNameStopTheServerNamingBoth) {
