@@ -112,7 +112,7 @@ class StreamClient(threading.Thread):
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--exe", default="build/hdrcast")
-    ap.add_argument("--scene", default="sample_sequences/default.json")
+    ap.add_argument("--scene", default="sample_sequences/sky-day.json")
     ap.add_argument("--seconds", type=float, default=3600)
     ap.add_argument("--interval", type=float, default=30, help="seconds between samples")
     ap.add_argument("--out", default="build/serve-soak", help="folder for report.json and report.md")
