@@ -6,7 +6,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 
 #include "base/kernel_isa.h"
 #include "rgbe/writer.h"
@@ -90,7 +89,10 @@ std::string read_file_text(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   if (!f) return {};
   // Read to the end rather than by the size: files under /proc say they are empty.
-  return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+  std::string text;
+  char chunk[4096];
+  while (f.read(chunk, sizeof chunk) || f.gcount() > 0) text.append(chunk, size_t(f.gcount()));
+  return text;
 }
 
 }  // namespace hdrcast::test
