@@ -2,6 +2,12 @@
 # decoder suites run once per kernel the CPU supports.
 include(GoogleTest)
 
+# Under the sanitizers the test code itself (not the libraries it tests, which keep their
+# optimisation) compiles at -O1: the sanitizer build of the tests took twice as long at -O2.
+if(HDRCAST_SANITIZE)
+  add_compile_options(-O1)
+endif()
+
 add_library(hdrcast_test_support STATIC support/test_support.cpp)
 target_include_directories(hdrcast_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hdrcast_test_support PUBLIC hdrcast_core GTest::gtest hdrcast_warnings)

@@ -310,8 +310,11 @@ struct HttpService::Impl {
   }
 
   void playlist_state(const Request&, Response& res) {
-    json j = state_json(report(playlist->on_air()), service_figures());
+    // The status first, and the state of the channel it says is on: one consistent view even
+    // when a switch comes between the two reads.
     const PlaylistStatus p = playlist->status();
+    Channel* on = channels.find(p.on);
+    json j = state_json(report(on ? *on : playlist->on_air()), service_figures());
     j["playlist"] = {{"items", p.items},
                      {"on", p.on},
                      {"next", p.next},

@@ -261,7 +261,7 @@ TEST(ServeChannels, APlaylistStreamGoesFromChannelToChannelOnOneConnection) {
   EXPECT_NE(on, next);
   EXPECT_EQ(state["channel"], on);
   // One connection, read until it has shown sky-day (96 wide), strobe (64), then sky-day again.
-  const auto parts = test::read_parts(s, 90, 20);
+  const auto parts = test::read_parts(s, 240, 20);  // 8 s at 30 fps: several switches
   std::vector<int> widths;
   for (const auto& p : parts) {
     int w = 0, h = 0;
