@@ -13,7 +13,6 @@ minutes). Every figure is measured in the same run as its baseline.
 The clients share one thread with non-blocking sockets; they count parts by the boundary."""
 
 import argparse
-import http.client
 import json
 import os
 import re
@@ -24,33 +23,19 @@ import sys
 import tempfile
 import time
 
+import client_load  # tools/ siblings: the same /proc and HTTP helpers
+import serve_soak
+
 BOUNDARY = b"--hdrcastframe"
 
 
 def get_json(port, path):
-    c = http.client.HTTPConnection("127.0.0.1", port, timeout=30)
-    try:
-        c.request("GET", path)
-        r = c.getresponse()
-        body = r.read()
-        if r.status != 200:
-            raise RuntimeError(f"GET {path}: HTTP {r.status}: {body[:200]!r}")
-        return json.loads(body)
-    finally:
-        c.close()
+    return serve_soak.get_json(port, path, timeout=30)
 
 
 def proc_figures(pid):
     """CPU seconds (user + system) and resident bytes of a process."""
-    with open(f"/proc/{pid}/stat") as f:
-        fields = f.read().rsplit(")", 1)[1].split()
-    cpu = (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
-    rss = 0
-    with open(f"/proc/{pid}/status") as f:
-        for line in f:
-            if line.startswith("VmRSS:"):
-                rss = int(line.split()[1]) * 1024
-    return cpu, rss
+    return client_load.cpu_seconds(pid), serve_soak.proc_status(pid)[0]
 
 
 def make_library(folder, frames_dir, count, fps, prefix="c"):

@@ -27,14 +27,14 @@ def proc_status(pid):
     return rss, threads, fds
 
 
-def get_json(port, path):
-    c = http.client.HTTPConnection("127.0.0.1", port, timeout=10)
+def get_json(port, path, timeout=10):
+    c = http.client.HTTPConnection("127.0.0.1", port, timeout=timeout)
     try:
         c.request("GET", path)
         r = c.getresponse()
         body = r.read()
         if r.status != 200:
-            raise RuntimeError(f"GET {path}: HTTP {r.status}")
+            raise RuntimeError(f"GET {path}: HTTP {r.status}: {body[:200]!r}")
         return json.loads(body)
     finally:
         c.close()

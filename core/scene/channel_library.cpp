@@ -28,13 +28,6 @@ bool is_name_char(char c) {
          c == '_' || c == '-';
 }
 
-bool holds_hdr_files(const fs::path& dir) {
-  std::error_code ec;
-  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
-    if (it->path().extension() == ".hdr") return true;
-  return false;
-}
-
 // The folder a scene's frames are in, canonical so that two spellings of it compare equal.
 fs::path canonical_frames_folder(const Scene& s) {
   const fs::path folder(frames_folder(s));
@@ -90,7 +83,7 @@ void walk(const fs::path& dir, int depth, Found& found) {
   std::sort(entries.begin(), entries.end());
   for (const fs::path& p : entries) {
     if (fs::is_directory(p, ec)) {
-      if (fs::is_regular_file(p / "scene.json", ec) || holds_hdr_files(p))
+      if (fs::is_regular_file(p / "scene.json", ec) || holds_hdr_files(p.string()))
         found.sequence_folders.push_back(p);
       else if (depth < kMaxDepth)
         walk(p, depth + 1, found);
@@ -168,7 +161,7 @@ bool is_library_folder(const std::string& path) {
   std::error_code ec;
   const fs::path p(path);
   return path.find('%') == std::string::npos && fs::is_directory(p, ec) &&
-         !fs::is_regular_file(p / "scene.json", ec) && !holds_hdr_files(p);
+         !fs::is_regular_file(p / "scene.json", ec) && !holds_hdr_files(path);
 }
 
 Result<ChannelLibrary> load_channel_library(const std::vector<std::string>& sources,

@@ -231,13 +231,6 @@ void read_scene(Fields& f, Scene& s) {
                     v.camera.distance)};
 }
 
-bool has_hdr_files(const std::filesystem::path& dir) {
-  std::error_code ec;
-  for (const auto& e : std::filesystem::directory_iterator(dir, ec))
-    if (e.path().extension() == ".hdr") return true;
-  return false;
-}
-
 }  // namespace
 
 std::string_view to_string(ViewKind v) {
@@ -324,7 +317,8 @@ Result<Scene> load_scene(const std::string& spec) {
     return from_frames(spec, p.parent_path().filename().string());
   if (fs::is_directory(p, ec)) {
     if (fs::is_regular_file(p / "scene.json", ec)) return read_file(p / "scene.json");
-    if (has_hdr_files(p)) return from_frames(p.string(), fs::absolute(p).filename().string());
+    if (holds_hdr_files(p.string()))
+      return from_frames(p.string(), fs::absolute(p).filename().string());
     return Error{ErrorCode::usage,
                  fmt::format("{}: folder holds neither scene.json nor .hdr frames", spec)};
   }
@@ -336,6 +330,14 @@ Result<Scene> load_scene(const std::string& spec) {
                                                spec)};
   }
   return Error{ErrorCode::io, fmt::format("{}: no such scene file, folder or frame", spec)};
+}
+
+bool holds_hdr_files(const std::string& folder) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec))
+    if (it->path().extension() == ".hdr") return true;
+  return false;
 }
 
 std::string scene_to_json(const Scene& s) {

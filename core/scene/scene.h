@@ -112,6 +112,8 @@ Result<Scene> parse_scene(std::string_view json_text, const std::string& source,
 // SCENE as the command line takes it: a scene file (*.json), a folder holding scene.json, a
 // folder of .hdr frames, a single .hdr file or a printf pattern (frames/%04d.hdr).
 Result<Scene> load_scene(const std::string& spec);
+// Whether `folder` holds .hdr files directly (a sequence folder); false if it cannot be read.
+bool holds_hdr_files(const std::string& folder);
 // The scene as JSON (every field, defaults included), e.g. for start-up logs and generate.
 std::string scene_to_json(const Scene& scene);
 

@@ -191,8 +191,7 @@ struct HttpService::Impl {
   }
 
   ServiceFigures service_figures() const {
-    return {.clients = streams.load(),
-            .max_clients = options.max_clients,
+    return {.max_clients = options.max_clients,
             .sender_streams = sender.streams(),
             .kiosk = options.kiosk,
             .active = channels.active(),

@@ -23,7 +23,6 @@ struct ChannelReport {
 
 // What the service adds.
 struct ServiceFigures {
-  int clients = 0;         // streams of every channel
   int max_clients = 0;     // the stream limit
   int sender_streams = 0;  // streams on the sender thread
   bool kiosk = false;

@@ -35,7 +35,7 @@ ChannelReport sample_report(const std::string& name = "sky", bool running = true
 }
 
 TEST(StateJson, CarriesThePipelineAndTheServiceFigures) {
-  const auto j = state_json(sample_report(), {.clients = 5, .max_clients = 8});
+  const auto j = state_json(sample_report(), {.max_clients = 8});
   EXPECT_EQ(j["channel"], "sky");
   EXPECT_EQ(j["running"], true);
   EXPECT_EQ(j["scene"], "sky-day");
