@@ -4,10 +4,13 @@ add_library(hdrcast_cli STATIC
   bench/decode.cpp
   bench/frames.cpp
   bench/key.cpp
+  bench/machine.cpp
   bench/peers.cpp
+  bench/pictures.cpp
   bench/pipeline.cpp
   bench/report.cpp
   bench/shade.cpp
+  bench/thread_cpu.cpp
   bench/tonemap.cpp
   command_bench.cpp
   command_decode.cpp

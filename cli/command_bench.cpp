@@ -7,6 +7,7 @@
 #include "base/file_bytes.h"
 #include "bench/decode.h"
 #include "bench/key.h"
+#include "bench/machine.h"
 #include "bench/pipeline.h"
 #include "bench/shade.h"
 #include "bench/tonemap.h"
@@ -28,7 +29,7 @@ Command add_bench_command(CLI::App& app) {
   struct Options {
     std::vector<std::string> args;
     bool json = false, no_peers = false;
-    std::string markdown, plot;
+    std::string markdown, plot, kernel = "auto", pictures;
     double seconds = 0.25;
   };
   auto o = std::make_shared<Options>();
@@ -43,6 +44,12 @@ Command add_bench_command(CLI::App& app) {
   cmd->add_option("--seconds", o->seconds, "Minimum time per measurement")
       ->check(CLI::Range(0.0, 60.0));
   cmd->add_flag("--no-peers", o->no_peers, "Leave out stb_image and OpenImageIO");
+  cmd->add_option("--kernel", o->kernel,
+                  "Instruction set of the pipeline stage: auto (HDRCAST_KERNEL, else the best), "
+                  "scalar, sse2, avx2, avx512");
+  cmd->add_option("--pictures", o->pictures,
+                  "Folder with the real pictures (city.exr, forest.exr, night.exr) the pipeline "
+                  "stage plays besides the sky (default: third_party_data/blender-studiolights)");
   return {cmd, [o]() {
             std::vector<std::string> stages;
             std::vector<std::string> files;
@@ -61,9 +68,26 @@ Command add_bench_command(CLI::App& app) {
             }
             if (stages.empty()) stages.assign(kStages.begin(), kStages.end());
             std::vector<BenchRow> rows;
+            const MachineInfo machine = measure_machine();
             for (const std::string& stage : stages) {
               if (stage == "pipeline") {
-                auto r = bench_pipeline(o->seconds);
+                PipelineBenchSettings settings;
+                settings.min_seconds = o->seconds;
+                auto isa =
+                    o->kernel == "auto" ? default_kernel_isa() : resolve_kernel_isa(o->kernel);
+                if (!isa) {
+                  fmt::print(stderr, "hdrcast bench: {}\n", isa.error().message);
+                  return kExitUsage;
+                }
+                settings.isa = *isa;
+                const std::string dir = find_pictures_dir(o->pictures);
+                settings.pictures = read_bench_pictures(dir);
+                if (settings.pictures.empty())
+                  fmt::print(stderr,
+                             "hdrcast bench: no real pictures{}: the pipeline plays the sky only "
+                             "(scripts/bench-ffmpeg fetches them; or --pictures DIR)\n",
+                             dir.empty() ? "" : " in " + dir);
+                auto r = bench_pipeline(settings);
                 rows.insert(rows.end(), r.begin(), r.end());
                 continue;
               }
@@ -95,14 +119,27 @@ Command add_bench_command(CLI::App& app) {
               auto stage_rows = bench_decode(inputs, settings);
               rows.insert(rows.end(), stage_rows.begin(), stage_rows.end());
             }
+            std::vector<BenchRow> stage_rows, pipeline_rows;
+            for (const BenchRow& r : rows)
+              (r.stage.rfind("pipeline", 0) == 0 ? pipeline_rows : stage_rows).push_back(r);
+            const auto markdown = [&] {
+              std::string md = "Machine: " + machine.describe() + "\n\n";
+              if (!stage_rows.empty()) md += bench_markdown(stage_rows);
+              if (!pipeline_rows.empty())
+                md += (stage_rows.empty() ? "" : "\n") + pipeline_markdown(pipeline_rows);
+              return md;
+            };
             if (o->json) {
               nlohmann::json j = nlohmann::json::array();
+              nlohmann::json m = machine.to_json();
+              m["stage"] = "machine";
+              j.push_back(m);
               for (const BenchRow& r : rows) j.push_back(r.to_json());
               fmt::print("{}\n", j.dump(2));
             } else {
-              fmt::print("{}", bench_markdown(rows));
+              fmt::print("{}", markdown());
             }
-            if (!o->markdown.empty()) std::ofstream(o->markdown) << bench_markdown(rows);
+            if (!o->markdown.empty()) std::ofstream(o->markdown) << markdown();
             if (!o->plot.empty()) std::ofstream(o->plot) << bench_svg(rows);
             return kExitOk;
           }};

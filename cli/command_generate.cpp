@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "commands.h"
+#include "generate/fit_picture.h"
 #include "generate/sequence_generator.h"
 #include "image_io/float_image_io.h"
 #include "rgbe/writer.h"
@@ -26,7 +27,10 @@ Command add_generate_command(CLI::App& app) {
                                  "Write sample sequences (RGBE frames %04d.hdr and scene.json)");
   cmd->add_option("NAME", o->names, "Sequences to write (default: all; see --list)");
   cmd->add_option("--out", o->out, "Folder; each sequence goes to OUT/NAME");
-  cmd->add_option("--size", o->size, "Frame size WxH (default: the sequence's own)");
+  cmd->add_option(
+      "--size", o->size,
+      "Frame size WxH (default: the sequence's own, or --from's; a --from picture is cut to the "
+      "aspect ratio and resampled)");
   cmd->add_option("--frames", o->frames, "Number of frames")->check(CLI::Range(1, 1000000));
   cmd->add_option("--fps", o->fps, "Frames per second")->check(CLI::Range(0.1, 1000.0));
   cmd->add_option("--seed", o->seed, "Seed; the same seed writes the same bytes");
@@ -85,15 +89,15 @@ Command add_generate_command(CLI::App& app) {
                 fmt::print(stderr, "hdrcast generate: --from: {}\n", r.error().message);
                 return kExitFailure;
               }
-              base.source = &source;
               if (o->size.empty()) {
                 base.width = source.width;
                 base.height = source.height;
               } else if (base.width != source.width || base.height != source.height) {
-                fmt::print(stderr, "hdrcast generate: --size must match --from's {}x{}\n",
-                           source.width, source.height);
-                return kExitUsage;
+                FloatImage fitted;  // the centre cut to the size's aspect ratio, resampled
+                fit_picture(source, base.width, base.height, fitted);
+                source = std::move(fitted);
               }
+              base.source = &source;
             }
             const bool tty = ::isatty(2);
             for (const SequenceGenerator* g : chosen) {

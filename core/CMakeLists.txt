@@ -42,6 +42,7 @@ add_library(hdrcast_core STATIC
   scene/stage_plan.cpp
   generate/cuts.cpp
   generate/extremes.cpp
+  generate/fit_picture.cpp
   generate/night_city.cpp
   generate/orbit.cpp
   generate/procedural_sky.cpp

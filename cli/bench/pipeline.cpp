@@ -1,145 +1,375 @@
-// Writes a 1080p and a 4K RLE sequence (the procedural sky, exposure varying frame to frame)
-// to tmpfs and runs the whole pipeline over each, reporting steady-state frames per second
-// (and the whole run, start-up included), time to the first frame and stage times.
+// Plays RLE sequences written to tmpfs (the procedural sky and the real pictures, at 1080p and
+// 4K) through the whole pipeline in each of its configurations, as `soak` runs it: the rate,
+// the CPU time per frame and each thread's share of it, against the same frames' stages run
+// alone on one thread in the same run.
 #include "bench/pipeline.h"
 
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <vector>
 
+#include "base/file_bytes.h"
+#include "bench/thread_cpu.h"
+#include "exposure/exposure_controller.h"
+#include "generate/fit_picture.h"
 #include "generate/procedural_sky.h"
 #include "pipeline/frame_hub.h"
+#include "pipeline/jpeg_encoder.h"
 #include "pipeline/pipeline.h"
+#include "rgbe/decoder.h"
 #include "rgbe/writer.h"
 
 namespace hdrcast {
 namespace {
 
-std::string write_sequence(int w, int h, int frames) {
-  const std::filesystem::path base = std::filesystem::exists("/dev/shm") ? "/dev/shm" : "/tmp";
-  const std::filesystem::path dir = base / fmt::format("hdrcast-bench-{}-{}x{}", getpid(), w, h);
+// Frame i of a sequence over `base`: its exposure moves (2^(2 sin 0.3 i)), so adaptation has
+// work to do and no two frames hold the same bytes.
+void sequence_frame(const FloatImage& base, int i, FloatImage& frame) {
+  const float scale = float(std::exp2(std::sin(i * 0.3) * 2));
+  frame = base;
+  for (float& v : frame.rgb) v *= scale;
+}
+
+std::string write_sequence(const FloatImage& base, const std::string& name, int frames) {
+  const std::filesystem::path tmp = std::filesystem::exists("/dev/shm") ? "/dev/shm" : "/tmp";
+  const std::filesystem::path dir = tmp / fmt::format("hdrcast-bench-{}-{}", getpid(), name);
   std::filesystem::create_directories(dir);
-  FloatImage sky;
-  SkyParams p;
-  p.sun_elevation_deg = 30;
-  p.sun_radius_deg = 1.0;
-  render_sky(p, w, h, sky);
   FloatImage frame;
   for (int i = 0; i < frames; ++i) {
-    const float scale =
-        float(std::exp2(std::sin(i * 0.3) * 2));  // the key moves: adaptation has work to do
-    frame = sky;
-    for (float& v : frame.rgb) v *= scale;
+    sequence_frame(base, i, frame);
     (void)write_rgbe_file((dir / fmt::format("{:04d}.hdr", i)).string(), frame);
   }
   return dir.string();
 }
 
+// The median over `runs` calls of f(i) (i = 0, 1, ...) of the calling thread's CPU time, ms,
+// after one untimed call for each of the `warm` buffers f cycles through: a buffer's first
+// use faults its pages in, which costs more than the stage itself on some virtual machines,
+// and the pipeline reuses its buffers.
+template <class F>
+double median_cpu_ms(int warm, int runs, F&& f) {
+  for (int i = 0; i < warm; ++i) f(i);
+  std::vector<double> t;
+  for (int i = 0; i < runs; ++i) {
+    const double t0 = thread_cpu_ns();
+    f(i);
+    t.push_back((thread_cpu_ns() - t0) / 1e6);
+  }
+  std::nth_element(t.begin(), t.begin() + t.size() / 2, t.end());
+  return t[t.size() / 2];
+}
+
+// Each stage of the pipeline alone on this thread over the sequence's files, CPU ms per frame.
+struct StagesAlone {
+  double read = 0, decode_rgbe = 0, decode_float = 0, key_rgbe = 0, key_float = 0, tonemap_rgbe = 0,
+         tonemap_float = 0, tonemap_rgbe_fast = 0, encode = 0;
+  double jpeg_bytes = 0;
+  double sum(bool rgbe, bool fast) const {
+    return (rgbe ? decode_rgbe + key_rgbe + (fast ? tonemap_rgbe_fast : tonemap_rgbe)
+                 : decode_float + key_float + tonemap_float) +
+           encode;
+  }
+};
+
+StagesAlone measure_stages_alone(const Scene& scene, const std::vector<FrameRef>& frames,
+                                 KernelIsa isa) {
+  StagesAlone a;
+  const int n = int(frames.size()), runs = std::max(n, 15);
+  const auto path = [&](int i) { return frames[size_t(i % n)].path; };
+  RgbeDecoder decoder(rgbe_kernels(isa));
+  auto rgbe = std::vector<RgbeImage>(size_t(n));
+  auto rgb = std::vector<FloatImage>(size_t(n));
+  auto params = std::vector<RgbeToFloatParams>(size_t(n));
+  std::vector<uint8_t> bytes;
+  a.read = median_cpu_ms(
+      n, runs, [&](int i) { (void)read_file_bytes(path(i), bytes, decoder.max_file_bytes()); });
+  a.decode_rgbe = median_cpu_ms(n, runs, [&](int i) {
+    if (auto h = decoder.decode_file(path(i), rgbe[size_t(i % n)]))
+      params[size_t(i % n)] = rgbe_float_params(*h, {});
+  });
+  a.decode_float = median_cpu_ms(
+      n, runs, [&](int i) { (void)decoder.decode_file(path(i), rgb[size_t(i % n)]); });
+  ExposureController controller(key_kernels(isa));
+  const double dt = 1.0 / scene.fps;
+  a.key_rgbe = median_cpu_ms(n, runs, [&](int i) {
+    (void)controller.advance(rgbe[size_t(i % n)], params[size_t(i % n)], dt, scene);
+  });
+  a.key_float = median_cpu_ms(
+      n, runs, [&](int i) { (void)controller.advance(rgb[size_t(i % n)], dt, scene); });
+  ToneMapper mapper(tone_kernels(isa));
+  Yuv420Image yuv;
+  const ToneKernelParams exact = tone_kernel_params(scene.tonemap, 0.18, SrgbQuality::exact);
+  const ToneKernelParams fast = tone_kernel_params(scene.tonemap, 0.18, SrgbQuality::fast);
+  a.tonemap_rgbe = median_cpu_ms(n, runs, [&](int i) {
+    mapper.to_yuv420(rgbe[size_t(i % n)], params[size_t(i % n)], exact, yuv);
+  });
+  a.tonemap_rgbe_fast = median_cpu_ms(n, runs, [&](int i) {
+    mapper.to_yuv420(rgbe[size_t(i % n)], params[size_t(i % n)], fast, yuv);
+  });
+  a.tonemap_float =
+      median_cpu_ms(n, runs, [&](int i) { mapper.to_yuv420(rgb[size_t(i % n)], exact, yuv); });
+  // JPEG from each frame's planes, mapped as the pipeline maps them (exposure from the key).
+  auto planes = std::vector<Yuv420Image>(size_t(n));
+  for (int i = 0; i < n; ++i) {
+    const double key = controller.advance(rgbe[size_t(i)], params[size_t(i)], dt, scene).key;
+    mapper.to_yuv420(rgbe[size_t(i)], params[size_t(i)],
+                     tone_kernel_params(scene.tonemap, key, SrgbQuality::exact), planes[size_t(i)]);
+  }
+  JpegEncoder encoder;
+  std::vector<uint8_t> jpeg;
+  double bytes_total = 0;
+  a.encode = median_cpu_ms(n, runs, [&](int i) {
+    (void)encoder.encode(planes[size_t(i % n)], scene.quality, jpeg);
+    bytes_total += double(jpeg.size());
+  });
+  a.jpeg_bytes = bytes_total / (runs + 1);
+  return a;
+}
+
+struct Variant {
+  int helpers, encoders;
+  bool rgbe;
+  SrgbQuality srgb;
+  const char* name;
+};
+
+// The configurations, the first the baseline (float frames, the map thread alone, one
+// encoder); each as a ratio against it. The one PipelineOptions defaults to is marked.
+const Variant kVariants[] = {
+    {0, 1, false, SrgbQuality::exact, "float-frames-map-alone"},
+    {0, 1, true, SrgbQuality::exact, "rgbe-frames-map-alone"},
+    {1, 1, true, SrgbQuality::exact, "rgbe-frames-shared-rows"},
+    {0, 2, true, SrgbQuality::exact, "rgbe-frames-two-encoders"},
+    {1, 2, true, SrgbQuality::exact, "rgbe-frames-two-encoders-shared-rows"},
+    {1, 2, true, SrgbQuality::fast, "rgbe-frames-two-encoders-shared-rows-fast-srgb"},
+};
+
+bool is_default(const Variant& v) {
+  const PipelineOptions d;
+  return v.helpers == d.row_helpers && v.encoders == d.encoders && v.rgbe == d.rgbe_frames &&
+         v.srgb == Scene{}.tonemap.srgb;
+}
+
+// Each thread's share of the process's CPU, by role (the pipeline's thread names).
+void add_thread_shares(const CpuSample& d, nlohmann::json& extra) {
+  double decode = 0, map = 0, rows = 0, encode = 0;
+  for (const auto& [name, ns] : d.by_thread) {
+    if (name == "hdrcast-decode") decode += ns;
+    if (name == "hdrcast-map") map += ns;
+    if (name == "hdrcast-rows") rows += ns;
+    if (name.rfind("hdrcast-encode", 0) == 0) encode += ns;
+  }
+  const double total = d.process > 0 ? d.process : 1;
+  extra["share_decode_thread"] = decode / total;
+  extra["share_map_thread"] = map / total;
+  extra["share_row_helper"] = rows / total;
+  extra["share_encoders"] = encode / total;
+  extra["share_other"] = std::max(0.0, 1 - (decode + map + rows + encode) / total);
+}
+
+BenchRow run_variant(const Scene& base_scene, const std::vector<FrameRef>& frames, const Variant& v,
+                     KernelIsa isa, int w, int h, double min_seconds) {
+  Scene scene = base_scene;
+  scene.tonemap.srgb = v.srgb;
+  FrameHub hub;
+  LiveParamsStore params(LiveParams::from_scene(scene));
+  PipelineOptions o;
+  o.realtime = false;
+  o.encode_always = true;
+  o.isa = isa;
+  o.row_helpers = v.helpers;
+  o.encoders = v.encoders;
+  o.rgbe_frames = v.rgbe;
+  // Enough frames for a steady state and at least min_seconds at a plausible rate.
+  const int files = int(frames.size());
+  o.max_frames = std::max<int64_t>(4 * files, int64_t(min_seconds * (w > 2000 ? 40 : 150)));
+  // Frames per second and CPU in the steady state: from the output of the warm-up's last
+  // frame (a quarter of the run, at most 20 frames: the pools fault in, the stages fill) on.
+  // The CPU window ends 8 frames before the last, while every thread still runs.
+  const size_t warm = std::min<size_t>(20, size_t(o.max_frames) / 4);
+  const size_t cpu_end = size_t(o.max_frames) - 8;
+  std::vector<std::chrono::steady_clock::time_point> out_times;
+  out_times.reserve(size_t(o.max_frames) + 1);
+  CpuSample cpu_warm, cpu_last;
+  double bytes = 0;
+  o.on_frame = [&](const EncodedFrame& f, const TraceRow&) {
+    out_times.push_back(std::chrono::steady_clock::now());
+    if (out_times.size() == warm + 1) cpu_warm = sample_cpu();
+    if (out_times.size() == cpu_end + 1) cpu_last = sample_cpu();
+    bytes += double(f.jpeg.size());
+  };
+  Pipeline pipeline(scene, frames, o, hub, params);
+  const auto t0 = std::chrono::steady_clock::now();
+  pipeline.start();
+  pipeline.wait();
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  pipeline.stop();
+  const PipelineSnapshot s = pipeline.snapshot();
+  const double whole_fps = double(s.frames_out) / secs;
+  double fps = whole_fps;
+  if (out_times.size() > warm + 1) {
+    const double steady = std::chrono::duration<double>(out_times.back() - out_times[warm]).count();
+    if (steady > 0) fps = double(out_times.size() - 1 - warm) / steady;
+  }
+  BenchRow r = BenchRow::make("pipeline", fmt::format("hdrcast-{}-{}", to_string(isa), v.name),
+                              "jpeg", scene.name, w, h, 1000.0 / fps);
+  r.error_kind = v.srgb == SrgbQuality::fast ? "max_8bit" : "none";
+  r.error = v.srgb == SrgbQuality::fast ? 1 : 0;  // the series' bound (bench tonemap measures it)
+  r.extra["fps"] = fps;
+  r.extra["fps_whole_run"] = whole_fps;
+  if (!out_times.empty())
+    r.extra["first_frame_ms"] =
+        std::chrono::duration<double, std::milli>(out_times.front() - t0).count();
+  if (out_times.size() > cpu_end && cpu_end > warm) {
+    const CpuSample d = cpu_between(cpu_warm, cpu_last);
+    const double per_frame = d.process / 1e6 / double(cpu_end - warm);
+    r.extra["cpu_ms_per_frame"] = per_frame;
+    r.extra["cores_busy"] = per_frame * fps / 1000.0;
+    add_thread_shares(d, r.extra);
+  }
+  r.extra["frames"] = s.frames_out;
+  r.extra["jpeg_bytes"] = s.frames_out > 0 ? bytes / double(s.frames_out) : 0;
+  r.extra["quality"] = scene.quality;
+  r.extra["encoders"] = v.encoders;
+  r.extra["row_helpers"] = v.helpers;
+  r.extra["rgbe_frames"] = v.rgbe;
+  r.extra["default"] = is_default(v);
+  for (const auto& [name, st] : s.stages)
+    if (st.count > 0 && name != "latency") r.extra[name + "_p50_ms"] = st.p50;
+  return r;
+}
+
+// The inputs: the sky, then each real picture fitted to the size.
+struct Input {
+  std::string name;
+  FloatImage base;
+};
+
+std::vector<Input> inputs_at(int w, int h, const std::vector<BenchPicture>& pictures) {
+  std::vector<Input> in;
+  Input sky{"sky", {}};
+  SkyParams p;
+  p.sun_elevation_deg = 30;
+  p.sun_radius_deg = 1.0;
+  render_sky(p, w, h, sky.base);
+  in.push_back(std::move(sky));
+  for (const BenchPicture& pic : pictures) {
+    Input real{pic.name, {}};
+    fit_picture(pic.image, w, h, real.base);
+    in.push_back(std::move(real));
+  }
+  return in;
+}
+
 }  // namespace
 
-std::vector<BenchRow> bench_pipeline(double min_seconds) {
+std::vector<BenchRow> bench_pipeline(const PipelineBenchSettings& settings) {
   std::vector<BenchRow> rows;
-  struct Case {
+  struct Size {
     int w, h, files;
   };
-  for (const Case c : {Case{1920, 1080, 30}, Case{3840, 2160, 12}}) {
-    const std::string dir = write_sequence(c.w, c.h, c.files);
-    Scene scene;
-    scene.name = fmt::format("sky-rle-{}x{}", c.w, c.h);
-    scene.frames = dir + "/%04d.hdr";
-    scene.fps = 30;
-    auto frames = resolve_frames(scene);
-    if (!frames) continue;
-    const KernelIsa isa = best_kernel_isa();
-    // Float frames, the map thread alone and one encoder (the baseline, measured in the same
-    // run), then RGBE frames, then a helper on the decode core taking a share of the map
-    // stage's rows, then a second encoder on the map core, then both, then that with the
-    // series sRGB curve; each as a ratio against the baseline.
-    struct Variant {
-      int helpers, encoders;
-      bool rgbe;
-      SrgbQuality srgb;
-      const char* name;
-    };
-    double alone_fps = 0;
-    const SrgbQuality exact = SrgbQuality::exact;
-    for (const Variant v : {Variant{0, 1, false, exact, "float-frames-map-alone"},
-                            Variant{0, 1, true, exact, "rgbe-frames-map-alone"},
-                            Variant{1, 1, true, exact, "rgbe-frames-shared-rows"},
-                            Variant{0, 2, true, exact, "rgbe-frames-two-encoders"},
-                            Variant{1, 2, true, exact, "rgbe-frames-two-encoders-shared-rows"},
-                            Variant{1, 2, true, SrgbQuality::fast,
-                                    "rgbe-frames-two-encoders-shared-rows-fast-srgb"}}) {
-      const int helpers = v.helpers;
-      scene.tonemap.srgb = v.srgb;
-      FrameHub hub;
-      LiveParamsStore params(LiveParams::from_scene(scene));
-      PipelineOptions o;
-      o.realtime = false;
-      o.encode_always = true;
-      o.isa = isa;
-      o.row_helpers = helpers;
-      o.encoders = v.encoders;
-      o.rgbe_frames = v.rgbe;
-      // Enough frames for a steady state and at least min_seconds at a plausible rate.
-      o.max_frames = std::max<int64_t>(4 * c.files, int64_t(min_seconds * (c.w > 2000 ? 40 : 150)));
-      // When each frame came out (on_frame runs one frame at a time, in order).
-      std::vector<std::chrono::steady_clock::time_point> out_times;
-      out_times.reserve(size_t(o.max_frames) + 1);
-      o.on_frame = [&out_times](const EncodedFrame&, const TraceRow&) {
-        out_times.push_back(std::chrono::steady_clock::now());
-      };
-      Pipeline pipeline(scene, *frames, o, hub, params);
-      const auto t0 = std::chrono::steady_clock::now();
-      pipeline.start();
-      pipeline.wait();
-      const double secs =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      pipeline.stop();
-      const PipelineSnapshot s = pipeline.snapshot();
-      // Frames per second in the steady state: from the output of the warm-up's last frame
-      // (a quarter of the run, at most 20 frames: the pools fault in, the stages fill) to the
-      // last. The whole run, start-up and drain included, is in fps_whole_run.
-      const double whole_fps = double(s.frames_out) / secs;
-      const size_t warm = std::min<size_t>(20, out_times.size() / 4);
-      double fps = whole_fps;
-      if (out_times.size() > warm + 1) {
-        const double steady =
-            std::chrono::duration<double>(out_times.back() - out_times[warm]).count();
-        if (steady > 0) fps = double(out_times.size() - 1 - warm) / steady;
+  const KernelIsa isa = settings.isa;
+  for (const Size size : {Size{1920, 1080, 30}, Size{3840, 2160, 12}}) {
+    for (const Input& input : inputs_at(size.w, size.h, settings.pictures)) {
+      const std::string name = fmt::format("{}-rle-{}x{}", input.name, size.w, size.h);
+      const std::string dir = write_sequence(input.base, name, size.files);
+      Scene scene;
+      scene.name = name;
+      scene.frames = dir + "/%04d.hdr";
+      scene.fps = 30;
+      auto frames = resolve_frames(scene);
+      if (frames) {
+        const StagesAlone alone = measure_stages_alone(scene, *frames, isa);
+        const struct {
+          const char* name;
+          double ms;
+        } stage_rows[] = {{"read", alone.read},
+                          {"decode-to-rgbe", alone.decode_rgbe},
+                          {"decode-to-float", alone.decode_float},
+                          {"key-from-rgbe", alone.key_rgbe},
+                          {"key-from-float", alone.key_float},
+                          {"tonemap-from-rgbe", alone.tonemap_rgbe},
+                          {"tonemap-from-rgbe-fast-srgb", alone.tonemap_rgbe_fast},
+                          {"tonemap-from-float", alone.tonemap_float},
+                          {"jpeg", alone.encode}};
+        for (const auto& s : stage_rows) {
+          BenchRow r = BenchRow::make(
+              "pipeline-alone", fmt::format("{}-{}", s.name, to_string(isa)),
+              s.name == std::string("jpeg") ? "jpeg" : "-", name, size.w, size.h, s.ms);
+          r.error_kind = "none";
+          if (s.name == std::string("jpeg")) r.extra["jpeg_bytes"] = alone.jpeg_bytes;
+          rows.push_back(r);
+        }
+        double baseline_fps = 0;
+        for (const Variant& v : kVariants) {
+          BenchRow r = run_variant(scene, *frames, v, isa, size.w, size.h, settings.min_seconds);
+          const double fps = r.extra["fps"].get<double>();
+          if (baseline_fps == 0) baseline_fps = fps;
+          r.extra["x_float_map_alone"] = fps / baseline_fps;
+          const double sum = alone.sum(v.rgbe, v.srgb == SrgbQuality::fast);
+          r.extra["stages_alone_ms"] = sum;
+          if (r.extra.contains("cpu_ms_per_frame"))
+            r.extra["cpu_over_stages_alone"] = r.extra["cpu_ms_per_frame"].get<double>() / sum;
+          rows.push_back(r);
+        }
       }
-      if (alone_fps == 0) alone_fps = fps;
-      BenchRow r = BenchRow::make("pipeline", fmt::format("hdrcast-{}-{}", to_string(isa), v.name),
-                                  "jpeg", scene.name, c.w, c.h, 1000.0 / fps);
-      r.error_kind = v.srgb == SrgbQuality::fast ? "max_8bit" : "none";
-      r.error =
-          v.srgb == SrgbQuality::fast ? 1 : 0;  // the series' bound (bench tonemap measures it)
-      r.extra["fps"] = fps;
-      r.extra["fps_whole_run"] = whole_fps;
-      if (!out_times.empty()) {
-        r.extra["first_frame_ms"] =
-            std::chrono::duration<double, std::milli>(out_times.front() - t0).count();
-        if (out_times.size() > warm)
-          r.extra["warm_up_ms"] =
-              std::chrono::duration<double, std::milli>(out_times[warm] - t0).count();
-      }
-      r.extra["frames"] = s.frames_out;
-      r.extra["quality"] = scene.quality;
-      r.extra["x_float_map_alone"] = fps / alone_fps;
-      r.extra["encoders"] = v.encoders;
-      r.extra["row_helpers"] = v.helpers;
-      for (const auto& [name, st] : s.stages)
-        if (st.count > 0 && name != "latency") r.extra[name + "_p50_ms"] = st.p50;
-      rows.push_back(r);
+      std::error_code ec;
+      std::filesystem::remove_all(dir, ec);
     }
-    std::error_code ec;
-    std::filesystem::remove_all(dir, ec);
   }
   return rows;
+}
+
+std::string pipeline_markdown(const std::vector<BenchRow>& rows) {
+  std::string out =
+      "| input | variant | fps | x baseline | CPU ms/frame | cores | stages alone ms | CPU / "
+      "alone | decode thr | map thr | row helper | encoders | other | JPEG KB |\n"
+      "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  const auto num = [](const nlohmann::json& j, const char* k) {
+    return j.contains(k) ? j[k].get<double>() : std::nan("");
+  };
+  for (const BenchRow& r : rows) {
+    if (r.stage != "pipeline") continue;
+    const auto& e = r.extra;
+    const auto pct = [&](const char* k) { return fmt::format("{:.0f} %", 100 * num(e, k)); };
+    out += fmt::format(
+        "| {} | {}{} | {:.1f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {} | {} | {} | {} | "
+        "{} "
+        "| {:.0f} |\n",
+        r.input, r.method, e.value("default", false) ? " (default)" : "", num(e, "fps"),
+        num(e, "x_float_map_alone"), num(e, "cpu_ms_per_frame"), num(e, "cores_busy"),
+        num(e, "stages_alone_ms"), num(e, "cpu_over_stages_alone"), pct("share_decode_thread"),
+        pct("share_map_thread"), pct("share_row_helper"), pct("share_encoders"), pct("share_other"),
+        num(e, "jpeg_bytes") / 1000);
+  }
+  out +=
+      "\n| input | stage alone (one thread) | CPU ms/frame | share of the float or RGBE "
+      "path |\n|---|---|---:|---:|\n";
+  for (const BenchRow& r : rows) {
+    if (r.stage != "pipeline-alone") continue;
+    // Shares of the default path: read+decode to RGBE, key from RGBE, tone map from RGBE, JPEG.
+    double rgbe_sum = 0;
+    for (const BenchRow& o : rows)
+      if (o.stage == "pipeline-alone" && o.input == r.input &&
+          (o.method.rfind("decode-to-rgbe", 0) == 0 || o.method.rfind("key-from-rgbe", 0) == 0 ||
+           o.method.rfind("tonemap-from-rgbe-", 0) == 0 || o.method.rfind("jpeg", 0) == 0) &&
+          o.method.find("fast") == std::string::npos)
+        rgbe_sum += o.ms;
+    const bool in_rgbe_path =
+        (r.method.rfind("decode-to-rgbe", 0) == 0 || r.method.rfind("key-from-rgbe", 0) == 0 ||
+         r.method.rfind("tonemap-from-rgbe-", 0) == 0 || r.method.rfind("jpeg", 0) == 0 ||
+         r.method.rfind("read", 0) == 0) &&
+        r.method.find("fast") == std::string::npos;
+    out += fmt::format("| {} | {} | {:.3f} | {} |\n", r.input, r.method, r.ms,
+                       in_rgbe_path && rgbe_sum > 0 ? fmt::format("{:.0f} %", 100 * r.ms / rgbe_sum)
+                                                    : std::string("-"));
+  }
+  return out;
 }
 
 }  // namespace hdrcast

@@ -1,13 +1,25 @@
 // The pipeline stage of `hdrcast bench`: decode, key, tone map and JPEG end to end on RLE
-// sequences written to tmpfs, as `soak` runs them (every frame, as fast as it goes).
+// sequences written to tmpfs (the sky and the real pictures, 1080p and 4K), as `soak` runs
+// them, with the CPU per frame against the stages alone.
 #pragma once
 
+#include <string>
 #include <vector>
 
+#include "base/kernel_isa.h"
+#include "bench/pictures.h"
 #include "bench/report.h"
 
 namespace hdrcast {
 
-std::vector<BenchRow> bench_pipeline(double min_seconds);
+struct PipelineBenchSettings {
+  double min_seconds = 0.25;
+  KernelIsa isa = KernelIsa::scalar;
+  std::vector<BenchPicture> pictures;  // real content besides the sky
+};
+
+std::vector<BenchRow> bench_pipeline(const PipelineBenchSettings& settings);
+// The pipeline rows as their own tables: rate, CPU and shares per variant; the stages alone.
+std::string pipeline_markdown(const std::vector<BenchRow>& rows);
 
 }  // namespace hdrcast

@@ -1,0 +1,51 @@
+// Locates and reads the blender-data HDRIs for the benchmarks.
+#include "bench/pictures.h"
+
+#include <fmt/format.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "image_io/float_image_io.h"
+
+namespace hdrcast {
+namespace {
+
+const char* const kPictures[] = {"city", "forest", "night"};
+constexpr const char* kFolder = "third_party_data/blender-studiolights";
+
+bool holds_pictures(const std::filesystem::path& dir) {
+  std::error_code ec;
+  return std::filesystem::exists(dir / "forest.exr", ec);
+}
+
+}  // namespace
+
+std::string find_pictures_dir(const std::string& dir) {
+  if (!dir.empty()) return dir;
+  if (const char* env = std::getenv("HDRCAST_PICTURES"); env && *env) return env;
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  for (const std::filesystem::path& root :
+       {std::filesystem::current_path(ec), exe.parent_path().parent_path()})
+    if (holds_pictures(root / kFolder)) return (root / kFolder).string();
+  return {};
+}
+
+std::vector<BenchPicture> read_bench_pictures(const std::string& dir) {
+  std::vector<BenchPicture> out;
+  if (dir.empty()) return out;
+  for (const char* name : kPictures) {
+    BenchPicture p;
+    p.name = name;
+    const std::string path = (std::filesystem::path(dir) / (p.name + ".exr")).string();
+    if (auto r = read_float_image(path, p.image); !r) {
+      fmt::print(stderr, "hdrcast bench: {} left out: {}\n", name, r.error().message);
+      continue;
+    }
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+}  // namespace hdrcast
