@@ -77,9 +77,11 @@ MachineInfo measure_machine() {
   MachineInfo m;
   m.cpu = fmt::format("{} (family {}, model {})", cpu_field("model name"), cpu_field("cpu family"),
                       cpu_field("model"));
-  for (KernelIsa isa : supported_kernel_isas())
-    if (isa != KernelIsa::scalar)
-      m.isas += (m.isas.empty() ? "" : " ") + std::string(to_string(isa));
+  for (KernelIsa isa : supported_kernel_isas()) {
+    if (isa == KernelIsa::scalar) continue;
+    if (!m.isas.empty()) m.isas += ' ';
+    m.isas += to_string(isa);
+  }
   m.threads = int(std::thread::hardware_concurrency());
   // Far larger than any cache; touched once first so page faults are not timed.
   const size_t read_bytes = size_t(256) << 20, copy_bytes = size_t(128) << 20;
