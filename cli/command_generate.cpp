@@ -18,7 +18,7 @@ Command add_generate_command(CLI::App& app) {
     std::vector<std::string> names;
     std::string out, size, from, as;
     int frames = 0;
-    double fps = 0;
+    double fps = 0, stops = 0;
     uint64_t seed = 1;
     bool list = false;
   };
@@ -33,6 +33,8 @@ Command add_generate_command(CLI::App& app) {
       "aspect ratio and resampled)");
   cmd->add_option("--frames", o->frames, "Number of frames")->check(CLI::Range(1, 1000000));
   cmd->add_option("--fps", o->fps, "Frames per second")->check(CLI::Range(0.1, 1000.0));
+  cmd->add_option("--stops", o->stops, "How far the exposure sweeps either way (sweep; default 8)")
+      ->check(CLI::Range(0.01, 60.0));
   cmd->add_option("--seed", o->seed, "Seed; the same seed writes the same bytes");
   cmd->add_option("--from", o->from, "Build on this picture (.exr, .hdr, ...): orbit, sweep");
   cmd->add_option("--as", o->as, "Name of the output folder (one sequence only)");
@@ -78,6 +80,7 @@ Command add_generate_command(CLI::App& app) {
             base.frames = o->frames;
             base.fps = o->fps;
             base.seed = o->seed;
+            base.stops = o->stops;
             FloatImage source;
             if (!o->from.empty()) {
               for (const auto* g : chosen)

@@ -70,7 +70,17 @@ foreach(family IN LISTS HDRCAST_KERNEL_FAMILIES)
   endif()
 endforeach()
 
-# The OpenImageIO adapter on its own: OpenImageIO brings some 260 shared libraries, a third of
-# a second of loading, which only what reads or writes other formats should pay.
+# OpenImageIO in a module of its own, loaded on first use (image_io/openimageio_module.h): it
+# brings some 260 shared libraries, 0.4 s of CPU and 110 MB at start-up, which only a command
+# that reads or writes another format should pay. hdrcast_image_io is the loader and PFM.
+add_library(hdrcast_openimageio MODULE image_io/openimageio_module.cpp)
+set_target_properties(hdrcast_openimageio PROPERTIES PREFIX "" OUTPUT_NAME hdrcast-openimageio
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR} CXX_VISIBILITY_PRESET hidden)
+target_include_directories(hdrcast_openimageio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hdrcast_openimageio PRIVATE PkgConfig::OIIO fmt::fmt hdrcast_options
+  hdrcast_warnings)
 add_library(hdrcast_image_io STATIC image_io/float_image_io.cpp)
-target_link_libraries(hdrcast_image_io PUBLIC hdrcast_core PRIVATE PkgConfig::OIIO hdrcast_warnings)
+target_link_libraries(hdrcast_image_io PUBLIC hdrcast_core PRIVATE ${CMAKE_DL_LIBS} hdrcast_warnings)
+target_compile_definitions(hdrcast_image_io PRIVATE
+  HDRCAST_OPENIMAGEIO_MODULE_PATH="$<TARGET_FILE:hdrcast_openimageio>")
+add_dependencies(hdrcast_image_io hdrcast_openimageio)

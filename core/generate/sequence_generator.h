@@ -16,6 +16,7 @@ struct GeneratorRequest {
   int frames = 0;
   double fps = 0;
   uint64_t seed = 1;
+  double stops = 0;  // how far an exposure sweep goes either way (sweep); 0: the generator's own
   const FloatImage* source = nullptr;  // --from: real content to build on, where the generator can
 };
 

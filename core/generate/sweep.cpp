@@ -1,5 +1,5 @@
 // sweep: a slow exposure sweep over one picture (--from a real HDRI, or the procedural sky),
-// eight stops either way: the key spans 2^16.
+// eight stops either way (or --stops): the key spans 2^16.
 #include <cmath>
 #include <numbers>
 
@@ -20,7 +20,8 @@ void render(const GeneratorRequest& r, int index, RgbeImage& out) {
     p.sun_radius_deg = std::max(0.27, 1.5 * 180.0 / r.height);
     render_sky(p, r.width, r.height, base);
   }
-  const double stops = 8 * std::sin(2 * std::numbers::pi * index / r.frames);
+  const double stops =
+      (r.stops > 0 ? r.stops : 8) * std::sin(2 * std::numbers::pi * index / r.frames);
   encode_rgbe_image(base, out, std::exp2(stops));
 }
 
@@ -31,11 +32,16 @@ void configure(const GeneratorRequest&, Scene& s) {
 }  // namespace
 
 SequenceGenerator sweep_generator() {
-  return {"sweep",  "a slow exposure sweep, eight stops up and down, over --from FILE or the sky",
-          512,      256,
-          240,      30.0,
-          true,     render,
-          configure};
+  return {
+      "sweep",
+      "a slow exposure sweep, eight stops (or --stops) up and down, over --from FILE or the sky",
+      512,
+      256,
+      240,
+      30.0,
+      true,
+      render,
+      configure};
 }
 
 }  // namespace hdrcast

@@ -1,42 +1,74 @@
-// The OpenImageIO adapter: float RGB in and out of any format OpenImageIO knows, and PFM.
+// Float images in other formats: PFM written here, the rest through the OpenImageIO module,
+// loaded the first time a picture needs it (openimageio_module.h says why).
 #include "image_io/float_image_io.h"
 
-#include <OpenImageIO/imageio.h>
+#include <dlfcn.h>
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <bit>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <mutex>
 #include <vector>
 
 #include "base/file_bytes.h"
+#include "image_io/openimageio_module.h"
 
 namespace hdrcast {
+namespace {
 
-Result<void> read_float_image(const std::string& path, FloatImage& out) {
-  auto in = OIIO::ImageInput::open(path);
-  if (!in) return Error{ErrorCode::io, fmt::format("{}: cannot read: {}", path, OIIO::geterror())};
-  const OIIO::ImageSpec& spec = in->spec();
-  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 || spec.depth != 1)
-    return Error{ErrorCode::format,
-                 fmt::format("{}: not a 2D image ({} x {} x {}, {} channels)", path, spec.width,
-                             spec.height, spec.depth, spec.nchannels)};
-  out.resize(spec.width, spec.height);
-  const int channels = std::min(spec.nchannels, 3);
-  const OIIO::stride_t xstride = 3 * sizeof(float);
-  if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, out.rgb.data(), xstride))
-    return Error{ErrorCode::format, fmt::format("{}: {}", path, in->geterror())};
-  if (channels < 3) {
-    for (size_t i = 0; i < out.pixel_count(); ++i) {
-      float* p = &out.rgb[3 * i];
-      if (channels == 1) p[1] = p[0];
-      p[2] = channels == 1 ? p[0] : 0.0f;
-    }
-  }
-  return {};
+// Where the module may be: HDRCAST_OPENIMAGEIO_MODULE, next to the executable, and where the
+// build wrote it (for the test executables in their own folder).
+std::vector<std::string> module_candidates() {
+  std::vector<std::string> paths;
+  if (const char* env = std::getenv("HDRCAST_OPENIMAGEIO_MODULE"); env && *env)
+    paths.emplace_back(env);
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) paths.push_back((exe.parent_path() / kOpenImageIoModuleFile).string());
+#ifdef HDRCAST_OPENIMAGEIO_MODULE_PATH
+  paths.emplace_back(HDRCAST_OPENIMAGEIO_MODULE_PATH);
+#endif
+  return paths;
 }
 
-namespace {
+struct Loaded {
+  const OpenImageIoModule* module = nullptr;
+  std::string error;
+};
+
+const Loaded& loaded_module() {
+  static const Loaded loaded = [] {
+    Loaded l;
+    std::string tried;
+    for (const std::string& path : module_candidates()) {
+      void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+      if (!handle) {
+        tried += fmt::format("\n  {}: {}", path, ::dlerror());
+        continue;
+      }
+      using Entry = const OpenImageIoModule* (*)();
+      const auto entry = reinterpret_cast<Entry>(::dlsym(handle, kOpenImageIoModuleSymbol));
+      const OpenImageIoModule* m = entry ? entry() : nullptr;
+      if (!m || m->abi != kOpenImageIoModuleAbi) {
+        tried += fmt::format("\n  {}: not this build's module", path);
+        continue;
+      }
+      l.module = m;  // never unloaded: OpenImageIO keeps threads and state of its own
+      return l;
+    }
+    l.error = "OpenImageIO support (" + std::string(kOpenImageIoModuleFile) +
+              ") could not be loaded; tried:" + tried;
+    return l;
+  }();
+  return loaded;
+}
+
+Error module_error(int status, std::string message) {
+  return Error{error_code_of_status(status), std::move(message)};
+}
 
 // OpenImageIO 2.4 writes only 8-bit PNM, so PFM (three header lines, then little-endian
 // float rows from the bottom up, said by a negative scale) is written here.
@@ -55,21 +87,28 @@ Result<void> write_pfm(const std::string& path, const FloatImage& image) {
 
 }  // namespace
 
+Result<void> read_float_image(const std::string& path, FloatImage& out) {
+  const Loaded& l = loaded_module();
+  if (!l.module) return Error{ErrorCode::io, fmt::format("{}: cannot read: {}", path, l.error)};
+  std::string error;
+  if (const int code = l.module->read(path, out, error); code != 0)
+    return module_error(code, std::move(error));
+  return {};
+}
+
 Result<void> write_float_image(const std::string& path, const FloatImage& image) {
   if (std::filesystem::path(path).extension() == ".pfm") return write_pfm(path, image);
-  auto file = OIIO::ImageOutput::create(path);
-  if (!file)
-    return Error{ErrorCode::usage,
-                 fmt::format("{}: no writer for this extension: {}", path, OIIO::geterror())};
-  OIIO::ImageSpec spec(image.width, image.height, 3, OIIO::TypeDesc::FLOAT);
-  if (!file->open(path, spec) || !file->write_image(OIIO::TypeDesc::FLOAT, image.rgb.data()) ||
-      !file->close())
-    return Error{ErrorCode::io, fmt::format("{}: cannot write: {}", path, file->geterror())};
+  const Loaded& l = loaded_module();
+  if (!l.module) return Error{ErrorCode::io, fmt::format("{}: cannot write: {}", path, l.error)};
+  std::string error;
+  if (const int code = l.module->write(path, image, error); code != 0)
+    return module_error(code, std::move(error));
   return {};
 }
 
 std::string openimageio_version() {
-  return OIIO_VERSION_STRING;
+  const Loaded& l = loaded_module();
+  return l.module ? l.module->version : "not loaded";
 }
 
 }  // namespace hdrcast

@@ -169,6 +169,10 @@ int ServeProcess::thread_count() const {
   return at == std::string::npos ? 0 : std::atoi(status.c_str() + at + 8);
 }
 
+bool ServeProcess::maps_file(const std::string& name) const {
+  return read_file_text("/proc/" + std::to_string(pid_) + "/maps").find(name) != std::string::npos;
+}
+
 const std::string& tiny_library() {
   static const std::string dir = [] {
     const std::string out = temp_path("serve-library");

@@ -60,6 +60,8 @@ class ServeProcess {
   std::pair<int, double> terminate();
   int64_t resident_bytes() const;  // the server's VmRSS
   int thread_count() const;        // the server's threads now
+  // Whether a mapped file of the server's has `name` in its path (/proc/PID/maps).
+  bool maps_file(const std::string& name) const;
 
  private:
   std::string log_;

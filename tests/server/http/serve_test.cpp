@@ -71,6 +71,17 @@ TEST(Serve, PageSnapshotStateAndMetrics) {
   EXPECT_EQ(test::status_of(c.Get("/api/trace?last=-1")), 400);
 }
 
+// OpenImageIO's 260 libraries are loaded only by what reads or writes another format: a server
+// playing RGBE frames never maps them.
+TEST(Serve, DoesNotLoadOpenImageIO) {
+  Server s;
+  auto c = s.client();
+  ASSERT_EQ(test::status_of(c.Get("/snapshot.jpg")), 200);
+  EXPECT_TRUE(s.maps_file("libturbojpeg"));  // the check sees the libraries it does load
+  EXPECT_FALSE(s.maps_file("libOpenImageIO"));
+  EXPECT_FALSE(s.maps_file("hdrcast-openimageio"));
+}
+
 TEST(Serve, StreamPartsHaveHeadersAndValidJpegs) {
   Server s;
   ASSERT_GT(s.port(), 0);

@@ -1,0 +1,154 @@
+#!/usr/bin/env python3
+"""hdrcast's whole pipeline against FFmpeg's on the same frames: the procedural sky and the real
+pictures (blender-data's city, forest and night, fitted by `hdrcast generate --size`), at 1080p
+and 4K. hdrcast runs `soak` on RLE .hdr files (decode, key, adaptation, tone map, JPEG q85);
+FFmpeg runs
+
+    ffmpeg -i %04d.pfm -vf tonemap=reinhard,format=yuvj420p -c:v mjpeg -q:v Q -f mjpeg
+
+on PFM copies of them, Q chosen so its JPEG bytes come closest to hdrcast's. Both get the
+same two cores; the rate is wall clock and the CPU time per frame is the child's user + system
+time. Prints a Markdown table (and --json FILE)."""
+
+import argparse
+import json
+import os
+import resource
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+
+def run_timed(cmd):
+    """Runs cmd; returns (wall seconds, CPU seconds of the child)."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    start = time.monotonic()
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+    wall = time.monotonic() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return wall, cpu
+
+
+def ffmpeg_cmd(pattern, q, out, frames=None):
+    cmd = ["ffmpeg", "-v", "error", "-y", "-i", pattern]
+    if frames:
+        cmd += ["-frames:v", str(frames)]
+    return cmd + ["-vf", "tonemap=reinhard,format=yuvj420p", "-c:v", "mjpeg", "-q:v", str(q),
+                  "-f", "mjpeg", out]
+
+
+def mean_jpeg_bytes_of_mjpeg(path, frames):
+    return os.path.getsize(path) / frames
+
+
+def bench_input(exe, name, seq, frames, loops, kernel, work):
+    """One sequence folder: hdrcast soak, then FFmpeg at the byte-matched quality."""
+    pfm = os.path.join(work, "pfm")
+    os.makedirs(pfm, exist_ok=True)
+    hdrs = sorted(f for f in os.listdir(seq) if f.endswith(".hdr"))
+    for f in hdrs:
+        subprocess.run([exe, "decode", os.path.join(seq, f), "--out",
+                        os.path.join(pfm, f[:-4] + ".pfm")], check=True, stdout=subprocess.DEVNULL,
+                       stderr=subprocess.DEVNULL)
+    # hdrcast's bytes at q85, as it maps them (render writes every frame once).
+    out = os.path.join(work, "render")
+    subprocess.run([exe, "render", seq, "--no-loop", "--out", out, "--kernel", kernel], check=True,
+                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    jpegs = [os.path.join(out, f) for f in os.listdir(out)]
+    ours_bytes = sum(os.path.getsize(f) for f in jpegs) / len(jpegs)
+    # hdrcast soak over every frame `loops` times.
+    report = os.path.join(work, "report.json")
+    wall, cpu = run_timed([exe, "soak", seq, "--frames", str(frames * loops), "--kernel", kernel,
+                           "--report", report])
+    with open(report) as fh:
+        r = json.load(fh)
+    h_frames = r["frames"]
+    # FFmpeg's quality: the -q:v whose bytes on the first frames come closest to ours.
+    trial = min(8, frames)
+    best = None
+    for q in range(2, 10):
+        mj = os.path.join(work, f"trial{q}.mjpg")
+        subprocess.run(ffmpeg_cmd(os.path.join(pfm, "%04d.pfm"), q, mj, trial), check=True)
+        b = mean_jpeg_bytes_of_mjpeg(mj, trial)
+        if best is None or abs(b - ours_bytes) < abs(best[1] - ours_bytes):
+            best = (q, b)
+    q = best[0]
+    mj = os.path.join(work, "ffmpeg.mjpg")
+    f_wall, f_cpu = run_timed(ffmpeg_cmd(os.path.join(pfm, "%04d.pfm"), q, mj))
+    f_bytes = os.path.getsize(mj) / frames
+    shutil.rmtree(pfm)
+    shutil.rmtree(out)
+    return {
+        "input": name,
+        "kernel": r.get("kernel", kernel),
+        "hdrcast_fps": r["fps"],
+        "hdrcast_frames": h_frames,
+        "hdrcast_cpu_ms_per_frame": 1000 * cpu / h_frames,
+        "hdrcast_jpeg_bytes": ours_bytes,
+        "ffmpeg_q": q,
+        "ffmpeg_fps": frames / f_wall,
+        "ffmpeg_cpu_ms_per_frame": 1000 * f_cpu / frames,
+        "ffmpeg_jpeg_bytes": f_bytes,
+        "fps_ratio": r["fps"] / (frames / f_wall),
+        "cpu_ratio": (1000 * f_cpu / frames) / (1000 * cpu / h_frames),
+        "hdrcast_wall_s": wall,
+    }
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--exe", default="build/hdrcast")
+    ap.add_argument("--frames", type=int, default=60, help="1080p frames (4K: a quarter)")
+    ap.add_argument("--loops", type=int, default=4, help="hdrcast plays the frames this often")
+    ap.add_argument("--kernel", default="auto")
+    ap.add_argument("--pictures", default="third_party_data/blender-studiolights")
+    ap.add_argument("--inputs", default="sky,city,forest,night")
+    ap.add_argument("--sizes", default="1920x1080,3840x2160")
+    ap.add_argument("--json", help="also write the rows here")
+    a = ap.parse_args()
+    base = "/dev/shm" if os.path.isdir("/dev/shm") else None
+    rows = []
+    for size in a.sizes.split(","):
+        w, h = (int(v) for v in size.split("x"))
+        frames = a.frames if w * h <= 1920 * 1080 else max(8, a.frames // 4)
+        for name in a.inputs.split(","):
+            work = tempfile.mkdtemp(prefix="hdrcast-ffmpeg-", dir=base)
+            try:
+                gen = [a.exe, "generate", "sweep", "--as", name, "--size", size, "--frames",
+                       str(frames), "--stops", "1", "--out", work]
+                if name != "sky":
+                    src = os.path.join(a.pictures, name + ".exr")
+                    if not os.path.exists(src):
+                        print(f"bench_ffmpeg: {src} is missing: {name} left out", file=sys.stderr)
+                        continue
+                    gen += ["--from", src]
+                subprocess.run(gen, check=True, stdout=subprocess.DEVNULL,
+                               stderr=subprocess.DEVNULL)
+                row = bench_input(a.exe, name, os.path.join(work, name), frames, a.loops,
+                                  a.kernel, work)
+                row["size"] = size
+                rows.append(row)
+                print(f"bench_ffmpeg: {name} {size}: {row['fps_ratio']:.2f}x the rate, "
+                      f"{row['cpu_ratio']:.2f}x less CPU a frame", file=sys.stderr)
+            finally:
+                shutil.rmtree(work, ignore_errors=True)
+    print("| input | size | kernel | hdrcast fps | hdrcast CPU ms/frame | hdrcast KB | FFmpeg "
+          "-q:v | FFmpeg fps | FFmpeg CPU ms/frame | FFmpeg KB | rate ratio | CPU ratio |")
+    print("|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    for r in rows:
+        print(f"| {r['input']} | {r['size']} | {r['kernel']} | {r['hdrcast_fps']:.1f} | "
+              f"{r['hdrcast_cpu_ms_per_frame']:.2f} | {r['hdrcast_jpeg_bytes'] / 1000:.0f} | "
+              f"{r['ffmpeg_q']} | {r['ffmpeg_fps']:.1f} | {r['ffmpeg_cpu_ms_per_frame']:.2f} | "
+              f"{r['ffmpeg_jpeg_bytes'] / 1000:.0f} | {r['fps_ratio']:.2f}x | "
+              f"{r['cpu_ratio']:.2f}x |")
+    if a.json:
+        with open(a.json, "w") as fh:
+            json.dump(rows, fh, indent=2)
+
+
+if __name__ == "__main__":
+    main()
