@@ -34,15 +34,30 @@ try {
   });
   if (s1.clients < 1) fail("the page is not counted as a client");
   if (!arriving) fail(`frames are not arriving (${s0.encoded} then ${s1.encoded} encoded in 10 s)`);
-  // A control changes the stream: exposure bias down by 4 stops through the page's slider.
+  // A control changes the stream: exposure bias down by 4 stops through the page's slider. The
+  // sequence is paused first and its held frame left to settle, so the picture changes only
+  // through the control (the sky's own brightness moves over the loop).
   await page.waitForFunction(() => document.getElementById("exposure_bias").value !== "", null, { timeout: 5000 });
+  await fetch(url + "api/control", { method: "POST", headers: { "Content-Type": "application/json" },
+                                     body: JSON.stringify({ action: "pause" }) });
+  let last = -1;
+  const settled = await within(10, async () => {
+    const st = await (await fetch(url + "api/state")).json();
+    const steady = st.paused && Math.abs(st.out_mean - last) < 0.5;
+    last = st.out_mean;
+    return steady;
+  });
+  if (!settled) fail("the paused frame's brightness did not settle");
   const before = await brightness();
   await page.$eval("#exposure_bias", (el) => { el.value = "-4"; el.dispatchEvent(new Event("input")); el.dispatchEvent(new Event("change")); });
   let after = before;
-  await within(10, async () => { after = await brightness(); return after < before - 20; });
+  const darker = (v) => v < 0.6 * before;  // 4 stops: far more than that, whatever the frame
+  await within(10, async () => { after = await brightness(); return darker(after); });
   const params = await (await fetch(url + "api/params")).json();
   if (params.exposure_bias !== -4) fail("the slider did not reach /api/params: " + JSON.stringify(params));
-  if (!(after < before - 20)) fail(`the stream did not darken: mean ${before.toFixed(1)} then ${after.toFixed(1)}`);
+  if (!darker(after)) fail(`the stream did not darken: mean ${before.toFixed(1)} then ${after.toFixed(1)}`);
+  await fetch(url + "api/control", { method: "POST", headers: { "Content-Type": "application/json" },
+                                     body: JSON.stringify({ action: "play" }) });
   await page.waitForFunction(() => document.getElementById("figures").children.length >= 20, null, { timeout: 5000 });
   await page.waitForTimeout(1200);  // one plot refresh
   await page.screenshot({ path: screenshot });
