@@ -12,6 +12,7 @@
 #include "commands.h"
 #include "pipeline/frame_hub.h"
 #include "pipeline/pipeline.h"
+#include "pipeline/tone_path.h"
 #include "playback_options.h"
 #include "process_stats.h"
 #include "soak_stats.h"
@@ -108,6 +109,8 @@ Command add_soak_command(CLI::App& app) {
             {"scene", s.scene},
             {"stages_in_pipeline", s.plan.describe()},
             {"kernel", std::string(to_string(playback->isa))},
+            {"tone_path", s.tone_path},
+            {"tone_path_why", measured_tone_path(playback->isa).why},
             {"realtime", o->realtime},
             {"frames", stats.frames()},
             {"seconds", secs},

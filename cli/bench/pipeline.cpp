@@ -21,6 +21,7 @@
 #include "pipeline/frame_hub.h"
 #include "pipeline/jpeg_encoder.h"
 #include "pipeline/pipeline.h"
+#include "pipeline/tone_path.h"
 #include "rgbe/decoder.h"
 #include "rgbe/writer.h"
 
@@ -136,6 +137,7 @@ struct Variant {
   bool rgbe;
   SrgbQuality srgb;
   const char* name;
+  TonePath tone_path = TonePath::fused_yuv;
 };
 
 // The configurations, the first the baseline (float frames, the map thread alone, one
@@ -147,12 +149,16 @@ const Variant kVariants[] = {
     {0, 2, true, SrgbQuality::exact, "rgbe-frames-two-encoders"},
     {1, 2, true, SrgbQuality::exact, "rgbe-frames-two-encoders-shared-rows"},
     {1, 2, true, SrgbQuality::fast, "rgbe-frames-two-encoders-shared-rows-fast-srgb"},
+    {1, 2, true, SrgbQuality::exact, "rgbe-frames-two-encoders-shared-rows-turbojpeg-yuv",
+     TonePath::rgbx_turbojpeg},
+    {1, 2, true, SrgbQuality::exact, "rgbe-frames-two-encoders-shared-rows-measured-path",
+     TonePath::measured},
 };
 
 bool is_default(const Variant& v) {
   const PipelineOptions d;
   return v.helpers == d.row_helpers && v.encoders == d.encoders && v.rgbe == d.rgbe_frames &&
-         v.srgb == Scene{}.tonemap.srgb;
+         v.srgb == Scene{}.tonemap.srgb && v.tone_path == d.tone_path;
 }
 
 // Each thread's share of the process's CPU, by role (the pipeline's thread names).
@@ -185,6 +191,7 @@ BenchRow run_variant(const Scene& base_scene, const std::vector<FrameRef>& frame
   o.row_helpers = v.helpers;
   o.encoders = v.encoders;
   o.rgbe_frames = v.rgbe;
+  o.tone_path = v.tone_path;
   // Enough frames for a steady state and at least min_seconds at a plausible rate.
   const int files = int(frames.size());
   o.max_frames = std::max<int64_t>(4 * files, int64_t(min_seconds * (w > 2000 ? 40 : 150)));
@@ -239,6 +246,8 @@ BenchRow run_variant(const Scene& base_scene, const std::vector<FrameRef>& frame
   r.extra["row_helpers"] = v.helpers;
   r.extra["rgbe_frames"] = v.rgbe;
   r.extra["default"] = is_default(v);
+  r.extra["tone_path"] = s.tone_path;
+  if (v.tone_path == TonePath::measured) r.extra["tone_path_why"] = measured_tone_path(isa).why;
   for (const auto& [name, st] : s.stages)
     if (st.count > 0 && name != "latency") r.extra[name + "_p50_ms"] = st.p50;
   return r;
@@ -341,11 +350,12 @@ std::string pipeline_markdown(const std::vector<BenchRow>& rows) {
         "| {} | {}{} | {:.1f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {} | {} | {} | {} | "
         "{} "
         "| {:.0f} |\n",
-        r.input, r.method, e.value("default", false) ? " (default)" : "", num(e, "fps"),
-        num(e, "x_float_map_alone"), num(e, "cpu_ms_per_frame"), num(e, "cores_busy"),
-        num(e, "stages_alone_ms"), num(e, "cpu_over_stages_alone"), pct("share_decode_thread"),
-        pct("share_map_thread"), pct("share_row_helper"), pct("share_encoders"), pct("share_other"),
-        num(e, "jpeg_bytes") / 1000);
+        r.input, r.method,
+        e.value("default", false) ? fmt::format(" (default: {})", e.value("tone_path", "")) : "",
+        num(e, "fps"), num(e, "x_float_map_alone"), num(e, "cpu_ms_per_frame"),
+        num(e, "cores_busy"), num(e, "stages_alone_ms"), num(e, "cpu_over_stages_alone"),
+        pct("share_decode_thread"), pct("share_map_thread"), pct("share_row_helper"),
+        pct("share_encoders"), pct("share_other"), num(e, "jpeg_bytes") / 1000);
   }
   out +=
       "\n| input | stage alone (one thread) | CPU ms/frame | share of the float or RGBE "

@@ -31,26 +31,41 @@ ToneKernelParams tone_kernel_params(const ToneSettings& t, double adapted, SrgbQ
 }
 
 void ToneMapper::to_rgbx(const FloatImage& in, const ToneKernelParams& params,
-                         std::vector<uint8_t>& out, const Bloom* bloom) {
+                         std::vector<uint8_t>& out, const Bloom* bloom, RowRunner* rows) {
   out.resize(in.pixel_count() * 4);
+  const size_t stride = size_t(in.width) * 4;
+  if (!bloom) {
+    rgbx_rows(in.height, rows, [&](int y) {
+      kernels_.float_to_rgbx(in.row(y), out.data() + size_t(y) * stride, in.width, params);
+    });
+    return;
+  }
   ToneKernelParams p = params;
   Worker& w = worker(0);
-  if (bloom) w.bloom_rows.resize(3 * size_t(in.width));
+  w.bloom_rows.resize(3 * size_t(in.width));
   for (int y = 0; y < in.height; ++y) {
-    if (bloom) {
-      bloom->row(y, in.height, w.bloom_rows.data(), w.blend);
-      p.add = w.bloom_rows.data();
-    }
-    kernels_.float_to_rgbx(in.row(y), out.data() + size_t(y) * size_t(in.width) * 4, in.width, p);
+    bloom->row(y, in.height, w.bloom_rows.data(), w.blend);
+    p.add = w.bloom_rows.data();
+    kernels_.float_to_rgbx(in.row(y), out.data() + size_t(y) * stride, in.width, p);
   }
 }
 
 void ToneMapper::to_rgbx(const RgbeImage& in, const RgbeToFloatParams& decode,
-                         const ToneKernelParams& p, std::vector<uint8_t>& out) {
+                         const ToneKernelParams& p, std::vector<uint8_t>& out, RowRunner* rows) {
   out.resize(in.pixel_count() * 4);
-  for (int y = 0; y < in.height; ++y)
-    kernels_.rgbe_to_rgbx(in.row(y), out.data() + size_t(y) * size_t(in.width) * 4, in.width, p,
-                          decode);
+  const size_t stride = size_t(in.width) * 4;
+  rgbx_rows(in.height, rows, [&](int y) {
+    kernels_.rgbe_to_rgbx(in.row(y), out.data() + size_t(y) * stride, in.width, p, decode);
+  });
+}
+
+template <class Row>
+void ToneMapper::rgbx_rows(int height, RowRunner* rows, Row row) {
+  SerialRows serial;
+  RowRunner& runner = rows ? *rows : serial;
+  runner.run(height, 16, [&](int begin, int end, int) {  // bands of 16 rows, as the YUV pairs
+    for (int y = begin; y < end; ++y) row(y);
+  });
 }
 
 template <class Image, class RowPair>

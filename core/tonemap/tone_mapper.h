@@ -34,10 +34,11 @@ class Bloom;
 class ToneMapper {
  public:
   explicit ToneMapper(const ToneKernels& kernels) : kernels_(kernels) {}
+  // `rows`, when given, shares the rows among its workers (same output; not with bloom).
   void to_rgbx(const FloatImage& in, const ToneKernelParams& p, std::vector<uint8_t>& out,
-               const Bloom* bloom = nullptr);
+               const Bloom* bloom = nullptr, RowRunner* rows = nullptr);
   void to_rgbx(const RgbeImage& in, const RgbeToFloatParams& decode, const ToneKernelParams& p,
-               std::vector<uint8_t>& out);
+               std::vector<uint8_t>& out, RowRunner* rows = nullptr);
   // `rows`, when given, shares the frame's row pairs among its workers (same output).
   void to_yuv420(const FloatImage& in, const ToneKernelParams& p, Yuv420Image& out,
                  const Bloom* bloom = nullptr, RowRunner* rows = nullptr);
@@ -54,6 +55,8 @@ class ToneMapper {
     std::vector<float> bloom_rows, blend;
   };
   Worker& worker(int k);
+  template <class Row>
+  void rgbx_rows(int height, RowRunner* rows, Row row);
   template <class Image, class RowPair>
   void yuv420_rows(const Image& in, Yuv420Image& out, const Bloom* bloom, RowRunner* rows,
                    RowPair pair_kernel);

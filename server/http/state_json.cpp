@@ -23,6 +23,7 @@ json state_json(const ChannelReport& c, const ServiceFigures& service) {
           {"scene", s.scene},
           {"stages", stage_names},
           {"pipeline", s.plan.describe()},
+          {"tone_path", s.tone_path},
           {"frame", s.frame},
           {"src_frame", s.src_frame},
           {"source_frames", s.source_frames},

@@ -26,15 +26,18 @@ void EncodeStage::run() {
     if (s_.options.encode_always || s_.hub.frame_needed()) {
       frame = pool_.take();
       const auto t0 = Clock::now();
-      if (auto r = encoder_.encode(m->yuv, m->quality, frame->jpeg); !r) {
+      auto r = m->is_rgbx ? encoder_.encode_rgbx(m->rgbx.data(), m->width, m->height, m->quality,
+                                                 frame->jpeg)
+                          : encoder_.encode(m->yuv, m->quality, frame->jpeg);
+      if (!r) {
         s_.fail(m->row.src_frame, "encode", r.error().message);
         frame.reset();
       } else {
         m->row.encode_ms = ms_since(t0);
         s_.timings[Timing::encode].record(m->row.encode_ms);
         frame->frame = m->row.frame;
-        frame->width = m->yuv.width;
-        frame->height = m->yuv.height;
+        frame->width = m->width;
+        frame->height = m->height;
         ++s_.encoded;
       }
     }

@@ -41,4 +41,18 @@ Result<void> JpegEncoder::encode(const Yuv420Image& f, int quality, std::vector<
   return {};
 }
 
+Result<void> JpegEncoder::encode_rgbx(const uint8_t* rgbx, int width, int height, int quality,
+                                      std::vector<uint8_t>& out) {
+  if (!handle_) return Error{ErrorCode::io, "TurboJPEG: no compressor"};
+  if (!reserve(buffer_, capacity_, width, height))
+    return Error{ErrorCode::io, "TurboJPEG: cannot allocate the output"};
+  unsigned long size = capacity_;
+  if (tjCompress2(handle_, rgbx, width, width * 4, height, TJPF_RGBX, &buffer_, &size, TJSAMP_420,
+                  quality, TJFLAG_NOREALLOC | TJFLAG_FASTDCT) != 0)
+    return Error{ErrorCode::io, std::string("TurboJPEG: ") + tjGetErrorStr2(handle_)};
+  out.resize(size);
+  std::memcpy(out.data(), buffer_, size);
+  return {};
+}
+
 }  // namespace hdrcast

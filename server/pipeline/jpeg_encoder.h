@@ -19,6 +19,10 @@ class JpegEncoder {
 
   // Encodes into `out` (resized to the JPEG's length).
   Result<void> encode(const Yuv420Image& frame, int quality, std::vector<uint8_t>& out);
+  // From RGBX8 rows: TurboJPEG converts to YCbCr 4:2:0 itself (the same planes as the tone
+  // mapper's, so the same JPEG).
+  Result<void> encode_rgbx(const uint8_t* rgbx, int width, int height, int quality,
+                           std::vector<uint8_t>& out);
 
  private:
   void* handle_;

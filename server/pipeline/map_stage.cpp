@@ -137,12 +137,23 @@ void MapStage::map_frame(DecodedSlot& in, bool fresh, double dt, int64_t out_ind
     if (sc.bloom) bloom_.compute(*image, fe.exposure, *sc.bloom);
   }
   const ToneKernelParams tone_params = tone_kernel_params(tone, fe.adapted, tone.srgb);
-  if (from_rgbe)
-    mapper_.to_yuv420(in.rgbe, in.decode, tone_params, out.yuv, rows);
-  else
-    mapper_.to_yuv420(*image, tone_params, out.yuv, !s_.envmap && sc.bloom ? &bloom_ : nullptr,
-                      rows);
-  row.out_mean = mean_luma(out.yuv);
+  const Bloom* bloom = !s_.envmap && sc.bloom ? &bloom_ : nullptr;
+  out.is_rgbx = s_.tone_path == TonePath::rgbx_turbojpeg && !bloom;
+  out.width = from_rgbe ? in.rgbe.width : image->width;
+  out.height = from_rgbe ? in.rgbe.height : image->height;
+  if (out.is_rgbx) {
+    if (from_rgbe)
+      mapper_.to_rgbx(in.rgbe, in.decode, tone_params, out.rgbx, rows);
+    else
+      mapper_.to_rgbx(*image, tone_params, out.rgbx, nullptr, rows);
+    row.out_mean = mean_luma_rgbx(out.rgbx.data(), out.width, out.height);
+  } else {
+    if (from_rgbe)
+      mapper_.to_yuv420(in.rgbe, in.decode, tone_params, out.yuv, rows);
+    else
+      mapper_.to_yuv420(*image, tone_params, out.yuv, bloom, rows);
+    row.out_mean = mean_luma(out.yuv);
+  }
   row.tonemap_ms = ms_since(t0);
   s_.timings[Timing::tonemap].record(row.tonemap_ms);
   row.key = fe.key;

@@ -102,6 +102,7 @@ PipelineSnapshot Pipeline::snapshot() const {
   PipelineSnapshot s;
   s.scene = scene_.name;
   s.plan = plan_;
+  s.tone_path = std::string(to_string(m.tone_path));
   s.frame = m.last_frame;
   s.src_frame = m.last_src;
   s.frames_in = m.frames_in;

@@ -20,6 +20,7 @@
 #include "exposure/live_params.h"
 #include "pipeline/frame_hub.h"
 #include "pipeline/stage_stats.h"
+#include "pipeline/tone_path.h"
 #include "pipeline/trace_log.h"
 #include "scene/frame_sequence.h"
 #include "scene/scene.h"
@@ -42,6 +43,9 @@ struct PipelineOptions {
   // machine). Each takes the next mapped frame; frames are published in order.
   int encoders = 2;
   KernelIsa isa = KernelIsa::scalar;
+  // From tone map to JPEG: fused YUV or RGBX through TurboJPEG's conversion, by default
+  // whichever measured_tone_path finds faster on this machine (pipeline/tone_path.h).
+  TonePath tone_path = TonePath::measured;
   // Called for every output frame in order, on an encode thread, one call at a time (its
   // JPEG empty when not encoded).
   std::function<void(const EncodedFrame&, const TraceRow&)> on_frame;
@@ -50,6 +54,7 @@ struct PipelineOptions {
 struct PipelineSnapshot {
   std::string scene;
   StagePlan plan;
+  std::string tone_path;  // fused-yuv or rgbx-turbojpeg (to_string(TonePath))
   int64_t frame = 0, src_frame = 0, frames_in = 0, frames_out = 0, dropped = 0, encoded = 0;
   double fps = 0, fps_in = 0, fps_out = 0;
   double key = 0, target = 0, adapted = 0, exposure = 0, out_mean = 0;

@@ -47,7 +47,10 @@ struct DecodedSlot {
 
 // A mapped frame (YUV planes and its trace row), from the map thread to an encoder.
 struct MappedSlot {
-  Yuv420Image yuv;
+  Yuv420Image yuv;            // TonePath::fused_yuv
+  std::vector<uint8_t> rgbx;  // TonePath::rgbx_turbojpeg (a bloom frame goes fused)
+  bool is_rgbx = false;
+  int width = 0, height = 0;
   TraceRow row;
   int quality = 85;
   Clock::time_point decode_start;  // of the frame's source, for the latency
@@ -76,8 +79,9 @@ struct PipelineState {
   FrameHub& hub;
   LiveParamsStore& params;
   const bool envmap, single, stay_rgbe;
-  const bool live;     // scene.follow
-  const int encoders;  // JPEG encoder threads
+  const TonePath tone_path;  // resolved: never `measured`
+  const bool live;           // scene.follow
+  const int encoders;        // JPEG encoder threads
 
   SlotQueues<DecodedSlot> decoded{kDecodedSlots};
   SlotQueues<MappedSlot> mapped{kMappedSlots};  // a null in `full` tells an encoder to finish
