@@ -11,8 +11,8 @@
 
 #include "commands.h"
 #include "pipeline/frame_hub.h"
+#include "pipeline/path_choice.h"
 #include "pipeline/pipeline.h"
-#include "pipeline/tone_path.h"
 #include "playback_options.h"
 #include "process_stats.h"
 #include "soak_stats.h"
@@ -110,7 +110,8 @@ Command add_soak_command(CLI::App& app) {
             {"stages_in_pipeline", s.plan.describe()},
             {"kernel", std::string(to_string(playback->isa))},
             {"tone_path", s.tone_path},
-            {"tone_path_why", measured_tone_path(playback->isa).why},
+            {"rgbe_frames", s.rgbe_frames},
+            {"paths_why", measured_paths(playback->isa).why},
             {"realtime", o->realtime},
             {"frames", stats.frames()},
             {"seconds", secs},

@@ -27,7 +27,7 @@ add_library(hdrcast_server STATIC
   pipeline/pipeline.cpp
   pipeline/pipeline_state.cpp
   pipeline/row_team.cpp
-  pipeline/tone_path.cpp
+  pipeline/path_choice.cpp
   pipeline/stage_stats.cpp
   pipeline/trace_log.cpp
   http/basic_auth.cpp

@@ -20,8 +20,8 @@
 #include "generate/procedural_sky.h"
 #include "pipeline/frame_hub.h"
 #include "pipeline/jpeg_encoder.h"
+#include "pipeline/path_choice.h"
 #include "pipeline/pipeline.h"
-#include "pipeline/tone_path.h"
 #include "rgbe/decoder.h"
 #include "rgbe/writer.h"
 
@@ -138,6 +138,7 @@ struct Variant {
   SrgbQuality srgb;
   const char* name;
   TonePath tone_path = TonePath::fused_yuv;
+  bool measured = false;  // frame form and tone path as measured_paths chooses (the default)
 };
 
 // The configurations, the first the baseline (float frames, the map thread alone, one
@@ -151,13 +152,13 @@ const Variant kVariants[] = {
     {1, 2, true, SrgbQuality::fast, "rgbe-frames-two-encoders-shared-rows-fast-srgb"},
     {1, 2, true, SrgbQuality::exact, "rgbe-frames-two-encoders-shared-rows-turbojpeg-yuv",
      TonePath::rgbx_turbojpeg},
-    {1, 2, true, SrgbQuality::exact, "rgbe-frames-two-encoders-shared-rows-measured-path",
-     TonePath::measured},
+    {1, 2, true, SrgbQuality::exact, "two-encoders-shared-rows-measured-paths", TonePath::measured,
+     true},
 };
 
 bool is_default(const Variant& v) {
   const PipelineOptions d;
-  return v.helpers == d.row_helpers && v.encoders == d.encoders && v.rgbe == d.rgbe_frames &&
+  return v.helpers == d.row_helpers && v.encoders == d.encoders && v.measured &&
          v.srgb == Scene{}.tonemap.srgb && v.tone_path == d.tone_path;
 }
 
@@ -190,7 +191,7 @@ BenchRow run_variant(const Scene& base_scene, const std::vector<FrameRef>& frame
   o.isa = isa;
   o.row_helpers = v.helpers;
   o.encoders = v.encoders;
-  o.rgbe_frames = v.rgbe;
+  if (!v.measured) o.rgbe_frames = v.rgbe;
   o.tone_path = v.tone_path;
   // Enough frames for a steady state and at least min_seconds at a plausible rate.
   const int files = int(frames.size());
@@ -244,10 +245,10 @@ BenchRow run_variant(const Scene& base_scene, const std::vector<FrameRef>& frame
   r.extra["quality"] = scene.quality;
   r.extra["encoders"] = v.encoders;
   r.extra["row_helpers"] = v.helpers;
-  r.extra["rgbe_frames"] = v.rgbe;
+  r.extra["rgbe_frames"] = s.rgbe_frames;
   r.extra["default"] = is_default(v);
   r.extra["tone_path"] = s.tone_path;
-  if (v.tone_path == TonePath::measured) r.extra["tone_path_why"] = measured_tone_path(isa).why;
+  if (v.measured) r.extra["paths_why"] = measured_paths(isa).why;
   for (const auto& [name, st] : s.stages)
     if (st.count > 0 && name != "latency") r.extra[name + "_p50_ms"] = st.p50;
   return r;
@@ -351,12 +352,22 @@ std::string pipeline_markdown(const std::vector<BenchRow>& rows) {
         "{} "
         "| {:.0f} |\n",
         r.input, r.method,
-        e.value("default", false) ? fmt::format(" (default: {})", e.value("tone_path", "")) : "",
+        e.value("default", false)
+            ? fmt::format(" (default: {}, {} frames)", e.value("tone_path", ""),
+                          e.value("rgbe_frames", true) ? "RGBE" : "float")
+            : "",
         num(e, "fps"), num(e, "x_float_map_alone"), num(e, "cpu_ms_per_frame"),
         num(e, "cores_busy"), num(e, "stages_alone_ms"), num(e, "cpu_over_stages_alone"),
         pct("share_decode_thread"), pct("share_map_thread"), pct("share_row_helper"),
         pct("share_encoders"), pct("share_other"), num(e, "jpeg_bytes") / 1000);
   }
+  for (const BenchRow& r : rows)
+    if (r.extra.contains("paths_why")) {
+      out +=
+          "\nThe paths the default takes, as measured: " + r.extra["paths_why"].get<std::string>() +
+          ".\n";
+      break;
+    }
   out +=
       "\n| input | stage alone (one thread) | CPU ms/frame | share of the float or RGBE "
       "path |\n|---|---|---:|---:|\n";

@@ -91,6 +91,27 @@ std::vector<BenchRow> bench_tonemap(double min_seconds) {
           diff_planes(yuv, ry, ru, rv));
       rows.back().extra["note"] = "includes the RGBE decode: no float frame";
     }
+    // The SDK's mirror operator on the same lanes, both outputs: the floor the exact map is
+    // held against (its error is against its own reference, below).
+    ToneSettings mirror_settings = settings;
+    mirror_settings.mirror = true;
+    const ToneKernelParams mirror = tone_kernel_params(mirror_settings, adapted);
+    std::vector<uint8_t> mirror_ref;
+    reference_tonemap_rgbx(f.rgb, mirror, mirror_ref);
+    const double mirror_rgbx =
+        median_ms([&] { mapper.to_rgbx(f.rgbe, f.decode, mirror, out); }, 7, min_seconds);
+    add(fmt::format("mirror-from-rgbe-{}", n), "rgb8", mirror_rgbx, {});
+    rows.back().error_kind = "none";
+    const double mirror_yuv =
+        median_ms([&] { mapper.to_yuv420(f.rgbe, f.decode, mirror, yuv); }, 7, min_seconds);
+    add(fmt::format("mirror-from-rgbe-{}", n), "yuv420", mirror_yuv, {});
+    rows.back().error_kind = "none";
+    for (BenchRow& r : rows)
+      if (r.method == fmt::format("exact-from-rgbe-{}", n) && r.output == "yuv420") {
+        r.extra["x_mirror_yuv420"] = r.ms / mirror_yuv;  // times the mirror's time, same output
+        r.extra["x_mirror_rgb8"] = r.ms / mirror_rgbx;
+        r.extra["rgbx_then_turbojpeg_ms"] = ms_rgbe;  // + the conversion, added below
+      }
   }
   // TurboJPEG's own RGB to YUV pass, which the fused path saves.
   std::vector<uint8_t> y2(ry.size()), u2(ru.size()), v2(rv.size());
@@ -105,6 +126,13 @@ std::vector<BenchRow> bench_tonemap(double min_seconds) {
       {});
   rows.back().extra["note"] = "the conversion alone, after an RGB tone map";
   rows.back().error_kind = "none";
+  const double convert_ms = rows.back().ms;
+  for (BenchRow& r : rows)
+    if (r.extra.contains("rgbx_then_turbojpeg_ms")) {
+      const double split = r.extra["rgbx_then_turbojpeg_ms"].get<double>() + convert_ms;
+      r.extra["rgbx_then_turbojpeg_ms"] = split;
+      r.extra["fused_over_split"] = r.ms / split;  // below 1: the fused kernel is faster
+    }
   tjDestroy(tj);
   ToneSettings mirror = settings;
   mirror.mirror = true;

@@ -24,6 +24,7 @@ json state_json(const ChannelReport& c, const ServiceFigures& service) {
           {"stages", stage_names},
           {"pipeline", s.plan.describe()},
           {"tone_path", s.tone_path},
+          {"rgbe_frames", s.rgbe_frames},
           {"frame", s.frame},
           {"src_frame", s.src_frame},
           {"source_frames", s.source_frames},

@@ -103,6 +103,7 @@ PipelineSnapshot Pipeline::snapshot() const {
   s.scene = scene_.name;
   s.plan = plan_;
   s.tone_path = std::string(to_string(m.tone_path));
+  s.rgbe_frames = m.stay_rgbe;
   s.frame = m.last_frame;
   s.src_frame = m.last_src;
   s.frames_in = m.frames_in;

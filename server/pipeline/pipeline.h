@@ -12,6 +12,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -19,8 +20,8 @@
 #include "base/kernel_isa.h"
 #include "exposure/live_params.h"
 #include "pipeline/frame_hub.h"
+#include "pipeline/path_choice.h"
 #include "pipeline/stage_stats.h"
-#include "pipeline/tone_path.h"
 #include "pipeline/trace_log.h"
 #include "scene/frame_sequence.h"
 #include "scene/scene.h"
@@ -37,14 +38,15 @@ struct PipelineOptions {
   // the shader and the tone map. 0: the map thread does all of it.
   int row_helpers = 1;
   // Keep frames as RGBE bytes from decode to tone map where the scene allows it
-  // (frames_stay_rgbe); false always decodes to float (the bench's comparison).
-  bool rgbe_frames = true;
+  // (frames_stay_rgbe); false always decodes to float. Unset: as measured_paths finds faster
+  // on this machine (pipeline/path_choice.h).
+  std::optional<bool> rgbe_frames;
   // JPEG encoder threads, one pinned to each core in turn (at most one on a one-core
   // machine). Each takes the next mapped frame; frames are published in order.
   int encoders = 2;
   KernelIsa isa = KernelIsa::scalar;
   // From tone map to JPEG: fused YUV or RGBX through TurboJPEG's conversion, by default
-  // whichever measured_tone_path finds faster on this machine (pipeline/tone_path.h).
+  // whichever measured_paths finds faster on this machine.
   TonePath tone_path = TonePath::measured;
   // Called for every output frame in order, on an encode thread, one call at a time (its
   // JPEG empty when not encoded).
@@ -54,7 +56,8 @@ struct PipelineOptions {
 struct PipelineSnapshot {
   std::string scene;
   StagePlan plan;
-  std::string tone_path;  // fused-yuv or rgbx-turbojpeg (to_string(TonePath))
+  std::string tone_path;     // fused-yuv or rgbx-turbojpeg (to_string(TonePath))
+  bool rgbe_frames = false;  // frames stay RGBE bytes from decode to tone map
   int64_t frame = 0, src_frame = 0, frames_in = 0, frames_out = 0, dropped = 0, encoded = 0;
   double fps = 0, fps_in = 0, fps_out = 0;
   double key = 0, target = 0, adapted = 0, exposure = 0, out_mean = 0;

@@ -17,8 +17,9 @@ PipelineState::PipelineState(const Scene& sc, std::vector<FrameRef> f, PipelineO
       params(p),
       envmap(sc.view == ViewKind::envmap),
       single(frames.size() == 1 && !sc.follow),
-      stay_rgbe(options.rgbe_frames && frames_stay_rgbe(sc)),
-      tone_path(options.tone_path == TonePath::measured ? measured_tone_path(options.isa).path
+      stay_rgbe(options.rgbe_frames.value_or(measured_paths(options.isa).rgbe_frames) &&
+                frames_stay_rgbe(sc)),
+      tone_path(options.tone_path == TonePath::measured ? measured_paths(options.isa).tone
                                                         : options.tone_path),
       live(sc.follow),
       encoders(std::thread::hardware_concurrency() >= 2 ? std::clamp(options.encoders, 1, 2) : 1),

@@ -1,6 +1,6 @@
 // The two ways from tone map to JPEG make the same planes and (in whole blocks) the same bytes,
 // on every kernel and through the whole pipeline; the measured choice is one, with its figures.
-#include "pipeline/tone_path.h"
+#include "pipeline/path_choice.h"
 
 #include <gtest/gtest.h>
 #include <turbojpeg.h>
@@ -83,15 +83,16 @@ TEST_P(TonePathTest, FusedYuvAndTurboJpegsConversionMakeTheSamePlanesAndJpegs) {
   tjDestroy(tj);
 }
 
-TEST_P(TonePathTest, TheMeasuredChoiceIsOneOfTheTwoAndGivesItsFigures) {
-  const TonePathChoice& c = measured_tone_path(GetParam());
-  EXPECT_NE(c.path, TonePath::measured);
-  EXPECT_GT(c.fused_ms, 0);
-  EXPECT_GT(c.rgbx_ms, 0);
-  EXPECT_GT(c.turbojpeg_ms, 0);
-  EXPECT_EQ(c.path == TonePath::rgbx_turbojpeg, c.rgbx_ms + c.turbojpeg_ms < c.fused_ms);
-  EXPECT_NE(c.why.find(to_string(c.path)), std::string::npos) << c.why;
-  EXPECT_EQ(&c, &measured_tone_path(GetParam()));  // measured once
+TEST_P(TonePathTest, TheMeasuredChoicesFollowTheirFiguresAndSayWhy) {
+  const PathChoice& c = measured_paths(GetParam());
+  EXPECT_NE(c.tone, TonePath::measured);
+  for (double ms : {c.fused_ms, c.rgbx_ms, c.turbojpeg_ms, c.rgbe_frame_ms, c.float_frame_ms})
+    EXPECT_GT(ms, 0);
+  EXPECT_EQ(c.tone == TonePath::rgbx_turbojpeg, c.rgbx_ms + c.turbojpeg_ms < 0.97 * c.fused_ms);
+  EXPECT_EQ(c.rgbe_frames, c.float_frame_ms >= 0.97 * c.rgbe_frame_ms);
+  EXPECT_NE(c.why.find(to_string(c.tone)), std::string::npos) << c.why;
+  EXPECT_NE(c.why.find(c.rgbe_frames ? "RGBE frames" : "float frames"), std::string::npos) << c.why;
+  EXPECT_EQ(&c, &measured_paths(GetParam()));  // measured once
 }
 
 INSTANTIATE_TEST_SUITE_P(Isa, TonePathTest, ::testing::ValuesIn(supported_kernel_isas()),
@@ -129,6 +130,7 @@ TEST(TonePathPipeline, EveryFrameIsTheSameEitherWay) {
       pipeline.wait();
       pipeline.stop();
       EXPECT_EQ(pipeline.snapshot().tone_path, to_string(path));
+      EXPECT_EQ(pipeline.snapshot().rgbe_frames, rgbe_frames);
       ASSERT_EQ(out.size(), 12u);
       if (rgbe_frames)
         jpegs[path] = out;
