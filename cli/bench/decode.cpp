@@ -1,9 +1,13 @@
 // Decode measurements: every kernel and output of ours, the peers, and memcpy of the same bytes.
 #include "bench/decode.h"
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -45,6 +49,76 @@ double max_rel_error(const RgbeImage& rgbe, const RgbeHeader& h, const FloatImag
 std::string tmpfs_path(const std::string& name) {
   const std::filesystem::path dir = std::filesystem::exists("/dev/shm") ? "/dev/shm" : "/tmp";
   return (dir / fmt::format("hdrcast-bench-{}-{}.hdr", ::getpid(), name)).string();
+}
+
+// A frame's bytes from a page-cached file to the decoder, three ways, each decoded to RGBE by
+// the best kernels: read() into the decoder's reused buffer (what the pipeline does); mmap with
+// MAP_POPULATE; mmap faulted in as the decoder goes. On tmpfs and in the temporary folder.
+template <class MakeRow>
+void add_file_access_rows(const DecodeBenchInput& in, const RgbeImage& expected,
+                          const DecodeBenchSettings& settings, std::vector<BenchRow>& rows,
+                          MakeRow row) {
+  const KernelIsa isa = best_kernel_isa();
+  RgbeDecoder decoder(rgbe_kernels(isa));
+  RgbeImage out;
+  const std::filesystem::path tmp = std::filesystem::temp_directory_path();
+  for (const auto& [where, dir] :
+       {std::pair<std::string, std::filesystem::path>{"tmpfs", "/dev/shm"}, {"tmp", tmp}}) {
+    std::error_code ec;
+    if (!std::filesystem::is_directory(dir, ec)) continue;
+    std::string safe = in.name;  // a FILE argument's path, made a file name
+    std::replace(safe.begin(), safe.end(), '/', '_');
+    // Copies enough for 128 MiB (at least 4): each call takes the next, so the page cache's
+    // pages come from memory, not from a cache that held the last call's, as a sequence's do.
+    const size_t copies =
+        std::clamp<size_t>((size_t(128) << 20) / std::max<size_t>(in.bytes.size(), 1), 4, 64);
+    std::vector<std::string> paths;
+    for (size_t i = 0; i < copies; ++i) {
+      paths.push_back(
+          (dir / fmt::format("hdrcast-bench-{}-{}-access-{}.hdr", ::getpid(), safe, i)).string());
+      if (!write_file_bytes(paths.back(), in.bytes)) {
+        paths.pop_back();
+        break;
+      }
+    }
+    if (paths.size() < copies) {
+      for (const std::string& p : paths) std::filesystem::remove(p, ec);
+      continue;
+    }
+    size_t next = 0;
+    const auto take = [&] { return paths[next++ % paths.size()]; };
+    const auto mapped = [&](bool populate) {
+      const std::string path = take();
+      const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+      if (fd < 0) return;
+      struct stat st {};
+      ::fstat(fd, &st);
+      void* p = ::mmap(nullptr, size_t(st.st_size), PROT_READ,
+                       MAP_PRIVATE | (populate ? MAP_POPULATE : 0), fd, 0);
+      ::close(fd);
+      if (p == MAP_FAILED) return;
+      (void)decoder.decode(
+          std::span<const uint8_t>(static_cast<const uint8_t*>(p), size_t(st.st_size)), path, out);
+      ::munmap(p, size_t(st.st_size));
+    };
+    const double read_ms =
+        median_ms([&] { (void)decoder.decode_file(take(), out); }, 7, settings.min_seconds);
+    const bool read_ok = out.bytes == expected.bytes;
+    const double populate_ms = median_ms([&] { mapped(true); }, 7, settings.min_seconds);
+    const double lazy_ms = median_ms([&] { mapped(false); }, 7, settings.min_seconds);
+    for (const auto& [name, ms] :
+         {std::pair{"read", read_ms}, std::pair{"mmap-populate", populate_ms},
+          std::pair{"mmap-lazy", lazy_ms}}) {
+      BenchRow r = row(fmt::format("{}-{}-{}", where, name, to_string(isa)), "rgbe", ms);
+      r.error = read_ok ? 0.0 : 1.0;
+      r.error_kind = "bytes_differ";
+      r.extra["x_read"] = read_ms / ms;  // above 1: faster than read()
+      r.extra["files"] = paths.size();
+      r.extra["note"] = "file to RGBE, a different page-cached file each time";
+      rows.push_back(r);
+    }
+    for (const std::string& p : paths) std::filesystem::remove(p, ec);
+  }
 }
 
 }  // namespace
@@ -136,6 +210,7 @@ std::vector<BenchRow> bench_decode(const std::vector<DecodeBenchInput>& inputs,
         rows.push_back(float_row(method, ms, out, c));
       }
     }
+    add_file_access_rows(in, rgbe, settings, rows, row);
     if (!settings.peers) continue;
     FloatImage stb_out;
     if (stb_image_decode(in.bytes.data(), in.bytes.size(), &stb_out)) {
