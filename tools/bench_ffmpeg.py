@@ -6,7 +6,9 @@ FFmpeg runs
 
     ffmpeg -i %04d.pfm -vf tonemap=reinhard,format=yuvj420p -c:v mjpeg -q:v Q -f mjpeg
 
-on PFM copies of them, Q chosen so its JPEG bytes come closest to hdrcast's. Both get the
+on PFM copies of them (-qmin 1 so that Q may be 1), Q chosen so its JPEG bytes come closest to
+hdrcast's; its fixed Reinhard curve (no adaptation) makes some pictures darker than ours, which
+no Q makes up for (the table shows both sizes). Both get the
 same two cores; the rate is wall clock and the CPU time per frame is the child's user + system
 time. Prints a Markdown table (and --json FILE)."""
 
@@ -36,8 +38,8 @@ def ffmpeg_cmd(pattern, q, out, frames=None):
     cmd = ["ffmpeg", "-v", "error", "-y", "-i", pattern]
     if frames:
         cmd += ["-frames:v", str(frames)]
-    return cmd + ["-vf", "tonemap=reinhard,format=yuvj420p", "-c:v", "mjpeg", "-q:v", str(q),
-                  "-f", "mjpeg", out]
+    return cmd + ["-vf", "tonemap=reinhard,format=yuvj420p", "-c:v", "mjpeg", "-qmin", "1",
+                  "-q:v", str(q), "-f", "mjpeg", out]
 
 
 def mean_jpeg_bytes_of_mjpeg(path, frames):
@@ -69,7 +71,7 @@ def bench_input(exe, name, seq, frames, loops, kernel, work):
     # FFmpeg's quality: the -q:v whose bytes on the first frames come closest to ours.
     trial = min(8, frames)
     best = None
-    for q in range(2, 10):
+    for q in range(1, 10):
         mj = os.path.join(work, f"trial{q}.mjpg")
         subprocess.run(ffmpeg_cmd(os.path.join(pfm, "%04d.pfm"), q, mj, trial), check=True)
         b = mean_jpeg_bytes_of_mjpeg(mj, trial)
