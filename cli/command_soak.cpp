@@ -8,6 +8,7 @@
 #include <fstream>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "commands.h"
 #include "pipeline/frame_hub.h"
@@ -84,6 +85,10 @@ Command add_soak_command(CLI::App& app) {
             fmt::print(stderr, "hdrcast soak: {}\n", r.error().message);
             return kExitFailure;
           }
+        // One thread made and joined first: a runtime that starts a helper of its own with the
+        // first thread (ThreadSanitizer's background thread) has it before the count, so the
+        // count compares only what the run itself leaves behind.
+        std::thread([] {}).join();
         const int threads_before = thread_count(), fds_before = open_descriptors();
         pipeline.start();
         if (o->seconds > 0) {

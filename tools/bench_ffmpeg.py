@@ -6,7 +6,8 @@ FFmpeg runs
 
     ffmpeg -i %04d.pfm -vf tonemap=reinhard,format=yuvj420p -c:v mjpeg -q:v Q -f mjpeg
 
-on PFM copies of them (-qmin 1 so that Q may be 1), Q chosen so its JPEG bytes come closest to
+on PFM copies of them (-qmin 1 so that Q may be 1; -stream_loop so both play each frame
+--loops times), Q chosen so its JPEG bytes come closest to
 hdrcast's; its fixed Reinhard curve (no adaptation) makes some pictures darker than ours, which
 no Q makes up for (the table shows both sizes). Both get the
 same two cores; the rate is wall clock and the CPU time per frame is the child's user + system
@@ -34,8 +35,8 @@ def run_timed(cmd):
     return wall, cpu
 
 
-def ffmpeg_cmd(pattern, q, out, frames=None):
-    cmd = ["ffmpeg", "-v", "error", "-y", "-i", pattern]
+def ffmpeg_cmd(pattern, q, out, frames=None, loops=1):
+    cmd = ["ffmpeg", "-v", "error", "-y", "-stream_loop", str(loops - 1), "-i", pattern]
     if frames:
         cmd += ["-frames:v", str(frames)]
     return cmd + ["-vf", "tonemap=reinhard,format=yuvj420p", "-c:v", "mjpeg", "-qmin", "1",
@@ -79,8 +80,9 @@ def bench_input(exe, name, seq, frames, loops, kernel, work):
             best = (q, b)
     q = best[0]
     mj = os.path.join(work, "ffmpeg.mjpg")
-    f_wall, f_cpu = run_timed(ffmpeg_cmd(os.path.join(pfm, "%04d.pfm"), q, mj))
-    f_bytes = os.path.getsize(mj) / frames
+    f_wall, f_cpu = run_timed(ffmpeg_cmd(os.path.join(pfm, "%04d.pfm"), q, mj, loops=loops))
+    f_frames = frames * loops  # the same frames as hdrcast plays, start-up shared alike
+    f_bytes = os.path.getsize(mj) / f_frames
     shutil.rmtree(pfm)
     shutil.rmtree(out)
     return {
@@ -91,11 +93,11 @@ def bench_input(exe, name, seq, frames, loops, kernel, work):
         "hdrcast_cpu_ms_per_frame": 1000 * cpu / h_frames,
         "hdrcast_jpeg_bytes": ours_bytes,
         "ffmpeg_q": q,
-        "ffmpeg_fps": frames / f_wall,
-        "ffmpeg_cpu_ms_per_frame": 1000 * f_cpu / frames,
+        "ffmpeg_fps": f_frames / f_wall,
+        "ffmpeg_cpu_ms_per_frame": 1000 * f_cpu / f_frames,
         "ffmpeg_jpeg_bytes": f_bytes,
-        "fps_ratio": r["fps"] / (frames / f_wall),
-        "cpu_ratio": (1000 * f_cpu / frames) / (1000 * cpu / h_frames),
+        "fps_ratio": r["fps"] / (f_frames / f_wall),
+        "cpu_ratio": (1000 * f_cpu / f_frames) / (1000 * cpu / h_frames),
         "hdrcast_wall_s": wall,
     }
 
@@ -105,7 +107,8 @@ def main():
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--exe", default="build/hdrcast")
     ap.add_argument("--frames", type=int, default=60, help="1080p frames (4K: a quarter)")
-    ap.add_argument("--loops", type=int, default=4, help="hdrcast plays the frames this often")
+    ap.add_argument("--loops", type=int, default=4,
+                    help="both play the frames this often (FFmpeg by -stream_loop)")
     ap.add_argument("--kernel", default="auto")
     ap.add_argument("--pictures", default="third_party_data/blender-studiolights")
     ap.add_argument("--inputs", default="sky,city,forest,night")
