@@ -25,6 +25,9 @@ class JpegEncoder {
                            std::vector<uint8_t>& out);
 
  private:
+  // The checks, the buffer and the copy out around one TurboJPEG call, call(size) -> 0 or -1.
+  template <class Compress>
+  Result<void> compress(int width, int height, std::vector<uint8_t>& out, Compress call);
   void* handle_;
   unsigned char* buffer_ = nullptr;  // TurboJPEG's, sized by tjBufSize for the frame size
   unsigned long capacity_ = 0;
