@@ -295,24 +295,30 @@ std::vector<BenchRow> bench_pipeline(const PipelineBenchSettings& settings) {
       auto frames = resolve_frames(scene);
       if (frames) {
         const StagesAlone alone = measure_stages_alone(scene, *frames, isa);
+        // Each stage alone, and its share of the default's path (RGBE frames, exact sRGB;
+        // the read is inside the decode).
+        const double rgbe_path = alone.sum(true, false);
         const struct {
           const char* name;
           double ms;
-        } stage_rows[] = {{"read", alone.read},
-                          {"decode-to-rgbe", alone.decode_rgbe},
-                          {"decode-to-float", alone.decode_float},
-                          {"key-from-rgbe", alone.key_rgbe},
-                          {"key-from-float", alone.key_float},
-                          {"tonemap-from-rgbe", alone.tonemap_rgbe},
-                          {"tonemap-from-rgbe-fast-srgb", alone.tonemap_rgbe_fast},
-                          {"tonemap-from-float", alone.tonemap_float},
-                          {"jpeg", alone.encode}};
+          bool in_rgbe_path;
+        } stage_rows[] = {{"read", alone.read, true},
+                          {"decode-to-rgbe", alone.decode_rgbe, true},
+                          {"decode-to-float", alone.decode_float, false},
+                          {"key-from-rgbe", alone.key_rgbe, true},
+                          {"key-from-float", alone.key_float, false},
+                          {"tonemap-from-rgbe", alone.tonemap_rgbe, true},
+                          {"tonemap-from-rgbe-fast-srgb", alone.tonemap_rgbe_fast, false},
+                          {"tonemap-from-float", alone.tonemap_float, false},
+                          {"jpeg", alone.encode, true}};
         for (const auto& s : stage_rows) {
-          BenchRow r = BenchRow::make(
-              "pipeline-alone", fmt::format("{}-{}", s.name, to_string(isa)),
-              s.name == std::string("jpeg") ? "jpeg" : "-", name, size.w, size.h, s.ms);
+          const bool jpeg = std::string_view(s.name) == "jpeg";
+          BenchRow r =
+              BenchRow::make("pipeline-alone", fmt::format("{}-{}", s.name, to_string(isa)),
+                             jpeg ? "jpeg" : "-", name, size.w, size.h, s.ms);
           r.error_kind = "none";
-          if (s.name == std::string("jpeg")) r.extra["jpeg_bytes"] = alone.jpeg_bytes;
+          if (jpeg) r.extra["jpeg_bytes"] = alone.jpeg_bytes;
+          if (s.in_rgbe_path) r.extra["share_of_rgbe_path"] = s.ms / rgbe_path;
           rows.push_back(r);
         }
         double baseline_fps = 0;
@@ -321,7 +327,9 @@ std::vector<BenchRow> bench_pipeline(const PipelineBenchSettings& settings) {
           const double fps = r.extra["fps"].get<double>();
           if (baseline_fps == 0) baseline_fps = fps;
           r.extra["x_float_map_alone"] = fps / baseline_fps;
-          const double sum = alone.sum(v.rgbe, v.srgb == SrgbQuality::fast);
+          // The frame form the run took (the measured variant's may be either).
+          const double sum =
+              alone.sum(r.extra["rgbe_frames"].get<bool>(), v.srgb == SrgbQuality::fast);
           r.extra["stages_alone_ms"] = sum;
           if (r.extra.contains("cpu_ms_per_frame"))
             r.extra["cpu_over_stages_alone"] = r.extra["cpu_ms_per_frame"].get<double>() / sum;
@@ -369,26 +377,15 @@ std::string pipeline_markdown(const std::vector<BenchRow>& rows) {
       break;
     }
   out +=
-      "\n| input | stage alone (one thread) | CPU ms/frame | share of the float or RGBE "
-      "path |\n|---|---|---:|---:|\n";
+      "\n| input | stage alone (one thread) | CPU ms/frame | share of the RGBE path |\n"
+      "|---|---|---:|---:|\n";
   for (const BenchRow& r : rows) {
     if (r.stage != "pipeline-alone") continue;
-    // Shares of the default path: read+decode to RGBE, key from RGBE, tone map from RGBE, JPEG.
-    double rgbe_sum = 0;
-    for (const BenchRow& o : rows)
-      if (o.stage == "pipeline-alone" && o.input == r.input &&
-          (o.method.rfind("decode-to-rgbe", 0) == 0 || o.method.rfind("key-from-rgbe", 0) == 0 ||
-           o.method.rfind("tonemap-from-rgbe-", 0) == 0 || o.method.rfind("jpeg", 0) == 0) &&
-          o.method.find("fast") == std::string::npos)
-        rgbe_sum += o.ms;
-    const bool in_rgbe_path =
-        (r.method.rfind("decode-to-rgbe", 0) == 0 || r.method.rfind("key-from-rgbe", 0) == 0 ||
-         r.method.rfind("tonemap-from-rgbe-", 0) == 0 || r.method.rfind("jpeg", 0) == 0 ||
-         r.method.rfind("read", 0) == 0) &&
-        r.method.find("fast") == std::string::npos;
+    const auto& e = r.extra;
     out += fmt::format("| {} | {} | {:.3f} | {} |\n", r.input, r.method, r.ms,
-                       in_rgbe_path && rgbe_sum > 0 ? fmt::format("{:.0f} %", 100 * r.ms / rgbe_sum)
-                                                    : std::string("-"));
+                       e.contains("share_of_rgbe_path")
+                           ? fmt::format("{:.0f} %", 100 * num(e, "share_of_rgbe_path"))
+                           : std::string("-"));
   }
   return out;
 }
