@@ -35,15 +35,18 @@ try {
   if (s1.clients < 1) fail("the page is not counted as a client");
   if (!arriving) fail(`frames are not arriving (${s0.encoded} then ${s1.encoded} encoded in 10 s)`);
   // A control changes the stream: exposure bias down by 4 stops through the page's slider. The
-  // sequence is paused first and its held frame left to settle, so the picture changes only
-  // through the control (the sky's own brightness moves over the loop).
+  // sequence is paused and adaptation turned off first, so the held frame's picture stops
+  // moving and changes only through the control (the sky's own brightness moves over the
+  // loop, and adaptation on a held frame keeps drifting for seconds on a loaded machine).
   await page.waitForFunction(() => document.getElementById("exposure_bias").value !== "", null, { timeout: 5000 });
-  await fetch(url + "api/control", { method: "POST", headers: { "Content-Type": "application/json" },
-                                     body: JSON.stringify({ action: "pause" }) });
+  const post = (path, body) => fetch(url + path, {
+    method: "POST", headers: { "Content-Type": "application/json" }, body: JSON.stringify(body) });
+  await post("api/control", { action: "pause" });
+  await post("api/params", { adapt: "none" });
   let last = -1;
   const settled = await within(10, async () => {
     const st = await (await fetch(url + "api/state")).json();
-    const steady = st.paused && Math.abs(st.out_mean - last) < 0.5;
+    const steady = st.paused && st.out_mean === last;
     last = st.out_mean;
     return steady;
   });
@@ -56,8 +59,7 @@ try {
   const params = await (await fetch(url + "api/params")).json();
   if (params.exposure_bias !== -4) fail("the slider did not reach /api/params: " + JSON.stringify(params));
   if (!darker(after)) fail(`the stream did not darken: mean ${before.toFixed(1)} then ${after.toFixed(1)}`);
-  await fetch(url + "api/control", { method: "POST", headers: { "Content-Type": "application/json" },
-                                     body: JSON.stringify({ action: "play" }) });
+  await post("api/control", { action: "play" });
   await page.waitForFunction(() => document.getElementById("figures").children.length >= 20, null, { timeout: 5000 });
   await page.waitForTimeout(1200);  // one plot refresh
   await page.screenshot({ path: screenshot });
