@@ -51,6 +51,10 @@ add_library(hdrcast_core STATIC
   generate/strobe.cpp
   generate/sweep.cpp
   generate/tunnel_exit.cpp
+  stability/brightness_change.cpp
+  stability/frequency_response.cpp
+  stability/stability_meter.cpp
+  stability/temporal_incoherence.cpp
 )
 target_include_directories(hdrcast_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hdrcast_core

@@ -41,6 +41,10 @@ add_executable(hdrcast_core_tests
   core/scene/sample_sequences_test.cpp
   core/scene/scene_test.cpp
   core/scene/stage_plan_test.cpp
+  core/stability/brightness_change_test.cpp
+  core/stability/frequency_response_test.cpp
+  core/stability/stability_meter_test.cpp
+  core/stability/temporal_incoherence_test.cpp
   core/tonemap/effects_test.cpp
   core/tonemap/tone_mapper_test.cpp
 )

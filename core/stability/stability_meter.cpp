@@ -1,0 +1,117 @@
+// The per-frame stability measures: display histogram, sample grid, and the meters they feed.
+#include "stability/stability_meter.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <memory>
+
+namespace hdrcast {
+
+namespace {
+
+constexpr double kDisplayGamma = 2.2;
+
+// libjpeg's Y of 8-bit RGB, as the YUV planes hold it.
+inline int luma_of(const uint8_t* p) {
+  return (19595 * p[0] + 38470 * p[1] + 7471 * p[2] + 32768) >> 16;
+}
+
+double log2_display(int code) {
+  return kDisplayGamma * std::log2(double(code) / 255.0);
+}
+
+// The smallest nonzero code of a histogram (1 for an all-black frame).
+int smallest_lit(const std::array<int64_t, 256>& h) {
+  for (int c = 1; c < 256; ++c)
+    if (h[size_t(c)]) return c;
+  return 1;
+}
+
+double input_luminance(const SourceFrame& in, int x, int y, const float w[3]) {
+  if (in.rgb) {
+    const float* p = in.rgb->row(y) + 3 * size_t(x);
+    return std::max(0.0, double(w[0]) * double(p[0]) + double(w[1]) * double(p[1]) +
+                             double(w[2]) * double(p[2]));
+  }
+  const uint8_t* p = in.rgbe->row(y) + 4 * size_t(x);
+  if (p[3] == 0) return 0;
+  double l = 0;
+  for (int c = 0; c < 3; ++c) {
+    const double v =
+        std::ldexp(double(p[c]) + double(in.decode.mantissa_offset), int(p[3]) - kRgbeExponentBias);
+    l += double(w[c]) * v * (in.decode.scaled ? double(in.decode.scale[c]) : 1.0);
+  }
+  return l;
+}
+
+}  // namespace
+
+double mean_log2_display(const DisplayFrame& f) {
+  const size_t n = size_t(f.width) * size_t(f.height);
+  if (n == 0) return 0;
+  // Four histograms, so runs of one code do not wait on one counter.
+  std::array<std::array<int64_t, 256>, 4> h{};
+  size_t i = 0;
+  if (f.y) {
+    for (; i + 4 <= n; i += 4)
+      for (int k = 0; k < 4; ++k) ++h[size_t(k)][f.y[i + size_t(k)]];
+    for (; i < n; ++i) ++h[0][f.y[i]];
+  } else {
+    for (; i < n; ++i) ++h[i & 3][size_t(luma_of(f.rgbx + 4 * i))];
+  }
+  for (int k = 1; k < 4; ++k)
+    for (int c = 0; c < 256; ++c) h[0][size_t(c)] += h[size_t(k)][size_t(c)];
+  double sum = double(h[0][0]) * log2_display(smallest_lit(h[0]));
+  for (int c = 1; c < 256; ++c) sum += double(h[0][size_t(c)]) * log2_display(c);
+  return sum / double(n);
+}
+
+StabilityMeter::StabilityMeter(double delta, const float weights[3], int grid_columns)
+    : delta_(delta),
+      weights_{weights[0], weights[1], weights[2]},
+      grid_columns_(std::max(1, grid_columns)) {}
+
+void StabilityMeter::sample(const SourceFrame& in, const DisplayFrame& out) {
+  step_ = std::max(1, (out.width + grid_columns_ - 1) / grid_columns_);
+  const int cols = (out.width + step_ - 1) / step_, rows = (out.height + step_ - 1) / step_;
+  const size_t n = size_t(cols) * size_t(rows);
+  in_log10_.resize(n);
+  out_t_.resize(n);
+  if (signal_size_ != n) {
+    in_signal_ = std::make_unique<bool[]>(n);
+    signal_size_ = n;
+  }
+  std::vector<uint8_t> codes(n);
+  std::array<int64_t, 256> h{};
+  size_t i = 0;
+  for (int gy = 0; gy < rows; ++gy)
+    for (int gx = 0; gx < cols; ++gx, ++i) {
+      // The centre of the grid cell, inside the frame.
+      const int x = std::min(out.width - 1, gx * step_ + step_ / 2);
+      const int y = std::min(out.height - 1, gy * step_ + step_ / 2);
+      const double l = input_luminance(in, x, y, weights_);
+      in_log10_[i] = float(std::log10(l + delta_));
+      in_signal_[i] = l >= delta_;
+      const size_t at = size_t(y) * size_t(out.width) + size_t(x);
+      codes[i] = out.y ? out.y[at] : uint8_t(luma_of(out.rgbx + 4 * at));
+      ++h[codes[i]];
+    }
+  const int lowest = smallest_lit(h);
+  for (i = 0; i < n; ++i)
+    out_t_[i] = float(std::pow(double(std::max<int>(codes[i], lowest)) / 255.0, kDisplayGamma));
+}
+
+StabilityRow StabilityMeter::add(double key, const SourceFrame& in, const DisplayFrame& out) {
+  StabilityRow row;
+  row.out_log2_mean = mean_log2_display(out);
+  const double in_log2 = key > 0 ? std::log2(key) : std::log2(delta_);
+  brightness_.add(in_log2, row.out_log2_mean);
+  row.incoherence = global_.add(in_log2 * std::log10(2.0), row.out_log2_mean * std::log10(2.0));
+  sample(in, out);
+  row.local_incoherence =
+      local_.add(in_log10_.data(), in_signal_.get(), out_t_.data(), out_t_.size());
+  return row;
+}
+
+}  // namespace hdrcast
