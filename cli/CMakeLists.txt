@@ -13,6 +13,7 @@ add_library(hdrcast_cli STATIC
   bench/thread_cpu.cpp
   bench/tonemap.cpp
   command_bench.cpp
+  compare_plot.cpp
   command_decode.cpp
   command_generate.cpp
   command_info.cpp
@@ -21,6 +22,7 @@ add_library(hdrcast_cli STATIC
   command_soak.cpp
   playback_options.cpp
   process_stats.cpp
+  soak_compare.cpp
   soak_stats.cpp
 )
 target_include_directories(hdrcast_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -11,6 +11,7 @@
 #include "pipeline/frame_hub.h"
 #include "pipeline/pipeline.h"
 #include "playback_options.h"
+#include "soak_stats.h"
 
 namespace hdrcast {
 
@@ -28,7 +29,8 @@ Command add_render_command(CLI::App& app) {
   cmd->add_option("--out", o->out, "Folder for %06d.jpg")->required();
   cmd->add_option("--frames", o->frames, "Frames to write (default: the sequence once)")
       ->check(CLI::Range(int64_t(1), int64_t(1) << 40));
-  cmd->add_option("--trace", o->trace, "Write the trace CSV here");
+  cmd->add_option("--trace", o->trace,
+                  "Write the trace CSV here, with the stability measures (printed at the end)");
   return {cmd, [o]() {
             auto playback = resolve_playback(o->play);
             if (!playback) {
@@ -48,6 +50,8 @@ Command add_render_command(CLI::App& app) {
             options.encode_always = true;
             options.isa = playback->isa;
             options.max_frames = o->frames > 0 ? o->frames : int64_t(playback->frames.size());
+            options.stability = !o->trace.empty();
+            SoakStats stats;  // on the encode thread, one frame at a time
             std::atomic<bool> write_failed{false};
             const bool progress = isatty(2);
             const int64_t total = options.max_frames;
@@ -57,6 +61,7 @@ Command add_render_command(CLI::App& app) {
               if (!file || std::fwrite(f.jpeg.data(), 1, f.jpeg.size(), file) != f.jpeg.size())
                 write_failed = true;
               if (file) std::fclose(file);
+              stats.add(row);
               if (progress && row.frame % 10 == 0)
                 fmt::print(stderr, "\rrender: frame {} of {}", row.frame + 1, total);
             };
@@ -76,6 +81,10 @@ Command add_render_command(CLI::App& app) {
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             fmt::print(stderr, "render: {} frames in {:.2f} s ({:.1f} fps) to {}; stages: {}\n",
                        s.frames_out, secs, double(s.frames_out) / secs, o->out, s.plan.describe());
+            if (stats.measured()) {
+              fmt::print("{}\n", stats.to_json().dump(2));
+              fmt::print(stderr, "render: {}\n", stats.summary_line());
+            }
             if (write_failed) {
               fmt::print(stderr, "hdrcast render: could not write every frame to {}\n", o->out);
               return kExitFailure;

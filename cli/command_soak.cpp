@@ -1,5 +1,6 @@
-// `hdrcast soak SCENE [--frames N | --seconds S] [--realtime] [--report F.json] [--trace F.csv]`:
-// the whole pipeline without HTTP, and a report on its stability and resources.
+// `hdrcast soak SCENE [--frames N | --seconds S] [--realtime] [--report F.json] [--trace F.csv]
+// [--compare VARIANTS --compare-out PREFIX] [--no-measures]`: the whole pipeline without HTTP, and
+// a report on its stability and resources, or the same frames once per adaptation variant.
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -16,9 +17,48 @@
 #include "pipeline/pipeline.h"
 #include "playback_options.h"
 #include "process_stats.h"
+#include "soak_compare.h"
 #include "soak_stats.h"
 
 namespace hdrcast {
+
+namespace {
+
+// --compare: every variant on the same frames; the table on stdout and in PREFIX.md, with
+// PREFIX.json and PREFIX.svg beside it.
+int compare(const Playback& playback, int64_t frames, const std::string& list,
+            const std::string& prefix) {
+  auto variants = parse_compare_variants(list, playback.scene);
+  if (!variants) {
+    fmt::print(stderr, "hdrcast soak: {}\n", variants.error().message);
+    return kExitUsage;
+  }
+  CompareSettings settings;
+  settings.isa = playback.isa;
+  settings.frames = frames;
+  settings.progress = isatty(2);
+  const std::vector<CompareRun> runs = run_compare(*variants, playback.frames, settings);
+  const std::string md = compare_markdown(playback.scene.name, runs);
+  const std::pair<std::string, std::string> files[] = {
+      {prefix + ".md", md},
+      {prefix + ".json", compare_json(playback.scene.name, runs).dump(2) + "\n"},
+      {prefix + ".svg", compare_svg(playback.scene.name, runs)}};
+  for (const auto& [path, body] : files) {
+    std::ofstream f(path);
+    f << body;
+    if (!f) {
+      fmt::print(stderr, "hdrcast soak: cannot write {}\n", path);
+      return kExitFailure;
+    }
+  }
+  fmt::print("{}", md);
+  fmt::print(stderr, "soak: wrote {}.md, {}.json and {}.svg\n", prefix, prefix, prefix);
+  bool passed = true;
+  for (const CompareRun& r : runs) passed = passed && r.stats.passed();
+  return passed ? kExitOk : kExitFailure;
+}
+
+}  // namespace
 
 Command add_soak_command(CLI::App& app) {
   struct Options {
@@ -27,6 +67,8 @@ Command add_soak_command(CLI::App& app) {
     double seconds = -1;
     bool realtime = false;
     std::string report, trace;
+    bool no_measures = false;
+    std::string compare, compare_out = "soak-compare";
   };
   auto o = std::make_shared<Options>();
   auto* cmd =
@@ -42,6 +84,14 @@ Command add_soak_command(CLI::App& app) {
   cmd->add_flag("--realtime", o->realtime, "Pace at the scene's fps (late frames are dropped)");
   cmd->add_option("--report", o->report, "Write the report JSON here");
   cmd->add_option("--trace", o->trace, "Write the trace CSV here");
+  cmd->add_flag("--no-measures", o->no_measures,
+                "Leave out the stability measures (temporal incoherence, brightness change)");
+  cmd->add_option("--compare", o->compare,
+                  "Play the frames once per variant, e.g. none,clamp,exp,asym,exp:speed_up=3")
+      ->excludes("--realtime")
+      ->excludes("--seconds");
+  cmd->add_option("--compare-out", o->compare_out,
+                  "Prefix of the comparison's .md, .json and .svg (default soak-compare)");
   return {
       cmd, [o]() {
         auto playback = resolve_playback(o->play);
@@ -49,9 +99,11 @@ Command add_soak_command(CLI::App& app) {
           fmt::print(stderr, "hdrcast soak: {}\n", playback.error().message);
           return playback.error().code == ErrorCode::usage ? kExitUsage : kExitFailure;
         }
+        if (!o->compare.empty()) return compare(*playback, o->frames, o->compare, o->compare_out);
         FrameHub hub;
         LiveParamsStore params(LiveParams::from_scene(playback->scene));
         PipelineOptions options;
+        options.stability = !o->no_measures;
         options.realtime = o->realtime;
         options.encode_always = true;
         options.isa = playback->isa;
@@ -144,6 +196,8 @@ Command add_soak_command(CLI::App& app) {
           }
         }
         fmt::print("{}\n", text);
+        if (const std::string line = stats.summary_line(); !line.empty())
+          fmt::print(stderr, "soak: {}\n", line);
         return stats.passed() ? kExitOk : kExitFailure;
       }};
 }

@@ -1,9 +1,18 @@
-// SoakStats: the per-frame stability figures of `hdrcast soak`.
+// SoakStats: the per-frame stability figures of `hdrcast soak` and `render --trace`.
 #include "soak_stats.h"
+
+#include <fmt/format.h>
 
 #include <algorithm>
 
 namespace hdrcast {
+
+void SoakStats::add_window(Incoherence& s, double c) {
+  if (!std::isfinite(c)) return;
+  s.mean = (s.mean * double(s.windows) + c) / double(s.windows + 1);
+  s.max = std::max(s.max, c);
+  ++s.windows;
+}
 
 void SoakStats::add(const TraceRow& r) {
   ++frames_;
@@ -16,14 +25,50 @@ void SoakStats::add(const TraceRow& r) {
   if (std::isfinite(last_mean_) && std::isfinite(r.out_mean))
     worst_step_ = std::max(worst_step_, std::fabs(r.out_mean - last_mean_));
   last_mean_ = r.out_mean;
+  if (std::isfinite(r.out_log2_mean)) {
+    measured_ = true;
+    brightness_.add(r.key > 0 ? std::log2(r.key) : double(NAN), r.out_log2_mean);
+    add_window(global_, r.incoherence);
+    add_window(local_, r.local_incoherence);
+  }
 }
 
 nlohmann::json SoakStats::to_json() const {
-  return {{"frames", frames_},
-          {"nonfinite_values", nonfinite_},
-          {"adapted_min", adapted_min()},
-          {"adapted_max", adapted_max()},
-          {"worst_out_mean_step", worst_step_}};
+  nlohmann::json j = {{"frames", frames_},
+                      {"nonfinite_values", nonfinite_},
+                      {"adapted_min", adapted_min()},
+                      {"adapted_max", adapted_max()},
+                      {"worst_out_mean_step", worst_step_}};
+  if (!measured_) return j;
+  const BrightnessChange::Summary b = brightness_.summary();
+  j["stability"] = {{"temporal_incoherence",
+                     {{"global", global_.mean},
+                      {"global_worst_window", global_.max},
+                      {"local", local_.mean},
+                      {"local_worst_window", local_.max},
+                      {"windows", global_.windows},
+                      {"window_frames", 11}}},
+                    {"brightness_change_stops",
+                     {{"p50", b.p50},
+                      {"p99", b.p99},
+                      {"max", b.max},
+                      {"input_p99", b.input_p99},
+                      {"input_max", b.input_max},
+                      {"explained_by_input", b.explained},
+                      {"gain_on_input", b.gain},
+                      {"steps", b.steps}}}};
+  return j;
+}
+
+std::string SoakStats::summary_line() const {
+  if (!measured_) return {};
+  const BrightnessChange::Summary b = brightness_.summary();
+  return fmt::format(
+      "temporal incoherence global {:.4f} (worst window {:.4f}), local {:.4f} (worst {:.4f}) over "
+      "{} windows; brightness change p50 {:.4f} p99 {:.4f} max {:.4f} stops, {:.0f} % explained "
+      "by the input",
+      global_.mean, global_.max, local_.mean, local_.max, global_.windows, b.p50, b.p99, b.max,
+      100 * b.explained);
 }
 
 }  // namespace hdrcast

@@ -1,12 +1,16 @@
-// The stability figures of a soak run, gathered frame by frame from the trace rows: nonfinite
-// values, the adapted luminance's range and the largest frame-to-frame change of out_mean.
+// The stability figures of a soak or render run, gathered frame by frame from the trace rows:
+// nonfinite values, the adapted luminance's range, the largest frame-to-frame change of
+// out_mean, and (when the pipeline measured them) the temporal incoherence and the brightness
+// change in stops.
 #pragma once
 
 #include <cmath>
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "pipeline/trace_log.h"
+#include "stability/brightness_change.h"
 
 namespace hdrcast {
 
@@ -26,13 +30,29 @@ class SoakStats {
   // The run passed: at least one frame, and every value finite.
   bool passed() const { return frames_ > 0 && nonfinite_ == 0; }
 
-  // The report's fields for these figures.
+  // Temporal incoherence over the run: the mean and the worst of the 11-frame windows.
+  struct Incoherence {
+    int64_t windows = 0;
+    double mean = 0, max = 0;
+  };
+  Incoherence global_incoherence() const { return global_; }
+  Incoherence local_incoherence() const { return local_; }
+  BrightnessChange::Summary brightness_change() const { return brightness_.summary(); }
+  bool measured() const { return measured_; }
+
+  // The report's fields for these figures ("stability" only when measured).
   nlohmann::json to_json() const;
+  // The stability measures in one line for the terminal (empty when not measured).
+  std::string summary_line() const;
 
  private:
+  static void add_window(Incoherence& s, double c);
   int64_t frames_ = 0, nonfinite_ = 0;
   double adapted_min_ = INFINITY, adapted_max_ = -INFINITY;
   double worst_step_ = 0, last_mean_ = NAN;
+  bool measured_ = false;
+  Incoherence global_, local_;
+  BrightnessChange brightness_;
 };
 
 }  // namespace hdrcast

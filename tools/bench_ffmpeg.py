@@ -65,6 +65,7 @@ def bench_input(exe, name, seq, frames, loops, kernel, work):
     # hdrcast soak over every frame `loops` times.
     report = os.path.join(work, "report.json")
     wall, cpu = run_timed([exe, "soak", seq, "--frames", str(frames * loops), "--kernel", kernel,
+                           "--no-measures",
                            "--report", report])
     with open(report) as fh:
         r = json.load(fh)

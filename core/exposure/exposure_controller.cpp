@@ -10,7 +10,7 @@ FrameExposure ExposureController::step(double dt, const Scene& scene, bool key_c
                                        MeasureKey measure) {
   FrameExposure f;
   const AdaptationParams params = AdaptationParams::from_scene(scene);
-  if (scene.adaptation.mode != AdaptMode::none) {
+  if (scene.adaptation.mode != AdaptMode::none || key_always_) {
     if (key_changed || last_key_ <= 0) {
       KeyOptions o;
       o.delta = scene.key.delta;

@@ -29,6 +29,9 @@ class ExposureController {
   // sdk64 need the float frame).
   FrameExposure advance(const RgbeImage& frame, const RgbeToFloatParams& decode, double dt,
                         const Scene& scene, bool key_changed = true, RowRunner* rows = nullptr);
+  // Measure the key in every mode, `none` included (where the exposure does not use it), for
+  // the stability measures, whose input series it is.
+  void measure_key_always(bool on) { key_always_ = on; }
   void reset() {
     adaptation_.reset();
     last_key_ = 0;
@@ -40,6 +43,7 @@ class ExposureController {
   KeyMeter meter_;
   Adaptation adaptation_;
   double last_key_ = 0;
+  bool key_always_ = false;
 };
 
 }  // namespace hdrcast

@@ -264,6 +264,26 @@ std::optional<AdaptMode> adapt_mode_from_string(std::string_view s) {
   return std::nullopt;
 }
 
+Result<void> apply_scene_json(Scene& scene, std::string_view json_text, const std::string& source) {
+  json doc;
+  try {
+    doc = json::parse(json_text);
+  } catch (const json::exception& e) {
+    return Error{ErrorCode::format, fmt::format("{}: not valid JSON: {}", source, e.what())};
+  }
+  Scene s = scene;
+  try {
+    Fields f(doc, "", source);
+    read_scene(f, s);
+  } catch (const SceneError& e) {
+    return Error{ErrorCode::format, e.message};
+  } catch (const json::exception& e) {
+    return Error{ErrorCode::format, fmt::format("{}: {}", source, e.what())};
+  }
+  scene = s;
+  return {};
+}
+
 Result<Scene> parse_scene(std::string_view json_text, const std::string& source,
                           const std::string& base_dir) {
   Scene s;

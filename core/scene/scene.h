@@ -106,6 +106,9 @@ struct Scene {
   EnvmapSettings envmap;
 };
 
+// Applies the fields of a scene document to `scene` (the others keep their values), with the
+// parser's checks and messages: a variant of a scene, such as soak --compare plays.
+Result<void> apply_scene_json(Scene& scene, std::string_view json_text, const std::string& source);
 // Parses scene JSON text; `source` names it in errors and `base_dir` anchors its paths.
 Result<Scene> parse_scene(std::string_view json_text, const std::string& source,
                           const std::string& base_dir);

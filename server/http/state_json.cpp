@@ -67,7 +67,10 @@ json trace_json(const std::vector<TraceRow>& rows) {
                    {"key_ms", r.key_ms},
                    {"tonemap_ms", r.tonemap_ms},
                    {"render_ms", r.render_ms},
-                   {"encode_ms", r.encode_ms}});
+                   {"encode_ms", r.encode_ms},
+                   {"out_log2_mean", r.out_log2_mean},
+                   {"incoherence", r.incoherence},
+                   {"local_incoherence", r.local_incoherence}});
   return out;
 }
 

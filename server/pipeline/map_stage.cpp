@@ -15,6 +15,11 @@ MapStage::MapStage(PipelineState& state)
       frame_scene_(state.scene) {
   const int helpers = std::thread::hardware_concurrency() >= 2 ? s_.options.row_helpers : 0;
   if (helpers > 0) team_ = std::make_unique<RowTeam>(helpers, 0, s_.options.pin_threads);
+  if (s_.options.stability) {
+    const KeyLumParams weights;
+    stability_ = std::make_unique<StabilityMeter>(state.scene.key.delta, weights.weights);
+    controller_.measure_key_always(true);
+  }
 }
 
 void MapStage::run() {
@@ -156,6 +161,21 @@ void MapStage::map_frame(DecodedSlot& in, bool fresh, double dt, int64_t out_ind
   }
   row.tonemap_ms = ms_since(t0);
   s_.timings[Timing::tonemap].record(row.tonemap_ms);
+  if (stability_) {
+    SourceFrame source;
+    if (from_rgbe) {
+      source.rgbe = &in.rgbe;
+      source.decode = in.decode;
+    } else {
+      source.rgb = image;
+    }
+    DisplayFrame shown{out.is_rgbx ? nullptr : out.yuv.y.data(),
+                       out.is_rgbx ? out.rgbx.data() : nullptr, out.width, out.height};
+    const StabilityRow st = stability_->add(fe.key, source, shown);
+    row.out_log2_mean = st.out_log2_mean;
+    row.incoherence = st.incoherence >= 0 ? st.incoherence : double(NAN);
+    row.local_incoherence = st.local_incoherence >= 0 ? st.local_incoherence : double(NAN);
+  }
   row.key = fe.key;
   row.target = fe.target;
   row.adapted = fe.adapted;

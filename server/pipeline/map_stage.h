@@ -10,6 +10,7 @@
 #include "exposure/exposure_controller.h"
 #include "pipeline/pipeline_state.h"
 #include "pipeline/row_team.h"
+#include "stability/stability_meter.h"
 #include "tonemap/effects.h"
 #include "tonemap/tone_mapper.h"
 
@@ -39,6 +40,7 @@ class MapStage {
   // The scene with this frame's live parameters: a copy kept by the map thread, so a frame
   // assigns numbers only and allocates nothing.
   Scene frame_scene_;
+  std::unique_ptr<StabilityMeter> stability_;  // with PipelineOptions::stability
 };
 
 }  // namespace hdrcast

@@ -48,6 +48,10 @@ struct PipelineOptions {
   // From tone map to JPEG: fused YUV or RGBX through TurboJPEG's conversion, by default
   // whichever measured_paths finds faster on this machine.
   TonePath tone_path = TonePath::measured;
+  // Measure the output's stability frame by frame (core/stability: temporal incoherence,
+  // brightness change) into the trace rows; soak and render --trace ask for it, nothing else
+  // pays for it. The key is then measured in every mode (none included).
+  bool stability = false;
   // Called for every output frame in order, on an encode thread, one call at a time (its
   // JPEG empty when not encoded).
   std::function<void(const EncodedFrame&, const TraceRow&)> on_frame;

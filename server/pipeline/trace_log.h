@@ -2,6 +2,7 @@
 // every row written to a CSV file as it comes.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <mutex>
@@ -18,13 +19,17 @@ struct TraceRow {
   int64_t src_frame = 0;
   double key = 0, target = 0, adapted = 0, exposure = 0, out_mean = 0;
   double decode_ms = 0, key_ms = 0, tonemap_ms = 0, render_ms = 0, encode_ms = 0;
+  // With PipelineOptions::stability, else NaN: the output's mean log2 display luminance
+  // (codes decoded with gamma 2.2), and the global and local temporal incoherence of the
+  // 11-frame window that ends with this frame (NaN until there is one).
+  double out_log2_mean = NAN, incoherence = NAN, local_incoherence = NAN;
 };
 
 class TraceLog {
  public:
   static constexpr const char* kCsvHeader =
       "frame,t,src_frame,key,target,adapted,exposure,out_mean,decode_ms,key_ms,tonemap_ms,render_"
-      "ms,encode_ms";
+      "ms,encode_ms,out_log2_mean,incoherence,local_incoherence";
   explicit TraceLog(size_t keep = 3600) : rows_(keep) {}
   ~TraceLog();
   Result<void> open_csv(const std::string& path);

@@ -75,7 +75,7 @@ TEST(Render, WritesEveryFrameAndATraceWhoseOutMeanIsTheJpegs) {
   ASSERT_EQ(run("render " + seq + " --out " + out + " --frames 15 --trace " + trace), 0);
   const auto rows = read_csv(trace);
   ASSERT_EQ(rows.size(), 16u);
-  EXPECT_EQ(rows[0].size(), 13u);
+  EXPECT_EQ(rows[0].size(), 16u);
   EXPECT_EQ(rows[0][0], "frame");
   EXPECT_EQ(rows[0][12], "encode_ms");
   for (int i = 1; i <= 15; ++i) {
@@ -152,6 +152,98 @@ TEST(Soak, LongRunOnExtremeFramesStaysFiniteFlatAndBounded) {
   }
   EXPECT_EQ(r["threads_after"], r["threads_before"]);
   EXPECT_EQ(r["fds_after"], r["fds_before"]);
+}
+
+// The stability measures in soak's report: windows of 11 frames, a strobe's flicker seen in the
+// brightness change, and nothing of it with --no-measures.
+TEST(Soak, ReportCarriesTheStabilityMeasures) {
+  const std::string seq = generate("strobe", "64x36", 40);
+  const std::string report_path = test::temp_path("soak-stability.json");
+  std::string out;
+  ASSERT_EQ(run("soak " + seq + " --frames 40 --report " + report_path, &out), 0) << out;
+  const json r = json::parse(test::read_file_text(report_path));
+  ASSERT_TRUE(r.contains("stability")) << r.dump(2);
+  const json& ti = r["stability"]["temporal_incoherence"];
+  EXPECT_EQ(ti["windows"], 30);
+  for (const char* k : {"global", "global_worst_window", "local", "local_worst_window"}) {
+    EXPECT_GE(ti[k].get<double>(), 0.0) << k;
+    EXPECT_LE(ti[k].get<double>(), 1.0) << k;
+  }
+  const json& b = r["stability"]["brightness_change_stops"];
+  EXPECT_GT(b["p50"].get<double>(), 1.0) << "lit and unlit frames are several stops apart";
+  EXPECT_GE(b["max"].get<double>(), b["p99"].get<double>());
+  EXPECT_GT(b["explained_by_input"].get<double>(), 0.9) << "the input flickers as much";
+  ASSERT_EQ(run("soak " + seq + " --frames 20 --no-measures --report " + report_path, &out), 0);
+  EXPECT_FALSE(json::parse(test::read_file_text(report_path)).contains("stability"));
+}
+
+TEST(Soak, CompareWritesATableAJsonFileAndAPlotPerVariant) {
+  const std::string seq = generate("tunnel-exit", "64x36", 30);
+  const std::string prefix = test::temp_path("compare");
+  std::string out;
+  ASSERT_EQ(
+      run("soak " + seq + " --compare none,exp,asym,asym:speed_up=6 --compare-out " + prefix, &out),
+      0)
+      << out;
+  const std::string md = test::read_file_text(prefix + ".md");
+  EXPECT_EQ(out, md) << "the table is printed as written";
+  for (const char* v : {"| none |", "| exp |", "| asym:speed_up=6 |", "10 Hz dB"})
+    EXPECT_NE(md.find(v), std::string::npos) << v << "\n" << md;
+  const json j = json::parse(test::read_file_text(prefix + ".json"));
+  ASSERT_EQ(j["variants"].size(), 4u);
+  for (const json& v : j["variants"]) {
+    EXPECT_EQ(v["frames"], 30);
+    EXPECT_EQ(v["nonfinite_values"], 0);
+    EXPECT_EQ(v["stability"]["temporal_incoherence"]["windows"], 20);
+    EXPECT_EQ(v["frequency_response"].size(), 4u);
+  }
+  // A fixed exposure has no modulation (null), the others are damped more as the rate rises.
+  EXPECT_TRUE(j["variants"][0]["frequency_response"][0]["gain_db"].is_null());
+  const json& exp = j["variants"][1]["frequency_response"];
+  EXPECT_LT(exp[3]["gain_db"].get<double>(), exp[0]["gain_db"].get<double>());
+  // asym with speed_up=6 adapts faster into the light than asym's default 3 stops a second.
+  EXPECT_GT(j["variants"][3]["adapted_max"].get<double>(),
+            2 * j["variants"][2]["adapted_max"].get<double>());
+  const std::string svg = test::read_file_text(prefix + ".svg");
+  EXPECT_EQ(svg.rfind("<svg", 0), 0u);
+  EXPECT_NE(svg.find("asym:speed_up=6: temporal incoherence"), std::string::npos);
+  for (const char* bad : {"nan,", ",nan", "inf,", ",inf"})
+    EXPECT_EQ(svg.find(bad), std::string::npos) << bad;
+}
+
+TEST(Soak, CompareRejectsAnUnknownModeOrField) {
+  const std::string seq = generate("strobe", "32x18", 2);
+  const std::string prefix = test::temp_path("compare-bad");
+  EXPECT_EQ(run("soak " + seq + " --compare exp,sideways --compare-out " + prefix), 2);
+  EXPECT_EQ(run("soak " + seq + " --compare exp:speed=3 --compare-out " + prefix), 2);
+  EXPECT_EQ(run("soak " + seq + " --compare exp:speed_up=-1 --compare-out " + prefix), 2);
+  EXPECT_EQ(run("soak " + seq + " --compare exp:speed_up --compare-out " + prefix), 2);
+  EXPECT_FALSE(fs::exists(prefix + ".md"));
+}
+
+TEST(Render, TraceCarriesTheStabilityMeasures) {
+  const std::string seq = generate("strobe", "64x36", 24);
+  const std::string out_dir = test::temp_path("render-stability"),
+                    trace = test::temp_path("render-stability.csv");
+  std::string out;
+  ASSERT_EQ(run("render " + seq + " --out " + out_dir + " --trace " + trace, &out), 0);
+  const auto rows = read_csv(trace);
+  ASSERT_EQ(rows.size(), 25u);
+  ASSERT_EQ(rows[0].size(), 16u);
+  EXPECT_EQ(rows[0][13], "out_log2_mean");
+  EXPECT_EQ(rows[0][14], "incoherence");
+  EXPECT_EQ(rows[0][15], "local_incoherence");
+  for (size_t i = 1; i < rows.size(); ++i) {
+    EXPECT_LE(std::stod(rows[i][13]), 0.0) << "display luminance is at most 1";
+    if (i < 11) {
+      EXPECT_EQ(rows[i][14], "nan") << "no full window before frame 11";
+    } else {
+      EXPECT_GE(std::stod(rows[i][14]), 0.0) << i;
+      EXPECT_GE(std::stod(rows[i][15]), 0.0) << i;
+    }
+  }
+  const json r = json::parse(out);
+  EXPECT_EQ(r["stability"]["temporal_incoherence"]["windows"], 14);
 }
 
 TEST(Render, EnvmapSceneRunsTheShadeStageOnAOneFrameEnvironment) {

@@ -59,7 +59,7 @@ TEST(StateJson, TraceRowsKeepTheirOrderAndFields) {
   ASSERT_EQ(j.size(), 2u);
   EXPECT_EQ(j[0]["frame"], 1);
   EXPECT_EQ(j[1]["exposure"], 0.25);
-  EXPECT_EQ(j[1].size(), 13u);  // every column of the trace
+  EXPECT_EQ(j[1].size(), 16u);  // every column of the trace
 }
 
 TEST(ChannelsJson, ListsEveryChannelWithItsUrls) {
