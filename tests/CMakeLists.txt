@@ -28,6 +28,7 @@ add_executable(hdrcast_core_tests
   core/envmap/shader_test.cpp
   core/exposure/adaptation_test.cpp
   core/exposure/live_params_test.cpp
+  core/exposure/whole_range_test.cpp
   core/generate/sequence_generator_test.cpp
   core/key/image_key_test.cpp
   core/key/kernels_test.cpp

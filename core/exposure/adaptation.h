@@ -32,7 +32,9 @@ struct AdaptationStep {
 // asym: Unreal's rule in log2 units: linear at `speed` stops/s while further than this from
 // the target, exponential closer, slopes matched.
 constexpr double kAsymNearStops = 1.5;
-constexpr double kMinLuminance = 1e-30, kMaxLuminance = 1e30;
+// The adapted luminance's range: above any float luminance (FLT_MAX is 3.4e38), so a frame at
+// the largest RGBE value (1.7e38) is adapted to as any other.
+constexpr double kMinLuminance = 1e-30, kMaxLuminance = 3.5e38;
 // The smoothed target and the mode are advanced together on a fixed clock of this many steps
 // a second, so any frame rate dividing it (24, 30, 60, 120, 240), and any hitch of whole such
 // periods, computes exactly the same curve. Longer gaps use at most kMaxSubsteps steps.

@@ -37,8 +37,10 @@ void apply_blue_shift(FloatImage& image, double adapted) {
 void Bloom::compute(const FloatImage& scene, double e, const BloomSettings& s) {
   const int w = std::max(1, (scene.width + 3) / 4), h = std::max(1, (scene.height + 3) / 4);
   small_.resize(w, h);
-  const float scale = float(e), threshold = float(s.threshold), offset = float(s.offset);
-  // 4x4 means (NaN as black, Inf as the largest bright value), then the bright pass.
+  const float threshold = float(s.threshold), offset = float(s.offset);
+  // 4x4 means of the exposed scene (NaN as black, Inf as the largest bright value), then the
+  // bright pass. The exposure is applied to each pixel in double: near the largest RGBE value
+  // it is below float's range.
   for (int y = 0; y < h; ++y) {
     float* o = small_.row(y);
     std::fill(o, o + 3 * size_t(w), 0.0f);
@@ -48,13 +50,13 @@ void Bloom::compute(const FloatImage& scene, double e, const BloomSettings& s) {
       for (int x = 0; x < scene.width; ++x)
         for (int c = 0; c < 3; ++c) {
           const float v = in[3 * size_t(x) + c];
-          o[3 * size_t(x / 4) + c] += std::min(v > 0 ? v : 0.0f, 1e30f);
+          o[3 * size_t(x / 4) + c] += float(std::min(v > 0 ? double(v) * e : 0.0, 1e30));
         }
     }
     for (int x = 0; x < w; ++x) {
       const int n = rows * (std::min(scene.width, 4 * x + 4) - 4 * x);
       for (int c = 0; c < 3; ++c) {
-        const float v = std::max(o[3 * size_t(x) + c] / float(n) * scale - threshold, 0.0f);
+        const float v = std::max(o[3 * size_t(x) + c] / float(n) - threshold, 0.0f);
         o[3 * size_t(x) + c] = v / (offset + v);
       }
     }

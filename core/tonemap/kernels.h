@@ -25,6 +25,11 @@ struct ToneKernelParams {
   // row being mapped; null for none.
   const float* add = nullptr;
   const float* add_second_row = nullptr;  // float_to_yuv420's second row
+  // The input times 2^input_scale_log2 before the curve, with `exposure` as much larger: how an
+  // exposure below float's range (a frame near the largest RGBE value, adapted to) is applied
+  // exactly. ToneMapper and the reference apply it (into the RGBE decode's scale, or to a copy
+  // of each float row); the kernels themselves never see it set.
+  int input_scale_log2 = 0;
 };
 
 struct ToneKernels {

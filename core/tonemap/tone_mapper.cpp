@@ -23,39 +23,86 @@ double exposure_for(const ToneSettings& t, double adapted) {
 
 ToneKernelParams tone_kernel_params(const ToneSettings& t, double adapted, SrgbQuality quality) {
   ToneKernelParams p;
-  p.exposure = float(std::min(exposure_for(t, adapted), 1e30));
+  double e = std::min(exposure_for(t, adapted), 1e30);
+  // Below 2^-64 (adapted to more than about 3e18) the exposure moves into the input's scale,
+  // so the float exposure keeps every bit down to 0.18 / FLT_MAX (2^-131, a subnormal).
+  if (e < kInputShiftBelow) {
+    p.input_scale_log2 = kInputShiftLog2;
+    e = std::ldexp(e, -kInputShiftLog2);
+  }
+  p.exposure = float(e);
   p.white = float(t.white);
   p.mirror = t.mirror;
   p.srgb = quality;
   return p;
 }
 
+namespace {
+
+// The RGBE decode with the input shift folded into its per-channel scale (exact: a power of two).
+RgbeToFloatParams shifted_decode(const RgbeToFloatParams& d, int shift) {
+  if (shift == 0) return d;
+  RgbeToFloatParams s = d;
+  for (int c = 0; c < 3; ++c) s.scale[c] = std::ldexp(d.scaled ? d.scale[c] : 1.0f, shift);
+  s.scaled = true;
+  return s;
+}
+
+// A float row times 2^shift into `to` (exact unless the product falls below 2^-126, where the
+// exposure makes it black anyway).
+const float* shifted_row(const float* row, int width, int shift, std::vector<float>& to) {
+  const float f = std::ldexp(1.0f, shift);
+  for (size_t i = 0; i < 3 * size_t(width); ++i) to[i] = row[i] * f;
+  return to.data();
+}
+
+}  // namespace
+
 void ToneMapper::to_rgbx(const FloatImage& in, const ToneKernelParams& params,
                          std::vector<uint8_t>& out, const Bloom* bloom, RowRunner* rows) {
   out.resize(in.pixel_count() * 4);
   const size_t stride = size_t(in.width) * 4;
+  ToneKernelParams p = params;
+  p.input_scale_log2 = 0;
+  const int shift = params.input_scale_log2;
+  SerialRows serial;
+  const int workers = bloom || !rows ? 1 : rows->workers();
+  for (int k = 0; k < workers; ++k) {  // sized before the bands run: no allocation inside
+    Worker& w = worker(k);
+    if (shift) w.shifted_rows.resize(3 * size_t(in.width));
+    if (bloom) w.bloom_rows.resize(3 * size_t(in.width));
+  }
   if (!bloom) {
-    rgbx_rows(in.height, rows, [&](int y) {
-      kernels_.float_to_rgbx(in.row(y), out.data() + size_t(y) * stride, in.width, params);
+    RowRunner& runner = rows ? *rows : serial;
+    runner.run(in.height, 16, [&](int begin, int end, int k) {
+      Worker& w = workers_[size_t(k)];
+      for (int y = begin; y < end; ++y) {
+        const float* row =
+            shift ? shifted_row(in.row(y), in.width, shift, w.shifted_rows) : in.row(y);
+        kernels_.float_to_rgbx(row, out.data() + size_t(y) * stride, in.width, p);
+      }
     });
     return;
   }
-  ToneKernelParams p = params;
   Worker& w = worker(0);
-  w.bloom_rows.resize(3 * size_t(in.width));
   for (int y = 0; y < in.height; ++y) {
     bloom->row(y, in.height, w.bloom_rows.data(), w.blend);
     p.add = w.bloom_rows.data();
-    kernels_.float_to_rgbx(in.row(y), out.data() + size_t(y) * stride, in.width, p);
+    const float* row = shift ? shifted_row(in.row(y), in.width, shift, w.shifted_rows) : in.row(y);
+    kernels_.float_to_rgbx(row, out.data() + size_t(y) * stride, in.width, p);
   }
 }
 
 void ToneMapper::to_rgbx(const RgbeImage& in, const RgbeToFloatParams& decode,
-                         const ToneKernelParams& p, std::vector<uint8_t>& out, RowRunner* rows) {
+                         const ToneKernelParams& params, std::vector<uint8_t>& out,
+                         RowRunner* rows) {
   out.resize(in.pixel_count() * 4);
   const size_t stride = size_t(in.width) * 4;
+  ToneKernelParams p = params;
+  p.input_scale_log2 = 0;
+  const RgbeToFloatParams d = shifted_decode(decode, params.input_scale_log2);
   rgbx_rows(in.height, rows, [&](int y) {
-    kernels_.rgbe_to_rgbx(in.row(y), out.data() + size_t(y) * stride, in.width, p, decode);
+    kernels_.rgbe_to_rgbx(in.row(y), out.data() + size_t(y) * stride, in.width, p, d);
   });
 }
 
@@ -70,7 +117,7 @@ void ToneMapper::rgbx_rows(int height, RowRunner* rows, Row row) {
 
 template <class Image, class RowPair>
 void ToneMapper::yuv420_rows(const Image& in, Yuv420Image& out, const Bloom* bloom, RowRunner* rows,
-                             RowPair pair_kernel) {
+                             bool shift_rows, RowPair pair_kernel) {
   out.resize(in.width, in.height);
   SerialRows serial;
   RowRunner& runner = rows ? *rows : serial;
@@ -78,6 +125,7 @@ void ToneMapper::yuv420_rows(const Image& in, Yuv420Image& out, const Bloom* blo
     Worker& w = worker(k);
     w.scratch.resize(size_t(in.width) + 1);
     if (bloom) w.bloom_rows.resize(6 * size_t(in.width));
+    if (shift_rows) w.shifted_rows.resize(6 * size_t(in.width));
   }
   const int cw = out.chroma_width();
   // Bands of 8 row pairs: small enough to share a frame evenly, large enough that claiming
@@ -97,29 +145,44 @@ void ToneMapper::yuv420_rows(const Image& in, Yuv420Image& out, const Bloom* blo
       pair_kernel(in.row(y), in.row(y1), out.y.data() + size_t(y) * size_t(in.width),
                   out.y.data() + size_t(y1) * size_t(in.width),
                   out.u.data() + size_t(pair) * size_t(cw),
-                  out.v.data() + size_t(pair) * size_t(cw), add, w.scratch.data());
+                  out.v.data() + size_t(pair) * size_t(cw), add, w.scratch.data(), w);
     }
   });
 }
 
 void ToneMapper::to_yuv420(const FloatImage& in, const ToneKernelParams& params, Yuv420Image& out,
                            const Bloom* bloom, RowRunner* rows) {
-  yuv420_rows(in, out, bloom, rows,
+  const int shift = params.input_scale_log2;
+  yuv420_rows(in, out, bloom, rows, shift != 0,
               [&](const float* r0, const float* r1, uint8_t* y0, uint8_t* y1, uint8_t* u,
-                  uint8_t* v, const float* const add[2], int32_t* scratch) {
+                  uint8_t* v, const float* const add[2], int32_t* scratch, Worker& w) {
                 ToneKernelParams p = params;
+                p.input_scale_log2 = 0;
                 p.add = add[0];
                 p.add_second_row = add[1];
+                if (shift) {
+                  const size_t n = 3 * size_t(in.width);
+                  const float f = std::ldexp(1.0f, shift);
+                  for (size_t i = 0; i < n; ++i) {
+                    w.shifted_rows[i] = r0[i] * f;
+                    w.shifted_rows[n + i] = r1[i] * f;
+                  }
+                  r0 = w.shifted_rows.data();
+                  r1 = w.shifted_rows.data() + n;
+                }
                 kernels_.float_to_yuv420(r0, r1, y0, y1, u, v, in.width, p, scratch);
               });
 }
 
 void ToneMapper::to_yuv420(const RgbeImage& in, const RgbeToFloatParams& decode,
                            const ToneKernelParams& params, Yuv420Image& out, RowRunner* rows) {
-  yuv420_rows(in, out, nullptr, rows,
+  ToneKernelParams p = params;
+  p.input_scale_log2 = 0;
+  const RgbeToFloatParams d = shifted_decode(decode, params.input_scale_log2);
+  yuv420_rows(in, out, nullptr, rows, false,
               [&](const uint8_t* r0, const uint8_t* r1, uint8_t* y0, uint8_t* y1, uint8_t* u,
-                  uint8_t* v, const float* const[2], int32_t* scratch) {
-                kernels_.rgbe_to_yuv420(r0, r1, y0, y1, u, v, in.width, params, decode, scratch);
+                  uint8_t* v, const float* const[2], int32_t* scratch, Worker&) {
+                kernels_.rgbe_to_yuv420(r0, r1, y0, y1, u, v, in.width, p, d, scratch);
               });
 }
 
@@ -157,16 +220,17 @@ void reference_tonemap_rgbx(const FloatImage& in, const ToneKernelParams& p,
     const float* px = &in.rgb[3 * i];
     double c[3];
     for (int k = 0; k < 3; ++k) c[k] = std::isnan(px[k]) ? 0.0 : double(px[k]);
+    const double exposure = std::ldexp(double(p.exposure), p.input_scale_log2);
     if (p.mirror) {
       for (double& v : c) {
-        const double x = std::clamp(v * double(p.exposure), 0.0, 1e30);
+        const double x = std::clamp(v * exposure, 0.0, 1e30);
         v = x / (1 + x);
       }
     } else {
       double l =
           double(p.weights[0]) * c[0] + double(p.weights[1]) * c[1] + double(p.weights[2]) * c[2];
       l = std::clamp(std::isnan(l) ? 0.0 : l, 0.0, 3.4028234663852886e38);
-      const double ls = std::min(l * double(p.exposure), 1e30);
+      const double ls = std::min(l * exposure, 1e30);
       const double w = double(p.white);
       const double ld = w > 0 ? (ls < w ? ls * (1 + ls / (w * w)) / (1 + ls) : 1.0) : ls / (1 + ls);
       const double s = l > 0 ? ld / l : 0.0;

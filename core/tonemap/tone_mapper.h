@@ -25,6 +25,10 @@ struct Yuv420Image {
 // The exposure the trace reports and the kernels apply: middle_grey / adapted * 2^bias
 // (mirror: the SDK's middle_grey / (adapted + 0.001) * 2^bias).
 double exposure_for(const ToneSettings& tone, double adapted);
+// Exposures below kInputShiftBelow are applied as 2^kInputShiftLog2 on the input times the
+// exposure over it (ToneKernelParams::input_scale_log2).
+constexpr double kInputShiftBelow = 0x1p-64;
+constexpr int kInputShiftLog2 = -64;
 ToneKernelParams tone_kernel_params(const ToneSettings& tone, double adapted,
                                     SrgbQuality quality = SrgbQuality::exact);
 
@@ -53,13 +57,14 @@ class ToneMapper {
   struct Worker {  // scratch of one RowRunner worker
     std::vector<int32_t> scratch;
     std::vector<float> bloom_rows, blend;
+    std::vector<float> shifted_rows;  // float rows times 2^input_scale_log2
   };
   Worker& worker(int k);
   template <class Row>
   void rgbx_rows(int height, RowRunner* rows, Row row);
   template <class Image, class RowPair>
   void yuv420_rows(const Image& in, Yuv420Image& out, const Bloom* bloom, RowRunner* rows,
-                   RowPair pair_kernel);
+                   bool shift_rows, RowPair pair_kernel);
   const ToneKernels& kernels_;
   std::vector<Worker> workers_;
 };
