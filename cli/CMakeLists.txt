@@ -10,6 +10,7 @@ add_library(hdrcast_cli STATIC
   bench/pipeline.cpp
   bench/report.cpp
   bench/shade.cpp
+  bench/stability.cpp
   bench/thread_cpu.cpp
   bench/tonemap.cpp
   command_bench.cpp

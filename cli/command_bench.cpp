@@ -10,6 +10,7 @@
 #include "bench/machine.h"
 #include "bench/pipeline.h"
 #include "bench/shade.h"
+#include "bench/stability.h"
 #include "bench/tonemap.h"
 #include "commands.h"
 #include "rgbe/decoder.h"
@@ -17,7 +18,8 @@
 namespace hdrcast {
 namespace {
 
-const std::vector<std::string> kStages = {"decode", "key", "tonemap", "shade", "pipeline"};
+const std::vector<std::string> kStages = {"decode", "key",       "tonemap",
+                                          "shade",  "stability", "pipeline"};
 
 bool is_stage(const std::string& s) {
   return std::find(kStages.begin(), kStages.end(), s) != kStages.end();
@@ -35,7 +37,7 @@ Command add_bench_command(CLI::App& app) {
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("bench",
                                  "Error against run time for each stage and method (decode "
-                                 "[FILE...], key, tonemap, shade, pipeline)");
+                                 "[FILE...], key, tonemap, shade, stability, pipeline)");
   cmd->add_option("ARGS", o->args,
                   "Stages to run (default: all); after 'decode', RGBE files to measure");
   cmd->add_flag("--json", o->json, "Print one JSON array of rows instead of the Markdown table");
@@ -61,7 +63,7 @@ Command add_bench_command(CLI::App& app) {
               } else {
                 fmt::print(stderr,
                            "hdrcast bench: '{}' is not a stage (stages: decode, key, tonemap, "
-                           "shade, pipeline)\n",
+                           "shade, stability, pipeline)\n",
                            a);
                 return kExitUsage;
               }
@@ -88,6 +90,12 @@ Command add_bench_command(CLI::App& app) {
                              "(scripts/bench-ffmpeg fetches them; or --pictures DIR)\n",
                              dir.empty() ? "" : " in " + dir);
                 auto r = bench_pipeline(settings);
+                rows.insert(rows.end(), r.begin(), r.end());
+                continue;
+              }
+              if (stage == "stability") {
+                auto r = bench_stability(o->seconds,
+                                         read_bench_pictures(find_pictures_dir(o->pictures)));
                 rows.insert(rows.end(), r.begin(), r.end());
                 continue;
               }

@@ -3,7 +3,9 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstring>
 #include <memory>
 
 namespace hdrcast {
@@ -36,35 +38,48 @@ double input_luminance(const SourceFrame& in, int x, int y, const float w[3]) {
   }
   const uint8_t* p = in.rgbe->row(y) + 4 * size_t(x);
   if (p[3] == 0) return 0;
+  // 2^(E - 136) as a double's bits (E >= 1: a normal double).
+  const double f = std::bit_cast<double>(uint64_t(int64_t(p[3]) - kRgbeExponentBias + 1023) << 52);
   double l = 0;
-  for (int c = 0; c < 3; ++c) {
-    const double v =
-        std::ldexp(double(p[c]) + double(in.decode.mantissa_offset), int(p[3]) - kRgbeExponentBias);
-    l += double(w[c]) * v * (in.decode.scaled ? double(in.decode.scale[c]) : 1.0);
-  }
-  return l;
+  for (int c = 0; c < 3; ++c)
+    l += double(w[c]) * (double(p[c]) + double(in.decode.mantissa_offset)) *
+         (in.decode.scaled ? double(in.decode.scale[c]) : 1.0);
+  return l * f;
 }
 
 }  // namespace
 
 double mean_log2_display(const DisplayFrame& f) {
+  return display_means(f).mean_log2;
+}
+
+DisplayMeans display_means(const DisplayFrame& f) {
   const size_t n = size_t(f.width) * size_t(f.height);
-  if (n == 0) return 0;
-  // Four histograms, so runs of one code do not wait on one counter.
-  std::array<std::array<int64_t, 256>, 4> h{};
+  if (n == 0) return {};
+  // Eight histograms of 32-bit counts (a frame has fewer than 2^32 pixels), eight codes a load,
+  // so runs of one code (smooth pictures have long ones) do not wait on one counter.
+  std::array<std::array<uint32_t, 256>, 8> h{};
   size_t i = 0;
   if (f.y) {
-    for (; i + 4 <= n; i += 4)
-      for (int k = 0; k < 4; ++k) ++h[size_t(k)][f.y[i + size_t(k)]];
+    for (; i + 8 <= n; i += 8) {
+      uint64_t v;
+      std::memcpy(&v, f.y + i, 8);
+      for (int k = 0; k < 8; ++k) ++h[size_t(k)][(v >> (8 * k)) & 0xff];
+    }
     for (; i < n; ++i) ++h[0][f.y[i]];
   } else {
-    for (; i < n; ++i) ++h[i & 3][size_t(luma_of(f.rgbx + 4 * i))];
+    for (; i < n; ++i) ++h[i & 7][size_t(luma_of(f.rgbx + 4 * i))];
   }
-  for (int k = 1; k < 4; ++k)
-    for (int c = 0; c < 256; ++c) h[0][size_t(c)] += h[size_t(k)][size_t(c)];
-  double sum = double(h[0][0]) * log2_display(smallest_lit(h[0]));
-  for (int c = 1; c < 256; ++c) sum += double(h[0][size_t(c)]) * log2_display(c);
-  return sum / double(n);
+  std::array<int64_t, 256> total{};
+  for (int k = 0; k < 8; ++k)
+    for (int c = 0; c < 256; ++c) total[size_t(c)] += h[size_t(k)][size_t(c)];
+  double sum = double(total[0]) * log2_display(smallest_lit(total));
+  uint64_t codes = 0;
+  for (int c = 1; c < 256; ++c) {
+    sum += double(total[size_t(c)]) * log2_display(c);
+    codes += uint64_t(total[size_t(c)]) * uint64_t(c);
+  }
+  return {double(codes) / double(n), sum / double(n)};
 }
 
 StabilityMeter::StabilityMeter(double delta, const float weights[3], int grid_columns)
@@ -77,12 +92,13 @@ void StabilityMeter::sample(const SourceFrame& in, const DisplayFrame& out) {
   const int cols = (out.width + step_ - 1) / step_, rows = (out.height + step_ - 1) / step_;
   const size_t n = size_t(cols) * size_t(rows);
   in_log10_.resize(n);
-  out_t_.resize(n);
+  out_log10_.resize(n);
+  out_root_.resize(n);
+  codes_.resize(n);
   if (signal_size_ != n) {
     in_signal_ = std::make_unique<bool[]>(n);
     signal_size_ = n;
   }
-  std::vector<uint8_t> codes(n);
   std::array<int64_t, 256> h{};
   size_t i = 0;
   for (int gy = 0; gy < rows; ++gy)
@@ -91,26 +107,37 @@ void StabilityMeter::sample(const SourceFrame& in, const DisplayFrame& out) {
       const int x = std::min(out.width - 1, gx * step_ + step_ / 2);
       const int y = std::min(out.height - 1, gy * step_ + step_ / 2);
       const double l = input_luminance(in, x, y, weights_);
-      in_log10_[i] = float(std::log10(l + delta_));
+      in_log10_[i] = std::log10(float(l + delta_));
       in_signal_[i] = l >= delta_;
       const size_t at = size_t(y) * size_t(out.width) + size_t(x);
-      codes[i] = out.y ? out.y[at] : uint8_t(luma_of(out.rgbx + 4 * at));
-      ++h[codes[i]];
+      codes_[i] = out.y ? out.y[at] : uint8_t(luma_of(out.rgbx + 4 * at));
+      ++h[codes_[i]];
     }
+  // log10 T and sqrt T by code (code 0 as the smallest code the samples have).
   const int lowest = smallest_lit(h);
-  for (i = 0; i < n; ++i)
-    out_t_[i] = float(std::pow(double(std::max<int>(codes[i], lowest)) / 255.0, kDisplayGamma));
+  std::array<float, 256> log10_t, root_t;
+  for (int c = 0; c < 256; ++c) {
+    const double t = std::pow(double(std::max(c, lowest)) / 255.0, kDisplayGamma);
+    log10_t[size_t(c)] = float(std::log10(t));
+    root_t[size_t(c)] = float(std::sqrt(t));
+  }
+  for (i = 0; i < n; ++i) {
+    out_log10_[i] = log10_t[codes_[i]];
+    out_root_[i] = root_t[codes_[i]];
+  }
 }
 
 StabilityRow StabilityMeter::add(double key, const SourceFrame& in, const DisplayFrame& out) {
   StabilityRow row;
-  row.out_log2_mean = mean_log2_display(out);
+  const DisplayMeans means = display_means(out);
+  row.out_mean = means.mean_code;
+  row.out_log2_mean = means.mean_log2;
   const double in_log2 = key > 0 ? std::log2(key) : std::log2(delta_);
   brightness_.add(in_log2, row.out_log2_mean);
   row.incoherence = global_.add(in_log2 * std::log10(2.0), row.out_log2_mean * std::log10(2.0));
   sample(in, out);
-  row.local_incoherence =
-      local_.add(in_log10_.data(), in_signal_.get(), out_t_.data(), out_t_.size());
+  row.local_incoherence = local_.add(in_log10_.data(), in_signal_.get(), out_log10_.data(),
+                                     out_root_.data(), out_root_.size());
   return row;
 }
 

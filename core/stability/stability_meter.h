@@ -32,8 +32,14 @@ struct SourceFrame {
 // measure's definition does); code 0 counts as the smallest nonzero code in the frame (1 when
 // there is none), as the reference implementation replaces zeros.
 double mean_log2_display(const DisplayFrame& f);
+// The same and the mean code (out_mean) from one histogram of the frame.
+struct DisplayMeans {
+  double mean_code = 0, mean_log2 = 0;
+};
+DisplayMeans display_means(const DisplayFrame& f);
 
 struct StabilityRow {
+  double out_mean = 0;  // the mean code, as mean_luma gives it
   double out_log2_mean = 0;
   double incoherence = -1;        // global, the window ending with this frame; < 0 before one
   double local_incoherence = -1;  // the same, local
@@ -45,7 +51,7 @@ class StabilityMeter {
   // log10(L + delta) is its input series, as the key's log2(L + delta) is the global one's.
   // The local measure samples a grid of at most `grid_columns` columns (the same pixel
   // spacing down), so its cost does not grow with the frame.
-  explicit StabilityMeter(double delta, const float weights[3], int grid_columns = 240);
+  explicit StabilityMeter(double delta, const float weights[3], int grid_columns = 128);
   StabilityRow add(double key, const SourceFrame& in, const DisplayFrame& out);
 
   const GlobalIncoherence& global() const { return global_; }
@@ -61,7 +67,8 @@ class StabilityMeter {
   GlobalIncoherence global_;
   LocalIncoherence local_;
   BrightnessChange brightness_;
-  std::vector<float> in_log10_, out_t_;
+  std::vector<float> in_log10_, out_log10_, out_root_;
+  std::vector<uint8_t> codes_;
   std::unique_ptr<bool[]> in_signal_;
   size_t signal_size_ = 0;
 };

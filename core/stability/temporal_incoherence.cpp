@@ -109,8 +109,8 @@ double GlobalIncoherence::add(double in_log10, double out_log10) {
   return c;
 }
 
-double LocalIncoherence::add(const float* in_log10, const bool* in_signal, const float* out_t,
-                             size_t count) {
+double LocalIncoherence::add(const float* in_log10, const bool* in_signal, const float* out_log10,
+                             const float* out_root, size_t count) {
   Frame f;
   if (!spare_.empty()) {
     f = std::move(spare_.back());
@@ -118,8 +118,9 @@ double LocalIncoherence::add(const float* in_log10, const bool* in_signal, const
   }
   f.in_log10.assign(in_log10, in_log10 + count);
   f.in_signal.assign(in_signal, in_signal + count);
-  f.out_t.assign(out_t, out_t + count);
-  if (!frames_.empty() && frames_.front().out_t.size() != count) frames_.clear();  // new grid
+  f.out_log10.assign(out_log10, out_log10 + count);
+  f.out_root.assign(out_root, out_root + count);
+  if (!frames_.empty() && frames_.front().out_root.size() != count) frames_.clear();  // new grid
   frames_.push_back(std::move(f));
   if (frames_.size() > size_t(kN)) {
     spare_.push_back(std::move(frames_.front()));
@@ -133,43 +134,60 @@ double LocalIncoherence::add(const float* in_log10, const bool* in_signal, const
   return c;
 }
 
-double LocalIncoherence::measure() const {
-  const size_t n = frames_.front().out_t.size();
+double LocalIncoherence::measure() {
+  const size_t n = frames_.front().out_root.size();
   if (n == 0) return 0.0;
-  // First pass: each pixel's incoherence (before weighting), its output variance and mean
-  // sqrt(T), and how many of its frames the mask keeps.
-  std::vector<double> incoherence(n), var_out(n), root_mean(n);
-  std::vector<int> kept(n);
+  incoherence_.resize(n);
+  var_out_.resize(n);
+  root_mean_.resize(n);
+  kept_.resize(n);
+  const float *in[kN], *out[kN], *root[kN];
+  for (int i = 0; i < kN; ++i) {
+    in[i] = frames_[size_t(i)].in_log10.data();
+    out[i] = frames_[size_t(i)].out_log10.data();
+    root[i] = frames_[size_t(i)].out_root.data();
+  }
+  const uint8_t* signal = frames_[size_t(kIncoherenceRadius)].in_signal.data();
+  // First pass, pixel by pixel: the sums over its window, then its residual moments (about
+  // the least-squares line: sum of r^2 = sum of v^2 - n mean^2 - sum(x^2) slope^2), its
+  // incoherence and its output variance.
   double root_sum = 0, var_sum = 0;
   for (size_t p = 0; p < n; ++p) {
-    double in[kN], out[kN], root = 0;
+    double sl = 0, sxl = 0, sll = 0, st = 0, sxt = 0, stt = 0, slt = 0, sr = 0;
     int k = 0;
     for (int i = 0; i < kN; ++i) {
-      const Frame& f = frames_[size_t(i)];
-      in[i] = f.in_log10[p];
-      out[i] = std::log10(double(f.out_t[p]));
-      const double r = std::sqrt(double(f.out_t[p]));
-      root += r;
+      const double x = offset(i), l = in[i][p], t = out[i][p], r = root[i][p];
+      sl += l;
+      sxl += x * l;
+      sll += l * l;
+      st += t;
+      sxt += x * t;
+      stt += t * t;
+      slt += l * t;
+      sr += r;
       k += r > kLocalMaskLow && r < kLocalMaskHigh;
     }
-    const Moments m = moments(in, out);
+    const double ml = sl / kN, wl = sxl / kSumX2, mt = st / kN, wt = sxt / kSumX2;
+    Moments m;
+    m.var_in = std::max(0.0, sll / kN - ml * ml - kSumX2 / kN * wl * wl);
+    m.var_out = std::max(0.0, stt / kN - mt * mt - kSumX2 / kN * wt * wt);
+    m.cov = slt / kN - ml * mt - kSumX2 / kN * wl * wt;
     const double scale = std::sqrt(m.var_out) / std::max(std::sqrt(m.var_in), double(FLT_EPSILON));
-    const bool signal = frames_[size_t(kIncoherenceRadius)].in_signal[p];
-    incoherence[p] = signal ? incoherence_of(m, scale, double(FLT_EPSILON)) : 0.0;
-    var_out[p] = m.var_out;
-    root_mean[p] = root / kN;
-    kept[p] = k;
-    root_sum += root;
+    incoherence_[p] = signal[p] ? incoherence_of(m, scale, double(FLT_EPSILON)) : 0.0;
+    var_out_[p] = m.var_out;
+    root_mean_[p] = sr / kN;
+    kept_[p] = k;
+    root_sum += sr;
     var_sum += m.var_out;
   }
   // Second pass: weighted by the output's local spread and brightness against their means.
   const double norm = (root_sum / double(n * kN)) * (var_sum / double(n));
   double sum = 0, masked = 0;
   for (size_t p = 0; p < n; ++p) {
-    masked += kept[p];
-    if (norm <= 0 || kept[p] == 0) continue;  // nothing varies anywhere: weight 0
-    const double c = incoherence[p] * root_mean[p] * var_out[p] / norm;
-    if (c > kLocalFloor) sum += c * kept[p];
+    masked += kept_[p];
+    if (norm <= 0 || kept_[p] == 0) continue;  // nothing varies anywhere: weight 0
+    const double c = incoherence_[p] * root_mean_[p] * var_out_[p] / norm;
+    if (c > kLocalFloor) sum += c * kept_[p];
   }
   return sum / (masked + DBL_EPSILON);
 }

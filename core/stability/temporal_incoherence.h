@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <deque>
 #include <vector>
 
@@ -61,21 +62,26 @@ class LocalIncoherence {
  public:
   // One frame's samples, `count` of each (the same pixels every frame): log10 of the input's
   // luminance, whether the input has signal there (at or above the key's delta: where it has
-  // none the pixel counts as coherent), and the output's display value T in (0, 1].
-  // Returns the window's measure, or a negative value before the first full window.
-  double add(const float* in_log10, const bool* in_signal, const float* out_t, size_t count);
+  // none the pixel counts as coherent), and log10 and sqrt of the output's display value T in
+  // (0, 1]. Returns the window's measure, or a negative value before the first full window.
+  double add(const float* in_log10, const bool* in_signal, const float* out_log10,
+             const float* out_root, size_t count);
   size_t windows() const { return windows_; }
   double mean() const { return windows_ ? sum_ / double(windows_) : 0.0; }
   double max() const { return max_; }
 
  private:
   struct Frame {
-    std::vector<float> in_log10, out_t;
-    std::vector<bool> in_signal;
+    std::vector<float> in_log10, out_log10, out_root;
+    std::vector<uint8_t> in_signal;
   };
-  double measure() const;
+  double measure();
   std::deque<Frame> frames_;
   std::vector<Frame> spare_;  // frames out of the window, reused
+  // Per pixel (reused): its incoherence, output variance, mean sqrt(T), and the frames of its
+  // window the mask keeps.
+  std::vector<double> incoherence_, var_out_, root_mean_;
+  std::vector<int> kept_;
   size_t windows_ = 0;
   double sum_ = 0, max_ = 0;
 };

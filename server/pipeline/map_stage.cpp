@@ -151,13 +151,13 @@ void MapStage::map_frame(DecodedSlot& in, bool fresh, double dt, int64_t out_ind
       mapper_.to_rgbx(in.rgbe, in.decode, tone_params, out.rgbx, rows);
     else
       mapper_.to_rgbx(*image, tone_params, out.rgbx, nullptr, rows);
-    row.out_mean = mean_luma_rgbx(out.rgbx.data(), out.width, out.height);
+    if (!stability_) row.out_mean = mean_luma_rgbx(out.rgbx.data(), out.width, out.height);
   } else {
     if (from_rgbe)
       mapper_.to_yuv420(in.rgbe, in.decode, tone_params, out.yuv, rows);
     else
       mapper_.to_yuv420(*image, tone_params, out.yuv, bloom, rows);
-    row.out_mean = mean_luma(out.yuv);
+    if (!stability_) row.out_mean = mean_luma(out.yuv);
   }
   row.tonemap_ms = ms_since(t0);
   s_.timings[Timing::tonemap].record(row.tonemap_ms);
@@ -172,6 +172,7 @@ void MapStage::map_frame(DecodedSlot& in, bool fresh, double dt, int64_t out_ind
     DisplayFrame shown{out.is_rgbx ? nullptr : out.yuv.y.data(),
                        out.is_rgbx ? out.rgbx.data() : nullptr, out.width, out.height};
     const StabilityRow st = stability_->add(fe.key, source, shown);
+    row.out_mean = st.out_mean;  // from the same histogram, the same value as mean_luma's
     row.out_log2_mean = st.out_log2_mean;
     row.incoherence = st.incoherence >= 0 ? st.incoherence : double(NAN);
     row.local_incoherence = st.local_incoherence >= 0 ? st.local_incoherence : double(NAN);

@@ -6,6 +6,8 @@
 
 #include <cmath>
 
+#include "tonemap/tone_mapper.h"
+
 namespace hdrcast {
 namespace {
 
@@ -22,6 +24,17 @@ TEST(StabilityMeter, MeanLog2DisplayOfUniformPlanes) {
   EXPECT_NEAR(mean_log2_display(f), 2.2 * std::log2(64.0 / 255), 1e-12);
   std::fill(y.begin(), y.end(), uint8_t(0));
   EXPECT_NEAR(mean_log2_display(f), 2.2 * std::log2(1.0 / 255), 1e-12);
+}
+
+TEST(StabilityMeter, MeanCodeIsMeanLumas) {
+  Yuv420Image f;
+  f.resize(33, 7);
+  for (size_t i = 0; i < f.y.size(); ++i) f.y[i] = uint8_t(i * 37 + i / 5);
+  EXPECT_DOUBLE_EQ(display_means({f.y.data(), nullptr, 33, 7}).mean_code, mean_luma(f));
+  std::vector<uint8_t> rgbx(33 * 7 * 4);
+  for (size_t i = 0; i < rgbx.size(); ++i) rgbx[i] = uint8_t(i * 11);
+  EXPECT_DOUBLE_EQ(display_means({nullptr, rgbx.data(), 33, 7}).mean_code,
+                   mean_luma_rgbx(rgbx.data(), 33, 7));
 }
 
 TEST(StabilityMeter, RgbxGivesTheSameMeanAsItsYPlane) {
