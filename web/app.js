@@ -64,9 +64,21 @@ async function refreshState() {
   } catch (e) { /* the server is restarting */ }
 }
 
+// The mean global and local temporal incoherence of the last 5 s of trace rows (11-frame
+// windows; null until the server has measured a window).
+function showIncoherence(rows) {
+  const t1 = rows.length ? rows[rows.length - 1].t : 0;
+  const recent = rows.filter((r) => r.t >= t1 - 5);
+  const mean = (k) => { const v = recent.map((r) => r[k]).filter((x) => typeof x === "number"); return v.length ? v.reduce((a, b) => a + b, 0) / v.length : null; };
+  const g = mean("incoherence"), l = mean("local_incoherence");
+  $("incoherence").textContent = g === null ? "measuring…" : g.toFixed(4) + " (local " + (l === null ? "–" : l.toFixed(4)) + ")";
+}
+
 async function refreshPlot() {
   let rows;
-  try { rows = await getJson("api/trace?last=" + 1800); } catch (e) { return; }
+  // stability=1: the server measures the temporal incoherence while this page asks for it.
+  try { rows = await getJson("api/trace?last=" + 1800 + "&stability=1"); } catch (e) { return; }
+  showIncoherence(rows);
   const c = $("plot"), g = c.getContext("2d");
   g.clearRect(0, 0, c.width, c.height);
   if (rows.length < 2) return;

@@ -62,6 +62,11 @@ void Channel::stop() {
   spdlog::info("channel {}: stopped", entry_.name);
 }
 
+void Channel::want_stability() {
+  std::lock_guard lock(mutex_);
+  if (pipeline_) pipeline_->want_stability(kStabilityWanted);
+}
+
 void Channel::pause() {
   std::lock_guard lock(mutex_);
   paused_ = true;

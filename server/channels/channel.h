@@ -21,6 +21,9 @@
 namespace hdrcast {
 
 using SteadyClock = std::chrono::steady_clock;
+// How long one request for the live stability measures keeps them on (the page asks every
+// second while it is open).
+constexpr double kStabilityWanted = 10.0;
 
 class Channel {
  public:
@@ -52,6 +55,8 @@ class Channel {
   void pause();
   void play();
   void seek(int64_t src_frame);
+  // The running pipeline measures stability for the next few seconds (a page shows it).
+  void want_stability();
 
   // The pipeline's snapshot while it runs; a stopped channel's from its scene.
   PipelineSnapshot snapshot() const;

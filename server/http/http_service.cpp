@@ -444,6 +444,11 @@ struct HttpService::Impl {
         return send_error(res, 400, "'last' must be a whole number up to 9999999");
       last = std::stoul(v);
     }
+    if (req.has_param("stability")) {  // the page shows the live incoherence: measure it
+      const std::string v = req.get_param_value("stability");
+      if (v != "0" && v != "1") return send_error(res, 400, "'stability' must be 0 or 1");
+      if (v == "1") c.want_stability();
+    }
     res.set_content(trace_json(c.trace(last)).dump(), "application/json");
   }
 

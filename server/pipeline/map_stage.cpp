@@ -15,10 +15,22 @@ MapStage::MapStage(PipelineState& state)
       frame_scene_(state.scene) {
   const int helpers = std::thread::hardware_concurrency() >= 2 ? s_.options.row_helpers : 0;
   if (helpers > 0) team_ = std::make_unique<RowTeam>(helpers, 0, s_.options.pin_threads);
-  if (s_.options.stability) {
-    const KeyLumParams weights;
-    stability_ = std::make_unique<StabilityMeter>(state.scene.key.delta, weights.weights);
-    controller_.measure_key_always(true);
+  if (s_.options.stability) start_stability();
+}
+
+void MapStage::start_stability() {
+  const KeyLumParams weights;
+  stability_ = std::make_unique<StabilityMeter>(s_.scene.key.delta, weights.weights);
+  controller_.measure_key_always(true);
+}
+
+void MapStage::update_stability() {
+  if (s_.options.stability) return;  // always on
+  const bool wanted = Clock::now().time_since_epoch().count() < s_.stability_until.load();
+  if (wanted && !stability_) start_stability();
+  if (!wanted && stability_) {  // nobody asks any more: the frames stop paying for it
+    stability_.reset();
+    controller_.measure_key_always(false);
   }
 }
 
@@ -104,6 +116,7 @@ void MapStage::run() {
 void MapStage::map_frame(DecodedSlot& in, bool fresh, double dt, int64_t out_index,
                          MappedSlot& out) {
   const auto frame_start = Clock::now();
+  update_stability();
   Scene& sc = frame_scene_;
   s_.params.snapshot()->apply_to(sc);
   RowRunner* rows = team_.get();

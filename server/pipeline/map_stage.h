@@ -25,6 +25,9 @@ class MapStage {
  private:
   // One output frame from `in` (`fresh`: first time shown, so its key and cube are new).
   void map_frame(DecodedSlot& in, bool fresh, double dt, int64_t out_index, MappedSlot& out);
+  // The stability meter on (always with PipelineOptions::stability, else while a page asks).
+  void start_stability();
+  void update_stability();
 
   PipelineState& s_;
   ExposureController controller_;

@@ -89,6 +89,12 @@ void Pipeline::pause() {
 void Pipeline::play() {
   impl_->state.paused = false;
 }
+void Pipeline::want_stability(double seconds) {
+  const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                        std::chrono::duration<double>(seconds));
+  impl_->state.stability_until = until.time_since_epoch().count();
+}
+
 void Pipeline::seek(int64_t src_frame) {
   PipelineState& s = impl_->state;
   const int64_t n = int64_t(s.frames.size());

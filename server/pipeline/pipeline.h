@@ -88,6 +88,8 @@ class Pipeline {
   void pause();
   void play();
   void seek(int64_t src_frame);  // source frame index, clamped
+  // Measure the stability (PipelineOptions::stability) for the next `seconds`, from now.
+  void want_stability(double seconds);
 
   const StagePlan& plan() const { return plan_; }
   const Scene& scene() const { return scene_; }

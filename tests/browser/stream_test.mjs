@@ -61,6 +61,11 @@ try {
   if (!darker(after)) fail(`the stream did not darken: mean ${before.toFixed(1)} then ${after.toFixed(1)}`);
   await post("api/control", { action: "play" });
   await page.waitForFunction(() => document.getElementById("figures").children.length >= 20, null, { timeout: 5000 });
+  // The live temporal incoherence: the page asks for it, the server measures windows of 11
+  // frames, the figure shows a number in [0, 1].
+  await page.waitForFunction(() => /^\d\.\d{4} \(local/.test(document.getElementById("incoherence").textContent), null, { timeout: 30000 });
+  const shown = parseFloat(await page.textContent("#incoherence"));
+  if (!(shown >= 0 && shown <= 1)) fail("temporal incoherence out of range: " + shown);
   await page.waitForTimeout(1200);  // one plot refresh
   await page.screenshot({ path: screenshot });
   // Kiosk: the stream alone.
@@ -68,7 +73,7 @@ try {
   await kiosk.goto(url + "?kiosk=1");
   await kiosk.waitForFunction(() => document.getElementById("stream").naturalWidth > 0, null, { timeout: 15000 });
   if (await kiosk.isVisible("#panel")) fail("kiosk mode shows the panel");
-  console.log(`ok: frames arrive (${s1.encoded - s0.encoded} in the first poll), brightness ${before.toFixed(1)} -> ${after.toFixed(1)}, screenshot ${screenshot}`);
+  console.log(`ok: frames arrive (${s1.encoded - s0.encoded} in the first poll), brightness ${before.toFixed(1)} -> ${after.toFixed(1)}, incoherence ${shown}, screenshot ${screenshot}`);
 } catch (e) {
   fail(e.message);
 } finally {

@@ -71,6 +71,34 @@ TEST(Serve, PageSnapshotStateAndMetrics) {
   EXPECT_EQ(test::status_of(c.Get("/api/trace?last=-1")), 400);
 }
 
+// The live temporal incoherence: measured only while a page asks (stability=1), so the rows of
+// a stream nobody inspects carry none, and those after the request do.
+TEST(Serve, TraceCarriesTheIncoherenceOnlyWhileAskedFor) {
+  Server s;
+  auto c = s.client();
+  auto measured = [](const json& row) { return row["incoherence"].is_number(); };
+  const auto start = Clock::now();
+  while (test::get_json(c, "/api/trace?last=20").size() < 20) {
+    ASSERT_LT(Clock::now() - start, std::chrono::seconds(int(60 * test::time_scale())));
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  for (const json& row : test::get_json(c, "/api/trace?last=20"))
+    EXPECT_FALSE(measured(row)) << "nobody asked: " << row.dump();
+  // Ask, and keep asking (as the page does) until the newest row carries a measured window.
+  bool seen = false;
+  while (!seen) {
+    ASSERT_LT(Clock::now() - start, std::chrono::seconds(int(120 * test::time_scale())));
+    const json rows = test::get_json(c, "/api/trace?last=1&stability=1");
+    seen = !rows.empty() && measured(rows.back());
+    if (seen) {
+      EXPECT_GE(rows.back()["incoherence"].get<double>(), 0.0);
+      EXPECT_LE(rows.back()["incoherence"].get<double>(), 1.0);
+      EXPECT_TRUE(rows.back()["out_log2_mean"].is_number());
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+}
+
 // OpenImageIO's 260 libraries are loaded only by what reads or writes another format: a server
 // playing RGBE frames never maps them.
 TEST(Serve, DoesNotLoadOpenImageIO) {
