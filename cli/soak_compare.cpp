@@ -90,6 +90,11 @@ Result<std::vector<CompareVariant>> parse_compare_variants(const std::string& li
       adaptation[part.substr(0, eq)] = value_of(part.substr(eq + 1));
     }
     CompareVariant v{item, base};
+    // Another mode starts from its own speeds (exp's are 1/s, asym's stops/s), not the scene's.
+    if (adapt_mode_from_string(adaptation["mode"].get<std::string>()) != base.adaptation.mode) {
+      v.scene.adaptation.speed_up = AdaptationSettings{}.speed_up;
+      v.scene.adaptation.speed_down = AdaptationSettings{}.speed_down;
+    }
     const nlohmann::json patch = {{"adaptation", adaptation}};
     if (auto r = apply_scene_json(v.scene, patch.dump(), "--compare variant '" + item + "'"); !r)
       return Error{ErrorCode::usage, r.error().message};

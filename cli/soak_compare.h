@@ -15,7 +15,8 @@
 
 namespace hdrcast {
 
-// One variant: a mode and optional parameters, "exp:speed_up=3:smoothing=0".
+// One variant: a mode and optional parameters, "exp:speed_up=3:smoothing=0", over the scene's
+// settings; a mode other than the scene's starts from its own default speeds.
 struct CompareVariant {
   std::string name;
   Scene scene;

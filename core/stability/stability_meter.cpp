@@ -19,16 +19,14 @@ inline int luma_of(const uint8_t* p) {
   return (19595 * p[0] + 38470 * p[1] + 7471 * p[2] + 32768) >> 16;
 }
 
-double log2_display(int code) {
-  return kDisplayGamma * std::log2(double(code) / 255.0);
-}
+// Code 0 counts as half a code: log(0) has no value, and a fixed floor keeps a nearly black
+// frame's mean steady (the reference's "smallest code present" jumps from frame to frame
+// as single pixels light up, and that jitter would read as flicker).
+constexpr double kBlackCode = 0.5;
 
-// The smallest nonzero code of a histogram (1 for an all-black frame).
-int smallest_lit(const std::array<int64_t, 256>& h) {
-  for (int c = 1; c < 256; ++c)
-    if (h[size_t(c)]) return c;
-  return 1;
-}
+double display_code(int code) { return code > 0 ? double(code) : kBlackCode; }
+
+double log2_display(int code) { return kDisplayGamma * std::log2(display_code(code) / 255.0); }
 
 double input_luminance(const SourceFrame& in, int x, int y, const float w[3]) {
   if (in.rgb) {
@@ -73,7 +71,7 @@ DisplayMeans display_means(const DisplayFrame& f) {
   std::array<int64_t, 256> total{};
   for (int k = 0; k < 8; ++k)
     for (int c = 0; c < 256; ++c) total[size_t(c)] += h[size_t(k)][size_t(c)];
-  double sum = double(total[0]) * log2_display(smallest_lit(total));
+  double sum = double(total[0]) * log2_display(0);
   uint64_t codes = 0;
   for (int c = 1; c < 256; ++c) {
     sum += double(total[size_t(c)]) * log2_display(c);
@@ -99,7 +97,6 @@ void StabilityMeter::sample(const SourceFrame& in, const DisplayFrame& out) {
     in_signal_ = std::make_unique<bool[]>(n);
     signal_size_ = n;
   }
-  std::array<int64_t, 256> h{};
   size_t i = 0;
   for (int gy = 0; gy < rows; ++gy)
     for (int gx = 0; gx < cols; ++gx, ++i) {
@@ -111,13 +108,11 @@ void StabilityMeter::sample(const SourceFrame& in, const DisplayFrame& out) {
       in_signal_[i] = l >= delta_;
       const size_t at = size_t(y) * size_t(out.width) + size_t(x);
       codes_[i] = out.y ? out.y[at] : uint8_t(luma_of(out.rgbx + 4 * at));
-      ++h[codes_[i]];
     }
-  // log10 T and sqrt T by code (code 0 as the smallest code the samples have).
-  const int lowest = smallest_lit(h);
+  // log10 T and sqrt T by code.
   std::array<float, 256> log10_t, root_t;
   for (int c = 0; c < 256; ++c) {
-    const double t = std::pow(double(std::max(c, lowest)) / 255.0, kDisplayGamma);
+    const double t = std::pow(display_code(c) / 255.0, kDisplayGamma);
     log10_t[size_t(c)] = float(std::log10(t));
     root_t[size_t(c)] = float(std::sqrt(t));
   }

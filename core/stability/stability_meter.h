@@ -29,8 +29,7 @@ struct SourceFrame {
 };
 
 // Mean over the frame of log2 T, T = (Y / 255)^2.2 (the codes decoded with gamma 2.2, as the
-// measure's definition does); code 0 counts as the smallest nonzero code in the frame (1 when
-// there is none), as the reference implementation replaces zeros.
+// measure's definition does); code 0 counts as half a code (log 0 has no value).
 double mean_log2_display(const DisplayFrame& f);
 // The same and the mean code (out_mean) from one histogram of the frame.
 struct DisplayMeans {

@@ -19,11 +19,11 @@ TEST(StabilityMeter, MeanLog2DisplayOfUniformPlanes) {
   EXPECT_DOUBLE_EQ(mean_log2_display(f), 0.0);
   std::fill(y.begin(), y.end(), uint8_t(128));
   EXPECT_NEAR(mean_log2_display(f), 2.2 * std::log2(128.0 / 255), 1e-12);
-  // Black counts as the smallest code present: half 0 and half 64 is all 64.
+  // Black counts as half a code, whatever else the frame holds.
   for (size_t i = 0; i < y.size(); ++i) y[i] = i % 2 ? 64 : 0;
-  EXPECT_NEAR(mean_log2_display(f), 2.2 * std::log2(64.0 / 255), 1e-12);
+  EXPECT_NEAR(mean_log2_display(f), 1.1 * (std::log2(64.0 / 255) + std::log2(0.5 / 255)), 1e-12);
   std::fill(y.begin(), y.end(), uint8_t(0));
-  EXPECT_NEAR(mean_log2_display(f), 2.2 * std::log2(1.0 / 255), 1e-12);
+  EXPECT_NEAR(mean_log2_display(f), 2.2 * std::log2(0.5 / 255), 1e-12);
 }
 
 TEST(StabilityMeter, MeanCodeIsMeanLumas) {
