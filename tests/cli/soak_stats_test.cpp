@@ -55,5 +55,36 @@ TEST(SoakStats, NonfiniteValuesAreCountedAndLeftOutOfTheFigures) {
   EXPECT_EQ(s.worst_out_mean_step(), 0.0);
 }
 
+TEST(SoakStats, StabilityOnlyWhenMeasuredAndOverFullWindows) {
+  SoakStats plain;
+  plain.add(row(0.5, 100));
+  EXPECT_FALSE(plain.measured());
+  EXPECT_FALSE(plain.to_json().contains("stability"));
+  EXPECT_TRUE(plain.summary_line().empty());
+  SoakStats s;
+  for (int i = 0; i < 20; ++i) {
+    TraceRow r = row(0.5, 100);
+    r.key = i % 2 ? 0.4 : 0.2;                      // one stop up and down
+    r.out_log2_mean = i % 2 ? -2.5 : -3.0;          // half a stop the same way
+    r.incoherence = i < 10 ? NAN : 0.01 * (i - 9);  // no window before frame 11
+    r.local_incoherence = i < 10 ? double(NAN) : 0.02;
+    s.add(r);
+  }
+  ASSERT_TRUE(s.measured());
+  EXPECT_EQ(s.global_incoherence().windows, 10);
+  EXPECT_NEAR(s.global_incoherence().mean, 0.055, 1e-12);
+  EXPECT_NEAR(s.global_incoherence().max, 0.10, 1e-12);
+  EXPECT_NEAR(s.local_incoherence().mean, 0.02, 1e-12);
+  const auto b = s.brightness_change();
+  EXPECT_EQ(b.steps, 19);
+  EXPECT_NEAR(b.max, 0.5, 1e-12);
+  EXPECT_NEAR(b.gain, 0.5, 1e-12);
+  EXPECT_NEAR(b.explained, 1.0, 1e-12);
+  const auto j = s.to_json();
+  EXPECT_EQ(j["stability"]["temporal_incoherence"]["windows"], 10);
+  EXPECT_NE(s.summary_line().find("temporal incoherence global 0.0550"), std::string::npos)
+      << s.summary_line();
+}
+
 }  // namespace
 }  // namespace hdrcast
