@@ -24,9 +24,13 @@ inline int luma_of(const uint8_t* p) {
 // as single pixels light up, and that jitter would read as flicker).
 constexpr double kBlackCode = 0.5;
 
-double display_code(int code) { return code > 0 ? double(code) : kBlackCode; }
+double display_code(int code) {
+  return code > 0 ? double(code) : kBlackCode;
+}
 
-double log2_display(int code) { return kDisplayGamma * std::log2(display_code(code) / 255.0); }
+double log2_display(int code) {
+  return kDisplayGamma * std::log2(display_code(code) / 255.0);
+}
 
 double input_luminance(const SourceFrame& in, int x, int y, const float w[3]) {
   if (in.rgb) {

@@ -64,9 +64,9 @@ TEST(SoakStats, StabilityOnlyWhenMeasuredAndOverFullWindows) {
   SoakStats s;
   for (int i = 0; i < 20; ++i) {
     TraceRow r = row(0.5, 100);
-    r.key = i % 2 ? 0.4 : 0.2;                      // one stop up and down
-    r.out_log2_mean = i % 2 ? -2.5 : -3.0;          // half a stop the same way
-    r.incoherence = i < 10 ? NAN : 0.01 * (i - 9);  // no window before frame 11
+    r.key = i % 2 ? 0.4 : 0.2;                              // one stop up and down
+    r.out_log2_mean = i % 2 ? -2.5 : -3.0;                  // half a stop the same way
+    r.incoherence = i < 10 ? double(NAN) : 0.01 * (i - 9);  // no window before frame 11
     r.local_incoherence = i < 10 ? double(NAN) : 0.02;
     s.add(r);
   }
