@@ -59,6 +59,18 @@ Command add_serve_command(CLI::App& app) {
       ->check([](const std::string& v) {
         return v.find(':') == std::string::npos ? "expected user:password" : "";
       });
+  cmd->add_option("--control-auth", o->http.control_auth,
+                  "Require these credentials (user:password) to change parameters, pause, play "
+                  "or seek; watching stays open (or under --auth)")
+      ->check([](const std::string& v) {
+        return v.find(':') == std::string::npos ? "expected user:password" : "";
+      });
+  cmd->add_option("--allow-origin", o->http.allow_origin,
+                  "CORS: send Access-Control-Allow-Origin with this value (an origin, or *)")
+      ->check([](const std::string& v) {
+        return v.empty() || v.find_first_of("\r\n") != std::string::npos ? "expected an origin"
+                                                                         : "";
+      });
   cmd->add_option("--web-root", o->http.web_root, "Serve the page from this folder (development)")
       ->check(CLI::ExistingDirectory);
   return {cmd, [o]() {

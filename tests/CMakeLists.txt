@@ -63,6 +63,7 @@ add_executable(hdrcast_server_tests
   server/channels/channels_serve_test.cpp
   server/http/hostile_test.cpp
   server/http/lifo_thread_pool_test.cpp
+  server/http/clients_test.cpp
   server/http/serve_test.cpp
   server/http/state_json_test.cpp
   server/http/stream_parts_test.cpp

@@ -43,11 +43,28 @@ $("play").addEventListener("click", () => post("api/control", { action: "play" }
 $("pause").addEventListener("click", () => post("api/control", { action: "pause" }));
 $("seek").addEventListener("change", () => post("api/control", { action: "seek", frame: parseInt($("seek").value) }));
 
+// --control-auth: watching is open, steering needs the operator's credentials. The controls
+// stay read-only until "sign in" succeeds: an empty update of the parameters, which the
+// browser sends with the credentials it asks for on the 401.
+let steering = true, signedIn = false;
+function setSteering(on) {
+  steering = on;
+  for (const el of $("controls").querySelectorAll("input, select, #play, #pause")) el.disabled = !on;
+  $("signin").hidden = on;
+}
+$("signin").addEventListener("click", async () => {
+  const r = await fetch("api/params", { method: "POST", headers: { "Content-Type": "application/json" }, body: "{}" });
+  signedIn = r.ok;
+  setSteering(r.ok);
+  $("message").textContent = r.ok ? "" : "steering needs the operator's credentials";
+});
+
 function fmt(x, d = 3) { return typeof x === "number" ? (Math.abs(x) >= 1e4 || (x !== 0 && Math.abs(x) < 1e-3) ? x.toExponential(2) : x.toFixed(d)) : x; }
 async function refreshState() {
   try {
     const s = await getJson("api/state");
     if (s.kiosk && !kiosk) document.body.classList.add("kiosk");
+    if (s.control === "credentials" && !signedIn && steering) setSteering(false);
     $("scene").textContent = s.channel || s.scene;
     document.title = (s.channel || s.scene) + " · hdrcast";
     $("pipeline").textContent = s.pipeline;

@@ -87,6 +87,29 @@ ensure_real_environments() {
   log "real HDRIs in $dir"
 }
 
+# Unpacks promtool (Prometheus' checker of the exposition format) from Debian's prometheus
+# package into third_party_data/promtool/ (a static binary: nothing else of the server is
+# installed) and exports HDRCAST_PROMTOOL for the metrics test. Returns 1 if it cannot be had.
+ensure_promtool() {
+  local dir="$HDRCAST_ROOT/third_party_data/promtool"
+  if [ ! -x "$dir/promtool" ]; then
+    local tmp
+    tmp="$(mktemp -d)"
+    if ! (cd "$tmp" && { apt-get download prometheus >/dev/null 2>&1 ||
+                         { apt-get update -qq && apt-get download prometheus >/dev/null 2>&1; }; }); then
+      log "could not fetch prometheus: the promtool check of /metrics is left out"
+      rm -rf "$tmp"
+      return 1
+    fi
+    dpkg-deb --fsys-tarfile "$tmp"/prometheus_*.deb | tar -x -C "$tmp" ./usr/bin/promtool
+    mkdir -p "$dir"
+    cp "$tmp/usr/bin/promtool" "$dir/promtool"
+    rm -rf "$tmp"
+    log "promtool in $dir"
+  fi
+  export HDRCAST_PROMTOOL="$dir/promtool"
+}
+
 # Writes sample_sequences/generated/ when it is absent or a generator's source changed.
 ensure_samples() {
   local exe="$1" out="$HDRCAST_ROOT/sample_sequences/generated"

@@ -87,6 +87,9 @@ struct HttpService::Impl {
         {Method::get, kAssetPattern, &Impl::asset},
         {Method::get, "stream.mjpg", &Impl::stream},
         {Method::get, "snapshot.jpg", &Impl::snapshot},
+        // ustreamer's names (Home Assistant, OctoPrint, Frigate are set up with these).
+        {Method::get, "stream", &Impl::stream},
+        {Method::get, "snapshot", &Impl::snapshot},
         {Method::get, "thumbnail.jpg", &Impl::thumbnail},
         {Method::get, "api/state", &Impl::state},
         {Method::get, "api/params", &Impl::get_params},
@@ -115,6 +118,7 @@ struct HttpService::Impl {
       listen_socket = sock;
     });
     require_authorization();
+    allow_cross_origin();
     std::vector<std::pair<std::string, Method>> registered;
     auto add = [&](Method method, const std::string& pattern, httplib::Server::Handler handler) {
       if (method == Method::get)
@@ -150,18 +154,63 @@ struct HttpService::Impl {
     });
   }
 
-  // Basic authentication, when asked for: every route, before routing.
+  // A request that changes state: a POST to api/params or api/control, of any channel.
+  static bool steers(const Request& req) {
+    if (req.method != "POST") return false;
+    for (const char* tail : {"/api/params", "/api/control"}) {
+      const std::string_view t(tail);
+      if (req.path.size() >= t.size() &&
+          req.path.compare(req.path.size() - t.size(), t.size(), t) == 0)
+        return true;
+    }
+    return false;
+  }
+
+  // Basic authentication, when asked for, before routing: `--auth` on every route, and
+  // `--control-auth` on the routes that steer (whose credentials also pass `--auth`).
   void require_authorization() {
-    if (options.auth.empty()) return;
-    server.set_pre_routing_handler(
-        [expected = basic_authorization(options.auth)](const Request& req, Response& res) {
-          if (req.get_header_value("Authorization") == expected)
-            return httplib::Server::HandlerResponse::Unhandled;
-          res.status = 401;
-          res.set_header("WWW-Authenticate", "Basic realm=\"hdrcast\", charset=\"UTF-8\"");
-          res.set_content(json{{"error", "authentication required"}}.dump(), "application/json");
-          return httplib::Server::HandlerResponse::Handled;
-        });
+    if (options.auth.empty() && options.control_auth.empty()) return;
+    const std::string view = options.auth.empty() ? "" : basic_authorization(options.auth);
+    const std::string control =
+        options.control_auth.empty() ? "" : basic_authorization(options.control_auth);
+    server.set_pre_routing_handler([view, control, this](const Request& req, Response& res) {
+      if (req.method == "OPTIONS" && !options.allow_origin.empty())
+        return httplib::Server::HandlerResponse::Unhandled;  // a CORS preflight has no credentials
+      const std::string given = req.get_header_value("Authorization");
+      const bool allowed =
+          steers(req) && !control.empty()
+              ? given == control
+              : view.empty() || given == view || (!control.empty() && given == control);
+      if (allowed) return httplib::Server::HandlerResponse::Unhandled;
+      res.status = 401;
+      const bool operator_only = steers(req) && !control.empty();
+      res.set_header("WWW-Authenticate", operator_only
+                                             ? "Basic realm=\"hdrcast control\", charset=\"UTF-8\""
+                                             : "Basic realm=\"hdrcast\", charset=\"UTF-8\"");
+      res.set_content(json{{"error", operator_only ? "changing this needs the operator's "
+                                                     "credentials (--control-auth)"
+                                                   : "authentication required"}}
+                          .dump(),
+                      "application/json");
+      if (!options.allow_origin.empty())
+        res.set_header("Access-Control-Allow-Origin", options.allow_origin);
+      return httplib::Server::HandlerResponse::Handled;
+    });
+  }
+
+  // --allow-origin: the header on every response, and preflights answered for any path.
+  void allow_cross_origin() {
+    if (options.allow_origin.empty()) return;
+    server.set_post_routing_handler([origin = options.allow_origin](const Request&, Response& res) {
+      res.set_header("Access-Control-Allow-Origin", origin);
+      if (origin != "*") res.set_header("Vary", "Origin");
+    });
+    server.Options(".*", [origin = options.allow_origin](const Request&, Response& res) {
+      res.status = 204;
+      res.set_header("Access-Control-Allow-Methods", "GET, POST, OPTIONS");
+      res.set_header("Access-Control-Allow-Headers", "Content-Type, Authorization");
+      res.set_header("Access-Control-Max-Age", "600");
+    });
   }
 
   // 405 with an Allow header for each registered path asked with a method it does not take.
@@ -195,7 +244,8 @@ struct HttpService::Impl {
             .sender_streams = sender.streams(),
             .kiosk = options.kiosk,
             .active = channels.active(),
-            .max_active = channels.options().max_active};
+            .max_active = channels.options().max_active,
+            .control_auth = !options.control_auth.empty()};
   }
 
   // The channel the routes at / mean: the playlist's on air, else the default.
@@ -257,9 +307,29 @@ struct HttpService::Impl {
   // `/`: the library, unless there is one channel or this is a kiosk: then the default
   // channel's page.
   void front_page(const Request& req, Response& res) {
+    if (mjpg_streamer_action(nullptr, req, res)) return;
     if (options.kiosk || channels.channels().size() == 1)
       return channel_page(root_channel(), req, res);
     if (!serve_asset("library.html", res)) send_error(res, 500, "the library page is missing");
+  }
+
+  // mjpg-streamer's /?action=stream and /?action=snapshot (VLC, ffmpeg, OctoPrint, Home
+  // Assistant are set up with these): of `c`, or at / of the channel the routes there mean.
+  bool mjpg_streamer_action(Channel* c, const Request& req, Response& res) {
+    if (!req.has_param("action")) return false;
+    const std::string action = req.get_param_value("action");
+    if (action == "stream") {
+      if (!c && playlist) {
+        playlist_stream(req, res);
+      } else {
+        stream(c ? *c : root_channel(), req, res);
+      }
+    } else if (action == "snapshot") {
+      snapshot(c ? *c : root_channel(), req, res);
+    } else {
+      send_error(res, 400, "'action' must be stream or snapshot (mjpg-streamer's names)");
+    }
+    return true;
   }
 
   void to_channel_page(const Request& req, Response& res) {
@@ -276,7 +346,8 @@ struct HttpService::Impl {
 
   // The channel's page starts it (a viewer is coming); a channel that cannot start still gets
   // its page, whose stream then says why.
-  void channel_page(Channel& c, const Request&, Response& res) {
+  void channel_page(Channel& c, const Request& req, Response& res) {
+    if (mjpg_streamer_action(&c, req, res)) return;
     (void)channels.use(c);
     if (!serve_asset("index.html", res)) send_error(res, 500, "the page is missing");
   }

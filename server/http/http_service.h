@@ -20,6 +20,10 @@ struct HttpOptions {
   std::string web_root;   // serve the page from this folder instead of the built-in copy
   bool kiosk = false;     // `/` shows the default channel's stream alone
   std::string auth;       // "user:password": HTTP basic authentication on every route
+  // "user:password" for the routes that change state (POST api/params, POST api/control);
+  // the others stay open (or under `auth`, which these credentials also pass).
+  std::string control_auth;
+  std::string allow_origin;  // CORS: Access-Control-Allow-Origin on every response, if set
 };
 
 class HttpService {

@@ -48,6 +48,7 @@ json state_json(const ChannelReport& c, const ServiceFigures& service) {
           {"nonfinite", s.nonfinite},
           {"paused", s.paused},
           {"kiosk", service.kiosk},
+          {"control", service.control_auth ? "credentials" : "open"},
           {"width", c.width},
           {"height", c.height}};
 }
@@ -127,12 +128,10 @@ std::string metrics_text(const std::vector<ChannelReport>& channels,
               true, [](R c) { return double(c.snapshot.encoded); });
   per_channel("hdrcast_frames_dropped_total", "counter", "Frames dropped for being late.", true,
               [](R c) { return double(c.snapshot.dropped); });
+  // A series per reason that has happened (none before the first failure).
   family("hdrcast_frames_failed_total", "counter", "Frames skipped as unreadable, by reason.");
   for (const ChannelReport& c : channels) {
     if (!c.running) continue;
-    if (c.snapshot.failed.empty())
-      out +=
-          fmt::format("hdrcast_frames_failed_total{{channel=\"{}\",reason=\"none\"}} 0\n", c.name);
     for (const auto& [k, v] : c.snapshot.failed)
       out += fmt::format("hdrcast_frames_failed_total{{channel=\"{}\",reason=\"{}\"}} {}\n", c.name,
                          k, v);
@@ -145,18 +144,19 @@ std::string metrics_text(const std::vector<ChannelReport>& channels,
               [](R c) { return c.snapshot.exposure; });
   per_channel("hdrcast_fps_out", "gauge", "Output frames per second (smoothed).", true,
               [](R c) { return c.snapshot.fps_out; });
-  family("hdrcast_stage_duration_ms", "histogram", "Time per frame in each stage.");
+  // In seconds, Prometheus' base unit (the stages keep milliseconds).
+  family("hdrcast_stage_duration_seconds", "histogram", "Time per frame in each stage.");
   for (const ChannelReport& c : channels) {
     if (!c.running) continue;
     for (const auto& [name, st] : c.snapshot.stages) {
       const std::string labels = fmt::format("channel=\"{}\",stage=\"{}\"", c.name, name);
       for (size_t i = 0; i < StageStats::kBucketsMs.size(); ++i)
-        out += fmt::format("hdrcast_stage_duration_ms_bucket{{{},le=\"{:g}\"}} {}\n", labels,
-                           StageStats::kBucketsMs[i], st.buckets[i]);
-      out +=
-          fmt::format("hdrcast_stage_duration_ms_bucket{{{},le=\"+Inf\"}} {}\n", labels, st.count);
-      out += fmt::format("hdrcast_stage_duration_ms_sum{{{}}} {}\n", labels, st.sum_ms);
-      out += fmt::format("hdrcast_stage_duration_ms_count{{{}}} {}\n", labels, st.count);
+        out += fmt::format("hdrcast_stage_duration_seconds_bucket{{{},le=\"{:g}\"}} {}\n", labels,
+                           StageStats::kBucketsMs[i] / 1000, st.buckets[i]);
+      out += fmt::format("hdrcast_stage_duration_seconds_bucket{{{},le=\"+Inf\"}} {}\n", labels,
+                         st.count);
+      out += fmt::format("hdrcast_stage_duration_seconds_sum{{{}}} {}\n", labels, st.sum_ms / 1000);
+      out += fmt::format("hdrcast_stage_duration_seconds_count{{{}}} {}\n", labels, st.count);
     }
   }
   total("hdrcast_channels_active", "gauge", "Channels running.", service.active);

@@ -26,8 +26,9 @@ struct ServiceFigures {
   int max_clients = 0;     // the stream limit
   int sender_streams = 0;  // streams on the sender thread
   bool kiosk = false;
-  int active = 0;      // channels running
-  int max_active = 0;  // at most
+  int active = 0;             // channels running
+  int max_active = 0;         // at most
+  bool control_auth = false;  // steering needs the operator's credentials
 };
 
 nlohmann::json state_json(const ChannelReport& c, const ServiceFigures& service);

@@ -27,8 +27,9 @@ std::shared_ptr<const std::string> StreamParts::part_for(const EncodedFrame& fra
   std::string& part = *buffer;
   part.clear();
   fmt::format_to(std::back_inserter(part),
-                 "Content-Type: image/jpeg\r\nContent-Length: {}\r\nX-Frame: {}\r\n\r\n",
-                 frame.jpeg.size(), frame.frame);
+                 "Content-Type: image/jpeg\r\nContent-Length: {}\r\nX-Frame: {}\r\n"
+                 "X-Timestamp: {:.6f}\r\n\r\n",
+                 frame.jpeg.size(), frame.frame, frame.unix_time);
   part.append(reinterpret_cast<const char*>(frame.jpeg.data()), frame.jpeg.size());
   fmt::format_to(std::back_inserter(part), "\r\n--{}\r\n", boundary_);
   std::shared_ptr<const std::string> made(buffer.release(), [free = free_](const std::string* s) {

@@ -38,6 +38,7 @@ void EncodeStage::run() {
         frame->frame = m->row.frame;
         frame->width = m->width;
         frame->height = m->height;
+        frame->unix_time = m->unix_time;
         ++s_.encoded;
       }
     }

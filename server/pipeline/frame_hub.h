@@ -19,6 +19,9 @@ struct EncodedFrame {
   int64_t sequence = 0;  // from FrameHub::next_sequence(): rises over every run on one hub
   int64_t frame = 0;     // output frame number
   int width = 0, height = 0;
+  // Wall-clock time the frame was mapped, seconds since the Unix epoch (the parts' X-Timestamp,
+  // as ustreamer sends one): a client on another machine can tell how old a frame is.
+  double unix_time = 0;
 };
 
 class FrameHub {

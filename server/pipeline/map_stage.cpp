@@ -116,6 +116,8 @@ void MapStage::run() {
 void MapStage::map_frame(DecodedSlot& in, bool fresh, double dt, int64_t out_index,
                          MappedSlot& out) {
   const auto frame_start = Clock::now();
+  out.unix_time =
+      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
   update_stability();
   Scene& sc = frame_scene_;
   s_.params.snapshot()->apply_to(sc);

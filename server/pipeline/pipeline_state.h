@@ -54,6 +54,7 @@ struct MappedSlot {
   TraceRow row;
   int quality = 85;
   Clock::time_point decode_start;  // of the frame's source, for the latency
+  double unix_time = 0;            // when it was mapped (EncodedFrame::unix_time)
 };
 
 // Slots of one kind: the pool that owns them and the free and full queues they travel in.

@@ -278,6 +278,9 @@ TEST(Hostile, EveryApiFieldRefusesMalformedValues) {
                            "{\"action\": \"seek\", \"frame\": \"x\"}",
                            "{\"action\": \"pause\", \"extra\": 1}", "\"pause\"", "{"})
     EXPECT_EQ(test::status_of(c.Post("/api/control", body, "application/json")), 400) << body;
+  for (const char* q : {"/?action=%00", "/?action=STREAM", "/?action=stream%20", "/?action=../x",
+                        "/c/sky-day/?action=record"})
+    EXPECT_EQ(test::status_of(c.Get(q)), 400) << q;
   for (const char* q : {"?last=abc", "?last=", "?last=99999999999", "?last=-5", "?stability=2",
                         "?stability=", "?last=3&stability=yes"})
     EXPECT_EQ(test::status_of(c.Get(std::string("/api/trace") + q)), 400) << q;

@@ -63,7 +63,7 @@ TEST(Serve, PageSnapshotStateAndMetrics) {
   for (const char* m :
        {"hdrcast_frames_in_total", "hdrcast_frames_out_total", "hdrcast_frames_dropped_total",
         "hdrcast_frames_failed_total", "hdrcast_clients", "hdrcast_adapted_luminance",
-        "hdrcast_stage_duration_ms_bucket{channel=\"sky-day\",stage=\"tonemap\",le=\"+Inf\"}"})
+        "hdrcast_stage_duration_seconds_bucket{channel=\"sky-day\",stage=\"tonemap\",le=\"+Inf\"}"})
     EXPECT_NE(metrics.find(m), std::string::npos) << m;
   const json trace = test::get_json(c, "/api/trace?last=5");
   ASSERT_EQ(trace.size(), 5u);

@@ -91,13 +91,16 @@ TEST(MetricsText, EverySeriesByChannelAndCumulativeBuckets) {
       << "a stopped channel has no pipeline series";
   EXPECT_NE(m.find("\nhdrcast_sender_streams 2\n"), std::string::npos);
   const std::string decode = "{channel=\"sky\",stage=\"decode\"";
-  EXPECT_NE(m.find("hdrcast_stage_duration_ms_bucket" + decode + ",le=\"1\"} 0\n"),
+  // Seconds, Prometheus' base unit: the 1 and 2 ms bounds are 0.001 and 0.002.
+  EXPECT_NE(m.find("hdrcast_stage_duration_seconds_bucket" + decode + ",le=\"0.001\"} 0\n"),
             std::string::npos);
-  EXPECT_NE(m.find("hdrcast_stage_duration_ms_bucket" + decode + ",le=\"2\"} 7\n"),
+  EXPECT_NE(m.find("hdrcast_stage_duration_seconds_bucket" + decode + ",le=\"0.002\"} 7\n"),
             std::string::npos);
-  EXPECT_NE(m.find("hdrcast_stage_duration_ms_bucket" + decode + ",le=\"+Inf\"} 7\n"),
+  EXPECT_NE(m.find("hdrcast_stage_duration_seconds_bucket" + decode + ",le=\"+Inf\"} 7\n"),
             std::string::npos);
-  EXPECT_NE(m.find("hdrcast_stage_duration_ms_count" + decode + "} 7\n"), std::string::npos);
+  EXPECT_NE(m.find("hdrcast_stage_duration_seconds_count" + decode + "} 7\n"), std::string::npos);
+  EXPECT_EQ(m.find("_ms"), std::string::npos) << "no series in milliseconds";
+  EXPECT_EQ(m.find("reason=\"none\""), std::string::npos) << "no series for no failure";
   // Each family's HELP and TYPE once, however many channels.
   EXPECT_EQ(m.find("# TYPE hdrcast_clients"), m.rfind("# TYPE hdrcast_clients"));
 }

@@ -1,6 +1,7 @@
 // StreamParts: one part per frame, whole and unchanged while a stream holds it, buffers reused.
 #include "http/stream_parts.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -15,6 +16,7 @@ EncodedFrame frame_of(int64_t sequence, size_t bytes) {
   EncodedFrame f;
   f.sequence = sequence;
   f.frame = 100 + sequence;
+  f.unix_time = 1766000000.25 + double(sequence);
   f.jpeg.resize(bytes);
   for (size_t i = 0; i < bytes; ++i) f.jpeg[i] = uint8_t(sequence * 31 + int64_t(i));
   return f;
@@ -22,7 +24,8 @@ EncodedFrame frame_of(int64_t sequence, size_t bytes) {
 
 std::string expected_part(const EncodedFrame& f) {
   return "Content-Type: image/jpeg\r\nContent-Length: " + std::to_string(f.jpeg.size()) +
-         "\r\nX-Frame: " + std::to_string(f.frame) + "\r\n\r\n" +
+         "\r\nX-Frame: " + std::to_string(f.frame) +
+         "\r\nX-Timestamp: " + fmt::format("{:.6f}", f.unix_time) + "\r\n\r\n" +
          std::string(reinterpret_cast<const char*>(f.jpeg.data()), f.jpeg.size()) +
          "\r\n--b0undary\r\n";
 }
