@@ -51,6 +51,7 @@ add_executable(hdrcast_core_tests
 )
 target_link_libraries(hdrcast_core_tests PRIVATE hdrcast_test_support PkgConfig::TURBOJPEG GTest::gtest_main
   hdrcast_warnings)
+target_precompile_headers(hdrcast_core_tests PRIVATE <gtest/gtest.h> <vector> <string>)
 
 # Our reader against OpenImageIO's, through the adapter (core/image_io).
 add_executable(hdrcast_image_io_tests core/rgbe/openimageio_test.cpp)
@@ -74,6 +75,10 @@ add_executable(hdrcast_server_tests
 )
 target_link_libraries(hdrcast_server_tests PRIVATE hdrcast_serve_support hdrcast_server GTest::gtest_main
   hdrcast_warnings PkgConfig::HTTPLIB PkgConfig::TURBOJPEG Threads::Threads)
+# The served suites include cpp-httplib, nlohmann-json and GoogleTest in nearly every file: one
+# precompiled header of them halves the suite's build (it is built three times by scripts/test).
+target_precompile_headers(hdrcast_server_tests PRIVATE <gtest/gtest.h> <httplib.h>
+  <nlohmann/json.hpp>)
 
 # tests/cli: the commands as a user runs them.
 add_executable(hdrcast_cli_tests
@@ -83,6 +88,8 @@ add_executable(hdrcast_cli_tests
 )
 target_link_libraries(hdrcast_cli_tests PRIVATE hdrcast_serve_support hdrcast_cli GTest::gtest_main
   hdrcast_warnings)
+target_precompile_headers(hdrcast_cli_tests PRIVATE <gtest/gtest.h> <httplib.h>
+  <nlohmann/json.hpp>)
 
 gtest_discover_tests(hdrcast_server_tests DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(hdrcast_cli_tests DISCOVERY_TIMEOUT 60)
