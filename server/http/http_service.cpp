@@ -177,13 +177,12 @@ struct HttpService::Impl {
       if (req.method == "OPTIONS" && !options.allow_origin.empty())
         return httplib::Server::HandlerResponse::Unhandled;  // a CORS preflight has no credentials
       const std::string given = req.get_header_value("Authorization");
+      const bool operator_only = !control.empty() && steers(req);
       const bool allowed =
-          steers(req) && !control.empty()
-              ? given == control
-              : view.empty() || given == view || (!control.empty() && given == control);
+          operator_only ? given == control
+                        : view.empty() || given == view || (!control.empty() && given == control);
       if (allowed) return httplib::Server::HandlerResponse::Unhandled;
       res.status = 401;
-      const bool operator_only = steers(req) && !control.empty();
       res.set_header("WWW-Authenticate", operator_only
                                              ? "Basic realm=\"hdrcast control\", charset=\"UTF-8\""
                                              : "Basic realm=\"hdrcast\", charset=\"UTF-8\"");
@@ -192,9 +191,7 @@ struct HttpService::Impl {
                                                    : "authentication required"}}
                           .dump(),
                       "application/json");
-      if (!options.allow_origin.empty())
-        res.set_header("Access-Control-Allow-Origin", options.allow_origin);
-      return httplib::Server::HandlerResponse::Handled;
+      return httplib::Server::HandlerResponse::Handled;  // CORS headers: allow_cross_origin()
     });
   }
 

@@ -93,6 +93,14 @@ TEST(Clients, AllowOriginSendsCorsHeadersAndAnswersPreflights) {
   EXPECT_NE(pre->get_header_value("Access-Control-Allow-Methods").find("POST"), std::string::npos);
   EXPECT_NE(pre->get_header_value("Access-Control-Allow-Headers").find("Content-Type"),
             std::string::npos);
+  // A refusal carries it once (two copies make a browser reject it), as do the errors.
+  ServeProcess guarded({"--allow-origin", "https://wall.example", "--control-auth", "op:pw"});
+  auto g = guarded.client();
+  auto refused = g.Post("/api/params", "{}", "application/json");
+  ASSERT_TRUE(refused);
+  EXPECT_EQ(refused->status, 401);
+  EXPECT_EQ(refused->headers.count("Access-Control-Allow-Origin"), 1u);
+  EXPECT_EQ(refused->get_header_value("Access-Control-Allow-Origin"), "https://wall.example");
   // The stream's headers carry it too.
   std::string headers;
   auto stream = c.Get(
