@@ -268,10 +268,14 @@ Result<void> apply_scene_json(Scene& scene, std::string_view json_text, const st
   json doc;
   try {
     doc = json::parse(json_text);
-  } catch (const json::exception& e) {
-    return Error{ErrorCode::format, fmt::format("{}: not valid JSON: {}", source, e.what())};
+  } catch (const json::parse_error& e) {
+    return Error{ErrorCode::format,
+                 fmt::format("{}: byte {}: not valid JSON: {}", source, e.byte,
+                             std::string(e.what()).substr(std::string(e.what()).find(':') + 2))};
+  } catch (const json::exception& e) {  // e.g. a number beyond double's range (out_of_range)
+    return Error{ErrorCode::format, fmt::format("{}: not usable JSON: {}", source, e.what())};
   }
-  Scene s = scene;
+  Scene s = scene;  // applied whole or not at all
   try {
     Fields f(doc, "", source);
     read_scene(f, s);
@@ -280,7 +284,7 @@ Result<void> apply_scene_json(Scene& scene, std::string_view json_text, const st
   } catch (const json::exception& e) {
     return Error{ErrorCode::format, fmt::format("{}: {}", source, e.what())};
   }
-  scene = s;
+  scene = std::move(s);
   return {};
 }
 
@@ -291,24 +295,7 @@ Result<Scene> parse_scene(std::string_view json_text, const std::string& source,
   s.base_dir = base_dir;
   s.frames = "%04d.hdr";
   s.name = std::filesystem::path(base_dir.empty() ? "." : base_dir).filename().string();
-  json doc;
-  try {
-    doc = json::parse(json_text);
-  } catch (const json::parse_error& e) {
-    return Error{ErrorCode::format,
-                 fmt::format("{}: byte {}: not valid JSON: {}", source, e.byte,
-                             std::string(e.what()).substr(std::string(e.what()).find(':') + 2))};
-  } catch (const json::exception& e) {  // e.g. a number beyond double's range (out_of_range)
-    return Error{ErrorCode::format, fmt::format("{}: not usable JSON: {}", source, e.what())};
-  }
-  try {
-    Fields f(doc, "", source);
-    read_scene(f, s);
-  } catch (const SceneError& e) {
-    return Error{ErrorCode::format, e.message};
-  } catch (const json::exception& e) {
-    return Error{ErrorCode::format, fmt::format("{}: {}", source, e.what())};
-  }
+  if (auto r = apply_scene_json(s, json_text, source); !r) return r.error();
   return s;
 }
 
