@@ -6,7 +6,6 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
-#include <memory>
 
 namespace hdrcast {
 
@@ -97,10 +96,7 @@ void StabilityMeter::sample(const SourceFrame& in, const DisplayFrame& out) {
   out_log10_.resize(n);
   out_root_.resize(n);
   codes_.resize(n);
-  if (signal_size_ != n) {
-    in_signal_ = std::make_unique<bool[]>(n);
-    signal_size_ = n;
-  }
+  in_signal_.resize(n);
   size_t i = 0;
   for (int gy = 0; gy < rows; ++gy)
     for (int gx = 0; gx < cols; ++gx, ++i) {
@@ -135,7 +131,7 @@ StabilityRow StabilityMeter::add(double key, const SourceFrame& in, const Displa
   brightness_.add(in_log2, row.out_log2_mean);
   row.incoherence = global_.add(in_log2 * std::log10(2.0), row.out_log2_mean * std::log10(2.0));
   sample(in, out);
-  row.local_incoherence = local_.add(in_log10_.data(), in_signal_.get(), out_log10_.data(),
+  row.local_incoherence = local_.add(in_log10_.data(), in_signal_.data(), out_log10_.data(),
                                      out_root_.data(), out_root_.size());
   return row;
 }

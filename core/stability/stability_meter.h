@@ -4,7 +4,6 @@
 #pragma once
 
 #include <cstdint>
-#include <memory>
 #include <vector>
 
 #include "base/image.h"
@@ -68,8 +67,7 @@ class StabilityMeter {
   BrightnessChange brightness_;
   std::vector<float> in_log10_, out_log10_, out_root_;
   std::vector<uint8_t> codes_;
-  std::unique_ptr<bool[]> in_signal_;
-  size_t signal_size_ = 0;
+  std::vector<uint8_t> in_signal_;  // 1 where the input is at or above delta
 };
 
 }  // namespace hdrcast

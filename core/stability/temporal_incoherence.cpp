@@ -109,8 +109,8 @@ double GlobalIncoherence::add(double in_log10, double out_log10) {
   return c;
 }
 
-double LocalIncoherence::add(const float* in_log10, const bool* in_signal, const float* out_log10,
-                             const float* out_root, size_t count) {
+double LocalIncoherence::add(const float* in_log10, const uint8_t* in_signal,
+                             const float* out_log10, const float* out_root, size_t count) {
   Frame f;
   if (!spare_.empty()) {
     f = std::move(spare_.back());

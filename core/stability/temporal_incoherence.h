@@ -64,7 +64,7 @@ class LocalIncoherence {
   // luminance, whether the input has signal there (at or above the key's delta: where it has
   // none the pixel counts as coherent), and log10 and sqrt of the output's display value T in
   // (0, 1]. Returns the window's measure, or a negative value before the first full window.
-  double add(const float* in_log10, const bool* in_signal, const float* out_log10,
+  double add(const float* in_log10, const uint8_t* in_signal, const float* out_log10,
              const float* out_root, size_t count);
   size_t windows() const { return windows_; }
   double mean() const { return windows_ ? sum_ / double(windows_) : 0.0; }

@@ -50,10 +50,10 @@ RgbeToFloatParams shifted_decode(const RgbeToFloatParams& d, int shift) {
 
 // A float row times 2^shift into `to` (exact unless the product falls below 2^-126, where the
 // exposure makes it black anyway).
-const float* shifted_row(const float* row, int width, int shift, std::vector<float>& to) {
+const float* shifted_row(const float* row, int width, int shift, float* to) {
   const float f = std::ldexp(1.0f, shift);
   for (size_t i = 0; i < 3 * size_t(width); ++i) to[i] = row[i] * f;
-  return to.data();
+  return to;
 }
 
 }  // namespace
@@ -78,7 +78,7 @@ void ToneMapper::to_rgbx(const FloatImage& in, const ToneKernelParams& params,
       Worker& w = workers_[size_t(k)];
       for (int y = begin; y < end; ++y) {
         const float* row =
-            shift ? shifted_row(in.row(y), in.width, shift, w.shifted_rows) : in.row(y);
+            shift ? shifted_row(in.row(y), in.width, shift, w.shifted_rows.data()) : in.row(y);
         kernels_.float_to_rgbx(row, out.data() + size_t(y) * stride, in.width, p);
       }
     });
@@ -88,7 +88,8 @@ void ToneMapper::to_rgbx(const FloatImage& in, const ToneKernelParams& params,
   for (int y = 0; y < in.height; ++y) {
     bloom->row(y, in.height, w.bloom_rows.data(), w.blend);
     p.add = w.bloom_rows.data();
-    const float* row = shift ? shifted_row(in.row(y), in.width, shift, w.shifted_rows) : in.row(y);
+    const float* row =
+        shift ? shifted_row(in.row(y), in.width, shift, w.shifted_rows.data()) : in.row(y);
     kernels_.float_to_rgbx(row, out.data() + size_t(y) * stride, in.width, p);
   }
 }
@@ -161,14 +162,9 @@ void ToneMapper::to_yuv420(const FloatImage& in, const ToneKernelParams& params,
                 p.add = add[0];
                 p.add_second_row = add[1];
                 if (shift) {
-                  const size_t n = 3 * size_t(in.width);
-                  const float f = std::ldexp(1.0f, shift);
-                  for (size_t i = 0; i < n; ++i) {
-                    w.shifted_rows[i] = r0[i] * f;
-                    w.shifted_rows[n + i] = r1[i] * f;
-                  }
-                  r0 = w.shifted_rows.data();
-                  r1 = w.shifted_rows.data() + n;
+                  float* to = w.shifted_rows.data();
+                  r0 = shifted_row(r0, in.width, shift, to);
+                  r1 = shifted_row(r1, in.width, shift, to + 3 * size_t(in.width));
                 }
                 kernels_.float_to_yuv420(r0, r1, y0, y1, u, v, in.width, p, scratch);
               });

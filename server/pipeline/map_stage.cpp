@@ -24,9 +24,9 @@ void MapStage::start_stability() {
   controller_.measure_key_always(true);
 }
 
-void MapStage::update_stability() {
+void MapStage::update_stability(Clock::time_point now) {
   if (s_.options.stability) return;  // always on
-  const bool wanted = Clock::now().time_since_epoch().count() < s_.stability_until.load();
+  const bool wanted = now.time_since_epoch().count() < s_.stability_until.load();
   if (wanted && !stability_) start_stability();
   if (!wanted && stability_) {  // nobody asks any more: the frames stop paying for it
     stability_.reset();
@@ -118,7 +118,7 @@ void MapStage::map_frame(DecodedSlot& in, bool fresh, double dt, int64_t out_ind
   const auto frame_start = Clock::now();
   out.unix_time =
       std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-  update_stability();
+  update_stability(frame_start);
   Scene& sc = frame_scene_;
   s_.params.snapshot()->apply_to(sc);
   RowRunner* rows = team_.get();

@@ -27,7 +27,7 @@ class MapStage {
   void map_frame(DecodedSlot& in, bool fresh, double dt, int64_t out_index, MappedSlot& out);
   // The stability meter on (always with PipelineOptions::stability, else while a page asks).
   void start_stability();
-  void update_stability();
+  void update_stability(Clock::time_point now);
 
   PipelineState& s_;
   ExposureController controller_;

@@ -148,14 +148,14 @@ std::vector<std::vector<LocalSample>> random_frames(int pixels, int frames, unsi
 
 double meter_on(LocalIncoherence& meter, const std::vector<LocalSample>& frame) {
   std::vector<float> in, t, root;
-  std::unique_ptr<bool[]> signal(new bool[frame.size()]);
+  std::vector<uint8_t> signal(frame.size());
   for (size_t p = 0; p < frame.size(); ++p) {
     in.push_back(float(frame[p].in_log10));
     t.push_back(float(std::log10(frame[p].out_t)));
     root.push_back(float(std::sqrt(frame[p].out_t)));
     signal[p] = frame[p].in_signal;
   }
-  return meter.add(in.data(), signal.get(), t.data(), root.data(), frame.size());
+  return meter.add(in.data(), signal.data(), t.data(), root.data(), frame.size());
 }
 
 TEST(TemporalIncoherence, LocalMeterMatchesTheDefinition) {
