@@ -144,8 +144,7 @@ std::vector<CompareRun> run_compare(const std::vector<CompareVariant>& variants,
     pipeline.wait();
     pipeline.stop();
     run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::vector<double> rates = standard_strobe_rates();
-    run.response = frequency_response(v.scene, lit, unlit, rates);
+    run.response = frequency_response(v.scene, lit, unlit, standard_strobe_rates());
     runs.push_back(std::move(run));
   }
   if (settings.progress)

@@ -6,6 +6,8 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "generate/fit_picture.h"
+#include "generate/procedural_sky.h"
 #include "image_io/float_image_io.h"
 
 namespace hdrcast {
@@ -46,6 +48,23 @@ std::vector<BenchPicture> read_bench_pictures(const std::string& dir) {
     out.push_back(std::move(p));
   }
   return out;
+}
+
+std::vector<BenchInput> bench_inputs_at(int width, int height,
+                                        const std::vector<BenchPicture>& pictures) {
+  std::vector<BenchInput> in;
+  BenchInput sky{"sky", {}};
+  SkyParams p;
+  p.sun_elevation_deg = 30;
+  p.sun_radius_deg = 1.0;
+  render_sky(p, width, height, sky.base);
+  in.push_back(std::move(sky));
+  for (const BenchPicture& pic : pictures) {
+    BenchInput real{pic.name, {}};
+    fit_picture(pic.image, width, height, real.base);
+    in.push_back(std::move(real));
+  }
+  return in;
 }
 
 }  // namespace hdrcast

@@ -20,4 +20,13 @@ std::string find_pictures_dir(const std::string& dir);
 // Reads those of the three the folder has; a note on stderr for each that cannot be read.
 std::vector<BenchPicture> read_bench_pictures(const std::string& dir);
 
+// The frames the pipeline and stability benchmarks play at one size: the procedural sky, then
+// each real picture cut to the aspect ratio and resampled (fit_picture).
+struct BenchInput {
+  std::string name;
+  FloatImage base;
+};
+std::vector<BenchInput> bench_inputs_at(int width, int height,
+                                        const std::vector<BenchPicture>& pictures);
+
 }  // namespace hdrcast

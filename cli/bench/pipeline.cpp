@@ -16,8 +16,6 @@
 #include "base/file_bytes.h"
 #include "bench/thread_cpu.h"
 #include "exposure/exposure_controller.h"
-#include "generate/fit_picture.h"
-#include "generate/procedural_sky.h"
 #include "pipeline/frame_hub.h"
 #include "pipeline/jpeg_encoder.h"
 #include "pipeline/path_choice.h"
@@ -254,28 +252,6 @@ BenchRow run_variant(const Scene& base_scene, const std::vector<FrameRef>& frame
   return r;
 }
 
-// The inputs: the sky, then each real picture fitted to the size.
-struct Input {
-  std::string name;
-  FloatImage base;
-};
-
-std::vector<Input> inputs_at(int w, int h, const std::vector<BenchPicture>& pictures) {
-  std::vector<Input> in;
-  Input sky{"sky", {}};
-  SkyParams p;
-  p.sun_elevation_deg = 30;
-  p.sun_radius_deg = 1.0;
-  render_sky(p, w, h, sky.base);
-  in.push_back(std::move(sky));
-  for (const BenchPicture& pic : pictures) {
-    Input real{pic.name, {}};
-    fit_picture(pic.image, w, h, real.base);
-    in.push_back(std::move(real));
-  }
-  return in;
-}
-
 }  // namespace
 
 std::vector<BenchRow> bench_pipeline(const PipelineBenchSettings& settings) {
@@ -285,7 +261,7 @@ std::vector<BenchRow> bench_pipeline(const PipelineBenchSettings& settings) {
   };
   const KernelIsa isa = settings.isa;
   for (const Size size : {Size{1920, 1080, 30}, Size{3840, 2160, 12}}) {
-    for (const Input& input : inputs_at(size.w, size.h, settings.pictures)) {
+    for (const BenchInput& input : bench_inputs_at(size.w, size.h, settings.pictures)) {
       const std::string name = fmt::format("{}-rle-{}x{}", input.name, size.w, size.h);
       const std::string dir = write_sequence(input.base, name, size.files);
       Scene scene;

@@ -5,8 +5,6 @@
 
 #include <fmt/format.h>
 
-#include "generate/fit_picture.h"
-#include "generate/procedural_sky.h"
 #include "key/image_key.h"
 #include "pipeline/jpeg_encoder.h"
 #include "rgbe/encode.h"
@@ -18,26 +16,12 @@ namespace hdrcast {
 std::vector<BenchRow> bench_stability(double min_seconds,
                                       const std::vector<BenchPicture>& pictures) {
   const int w = 1920, h = 1080;
-  std::vector<std::pair<std::string, FloatImage>> inputs;
-  {
-    SkyParams p;
-    p.sun_elevation_deg = 30;
-    p.sun_radius_deg = 1.0;
-    FloatImage sky;
-    render_sky(p, w, h, sky);
-    inputs.emplace_back("sky", std::move(sky));
-  }
-  for (const BenchPicture& pic : pictures) {
-    FloatImage f;
-    fit_picture(pic.image, w, h, f);
-    inputs.emplace_back(pic.name, std::move(f));
-  }
   const KernelIsa isa = best_kernel_isa();
   std::vector<BenchRow> rows;
-  for (const auto& [name, image] : inputs) {
-    const std::string input = fmt::format("{}-{}x{}", name, w, h);
+  for (const BenchInput& in : bench_inputs_at(w, h, pictures)) {
+    const std::string input = fmt::format("{}-{}x{}", in.name, w, h);
     RgbeImage rgbe;
-    encode_rgbe_image(image, rgbe);
+    encode_rgbe_image(in.base, rgbe);
     KeyMeter meter(key_kernels(isa));
     ToneMapper mapper(tone_kernels(isa));
     JpegEncoder jpeg;
