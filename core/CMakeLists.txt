@@ -55,6 +55,7 @@ add_library(hdrcast_core STATIC
   stability/frequency_response.cpp
   stability/stability_meter.cpp
   stability/temporal_incoherence.cpp
+  resize/area_resize.cpp
 )
 target_include_directories(hdrcast_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hdrcast_core

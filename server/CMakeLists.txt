@@ -28,6 +28,7 @@ add_library(hdrcast_server STATIC
   pipeline/pipeline_state.cpp
   pipeline/row_team.cpp
   pipeline/path_choice.cpp
+  pipeline/renditions.cpp
   pipeline/stage_stats.cpp
   pipeline/trace_log.cpp
   http/basic_auth.cpp
@@ -37,6 +38,7 @@ add_library(hdrcast_server STATIC
   http/params_json.cpp
   http/state_json.cpp
   http/stream_parts.cpp
+  http/stream_query.cpp
   http/stream_sender.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp
 )
@@ -44,3 +46,6 @@ target_include_directories(hdrcast_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hdrcast_server
   PUBLIC hdrcast_core nlohmann_json::nlohmann_json fmt::fmt spdlog::spdlog Threads::Threads
   PRIVATE hdrcast_warnings PkgConfig::TURBOJPEG PkgConfig::HTTPLIB)
+# The HTTP files include cpp-httplib, most files fmt and spdlog: one precompiled header of them.
+target_precompile_headers(hdrcast_server PRIVATE <httplib.h> <nlohmann/json.hpp> <fmt/format.h>
+  <spdlog/spdlog.h> <string> <vector>)

@@ -24,7 +24,7 @@ ensure_browser_test_deps() {
   fi
 }
 
-log() { printf '[hdrcast] %s\n' "$*" >&2; }
+log() { printf '[hdrcast %s] %s\n' "$(date +%T)" "$*" >&2; }
 
 # Installs those of the given packages that are not installed; apt-get update only then.
 ensure_packages() {

@@ -20,7 +20,9 @@ Channel::Channel(LibraryChannel entry, KernelIsa isa, const std::string& boundar
       isa_(isa),
       plan_(plan_stages(entry_.scene, entry_.frame_count)),
       parts_(boundary),
-      params_(LiveParams::from_scene(entry_.scene)) {}
+      params_(LiveParams::from_scene(entry_.scene)) {
+  for (auto& parts : rendition_parts_) parts = std::make_unique<StreamParts>(boundary);
+}
 
 Channel::~Channel() {
   stop();
@@ -38,6 +40,7 @@ Result<void> Channel::start() {
   if (!frames) return frames.error();
   PipelineOptions options;
   options.isa = isa_;
+  options.renditions = &renditions_;
   pipeline_ = std::make_unique<Pipeline>(entry_.scene, std::move(*frames), options, hub_, params_);
   if (paused_) pipeline_->pause();
   pipeline_->start();
@@ -55,6 +58,8 @@ void Channel::stop() {
   pipeline_.reset();
   hub_.clear();
   parts_.clear();
+  renditions_.clear();
+  for (auto& parts : rendition_parts_) parts->clear();
   {
     std::lock_guard thumbnail_lock(thumbnail_mutex_);
     live_.reset();

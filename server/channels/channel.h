@@ -3,6 +3,7 @@
 // and stopped by the ChannelManager; a stopped channel holds no thread and no frame buffer.
 #pragma once
 
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <memory>
@@ -16,6 +17,7 @@
 #include "http/stream_parts.h"
 #include "pipeline/frame_hub.h"
 #include "pipeline/pipeline.h"
+#include "pipeline/renditions.h"
 #include "scene/channel_library.h"
 
 namespace hdrcast {
@@ -36,11 +38,14 @@ class Channel {
   const LibraryChannel& entry() const { return entry_; }
   FrameHub& hub() { return hub_; }
   StreamParts& parts() { return parts_; }
+  // The smaller renditions (`?width=W`) and each one's stream parts.
+  Renditions& renditions() { return renditions_; }
+  StreamParts& rendition_parts(int slot) { return *rendition_parts_[size_t(slot)]; }
   LiveParamsStore& params() { return params_; }
   std::mutex& params_mutex() { return params_mutex_; }  // read-modify-write of the params
 
   bool running() const;
-  int viewers() const { return hub_.watchers(); }
+  int viewers() const { return hub_.watchers() + renditions_.watchers(); }
   // Lists the frames afresh and starts the pipeline; nothing if it runs already.
   Result<void> start();
   // Joins the pipeline's threads and frees its buffers and the hub's frame; idempotent.
@@ -75,6 +80,8 @@ class Channel {
   const StagePlan plan_;
   FrameHub hub_;
   StreamParts parts_;
+  Renditions renditions_;
+  std::array<std::unique_ptr<StreamParts>, kMaxRenditions> rendition_parts_;
   LiveParamsStore params_;
   std::mutex params_mutex_;
   std::atomic<SteadyClock::rep> last_use_{0};

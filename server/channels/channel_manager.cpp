@@ -48,6 +48,15 @@ int ChannelManager::active() const {
 }
 
 Result<void> ChannelManager::use(Channel& channel, bool attach) {
+  if (attach) return use(channel, channel.hub());
+  return use_attaching(channel, nullptr);
+}
+
+Result<void> ChannelManager::use(Channel& channel, FrameHub& attach_to) {
+  return use_attaching(channel, &attach_to);
+}
+
+Result<void> ChannelManager::use_attaching(Channel& channel, FrameHub* attach_to) {
   std::unique_lock lock(mutex_);
   if (stopping_) return Error{ErrorCode::unsupported, "the service is stopping"};
   channel.touch();
@@ -67,13 +76,17 @@ Result<void> ChannelManager::use(Channel& channel, bool attach) {
     }
     if (auto r = channel.start(); !r) return r;
   }
-  if (attach) channel.hub().attach();
+  if (attach_to) attach_to->attach();
   return {};
 }
 
 void ChannelManager::detach(Channel& channel) {
+  detach(channel, channel.hub());
+}
+
+void ChannelManager::detach(Channel& channel, FrameHub& from) {
   std::lock_guard lock(mutex_);
-  channel.hub().detach();
+  from.detach();
   channel.touch();  // the idle time starts when the last viewer goes
 }
 

@@ -46,12 +46,16 @@ class ChannelManager {
   // gone.
   Result<void> use(Channel& channel, bool attach = false);
   void detach(Channel& channel);
+  // The same for a stream of another of the channel's hubs (a rendition's).
+  Result<void> use(Channel& channel, FrameHub& attach_to);
+  void detach(Channel& channel, FrameHub& from);
 
   // Stops channels idle for options.idle_stop, on a thread of its own, until stop_all().
   void start_idle_stopper();
   void stop_all();
 
  private:
+  Result<void> use_attaching(Channel& channel, FrameHub* attach_to);
   void stop_idle();
 
   const ChannelManagerOptions options_;

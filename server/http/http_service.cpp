@@ -25,6 +25,7 @@
 #include "http/params_json.h"
 #include "http/state_json.h"
 #include "http/stream_parts.h"
+#include "http/stream_query.h"
 #include "http/stream_sender.h"
 #include "http/web_assets.h"
 
@@ -102,7 +103,10 @@ struct HttpService::Impl {
 
   Impl(ChannelManager& c, HttpOptions o, Playlist* p)
       : channels(c), options(std::move(o)), playlist(p) {
-    for (const auto& channel : channels.channels()) sender.watch(channel->hub());
+    for (const auto& channel : channels.channels()) {
+      sender.watch(channel->hub());
+      for (int i = 0; i < kMaxRenditions; ++i) sender.watch(channel->renditions().hub(i));
+    }
     if (playlist) sender.watch(playlist->hub());
     const size_t workers = size_t(options.max_clients) + 16;
     server.new_task_queue = [workers] { return new LifoThreadPool(workers); };
@@ -354,23 +358,92 @@ struct HttpService::Impl {
       send_error(res, 404, "no such file");
   }
 
+  // `?fps=` and `?width=` of a stream or snapshot; a 400 that says why when malformed.
+  static std::optional<StreamQuery> stream_query(const Request& req, Response& res) {
+    auto value = [&req](const char* name) -> std::optional<std::string_view> {
+      if (!req.has_param(name)) return std::nullopt;
+      return std::string_view(req.params.find(name)->second);
+    };
+    auto q = parse_stream_query(value("fps"), value("width"));
+    if (!q) {
+      send_error(res, 400, q.error().message);
+      return std::nullopt;
+    }
+    return *q;
+  }
+
+  // The rendition slot of `width` for channel `c`, or a response that says why not (-1).
+  int take_rendition(Channel& c, int width, Response& res) {
+    const int full = c.entry().width;
+    if (full > 0 && width >= full) {
+      send_error(res, 400,
+                 fmt::format("'width' must be below the frame's width ({}); leave it out for the "
+                             "full frame",
+                             full));
+      return -1;
+    }
+    auto slot = c.renditions().acquire(width);
+    if (!slot) {
+      send_error(res, 503, slot.error().message);
+      return -1;
+    }
+    return *slot;
+  }
+
   void stream(Channel& c, const Request& req, Response& res) {
+    const auto query = stream_query(req, res);
+    if (!query) return;
     if (!take_stream_slot(res)) return;
+    const StreamLimits limits = limits_for(*query);
+    if (query->width > 0) {
+      const int slot = take_rendition(c, query->width, res);
+      if (slot < 0) {
+        streams.fetch_sub(1);
+        return;
+      }
+      Renditions& r = c.renditions();
+      auto r_ok = channels.use(c, r.hub(slot));
+      if (!r_ok) {
+        r.release(slot);
+        streams.fetch_sub(1);
+        return send_error(res, 503, r_ok.error().message);
+      }
+      return send_stream(res, req, r.hub(slot), c.rendition_parts(slot), limits,
+                         [this, &c, slot] {
+                           channels.detach(c, c.renditions().hub(slot));
+                           c.renditions().release(slot);
+                           streams.fetch_sub(1);
+                         });
+    }
     if (!use(c, res, true)) {
       streams.fetch_sub(1);
       return;
     }
-    send_stream(req, res, c.hub(), c.parts(), [this, &c] {
+    send_stream(res, req, c.hub(), c.parts(), limits, [this, &c] {
       channels.detach(c);
       streams.fetch_sub(1);
     });
   }
 
+  static StreamLimits limits_for(const StreamQuery& q) {
+    StreamLimits limits;
+    if (q.fps > 0)
+      limits.min_interval = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+          std::chrono::duration<double>(1.0 / q.fps));
+    return limits;
+  }
+
   // The playlist's stream: its parts come from whichever channel is on air.
   void playlist_stream(const Request& req, Response& res) {
+    const auto query = stream_query(req, res);
+    if (!query) return;
+    if (query->width > 0)
+      return send_error(res, 400,
+                        "'width' is offered on each channel's stream (/c/NAME/stream.mjpg), not "
+                        "on the playlist's");
     if (!take_stream_slot(res)) return;
     playlist->hub().attach();
-    send_stream(req, res, playlist->hub(), playlist->parts(), [this] {
+    send_stream(res, req, playlist->hub(), playlist->parts(), limits_for(*query), [this] {
       playlist->hub().detach();
       streams.fetch_sub(1);
     });
@@ -398,8 +471,8 @@ struct HttpService::Impl {
   }
 
   // The MJPEG response of `hub`'s frames; `done` runs when the stream ends.
-  void send_stream(const Request& req, Response& res, FrameHub& hub, StreamParts& parts,
-                   std::function<void()> done) {
+  void send_stream(Response& res, const Request& req, FrameHub& hub, StreamParts& parts,
+                   StreamLimits limits, std::function<void()> done) {
     res.set_header("Cache-Control", "no-store, no-cache, must-revalidate");
     res.set_header("Pragma", "no-cache");
     res.set_header("Connection", "close");
@@ -407,16 +480,22 @@ struct HttpService::Impl {
     auto first = std::make_shared<bool>(true);
     res.set_content_provider(
         fmt::format("multipart/x-mixed-replace;boundary={}", kBoundary),
-        [this, &hub, &parts, seen, first, ip = req.remote_addr, port = req.remote_port,
+        [this, &hub, &parts, seen, first, limits, ip = req.remote_addr, port = req.remote_port,
          local = req.local_port](size_t, httplib::DataSink& sink) {
           if (*first) {
             *first = false;
             // The sender thread sends the stream when this connection's socket can be found;
             // once it ends, so does the connection. Otherwise this thread sends it.
             const int fd = find_connection_socket(ip, port, local);
-            if (fd >= 0 && sender.run_stream(fd, hub, parts)) return false;
+            if (fd >= 0 && sender.run_stream(fd, hub, parts, limits)) return false;
             const std::string& opening = parts.opening();
             if (!sink.write(opening.data(), opening.size())) return false;
+          } else if (limits.min_interval.count() > 0) {
+            // Capped: no next part before the interval is over (in slices, to see a stop).
+            const auto due = std::chrono::steady_clock::now() + limits.min_interval;
+            while (!hub.stopped() && std::chrono::steady_clock::now() < due)
+              std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(
+                  due - std::chrono::steady_clock::now(), std::chrono::milliseconds(100)));
           }
           // A new frame, or the last one again after a second without one.
           const auto frame = hub.wait_newer(*seen, std::chrono::milliseconds(1000));
@@ -432,9 +511,18 @@ struct HttpService::Impl {
 
   // The newest frame; with no stream attached, the next one encoded (a stopped channel starts
   // and answers with its first frame).
-  void snapshot(Channel& c, const Request&, Response& res) {
+  void snapshot(Channel& c, const Request& req, Response& res) {
+    const auto query = stream_query(req, res);
+    if (!query) return;
+    if (query->width == 0) return snapshot_of(c, c.hub(), res);
+    const int slot = take_rendition(c, query->width, res);
+    if (slot < 0) return;
+    snapshot_of(c, c.renditions().hub(slot), res);  // the slot is held while it waits
+    c.renditions().release(slot);
+  }
+
+  void snapshot_of(Channel& c, FrameHub& hub, Response& res) {
     if (!use(c, res)) return;
-    FrameHub& hub = c.hub();
     auto frame = hub.latest();
     if (hub.watchers() == 0) {  // nothing is being encoded: ask for the next frame
       hub.want_frame();
@@ -554,7 +642,10 @@ void HttpService::start() {
 
 void HttpService::stop() {
   Impl& m = *impl_;
-  for (const auto& channel : m.channels.channels()) channel->hub().stop();
+  for (const auto& channel : m.channels.channels()) {
+    channel->hub().stop();
+    channel->renditions().stop();
+  }
   if (m.playlist) m.playlist->hub().stop();
   m.sender.stop();
   m.server.stop();

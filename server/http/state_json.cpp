@@ -44,6 +44,7 @@ json state_json(const ChannelReport& c, const ServiceFigures& service) {
           {"frames_out", s.frames_out},
           {"encoded", s.encoded},
           {"dropped", s.dropped},
+          {"unchanged", s.unchanged},
           {"failed", {{"total", failed_total}, {"reasons", s.failed}}},
           {"nonfinite", s.nonfinite},
           {"paused", s.paused},
@@ -128,6 +129,9 @@ std::string metrics_text(const std::vector<ChannelReport>& channels,
               true, [](R c) { return double(c.snapshot.encoded); });
   per_channel("hdrcast_frames_dropped_total", "counter", "Frames dropped for being late.", true,
               [](R c) { return double(c.snapshot.dropped); });
+  per_channel("hdrcast_frames_unchanged_total", "counter",
+              "Held frames not mapped or encoded again: nothing had changed.", true,
+              [](R c) { return double(c.snapshot.unchanged); });
   // A series per reason that has happened (none before the first failure).
   family("hdrcast_frames_failed_total", "counter", "Frames skipped as unreadable, by reason.");
   for (const ChannelReport& c : channels) {

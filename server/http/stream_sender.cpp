@@ -18,11 +18,24 @@ namespace hdrcast {
 
 using Clock = std::chrono::steady_clock;
 
+namespace {
+
+Clock::time_point next_due(Clock::time_point due, Clock::time_point now, Clock::duration interval) {
+  if (interval <= Clock::duration::zero()) return now;
+  // On schedule (late by less than an interval): the next is due one interval after this one
+  // was, so wake-up delays do not add up and the rate is the one asked for. Later than that
+  // (no new frame for a while): one interval from now, never a burst.
+  return due + interval >= now ? due + interval : now + interval;
+}
+
+}  // namespace
+
 // A stream handed over by run_stream, and the promise its caller waits on.
 struct StreamSender::Pending {
   int fd = -1;
   FrameHub* hub = nullptr;
   StreamParts* parts = nullptr;
+  StreamLimits limits;
   std::promise<void> done;
 };
 
@@ -33,6 +46,7 @@ struct StreamSender::Stream {
   size_t offset = 0;                        // bytes of `part` sent
   int64_t seen = 0;                         // EncodedFrame::sequence of the last part started
   Clock::time_point last_start, last_progress;
+  Clock::time_point due{};  // with a min_interval: no new part before this
   bool gone = false;
 };
 
@@ -65,11 +79,12 @@ void StreamSender::watch(FrameHub& hub) {
   hub.set_listener([this] { wake(); });
 }
 
-bool StreamSender::run_stream(int fd, FrameHub& hub, StreamParts& parts) {
+bool StreamSender::run_stream(int fd, FrameHub& hub, StreamParts& parts, StreamLimits limits) {
   auto pending = std::make_shared<Pending>();
   pending->fd = fd;
   pending->hub = &hub;
   pending->parts = &parts;
+  pending->limits = limits;
   std::future<void> done = pending->done.get_future();
   {
     std::lock_guard lock(mutex_);
@@ -138,6 +153,7 @@ void StreamSender::start_part(Stream& s, const std::shared_ptr<const EncodedFram
   s.offset = 0;
   s.seen = frame->sequence;
   s.last_start = s.last_progress = now;
+  s.due = next_due(s.due, now, s.pending->limits.min_interval);
   flush(s, now);
 }
 
@@ -225,12 +241,16 @@ void StreamSender::loop() {
         frame = looked_at->latest();
       }
       if (looked_at->stopped()) s.gone = true;
+      // A capped stream slower than one frame a second resends at its own rate.
+      const Clock::duration resend =
+          std::max<Clock::duration>(options_.resend, s.pending->limits.min_interval);
       if (!s.gone && !s.part && frame &&
-          (frame->sequence > s.seen || now - s.last_start >= options_.resend))
+          ((frame->sequence > s.seen && now >= s.due) || now - s.last_start >= resend))
         start_part(s, frame, now);
       if (s.gone) continue;
       if (!s.part) {
-        next = std::min(next, s.last_start + options_.resend);
+        next = std::min(next, s.last_start + resend);
+        if (frame && frame->sequence > s.seen) next = std::min(next, s.due);  // capped: waits
       } else if (now - s.last_progress >= options_.stall) {
         spdlog::info("stream on socket {} ended: the client took nothing for {} ms", s.pending->fd,
                      options_.stall.count());

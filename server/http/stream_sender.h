@@ -24,6 +24,13 @@ struct StreamSenderOptions {
   std::chrono::milliseconds stall{2000};
 };
 
+// What one client asked of its stream (`?fps=N`).
+struct StreamLimits {
+  // At least this long, on average, between the starts of two parts (zero: every new frame).
+  // Each part goes out with the newest frame at its due time, never a burst of old ones.
+  std::chrono::steady_clock::duration min_interval{0};
+};
+
 class StreamSender {
  public:
   explicit StreamSender(StreamSenderOptions options = {});
@@ -40,7 +47,7 @@ class StreamSender {
   // each newer one, skipping frames the client is too slow for. Blocks the caller until the
   // client goes, stalls, the hub stops, or stop(); `fd` is back in blocking mode and still open
   // when it returns. False if the sender had already stopped.
-  bool run_stream(int fd, FrameHub& hub, StreamParts& parts);
+  bool run_stream(int fd, FrameHub& hub, StreamParts& parts, StreamLimits limits = {});
   // Ends every stream and the thread; idempotent.
   void stop();
 

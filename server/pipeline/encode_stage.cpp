@@ -1,6 +1,9 @@
 // The encode stage and the pool of JPEG buffers.
 #include "pipeline/encode_stage.h"
 
+#include <algorithm>
+#include <cmath>
+
 namespace hdrcast {
 
 EncodedFramePool::EncodedFramePool() {
@@ -42,9 +45,48 @@ void EncodeStage::run() {
         ++s_.encoded;
       }
     }
-    publisher_.done(*m, std::move(frame));
+    publisher_.done(*m, std::move(frame), make_renditions(*m));
   }
   publisher_.encoder_ended();
+}
+
+RenditionFrames EncodeStage::make_renditions(const MappedSlot& m) {
+  RenditionFrames made;
+  if (!s_.options.renditions) return made;
+  std::array<RenditionTarget, kMaxRenditions> targets;
+  const int n = s_.options.renditions->needed(targets);
+  for (int i = 0; i < n; ++i) {
+    const RenditionTarget& t = targets[size_t(i)];
+    const auto t0 = Clock::now();
+    // The height follows the aspect ratio; a width past the frame's is the frame's.
+    const int w = std::min(t.width, m.width);
+    const int h = std::max(1, int(std::lround(double(m.height) * w / m.width)));
+    std::shared_ptr<EncodedFrame> frame = pool_.take();
+    Result<void> r;
+    if (m.is_rgbx) {
+      small_rgbx_.resize(size_t(w) * size_t(h) * 4);
+      resizer_.resize(m.rgbx.data(), m.width, m.height, size_t(m.width) * 4, 4,
+                      small_rgbx_.data(), w, h, size_t(w) * 4);
+      r = encoder_.encode_rgbx(small_rgbx_.data(), w, h, m.quality, frame->jpeg);
+    } else {
+      small_yuv_.resize(w, h);
+      resizer_.resize(m.yuv, small_yuv_);
+      r = encoder_.encode(small_yuv_, m.quality, frame->jpeg);
+    }
+    if (!r) {
+      s_.fail(m.row.src_frame, "encode", r.error().message);
+      continue;
+    }
+    frame->frame = m.row.frame;
+    frame->width = w;
+    frame->height = h;
+    frame->unix_time = m.unix_time;
+    s_.timings[Timing::rendition].record(ms_since(t0));
+    made.targets[size_t(made.count)] = t;
+    made.frames[size_t(made.count)] = std::move(frame);
+    ++made.count;
+  }
+  return made;
 }
 
 }  // namespace hdrcast

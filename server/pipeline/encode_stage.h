@@ -1,6 +1,7 @@
 // An encode stage (threads hdrcast-encode, hdrcast-encode2): takes the next mapped frame,
 // encodes it to JPEG while anyone watches (or always, for render and soak) into a pooled
-// buffer, and hands it to the in-order publisher.
+// buffer, and the smaller renditions clients ask for, and hands them to the in-order
+// publisher.
 #pragma once
 
 #include <memory>
@@ -10,6 +11,7 @@
 #include "pipeline/in_order_publisher.h"
 #include "pipeline/jpeg_encoder.h"
 #include "pipeline/pipeline_state.h"
+#include "resize/area_resize.h"
 
 namespace hdrcast {
 
@@ -31,10 +33,16 @@ class EncodeStage {
   void run();  // until the map stage's end marker
 
  private:
+  // The renditions someone needs of `m`: scaled and encoded into pooled buffers.
+  RenditionFrames make_renditions(const MappedSlot& m);
+
   PipelineState& s_;
   EncodedFramePool& pool_;
   InOrderPublisher& publisher_;
   JpegEncoder encoder_;
+  AreaResizer resizer_;    // the renditions' scaling, with its weight tables
+  Yuv420Image small_yuv_;  // one rendition's planes
+  std::vector<uint8_t> small_rgbx_;
 };
 
 }  // namespace hdrcast

@@ -48,10 +48,19 @@ class FrameHub {
   void set_relay(FrameHub* to);
 
   // Streams currently attached, and requests for a fresh frame (a snapshot with no stream).
-  void attach() { ++watchers_; }
+  void attach() {
+    ++watchers_;
+    ++demand_;
+  }
   void detach() { --watchers_; }
   int watchers() const { return watchers_.load(); }
-  void want_frame() { wanted_.store(true); }
+  void want_frame() {
+    wanted_.store(true);
+    ++demand_;
+  }
+  // Rises with every attach and every request for a frame: a held frame that has not changed
+  // since the last one mapped need not be mapped again unless this rose (a newcomer has none).
+  int64_t demand() const { return demand_.load(); }
   // True when someone needs the next frame encoded; clears a one-off request.
   bool frame_needed() { return watchers_.load() > 0 || wanted_.exchange(false); }
 
@@ -64,6 +73,7 @@ class FrameHub {
   std::atomic<bool> stopped_{false};
   std::atomic<int> watchers_{0};
   std::atomic<bool> wanted_{false};
+  std::atomic<int64_t> demand_{0};
   std::atomic<int64_t> sequence_{0};
 };
 

@@ -9,20 +9,29 @@
 #include <mutex>
 
 #include "pipeline/pipeline_state.h"
+#include "pipeline/renditions.h"
 #include "pipeline/trace_log.h"
 
 namespace hdrcast {
+
+// The smaller renditions made of one frame, published with it.
+struct RenditionFrames {
+  int count = 0;
+  std::array<RenditionTarget, kMaxRenditions> targets;
+  std::array<std::shared_ptr<EncodedFrame>, kMaxRenditions> frames;
+};
 
 class InOrderPublisher {
  public:
   InOrderPublisher(PipelineState& state, TraceLog& trace);
   // The frame of `slot` (its JPEG, or null when not encoded) is done.
-  void done(MappedSlot& slot, std::shared_ptr<EncodedFrame> frame);
+  void done(MappedSlot& slot, std::shared_ptr<EncodedFrame> frame, RenditionFrames renditions = {});
   // An encoder thread has ended; the last to end finishes the run.
   void encoder_ended();
 
  private:
-  void publish(MappedSlot& slot, std::shared_ptr<EncodedFrame> frame);  // mutex_ held
+  void publish(MappedSlot& slot, std::shared_ptr<EncodedFrame> frame,
+               RenditionFrames& renditions);  // mutex_ held
 
   PipelineState& s_;
   TraceLog& trace_;
@@ -31,6 +40,7 @@ class InOrderPublisher {
   struct Waiting {
     MappedSlot* slot = nullptr;
     std::shared_ptr<EncodedFrame> frame;
+    RenditionFrames renditions;
   };
   std::mutex mutex_;
   std::array<Waiting, kMappedSlots> waiting_;

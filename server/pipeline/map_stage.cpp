@@ -104,8 +104,13 @@ void MapStage::run() {
                           ? s_.period()
                           : std::chrono::duration<double>(now - last_map).count();
     last_map = now;
-    map_frame(*current, !current_used, dt, out_index, *out);
+    const bool fresh = !current_used;
     current_used = true;
+    if (!map_frame(*current, fresh, hold, dt, out_index, *out)) {
+      ++s_.unchanged;
+      s_.mapped.free.enqueue(out);
+      continue;
+    }
     ++out_index;
     s_.mapped.full.enqueue(out);
   }
@@ -113,7 +118,7 @@ void MapStage::run() {
   for (int i = 0; i < s_.encoders; ++i) s_.mapped.full.enqueue(nullptr);  // each encoder ends
 }
 
-void MapStage::map_frame(DecodedSlot& in, bool fresh, double dt, int64_t out_index,
+bool MapStage::map_frame(DecodedSlot& in, bool fresh, bool held, double dt, int64_t out_index,
                          MappedSlot& out) {
   const auto frame_start = Clock::now();
   out.unix_time =
@@ -135,6 +140,31 @@ void MapStage::map_frame(DecodedSlot& in, bool fresh, double dt, int64_t out_ind
                                      : controller_.advance(in.rgb, dt, sc, fresh, rows);
   row.key_ms = sc.adaptation.mode == AdaptMode::none || !fresh ? 0 : ms_since(t0);
   if (row.key_ms > 0) s_.timings[Timing::key].record(row.key_ms);
+  ToneSettings tone = s_.envmap ? envmap_tone_settings(sc) : sc.tonemap;
+  const ToneKernelParams tone_params = tone_kernel_params(tone, fe.adapted, tone.srgb);
+  if (!s_.envmap) {  // an envmap scene's camera moves: its output changes every frame
+    const int64_t demand = s_.demand();
+    OutputInputs inputs{&in,
+                        in.src,
+                        in.generation,
+                        tone_params.exposure,
+                        tone_params.white,
+                        tone_params.mirror,
+                        tone_params.srgb,
+                        tone_params.input_scale_log2,
+                        sc.bloom ? fe.exposure : 0.0,
+                        sc.blue_shift ? fe.adapted : 0.0,
+                        sc.bloom.has_value(),
+                        sc.blue_shift,
+                        sc.bloom ? sc.bloom->threshold : 0.0,
+                        sc.bloom ? sc.bloom->offset : 0.0,
+                        sc.bloom ? sc.bloom->strength : 0.0,
+                        sc.quality};
+    const bool same = held && !fresh && inputs == last_inputs_ && demand == last_demand_;
+    last_inputs_ = inputs;
+    last_demand_ = demand;
+    if (same) return false;
+  }
   const FloatImage* image = &in.rgb;
   if (s_.envmap) {
     t0 = Clock::now();
@@ -147,7 +177,6 @@ void MapStage::map_frame(DecodedSlot& in, bool fresh, double dt, int64_t out_ind
     s_.timings[Timing::render].record(row.render_ms);
   }
   t0 = Clock::now();
-  ToneSettings tone = s_.envmap ? envmap_tone_settings(sc) : sc.tonemap;
   if (!s_.envmap && (sc.blue_shift || sc.bloom)) {
     if (sc.blue_shift) {
       work_ = in.rgb;  // the decoded frame stays as decoded (it may be shown again)
@@ -156,7 +185,6 @@ void MapStage::map_frame(DecodedSlot& in, bool fresh, double dt, int64_t out_ind
     }
     if (sc.bloom) bloom_.compute(*image, fe.exposure, *sc.bloom);
   }
-  const ToneKernelParams tone_params = tone_kernel_params(tone, fe.adapted, tone.srgb);
   const Bloom* bloom = !s_.envmap && sc.bloom ? &bloom_ : nullptr;
   out.is_rgbx = s_.tone_path == TonePath::rgbx_turbojpeg && !bloom;
   out.width = from_rgbe ? in.rgbe.width : image->width;
@@ -203,6 +231,7 @@ void MapStage::map_frame(DecodedSlot& in, bool fresh, double dt, int64_t out_ind
   s_.last_src = row.src_frame;
   s_.last_frame = row.frame;
   s_.set_last_exposure(fe, row.out_mean);
+  return true;
 }
 
 }  // namespace hdrcast

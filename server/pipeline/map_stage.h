@@ -23,8 +23,28 @@ class MapStage {
   void run();  // until the stop, max_frames, or the end of an unpaced run
 
  private:
-  // One output frame from `in` (`fresh`: first time shown, so its key and cube are new).
-  void map_frame(DecodedSlot& in, bool fresh, double dt, int64_t out_index, MappedSlot& out);
+  // What decides a held frame's bytes, besides the frame itself: the same twice, and no new
+  // client since, means the frame need not be mapped or encoded again.
+  struct OutputInputs {
+    const DecodedSlot* frame = nullptr;
+    int64_t src = -1;
+    uint64_t generation = 0;
+    float exposure = 0, white = 0;
+    bool mirror = false;
+    SrgbQuality srgb = SrgbQuality::exact;
+    int input_scale_log2 = 0;
+    double effect_exposure = 0, effect_adapted = 0;  // what the bloom and blue shift apply
+    bool bloom = false, blue_shift = false;
+    double bloom_threshold = 0, bloom_offset = 0, bloom_strength = 0;
+    int quality = 0;
+    bool operator==(const OutputInputs&) const = default;
+  };
+
+  // One output frame from `in` (`fresh`: first time shown, so its key and cube are new). False
+  // when `held` and its output would be the last one again, which every client has: the
+  // adaptation advanced, nothing else was done, and `out` was not written.
+  bool map_frame(DecodedSlot& in, bool fresh, bool held, double dt, int64_t out_index,
+                 MappedSlot& out);
   // The stability meter on (always with PipelineOptions::stability, else while a page asks).
   void start_stability();
   void update_stability(Clock::time_point now);
@@ -44,6 +64,8 @@ class MapStage {
   // assigns numbers only and allocates nothing.
   Scene frame_scene_;
   std::unique_ptr<StabilityMeter> stability_;  // with PipelineOptions::stability
+  OutputInputs last_inputs_;                   // of the last frame mapped
+  int64_t last_demand_ = -1;                   // PipelineState::demand() when it was mapped
 };
 
 }  // namespace hdrcast

@@ -115,6 +115,7 @@ PipelineSnapshot Pipeline::snapshot() const {
   s.frames_in = m.frames_in;
   s.frames_out = m.frames_out;
   s.dropped = m.dropped;
+  s.unchanged = m.unchanged;
   s.encoded = m.encoded;
   s.fps = scene_.fps;
   s.fps_in = m.rate_in.per_second();

@@ -52,6 +52,9 @@ struct PipelineOptions {
   // brightness change) into the trace rows; soak and render --trace ask for it, nothing else
   // pays for it. The key is then measured in every mode (none included).
   bool stability = false;
+  // The smaller renditions to make while someone watches them (a served channel's); null:
+  // none. Must outlive the pipeline.
+  class Renditions* renditions = nullptr;
   // Called for every output frame in order, on an encode thread, one call at a time (its
   // JPEG empty when not encoded).
   std::function<void(const EncodedFrame&, const TraceRow&)> on_frame;
@@ -63,6 +66,9 @@ struct PipelineSnapshot {
   std::string tone_path;     // fused-yuv or rgbx-turbojpeg (to_string(TonePath))
   bool rgbe_frames = false;  // frames stay RGBE bytes from decode to tone map
   int64_t frame = 0, src_frame = 0, frames_in = 0, frames_out = 0, dropped = 0, encoded = 0;
+  // Held frames (paused, ended, one frame) neither mapped nor encoded again: nothing that
+  // decides their bytes had changed and every client had them.
+  int64_t unchanged = 0;
   double fps = 0, fps_in = 0, fps_out = 0;
   double key = 0, target = 0, adapted = 0, exposure = 0, out_mean = 0;
   bool paused = false, finished = false;

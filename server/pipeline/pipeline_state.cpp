@@ -1,6 +1,8 @@
 // PipelineState: the shared counters, failures and the end of the run.
 #include "pipeline/pipeline_state.h"
 
+#include "pipeline/renditions.h"
+
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -36,6 +38,10 @@ void PipelineState::fail(int64_t src, const std::string& reason, const std::stri
 std::map<std::string, int64_t> PipelineState::failures() const {
   std::lock_guard lock(failed_mutex_);
   return failed_;
+}
+
+int64_t PipelineState::demand() const {
+  return hub.demand() + (options.renditions ? options.renditions->demand() : 0);
 }
 
 void PipelineState::set_last_exposure(const FrameExposure& fe, double out_mean) {

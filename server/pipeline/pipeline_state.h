@@ -28,7 +28,7 @@ namespace hdrcast {
 
 constexpr int kDecodedSlots = 4;
 constexpr int kMappedSlots = 4;
-constexpr int kEncodedFrames = 6;
+constexpr int kEncodedFrames = 6 + 2 * 4;  // the full frames' and the renditions' (4 at most)
 constexpr auto kPoll = std::chrono::milliseconds(50);
 
 // A decoded frame, from the decode thread to the map thread.
@@ -104,7 +104,8 @@ struct PipelineState {
   bool late(int64_t pos) const { return options.realtime && clock.late(pos, paused.load()); }
 
   // Counters and timings.
-  std::atomic<int64_t> frames_in{0}, frames_out{0}, dropped{0}, encoded{0}, nonfinite{0};
+  std::atomic<int64_t> frames_in{0}, frames_out{0}, dropped{0}, encoded{0}, nonfinite{0},
+      unchanged{0};
   std::atomic<int64_t> last_src{0}, last_frame{0};
   RateMeter rate_in, rate_out;
   StageTimings timings;
@@ -114,6 +115,9 @@ struct PipelineState {
   // The exposure of the newest mapped frame.
   void set_last_exposure(const FrameExposure& fe, double out_mean);
   std::pair<FrameExposure, double> last_exposure() const;
+
+  // Rises when a client attaches or asks for a frame, on the hub or a rendition.
+  int64_t demand() const;
 
   // The run is over (every encoder finished, or stop()).
   void finish();

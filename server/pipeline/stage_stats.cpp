@@ -17,6 +17,8 @@ std::string_view to_string(Timing t) {
       return "render";
     case Timing::encode:
       return "encode";
+    case Timing::rendition:
+      return "rendition";
     case Timing::frame:
       return "frame";
     case Timing::latency:

@@ -39,12 +39,13 @@ enum class Timing {
   tonemap,
   render,  // cube map and shader (envmap scenes)
   encode,
-  frame,    // the sum of a frame's stage times
+  rendition,  // one smaller rendition: scaling and encoding
+  frame,      // the sum of a frame's stage times
   latency,  // from decode start to the JPEG published
 };
-constexpr std::array<Timing, 7> kTimings = {Timing::decode, Timing::key,    Timing::tonemap,
-                                            Timing::render, Timing::encode, Timing::frame,
-                                            Timing::latency};
+constexpr std::array<Timing, 8> kTimings = {
+    Timing::decode, Timing::key,       Timing::tonemap, Timing::render,
+    Timing::encode, Timing::rendition, Timing::frame,   Timing::latency};
 std::string_view to_string(Timing t);
 
 // One StageStats per Timing.

@@ -1,0 +1,87 @@
+// Renditions: slots taken by width under one mutex; a slot no client holds keeps its width
+// (and its last frame) until another width needs the place.
+#include "pipeline/renditions.h"
+
+#include <fmt/format.h>
+
+namespace hdrcast {
+
+Result<int> Renditions::acquire(int width) {
+  std::lock_guard lock(mutex_);
+  int free_slot = -1;
+  for (int i = 0; i < kMaxRenditions; ++i) {
+    Slot& s = slots_[size_t(i)];
+    if (s.width == width) {
+      ++s.users;
+      return i;
+    }
+    if (s.users == 0 && (free_slot < 0 || slots_[size_t(free_slot)].width != 0)) free_slot = i;
+  }
+  if (free_slot < 0)
+    return Error{ErrorCode::limit,
+                 fmt::format("at most {} widths at a time are made, and as many are in use",
+                             kMaxRenditions)};
+  Slot& s = slots_[size_t(free_slot)];
+  s.width = width;
+  s.users = 1;
+  ++s.generation;
+  s.hub.clear();  // the last frame was of another width
+  return free_slot;
+}
+
+void Renditions::release(int slot) {
+  std::lock_guard lock(mutex_);
+  --slots_[size_t(slot)].users;
+}
+
+int Renditions::width(int slot) const {
+  std::lock_guard lock(mutex_);
+  return slots_[size_t(slot)].width;
+}
+
+int Renditions::watchers() const {
+  int n = 0;
+  for (const Slot& s : slots_) n += s.hub.watchers();
+  return n;
+}
+
+int64_t Renditions::demand() const {
+  int64_t n = 0;
+  for (const Slot& s : slots_) n += s.hub.demand();
+  return n;
+}
+
+int Renditions::needed(std::array<RenditionTarget, kMaxRenditions>& out) {
+  std::lock_guard lock(mutex_);
+  int n = 0;
+  for (int i = 0; i < kMaxRenditions; ++i) {
+    Slot& s = slots_[size_t(i)];
+    if (s.width > 0 && s.hub.frame_needed()) out[size_t(n++)] = {i, s.width, s.generation};
+  }
+  return n;
+}
+
+void Renditions::publish(const RenditionTarget& target, std::shared_ptr<EncodedFrame> frame) {
+  std::lock_guard lock(mutex_);
+  Slot& s = slots_[size_t(target.slot)];
+  if (s.generation != target.generation) return;
+  frame->sequence = s.hub.next_sequence();
+  s.hub.publish(std::move(frame));
+}
+
+int Renditions::widths() const {
+  std::lock_guard lock(mutex_);
+  int n = 0;
+  for (const Slot& s : slots_) n += s.width > 0 ? 1 : 0;
+  return n;
+}
+
+void Renditions::clear() {
+  for (Slot& s : slots_) s.hub.clear();
+}
+
+void Renditions::stop() {
+  for (Slot& s : slots_) s.hub.stop();
+}
+
+}  // namespace hdrcast
