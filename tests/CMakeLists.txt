@@ -42,6 +42,7 @@ add_executable(hdrcast_core_tests
   core/scene/sample_sequences_test.cpp
   core/scene/scene_test.cpp
   core/scene/stage_plan_test.cpp
+  core/resize/area_resize_test.cpp
   core/stability/brightness_change_test.cpp
   core/stability/frequency_response_test.cpp
   core/stability/stability_meter_test.cpp
@@ -64,6 +65,7 @@ add_executable(hdrcast_server_tests
   server/channels/channels_serve_test.cpp
   server/http/hostile_test.cpp
   server/http/lifo_thread_pool_test.cpp
+  server/http/bandwidth_test.cpp
   server/http/clients_test.cpp
   server/http/serve_test.cpp
   server/http/state_json_test.cpp

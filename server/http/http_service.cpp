@@ -260,6 +260,7 @@ struct HttpService::Impl {
     r.snapshot = c.snapshot();
     r.running = c.running();
     r.viewers = c.viewers();
+    r.renditions = c.renditions().widths();
     r.width = c.entry().width;
     r.height = c.entry().height;
     if (const auto frame = c.hub().latest()) {

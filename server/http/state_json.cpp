@@ -39,6 +39,7 @@ json state_json(const ChannelReport& c, const ServiceFigures& service) {
           {"exposure", s.exposure},
           {"out_mean", s.out_mean},
           {"clients", c.viewers},
+          {"renditions", c.renditions},
           {"max_clients", service.max_clients},
           {"frames_in", s.frames_in},
           {"frames_out", s.frames_out},
@@ -120,6 +121,8 @@ std::string metrics_text(const std::vector<ChannelReport>& channels,
               [](R c) { return c.running ? 1.0 : 0.0; });
   per_channel("hdrcast_clients", "gauge", "Streams attached, by channel.", false,
               [](R c) { return double(c.viewers); });
+  per_channel("hdrcast_renditions", "gauge", "Widths of ?width= in use, by channel.", false,
+              [](R c) { return double(c.renditions); });
   per_channel("hdrcast_frames_in_total", "counter", "Frames decoded in this run.", true,
               [](R c) { return double(c.snapshot.frames_in); });
   per_channel("hdrcast_frames_out_total", "counter",

@@ -16,7 +16,8 @@ namespace hdrcast {
 struct ChannelReport {
   std::string name;
   bool running = false;
-  int viewers = 0;            // streams attached to its hub
+  int viewers = 0;            // streams attached to its hub and its renditions
+  int renditions = 0;         // widths of ?width= in use (at most kMaxRenditions)
   int width = 0, height = 0;  // output size (0 when unknown)
   PipelineSnapshot snapshot;  // a stopped channel's holds its scene, plan and frame count
 };

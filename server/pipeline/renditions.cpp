@@ -72,7 +72,7 @@ void Renditions::publish(const RenditionTarget& target, std::shared_ptr<EncodedF
 int Renditions::widths() const {
   std::lock_guard lock(mutex_);
   int n = 0;
-  for (const Slot& s : slots_) n += s.width > 0 ? 1 : 0;
+  for (const Slot& s : slots_) n += s.users > 0 ? 1 : 0;
   return n;
 }
 

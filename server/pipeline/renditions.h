@@ -41,7 +41,7 @@ class Renditions {
   int needed(std::array<RenditionTarget, kMaxRenditions>& out);
   // `frame` as the slot's newest, unless the slot went to another width since needed().
   void publish(const RenditionTarget& target, std::shared_ptr<EncodedFrame> frame);
-  int widths() const;  // slots holding a width now
+  int widths() const;  // widths some stream or snapshot holds now
   void clear();        // every hub lets go of its frame (the channel stopped)
   void stop();         // every hub stops (the service stops)
 

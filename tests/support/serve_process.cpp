@@ -142,12 +142,20 @@ std::vector<Part> read_parts(const ServeProcess& s, size_t count, double seconds
       if (len_at == std::string::npos || len_at > head_end) break;
       const size_t len = std::stoul(buffer.substr(len_at + 16));
       if (buffer.size() < head_end + 4 + len) break;
-      parts.push_back({buffer.substr(0, head_end), buffer.substr(head_end + 4, len)});
+      parts.push_back({buffer.substr(0, head_end), buffer.substr(head_end + 4, len),
+                       std::chrono::duration<double>(Clock::now().time_since_epoch()).count()});
       buffer.erase(0, head_end + 4 + len);
     }
     return parts.size() < count && Clock::now() < deadline;
   });
   return parts;
+}
+
+std::string part_header(const Part& p, const std::string& name) {
+  const size_t at = p.headers.find(name + ": ");
+  if (at == std::string::npos) return {};
+  const size_t from = at + name.size() + 2;
+  return p.headers.substr(from, p.headers.find("\r\n", from) - from);
 }
 
 bool jpeg_size(const std::string& jpeg, int& w, int& h) {

@@ -39,7 +39,11 @@ class ServeProcess;
 struct Part {
   std::string headers;
   std::string jpeg;
+  double arrived = 0;  // when its last byte came, seconds on the steady clock
 };
+
+// A header's value in a part's headers ("" when absent).
+std::string part_header(const Part& p, const std::string& name);
 
 // Reads `count` parts of the stream at `path` (or for `seconds`, times time_scale()), splitting
 // on the boundary.
