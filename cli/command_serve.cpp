@@ -36,6 +36,8 @@ Command add_serve_command(CLI::App& app) {
   cmd->add_option("--host", o->http.host,
                   "Address to listen on (default 127.0.0.1: this machine only)");
   cmd->add_option("--port", o->http.port, "Port (0: any free port)")->check(CLI::Range(0, 65535));
+  cmd->add_option("--unix", o->http.unix_path,
+                  "Listen on this Unix socket instead of a port (for a proxy on the same host)");
   cmd->add_flag("--kiosk", o->http.kiosk, "The page shows the stream alone, full window");
   cmd->add_option("--max-clients", o->http.max_clients, "Streams at once; more get 503")
       ->check(CLI::Range(1, 1000));
@@ -133,7 +135,10 @@ Command add_serve_command(CLI::App& app) {
               spdlog::warn("channel {}: {}", channels.default_channel().name(), r.error().message);
             channels.start_idle_stopper();
             http.start();
-            fmt::print("listening on http://{}:{}/\n", o->http.host, *port);
+            if (o->http.unix_path.empty())
+              fmt::print("listening on http://{}:{}/\n", o->http.host, *port);
+            else
+              fmt::print("listening on unix:{} (HTTP)\n", o->http.unix_path);
             std::fflush(stdout);
             int sig = 0;
             sigwait(&signals, &sig);

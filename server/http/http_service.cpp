@@ -9,8 +9,13 @@
 #include <fmt/format.h>
 #include <httplib.h>
 #include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/un.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -56,6 +61,7 @@ struct HttpService::Impl {
   StreamSender sender;
   std::mutex thumbnail_mutex;  // one poster made at a time
   socket_t listen_socket = -1;
+  std::string unix_bound;  // the Unix socket's file, removed at stop()
 
   enum class Method { get, post };
   using ServiceHandler = void (Impl::*)(const Request&, Response&);
@@ -525,8 +531,9 @@ struct HttpService::Impl {
   void snapshot_of(Channel& c, FrameHub& hub, Response& res) {
     if (!use(c, res)) return;
     auto frame = hub.latest();
-    if (hub.watchers() == 0) {  // nothing is being encoded: ask for the next frame
-      hub.want_frame();
+    // Nothing is being encoded (ask for the next frame), or a stream has just started: wait.
+    if (hub.watchers() == 0 || !frame) {
+      if (hub.watchers() == 0) hub.want_frame();
       frame = hub.wait_newer(frame ? frame->sequence : 0, std::chrono::milliseconds(3000));
     }
     if (!frame) return send_error(res, 503, "no frame yet");
@@ -623,6 +630,7 @@ HttpService::~HttpService() {
 
 Result<int> HttpService::bind() {
   Impl& m = *impl_;
+  if (!m.options.unix_path.empty()) return bind_unix(m.options.unix_path);
   int port = m.options.port;
   if (port == 0)
     port = m.server.bind_to_any_port(m.options.host);
@@ -633,6 +641,30 @@ Result<int> HttpService::bind() {
                  fmt::format("cannot listen on {}:{}", m.options.host, m.options.port)};
   if (m.listen_socket >= 0) ::listen(m.listen_socket, 1024);
   return port;
+}
+
+Result<int> HttpService::bind_unix(const std::string& path) {
+  Impl& m = *impl_;
+  if (path.size() >= sizeof(sockaddr_un::sun_path))
+    return Error{ErrorCode::usage, fmt::format("--unix {}: longer than a socket path may be ({})",
+                                               path, sizeof(sockaddr_un::sun_path) - 1)};
+  struct stat st {};
+  if (lstat(path.c_str(), &st) == 0) {
+    if (!S_ISSOCK(st.st_mode))
+      return Error{ErrorCode::io,
+                   fmt::format("--unix {}: the file exists and is not a socket", path)};
+    ::unlink(path.c_str());  // left by an earlier run
+  }
+  m.server.set_address_family(AF_UNIX);
+  if (!m.server.bind_to_port(path, 80))
+    return Error{ErrorCode::io, fmt::format("cannot listen on the Unix socket {}: {}", path,
+                                            std::strerror(errno))};
+  // As open as a loopback port (any local user may connect): the folder it is in decides who
+  // can reach it.
+  ::chmod(path.c_str(), 0666);
+  if (m.listen_socket >= 0) ::listen(m.listen_socket, 1024);
+  m.unix_bound = path;
+  return 0;
 }
 
 void HttpService::start() {
@@ -651,6 +683,10 @@ void HttpService::stop() {
   m.sender.stop();
   m.server.stop();
   if (m.thread.joinable()) m.thread.join();
+  if (!m.unix_bound.empty()) {
+    ::unlink(m.unix_bound.c_str());
+    m.unix_bound.clear();
+  }
 }
 
 }  // namespace hdrcast

@@ -16,6 +16,9 @@ namespace hdrcast {
 struct HttpOptions {
   std::string host = "127.0.0.1";
   int port = 8080;        // 0: any free port
+  // Listen on this Unix socket instead of host:port (a proxy on the same host). A socket file
+  // left there by an earlier run is replaced; any other file is an error.
+  std::string unix_path;
   int max_clients = 128;  // streams at once; one more gets 503
   std::string web_root;   // serve the page from this folder instead of the built-in copy
   bool kiosk = false;     // `/` shows the default channel's stream alone
@@ -32,12 +35,13 @@ class HttpService {
   // others mean the channel on air.
   HttpService(ChannelManager& channels, HttpOptions options, Playlist* playlist = nullptr);
   ~HttpService();
-  // Binds; returns the port (the chosen one for port 0).
+  // Binds; returns the port (the chosen one for port 0; 0 on a Unix socket).
   Result<int> bind();
   void start();  // serves on a background thread
-  void stop();   // closes the listener and ends every stream; idempotent (channels run on)
+  void stop();  // closes the listener and ends every stream; idempotent (channels run on)
 
  private:
+  Result<int> bind_unix(const std::string& path);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -59,7 +59,7 @@ ServeProcess::ServeProcess(std::vector<std::string> extra, std::string scene)
   const auto deadline = Clock::now() + std::chrono::seconds(30);
   while (Clock::now() < deadline && read(out[0], &c, 1) == 1) {
     text += c;
-    if (c == '\n' && text.find("listening on http://") != std::string::npos) break;
+    if (c == '\n' && text.find("listening on ") != std::string::npos) break;
   }
   close(out[0]);
   const auto at = text.find("127.0.0.1:");

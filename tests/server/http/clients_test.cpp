@@ -3,6 +3,7 @@
 // (--control-auth), each route with and without each credential.
 #include <gtest/gtest.h>
 #include <httplib.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <chrono>
@@ -197,6 +198,48 @@ TEST(Clients, WithoutControlAuthEveryoneSteersAsBefore) {
   auto c = s.client();
   EXPECT_EQ(test::get_json(c, "/api/state")["control"], "open");
   EXPECT_EQ(post_with(s, "/api/control", R"({"action": "play"})"), 200);
+}
+
+TEST(Clients, UnixSocketServesThePageTheApiAndTheStream) {
+  const std::string path = test::temp_path("hdrcast.sock");
+  std::ofstream(path) << "left by an earlier run";
+  {  // a file that is no socket is left alone and named
+    const std::string out = test::temp_path("unix-refused.txt");
+    const int status = std::system((std::string(HDRCAST_EXE) + " serve " + test::tiny_scene() +
+                                    " --unix " + path + " > " + out + " 2>&1")
+                                       .c_str());
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) != 0);
+    EXPECT_NE(test::read_file_text(out).find("is not a socket"), std::string::npos)
+        << test::read_file_text(out);
+    EXPECT_EQ(test::read_file_text(path), "left by an earlier run");
+  }
+  std::remove(path.c_str());
+  {
+    ServeProcess s({"--unix", path});
+    httplib::Client c(path, 80);
+    c.set_address_family(AF_UNIX);
+    c.set_read_timeout(5, 0);
+    EXPECT_EQ(test::get_json(c, "/api/state")["scene"], "sky-day");
+    auto page = c.Get("/");
+    ASSERT_TRUE(page);
+    EXPECT_EQ(page->status, 200);
+    // Two parts of the stream (sent by the connection's own thread: a Unix peer has no address
+    // to find its socket by).
+    std::string body;
+    c.Get("/stream.mjpg", [&](const char* data, size_t n) {
+      body.append(data, n);
+      size_t parts = 0;
+      for (size_t at = 0; (at = body.find("Content-Type: image/jpeg", at)) != std::string::npos;
+           ++at)
+        ++parts;
+      return parts < 3;
+    });
+    EXPECT_NE(body.find("X-Frame: "), std::string::npos);
+    const auto [status, seconds] = s.terminate();
+    EXPECT_EQ(status, 0);
+  }
+  struct stat st {};
+  EXPECT_NE(lstat(path.c_str(), &st), 0) << "the socket file is removed at the stop";
 }
 
 }  // namespace
