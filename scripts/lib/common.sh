@@ -18,7 +18,7 @@ HDRCAST_BROWSER_PACKAGES=(chromium)
 ensure_browser_test_deps() {
   ensure_packages "${HDRCAST_BROWSER_PACKAGES[@]}"
   local dir="$HDRCAST_ROOT/tests/browser"
-  if [ ! -d "$dir/node_modules/playwright-core" ]; then
+  if [ ! -d "$dir/node_modules/playwright-core" ] || [ ! -d "$dir/node_modules/hls.js" ]; then
     log "npm ci in tests/browser"
     (cd "$dir" && npm ci --no-audit --no-fund --silent)
   fi

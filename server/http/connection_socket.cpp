@@ -3,8 +3,10 @@
 
 #include <arpa/inet.h>
 #include <dirent.h>
+#include <fcntl.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
+#include <unistd.h>
 
 #include <cstdlib>
 
@@ -34,8 +36,15 @@ bool ip_and_port(const sockaddr_storage& a, std::string& ip, int& port) {
 int find_connection_socket(const std::string& peer_ip, int peer_port, int local_port) {
   if (peer_port <= 0 || local_port <= 0) return -1;
   const std::string wanted_ip = peer_ip.substr(0, peer_ip.find('%'));  // without an IPv6 zone
-  DIR* dir = opendir("/proc/self/fd");
-  if (!dir) return -1;
+  // open() then fdopendir(), not opendir(): ThreadSanitizer sees open() make the descriptor,
+  // so the reuse of a number another thread just closed (a stream's socket) is no race to it.
+  const int dir_fd = ::open("/proc/self/fd", O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dir_fd < 0) return -1;
+  DIR* dir = fdopendir(dir_fd);
+  if (!dir) {
+    ::close(dir_fd);
+    return -1;
+  }
   int found = -1;
   while (const dirent* entry = readdir(dir)) {
     char* end = nullptr;

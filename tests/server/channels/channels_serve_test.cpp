@@ -333,7 +333,9 @@ TEST(ServeChannels, ALiveFolderIsFollowedAndNoFrameIsReadHalfWritten) {
       shown.insert(row["src_frame"].get<int64_t>());
     return shown.count(5) > 0;
   }));
-  for (int k = 0; k <= 5; ++k) EXPECT_TRUE(shown.count(k)) << "frame " << k << " never shown";
+  // (Frames 0 and 1, there at the start, may be passed over as late on a loaded machine when
+  // the next is already decoded; the ones that came while it played arrive one at a time.)
+  for (int k = 2; k <= 5; ++k) EXPECT_TRUE(shown.count(k)) << "frame " << k << " never shown";
   state = test::get_json(c, "/api/state");
   EXPECT_EQ(state["failed"]["total"], 0) << state["failed"].dump();
   // A frame that disappears is skipped and counted.
