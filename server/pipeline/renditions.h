@@ -1,9 +1,9 @@
 // A channel's smaller renditions (`?width=W` on a stream or snapshot): each a hub of its own,
 // filled by the encoders with the mapped frame scaled to that width, once per frame for every
 // client of it, and only while someone watches it or asks for a snapshot. At most
-// kMaxRenditions widths at a time: each costs a scale and an encode per frame (a fifth to a
-// third of the full frame's encode at 640 wide), so clients asking for many widths can cost
-// the box at most about that many encodes more.
+// kMaxRenditions widths at a time: each costs a scale and an encode per frame (640 wide from
+// 1080p: about 2.4 ms against the full frame's 3.5 ms encode, most of it the scaling), so
+// clients asking for many widths can cost the box at most about that many encodes more.
 #pragma once
 
 #include <array>
