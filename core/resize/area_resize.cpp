@@ -66,8 +66,8 @@ void AreaResizer::resize(const uint8_t* src, int w, int h, size_t src_stride, in
 }
 
 void AreaResizer::resize(const Yuv420Image& in, Yuv420Image& out) {
-  resize(in.y.data(), in.width, in.height, size_t(in.width), 1, out.y.data(), out.width,
-         out.height, size_t(out.width));
+  resize(in.y.data(), in.width, in.height, size_t(in.width), 1, out.y.data(), out.width, out.height,
+         size_t(out.width));
   const int cw = in.chroma_width(), ch = in.chroma_height();
   const int ow = out.chroma_width(), oh = out.chroma_height();
   resize(in.u.data(), cw, ch, size_t(cw), 1, out.u.data(), ow, oh, size_t(ow));

@@ -16,9 +16,9 @@ struct AreaAxis {
   AreaAxis() = default;
   AreaAxis(int source, int output);
   int source = 0, output = 0;
-  std::vector<int> first;    // first source pixel of output i
-  std::vector<int> count;    // how many source pixels it covers (partly or whole)
-  std::vector<int> offset;   // where its weights start in `weights`
+  std::vector<int> first;      // first source pixel of output i
+  std::vector<int> count;      // how many source pixels it covers (partly or whole)
+  std::vector<int> offset;     // where its weights start in `weights`
   std::vector<float> weights;  // shares of each covered pixel; they sum to 1 per output
 };
 

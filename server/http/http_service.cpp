@@ -415,12 +415,11 @@ struct HttpService::Impl {
         streams.fetch_sub(1);
         return send_error(res, 503, r_ok.error().message);
       }
-      return send_stream(res, req, r.hub(slot), c.rendition_parts(slot), limits,
-                         [this, &c, slot] {
-                           channels.detach(c, c.renditions().hub(slot));
-                           c.renditions().release(slot);
-                           streams.fetch_sub(1);
-                         });
+      return send_stream(res, req, r.hub(slot), c.rendition_parts(slot), limits, [this, &c, slot] {
+        channels.detach(c, c.renditions().hub(slot));
+        c.renditions().release(slot);
+        streams.fetch_sub(1);
+      });
     }
     if (!use(c, res, true)) {
       streams.fetch_sub(1);

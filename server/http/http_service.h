@@ -15,7 +15,7 @@ namespace hdrcast {
 
 struct HttpOptions {
   std::string host = "127.0.0.1";
-  int port = 8080;        // 0: any free port
+  int port = 8080;  // 0: any free port
   // Listen on this Unix socket instead of host:port (a proxy on the same host). A socket file
   // left there by an earlier run is replaced; any other file is an error.
   std::string unix_path;
@@ -38,7 +38,7 @@ class HttpService {
   // Binds; returns the port (the chosen one for port 0; 0 on a Unix socket).
   Result<int> bind();
   void start();  // serves on a background thread
-  void stop();  // closes the listener and ends every stream; idempotent (channels run on)
+  void stop();   // closes the listener and ends every stream; idempotent (channels run on)
 
  private:
   Result<int> bind_unix(const std::string& path);

@@ -65,8 +65,8 @@ RenditionFrames EncodeStage::make_renditions(const MappedSlot& m) {
     Result<void> r;
     if (m.is_rgbx) {
       small_rgbx_.resize(size_t(w) * size_t(h) * 4);
-      resizer_.resize(m.rgbx.data(), m.width, m.height, size_t(m.width) * 4, 4,
-                      small_rgbx_.data(), w, h, size_t(w) * 4);
+      resizer_.resize(m.rgbx.data(), m.width, m.height, size_t(m.width) * 4, 4, small_rgbx_.data(),
+                      w, h, size_t(w) * 4);
       r = encoder_.encode_rgbx(small_rgbx_.data(), w, h, m.quality, frame->jpeg);
     } else {
       small_yuv_.resize(w, h);

@@ -1,12 +1,12 @@
 // PipelineState: the shared counters, failures and the end of the run.
 #include "pipeline/pipeline_state.h"
 
-#include "pipeline/renditions.h"
-
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <thread>
+
+#include "pipeline/renditions.h"
 
 namespace hdrcast {
 

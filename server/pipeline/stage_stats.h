@@ -41,11 +41,11 @@ enum class Timing {
   encode,
   rendition,  // one smaller rendition: scaling and encoding
   frame,      // the sum of a frame's stage times
-  latency,  // from decode start to the JPEG published
+  latency,    // from decode start to the JPEG published
 };
-constexpr std::array<Timing, 8> kTimings = {
-    Timing::decode, Timing::key,       Timing::tonemap, Timing::render,
-    Timing::encode, Timing::rendition, Timing::frame,   Timing::latency};
+constexpr std::array<Timing, 8> kTimings = {Timing::decode, Timing::key,    Timing::tonemap,
+                                            Timing::render, Timing::encode, Timing::rendition,
+                                            Timing::frame,  Timing::latency};
 std::string_view to_string(Timing t);
 
 // One StageStats per Timing.

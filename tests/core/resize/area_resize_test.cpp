@@ -34,8 +34,8 @@ TEST(AreaResize, ConstantStaysConstantAndWholeRatiosAverageBlocks) {
   r.resize(src.data(), 12, 6, 12, 1, dst.data(), 5, 4, 5);
   for (uint8_t v : dst) EXPECT_EQ(v, 77);
   // 4 x 4 to 2 x 2: each output the rounded mean of its 2 x 2 block.
-  const std::vector<uint8_t> block = {0, 10, 100, 101, 20, 31, 102, 104,
-                                      255, 255, 1, 2, 254, 255, 3, 3};
+  const std::vector<uint8_t> block = {0,   10,  100, 101, 20,  31,  102, 104,
+                                      255, 255, 1,   2,   254, 255, 3,   3};
   std::vector<uint8_t> out(4);
   r.resize(block.data(), 4, 4, 4, 1, out.data(), 2, 2, 2);
   EXPECT_EQ(out[0], 15);   // (0 + 10 + 20 + 31) / 4 = 15.25
@@ -78,7 +78,7 @@ TEST(AreaResize, InterleavedChannelsStayApartAndStridesAreHonoured) {
   r.resize(src.data(), 4, 2, 20, 4, dst.data(), 2, 1, 11);
   EXPECT_EQ(dst[0], 10);
   EXPECT_EQ(dst[1], 200);
-  EXPECT_EQ(dst[2], 25);   // (0 + 50) / 2
+  EXPECT_EQ(dst[2], 25);  // (0 + 50) / 2
   EXPECT_EQ(dst[3], 255);
   EXPECT_EQ(dst[6], 125);  // (100 + 150) / 2
 }

@@ -51,9 +51,10 @@ TEST(Bandwidth, ACappedStreamGetsItsRateWhileAnotherGetsEveryFrame) {
       const size_t body = buffer.find("\r\n\r\n", at) + 4;
       const size_t len = std::stoul(buffer.substr(at + 16));
       if (buffer.size() < body + len) break;
-      full.push_back({"", "", std::chrono::duration<double>(
-                                  std::chrono::steady_clock::now().time_since_epoch())
-                                  .count()});
+      full.push_back(
+          {"", "",
+           std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+               .count()});
       buffer.erase(0, body + len);
     }
     return capped.wait_for(std::chrono::seconds(0)) != std::future_status::ready;
@@ -117,10 +118,10 @@ TEST(Bandwidth, MalformedOrTooManyWidthsAndRatesAreRefused) {
   ServeProcess s;
   auto c = s.client();
   for (const char* path :
-       {"/stream.mjpg?fps=0", "/stream.mjpg?fps=abc", "/stream.mjpg?fps=1e9", "/stream.mjpg?fps=",
-        "/stream.mjpg?fps=nan", "/stream.mjpg?width=10", "/stream.mjpg?width=48.5",
-        "/stream.mjpg?width=96", "/stream.mjpg?width=-64", "/snapshot.jpg?width=x",
-        "/snapshot.jpg?fps=-1", "/?action=stream&width=5"}) {
+       {"/stream.mjpg?fps=0", "/stream.mjpg?fps=abc", "/stream.mjpg?fps=1e9",
+        "/stream.mjpg?fps=", "/stream.mjpg?fps=nan", "/stream.mjpg?width=10",
+        "/stream.mjpg?width=48.5", "/stream.mjpg?width=96", "/stream.mjpg?width=-64",
+        "/snapshot.jpg?width=x", "/snapshot.jpg?fps=-1", "/?action=stream&width=5"}) {
     auto r = c.Get(path);
     ASSERT_TRUE(r) << path;
     EXPECT_EQ(r->status, 400) << path;
