@@ -125,4 +125,8 @@ if(HDRCAST_BROWSER_TESTS)
     COMMAND ${HDRCAST_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/library_test.mjs $<TARGET_FILE:hdrcast>
             ${PROJECT_SOURCE_DIR}/sample_sequences ${CMAKE_BINARY_DIR}/browser-library.png)
   set_tests_properties(Browser.LibraryCardsOpenTheirChannel PROPERTIES TIMEOUT 120 LABELS browser)
+  add_test(NAME Browser.ControlAuthSignInUnlocksTheControls
+    COMMAND ${HDRCAST_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/signin_test.mjs $<TARGET_FILE:hdrcast>
+            ${PROJECT_SOURCE_DIR}/sample_sequences/sky-day.json)
+  set_tests_properties(Browser.ControlAuthSignInUnlocksTheControls PROPERTIES TIMEOUT 120 LABELS browser)
 endif()

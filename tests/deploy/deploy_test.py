@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """hdrcast behind Debian's nginx and as HLS, on loopback, as deploy/ describes them.
 
-Starts `hdrcast serve`, then nginx with deploy/nginx/hdrcast.conf (TLS with a certificate made
-here), and checks through nginx: the page in Chromium, 200 stream clients at the scene's rate
+Starts `hdrcast serve` and checks the clients people point at MJPEG servers (ffmpeg, ffprobe
+and VLC on mjpg-streamer's and ustreamer's URLs); then nginx with deploy/nginx/hdrcast.conf
+(TLS with a certificate made here), and checks through nginx: the page in Chromium, 200 stream clients at the scene's rate
 beside a few direct ones, and the latency nginx adds (each part's X-Timestamp against its
 arrival, p50/p99, through nginx against direct in the same seconds). Then deploy/hls/hdrcast-hls
 turns the stream into HLS: ffprobe reads the playlist through nginx, Chromium plays it with
@@ -20,7 +21,6 @@ import re
 import shutil
 import signal
 import ssl
-import statistics
 import subprocess
 import sys
 import tempfile
@@ -273,6 +273,67 @@ def hls_chain(tmp, hdrcast_port, nginx_port, fps, width, height):
     return figures
 
 
+def real_clients(tmp, port, width):
+    """ffmpeg, ffprobe and VLC as Home Assistant, OctoPrint and friends set them up."""
+    base = f"http://127.0.0.1:{port}"
+    ff = subprocess.run(["ffmpeg", "-hide_banner", "-loglevel", "error", "-nostdin",
+                         "-i", base + "/?action=stream", "-frames:v", "5", "-f", "null", "-"],
+                        capture_output=True, text=True, timeout=60)
+    check(ff.returncode == 0, f"ffmpeg decodes 5 frames of /?action=stream {ff.stderr.strip()[:300]}")
+    probe = subprocess.run(["ffprobe", "-v", "error", "-show_entries", "stream=codec_name,width",
+                            "-of", "json", base + "/?action=snapshot"],
+                           capture_output=True, text=True, timeout=60)
+    streams = json.loads(probe.stdout or "{}").get("streams", [])
+    check(bool(streams) and streams[0].get("codec_name") == "mjpeg" and
+          streams[0].get("width") == width, f"ffprobe reads /?action=snapshot: {streams}")
+    small = os.path.join(tmp, "small-%d.jpg")
+    ff = subprocess.run(["ffmpeg", "-hide_banner", "-loglevel", "error", "-nostdin", "-i",
+                         base + "/stream?width=64&fps=4", "-frames:v", "3", small],
+                        capture_output=True, text=True, timeout=60)
+    sizes = []
+    for i in (1, 2, 3):
+        p = subprocess.run(["ffprobe", "-v", "error", "-show_entries", "stream=width", "-of",
+                            "csv=p=0", small % i], capture_output=True, text=True)
+        sizes.append(p.stdout.strip())
+    check(ff.returncode == 0 and sizes == ["64"] * 3,
+          f"ffmpeg reads /stream?width=64&fps=4: frames {sizes} wide")
+    cvlc = shutil.which("cvlc")
+    if not cvlc:
+        check(False, "cvlc is not installed (scripts/test-deploy installs vlc-bin)")
+        return
+    # VLC refuses to run as root: as nobody then.
+    vlc_dir = os.path.join(tmp, "vlc")
+    os.makedirs(vlc_dir, exist_ok=True)
+    os.chmod(vlc_dir, 0o777)  # nobody writes here
+    out = os.path.join(vlc_dir, "vlc.mjpg")
+    as_user = ["setpriv", "--reuid=nobody", "--regid=nogroup", "--clear-groups"] \
+        if os.geteuid() == 0 else []
+    # It plays a live stream until stopped: stopped once it has written three frames.
+    vlc = subprocess.Popen(as_user + ["env", "HOME=" + vlc_dir, cvlc, "-I", "dummy",
+                                      base + "/?action=stream", "--sout",
+                                      "#std{access=file,mux=mpjpeg,dst=" + out + "}"],
+                           stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+
+    def written():
+        if not os.path.exists(out):
+            return 0
+        return open(out, "rb").read().count(b"Content-Type: image/jpeg")
+    try:
+        wait_for(lambda: written() >= 3 or vlc.poll() is not None, 60, "VLC's frames")
+    except RuntimeError:
+        pass
+    parts = written()
+    vlc.terminate()
+    try:
+        _, err = vlc.communicate(timeout=10)
+    except subprocess.TimeoutExpired:
+        vlc.kill()
+        _, err = vlc.communicate()
+    said = err or ""
+    check(parts >= 3, f"VLC (cvlc) reads /?action=stream and writes its frames again ({parts} parts)"
+          + ("" if parts >= 3 else said[-500:]))
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("exe")
@@ -293,6 +354,7 @@ def main():
         figures.update(scene_fps=fps, width=width, height=height)
         page = urllib.request.urlopen(f"https://127.0.0.1:{nport}/", context=insecure_tls(), timeout=10)
         check(page.status == 200 and b"<img id=\"stream\"" in page.read(), "the page over TLS")
+        real_clients(tmp, hport, width)
         seen = node_check("page", f"https://127.0.0.1:{nport}/")
         check(seen.get("ok", False), f"Chromium shows the stream through nginx: {seen}")
 
