@@ -4,7 +4,8 @@ foreach(target rgbe scene params)
   target_link_libraries(hdrcast_fuzz_${target} PRIVATE hdrcast_core hdrcast_options)
   target_link_options(hdrcast_fuzz_${target} PRIVATE -fsanitize=fuzzer)
 endforeach()
-# The params parser alone, without the HTTP code around it.
-target_sources(hdrcast_fuzz_params PRIVATE ${PROJECT_SOURCE_DIR}/server/http/params_json.cpp)
+# The params and stream-query parsers alone, without the HTTP code around them.
+target_sources(hdrcast_fuzz_params PRIVATE ${PROJECT_SOURCE_DIR}/server/http/params_json.cpp
+  ${PROJECT_SOURCE_DIR}/server/http/stream_query.cpp)
 target_include_directories(hdrcast_fuzz_params PRIVATE ${PROJECT_SOURCE_DIR}/server)
 target_link_libraries(hdrcast_fuzz_params PRIVATE nlohmann_json::nlohmann_json fmt::fmt)

@@ -1,15 +1,38 @@
-// libFuzzer target `params`: the POST /api/params body parser on arbitrary bytes. A refused
-// body changes nothing; an accepted one gives parameters inside their documented ranges.
+// libFuzzer target `params`: the POST /api/params body parser on arbitrary bytes (a refused
+// body changes nothing; an accepted one gives parameters inside their documented ranges), and
+// the stream query's `fps` and `width` (the bytes split at the first '&') likewise.
 #include <cmath>
 #include <cstdint>
 #include <string>
 
 #include "http/params_json.h"
+#include "http/stream_query.h"
+#include "pipeline/renditions.h"
 
 using namespace hdrcast;
 
+namespace {
+
+void check_stream_query(const std::string& bytes) {
+  const size_t amp = bytes.find('&');
+  const std::string fps = bytes.substr(0, amp);
+  const std::string width = amp == std::string::npos ? std::string() : bytes.substr(amp + 1);
+  auto q = parse_stream_query(
+      fps, amp == std::string::npos ? std::nullopt : std::optional<std::string_view>(width));
+  if (!q) {
+    if (q.error().message.empty()) __builtin_trap();
+    return;
+  }
+  if (!(q->fps >= kMinStreamFps && q->fps <= kMaxStreamFps)) __builtin_trap();
+  if (amp != std::string::npos && (q->width < kMinRenditionWidth || q->width > kMaxRenditionWidth))
+    __builtin_trap();
+}
+
+}  // namespace
+
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string body(reinterpret_cast<const char*>(data), size);
+  check_stream_query(body);
   const LiveParams current;
   auto next = parse_params_update(body, current);
   if (!next) {
