@@ -32,10 +32,6 @@ target_link_libraries(hdrcast_cli
   PRIVATE hdrcast_warnings)
 target_include_directories(hdrcast_cli SYSTEM PRIVATE /usr/include/stb)
 target_compile_definitions(hdrcast_cli PRIVATE HDRCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# Every command includes CLI11 and fmt, most nlohmann-json, the served ones cpp-httplib: one
-# precompiled header of them (the library is built three times by scripts/test).
-target_precompile_headers(hdrcast_cli PRIVATE <CLI/CLI.hpp> <fmt/format.h> <nlohmann/json.hpp>
-  <spdlog/spdlog.h> <httplib.h> <filesystem> <string> <vector>)
 
 add_executable(hdrcast main.cpp)
 target_link_libraries(hdrcast PRIVATE hdrcast_cli hdrcast_warnings)

@@ -46,6 +46,3 @@ target_include_directories(hdrcast_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hdrcast_server
   PUBLIC hdrcast_core nlohmann_json::nlohmann_json fmt::fmt spdlog::spdlog Threads::Threads
   PRIVATE hdrcast_warnings PkgConfig::TURBOJPEG PkgConfig::HTTPLIB)
-# The HTTP files include cpp-httplib, most files fmt and spdlog: one precompiled header of them.
-target_precompile_headers(hdrcast_server PRIVATE <httplib.h> <nlohmann/json.hpp> <fmt/format.h>
-  <spdlog/spdlog.h> <string> <vector>)
