@@ -1,5 +1,5 @@
-// `hdrcast render SCENE --out DIR [--frames N] [--trace F.csv] [opts]`: every output frame to
-// DIR/%06d.jpg, as fast as it goes, no HTTP.
+// `hdrcast render SCENE --out DIR [--frames N] [--trace F.csv] [--hdr] [opts]`: every output
+// frame to DIR/%06d.jpg (Ultra HDR with --hdr), as fast as it goes, no HTTP.
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -20,6 +20,7 @@ Command add_render_command(CLI::App& app) {
     PlaybackOptions play;
     std::string out, trace;
     int64_t frames = -1;
+    bool hdr = false;
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("render", "Write a scene's frames as JPEG files, headless");
@@ -29,6 +30,9 @@ Command add_render_command(CLI::App& app) {
   cmd->add_option("--out", o->out, "Folder for %06d.jpg")->required();
   cmd->add_option("--frames", o->frames, "Frames to write (default: the sequence once)")
       ->check(CLI::Range(int64_t(1), int64_t(1) << 40));
+  cmd->add_flag("--hdr", o->hdr,
+                "Ultra HDR JPEGs: the SDR frame with a gain map that shows HDR screens the frame "
+                "(Chrome, Edge, Safari, Android)");
   cmd->add_option("--trace", o->trace,
                   "Write the trace CSV here, with the stability measures (printed at the end)");
   return {cmd, [o]() {
@@ -51,6 +55,7 @@ Command add_render_command(CLI::App& app) {
             options.isa = playback->isa;
             options.max_frames = o->frames > 0 ? o->frames : int64_t(playback->frames.size());
             options.stability = !o->trace.empty();
+            if (o->hdr) options.hdr = GainMapSettings{};
             SoakStats stats;  // on the encode thread, one frame at a time
             std::atomic<bool> write_failed{false};
             const bool progress = isatty(2);

@@ -56,6 +56,9 @@ add_library(hdrcast_core STATIC
   stability/stability_meter.cpp
   stability/temporal_incoherence.cpp
   resize/area_resize.cpp
+  gainmap/gain_map.cpp
+  gainmap/gain_map_metadata.cpp
+  gainmap/ultrahdr_file.cpp
 )
 target_include_directories(hdrcast_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hdrcast_core

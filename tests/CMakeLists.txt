@@ -42,6 +42,8 @@ add_executable(hdrcast_core_tests
   core/scene/sample_sequences_test.cpp
   core/scene/scene_test.cpp
   core/scene/stage_plan_test.cpp
+  core/gainmap/gain_map_test.cpp
+  core/gainmap/ultrahdr_file_test.cpp
   core/resize/area_resize_test.cpp
   core/stability/brightness_change_test.cpp
   core/stability/frequency_response_test.cpp
@@ -51,7 +53,7 @@ add_executable(hdrcast_core_tests
   core/tonemap/tone_mapper_test.cpp
 )
 target_link_libraries(hdrcast_core_tests PRIVATE hdrcast_test_support PkgConfig::TURBOJPEG GTest::gtest_main
-  hdrcast_warnings)
+  nlohmann_json::nlohmann_json hdrcast_warnings)
 target_precompile_headers(hdrcast_core_tests PRIVATE <gtest/gtest.h> <vector> <string>)
 
 # Our reader against OpenImageIO's, through the adapter (core/image_io).

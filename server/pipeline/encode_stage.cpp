@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "gainmap/ultrahdr_file.h"
+
 namespace hdrcast {
 
 EncodedFramePool::EncodedFramePool() {
@@ -32,6 +34,7 @@ void EncodeStage::run() {
       auto r = m->is_rgbx ? encoder_.encode_rgbx(m->rgbx.data(), m->width, m->height, m->quality,
                                                  frame->jpeg)
                           : encoder_.encode(m->yuv, m->quality, frame->jpeg);
+      if (r && s_.options.hdr) r = make_ultrahdr(*m, frame->jpeg);
       if (!r) {
         s_.fail(m->row.src_frame, "encode", r.error().message);
         frame.reset();
@@ -48,6 +51,14 @@ void EncodeStage::run() {
     publisher_.done(*m, std::move(frame), make_renditions(*m));
   }
   publisher_.encoder_ended();
+}
+
+Result<void> EncodeStage::make_ultrahdr(const MappedSlot& m, std::vector<uint8_t>& jpeg) {
+  const GainMap& g = m.gain_map;
+  if (auto r = encoder_.encode_grey(g.values.data(), g.width, g.height, m.quality, gain_jpeg_); !r)
+    return r;
+  primary_.swap(jpeg);
+  return assemble_ultrahdr(primary_, gain_jpeg_, g.metadata, jpeg);
 }
 
 RenditionFrames EncodeStage::make_renditions(const MappedSlot& m) {

@@ -33,6 +33,8 @@ class EncodeStage {
   void run();  // until the map stage's end marker
 
  private:
+  // `jpeg` (the SDR frame's) made the primary image of an Ultra HDR file with m's gain map.
+  Result<void> make_ultrahdr(const MappedSlot& m, std::vector<uint8_t>& jpeg);
   // The renditions someone needs of `m`: scaled and encoded into pooled buffers.
   RenditionFrames make_renditions(const MappedSlot& m);
 
@@ -43,6 +45,7 @@ class EncodeStage {
   AreaResizer resizer_;    // the renditions' scaling, with its weight tables
   Yuv420Image small_yuv_;  // one rendition's planes
   std::vector<uint8_t> small_rgbx_;
+  std::vector<uint8_t> primary_, gain_jpeg_;  // an Ultra HDR frame's two images
 };
 
 }  // namespace hdrcast

@@ -57,4 +57,12 @@ Result<void> JpegEncoder::encode_rgbx(const uint8_t* rgbx, int width, int height
   });
 }
 
+Result<void> JpegEncoder::encode_grey(const uint8_t* plane, int width, int height, int quality,
+                                      std::vector<uint8_t>& out) {
+  return compress(width, height, out, [&](unsigned long& size) {
+    return tjCompress2(handle_, plane, width, width, height, TJPF_GRAY, &buffer_, &size,
+                       TJSAMP_GRAY, quality, TJFLAG_NOREALLOC | TJFLAG_FASTDCT);
+  });
+}
+
 }  // namespace hdrcast

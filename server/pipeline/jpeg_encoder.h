@@ -23,6 +23,9 @@ class JpegEncoder {
   // mapper's, so the same JPEG).
   Result<void> encode_rgbx(const uint8_t* rgbx, int width, int height, int quality,
                            std::vector<uint8_t>& out);
+  // One 8-bit plane as a greyscale JPEG (a gain map).
+  Result<void> encode_grey(const uint8_t* plane, int width, int height, int quality,
+                           std::vector<uint8_t>& out);
 
  private:
   // The checks, the buffer and the copy out around one TurboJPEG call, call(size) -> 0 or -1.

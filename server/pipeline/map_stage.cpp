@@ -204,6 +204,11 @@ bool MapStage::map_frame(DecodedSlot& in, bool fresh, bool held, double dt, int6
   }
   row.tonemap_ms = ms_since(t0);
   s_.timings[Timing::tonemap].record(row.tonemap_ms);
+  if (s_.options.hdr) {
+    t0 = Clock::now();
+    make_gain_map(*image, tone_params, *s_.options.hdr, out.gain_map);
+    s_.timings[Timing::gain_map].record(ms_since(t0));
+  }
   if (stability_) {
     SourceFrame source;
     if (from_rgbe) {

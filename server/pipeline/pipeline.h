@@ -19,6 +19,7 @@
 
 #include "base/kernel_isa.h"
 #include "exposure/live_params.h"
+#include "gainmap/gain_map.h"
 #include "pipeline/frame_hub.h"
 #include "pipeline/path_choice.h"
 #include "pipeline/stage_stats.h"
@@ -52,6 +53,9 @@ struct PipelineOptions {
   // brightness change) into the trace rows; soak and render --trace ask for it, nothing else
   // pays for it. The key is then measured in every mode (none included).
   bool stability = false;
+  // Every frame as an Ultra HDR JPEG: the SDR picture with a gain map that gives HDR screens
+  // the frame back (core/gainmap; render --hdr). The frames are decoded to float.
+  std::optional<GainMapSettings> hdr;
   // The smaller renditions to make while someone watches them (a served channel's); null:
   // none. Must outlive the pipeline.
   class Renditions* renditions = nullptr;

@@ -55,6 +55,7 @@ struct MappedSlot {
   int quality = 85;
   Clock::time_point decode_start;  // of the frame's source, for the latency
   double unix_time = 0;            // when it was mapped (EncodedFrame::unix_time)
+  GainMap gain_map;                // PipelineOptions::hdr: the frame's gain map
 };
 
 // Slots of one kind: the pool that owns them and the free and full queues they travel in.

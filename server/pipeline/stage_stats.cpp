@@ -19,6 +19,8 @@ std::string_view to_string(Timing t) {
       return "encode";
     case Timing::rendition:
       return "rendition";
+    case Timing::gain_map:
+      return "gain_map";
     case Timing::frame:
       return "frame";
     case Timing::latency:

@@ -40,12 +40,13 @@ enum class Timing {
   render,  // cube map and shader (envmap scenes)
   encode,
   rendition,  // one smaller rendition: scaling and encoding
+  gain_map,   // an Ultra HDR frame's gain map (its encode and the file's assembly: in encode)
   frame,      // the sum of a frame's stage times
   latency,    // from decode start to the JPEG published
 };
-constexpr std::array<Timing, 8> kTimings = {Timing::decode, Timing::key,    Timing::tonemap,
-                                            Timing::render, Timing::encode, Timing::rendition,
-                                            Timing::frame,  Timing::latency};
+constexpr std::array<Timing, 9> kTimings = {Timing::decode,   Timing::key,    Timing::tonemap,
+                                            Timing::render,   Timing::encode, Timing::rendition,
+                                            Timing::gain_map, Timing::frame,  Timing::latency};
 std::string_view to_string(Timing t);
 
 // One StageStats per Timing.

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "gainmap/ultrahdr_file.h"
 #include "support/serve_process.h"
 #include "support/test_support.h"
 
@@ -96,6 +97,53 @@ TEST(Render, WritesEveryFrameAndATraceWhoseOutMeanIsTheJpegs) {
         << "out_mean is the output's mean luma, frame " << i - 1;
   }
   EXPECT_EQ(rows[1][11], "0.0000") << "no render stage in a direct-view scene";
+}
+
+// The RGB pixels a JPEG decodes to.
+std::vector<uint8_t> decoded(std::span<const uint8_t> jpeg, int& w, int& h, int& sub) {
+  tjhandle tj = tjInitDecompress();
+  int cs = 0;
+  std::vector<uint8_t> rgb;
+  if (tjDecompressHeader3(tj, jpeg.data(), jpeg.size(), &w, &h, &sub, &cs) == 0) {
+    rgb.resize(size_t(w) * size_t(h) * 3);
+    if (tjDecompress2(tj, jpeg.data(), jpeg.size(), rgb.data(), w, 0, h, TJPF_RGB, 0) != 0)
+      rgb.clear();
+  }
+  tjDestroy(tj);
+  return rgb;
+}
+
+TEST(Render, HdrWritesUltraHdrFilesAroundTheSameSdrFrames) {
+  const std::string seq = generate("tunnel-exit", "80x48", 4);
+  const std::string sdr = test::temp_path("render-sdr"), hdr = test::temp_path("render-hdr");
+  ASSERT_EQ(run("render " + seq + " --out " + sdr + " --frames 4"), 0);
+  ASSERT_EQ(run("render " + seq + " --out " + hdr + " --frames 4 --hdr"), 0);
+  double widest = 0;
+  for (int i = 0; i < 4; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "/%06d.jpg", i);
+    const std::string plain = test::read_file_text(sdr + name);
+    const std::string file = test::read_file_text(hdr + name);
+    const auto bytes = std::span(reinterpret_cast<const uint8_t*>(file.data()), file.size());
+    auto parts = split_ultrahdr(bytes);
+    ASSERT_TRUE(parts.ok()) << name << ": " << parts.error().message;
+    // The primary image shows the SDR frame, pixel for pixel.
+    int w = 0, h = 0, sub = 0, pw = 0, ph = 0, psub = 0;
+    const auto shown = decoded(parts->primary, w, h, sub);
+    const auto want = decoded(
+        std::span(reinterpret_cast<const uint8_t*>(plain.data()), plain.size()), pw, ph, psub);
+    ASSERT_FALSE(shown.empty()) << name;
+    EXPECT_EQ(shown, want) << name;
+    EXPECT_EQ(w, 80);
+    const auto map = decoded(parts->gain_map, w, h, sub);
+    ASSERT_FALSE(map.empty()) << name;
+    EXPECT_EQ(w, 20) << "a quarter of the width";
+    EXPECT_EQ(h, 12);
+    EXPECT_EQ(sub, TJSAMP_GRAY);
+    EXPECT_TRUE(check_gain_map_metadata(parts->metadata).ok());
+    widest = std::max(widest, parts->metadata.capacity_max_log2);
+  }
+  EXPECT_GT(widest, 3.0) << "the tunnel's exit is far above SDR white";
 }
 
 TEST(Soak, BadFilesAreCountedByReasonAndPlaybackGoesOn) {
