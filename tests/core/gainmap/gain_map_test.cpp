@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "tonemap/kernels_internal.h"
 #include "tonemap/tone_mapper.h"
@@ -113,6 +114,8 @@ TEST(GainMap, FullHeadroomGivesTheFrameBackWithinAStatedError) {
   apply_gain_map(sdr, map.values, map.width, map.height, map.metadata,
                  map.metadata.capacity_max_log2, hdr);
   const Errors e = stops_error(hdr, frame, exposure);
+  std::printf("12-stop ramp, full headroom: |error| p50 %.4f, p99 %.4f, max %.4f stops\n", e.p50,
+              e.p99, e.max);
   // A scale of 4 and 8-bit codes on both sides: a few hundredths of a stop.
   EXPECT_LT(e.p50, 0.02);
   EXPECT_LT(e.p99, 0.06);
