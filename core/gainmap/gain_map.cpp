@@ -22,8 +22,10 @@ void make_gain_map(const FloatImage& frame, const ToneKernelParams& tone,
   const int s = std::max(1, settings.scale);
   out.width = (frame.width + s - 1) / s;
   out.height = (frame.height + s - 1) / s;
-  std::vector<double> stops(size_t(out.width) * size_t(out.height), 0.0);
-  std::vector<int> counts(stops.size(), 0);
+  std::vector<double>& stops = out.block_stops;
+  std::vector<int>& counts = out.block_counts;
+  stops.assign(size_t(out.width) * size_t(out.height), 0.0);
+  counts.assign(stops.size(), 0);
   const double exposure = double(tone.exposure) * std::ldexp(1.0, tone.input_scale_log2);
   const double k = settings.offset;
   double peak = 0;

@@ -26,6 +26,9 @@ struct GainMap {
   std::vector<uint8_t> values;  // width * height, row by row
   GainMapMetadata metadata;
   double peak_log2 = 0;  // log2 of the frame's brightest HDR luminance over SDR white
+  // Scratch kept from frame to frame (a frame of the same size allocates nothing).
+  std::vector<double> block_stops;
+  std::vector<int> block_counts;
 };
 
 // The SDR display luminance the tone curve gives a luminance Ls (before the sRGB encode and
