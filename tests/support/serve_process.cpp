@@ -109,6 +109,15 @@ double time_scale() {
   return s >= 1 ? s : 1.0;
 }
 
+bool wait_for(const std::function<bool()>& done, double seconds) {
+  const auto deadline = Clock::now() + std::chrono::duration<double>(seconds * time_scale());
+  while (!done()) {
+    if (Clock::now() > deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return true;
+}
+
 int status_of(const httplib::Result& r) {
   return r ? r->status : -1;
 }

@@ -7,6 +7,7 @@
 #include <sys/types.h>
 
 #include <cstdint>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
@@ -26,6 +27,9 @@ const std::string& tiny_library();
 // for the sanitizer passes; 1 otherwise). Time limits in the served tests are multiplied by
 // it and rate floors divided by it.
 double time_scale();
+
+// Waits for `done` (polled every 20 ms) up to `seconds` times time_scale(); true if it came.
+bool wait_for(const std::function<bool()>& done, double seconds = 20);
 
 // A response's status, or -1 when the request failed (no crash on a null result).
 int status_of(const httplib::Result& r);

@@ -63,16 +63,7 @@ class Viewer {
   std::thread thread_;
 };
 
-// Waits for `done` up to a limit scaled for the sanitizer builds.
-template <class Done>
-bool wait_for(Done done, double seconds = 20) {
-  const auto deadline = Clock::now() + std::chrono::duration<double>(seconds * test::time_scale());
-  while (!done()) {
-    if (Clock::now() > deadline) return false;
-    std::this_thread::sleep_for(20ms);
-  }
-  return true;
-}
+using test::wait_for;
 
 TEST(ServeChannels, EveryChannelHasItsRoutesAndTheRootMeansTheDefault) {
   ServeProcess s({"--default", "strobe"}, test::tiny_library());

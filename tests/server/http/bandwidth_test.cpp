@@ -102,11 +102,7 @@ TEST(Bandwidth, RenditionsAreTheirSizeAndMadeOnlyWhileAskedFor) {
   EXPECT_EQ(w, 64);
   // Nobody asks now (once the server has seen the last client go, and the frames in flight
   // are out): while the full stream goes on, no more renditions are made.
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-  while (test::get_json(c, "/api/state")["renditions"] != 0 &&
-         std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  ASSERT_EQ(test::get_json(c, "/api/state")["renditions"], 0);
+  ASSERT_TRUE(test::wait_for([&] { return test::get_json(c, "/api/state")["renditions"] == 0; }));
   ASSERT_EQ(test::read_parts(s, 8).size(), 8u);
   const int64_t made = rendition_count(c);
   EXPECT_GT(made, 4);
@@ -143,10 +139,7 @@ TEST(Bandwidth, MalformedOrTooManyWidthsAndRatesAreRefused) {
         return !stop.load();
       });
     });
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-  while (reading.load() < 4 && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  ASSERT_EQ(reading.load(), 4);
+  ASSERT_TRUE(test::wait_for([&] { return reading.load() == 4; }));
   EXPECT_EQ(test::get_json(c, "/api/state")["renditions"], 4);
   auto fifth = c.Get("/snapshot.jpg?width=64");
   ASSERT_TRUE(fifth);
@@ -158,12 +151,8 @@ TEST(Bandwidth, MalformedOrTooManyWidthsAndRatesAreRefused) {
   stop = true;
   for (auto& t : readers) t.join();
   // The places are free again once the streams are gone.
-  int status = 0;
-  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-  while ((status = test::status_of(c.Get("/snapshot.jpg?width=64"))) != 200 &&
-         std::chrono::steady_clock::now() < until)
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  EXPECT_EQ(status, 200);
+  EXPECT_TRUE(
+      test::wait_for([&] { return test::status_of(c.Get("/snapshot.jpg?width=64")) == 200; }));
 }
 
 TEST(Bandwidth, AHeldFrameGoesOutAgainOnceASecondAndIsNotEncodedAgain) {
