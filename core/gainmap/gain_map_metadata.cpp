@@ -6,20 +6,16 @@
 
 #include <cmath>
 
+#include "gainmap/big_endian.h"
+
 namespace hdrcast {
 namespace {
 
 constexpr uint32_t kDenominator = 1u << 20;
 constexpr uint8_t kMultiChannel = 1u << 7, kBaseColourSpace = 1u << 6, kCommonDenominator = 1u << 3;
 
-void put_u16(std::vector<uint8_t>& out, uint16_t v) {
-  out.push_back(uint8_t(v >> 8));
-  out.push_back(uint8_t(v));
-}
-
-void put_u32(std::vector<uint8_t>& out, uint32_t v) {
-  for (int shift = 24; shift >= 0; shift -= 8) out.push_back(uint8_t(v >> shift));
-}
+using big_endian::put_u16;
+using big_endian::put_u32;
 
 uint32_t unsigned_n(double v) {
   return uint32_t(std::lround(v * kDenominator));
@@ -50,14 +46,13 @@ class BlockReader {
   }
   bool u16(uint16_t& v) {
     if (at_ + 2 > b_.size()) return false;
-    v = uint16_t(b_[at_] << 8 | b_[at_ + 1]);
+    v = big_endian::read_u16(b_, at_);
     at_ += 2;
     return true;
   }
   bool u32(uint32_t& v) {
     if (at_ + 4 > b_.size()) return false;
-    v = uint32_t(b_[at_]) << 24 | uint32_t(b_[at_ + 1]) << 16 | uint32_t(b_[at_ + 2]) << 8 |
-        uint32_t(b_[at_ + 3]);
+    v = big_endian::read_u32(b_, at_);
     at_ += 4;
     return true;
   }

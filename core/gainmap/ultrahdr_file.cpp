@@ -8,6 +8,8 @@
 #include <cstring>
 #include <optional>
 
+#include "gainmap/big_endian.h"
+
 namespace hdrcast {
 namespace {
 
@@ -24,14 +26,10 @@ bool is_jpeg(std::span<const uint8_t> b) {
   return b.size() >= 4 && b[0] == 0xFF && b[1] == kSoi;
 }
 
-void put_u16(std::vector<uint8_t>& out, uint32_t v) {
-  out.push_back(uint8_t(v >> 8));
-  out.push_back(uint8_t(v));
-}
-
-void put_u32(std::vector<uint8_t>& out, uint32_t v) {
-  for (int shift = 24; shift >= 0; shift -= 8) out.push_back(uint8_t(v >> shift));
-}
+using big_endian::put_u16;
+using big_endian::put_u32;
+using big_endian::read_u16;
+using big_endian::read_u32;
 
 // One marker segment: FF marker, its length, the name (with its NUL) and the payload.
 Result<void> put_segment(std::vector<uint8_t>& out, uint8_t marker, const char* name,
@@ -56,8 +54,8 @@ std::span<const uint8_t> bytes_of(const std::string& s) {
 // The MPF payload after its name: big-endian TIFF header, version, count, entries.
 std::vector<uint8_t> mpf_payload(uint32_t primary_size, uint32_t gain_map_size,
                                  uint32_t gain_map_offset) {
-  std::vector<uint8_t> t;
-  t.insert(t.end(), {'M', 'M', 0x00, 0x2A});
+  std::vector<uint8_t> t = {'M', 'M', 0x00, 0x2A};
+  t.reserve(kMpfTiffSize);
   put_u32(t, 8);  // the IFD right after this header
   put_u16(t, 3);
   put_u16(t, 0xB000);  // MPFVersion, UNDEFINED x 4: "0100"
@@ -109,7 +107,7 @@ Result<std::vector<Segment>> segments_of(std::span<const uint8_t> file, size_t i
       continue;
     }
     if (marker == kSos || marker == kEoi) return out;
-    const size_t length = size_t(file[at + 2]) << 8 | file[at + 3];
+    const size_t length = read_u16(file, at + 2);
     if (length < 2 || at + 2 + length > file.size())
       return fail(at, fmt::format("a segment of {} bytes passes the end of the file", length));
     out.push_back({marker, at, file.subspan(at + 4, length - 2)});
@@ -125,17 +123,6 @@ std::optional<Segment> named(const std::vector<Segment>& segments, uint8_t marke
     if (s.marker == marker && s.body.size() >= n && std::memcmp(s.body.data(), name, n) == 0)
       return Segment{s.marker, s.at, s.body.subspan(n)};
   return std::nullopt;
-}
-
-uint32_t read_u32(std::span<const uint8_t> b, size_t at, bool big) {
-  return big ? uint32_t(b[at]) << 24 | uint32_t(b[at + 1]) << 16 | uint32_t(b[at + 2]) << 8 |
-                   b[at + 3]
-             : uint32_t(b[at + 3]) << 24 | uint32_t(b[at + 2]) << 16 | uint32_t(b[at + 1]) << 8 |
-                   b[at];
-}
-
-uint16_t read_u16(std::span<const uint8_t> b, size_t at, bool big) {
-  return big ? uint16_t(b[at] << 8 | b[at + 1]) : uint16_t(b[at + 1] << 8 | b[at]);
 }
 
 }  // namespace

@@ -34,11 +34,6 @@ void Renditions::release(int slot) {
   --slots_[size_t(slot)].users;
 }
 
-int Renditions::width(int slot) const {
-  std::lock_guard lock(mutex_);
-  return slots_[size_t(slot)].width;
-}
-
 int Renditions::watchers() const {
   int n = 0;
   for (const Slot& s : slots_) n += s.hub.watchers();

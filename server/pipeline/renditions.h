@@ -33,7 +33,6 @@ class Renditions {
   Result<int> acquire(int width);
   void release(int slot);
   FrameHub& hub(int slot) { return slots_[size_t(slot)].hub; }
-  int width(int slot) const;
   // Streams attached to any rendition (they keep the channel running as its own do).
   int watchers() const;
   int64_t demand() const;  // the sum of the hubs' FrameHub::demand()
