@@ -79,10 +79,25 @@ bool write_random_sequence(const std::string& dir, int w, int h, int count) {
 }
 
 std::string temp_path(const std::string& name) {
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("hdrcast-test-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  return (dir / name).string();
+  // One folder per process, made fresh by mkdtemp: a process id alone is reused once the
+  // build's thousands of processes wrap the id space, and a folder an earlier test left
+  // behind would then hand the next one its old files. Kept alive to the end on purpose
+  // (never destroyed) so the exit handler can remove it; only the process that made it
+  // does (a forked child exiting must not).
+  static const std::filesystem::path* const dir = [] {
+    std::string pattern = (std::filesystem::temp_directory_path() /
+                           ("hdrcast-test-" + std::to_string(::getpid()) + "-XXXXXX"))
+                              .string();
+    if (::mkdtemp(pattern.data()) == nullptr) std::abort();
+    static const pid_t owner = ::getpid();
+    auto* made = new std::filesystem::path(pattern);
+    std::atexit([] {
+      std::error_code ec;
+      if (::getpid() == owner) std::filesystem::remove_all(*dir, ec);
+    });
+    return made;
+  }();
+  return (*dir / name).string();
 }
 
 std::string read_file_text(const std::string& path) {

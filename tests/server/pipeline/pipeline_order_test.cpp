@@ -13,6 +13,7 @@
 #include "pipeline/frame_hub.h"
 #include "pipeline/pipeline.h"
 #include "rgbe/writer.h"
+#include "support/test_support.h"
 
 namespace hdrcast {
 namespace {
@@ -20,7 +21,7 @@ namespace {
 class PipelineOrder : public ::testing::TestWithParam<int> {
  protected:
   static void SetUpTestSuite() {
-    dir_ = std::filesystem::temp_directory_path() / fmt::format("hdrcast-order-{}", getpid());
+    dir_ = test::temp_path("order");
     std::filesystem::create_directories(dir_);
     FloatImage sky;
     render_sky(SkyParams{}, 160, 90, sky);
