@@ -3,6 +3,7 @@
 add_library(hdrcast_cli STATIC
   bench/decode.cpp
   bench/frames.cpp
+  bench/gainmap.cpp
   bench/key.cpp
   bench/machine.cpp
   bench/peers.cpp

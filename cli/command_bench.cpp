@@ -6,6 +6,7 @@
 
 #include "base/file_bytes.h"
 #include "bench/decode.h"
+#include "bench/gainmap.h"
 #include "bench/key.h"
 #include "bench/machine.h"
 #include "bench/pipeline.h"
@@ -18,8 +19,8 @@
 namespace hdrcast {
 namespace {
 
-const std::vector<std::string> kStages = {"decode", "key",       "tonemap",
-                                          "shade",  "stability", "pipeline"};
+const std::vector<std::string> kStages = {"decode",    "key",      "tonemap", "shade",
+                                          "stability", "pipeline", "gainmap"};
 
 bool is_stage(const std::string& s) {
   return std::find(kStages.begin(), kStages.end(), s) != kStages.end();
@@ -37,9 +38,11 @@ Command add_bench_command(CLI::App& app) {
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("bench",
                                  "Error against run time for each stage and method (decode "
-                                 "[FILE...], key, tonemap, shade, stability, pipeline)");
-  cmd->add_option("ARGS", o->args,
-                  "Stages to run (default: all); after 'decode', RGBE files to measure");
+                                 "[FILE...], key, tonemap, shade, stability, pipeline, gainmap "
+                                 "[FILE...])");
+  cmd->add_option(
+      "ARGS", o->args,
+      "Stages to run (default: all); after 'decode' or 'gainmap', RGBE files to measure");
   cmd->add_flag("--json", o->json, "Print one JSON array of rows instead of the Markdown table");
   cmd->add_option("--markdown", o->markdown, "Also write the table as Markdown to this file");
   cmd->add_option("--plot", o->plot, "Also write a plot of error against time (SVG) to this file");
@@ -54,16 +57,18 @@ Command add_bench_command(CLI::App& app) {
                   "stage plays besides the sky (default: third_party_data/blender-studiolights)");
   return {cmd, [o]() {
             std::vector<std::string> stages;
-            std::vector<std::string> files;
+            std::vector<std::string> files, gainmap_files;
             for (const std::string& a : o->args) {
               if (is_stage(a)) {
                 stages.push_back(a);
               } else if (!stages.empty() && stages.back() == "decode") {
                 files.push_back(a);
+              } else if (!stages.empty() && stages.back() == "gainmap") {
+                gainmap_files.push_back(a);
               } else {
                 fmt::print(stderr,
                            "hdrcast bench: '{}' is not a stage (stages: decode, key, tonemap, "
-                           "shade, stability, pipeline)\n",
+                           "shade, stability, pipeline, gainmap)\n",
                            a);
                 return kExitUsage;
               }
@@ -90,6 +95,12 @@ Command add_bench_command(CLI::App& app) {
                              "(scripts/bench-ffmpeg fetches them; or --pictures DIR)\n",
                              dir.empty() ? "" : " in " + dir);
                 auto r = bench_pipeline(settings);
+                rows.insert(rows.end(), r.begin(), r.end());
+                continue;
+              }
+              if (stage == "gainmap") {
+                auto r = bench_gainmap(
+                    o->seconds, read_bench_pictures(find_pictures_dir(o->pictures)), gainmap_files);
                 rows.insert(rows.end(), r.begin(), r.end());
                 continue;
               }

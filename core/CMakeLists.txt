@@ -78,6 +78,11 @@ foreach(family IN LISTS HDRCAST_KERNEL_FAMILIES)
   endif()
 endforeach()
 
+# The gain map's per-pixel loops select between computed values; GCC if-converts them (and so
+# vectorises them) only when floating-point operations may not trap. hdrcast never enables
+# floating-point traps.
+set_source_files_properties(gainmap/gain_map.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")
+
 # OpenImageIO in a module of its own, loaded on first use (image_io/openimageio_module.h): it
 # brings some 260 shared libraries, 0.4 s of CPU and 110 MB at start-up, which only a command
 # that reads or writes another format should pay. hdrcast_image_io is the loader and PFM.

@@ -10,6 +10,7 @@
 
 #include "base/image.h"
 #include "gainmap/gain_map_metadata.h"
+#include "rgbe/kernels.h"
 #include "tonemap/kernels.h"
 
 namespace hdrcast {
@@ -19,16 +20,27 @@ struct GainMapSettings {
   double max_stops = 6;      // the largest boost written (and the largest capacity), stops
   double gamma = 1;          // the metadata's Gamma
   double offset = 1.0 / 64;  // OffsetSDR and OffsetHDR
+  bool operator==(const GainMapSettings&) const = default;
 };
+constexpr int kMaxGainMapScale = 16;
+constexpr double kMaxGainMapStops = 16;
+
+// Settings make_gain_map accepts: scale 1 to 16, max_stops 1/64 to 16, gamma 0.1 to 10,
+// offset 1e-6 to 1 (an error names the field and its range).
+Result<void> check_gain_map_settings(const GainMapSettings& s);
 
 struct GainMap {
   int width = 0, height = 0;    // ceil(frame / scale)
   std::vector<uint8_t> values;  // width * height, row by row
   GainMapMetadata metadata;
   double peak_log2 = 0;  // log2 of the frame's brightest HDR luminance over SDR white
-  // Scratch kept from frame to frame (a frame of the same size allocates nothing).
-  std::vector<double> block_stops;
-  std::vector<int> block_counts;
+  // Scratch kept from frame to frame (a frame of the same size allocates nothing): the products
+  // of boosts as mantissa and exponent for each block and each column of a block row, one
+  // row's luminance and decoded pixels, each column's brightest pixel.
+  std::vector<double> block_mantissa, column_mantissa, column_peak;
+  std::vector<int64_t> block_exponent, column_exponent;
+  std::vector<double> row_luminance;
+  std::vector<float> row_rgb;
 };
 
 // The SDR display luminance the tone curve gives a luminance Ls (before the sRGB encode and
@@ -39,7 +51,14 @@ double sdr_luminance(double ls, const ToneKernelParams& tone);
 // follows the frame: min and max are the smallest and largest block boost (max at most
 // settings.max_stops), the capacity runs from 0 to the frame's peak over SDR white (at least
 // 1/64 stop, at most max_stops), so a display shows no more headroom than the frame has.
+// A block's boost is the mean of its pixels' log2 boosts, taken as the log of their product
+// (one logarithm a block, not one a pixel). `settings` must pass check_gain_map_settings.
 void make_gain_map(const FloatImage& frame, const ToneKernelParams& tone,
+                   const GainMapSettings& settings, GainMap& out);
+// The same from RGBE bytes, decoded a row at a time as rgbe_image_to_float decodes them (the
+// tone map's frames when the pipeline keeps RGBE): the same map as from the decoded frame.
+void make_gain_map(const RgbeImage& frame, const RgbeToFloatParams& decode,
+                   const RgbeKernels& kernels, const ToneKernelParams& tone,
                    const GainMapSettings& settings, GainMap& out);
 
 // The HDR rendition back from linear SDR RGB (each channel in [0, 1], as a decoder has it from

@@ -10,6 +10,9 @@
 #include <cmath>
 #include <cstdio>
 
+#include "rgbe/decoder.h"
+#include "rgbe/encode.h"
+#include "support/test_support.h"
 #include "tonemap/kernels_internal.h"
 #include "tonemap/tone_mapper.h"
 
@@ -82,6 +85,131 @@ Errors stops_error(const FloatImage& got, const FloatImage& frame, double exposu
   if (e.empty()) return {};
   std::sort(e.begin(), e.end());
   return {e[e.size() / 2], e[e.size() * 99 / 100], e.back()};
+}
+
+// The map's definition, step by step: every pixel's boost in stops by its own logarithm, the
+// mean over the block, the range, the 8-bit code.
+GainMap reference_map(const FloatImage& frame, const ToneKernelParams& tone,
+                      const GainMapSettings& st) {
+  GainMap out;
+  const int s = st.scale;
+  out.width = (frame.width + s - 1) / s;
+  out.height = (frame.height + s - 1) / s;
+  std::vector<double> stops(size_t(out.width) * size_t(out.height), 0.0);
+  std::vector<int> counts(stops.size(), 0);
+  const double e = double(tone.exposure) * std::ldexp(1.0, tone.input_scale_log2);
+  double peak = 0;
+  for (int y = 0; y < frame.height; ++y)
+    for (int x = 0; x < frame.width; ++x) {
+      const float* p = frame.row(y) + size_t(x) * 3;
+      double l = double(tone.weights[0]) * double(p[0]) + double(tone.weights[1]) * double(p[1]) +
+                 double(tone.weights[2]) * double(p[2]);
+      if (!(l > 0)) l = 0;
+      const double ls = std::min(l * e, 1e30);
+      peak = std::max(peak, ls);
+      const double ld = std::min(sdr_luminance(ls, tone), 1.0);
+      const size_t b = size_t(y / s) * size_t(out.width) + size_t(x / s);
+      stops[b] += std::log2((ls + st.offset) / (ld + st.offset));
+      ++counts[b];
+    }
+  double lo = 1e300, hi = -1e300;
+  for (size_t b = 0; b < stops.size(); ++b) {
+    stops[b] /= counts[b];
+    lo = std::min(lo, stops[b]);
+    hi = std::max(hi, stops[b]);
+  }
+  GainMapMetadata& m = out.metadata;
+  m.min_log2 = std::clamp(lo, -st.max_stops, st.max_stops);
+  m.max_log2 = std::clamp(hi, m.min_log2 + 1.0 / 64, st.max_stops + 1.0 / 64);
+  out.peak_log2 = std::log2(peak);
+  m.capacity_max_log2 = std::clamp(out.peak_log2, 1.0 / 64, st.max_stops);
+  for (size_t b = 0; b < stops.size(); ++b)
+    out.values.push_back(uint8_t(std::lround(
+        std::pow(std::clamp((stops[b] - m.min_log2) / (m.max_log2 - m.min_log2), 0.0, 1.0),
+                 st.gamma) *
+        255)));
+  return out;
+}
+
+// Noise over 40 stops with black, NaN and huge pixels: every block multiplies ratios from
+// 0.98 to 2^100 (at a tiny offset), where a naive product would overflow.
+FloatImage stiff_frame(int w, int h) {
+  FloatImage f;
+  f.resize(w, h);
+  uint32_t seed = 7;
+  for (float& v : f.rgb) {
+    seed = seed * 1664525u + 1013904223u;
+    v = float(std::exp2(double(seed >> 8) / double(1 << 24) * 40 - 20));
+  }
+  f.rgb[0] = 0;
+  f.rgb[5] = std::nanf("");
+  f.rgb[9] = 3e38f;
+  f.rgb[10] = -1;
+  return f;
+}
+
+TEST(GainMap, OneLogarithmABlockIsThePerPixelDefinition) {
+  const FloatImage frame = stiff_frame(103, 37);  // blocks cut by both edges
+  for (GainMapSettings st : {GainMapSettings{}, GainMapSettings{16, 16, 2.2, 1e-6},
+                             GainMapSettings{1, 3, 0.5, 1}, GainMapSettings{7, 6, 1, 1.0 / 64}}) {
+    SCOPED_TRACE(testing::Message() << "scale " << st.scale << ", offset " << st.offset);
+    ASSERT_TRUE(check_gain_map_settings(st).ok());
+    for (double white : {4.0, 0.0}) {
+      const ToneKernelParams p = tone(0.7, white);
+      GainMap fast;
+      make_gain_map(frame, p, st, fast);
+      const GainMap ref = reference_map(frame, p, st);
+      ASSERT_EQ(fast.width, ref.width);
+      ASSERT_EQ(fast.height, ref.height);
+      EXPECT_NEAR(fast.metadata.min_log2, ref.metadata.min_log2, 1e-9);
+      EXPECT_NEAR(fast.metadata.max_log2, ref.metadata.max_log2, 1e-9);
+      EXPECT_DOUBLE_EQ(fast.metadata.capacity_max_log2, ref.metadata.capacity_max_log2);
+      int off = 0;
+      for (size_t b = 0; b < ref.values.size(); ++b) {
+        ASSERT_LE(std::abs(int(fast.values[b]) - int(ref.values[b])), 1) << "block " << b;
+        off += fast.values[b] != ref.values[b];
+      }
+      EXPECT_LE(off, 2) << "codes differ only where rounding ties at half a code";
+    }
+  }
+}
+
+TEST(GainMap, FromRgbeBytesIsTheMapOfTheDecodedFrame) {
+  FloatImage src = ramp(90, 30, 14, 5);
+  src.rgb[3] = 0;
+  RgbeImage rgbe;
+  encode_rgbe_image(src, rgbe);
+  RgbeToFloatParams decode;
+  decode.scaled = true;
+  decode.scale[0] = 0.5f;
+  decode.scale[1] = 0.25f;
+  decode.scale[2] = 2.0f;
+  for (KernelIsa isa : supported_kernel_isas()) {
+    SCOPED_TRACE(to_string(isa));
+    for (PixelFormat format : {PixelFormat::rgbe, PixelFormat::xyze}) {
+      rgbe.format = format;
+      FloatImage decoded;
+      rgbe_image_to_float(rgbe, decode, rgbe_kernels(isa), decoded);
+      const ToneKernelParams p = tone(0.3, 4.0);
+      GainMap from_float, from_rgbe;
+      make_gain_map(decoded, p, GainMapSettings{}, from_float);
+      make_gain_map(rgbe, decode, rgbe_kernels(isa), p, GainMapSettings{}, from_rgbe);
+      EXPECT_EQ(from_rgbe.values, from_float.values);
+      EXPECT_EQ(from_rgbe.metadata.max_log2, from_float.metadata.max_log2);
+      EXPECT_EQ(from_rgbe.peak_log2, from_float.peak_log2);
+    }
+  }
+}
+
+TEST(GainMap, SettingsOutsideTheirRangeAreRefusedByName) {
+  EXPECT_TRUE(check_gain_map_settings({}).ok());
+  auto message = [](GainMapSettings s) { return check_gain_map_settings(s).error().message; };
+  EXPECT_NE(message({0, 6, 1, 1.0 / 64}).find("scale"), std::string::npos);
+  EXPECT_NE(message({17, 6, 1, 1.0 / 64}).find("scale"), std::string::npos);
+  EXPECT_NE(message({4, 17, 1, 1.0 / 64}).find("max_stops"), std::string::npos);
+  EXPECT_NE(message({4, std::nan(""), 1, 1.0 / 64}).find("max_stops"), std::string::npos);
+  EXPECT_NE(message({4, 6, 0.01, 1.0 / 64}).find("gamma"), std::string::npos);
+  EXPECT_NE(message({4, 6, 1, 0}).find("offset"), std::string::npos);
 }
 
 TEST(GainMap, TheSdrCurveIsTheKernels) {
