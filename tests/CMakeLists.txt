@@ -68,6 +68,7 @@ add_executable(hdrcast_server_tests
   server/http/hostile_test.cpp
   server/http/lifo_thread_pool_test.cpp
   server/http/bandwidth_test.cpp
+  server/http/hdr_stream_test.cpp
   server/http/clients_test.cpp
   server/http/serve_test.cpp
   server/http/state_json_test.cpp

@@ -12,6 +12,7 @@ LiveParams LiveParams::from_scene(const Scene& s) {
   p.speed_up = s.adaptation.speed_up;
   p.speed_down = s.adaptation.speed_down;
   p.quality = s.quality;
+  p.hdr_max_stops = s.hdr_max_stops;
   return p;
 }
 
@@ -23,6 +24,7 @@ void LiveParams::apply_to(Scene& s) const {
   s.adaptation.speed_up = speed_up;
   s.adaptation.speed_down = speed_down;
   s.quality = quality;
+  s.hdr_max_stops = hdr_max_stops;
 }
 
 }  // namespace hdrcast

@@ -17,6 +17,7 @@ struct LiveParams {
   double speed_up = 0.8745;
   double speed_down = 0.8745;
   int quality = 85;
+  double hdr_max_stops = 6;  // Scene::hdr_max_stops
 
   static LiveParams from_scene(const Scene& scene);
   // The scene with these applied (for the tone map and adaptation of one frame).

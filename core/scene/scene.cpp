@@ -183,6 +183,7 @@ void read_scene(Fields& f, Scene& s) {
   }
   if (auto e = f.object("encode")) {
     e->integer("quality", s.quality, 1, 100);
+    e->number("hdr_max_stops", s.hdr_max_stops, 1.0 / 64, 16.0);
     e->finish();
   }
   if (auto b = f.object("bloom")) {
@@ -373,7 +374,7 @@ std::string scene_to_json(const Scene& s) {
                   {"exposure_bias", s.tonemap.exposure_bias},
                   {"mirror", s.tonemap.mirror},
                   {"srgb", to_string(s.tonemap.srgb)}};
-  j["encode"] = {{"quality", s.quality}};
+  j["encode"] = {{"quality", s.quality}, {"hdr_max_stops", s.hdr_max_stops}};
   if (s.bloom)
     j["bloom"] = {{"threshold", s.bloom->threshold},
                   {"offset", s.bloom->offset},

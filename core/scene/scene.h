@@ -101,6 +101,9 @@ struct Scene {
   AdaptationSettings adaptation;
   ToneSettings tonemap;
   int quality = 85;
+  // The largest boost an Ultra HDR frame's gain map gives (and the largest capacity), stops:
+  // what a viewer's HDR screen may show above SDR white at most.
+  double hdr_max_stops = 6;
   std::optional<BloomSettings> bloom;
   bool blue_shift = false;
   EnvmapSettings envmap;

@@ -266,7 +266,7 @@ struct HttpService::Impl {
     r.snapshot = c.snapshot();
     r.running = c.running();
     r.viewers = c.viewers();
-    r.renditions = c.renditions().widths();
+    r.renditions = c.renditions().keys();
     r.width = c.entry().width;
     r.height = c.entry().height;
     if (const auto frame = c.hub().latest()) {
@@ -371,7 +371,7 @@ struct HttpService::Impl {
       if (!req.has_param(name)) return std::nullopt;
       return std::string_view(req.params.find(name)->second);
     };
-    auto q = parse_stream_query(value("fps"), value("width"));
+    auto q = parse_stream_query(value("fps"), value("width"), value("hdr"));
     if (!q) {
       send_error(res, 400, q.error().message);
       return std::nullopt;
@@ -379,17 +379,20 @@ struct HttpService::Impl {
     return *q;
   }
 
-  // The rendition slot of `width` for channel `c`, or a response that says why not (-1).
-  int take_rendition(Channel& c, int width, Response& res) {
-    const int full = c.entry().width;
-    if (full > 0 && width >= full) {
+  // Whether the query asks for another rendition than the channel's own stream.
+  static bool wants_rendition(const StreamQuery& q) { return q.width > 0 || q.hdr; }
+
+  // The rendition slot the query asks of channel `c`, or a response that says why not (-1).
+  int take_rendition(Channel& c, const StreamQuery& q, Response& res) {
+    const int width = q.width, full = c.entry().width;
+    if (width > 0 && full > 0 && width >= full) {
       send_error(res, 400,
                  fmt::format("'width' must be below the frame's width ({}); leave it out for the "
                              "full frame",
                              full));
       return -1;
     }
-    auto slot = c.renditions().acquire(width);
+    auto slot = c.renditions().acquire(RenditionKey{width, q.hdr});
     if (!slot) {
       send_error(res, 503, slot.error().message);
       return -1;
@@ -402,8 +405,8 @@ struct HttpService::Impl {
     if (!query) return;
     if (!take_stream_slot(res)) return;
     const StreamLimits limits = limits_for(*query);
-    if (query->width > 0) {
-      const int slot = take_rendition(c, query->width, res);
+    if (wants_rendition(*query)) {
+      const int slot = take_rendition(c, *query, res);
       if (slot < 0) {
         streams.fetch_sub(1);
         return;
@@ -443,10 +446,11 @@ struct HttpService::Impl {
   void playlist_stream(const Request& req, Response& res) {
     const auto query = stream_query(req, res);
     if (!query) return;
-    if (query->width > 0)
+    if (wants_rendition(*query))
       return send_error(res, 400,
-                        "'width' is offered on each channel's stream (/c/NAME/stream.mjpg), not "
-                        "on the playlist's");
+                        fmt::format("'{}' is offered on each channel's stream "
+                                    "(/c/NAME/stream.mjpg), not on the playlist's",
+                                    query->width > 0 ? "width" : "hdr"));
     if (!take_stream_slot(res)) return;
     playlist->hub().attach();
     send_stream(res, req, playlist->hub(), playlist->parts(), limits_for(*query), [this] {
@@ -520,8 +524,8 @@ struct HttpService::Impl {
   void snapshot(Channel& c, const Request& req, Response& res) {
     const auto query = stream_query(req, res);
     if (!query) return;
-    if (query->width == 0) return snapshot_of(c, c.hub(), res);
-    const int slot = take_rendition(c, query->width, res);
+    if (!wants_rendition(*query)) return snapshot_of(c, c.hub(), res);
+    const int slot = take_rendition(c, *query, res);
     if (slot < 0) return;
     snapshot_of(c, c.renditions().hub(slot), res);  // the slot is held while it waits
     c.renditions().release(slot);

@@ -46,6 +46,8 @@ Result<LiveParams> parse_params_update(const std::string& body, const LiveParams
       bad = take_number(v, "speed_up", 0, 10000, true, p.speed_up);
     else if (key == "speed_down")
       bad = take_number(v, "speed_down", 0, 10000, true, p.speed_down);
+    else if (key == "hdr_max_stops")
+      bad = take_number(v, "hdr_max_stops", 1.0 / 64, 16, false, p.hdr_max_stops);
     else if (key == "quality") {
       if (!v.is_number_integer())
         bad = "'quality' must be an integer";
@@ -62,7 +64,7 @@ Result<LiveParams> parse_params_update(const std::string& body, const LiveParams
     } else {
       bad = fmt::format(
           "unknown key '{}' (keys: middle_grey, white, exposure_bias, adapt, speed_up, speed_down, "
-          "quality)",
+          "quality, hdr_max_stops)",
           key);
     }
     if (bad) return Error{ErrorCode::format, *bad};
@@ -77,7 +79,8 @@ std::string params_to_json(const LiveParams& p) {
               {"adapt", std::string(to_string(p.mode))},
               {"speed_up", p.speed_up},
               {"speed_down", p.speed_down},
-              {"quality", p.quality}}
+              {"quality", p.quality},
+              {"hdr_max_stops", p.hdr_max_stops}}
       .dump();
 }
 

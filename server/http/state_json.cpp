@@ -18,6 +18,10 @@ json state_json(const ChannelReport& c, const ServiceFigures& service) {
   for (Stage stage : s.plan.stages) stage_names.push_back(std::string(to_string(stage)));
   int64_t failed_total = 0;
   for (const auto& [k, v] : s.failed) failed_total += v;
+  json rendition_list = json::array();
+  for (const RenditionKey& k : c.renditions)
+    rendition_list.push_back(
+        {{"width", k.width > 0 ? json(k.width) : json(nullptr)}, {"hdr", k.hdr}});
   return {{"channel", c.name},
           {"running", c.running},
           {"scene", s.scene},
@@ -39,7 +43,8 @@ json state_json(const ChannelReport& c, const ServiceFigures& service) {
           {"exposure", s.exposure},
           {"out_mean", s.out_mean},
           {"clients", c.viewers},
-          {"renditions", c.renditions},
+          {"renditions", c.renditions.size()},
+          {"rendition_list", rendition_list},
           {"max_clients", service.max_clients},
           {"frames_in", s.frames_in},
           {"frames_out", s.frames_out},
@@ -121,8 +126,8 @@ std::string metrics_text(const std::vector<ChannelReport>& channels,
               [](R c) { return c.running ? 1.0 : 0.0; });
   per_channel("hdrcast_clients", "gauge", "Streams attached, by channel.", false,
               [](R c) { return double(c.viewers); });
-  per_channel("hdrcast_renditions", "gauge", "Widths of ?width= in use, by channel.", false,
-              [](R c) { return double(c.renditions); });
+  per_channel("hdrcast_renditions", "gauge", "Renditions (?width=, ?hdr=) in use, by channel.",
+              false, [](R c) { return double(c.renditions.size()); });
   per_channel("hdrcast_frames_in_total", "counter", "Frames decoded in this run.", true,
               [](R c) { return double(c.snapshot.frames_in); });
   per_channel("hdrcast_frames_out_total", "counter",

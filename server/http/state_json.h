@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "pipeline/pipeline.h"
+#include "pipeline/renditions.h"
 #include "pipeline/trace_log.h"
 
 namespace hdrcast {
@@ -16,9 +17,9 @@ namespace hdrcast {
 struct ChannelReport {
   std::string name;
   bool running = false;
-  int viewers = 0;            // streams attached to its hub and its renditions
-  int renditions = 0;         // widths of ?width= in use (at most kMaxRenditions)
-  int width = 0, height = 0;  // output size (0 when unknown)
+  int viewers = 0;                       // streams attached to its hub and its renditions
+  std::vector<RenditionKey> renditions;  // of ?width= and ?hdr= in use (kMaxRenditions at most)
+  int width = 0, height = 0;             // output size (0 when unknown)
   PipelineSnapshot snapshot;  // a stopped channel's holds its scene, plan and frame count
 };
 

@@ -28,7 +28,8 @@ std::string quoted(std::string_view v) {
 }  // namespace
 
 Result<StreamQuery> parse_stream_query(std::optional<std::string_view> fps,
-                                       std::optional<std::string_view> width) {
+                                       std::optional<std::string_view> width,
+                                       std::optional<std::string_view> hdr) {
   StreamQuery q;
   if (fps) {
     double v = 0;
@@ -45,6 +46,14 @@ Result<StreamQuery> parse_stream_query(std::optional<std::string_view> fps,
                    fmt::format("'width' must be a whole number of pixels from {} to {}, not '{}'",
                                kMinRenditionWidth, kMaxRenditionWidth, quoted(*width))};
     q.width = v;
+  }
+  if (hdr) {
+    if (*hdr != "0" && *hdr != "1")
+      return Error{ErrorCode::usage,
+                   fmt::format("'hdr' must be 1 (Ultra HDR JPEGs: the SDR picture with a gain "
+                               "map) or 0, not '{}'",
+                               quoted(*hdr))};
+    q.hdr = *hdr == "1";
   }
   return q;
 }

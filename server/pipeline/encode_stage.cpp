@@ -48,7 +48,9 @@ void EncodeStage::run() {
         ++s_.encoded;
       }
     }
-    publisher_.done(*m, std::move(frame), make_renditions(*m));
+    // Renditions reuse the frame's own JPEG only while it is the plain SDR one.
+    RenditionFrames renditions = make_renditions(*m, s_.options.hdr ? nullptr : frame.get());
+    publisher_.done(*m, std::move(frame), std::move(renditions));
   }
   publisher_.encoder_ended();
 }
@@ -61,28 +63,56 @@ Result<void> EncodeStage::make_ultrahdr(const MappedSlot& m, std::vector<uint8_t
   return assemble_ultrahdr(primary_, gain_jpeg_, g.metadata, jpeg);
 }
 
-RenditionFrames EncodeStage::make_renditions(const MappedSlot& m) {
+Result<void> EncodeStage::encode_sdr(const MappedSlot& m, int w, int h, std::vector<uint8_t>& out) {
+  if (w == m.width && h == m.height)
+    return m.is_rgbx ? encoder_.encode_rgbx(m.rgbx.data(), m.width, m.height, m.quality, out)
+                     : encoder_.encode(m.yuv, m.quality, out);
+  if (m.is_rgbx) {
+    small_rgbx_.resize(size_t(w) * size_t(h) * 4);
+    resizer_.resize(m.rgbx.data(), m.width, m.height, size_t(m.width) * 4, 4, small_rgbx_.data(), w,
+                    h, size_t(w) * 4);
+    return encoder_.encode_rgbx(small_rgbx_.data(), w, h, m.quality, out);
+  }
+  small_yuv_.resize(w, h);
+  resizer_.resize(m.yuv, small_yuv_);
+  return encoder_.encode(small_yuv_, m.quality, out);
+}
+
+RenditionFrames EncodeStage::make_renditions(const MappedSlot& m, const EncodedFrame* full) {
   RenditionFrames made;
   if (!s_.options.renditions) return made;
+  Renditions& renditions = *s_.options.renditions;
   std::array<RenditionTarget, kMaxRenditions> targets;
-  const int n = s_.options.renditions->needed(targets);
+  const int n = renditions.needed(targets);
+  bool gain_encoded = false;
   for (int i = 0; i < n; ++i) {
     const RenditionTarget& t = targets[size_t(i)];
+    if (t.key.hdr && !m.has_gain_map) {
+      // Asked for after this frame was mapped: the next one has its gain map.
+      renditions.hub(t.slot).want_frame();
+      continue;
+    }
     const auto t0 = Clock::now();
     // The height follows the aspect ratio; a width past the frame's is the frame's.
-    const int w = std::min(t.width, m.width);
-    const int h = std::max(1, int(std::lround(double(m.height) * w / m.width)));
+    const int w = t.key.width > 0 ? std::min(t.key.width, m.width) : m.width;
+    const int h =
+        w == m.width ? m.height : std::max(1, int(std::lround(double(m.height) * w / m.width)));
     std::shared_ptr<EncodedFrame> frame = pool_.take();
     Result<void> r;
-    if (m.is_rgbx) {
-      small_rgbx_.resize(size_t(w) * size_t(h) * 4);
-      resizer_.resize(m.rgbx.data(), m.width, m.height, size_t(m.width) * 4, 4, small_rgbx_.data(),
-                      w, h, size_t(w) * 4);
-      r = encoder_.encode_rgbx(small_rgbx_.data(), w, h, m.quality, frame->jpeg);
+    if (!t.key.hdr) {
+      r = encode_sdr(m, w, h, frame->jpeg);
     } else {
-      small_yuv_.resize(w, h);
-      resizer_.resize(m.yuv, small_yuv_);
-      r = encoder_.encode(small_yuv_, m.quality, frame->jpeg);
+      // The gain map is resolution-free (a decoder scales it to the primary image), so one
+      // encode of it serves every HDR rendition of the frame.
+      const GainMap& g = m.gain_map;
+      if (!gain_encoded)
+        r = encoder_.encode_grey(g.values.data(), g.width, g.height, m.quality, gain_jpeg_);
+      gain_encoded = gain_encoded || r.ok();
+      const bool reuse = full && w == m.width;
+      if (r && !reuse) r = encode_sdr(m, w, h, primary_);
+      if (r)
+        r = assemble_ultrahdr(reuse ? std::span<const uint8_t>(full->jpeg) : primary_, gain_jpeg_,
+                              g.metadata, frame->jpeg);
     }
     if (!r) {
       s_.fail(m.row.src_frame, "encode", r.error().message);

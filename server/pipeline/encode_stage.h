@@ -35,8 +35,12 @@ class EncodeStage {
  private:
   // `jpeg` (the SDR frame's) made the primary image of an Ultra HDR file with m's gain map.
   Result<void> make_ultrahdr(const MappedSlot& m, std::vector<uint8_t>& jpeg);
-  // The renditions someone needs of `m`: scaled and encoded into pooled buffers.
-  RenditionFrames make_renditions(const MappedSlot& m);
+  // The renditions someone needs of `m`: scaled and encoded into pooled buffers, HDR ones
+  // with the frame's gain map (encoded once for all of them). `full` is the frame's own JPEG
+  // when it was made (an HDR rendition of the full width reuses it).
+  RenditionFrames make_renditions(const MappedSlot& m, const EncodedFrame* full);
+  // The SDR picture of `m` at w x h into `out`.
+  Result<void> encode_sdr(const MappedSlot& m, int w, int h, std::vector<uint8_t>& out);
 
   PipelineState& s_;
   EncodedFramePool& pool_;

@@ -63,6 +63,8 @@ class FrameHub {
   int64_t demand() const { return demand_.load(); }
   // True when someone needs the next frame encoded; clears a one-off request.
   bool frame_needed() { return watchers_.load() > 0 || wanted_.exchange(false); }
+  // The same without clearing the request: whether frame_needed() would say so now.
+  bool frame_wanted() const { return watchers_.load() > 0 || wanted_.load(); }
 
  private:
   mutable std::mutex mutex_;

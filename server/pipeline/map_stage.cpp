@@ -4,6 +4,8 @@
 #include <cmath>
 #include <thread>
 
+#include "pipeline/renditions.h"
+
 namespace hdrcast {
 
 MapStage::MapStage(PipelineState& state)
@@ -142,6 +144,9 @@ bool MapStage::map_frame(DecodedSlot& in, bool fresh, bool held, double dt, int6
   if (row.key_ms > 0) s_.timings[Timing::key].record(row.key_ms);
   ToneSettings tone = s_.envmap ? envmap_tone_settings(sc) : sc.tonemap;
   const ToneKernelParams tone_params = tone_kernel_params(tone, fe.adapted, tone.srgb);
+  // The gain map only for a file written as Ultra HDR or while a client wants an HDR rendition.
+  const bool gain_map =
+      s_.options.hdr || (s_.options.renditions && s_.options.renditions->hdr_wanted());
   if (!s_.envmap) {  // an envmap scene's camera moves: its output changes every frame
     const int64_t demand = s_.demand();
     OutputInputs inputs{&in,
@@ -159,7 +164,9 @@ bool MapStage::map_frame(DecodedSlot& in, bool fresh, bool held, double dt, int6
                         sc.bloom ? sc.bloom->threshold : 0.0,
                         sc.bloom ? sc.bloom->offset : 0.0,
                         sc.bloom ? sc.bloom->strength : 0.0,
-                        sc.quality};
+                        sc.quality,
+                        gain_map,
+                        gain_map ? sc.hdr_max_stops : 0.0};
     const bool same = held && !fresh && inputs == last_inputs_ && demand == last_demand_;
     last_inputs_ = inputs;
     last_demand_ = demand;
@@ -204,9 +211,16 @@ bool MapStage::map_frame(DecodedSlot& in, bool fresh, bool held, double dt, int6
   }
   row.tonemap_ms = ms_since(t0);
   s_.timings[Timing::tonemap].record(row.tonemap_ms);
-  if (s_.options.hdr) {
+  out.has_gain_map = gain_map;
+  if (gain_map) {
     t0 = Clock::now();
-    make_gain_map(*image, tone_params, *s_.options.hdr, out.gain_map);
+    GainMapSettings settings = s_.options.hdr.value_or(GainMapSettings{});
+    settings.max_stops = sc.hdr_max_stops;
+    if (from_rgbe)
+      make_gain_map(in.rgbe, in.decode, rgbe_kernels(s_.options.isa), tone_params, settings,
+                    out.gain_map);
+    else
+      make_gain_map(*image, tone_params, settings, out.gain_map);
     s_.timings[Timing::gain_map].record(ms_since(t0));
   }
   if (stability_) {

@@ -37,6 +37,8 @@ class MapStage {
     bool bloom = false, blue_shift = false;
     double bloom_threshold = 0, bloom_offset = 0, bloom_strength = 0;
     int quality = 0;
+    bool gain_map = false;
+    double hdr_max_stops = 0;
     bool operator==(const OutputInputs&) const = default;
   };
 

@@ -55,7 +55,10 @@ struct MappedSlot {
   int quality = 85;
   Clock::time_point decode_start;  // of the frame's source, for the latency
   double unix_time = 0;            // when it was mapped (EncodedFrame::unix_time)
-  GainMap gain_map;                // PipelineOptions::hdr: the frame's gain map
+  // The frame's gain map: always with PipelineOptions::hdr, else while an HDR rendition is
+  // wanted (has_gain_map says whether this frame has one).
+  GainMap gain_map;
+  bool has_gain_map = false;
 };
 
 // Slots of one kind: the pool that owns them and the free and full queues they travel in.

@@ -1,28 +1,30 @@
-// Renditions: slots taken by width under one mutex; a slot no client holds keeps its width
-// (and its last frame) until another width needs the place.
+// Renditions: slots taken by key under one mutex; a slot no client holds keeps its key (and
+// its last frame) until another key needs the place.
 #include "pipeline/renditions.h"
 
 #include <fmt/format.h>
 
 namespace hdrcast {
 
-Result<int> Renditions::acquire(int width) {
+Result<int> Renditions::acquire(RenditionKey key) {
   std::lock_guard lock(mutex_);
   int free_slot = -1;
   for (int i = 0; i < kMaxRenditions; ++i) {
     Slot& s = slots_[size_t(i)];
-    if (s.width == width) {
+    if (s.taken && s.key == key) {
       ++s.users;
       return i;
     }
-    if (s.users == 0 && (free_slot < 0 || slots_[size_t(free_slot)].width != 0)) free_slot = i;
+    if (s.users == 0 && (free_slot < 0 || slots_[size_t(free_slot)].taken)) free_slot = i;
   }
   if (free_slot < 0)
     return Error{ErrorCode::limit,
-                 fmt::format("at most {} widths at a time are made, and as many are in use",
+                 fmt::format("at most {} renditions (widths, HDR) at a time are made, and as many "
+                             "are in use",
                              kMaxRenditions)};
   Slot& s = slots_[size_t(free_slot)];
-  s.width = width;
+  s.taken = true;
+  s.key = key;
   s.users = 1;
   ++s.generation;
   s.hub.clear();  // the last frame was of another width
@@ -51,9 +53,16 @@ int Renditions::needed(std::array<RenditionTarget, kMaxRenditions>& out) {
   int n = 0;
   for (int i = 0; i < kMaxRenditions; ++i) {
     Slot& s = slots_[size_t(i)];
-    if (s.width > 0 && s.hub.frame_needed()) out[size_t(n++)] = {i, s.width, s.generation};
+    if (s.taken && s.hub.frame_needed()) out[size_t(n++)] = {i, s.key, s.generation};
   }
   return n;
+}
+
+bool Renditions::hdr_wanted() const {
+  std::lock_guard lock(mutex_);
+  for (const Slot& s : slots_)
+    if (s.taken && s.key.hdr && s.hub.frame_wanted()) return true;
+  return false;
 }
 
 void Renditions::publish(const RenditionTarget& target, std::shared_ptr<EncodedFrame> frame) {
@@ -64,11 +73,19 @@ void Renditions::publish(const RenditionTarget& target, std::shared_ptr<EncodedF
   s.hub.publish(std::move(frame));
 }
 
-int Renditions::widths() const {
+int Renditions::in_use() const {
   std::lock_guard lock(mutex_);
   int n = 0;
   for (const Slot& s : slots_) n += s.users > 0 ? 1 : 0;
   return n;
+}
+
+std::vector<RenditionKey> Renditions::keys() const {
+  std::lock_guard lock(mutex_);
+  std::vector<RenditionKey> out;
+  for (const Slot& s : slots_)
+    if (s.users > 0) out.push_back(s.key);
+  return out;
 }
 
 void Renditions::clear() {

@@ -144,7 +144,7 @@ TEST(Bandwidth, MalformedOrTooManyWidthsAndRatesAreRefused) {
   auto fifth = c.Get("/snapshot.jpg?width=64");
   ASSERT_TRUE(fifth);
   EXPECT_EQ(fifth->status, 503);
-  EXPECT_NE(fifth->body.find("at most 4 widths"), std::string::npos) << fifth->body;
+  EXPECT_NE(fifth->body.find("at most 4 renditions"), std::string::npos) << fifth->body;
   auto same = c.Get("/snapshot.jpg?width=40");  // a width in use is shared
   ASSERT_TRUE(same);
   EXPECT_EQ(same->status, 200);
