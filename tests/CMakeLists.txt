@@ -132,4 +132,8 @@ if(HDRCAST_BROWSER_TESTS)
     COMMAND ${HDRCAST_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/signin_test.mjs $<TARGET_FILE:hdrcast>
             ${PROJECT_SOURCE_DIR}/sample_sequences/sky-day.json)
   set_tests_properties(Browser.ControlAuthSignInUnlocksTheControls PROPERTIES TIMEOUT 120 LABELS browser)
+  add_test(NAME Browser.HdrStreamDecodesAndFollowsTheScreen
+    COMMAND ${HDRCAST_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/hdr_test.mjs $<TARGET_FILE:hdrcast>
+            ${PROJECT_SOURCE_DIR}/sample_sequences/sky-day.json)
+  set_tests_properties(Browser.HdrStreamDecodesAndFollowsTheScreen PROPERTIES TIMEOUT 120 LABELS browser)
 endif()

@@ -5,9 +5,29 @@ const kiosk = new URLSearchParams(location.search).get("kiosk") === "1";
 const img = $("stream");
 let streamAlive = false;
 
-function connect() {
-  img.src = "stream.mjpg?t=" + Date.now();
+// The HDR picture (?hdr=1: Ultra HDR parts) where the browser reports an HDR screen, the SDR
+// one elsewhere; the checkbox, or ?hdr=1 / ?hdr=0 on the page's URL, chooses otherwise. A
+// window moved to another screen follows that screen unless the viewer chose.
+const hdrScreen = matchMedia("(dynamic-range: high)");
+const hdrAsked = new URLSearchParams(location.search).get("hdr");
+let hdrChosen = hdrAsked === "1" || hdrAsked === "0";
+let hdrOn = hdrChosen ? hdrAsked === "1" : hdrScreen.matches;
+function showHdr() {
+  $("hdr").checked = hdrOn;
+  $("screen").textContent = "(this screen: " + (hdrScreen.matches ? "HDR" : "SDR") + ")";
 }
+function connect() {
+  img.src = "stream.mjpg?" + (hdrOn ? "hdr=1&" : "") + "t=" + Date.now();
+}
+function setHdr(on) {
+  if (on === hdrOn) return;
+  hdrOn = on;
+  showHdr();
+  connect();
+}
+$("hdr").addEventListener("change", () => { hdrChosen = true; setHdr($("hdr").checked); });
+hdrScreen.addEventListener("change", () => { showHdr(); if (!hdrChosen) setHdr(hdrScreen.matches); });
+showHdr();
 img.addEventListener("load", () => { streamAlive = true; $("offline").hidden = true; });
 img.addEventListener("error", () => {
   streamAlive = false;
@@ -27,7 +47,7 @@ async function post(url, body) {
   return j;
 }
 
-const numeric = ["middle_grey", "white", "exposure_bias", "speed_up", "speed_down", "quality"];
+const numeric = ["middle_grey", "white", "exposure_bias", "speed_up", "speed_down", "quality", "hdr_max_stops"];
 function showValue(input) { input.nextElementSibling.textContent = input.value; }
 async function loadParams() {
   const p = await getJson("api/params");

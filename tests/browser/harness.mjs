@@ -19,11 +19,13 @@ export async function startServer(exe, args) {
   return { server, url };
 }
 
-export function launchBrowser() {
+// `extra`: more Chromium switches (e.g. --force-color-profile=hdr10 for a screen that
+// matches (dynamic-range: high)).
+export function launchBrowser(extra = []) {
   return chromium.launch({
     executablePath: process.env.CHROMIUM || "/usr/bin/chromium",
     args: ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
-           "--disable-component-update", "--disable-sync"],
+           "--disable-component-update", "--disable-sync", ...extra],
   });
 }
 
