@@ -1,6 +1,6 @@
 // libFuzzer target `params`: the POST /api/params body parser on arbitrary bytes (a refused
 // body changes nothing; an accepted one gives parameters inside their documented ranges), and
-// the stream query's `fps` and `width` (the bytes split at the first '&') likewise.
+// the stream query's `fps`, `width` and `hdr` (the bytes split at the first two '&') likewise.
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -15,10 +15,14 @@ namespace {
 
 void check_stream_query(const std::string& bytes) {
   const size_t amp = bytes.find('&');
+  const size_t amp2 = amp == std::string::npos ? amp : bytes.find('&', amp + 1);
   const std::string fps = bytes.substr(0, amp);
-  const std::string width = amp == std::string::npos ? std::string() : bytes.substr(amp + 1);
+  const std::string width =
+      amp == std::string::npos ? std::string() : bytes.substr(amp + 1, amp2 - amp - 1);
+  const std::string hdr = amp2 == std::string::npos ? std::string() : bytes.substr(amp2 + 1);
   auto q = parse_stream_query(
-      fps, amp == std::string::npos ? std::nullopt : std::optional<std::string_view>(width));
+      fps, amp == std::string::npos ? std::nullopt : std::optional<std::string_view>(width),
+      amp2 == std::string::npos ? std::nullopt : std::optional<std::string_view>(hdr));
   if (!q) {
     if (q.error().message.empty()) __builtin_trap();
     return;
@@ -26,6 +30,7 @@ void check_stream_query(const std::string& bytes) {
   if (!(q->fps >= kMinStreamFps && q->fps <= kMaxStreamFps)) __builtin_trap();
   if (amp != std::string::npos && (q->width < kMinRenditionWidth || q->width > kMaxRenditionWidth))
     __builtin_trap();
+  if (q->hdr != (amp2 != std::string::npos && hdr == "1")) __builtin_trap();
 }
 
 }  // namespace
@@ -43,7 +48,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const bool in_range = p.middle_grey > 0 && p.middle_grey <= 100 && p.white >= 0 &&
                         p.white <= 1e6 && std::fabs(p.exposure_bias) <= 20 && p.speed_up > 0 &&
                         p.speed_up <= 1e4 && p.speed_down > 0 && p.speed_down <= 1e4 &&
-                        p.quality >= 1 && p.quality <= 100;
+                        p.quality >= 1 && p.quality <= 100 && p.hdr_max_stops >= 1.0 / 64 &&
+                        p.hdr_max_stops <= 16;
   if (!in_range) __builtin_trap();
   // The accepted parameters, written out and parsed again, are the same.
   auto again = parse_params_update(params_to_json(p), LiveParams{});

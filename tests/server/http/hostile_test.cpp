@@ -65,11 +65,11 @@ struct Watcher {
   std::atomic<int> parts{0};
   std::atomic<bool> stop{false};
   std::thread thread;
-  explicit Watcher(const ServeProcess& s) {
-    thread = std::thread([this, port = s.port()] {
+  explicit Watcher(const ServeProcess& s, std::string path = "/stream.mjpg") {
+    thread = std::thread([this, port = s.port(), path] {
       httplib::Client c("127.0.0.1", port);
       c.set_read_timeout(5, 0);
-      c.Get("/stream.mjpg", [this](const char* data, size_t n) {
+      c.Get(path, [this](const char* data, size_t n) {
         const std::string_view chunk(data, n);
         for (size_t at = chunk.find("Content-Length"); at != std::string_view::npos;
              at = chunk.find("Content-Length", at + 1))
@@ -142,6 +142,58 @@ TEST(Hostile, ConnectionStormsAndStalledClientsDoNotStopTheStream) {
     clients = test::get_json(c, "/api/state")["clients"].get<int>();
   }
   EXPECT_EQ(clients, 1);
+  EXPECT_LT(s.resident_bytes() - rss_before, 64 << 20) << "memory grew";
+}
+
+// The same against the renditions: waves of HDR and smaller-width clients that vanish (some
+// with a reset) and HDR readers that never read. The SDR and the HDR watcher keep their
+// frames; afterwards only the HDR watcher's rendition is held, and none once it goes.
+TEST(Hostile, HdrConnectionStormsAndStalledReadersAreLetGo) {
+  ServeProcess s({"--max-clients", "64"});
+  Watcher sdr(s);
+  Watcher hdr(s, "/stream.mjpg?hdr=1");
+  ASSERT_GT(hdr.over(1.0), 10 / test::time_scale());
+  const int64_t rss_before = s.resident_bytes();
+  const char* paths[] = {"/stream.mjpg?hdr=1", "/stream.mjpg?hdr=1&width=48",
+                         "/snapshot.jpg?hdr=1&width=40", "/stream.mjpg?width=40&fps=2"};
+  for (int wave = 0; wave < 4; ++wave) {
+    std::vector<int> fds;
+    for (int i = 0; i < 30; ++i) {
+      const int fd = connect_to(s.port());
+      if (fd < 0) continue;
+      const std::string req = std::string("GET ") + paths[i % 4] + " HTTP/1.1\r\nHost: x\r\n\r\n";
+      send(fd, req.data(), req.size(), MSG_NOSIGNAL);
+      fds.push_back(fd);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(150));
+    for (size_t i = 0; i < fds.size(); ++i) {
+      if (i % 2 == 0) {
+        linger l{1, 0};
+        setsockopt(fds[i], SOL_SOCKET, SO_LINGER, &l, sizeof l);
+      }
+      close(fds[i]);
+    }
+  }
+  std::vector<int> stalled;
+  for (int i = 0; i < 10; ++i) {
+    const int fd = connect_to(s.port());
+    int small = 2048;
+    setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &small, sizeof small);
+    const std::string req = "GET /stream.mjpg?hdr=1 HTTP/1.1\r\nHost: x\r\n\r\n";
+    send(fd, req.data(), req.size(), MSG_NOSIGNAL);
+    stalled.push_back(fd);
+  }
+  EXPECT_GT(sdr.over(2.0), 30 / test::time_scale()) << "the SDR watcher slowed down";
+  EXPECT_GT(hdr.over(2.0), 30 / test::time_scale()) << "the HDR watcher slowed down";
+  for (int fd : stalled) close(fd);
+  httplib::Client c("127.0.0.1", s.port());
+  EXPECT_TRUE(test::wait_for([&] {
+    const json st = test::get_json(c, "/api/state");
+    return st["clients"] == 2 &&
+           st["rendition_list"] == json::parse(R"([{"width":null,"hdr":true}])");
+  })) << test::get_json(c, "/api/state").dump();
+  hdr.stop = true;
+  EXPECT_TRUE(test::wait_for([&] { return test::get_json(c, "/api/state")["renditions"] == 0; }));
   EXPECT_LT(s.resident_bytes() - rss_before, 64 << 20) << "memory grew";
 }
 
@@ -255,7 +307,7 @@ TEST(Hostile, EveryApiFieldRefusesMalformedValues) {
   ASSERT_TRUE(first);
   const std::string before = first->body;
   const char* fields[] = {"middle_grey", "white",      "exposure_bias", "adapt",
-                          "speed_up",    "speed_down", "quality"};
+                          "speed_up",    "speed_down", "quality",       "hdr_max_stops"};
   const char* values[] = {"null", "true", "\"\"", "[]",       "{}",  "-1e400", "1e400",
                           "-1",   "0",    "1e9",  "\"exp \"", "NaN", "0.5.5"};
   int refused = 0, total = 0;
@@ -279,7 +331,8 @@ TEST(Hostile, EveryApiFieldRefusesMalformedValues) {
                            "{\"action\": \"pause\", \"extra\": 1}", "\"pause\"", "{"})
     EXPECT_EQ(test::status_of(c.Post("/api/control", body, "application/json")), 400) << body;
   for (const char* q : {"/?action=%00", "/?action=STREAM", "/?action=stream%20", "/?action=../x",
-                        "/c/sky-day/?action=record"})
+                        "/c/sky-day/?action=record", "/stream.mjpg?hdr=%00",
+                        "/snapshot.jpg?hdr=1%20", "/stream.mjpg?hdr=01", "/?action=stream&hdr=on"})
     EXPECT_EQ(test::status_of(c.Get(q)), 400) << q;
   for (const char* q : {"?last=abc", "?last=", "?last=99999999999", "?last=-5", "?stability=2",
                         "?stability=", "?last=3&stability=yes"})
