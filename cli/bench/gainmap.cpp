@@ -150,11 +150,29 @@ void bench_one(const GainmapInput& in, double min_seconds, std::vector<BenchRow>
   add("gain-map-from-rgbe", "gainmap", rgbe_ms, err);
   rows.back().extra["note"] = "the same map from RGBE bytes, decoded a row at a time";
   add("ultrahdr", "jpeg", file_ms, err);
-  rows.back().extra["bytes"] = file.size();
-  rows.back().extra["gain_map_bytes"] = grey.size();
-  rows.back().extra["ms_over_sdr"] = file_ms - sdr_ms;
-  rows.back().extra["bytes_over_sdr"] =
-      double(file.size()) / double(std::max<size_t>(1, sdr_bytes));
+  auto add_file = [&](size_t bytes) {
+    rows.back().extra["bytes"] = bytes;
+    rows.back().extra["gain_map_bytes"] = grey.size();
+    rows.back().extra["ms_over_sdr"] = rows.back().ms - sdr_ms;
+    rows.back().extra["bytes_over_sdr"] = double(bytes) / double(std::max<size_t>(1, sdr_bytes));
+  };
+  add_file(file.size());
+  rows.back().extra["note"] = "the default: a gain map value per 4 x 4 block";
+  // Finer gain maps: what each costs in time and bytes against what it gives back.
+  for (int scale : {2, 1}) {
+    GainMapSettings finer = settings;
+    finer.scale = scale;
+    auto finer_file = [&] {
+      sdr_jpeg();
+      make_gain_map(frame, tone, finer, map);
+      (void)jpeg.encode_grey(map.values.data(), map.width, map.height, kQuality, grey);
+      (void)assemble_ultrahdr(sdr, grey, map.metadata, file);
+    };
+    const double ms = median_ms(finer_file, 5, min_seconds);
+    add(fmt::format("ultrahdr-scale{}", scale), "jpeg", ms, reconstruction_error(file, frame, tone));
+    add_file(file.size());
+    rows.back().extra["note"] = fmt::format("a gain map value per {0} x {0} block", scale);
+  }
 }
 
 }  // namespace

@@ -102,6 +102,9 @@ TEST(HdrStream, ThePrimaryImageIsTheSdrFrameAndTheCapIsALiveParameter) {
   ServeProcess s({"--adapt", "none"});
   auto c = s.client();
   ASSERT_EQ(test::read_parts(s, 2).size(), 2u);
+  // Four stops brighter: whichever frame is held, its sky is then well above SDR white.
+  ASSERT_EQ(test::status_of(c.Post("/api/params", R"({"exposure_bias": 4})", "application/json")),
+            200);
   ASSERT_EQ(test::status_of(c.Post("/api/control", R"({"action": "pause"})", "application/json")),
             200);
   // Held: the SDR stream and the HDR one show the same source frame (after the first part,
