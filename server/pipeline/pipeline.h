@@ -54,7 +54,8 @@ struct PipelineOptions {
   // pays for it. The key is then measured in every mode (none included).
   bool stability = false;
   // Every frame as an Ultra HDR JPEG: the SDR picture with a gain map that gives HDR screens
-  // the frame back (core/gainmap; render --hdr). The frames are decoded to float.
+  // the frame back (core/gainmap; render --hdr), from RGBE or float frames as the path has
+  // them.
   std::optional<GainMapSettings> hdr;
   // The smaller renditions to make while someone watches them (a served channel's); null:
   // none. Must outlive the pipeline.

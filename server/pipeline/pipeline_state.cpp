@@ -20,7 +20,7 @@ PipelineState::PipelineState(const Scene& sc, std::vector<FrameRef> f, PipelineO
       envmap(sc.view == ViewKind::envmap),
       single(frames.size() == 1 && !sc.follow),
       stay_rgbe(
-          frames_stay_rgbe(sc) && !options.hdr &&
+          frames_stay_rgbe(sc) &&
           (options.rgbe_frames ? *options.rgbe_frames : measured_paths(options.isa).rgbe_frames)),
       tone_path(options.tone_path == TonePath::measured ? measured_paths(options.isa).tone
                                                         : options.tone_path),
