@@ -80,11 +80,14 @@ void boosts_of_row(double* row, double* peak, int count, double exposure,
   }
 }
 
-// The map from a frame given as luminance rows: luminance_row(y, out) writes the row's
-// weighted luminance (before the exposure) into out[0, width).
+// The map from a frame given as luminance rows: luminance_row(y, out, scratch) writes the
+// row's weighted luminance (before the exposure) into out[0, width). Block rows are bands of
+// `rows` (each block row whole on one worker, with that worker's scratch), so the result is
+// the same on any number of workers.
 template <class LuminanceRow>
 void make_from_rows(int width, int height, LuminanceRow&& luminance_row,
-                    const ToneKernelParams& tone, const GainMapSettings& settings, GainMap& out) {
+                    const ToneKernelParams& tone, const GainMapSettings& settings, RowRunner* rows,
+                    GainMap& out) {
   const int s = std::clamp(settings.scale, 1, kMaxGainMapScale);
   out.width = (width + s - 1) / s;
   out.height = (height + s - 1) / s;
@@ -93,48 +96,59 @@ void make_from_rows(int width, int height, LuminanceRow&& luminance_row,
   std::vector<int64_t>& exponent = out.block_exponent;
   mantissa.resize(blocks);
   exponent.resize(blocks);
-  out.row_luminance.resize(size_t(width));
-  out.column_mantissa.assign(size_t(width), 1.0);
-  out.column_exponent.assign(size_t(width), 0);
-  out.column_peak.assign(size_t(width), 0.0);
-  double* boost = out.row_luminance.data();
-  double* col_m = out.column_mantissa.data();
-  int64_t* col_e = out.column_exponent.data();
+  SerialRows serial;
+  RowRunner& runner = rows ? *rows : serial;
+  out.scratch.resize(size_t(runner.workers()));
+  for (GainMapScratch& w : out.scratch) {
+    w.row_luminance.resize(size_t(width));
+    w.column_mantissa.assign(size_t(width), 1.0);
+    w.column_exponent.assign(size_t(width), 0);
+    w.column_peak.assign(size_t(width), 0.0);
+  }
   const double exposure = double(tone.exposure) * std::ldexp(1.0, tone.input_scale_log2);
   const double k = settings.offset;
-  for (int y = 0; y < height; ++y) {
-    luminance_row(y, boost);
-    boosts_of_row(boost, out.column_peak.data(), width, exposure, tone, k);
-    for (int x = 0; x < width; ++x) col_m[x] *= boost[x];
-    const int in_block = y % s;
-    const bool block_row_ends = in_block == s - 1 || y == height - 1;
-    if (block_row_ends || in_block % kBoostsPerFold == kBoostsPerFold - 1)
-      fold(col_m, col_e, width);
-    if (!block_row_ends) continue;
-    const size_t first = size_t(y / s) * size_t(out.width);
-    for (int bx = 0; bx < out.width; ++bx) {
-      double m = 1;
-      int64_t e = 0;
-      for (int x = bx * s; x < std::min(width, bx * s + s); ++x) {
-        m *= col_m[x];
-        e += col_e[x];
+  // About 32 pixel rows a band: enough work to share, few enough bands to balance.
+  runner.run(out.height, std::max(1, 32 / s), [&](int begin, int end, int worker) {
+    GainMapScratch& w = out.scratch[size_t(worker)];
+    double* boost = w.row_luminance.data();
+    double* col_m = w.column_mantissa.data();
+    int64_t* col_e = w.column_exponent.data();
+    for (int by = begin; by < end; ++by) {
+      const int y1 = std::min(height, by * s + s);
+      for (int y = by * s; y < y1; ++y) {
+        luminance_row(y, boost, w);
+        boosts_of_row(boost, w.column_peak.data(), width, exposure, tone, k);
+        for (int x = 0; x < width; ++x) col_m[x] *= boost[x];
+        if (y == y1 - 1 || (y - by * s) % kBoostsPerFold == kBoostsPerFold - 1)
+          fold(col_m, col_e, width);
       }
-      fold(&m, &e, 1);
-      mantissa[first + size_t(bx)] = m;
-      exponent[first + size_t(bx)] = e;
+      const size_t first = size_t(by) * size_t(out.width);
+      for (int bx = 0; bx < out.width; ++bx) {
+        double m = 1;
+        int64_t e = 0;
+        for (int x = bx * s; x < std::min(width, bx * s + s); ++x) {
+          m *= col_m[x];
+          e += col_e[x];
+        }
+        fold(&m, &e, 1);
+        mantissa[first + size_t(bx)] = m;
+        exponent[first + size_t(bx)] = e;
+      }
+      std::fill(col_m, col_m + width, 1.0);
+      std::fill(col_e, col_e + width, 0);
     }
-    std::fill(col_m, col_m + width, 1.0);
-    std::fill(col_e, col_e + width, 0);
-  }
-  const double peak = *std::max_element(out.column_peak.begin(), out.column_peak.end());
+  });
+  double peak = 0;
+  for (const GainMapScratch& w : out.scratch)
+    for (double v : w.column_peak) peak = std::max(peak, v);
   // Each block's mean boost in stops, and the range.
   std::vector<double>& stops = mantissa;
   double lo = 1e300, hi = -1e300;
   for (int by = 0; by < out.height; ++by) {
-    const int rows = std::min(height - by * s, s);
+    const int block_rows = std::min(height - by * s, s);
     for (int bx = 0; bx < out.width; ++bx) {
       const size_t b = size_t(by) * size_t(out.width) + size_t(bx);
-      const int count = rows * std::min(width - bx * s, s);
+      const int count = block_rows * std::min(width - bx * s, s);
       stops[b] = (std::log2(mantissa[b]) + double(exponent[b])) / count;
       lo = std::min(lo, stops[b]);
       hi = std::max(hi, stops[b]);
@@ -167,26 +181,28 @@ void luminance_of(const float* rgb, int count, const ToneKernelParams& tone, dou
 }  // namespace
 
 void make_gain_map(const FloatImage& frame, const ToneKernelParams& tone,
-                   const GainMapSettings& settings, GainMap& out) {
+                   const GainMapSettings& settings, GainMap& out, RowRunner* rows) {
   make_from_rows(
       frame.width, frame.height,
-      [&](int y, double* lum) { luminance_of(frame.row(y), frame.width, tone, lum); }, tone,
-      settings, out);
+      [&](int y, double* lum, GainMapScratch&) {
+        luminance_of(frame.row(y), frame.width, tone, lum);
+      },
+      tone, settings, rows, out);
 }
 
 void make_gain_map(const RgbeImage& frame, const RgbeToFloatParams& decode,
                    const RgbeKernels& kernels, const ToneKernelParams& tone,
-                   const GainMapSettings& settings, GainMap& out) {
-  out.row_rgb.resize(size_t(frame.width) * 3);
-  float* rgb = out.row_rgb.data();
+                   const GainMapSettings& settings, GainMap& out, RowRunner* rows) {
   make_from_rows(
       frame.width, frame.height,
-      [&](int y, double* lum) {
+      [&](int y, double* lum, GainMapScratch& w) {
+        w.row_rgb.resize(size_t(frame.width) * 3);
+        float* rgb = w.row_rgb.data();
         kernels.rgbe_to_float(frame.row(y), rgb, frame.width, decode);
         if (frame.format == PixelFormat::xyze) xyz_to_rec709_in_place(rgb, size_t(frame.width));
         luminance_of(rgb, frame.width, tone, lum);
       },
-      tone, settings, out);
+      tone, settings, rows, out);
 }
 
 void apply_gain_map(const FloatImage& sdr_linear, const std::vector<uint8_t>& values, int mw,

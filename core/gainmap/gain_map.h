@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "base/image.h"
+#include "base/row_runner.h"
 #include "gainmap/gain_map_metadata.h"
 #include "rgbe/kernels.h"
 #include "tonemap/kernels.h"
@@ -29,18 +30,24 @@ constexpr double kMaxGainMapStops = 16;
 // offset 1e-6 to 1 (an error names the field and its range).
 Result<void> check_gain_map_settings(const GainMapSettings& s);
 
+// One worker's rows: a row's luminance and decoded pixels, and the products of boosts (as
+// mantissa and exponent) and the brightest pixel of each column of its block row.
+struct GainMapScratch {
+  std::vector<double> row_luminance, column_mantissa, column_peak;
+  std::vector<int64_t> column_exponent;
+  std::vector<float> row_rgb;
+};
+
 struct GainMap {
   int width = 0, height = 0;    // ceil(frame / scale)
   std::vector<uint8_t> values;  // width * height, row by row
   GainMapMetadata metadata;
   double peak_log2 = 0;  // log2 of the frame's brightest HDR luminance over SDR white
-  // Scratch kept from frame to frame (a frame of the same size allocates nothing): the products
-  // of boosts as mantissa and exponent for each block and each column of a block row, one
-  // row's luminance and decoded pixels, each column's brightest pixel.
-  std::vector<double> block_mantissa, column_mantissa, column_peak;
-  std::vector<int64_t> block_exponent, column_exponent;
-  std::vector<double> row_luminance;
-  std::vector<float> row_rgb;
+  // Scratch kept from frame to frame (a frame of the same size allocates nothing): each
+  // block's product of boosts as mantissa and exponent, and each worker's.
+  std::vector<double> block_mantissa;
+  std::vector<int64_t> block_exponent;
+  std::vector<GainMapScratch> scratch;
 };
 
 // The SDR display luminance the tone curve gives a luminance Ls (before the sRGB encode and
@@ -53,13 +60,14 @@ double sdr_luminance(double ls, const ToneKernelParams& tone);
 // 1/64 stop, at most max_stops), so a display shows no more headroom than the frame has.
 // A block's boost is the mean of its pixels' log2 boosts, taken as the log of their product
 // (one logarithm a block, not one a pixel). `settings` must pass check_gain_map_settings.
+// `rows`, when given, shares the block rows among its workers (the same map).
 void make_gain_map(const FloatImage& frame, const ToneKernelParams& tone,
-                   const GainMapSettings& settings, GainMap& out);
+                   const GainMapSettings& settings, GainMap& out, RowRunner* rows = nullptr);
 // The same from RGBE bytes, decoded a row at a time as rgbe_image_to_float decodes them (the
 // tone map's frames when the pipeline keeps RGBE): the same map as from the decoded frame.
 void make_gain_map(const RgbeImage& frame, const RgbeToFloatParams& decode,
                    const RgbeKernels& kernels, const ToneKernelParams& tone,
-                   const GainMapSettings& settings, GainMap& out);
+                   const GainMapSettings& settings, GainMap& out, RowRunner* rows = nullptr);
 
 // The HDR rendition back from linear SDR RGB (each channel in [0, 1], as a decoder has it from
 // the primary image) and a gain map of any size (sampled bilinearly, as browsers do), at the

@@ -218,9 +218,9 @@ bool MapStage::map_frame(DecodedSlot& in, bool fresh, bool held, double dt, int6
     settings.max_stops = sc.hdr_max_stops;
     if (from_rgbe)
       make_gain_map(in.rgbe, in.decode, rgbe_kernels(s_.options.isa), tone_params, settings,
-                    out.gain_map);
+                    out.gain_map, rows);
     else
-      make_gain_map(*image, tone_params, settings, out.gain_map);
+      make_gain_map(*image, tone_params, settings, out.gain_map, rows);
     s_.timings[Timing::gain_map].record(ms_since(t0));
   }
   if (stability_) {

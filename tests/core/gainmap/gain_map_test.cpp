@@ -201,6 +201,41 @@ TEST(GainMap, FromRgbeBytesIsTheMapOfTheDecodedFrame) {
   }
 }
 
+// Bands in reverse order, each on the next of three workers: what a shared team may do.
+class ShuffledRows final : public RowRunner {
+ public:
+  int workers() const override { return 3; }
+  void run(int count, int band, const Body& body) override {
+    int worker = 0;
+    for (int b = (count - 1) / band * band; b >= 0; b -= band, worker = (worker + 1) % 3)
+      body(b, std::min(count, b + band), worker);
+  }
+};
+
+TEST(GainMap, SharedRowsGiveTheSameMap) {
+  const FloatImage frame = stiff_frame(301, 157);
+  RgbeImage rgbe;
+  encode_rgbe_image(frame, rgbe);
+  FloatImage decoded;
+  rgbe_image_to_float(rgbe, RgbeToFloatParams{}, rgbe_kernels(KernelIsa::scalar), decoded);
+  for (int scale : {1, 4, 9}) {
+    GainMapSettings st;
+    st.scale = scale;
+    const ToneKernelParams p = tone(0.7, 4.0);
+    GainMap alone, shared, shared_rgbe;
+    ShuffledRows rows;
+    make_gain_map(decoded, p, st, alone);
+    make_gain_map(decoded, p, st, shared, &rows);
+    make_gain_map(rgbe, RgbeToFloatParams{}, rgbe_kernels(KernelIsa::scalar), p, st, shared_rgbe,
+                  &rows);
+    EXPECT_EQ(shared.values, alone.values) << "scale " << scale;
+    EXPECT_EQ(shared.metadata.min_log2, alone.metadata.min_log2);
+    EXPECT_EQ(shared.metadata.max_log2, alone.metadata.max_log2);
+    EXPECT_EQ(shared.peak_log2, alone.peak_log2);
+    EXPECT_EQ(shared_rgbe.values, alone.values);
+  }
+}
+
 TEST(GainMap, SettingsOutsideTheirRangeAreRefusedByName) {
   EXPECT_TRUE(check_gain_map_settings({}).ok());
   auto message = [](GainMapSettings s) { return check_gain_map_settings(s).error().message; };
