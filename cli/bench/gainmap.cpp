@@ -169,7 +169,8 @@ void bench_one(const GainmapInput& in, double min_seconds, std::vector<BenchRow>
       (void)assemble_ultrahdr(sdr, grey, map.metadata, file);
     };
     const double ms = median_ms(finer_file, 5, min_seconds);
-    add(fmt::format("ultrahdr-scale{}", scale), "jpeg", ms, reconstruction_error(file, frame, tone));
+    add(fmt::format("ultrahdr-scale{}", scale), "jpeg", ms,
+        reconstruction_error(file, frame, tone));
     add_file(file.size());
     rows.back().extra["note"] = fmt::format("a gain map value per {0} x {0} block", scale);
   }
