@@ -48,7 +48,9 @@ void MapStage::run() {
   while (!s_.stop.stopped()) {
     if (s_.options.max_frames >= 0 && out_index >= s_.options.max_frames) break;
     if (s_.resume.exchange(false)) at_end = false;
-    const bool hold = s_.paused.load() || at_end || (s_.single && current);
+    // Paused before the first frame came, the first is still shown (then held): a viewer of a
+    // channel paused at its start sees a picture.
+    const bool hold = (s_.paused.load() && current) || at_end || (s_.single && current);
     if (!hold) {
       DecodedSlot* next = nullptr;
       if (!s_.decoded.full.wait_dequeue_timed(next, kPoll)) continue;
