@@ -62,6 +62,11 @@ void LifoThreadPool::shutdown() {
   for (auto& w : workers_) w->thread.join();
 }
 
+size_t LifoThreadPool::idle_threads() const {
+  std::lock_guard lock(mutex_);
+  return idle_.size();
+}
+
 size_t LifoThreadPool::threads_used() const {
   std::lock_guard lock(mutex_);
   size_t n = 0;

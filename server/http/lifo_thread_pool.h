@@ -24,6 +24,8 @@ class LifoThreadPool final : public httplib::TaskQueue {
   void shutdown() override;
   // Threads that have run at least one job (the warm set).
   size_t threads_used() const;
+  // Threads waiting for a job now.
+  size_t idle_threads() const;
 
  private:
   struct Worker {

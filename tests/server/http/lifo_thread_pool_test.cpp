@@ -9,6 +9,8 @@
 #include <future>
 #include <thread>
 
+#include "support/serve_process.h"
+
 namespace hdrcast {
 namespace {
 
@@ -18,9 +20,11 @@ TEST(LifoThreadPool, OneJobAtATimeRunsOnOneWarmThread) {
     std::promise<void> done;
     pool.enqueue([&] { done.set_value(); });
     done.get_future().wait();
-    std::this_thread::sleep_for(std::chrono::microseconds(50));  // the thread is back on the stack
+    // The thread is back on top of the stack before the next job comes (waited for, not
+    // slept for: a loaded or sanitised machine may take long to get it there).
+    ASSERT_TRUE(test::wait_for([&] { return pool.idle_threads() == 32; }, 20));
   }
-  EXPECT_LE(pool.threads_used(), 2u);  // a thread may still be returning when the next job comes
+  EXPECT_EQ(pool.threads_used(), 1u);
   pool.shutdown();
 }
 
