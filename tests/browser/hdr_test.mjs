@@ -41,7 +41,7 @@ try {
       joined.set(buffer);
       joined.set(value, buffer.length);
       buffer = joined;
-      for (;;) {
+      while (out.length < want) {
         const head = text.decode(buffer.subarray(0, Math.min(buffer.length, 4096)));
         const at = head.indexOf("Content-Length: ");
         const end = head.indexOf("\r\n\r\n", at);
