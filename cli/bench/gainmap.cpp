@@ -107,9 +107,10 @@ void bench_one(const GainmapInput& in, double min_seconds, std::vector<BenchRow>
     mapper.to_yuv420(frame, tone, yuv);
     (void)jpeg.encode(yuv, kQuality, sdr);
   };
-  auto ultrahdr = [&] {
+  // The whole file with a gain map made as `st` says.
+  auto ultrahdr = [&](const GainMapSettings& st) {
     sdr_jpeg();
-    make_gain_map(frame, tone, settings, map);
+    make_gain_map(frame, tone, st, map);
     (void)jpeg.encode_grey(map.values.data(), map.width, map.height, kQuality, grey);
     (void)assemble_ultrahdr(sdr, grey, map.metadata, file);
   };
@@ -119,7 +120,7 @@ void bench_one(const GainmapInput& in, double min_seconds, std::vector<BenchRow>
   const double rgbe_ms =
       median_ms([&] { make_gain_map(in.rgbe, in.decode, rgbe_kernels(isa), tone, settings, map); },
                 5, min_seconds);
-  const double file_ms = median_ms(ultrahdr, 5, min_seconds);
+  const double file_ms = median_ms([&] { ultrahdr(settings); }, 5, min_seconds);
   const size_t sdr_bytes = sdr.size();
   const StopsError err = reconstruction_error(file, frame, tone);
   // The SDR picture alone, as a decoder without gain maps shows it: the highlights' loss.
@@ -162,13 +163,7 @@ void bench_one(const GainmapInput& in, double min_seconds, std::vector<BenchRow>
   for (int scale : {2, 1}) {
     GainMapSettings finer = settings;
     finer.scale = scale;
-    auto finer_file = [&] {
-      sdr_jpeg();
-      make_gain_map(frame, tone, finer, map);
-      (void)jpeg.encode_grey(map.values.data(), map.width, map.height, kQuality, grey);
-      (void)assemble_ultrahdr(sdr, grey, map.metadata, file);
-    };
-    const double ms = median_ms(finer_file, 5, min_seconds);
+    const double ms = median_ms([&] { ultrahdr(finer); }, 5, min_seconds);
     add(fmt::format("ultrahdr-scale{}", scale), "jpeg", ms,
         reconstruction_error(file, frame, tone));
     add_file(file.size());

@@ -21,7 +21,6 @@ struct GainMapSettings {
   double max_stops = 6;      // the largest boost written (and the largest capacity), stops
   double gamma = 1;          // the metadata's Gamma
   double offset = 1.0 / 64;  // OffsetSDR and OffsetHDR
-  bool operator==(const GainMapSettings&) const = default;
 };
 constexpr int kMaxGainMapScale = 16;
 constexpr double kMaxGainMapStops = 16;

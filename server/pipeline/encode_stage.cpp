@@ -28,13 +28,17 @@ void EncodeStage::run() {
     if (!s_.mapped.full.wait_dequeue_timed(m, kPoll)) continue;
     if (!m) break;
     std::shared_ptr<EncodedFrame> frame;
+    gain_encoded_ = false;
     if (s_.options.encode_always || s_.hub.frame_needed()) {
       frame = pool_.take();
       const auto t0 = Clock::now();
       auto r = m->is_rgbx ? encoder_.encode_rgbx(m->rgbx.data(), m->width, m->height, m->quality,
                                                  frame->jpeg)
                           : encoder_.encode(m->yuv, m->quality, frame->jpeg);
-      if (r && s_.options.hdr) r = make_ultrahdr(*m, frame->jpeg);
+      if (r && s_.options.hdr) {  // the SDR JPEG becomes the file's primary image
+        primary_.swap(frame->jpeg);
+        r = wrap_ultrahdr(*m, primary_, frame->jpeg);
+      }
       if (!r) {
         s_.fail(m->row.src_frame, "encode", r.error().message);
         frame.reset();
@@ -55,12 +59,18 @@ void EncodeStage::run() {
   publisher_.encoder_ended();
 }
 
-Result<void> EncodeStage::make_ultrahdr(const MappedSlot& m, std::vector<uint8_t>& jpeg) {
+Result<void> EncodeStage::wrap_ultrahdr(const MappedSlot& m, std::span<const uint8_t> primary,
+                                        std::vector<uint8_t>& out) {
   const GainMap& g = m.gain_map;
-  if (auto r = encoder_.encode_grey(g.values.data(), g.width, g.height, m.quality, gain_jpeg_); !r)
-    return r;
-  primary_.swap(jpeg);
-  return assemble_ultrahdr(primary_, gain_jpeg_, g.metadata, jpeg);
+  if (!gain_encoded_) {
+    // The gain map is resolution-free (a decoder scales it to the primary image), so one
+    // encode of it serves every Ultra HDR file of the frame.
+    if (auto r = encoder_.encode_grey(g.values.data(), g.width, g.height, m.quality, gain_jpeg_);
+        !r)
+      return r;
+    gain_encoded_ = true;
+  }
+  return assemble_ultrahdr(primary, gain_jpeg_, g.metadata, out);
 }
 
 Result<void> EncodeStage::encode_sdr(const MappedSlot& m, int w, int h, std::vector<uint8_t>& out) {
@@ -84,7 +94,6 @@ RenditionFrames EncodeStage::make_renditions(const MappedSlot& m, const EncodedF
   Renditions& renditions = *s_.options.renditions;
   std::array<RenditionTarget, kMaxRenditions> targets;
   const int n = renditions.needed(targets);
-  bool gain_encoded = false;
   for (int i = 0; i < n; ++i) {
     const RenditionTarget& t = targets[size_t(i)];
     if (t.key.hdr && !m.has_gain_map) {
@@ -102,17 +111,10 @@ RenditionFrames EncodeStage::make_renditions(const MappedSlot& m, const EncodedF
     if (!t.key.hdr) {
       r = encode_sdr(m, w, h, frame->jpeg);
     } else {
-      // The gain map is resolution-free (a decoder scales it to the primary image), so one
-      // encode of it serves every HDR rendition of the frame.
-      const GainMap& g = m.gain_map;
-      if (!gain_encoded)
-        r = encoder_.encode_grey(g.values.data(), g.width, g.height, m.quality, gain_jpeg_);
-      gain_encoded = gain_encoded || r.ok();
       const bool reuse = full && w == m.width;
-      if (r && !reuse) r = encode_sdr(m, w, h, primary_);
+      if (!reuse) r = encode_sdr(m, w, h, primary_);
       if (r)
-        r = assemble_ultrahdr(reuse ? std::span<const uint8_t>(full->jpeg) : primary_, gain_jpeg_,
-                              g.metadata, frame->jpeg);
+        r = wrap_ultrahdr(m, reuse ? std::span<const uint8_t>(full->jpeg) : primary_, frame->jpeg);
     }
     if (!r) {
       s_.fail(m.row.src_frame, "encode", r.error().message);

@@ -6,6 +6,7 @@
 
 #include <memory>
 #include <mutex>
+#include <span>
 #include <vector>
 
 #include "pipeline/in_order_publisher.h"
@@ -33,8 +34,10 @@ class EncodeStage {
   void run();  // until the map stage's end marker
 
  private:
-  // `jpeg` (the SDR frame's) made the primary image of an Ultra HDR file with m's gain map.
-  Result<void> make_ultrahdr(const MappedSlot& m, std::vector<uint8_t>& jpeg);
+  // `primary` with m's gain map as an Ultra HDR file into `out`; the gain map's JPEG is
+  // encoded once a frame (gain_encoded_) for every file of it.
+  Result<void> wrap_ultrahdr(const MappedSlot& m, std::span<const uint8_t> primary,
+                             std::vector<uint8_t>& out);
   // The renditions someone needs of `m`: scaled and encoded into pooled buffers, HDR ones
   // with the frame's gain map (encoded once for all of them). `full` is the frame's own JPEG
   // when it was made (an HDR rendition of the full width reuses it).
@@ -50,6 +53,7 @@ class EncodeStage {
   Yuv420Image small_yuv_;  // one rendition's planes
   std::vector<uint8_t> small_rgbx_;
   std::vector<uint8_t> primary_, gain_jpeg_;  // an Ultra HDR frame's two images
+  bool gain_encoded_ = false;                 // gain_jpeg_ holds this frame's gain map
 };
 
 }  // namespace hdrcast

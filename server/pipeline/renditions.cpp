@@ -73,13 +73,6 @@ void Renditions::publish(const RenditionTarget& target, std::shared_ptr<EncodedF
   s.hub.publish(std::move(frame));
 }
 
-int Renditions::in_use() const {
-  std::lock_guard lock(mutex_);
-  int n = 0;
-  for (const Slot& s : slots_) n += s.users > 0 ? 1 : 0;
-  return n;
-}
-
 std::vector<RenditionKey> Renditions::keys() const {
   std::lock_guard lock(mutex_);
   std::vector<RenditionKey> out;

@@ -52,8 +52,7 @@ class Renditions {
   bool hdr_wanted() const;
   // `frame` as the slot's newest, unless the slot went to another key since needed().
   void publish(const RenditionTarget& target, std::shared_ptr<EncodedFrame> frame);
-  int in_use() const;                      // renditions some stream or snapshot holds now
-  std::vector<RenditionKey> keys() const;  // those renditions
+  std::vector<RenditionKey> keys() const;  // renditions some stream or snapshot holds now
   void clear();                            // every hub lets go of its frame (the channel stopped)
   void stop();                             // every hub stops (the service stops)
 
