@@ -10,7 +10,8 @@ endif()
 
 add_library(hdrcast_test_support STATIC support/test_support.cpp)
 target_include_directories(hdrcast_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(hdrcast_test_support PUBLIC hdrcast_core GTest::gtest hdrcast_warnings)
+target_link_libraries(hdrcast_test_support PUBLIC hdrcast_core GTest::gtest hdrcast_warnings
+  PRIVATE PkgConfig::TURBOJPEG)
 target_compile_definitions(hdrcast_test_support PUBLIC
   HDRCAST_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   HDRCAST_EXE="$<TARGET_FILE:hdrcast>")

@@ -29,6 +29,17 @@ export function launchBrowser(extra = []) {
   });
 }
 
+// Reports a failed check; the test goes on and exits non-zero.
+export function fail(msg) {
+  console.error("FAIL: " + msg);
+  process.exitCode = 1;
+}
+
+// Waits (15 s at most) until the page's stream <img> shows a decoded frame.
+export function waitForStream(page) {
+  return page.waitForFunction(() => document.getElementById("stream").naturalWidth > 0, null, { timeout: 15000 });
+}
+
 // Polls `probe` until it returns true or `seconds` pass.
 export async function within(seconds, probe) {
   const end = Date.now() + seconds * 1000;

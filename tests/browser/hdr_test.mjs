@@ -3,10 +3,9 @@
 // an HDR snapshot of a smaller width, decodes in Chromium (img.decode() resolves) at the
 // frame's size; on a Chromium told its screen is HDR10 the page takes the HDR stream itself.
 // Usage: node hdr_test.mjs HDRCAST_EXE SCENE
-import { launchBrowser, startServer, within } from "./harness.mjs";
+import { fail, launchBrowser, startServer, waitForStream, within } from "./harness.mjs";
 
 const [, , exe, scene] = process.argv;
-const fail = (msg) => { console.error("FAIL: " + msg); process.exitCode = 1; };
 const kParts = 12;
 
 const { server, url } = await startServer(exe, ["serve", scene, "--port", "0"]);
@@ -14,7 +13,7 @@ const browser = await launchBrowser();
 try {
   const page = await browser.newPage({ viewport: { width: 1280, height: 720 } });
   await page.goto(url);
-  await page.waitForFunction(() => document.getElementById("stream").naturalWidth > 0, null, { timeout: 15000 });
+  await waitForStream(page);
   const state = await (await fetch(url + "api/state")).json();
   // By default: HDR exactly where the browser reports an HDR screen.
   const view = () => page.evaluate(() => ({
@@ -84,7 +83,7 @@ try {
   // ?hdr=1 on the page's URL: the HDR stream in the <img>, whatever the screen.
   const asked = await browser.newPage({ viewport: { width: 800, height: 450 } });
   await asked.goto(url + "?hdr=1");
-  await asked.waitForFunction(() => document.getElementById("stream").naturalWidth > 0, null, { timeout: 15000 });
+  await waitForStream(asked);
   const askedSrc = await asked.evaluate(() => document.getElementById("stream").src);
   if (!askedSrc.includes("hdr=1")) fail("?hdr=1 did not choose the HDR stream: " + askedSrc);
   const served = await within(10, async () => {
@@ -100,7 +99,7 @@ try {
   try {
     const p = await hdrBrowser.newPage({ viewport: { width: 800, height: 450 } });
     await p.goto(url);
-    await p.waitForFunction(() => document.getElementById("stream").naturalWidth > 0, null, { timeout: 15000 });
+    await waitForStream(p);
     onHdr = await p.evaluate(() => ({
       hdrScreen: matchMedia("(dynamic-range: high)").matches,
       src: document.getElementById("stream").src,

@@ -2,10 +2,9 @@
 // has a card whose thumbnail loads; a click opens the channel's page at /c/NAME/, whose stream
 // plays that channel and whose link leads back to the library.
 // Usage: node library_test.mjs HDRCAST_EXE LIBRARY_FOLDER [SCREENSHOT.png]
-import { launchBrowser, startServer, within } from "./harness.mjs";
+import { fail, launchBrowser, startServer, waitForStream, within } from "./harness.mjs";
 
 const [, , exe, library, screenshot] = process.argv;
-const fail = (msg) => { console.error("FAIL: " + msg); process.exitCode = 1; };
 
 const { server, url } = await startServer(exe, ["serve", library, "--port", "0"]);
 const browser = await launchBrowser();
@@ -22,7 +21,7 @@ try {
   const target = list.channels.find((c) => c.name !== list.default) || list.channels[0];
   await page.click(`a.channel[data-name="${target.name}"]`);
   await page.waitForURL(url + "c/" + target.name + "/", { timeout: 10000 });
-  await page.waitForFunction(() => document.getElementById("stream").naturalWidth > 0, null, { timeout: 15000 });
+  await waitForStream(page);
   const size = await page.evaluate(() => [document.getElementById("stream").naturalWidth, document.getElementById("stream").naturalHeight]);
   if (target.width && (size[0] !== target.width || size[1] !== target.height))
     fail(`the channel page shows ${size[0]}x${size[1]}, not ${target.name}'s ${target.width}x${target.height}`);

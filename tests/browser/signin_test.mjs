@@ -2,10 +2,9 @@
 // read-only and cannot steer (sign-in fails, a control's POST is refused); a viewer whose
 // browser has the operator's credentials signs in, the controls unlock, and a slider steers.
 // Usage: node signin_test.mjs HDRCAST_EXE SCENE
-import { launchBrowser, startServer, within } from "./harness.mjs";
+import { fail, launchBrowser, startServer, waitForStream, within } from "./harness.mjs";
 
 const [, , exe, scene] = process.argv;
-const fail = (msg) => { console.error("FAIL: " + msg); process.exitCode = 1; };
 
 const { server, url } = await startServer(exe, ["serve", scene, "--port", "0", "--control-auth", "op:secret"]);
 const browser = await launchBrowser();
@@ -18,7 +17,7 @@ try {
     const context = await browser.newContext(credentials ? { httpCredentials: credentials } : {});
     const page = await context.newPage();
     await page.goto(url);
-    await page.waitForFunction(() => document.getElementById("stream").naturalWidth > 0, null, { timeout: 15000 });
+    await waitForStream(page);
     if (!(await within(10, () => readOnly(page)))) fail(`${who}: the controls are not read-only`);
     if (credentials) {
       // (Without any, a browser asks its user for them: headless, nobody answers.)
@@ -41,7 +40,7 @@ try {
   const context = await browser.newContext({ httpCredentials: { username: "op", password: "secret" } });
   const page = await context.newPage();
   await page.goto(url);
-  await page.waitForFunction(() => document.getElementById("stream").naturalWidth > 0, null, { timeout: 15000 });
+  await waitForStream(page);
   if (!(await within(10, () => readOnly(page)))) fail("the operator's page starts read-only until sign-in");
   await page.click("#signin");
   const unlocked = await within(10, () => page.evaluate(() =>

@@ -2,17 +2,16 @@
 // `hdrcast serve`. Frames must arrive in the <img>, a control must change what the stream
 // shows, the figures must fill in, kiosk mode must hide the panel; a screenshot is saved.
 // Usage: node stream_test.mjs HDRCAST_EXE SCENE SCREENSHOT.png
-import { launchBrowser, startServer, within } from "./harness.mjs";
+import { fail, launchBrowser, startServer, waitForStream, within } from "./harness.mjs";
 
 const [, , exe, scene, screenshot] = process.argv;
-const fail = (msg) => { console.error("FAIL: " + msg); process.exitCode = 1; };
 
 const { server, url } = await startServer(exe, ["serve", scene, "--port", "0"]);
 const browser = await launchBrowser();
 try {
   const page = await browser.newPage({ viewport: { width: 1280, height: 720 } });
   await page.goto(url);
-  await page.waitForFunction(() => document.getElementById("stream").naturalWidth > 0, null, { timeout: 15000 });
+  await waitForStream(page);
   // The stream's current picture, averaged, as the browser has decoded it.
   const brightness = () => page.evaluate(() => {
     const img = document.getElementById("stream");
@@ -71,7 +70,7 @@ try {
   // Kiosk: the stream alone.
   const kiosk = await browser.newPage({ viewport: { width: 800, height: 450 } });
   await kiosk.goto(url + "?kiosk=1");
-  await kiosk.waitForFunction(() => document.getElementById("stream").naturalWidth > 0, null, { timeout: 15000 });
+  await waitForStream(kiosk);
   if (await kiosk.isVisible("#panel")) fail("kiosk mode shows the panel");
   console.log(`ok: frames arrive (${s1.encoded - s0.encoded} in the first poll), brightness ${before.toFixed(1)} -> ${after.toFixed(1)}, incoherence ${shown}, screenshot ${screenshot}`);
 } catch (e) {

@@ -99,20 +99,6 @@ TEST(Render, WritesEveryFrameAndATraceWhoseOutMeanIsTheJpegs) {
   EXPECT_EQ(rows[1][11], "0.0000") << "no render stage in a direct-view scene";
 }
 
-// The RGB pixels a JPEG decodes to.
-std::vector<uint8_t> decoded(std::span<const uint8_t> jpeg, int& w, int& h, int& sub) {
-  tjhandle tj = tjInitDecompress();
-  int cs = 0;
-  std::vector<uint8_t> rgb;
-  if (tjDecompressHeader3(tj, jpeg.data(), jpeg.size(), &w, &h, &sub, &cs) == 0) {
-    rgb.resize(size_t(w) * size_t(h) * 3);
-    if (tjDecompress2(tj, jpeg.data(), jpeg.size(), rgb.data(), w, 0, h, TJPF_RGB, 0) != 0)
-      rgb.clear();
-  }
-  tjDestroy(tj);
-  return rgb;
-}
-
 TEST(Render, HdrWritesUltraHdrFilesAroundTheSameSdrFrames) {
   const std::string seq = generate("tunnel-exit", "80x48", 4);
   const std::string sdr = test::temp_path("render-sdr"), hdr = test::temp_path("render-hdr");
@@ -124,18 +110,16 @@ TEST(Render, HdrWritesUltraHdrFilesAroundTheSameSdrFrames) {
     std::snprintf(name, sizeof name, "/%06d.jpg", i);
     const std::string plain = test::read_file_text(sdr + name);
     const std::string file = test::read_file_text(hdr + name);
-    const auto bytes = std::span(reinterpret_cast<const uint8_t*>(file.data()), file.size());
-    auto parts = split_ultrahdr(bytes);
+    auto parts = split_ultrahdr(test::bytes_of(file));
     ASSERT_TRUE(parts.ok()) << name << ": " << parts.error().message;
     // The primary image shows the SDR frame, pixel for pixel.
     int w = 0, h = 0, sub = 0, pw = 0, ph = 0, psub = 0;
-    const auto shown = decoded(parts->primary, w, h, sub);
-    const auto want = decoded(
-        std::span(reinterpret_cast<const uint8_t*>(plain.data()), plain.size()), pw, ph, psub);
+    const auto shown = test::decode_jpeg_rgb(parts->primary, w, h, &sub);
+    const auto want = test::decode_jpeg_rgb(test::bytes_of(plain), pw, ph, &psub);
     ASSERT_FALSE(shown.empty()) << name;
     EXPECT_EQ(shown, want) << name;
     EXPECT_EQ(w, 80);
-    const auto map = decoded(parts->gain_map, w, h, sub);
+    const auto map = test::decode_jpeg_rgb(parts->gain_map, w, h, &sub);
     ASSERT_FALSE(map.empty()) << name;
     EXPECT_EQ(w, 20) << "a quarter of the width";
     EXPECT_EQ(h, 12);

@@ -118,6 +118,16 @@ bool wait_for(const std::function<bool()>& done, double seconds) {
   return true;
 }
 
+int64_t made_once_renditions_left(const ServeProcess& s, httplib::Client& c,
+                                  const std::function<int64_t()>& made) {
+  EXPECT_TRUE(wait_for([&] { return get_json(c, "/api/state")["renditions"] == 0; }));
+  EXPECT_EQ(read_parts(s, 8).size(), 8u);
+  const int64_t before = made();
+  EXPECT_EQ(read_parts(s, 12).size(), 12u);
+  EXPECT_EQ(made(), before) << "made while nobody asked";
+  return before;
+}
+
 int status_of(const httplib::Result& r) {
   return r ? r->status : -1;
 }
@@ -168,16 +178,7 @@ std::string part_header(const Part& p, const std::string& name) {
 }
 
 bool jpeg_size(const std::string& jpeg, int& w, int& h) {
-  tjhandle tj = tjInitDecompress();
-  int sub = 0, cs = 0;
-  const int r = tjDecompressHeader3(tj, reinterpret_cast<const unsigned char*>(jpeg.data()),
-                                    jpeg.size(), &w, &h, &sub, &cs);
-  std::vector<unsigned char> rgb(size_t(std::max(w, 1)) * size_t(std::max(h, 1)) * 3);
-  const int d = r == 0 ? tjDecompress2(tj, reinterpret_cast<const unsigned char*>(jpeg.data()),
-                                       jpeg.size(), rgb.data(), w, 0, h, TJPF_RGB, 0)
-                       : -1;
-  tjDestroy(tj);
-  return r == 0 && d == 0;
+  return !decode_jpeg_rgb(bytes_of(jpeg), w, h).empty();
 }
 
 int ServeProcess::thread_count() const {

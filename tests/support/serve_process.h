@@ -54,6 +54,12 @@ std::string part_header(const Part& p, const std::string& name);
 std::vector<Part> read_parts(const ServeProcess& s, size_t count, double seconds = 10,
                              const std::string& path = "/stream.mjpg");
 
+// What `made()` counts once the last rendition client has gone (the state's `renditions` back
+// to 0) and the frames in flight are out (8 parts of the plain stream read); a test failure if
+// it moves while 12 more are read: nothing is made for nobody.
+int64_t made_once_renditions_left(const ServeProcess& s, httplib::Client& c,
+                                  const std::function<int64_t()>& made);
+
 // Whether `jpeg` decodes whole; its size in w and h.
 bool jpeg_size(const std::string& jpeg, int& w, int& h);
 

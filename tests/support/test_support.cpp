@@ -1,6 +1,7 @@
 // Implementation of the shared test helpers.
 #include "support/test_support.h"
 
+#include <turbojpeg.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -61,6 +62,26 @@ std::vector<uint8_t> make_file(const std::vector<std::string>& header_lines,
   std::vector<uint8_t> out(head.begin(), head.end());
   out.insert(out.end(), data.begin(), data.end());
   return out;
+}
+
+std::span<const uint8_t> bytes_of(const std::string& s) {
+  return {reinterpret_cast<const uint8_t*>(s.data()), s.size()};
+}
+
+std::vector<uint8_t> decode_jpeg_rgb(std::span<const uint8_t> jpeg, int& w, int& h, int* sub) {
+  tjhandle tj = tjInitDecompress();
+  int subsampling = 0, colourspace = 0;
+  std::vector<uint8_t> rgb;
+  if (tjDecompressHeader3(tj, jpeg.data(), (unsigned long)jpeg.size(), &w, &h, &subsampling,
+                          &colourspace) == 0) {
+    rgb.resize(size_t(w) * size_t(h) * 3);
+    if (tjDecompress2(tj, jpeg.data(), (unsigned long)jpeg.size(), rgb.data(), w, 0, h, TJPF_RGB,
+                      0) != 0)
+      rgb.clear();
+  }
+  tjDestroy(tj);
+  if (sub) *sub = subsampling;
+  return rgb;
 }
 
 std::string data_dir() {

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <ostream>
 #include <random>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,13 @@ std::vector<uint8_t> make_file(const std::vector<std::string>& header_lines,
 
 // A folder of `count` random frames of w x h, 0000.hdr upwards (false if a write failed).
 bool write_random_sequence(const std::string& dir, int w, int h, int count);
+
+// A string's bytes (a file read with read_file_text, a response body) as a span.
+std::span<const uint8_t> bytes_of(const std::string& s);
+// TurboJPEG's RGB decode of `jpeg`: empty unless it decodes whole; its size in w and h (from
+// the header), its chroma subsampling (TJSAMP_*) in *sub when given.
+std::vector<uint8_t> decode_jpeg_rgb(std::span<const uint8_t> jpeg, int& w, int& h,
+                                     int* sub = nullptr);
 
 std::string data_dir();                               // tests/data in the source tree
 std::string read_file_text(const std::string& path);  // the whole file, empty if unreadable

@@ -39,16 +39,8 @@ std::vector<uint8_t> test_jpeg(int w, int h, bool grey) {
 
 // Width and height of a JPEG that decodes whole; {0, 0} otherwise.
 std::pair<int, int> decoded_size(std::span<const uint8_t> jpeg) {
-  tjhandle tj = tjInitDecompress();
-  int w = 0, h = 0, sub = 0, cs = 0;
-  std::pair<int, int> size{0, 0};
-  if (tjDecompressHeader3(tj, jpeg.data(), jpeg.size(), &w, &h, &sub, &cs) == 0) {
-    std::vector<uint8_t> rgb(size_t(w) * size_t(h) * 3);
-    if (tjDecompress2(tj, jpeg.data(), jpeg.size(), rgb.data(), w, 0, h, TJPF_RGB, 0) == 0)
-      size = {w, h};
-  }
-  tjDestroy(tj);
-  return size;
+  int w = 0, h = 0;
+  return test::decode_jpeg_rgb(jpeg, w, h).empty() ? std::make_pair(0, 0) : std::make_pair(w, h);
 }
 
 GainMapMetadata sample_metadata() {

@@ -100,14 +100,8 @@ TEST(Bandwidth, RenditionsAreTheirSizeAndMadeOnlyWhileAskedFor) {
   ASSERT_EQ(alias.size(), 2u);
   ASSERT_TRUE(test::jpeg_size(alias[1].jpeg, w, h));
   EXPECT_EQ(w, 64);
-  // Nobody asks now (once the server has seen the last client go, and the frames in flight
-  // are out): while the full stream goes on, no more renditions are made.
-  ASSERT_TRUE(test::wait_for([&] { return test::get_json(c, "/api/state")["renditions"] == 0; }));
-  ASSERT_EQ(test::read_parts(s, 8).size(), 8u);
-  const int64_t made = rendition_count(c);
-  EXPECT_GT(made, 4);
-  ASSERT_EQ(test::read_parts(s, 12).size(), 12u);
-  EXPECT_EQ(rendition_count(c), made);
+  // Nobody asks now: while the full stream goes on, no more renditions are made.
+  EXPECT_GT(test::made_once_renditions_left(s, c, [&] { return rendition_count(c); }), 4);
 }
 
 TEST(Bandwidth, MalformedOrTooManyWidthsAndRatesAreRefused) {

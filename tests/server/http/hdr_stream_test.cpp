@@ -3,7 +3,6 @@
 // made only while someone asks; every malformed value a 400.
 #include <gtest/gtest.h>
 #include <httplib.h>
-#include <turbojpeg.h>
 
 #include <atomic>
 #include <nlohmann/json.hpp>
@@ -23,25 +22,6 @@ using json = nlohmann::json;
 using test::Part;
 using test::ServeProcess;
 
-std::span<const uint8_t> bytes_of(const std::string& s) {
-  return {reinterpret_cast<const uint8_t*>(s.data()), s.size()};
-}
-
-// TurboJPEG's RGB decode of a JPEG (empty if it is none); its size in w and h.
-std::vector<uint8_t> decode_rgb(std::span<const uint8_t> jpeg, int& w, int& h) {
-  tjhandle tj = tjInitDecompress();
-  int sub = 0, space = 0;
-  std::vector<uint8_t> out;
-  if (tjDecompressHeader3(tj, jpeg.data(), (unsigned long)jpeg.size(), &w, &h, &sub, &space) == 0) {
-    out.resize(size_t(w) * size_t(h) * 3);
-    if (tjDecompress2(tj, jpeg.data(), (unsigned long)jpeg.size(), out.data(), w, 0, h, TJPF_RGB,
-                      0) != 0)
-      out.clear();
-  }
-  tjDestroy(tj);
-  return out;
-}
-
 int64_t gain_maps_made(httplib::Client& c) {
   const json state = test::get_json(c, "/api/state");
   if (!state["stage_ms"].contains("gain_map")) return 0;
@@ -56,13 +36,13 @@ TEST(HdrStream, PartsAreUltraHdrFilesMadeOnlyWhileAskedFor) {
   const auto parts = test::read_parts(s, 4, 10, "/stream.mjpg?hdr=1");
   ASSERT_EQ(parts.size(), 4u);
   for (const Part& p : parts) {
-    auto file = split_ultrahdr(bytes_of(p.jpeg));
+    auto file = split_ultrahdr(test::bytes_of(p.jpeg));
     ASSERT_TRUE(file.ok()) << file.error().message;
     int w = 0, h = 0, mw = 0, mh = 0;
-    EXPECT_FALSE(decode_rgb(file->primary, w, h).empty());
+    EXPECT_FALSE(test::decode_jpeg_rgb(file->primary, w, h).empty());
     EXPECT_EQ(w, 96);
     EXPECT_EQ(h, 48);
-    EXPECT_FALSE(decode_rgb(file->gain_map, mw, mh).empty());
+    EXPECT_FALSE(test::decode_jpeg_rgb(file->gain_map, mw, mh).empty());
     EXPECT_EQ(mw, 24);
     EXPECT_EQ(mh, 12);
     EXPECT_TRUE(check_gain_map_metadata(file->metadata).ok());
@@ -74,28 +54,23 @@ TEST(HdrStream, PartsAreUltraHdrFilesMadeOnlyWhileAskedFor) {
   auto small = c.Get("/snapshot.jpg?hdr=1&width=48");
   ASSERT_TRUE(small);
   ASSERT_EQ(small->status, 200);
-  auto file = split_ultrahdr(bytes_of(small->body));
+  auto file = split_ultrahdr(test::bytes_of(small->body));
   ASSERT_TRUE(file.ok()) << file.error().message;
   int w = 0, h = 0;
-  decode_rgb(file->primary, w, h);
+  test::decode_jpeg_rgb(file->primary, w, h);
   EXPECT_EQ(w, 48);
   EXPECT_EQ(h, 24);
-  decode_rgb(file->gain_map, w, h);
+  test::decode_jpeg_rgb(file->gain_map, w, h);
   EXPECT_EQ(w, 24);
   const auto plain = test::read_parts(s, 2);
   ASSERT_EQ(plain.size(), 2u);
-  EXPECT_FALSE(split_ultrahdr(bytes_of(plain[1].jpeg)).ok());
+  EXPECT_FALSE(split_ultrahdr(test::bytes_of(plain[1].jpeg)).ok());
   auto sdr_small = c.Get("/snapshot.jpg?width=48&hdr=0");
   ASSERT_TRUE(sdr_small);
-  EXPECT_FALSE(split_ultrahdr(bytes_of(sdr_small->body)).ok());
+  EXPECT_FALSE(split_ultrahdr(test::bytes_of(sdr_small->body)).ok());
   EXPECT_TRUE(test::jpeg_size(sdr_small->body, w, h));
   // Once nobody asks, no gain map is made while the SDR stream goes on.
-  ASSERT_TRUE(test::wait_for([&] { return test::get_json(c, "/api/state")["renditions"] == 0; }));
-  ASSERT_EQ(test::read_parts(s, 6).size(), 6u);
-  const int64_t made = gain_maps_made(c);
-  EXPECT_GE(made, 4);
-  ASSERT_EQ(test::read_parts(s, 12).size(), 12u);
-  EXPECT_EQ(gain_maps_made(c), made);
+  EXPECT_GE(test::made_once_renditions_left(s, c, [&] { return gain_maps_made(c); }), 4);
 }
 
 TEST(HdrStream, ThePrimaryImageIsTheSdrFrameAndTheCapIsALiveParameter) {
@@ -114,11 +89,11 @@ TEST(HdrStream, ThePrimaryImageIsTheSdrFrameAndTheCapIsALiveParameter) {
   const auto hdr = test::read_parts(s, 2, 10, "/stream.mjpg?hdr=1");
   ASSERT_EQ(sdr.size(), 2u);
   ASSERT_EQ(hdr.size(), 2u);
-  auto file = split_ultrahdr(bytes_of(hdr[1].jpeg));
+  auto file = split_ultrahdr(test::bytes_of(hdr[1].jpeg));
   ASSERT_TRUE(file.ok()) << file.error().message;
   int w = 0, h = 0, pw = 0, ph = 0;
-  const auto want = decode_rgb(bytes_of(sdr[1].jpeg), w, h);
-  const auto got = decode_rgb(file->primary, pw, ph);
+  const auto want = test::decode_jpeg_rgb(test::bytes_of(sdr[1].jpeg), w, h);
+  const auto got = test::decode_jpeg_rgb(file->primary, pw, ph);
   ASSERT_FALSE(want.empty());
   EXPECT_TRUE(got == want) << "the HDR file's primary image is the SDR frame";
   const double capacity = file->metadata.capacity_max_log2;
@@ -130,7 +105,7 @@ TEST(HdrStream, ThePrimaryImageIsTheSdrFrameAndTheCapIsALiveParameter) {
   ASSERT_TRUE(test::wait_for([&] {
     auto r = c.Get("/snapshot.jpg?hdr=1");
     if (!r || r->status != 200) return false;
-    auto f = split_ultrahdr(bytes_of(r->body));
+    auto f = split_ultrahdr(test::bytes_of(r->body));
     return f.ok() && f->metadata.capacity_max_log2 == 1.0 && f->metadata.max_log2 <= 1 + 1.0 / 64;
   }));
   for (const char* body :
@@ -157,7 +132,7 @@ TEST(HdrStream, MalformedHdrValuesAreRefused) {
   auto alias = c.Get("/?action=snapshot&hdr=1");
   ASSERT_TRUE(alias);
   EXPECT_EQ(alias->status, 200);
-  EXPECT_TRUE(split_ultrahdr(bytes_of(alias->body)).ok());
+  EXPECT_TRUE(split_ultrahdr(test::bytes_of(alias->body)).ok());
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -60,6 +61,50 @@ int raw_status(int port, const std::string& request) {
   return std::atoi(buf + 9);  // "HTTP/1.1 400 ..."
 }
 
+// A connection that has sent `GET path` (-1 if it could not connect); a small receive buffer
+// when `small_buffer`, for a client that never reads.
+int send_get(int port, const std::string& path, bool small_buffer = false) {
+  const int fd = connect_to(port);
+  if (fd < 0) return -1;
+  if (small_buffer) {
+    int small = 2048;
+    setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &small, sizeof small);
+  }
+  const std::string req = "GET " + path + " HTTP/1.1\r\nHost: x\r\n\r\n";
+  send(fd, req.data(), req.size(), MSG_NOSIGNAL);
+  return fd;
+}
+
+// Waves of `per_wave` connections asking for path_of(i), left 150 ms, then closed, every
+// second one with a reset; with `peek`, every third reads a little first.
+void connection_storm(int port, int waves, int per_wave,
+                      const std::function<std::string(int)>& path_of, bool peek) {
+  for (int wave = 0; wave < waves; ++wave) {
+    std::vector<int> fds;
+    for (int i = 0; i < per_wave; ++i)
+      if (const int fd = send_get(port, path_of(i)); fd >= 0) fds.push_back(fd);
+    std::this_thread::sleep_for(std::chrono::milliseconds(150));
+    for (size_t i = 0; i < fds.size(); ++i) {
+      if (peek && i % 3 == 0) {
+        char buf[256];
+        recv(fds[i], buf, sizeof buf, MSG_DONTWAIT);
+      }
+      if (i % 2 == 0) {
+        linger l{1, 0};  // close with RST
+        setsockopt(fds[i], SOL_SOCKET, SO_LINGER, &l, sizeof l);
+      }
+      close(fds[i]);
+    }
+  }
+}
+
+// `count` clients that ask for `path` and never read a byte, left open.
+std::vector<int> stalled_readers(int port, int count, const std::string& path) {
+  std::vector<int> fds;
+  for (int i = 0; i < count; ++i) fds.push_back(send_get(port, path, true));
+  return fds;
+}
+
 // A client that reads the stream in the background and counts the parts it gets.
 struct Watcher {
   std::atomic<int> parts{0};
@@ -97,39 +142,10 @@ TEST(Hostile, ConnectionStormsAndStalledClientsDoNotStopTheStream) {
   ASSERT_GT(good.over(1.0), 10 / test::time_scale());
   const int64_t rss_before = s.resident_bytes();
   // Waves of connections that ask for the stream, read a little or nothing, and vanish, some
-  // with a reset.
-  for (int wave = 0; wave < 6; ++wave) {
-    std::vector<int> fds;
-    for (int i = 0; i < 50; ++i) {
-      const int fd = connect_to(s.port());
-      if (fd < 0) continue;
-      const std::string req = "GET /stream.mjpg HTTP/1.1\r\nHost: x\r\n\r\n";
-      send(fd, req.data(), req.size(), MSG_NOSIGNAL);
-      fds.push_back(fd);
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(150));
-    for (size_t i = 0; i < fds.size(); ++i) {
-      if (i % 3 == 0) {
-        char buf[256];
-        recv(fds[i], buf, sizeof buf, MSG_DONTWAIT);
-      }
-      if (i % 2 == 0) {
-        linger l{1, 0};  // close with RST
-        setsockopt(fds[i], SOL_SOCKET, SO_LINGER, &l, sizeof l);
-      }
-      close(fds[i]);
-    }
-  }
-  // Twenty that never read a byte, left open.
-  std::vector<int> stalled;
-  for (int i = 0; i < 20; ++i) {
-    const int fd = connect_to(s.port());
-    int small = 2048;
-    setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &small, sizeof small);
-    const std::string req = "GET /stream.mjpg HTTP/1.1\r\nHost: x\r\n\r\n";
-    send(fd, req.data(), req.size(), MSG_NOSIGNAL);
-    stalled.push_back(fd);
-  }
+  // with a reset; then twenty that never read a byte, left open.
+  connection_storm(
+      s.port(), 6, 50, [](int) { return "/stream.mjpg"; }, true);
+  const std::vector<int> stalled = stalled_readers(s.port(), 20, "/stream.mjpg");
   EXPECT_GT(good.over(2.0), 30 / test::time_scale()) << "the good client slowed down";
   httplib::Client c("127.0.0.1", s.port());
   const json state = test::get_json(c, "/api/state");
@@ -156,33 +172,9 @@ TEST(Hostile, HdrConnectionStormsAndStalledReadersAreLetGo) {
   const int64_t rss_before = s.resident_bytes();
   const char* paths[] = {"/stream.mjpg?hdr=1", "/stream.mjpg?hdr=1&width=48",
                          "/snapshot.jpg?hdr=1&width=40", "/stream.mjpg?width=40&fps=2"};
-  for (int wave = 0; wave < 4; ++wave) {
-    std::vector<int> fds;
-    for (int i = 0; i < 30; ++i) {
-      const int fd = connect_to(s.port());
-      if (fd < 0) continue;
-      const std::string req = std::string("GET ") + paths[i % 4] + " HTTP/1.1\r\nHost: x\r\n\r\n";
-      send(fd, req.data(), req.size(), MSG_NOSIGNAL);
-      fds.push_back(fd);
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(150));
-    for (size_t i = 0; i < fds.size(); ++i) {
-      if (i % 2 == 0) {
-        linger l{1, 0};
-        setsockopt(fds[i], SOL_SOCKET, SO_LINGER, &l, sizeof l);
-      }
-      close(fds[i]);
-    }
-  }
-  std::vector<int> stalled;
-  for (int i = 0; i < 10; ++i) {
-    const int fd = connect_to(s.port());
-    int small = 2048;
-    setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &small, sizeof small);
-    const std::string req = "GET /stream.mjpg?hdr=1 HTTP/1.1\r\nHost: x\r\n\r\n";
-    send(fd, req.data(), req.size(), MSG_NOSIGNAL);
-    stalled.push_back(fd);
-  }
+  connection_storm(
+      s.port(), 4, 30, [&](int i) { return paths[i % 4]; }, false);
+  const std::vector<int> stalled = stalled_readers(s.port(), 10, "/stream.mjpg?hdr=1");
   EXPECT_GT(sdr.over(2.0), 30 / test::time_scale()) << "the SDR watcher slowed down";
   EXPECT_GT(hdr.over(2.0), 30 / test::time_scale()) << "the HDR watcher slowed down";
   for (int fd : stalled) close(fd);
