@@ -34,12 +34,18 @@ struct KeyBody {
   using F = typename V::F;
   using I = typename V::I;
 
+  // log2(x) as a whole number and a fraction: log2 = whole + frac, |frac| <= 1/2.
+  struct Parts {
+    I whole;
+    F frac;
+  };
+
   // log2 of positive, finite, normal x = m 2^e, m in (sqrt(1/2), sqrt(2)]: exponent and
   // mantissa in one integer step, then the series. Subtracting the bits of the smallest
   // reduced mantissa (the float after sqrt(1/2)) puts e in the top bits (an arithmetic
   // shift: e may be negative) and m's offset from it in the low 23; it is the same m and e
   // as taking m in [1, 2) and halving it above sqrt(2), in four integer operations.
-  static F log2(F x) {
+  static Parts log2_parts(F x) {
     const I lowest = V::seti(kReducedMantissaFirstBits);
     const I shifted = V::subi(V::bits(x), lowest);
     const I e = V::sra(shifted, 23);
@@ -56,20 +62,28 @@ struct KeyBody {
       poly = V::add(V::set(kLog2C3), V::mul(t2, poly));
       poly = V::add(V::set(kLog2C1), V::mul(t2, poly));
     }
-    return V::add(V::to_float(e), V::mul(t, poly));
+    return {e, V::mul(t, poly)};
+  }
+  static F log2(F x) {
+    const Parts p = log2_parts(x);
+    return V::add(V::to_float(p.whole), p.frac);
   }
 
   // log2(delta + L), NaN and negative L as 0, +Inf as FLT_MAX. No clamp is needed for +Inf:
   // log2 above reads its bits as 2^128 exactly, and log2(FLT_MAX) rounds to 128 as well.
-  static F log2_luminance(F r, F g, F b, const KeyLumParams& p) {
+  static Parts log2_luminance_parts(F r, F g, F b, const KeyLumParams& p) {
     F l = V::add(V::add(V::mul(V::set(p.weights[0]), r), V::mul(V::set(p.weights[1]), g)),
                  V::mul(V::set(p.weights[2]), b));
     l = V::max(l, V::set(0.0f));  // maxps: the second operand (0) when l is NaN
-    return log2(V::add(l, V::set(p.delta)));
+    return log2_parts(V::add(l, V::set(p.delta)));
+  }
+  static F log2_luminance(F r, F g, F b, const KeyLumParams& p) {
+    const Parts q = log2_luminance_parts(r, g, b, p);
+    return V::add(V::to_float(q.whole), q.frac);
   }
 
   // log2(L + delta) = log2(lm + delta 2^(136 - E)) + (E - 136), 2^(136 - E) exact; E = 0 black.
-  static F log2_rgbe(I px, const KeyRgbeParams& p) {
+  static Parts log2_rgbe(I px, const KeyRgbeParams& p) {
     const I e_raw = V::srl(px, 24);
     const I e = V::maxi(e_raw, V::seti(kKeyMinExponentByte));
     const I mask = V::seti(0xff);
@@ -82,9 +96,51 @@ struct KeyBody {
     lm = V::select(V::eqi(e_raw, V::seti(0)), V::set(0.0f), lm);
     const F scale = V::from_bits(V::sll(V::subi(V::seti(263), e), 23));
     const F x = V::add(lm, V::mul(V::set(p.delta), scale));
-    return V::add(KeyBody<V, false>::log2(x), V::to_float(V::subi(e, V::seti(136))));
+    const Parts q = KeyBody<V, false>::log2_parts(x);
+    return {V::addi(q.whole, V::subi(e, V::seti(136))), q.frac};
   }
 };
+
+// Sums of log2 values in fixed point: the whole parts as integers and the fractions in units
+// of 2^-24 (each rounded to nearest: at most 2^-25 off, below the series' own error), in int32
+// lanes moved to int64 totals every kFlushEvery groups, before they could overflow (|frac|
+// <= 2^23 units, |whole| <= 300). Integer sums do not depend on their order, so every kernel,
+// lane width, step and row split gives the same total, bit for bit.
+template <class V>
+struct Log2Sum {
+  static constexpr int kFlushEvery = 64;
+  using I = typename V::I;
+  I whole = V::seti(0), frac = V::seti(0);
+  int pending = 0;
+  int64_t whole_total = 0, frac_total = 0;
+
+  template <class Parts>
+  HDRCAST_KEY_INLINE void add(const Parts& q) {
+    whole = V::addi(whole, q.whole);
+    frac = V::addi(frac, V::round_to_int(V::mul(q.frac, V::set(0x1p24f))));
+    if (++pending == kFlushEvery) flush();
+  }
+  void flush() {
+    int32_t w[V::width], f[V::width];
+    V::store_i(w, whole);
+    V::store_i(f, frac);
+    for (int k = 0; k < V::width; ++k) {
+      whole_total += w[k];
+      frac_total += f[k];
+    }
+    whole = V::seti(0);
+    frac = V::seti(0);
+    pending = 0;
+  }
+};
+
+// The double total of fixed-point sums (exact while the frame has fewer than 2^29 pixels).
+template <class... Sums>
+double log2_total(Sums&... sums) {
+  int64_t whole = 0, frac = 0;
+  ((sums.flush(), whole += sums.whole_total, frac += sums.frac_total), ...);
+  return double(whole) + double(frac) * 0x1p-24;
+}
 
 // Three planes of V::width pixels whose lanes may be in any pixel order (a sum does not
 // care): the lane type's cheaper unordered split where it has one.
@@ -100,15 +156,17 @@ HDRCAST_KEY_INLINE void load_rgb_for_sum(const float* p, typename V::F& r, typen
 
 template <class V, bool Fast>
 double sum_log2_float_body(const float* rgb, int count, int step, const KeyLumParams& p) {
-  typename V::Acc acc, acc2;
+  using B = KeyBody<V, Fast>;
+  Log2Sum<V> sum, sum2;
+  Log2Sum<ScalarLanes> rest;
   int i = 0;
   // Two independent groups an iteration: the log2's division and series are long chains.
   for (; step == 1 && i + 2 * V::width <= count; i += 2 * V::width) {
     typename V::F r, g, b, r2, g2, b2;
     load_rgb_for_sum<V>(rgb + 3 * size_t(i), r, g, b);
     load_rgb_for_sum<V>(rgb + 3 * size_t(i + V::width), r2, g2, b2);
-    V::accumulate(acc, KeyBody<V, Fast>::log2_luminance(r, g, b, p));
-    V::accumulate(acc2, KeyBody<V, Fast>::log2_luminance(r2, g2, b2, p));
+    sum.add(B::log2_luminance_parts(r, g, b, p));
+    sum2.add(B::log2_luminance_parts(r2, g2, b2, p));
   }
   for (; i + V::width <= count; i += V::width) {
     typename V::F r, g, b;
@@ -118,14 +176,13 @@ double sum_log2_float_body(const float* rgb, int count, int step, const KeyLumPa
     } else {
       V::load_rgb_strided(px, step, r, g, b);
     }
-    V::accumulate(acc, KeyBody<V, Fast>::log2_luminance(r, g, b, p));
+    sum.add(B::log2_luminance_parts(r, g, b, p));
   }
-  double sum = V::total(acc) + V::total(acc2);
   for (; i < count; ++i) {  // the remainder on the scalar lanes
     const float* px = rgb + 3 * size_t(i) * size_t(step);
-    sum += double(KeyBody<ScalarLanes, Fast>::log2_luminance(px[0], px[1], px[2], p));
+    rest.add(KeyBody<ScalarLanes, Fast>::log2_luminance_parts(px[0], px[1], px[2], p));
   }
-  return sum;
+  return log2_total(sum, sum2, rest);
 }
 
 template <class V>
@@ -159,30 +216,30 @@ void log2_float_of(const float* rgb, int count, const KeyLumParams& p, float* ou
 
 template <class V>
 double sum_log2_rgbe_of(const uint8_t* rgbe, int count, int step, const KeyRgbeParams& p) {
-  typename V::Acc acc, acc2;
+  using B = KeyBody<V, false>;
+  Log2Sum<V> sum, sum2;
+  Log2Sum<ScalarLanes> rest;
   int i = 0;
   // Two independent groups an iteration, as for float frames.
   for (; step == 1 && i + 2 * V::width <= count; i += 2 * V::width) {
     const uint8_t* px = rgbe + 4 * size_t(i);
-    V::accumulate(acc, KeyBody<V, false>::log2_rgbe(V::load_rgbe(px), p));
-    V::accumulate(acc2, KeyBody<V, false>::log2_rgbe(V::load_rgbe(px + 4 * V::width), p));
+    sum.add(B::log2_rgbe(V::load_rgbe(px), p));
+    sum2.add(B::log2_rgbe(V::load_rgbe(px + 4 * V::width), p));
   }
   // Every second pixel: two full loads and one in-register shuffle, where the lanes have it.
   // The loads reach one pixel past the last one sampled, hence i + width < count.
   if constexpr (requires { V::load_rgbe_even(rgbe); }) {
     for (; step == 2 && i + V::width < count; i += V::width)
-      V::accumulate(acc, KeyBody<V, false>::log2_rgbe(V::load_rgbe_even(rgbe + 8 * size_t(i)), p));
+      sum.add(B::log2_rgbe(V::load_rgbe_even(rgbe + 8 * size_t(i)), p));
   }
   for (; i + V::width <= count; i += V::width) {
     const uint8_t* px = rgbe + 4 * size_t(i) * size_t(step);
-    V::accumulate(acc, KeyBody<V, false>::log2_rgbe(
-                           step == 1 ? V::load_rgbe(px) : V::load_rgbe_strided(px, step), p));
+    sum.add(B::log2_rgbe(step == 1 ? V::load_rgbe(px) : V::load_rgbe_strided(px, step), p));
   }
-  double sum = V::total(acc) + V::total(acc2);
   for (; i < count; ++i)
-    sum += double(KeyBody<ScalarLanes, false>::log2_rgbe(
+    rest.add(KeyBody<ScalarLanes, false>::log2_rgbe(
         ScalarLanes::load_rgbe(rgbe + 4 * size_t(i) * size_t(step)), p));
-  return sum;
+  return log2_total(sum, sum2, rest);
 }
 
 template <class V>

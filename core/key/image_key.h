@@ -24,7 +24,7 @@ double reference_key(const FloatImage& image, double delta = 1e-4);
 double max_luminance(const FloatImage& image);
 
 enum class KeyMethod {
-  exact,  // float luminance, five-term log2 (about 2e-7), double sums
+  exact,  // float luminance, five-term log2 (about 2e-7), fixed-point sums (2^-24)
   fast,   // two-term log2 (about 9e-5)
   sdk64,  // the DirectX sample's 64 x 64 reduction: 3 x 3 samples a cell
 };

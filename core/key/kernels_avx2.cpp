@@ -1,4 +1,4 @@
-// AVX2 image-key kernels: the lane-templated body on Avx2Lanes, per-lane double sums.
+// AVX2 image-key kernels: the lane-templated body on Avx2Lanes, per-lane fixed-point sums.
 #include "key/body.h"
 #include "simd/lanes_avx2.h"
 

@@ -1,4 +1,4 @@
-// AVX-512 image-key kernels: the lane-templated body on Avx512Lanes, per-lane double sums.
+// AVX-512 image-key kernels: the lane-templated body on Avx512Lanes, per-lane fixed-point sums.
 #include "key/body.h"
 #include "simd/lanes_avx512.h"
 

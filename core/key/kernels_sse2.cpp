@@ -1,4 +1,4 @@
-// SSE2 image-key kernels: the lane-templated body on Sse2Lanes, per-lane double sums.
+// SSE2 image-key kernels: the lane-templated body on Sse2Lanes, per-lane fixed-point sums.
 #include "key/body.h"
 #include "simd/lanes_sse2.h"
 

@@ -56,7 +56,7 @@ TEST_P(KeyKernelTest, SumsAgreeWithTheSpecificationForEveryStep) {
     for (int count : {1, 7, 8, 33, 4000 / step}) {
       const double a = simd().sum_log2_float(px.data(), count, step, p);
       const double b = spec().sum_log2_float(px.data(), count, step, p);
-      ASSERT_NEAR(a, b, 1e-9 * std::max(1.0, std::abs(b))) << "step " << step << " count " << count;
+      ASSERT_EQ(a, b) << "step " << step << " count " << count;  // fixed-point sums
     }
 }
 
@@ -73,8 +73,7 @@ TEST_P(KeyKernelTest, RgbeSumsAgreeWithTheSpecificationIncludingBlackAndTinyExpo
       for (int count : {5, 8, 9, 33, 3000 / step - 1}) {
         const double a = simd().sum_log2_rgbe(px.data(), count, step, p);
         const double b = spec().sum_log2_rgbe(px.data(), count, step, p);
-        ASSERT_NEAR(a, b, 1e-9 * std::max(1.0, std::abs(b)))
-            << "step " << step << " count " << count;
+        ASSERT_EQ(a, b) << "step " << step << " count " << count;
       }
   }
 }
@@ -90,7 +89,7 @@ TEST_P(KeyKernelTest, EverySecondRgbePixelOfOddRowsReadsNothingPastTheRow) {
     for (auto& b : px) b = uint8_t(rng());
     const double a = simd().sum_log2_rgbe(px.data(), count, 2, p);
     const double b = spec().sum_log2_rgbe(px.data(), count, 2, p);
-    ASSERT_NEAR(a, b, 1e-9 * std::max(1.0, std::abs(b))) << "count " << count;
+    ASSERT_EQ(a, b) << "count " << count;
   }
 }
 
@@ -108,8 +107,9 @@ TEST_P(KeyKernelTest, InfiniteLuminanceCountsAsTheLargestFloat) {
       ASSERT_EQ(a[size_t(i)], b[size_t(i)]) << i << (fast ? " fast" : "");
       ASSERT_NEAR(a[size_t(i)], 128.0f, 1e-5f);
     }
-    EXPECT_EQ(simd().sum_log2_float(inf.data(), 32, 1, p),
-              simd().sum_log2_float(largest.data(), 32, 1, p));
+    // The sums are in units of 2^-24 (key/body.h): log2(FLT_MAX) is 128 less 8.6e-8 there.
+    EXPECT_NEAR(simd().sum_log2_float(inf.data(), 32, 1, p), 32 * 128.0, 32 * 0x1p-24);
+    EXPECT_NEAR(simd().sum_log2_float(largest.data(), 32, 1, p), 32 * 128.0, 32 * 0x1p-24);
   }
 }
 
