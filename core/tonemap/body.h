@@ -45,6 +45,12 @@ alignas(64) constexpr float kPowScale16[16] = {0,
                                                kPowScale8[6],
                                                269.025f};
 constexpr float kSrgbLinearLimit = 0.0031308f;
+// Below this, a value may be on the linear segment or (exponent -9) outside the eight-entry
+// table: srgb_value's slow case.
+constexpr float kSrgbSlowBelow = 0x1p-8f;
+// The largest float below 1: the curve's output clamps here, so c = 1 needs no case of its
+// own in the eight-entry table (its code, 255, is the same).
+constexpr float kBelowOne = 0x1.fffffep-1f;
 // m^(5/12) on [1, 2) to 1.8e-6 relative, for the exact method (tools/fit_srgb_polynomial.py).
 // With the table above, srgb_value<5> is within 3.9e-4 of the double value over every float
 // in [2^-14, 1]; a value whose fraction is within kSrgbTieGuard of a rounding boundary may
@@ -90,7 +96,7 @@ struct ToneBody {
           w2(V::set(p.weights[2])) {}
   };
 
-  // Linear display values in [0, 1] for one group of pixels.
+  // Linear display values in [0, 1) (at most kBelowOne) for one group of pixels.
   HDRCAST_TONE_INLINE static void curve(F& r, F& g, F& b, const Vecs& k) {
     const F zero = V::set(0.0f), one = V::set(1.0f);
     if constexpr (M::mirror) {  // the SDK: c *= middle grey / (adapted + 0.001); c /= 1 + c
@@ -119,28 +125,27 @@ struct ToneBody {
       den = V::add(one, ls);
     }
     const F s = V::select(V::gt(l, zero), V::div(num, den), zero);
-    r = V::min(V::max(V::mul(r, s), zero), one);
-    g = V::min(V::max(V::mul(g, s), zero), one);
-    b = V::min(V::max(V::mul(b, s), zero), one);
+    const F top = V::set(kBelowOne);
+    r = V::min(V::max(V::mul(r, s), zero), top);
+    g = V::min(V::max(V::mul(g, s), zero), top);
+    b = V::min(V::max(V::mul(b, s), zero), top);
   }
 
   // 255 (1.055 c^(5/12) - 0.055) + 0.5 (or 255 * 12.92 c + 0.5 on the linear segment) for c in
-  // [0, 1], c = m 2^e: the exponent's factor from the table, the mantissa's from the series
-  // of degree 3 (fast) or 5 (exact), the scale and offsets folded into both. Truncated, it is
-  // the code.
-  // `maybe_linear`: whether some value of the group may lie on the linear segment (false
-  // only when the caller has checked that none does).
+  // [0, kBelowOne], c = m 2^e: the exponent's factor from the table, the mantissa's from the
+  // series of degree 3 (fast) or 5 (exact), the scale and offsets folded into both. Truncated,
+  // it is the code.
+  // `maybe_linear`: whether some value of the group may lie below kSrgbSlowBelow (false only
+  // when the caller has checked that none does): the linear segment, and exponent -9, which
+  // shares exponent -1's slot of the eight-entry table.
   // `bias` is added to both segments' offsets (the exact method's guard, see encode).
   // `Fused`: the series' multiply-adds rounded once where the lanes have it (fused_mul_add), for
   // the exact method only: its guard and table make the codes independent of that rounding.
   template <int Degree, bool Fused = false>
   HDRCAST_TONE_INLINE static F srgb_value(F c, bool maybe_linear = true, float bias = 0.0f) {
-    // Exponents -9 .. -1 only for the eight-entry table; the 16-entry one also has c = 1.
-    F cp = c;
-    if constexpr (!V::permute16) cp = V::min(c, V::set(0x1.fffffep-1f));
-    const I bits = V::bits(cp);
-    // m - 1 (below the linear limit, where cp may be 0, the power is not used).
-    const F x = V::sub(V::mantissa(cp), V::set(1.0f));
+    const I bits = V::bits(c);
+    // m - 1 (below the linear limit, where c may be 0, the power is not used).
+    const F x = V::sub(V::mantissa(c), V::set(1.0f));
     // Estrin's scheme: pairs (c0 + c1 x), (c2 + c3 x), ... combined by powers of x^2, so the
     // dependency chain stays short.
     const F x2 = V::mul(x, x);
@@ -157,13 +162,14 @@ struct ToneBody {
       poly = mul_add<Fused>(V::mul(x2, x2), p45, mul_add<Fused>(x2, p23, p01));
     }
     // The exponent's factor: one 16-entry permute where the lanes have one (AVX-512's vpermps
-    // spans 16 floats); elsewhere the eight-entry table and a blend for e = -9. The same numbers.
+    // spans 16 floats); elsewhere the eight-entry table, and a blend for e = -9 in the slow
+    // case. The same numbers.
     F t;
     if constexpr (V::permute16) {
       t = V::lookup16(kPowScale16, V::srl(bits, 23));
     } else {
-      t = V::select(V::lt(cp, V::set(0x1p-8f)), V::set(kPowScaleMinus9),
-                    V::lookup8(kPowScale8, V::srl(bits, 23)));
+      t = V::lookup8(kPowScale8, V::srl(bits, 23));
+      if (maybe_linear) t = V::select(V::lt(c, V::set(kSrgbSlowBelow)), V::set(kPowScaleMinus9), t);
     }
     const F power =
         mul_add<Fused>(poly, t, V::set(0.5f - 255.0f * 0.055f + bias));  // at most 255.5 + bias
@@ -247,24 +253,24 @@ struct ToneBody {
                                         const uint32_t* lut, I& qr, I& qg, I& qb) {
     curve(r, g, b, k);
     if (add) add_row(add, r, g, b);
-    // One test for the linear segment for the three channels (they are rarely on it); the
+    // One test for srgb_value's slow case for the three channels (they are rarely in it); the
     // mirror has no sRGB curve and skips it.
     bool maybe_linear = false;
     if constexpr (!M::mirror)
-      maybe_linear = V::any(V::le(V::min(V::min(r, g), b), V::set(kSrgbLinearLimit)));
+      maybe_linear = V::any(V::lt(V::min(V::min(r, g), b), V::set(kSrgbSlowBelow)));
     qr = encode(r, lut, maybe_linear);
     qg = encode(g, lut, maybe_linear);
     qb = encode(b, lut, maybe_linear);
   }
 
-  // Bloom: added after the curve, clamped again to 1.
+  // Bloom: added after the curve, clamped again to kBelowOne.
   static void add_row(const float* add, F& r, F& g, F& b) {
     F ar, ag, ab;
     V::load_rgb(add, ar, ag, ab);
-    const F one = V::set(1.0f);
-    r = V::min(V::add(r, ar), one);
-    g = V::min(V::add(g, ag), one);
-    b = V::min(V::add(b, ab), one);
+    const F top = V::set(kBelowOne);
+    r = V::min(V::add(r, ar), top);
+    g = V::min(V::add(g, ag), top);
+    b = V::min(V::add(b, ab), top);
   }
 
   static I pack_rgbx(I r, I g, I b) {
@@ -527,7 +533,8 @@ void encode_srgb8_body(const float* linear, uint8_t* codes, int n) {
   const uint32_t* lut = srgb8_lut();
   int i = 0;
   for (; i + V::width <= n; i += V::width) {
-    const typename V::F c = V::min(V::max(V::load_f(linear + i), V::set(0.0f)), V::set(1.0f));
+    const typename V::F c =
+        V::min(V::max(V::load_f(linear + i), V::set(0.0f)), V::set(kBelowOne));
     V::store_u8(codes + i, ToneBody<V, M>::encode(c, lut));
   }
   if constexpr (V::width > 1) {
