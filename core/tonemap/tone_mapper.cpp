@@ -3,6 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "tonemap/effects.h"
 
@@ -188,9 +191,22 @@ ToneMapper::Worker& ToneMapper::worker(int k) {
 }
 
 double mean_luma(const Yuv420Image& f) {
+  // psadbw sums 16 bytes into two 64-bit lanes at a time (a plain loop widens each byte to
+  // 64 bits: 1.4 % of a 1080p frame's CPU); the rest one byte at a time.
+  const uint8_t* y = f.y.data();
+  const size_t n = f.y.size();
+  size_t i = 0;
   uint64_t sum = 0;
-  for (uint8_t v : f.y) sum += v;
-  return f.y.empty() ? 0.0 : double(sum) / double(f.y.size());
+#if defined(__SSE2__)
+  __m128i acc = _mm_setzero_si128();
+  for (; i + 16 <= n; i += 16)
+    acc = _mm_add_epi64(acc, _mm_sad_epu8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(y + i)),
+                                          _mm_setzero_si128()));
+  sum =
+      uint64_t(_mm_cvtsi128_si64(acc)) + uint64_t(_mm_cvtsi128_si64(_mm_unpackhi_epi64(acc, acc)));
+#endif
+  for (; i < n; ++i) sum += y[i];
+  return n ? double(sum) / double(n) : 0.0;
 }
 
 double mean_luma_rgbx(const uint8_t* rgbx, int width, int height) {
