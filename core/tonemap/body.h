@@ -533,8 +533,7 @@ void encode_srgb8_body(const float* linear, uint8_t* codes, int n) {
   const uint32_t* lut = srgb8_lut();
   int i = 0;
   for (; i + V::width <= n; i += V::width) {
-    const typename V::F c =
-        V::min(V::max(V::load_f(linear + i), V::set(0.0f)), V::set(kBelowOne));
+    const typename V::F c = V::min(V::max(V::load_f(linear + i), V::set(0.0f)), V::set(kBelowOne));
     V::store_u8(codes + i, ToneBody<V, M>::encode(c, lut));
   }
   if constexpr (V::width > 1) {
