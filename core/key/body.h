@@ -87,12 +87,14 @@ struct KeyBody {
     const I e_raw = V::srl(px, 24);
     const I e = V::maxi(e_raw, V::seti(kKeyMinExponentByte));
     const I mask = V::seti(0xff);
-    const F off = V::set(p.mantissa_offset);
-    const F mr = V::add(V::to_float(V::andi(px, mask)), off);
-    const F mg = V::add(V::to_float(V::andi(V::srl(px, 8), mask)), off);
-    const F mb = V::add(V::to_float(V::andi(V::srl(px, 16), mask)), off);
-    F lm = V::add(V::add(V::mul(V::set(p.weights[0]), mr), V::mul(V::set(p.weights[1]), mg)),
-                  V::mul(V::set(p.weights[2]), mb));
+    // w.(m + offset) as w.m + offset (w0 + w1 + w2): one add where there were three.
+    const float weighted_offset = p.mantissa_offset * (p.weights[0] + p.weights[1] + p.weights[2]);
+    const F mr = V::to_float(V::andi(px, mask));
+    const F mg = V::to_float(V::andi(V::srl(px, 8), mask));
+    const F mb = V::to_float(V::andi(V::srl(px, 16), mask));
+    F lm = V::add(V::add(V::add(V::mul(V::set(p.weights[0]), mr), V::mul(V::set(p.weights[1]), mg)),
+                         V::mul(V::set(p.weights[2]), mb)),
+                  V::set(weighted_offset));
     lm = V::select(V::eqi(e_raw, V::seti(0)), V::set(0.0f), lm);
     const F scale = V::from_bits(V::sll(V::subi(V::seti(263), e), 23));
     const F x = V::add(lm, V::mul(V::set(p.delta), scale));
