@@ -64,10 +64,8 @@ struct KeyBody {
     }
     return {e, V::mul(t, poly)};
   }
-  static F log2(F x) {
-    const Parts p = log2_parts(x);
-    return V::add(V::to_float(p.whole), p.frac);
-  }
+  static F value(const Parts& q) { return V::add(V::to_float(q.whole), q.frac); }
+  static F log2(F x) { return value(log2_parts(x)); }
 
   // log2(delta + L), NaN and negative L as 0, +Inf as FLT_MAX. No clamp is needed for +Inf:
   // log2 above reads its bits as 2^128 exactly, and log2(FLT_MAX) rounds to 128 as well.
@@ -78,8 +76,7 @@ struct KeyBody {
     return log2_parts(V::add(l, V::set(p.delta)));
   }
   static F log2_luminance(F r, F g, F b, const KeyLumParams& p) {
-    const Parts q = log2_luminance_parts(r, g, b, p);
-    return V::add(V::to_float(q.whole), q.frac);
+    return value(log2_luminance_parts(r, g, b, p));
   }
 
   // log2(L + delta) = log2(lm + delta 2^(136 - E)) + (E - 136), 2^(136 - E) exact; E = 0 black.

@@ -99,18 +99,6 @@ struct Avx2Lanes {
     const __m128i w = _mm_packs_epi32(lo, hi);
     _mm_storel_epi64(reinterpret_cast<__m128i*>(dst), _mm_packus_epi16(w, w));
   }
-  struct Acc {
-    __m256d lo = _mm256_setzero_pd(), hi = _mm256_setzero_pd();
-  };
-  static void accumulate(Acc& a, F x) {
-    a.lo = _mm256_add_pd(a.lo, _mm256_cvtps_pd(_mm256_castps256_ps128(x)));
-    a.hi = _mm256_add_pd(a.hi, _mm256_cvtps_pd(_mm256_extractf128_ps(x, 1)));
-  }
-  static double total(const Acc& a) {
-    alignas(32) double lanes[4];
-    _mm256_store_pd(lanes, _mm256_add_pd(a.lo, a.hi));
-    return (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]);
-  }
   static I mask_bits(M m) { return _mm256_castps_si256(m); }
   static I maxi(I a, I b) { return _mm256_max_epi32(a, b); }
   static void load_rgb_strided(const float* p, int step, F& r, F& g, F& b) {

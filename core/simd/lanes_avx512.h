@@ -206,20 +206,6 @@ struct Avx512Lanes {
     _mm_storeu_si128(reinterpret_cast<__m128i*>(dst), _mm512_cvtepi32_epi8(v));
   }
 
-  struct Acc {
-    __m512d lo = _mm512_setzero_pd(), hi = _mm512_setzero_pd();
-  };
-  static void accumulate(Acc& a, F x) {
-    a.lo = _mm512_add_pd(a.lo, _mm512_cvtps_pd(_mm512_castps512_ps256(x)));
-    a.hi = _mm512_add_pd(a.hi, _mm512_cvtps_pd(_mm512_extractf32x8_ps(x, 1)));
-  }
-  static double total(const Acc& a) {
-    alignas(64) double lanes[8];
-    _mm512_store_pd(lanes, _mm512_add_pd(a.lo, a.hi));
-    return ((lanes[0] + lanes[1]) + (lanes[2] + lanes[3])) +
-           ((lanes[4] + lanes[5]) + (lanes[6] + lanes[7]));
-  }
-
  private:
   // Plane c (0 r, 1 g, 2 b) of 16 pixels: element 3k + c for lane k, k = 0 .. 15.
   template <int C>

@@ -76,12 +76,6 @@ struct ScalarLanes {
   static I load_i(const int32_t* src) { return *src; }
   static void store_u32(uint8_t* dst, I v) { std::memcpy(dst, &v, 4); }
   static void store_u8(uint8_t* dst, I v) { *dst = uint8_t(v); }
-  // Sums in double, one accumulator: the order every kernel's per-lane sums reduce to.
-  struct Acc {
-    double v = 0;
-  };
-  static void accumulate(Acc& a, F x) { a.v += double(x); }
-  static double total(const Acc& a) { return a.v; }
   static I mask_bits(M m) { return m ? -1 : 0; }
   static I maxi(I a, I b) { return a > b ? a : b; }
   static void load_rgb_strided(const float* p, int, F& r, F& g, F& b) { load_rgb(p, r, g, b); }

@@ -84,17 +84,6 @@ struct Sse2Lanes {
     const int32_t four = _mm_cvtsi128_si32(_mm_packus_epi16(w, w));
     __builtin_memcpy(dst, &four, 4);
   }
-  struct Acc {
-    __m128d lo = _mm_setzero_pd(), hi = _mm_setzero_pd();
-  };
-  static void accumulate(Acc& a, F x) {
-    a.lo = _mm_add_pd(a.lo, _mm_cvtps_pd(x));
-    a.hi = _mm_add_pd(a.hi, _mm_cvtps_pd(_mm_movehl_ps(x, x)));
-  }
-  static double total(const Acc& a) {
-    const __m128d s = _mm_add_pd(a.lo, a.hi);
-    return _mm_cvtsd_f64(_mm_add_sd(s, _mm_unpackhi_pd(s, s)));
-  }
   static I mask_bits(M m) { return _mm_castps_si128(m); }
   static I maxi(I a, I b) {
     const __m128i gt = _mm_cmpgt_epi32(a, b);
