@@ -14,6 +14,7 @@
 #include "bench/stability.h"
 #include "bench/tonemap.h"
 #include "commands.h"
+#include "playback_options.h"
 #include "rgbe/decoder.h"
 
 namespace hdrcast {
@@ -80,13 +81,15 @@ Command add_bench_command(CLI::App& app) {
               if (stage == "pipeline") {
                 PipelineBenchSettings settings;
                 settings.min_seconds = o->seconds;
-                auto isa =
-                    o->kernel == "auto" ? default_kernel_isa() : resolve_kernel_isa(o->kernel);
+                PlaybackOptions kernel_only;  // --kernel as the playing commands read it
+                kernel_only.kernel = o->kernel;
+                auto isa = resolve_kernel(kernel_only);
                 if (!isa) {
                   fmt::print(stderr, "hdrcast bench: {}\n", isa.error().message);
                   return kExitUsage;
                 }
                 settings.isa = *isa;
+                settings.kernel_why = kernel_why(kernel_only);
                 const std::string dir = find_pictures_dir(o->pictures);
                 settings.pictures = read_bench_pictures(dir);
                 if (settings.pictures.empty())
@@ -125,10 +128,12 @@ Command add_bench_command(CLI::App& app) {
                 for (const std::string& f : files) {
                   DecodeBenchInput in;
                   in.name = f;
-                  if (auto r = read_file_bytes(f, in.bytes, probe.max_file_bytes()); !r) {
+                  FrameBytes bytes;
+                  if (auto r = read_file_bytes(f, bytes, probe.max_file_bytes()); !r) {
                     fmt::print(stderr, "hdrcast bench: {}\n", r.error().message);
                     return kExitFailure;
                   }
+                  in.bytes.assign(bytes.begin(), bytes.end());
                   inputs.push_back(std::move(in));
                 }
               }

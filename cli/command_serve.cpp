@@ -125,8 +125,8 @@ Command add_serve_command(CLI::App& app) {
               spdlog::info("channel {}: {} ({} frames, {}x{}, {} fps)", c->name(),
                            c->entry().scene.source, c->entry().frame_count, c->entry().width,
                            c->entry().height, c->entry().scene.fps);
-            spdlog::info("kernel {}; default channel {}; at most {} running", to_string(*isa),
-                         channels.default_channel().name(), copt.max_active);
+            spdlog::info("kernel {} ({}); default channel {}; at most {} running", to_string(*isa),
+                         kernel_why(o->play), channels.default_channel().name(), copt.max_active);
             // The default channel (or the playlist's first) starts now: the first viewer of `/`
             // need not wait for it.
             if (playlist)

@@ -166,6 +166,7 @@ Command add_soak_command(CLI::App& app) {
             {"scene", s.scene},
             {"stages_in_pipeline", s.plan.describe()},
             {"kernel", std::string(to_string(playback->isa))},
+            {"kernel_why", kernel_why(o->play)},
             {"tone_path", s.tone_path},
             {"rgbe_frames", s.rgbe_frames},
             {"paths_why", measured_paths(playback->isa).why},

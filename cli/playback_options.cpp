@@ -3,7 +3,11 @@
 
 #include <fmt/format.h>
 
+#include <cstdlib>
 #include <filesystem>
+#include <string_view>
+
+#include "pipeline/path_choice.h"
 
 namespace hdrcast {
 
@@ -25,7 +29,9 @@ void add_playback_options(CLI::App* cmd, PlaybackOptions& o) {
       ->check(CLI::Range(1e-6, 1e4));
   cmd->add_option("--quality", o.quality, "JPEG quality")->check(CLI::Range(1, 100));
   cmd->add_option("--size", o.size, "Output size WxH (envmap scenes)");
-  cmd->add_option("--kernel", o.kernel, "auto, scalar, sse2, avx2 or avx512")
+  cmd->add_option(
+         "--kernel", o.kernel,
+         "auto (HDRCAST_KERNEL, else as measured on this machine), scalar, sse2, avx2 or avx512")
       ->check(CLI::IsMember({"auto", "scalar", "sse2", "avx2", "avx512"}));
 }
 
@@ -69,7 +75,17 @@ Result<void> apply_overrides(const PlaybackOptions& o, Scene& s) {
 }
 
 Result<KernelIsa> resolve_kernel(const PlaybackOptions& o) {
-  return o.kernel == "auto" ? default_kernel_isa() : resolve_kernel_isa(o.kernel);
+  if (o.kernel != "auto") return resolve_kernel_isa(o.kernel);
+  const char* env = std::getenv("HDRCAST_KERNEL");
+  if (env && *env && std::string_view(env) != "auto") return default_kernel_isa();
+  return measured_kernel_isa().isa;
+}
+
+std::string kernel_why(const PlaybackOptions& o) {
+  if (o.kernel != "auto") return "--kernel " + o.kernel;
+  const char* env = std::getenv("HDRCAST_KERNEL");
+  if (env && *env && std::string_view(env) != "auto") return std::string("HDRCAST_KERNEL=") + env;
+  return measured_kernel_isa().why;
 }
 
 Result<Playback> resolve_playback(const PlaybackOptions& o) {

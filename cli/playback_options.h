@@ -36,6 +36,8 @@ struct Playback {
 // The overrides applied to `scene`; errors name the option.
 Result<void> apply_overrides(const PlaybackOptions& o, Scene& scene);
 Result<KernelIsa> resolve_kernel(const PlaybackOptions& o);
+// Why resolve_kernel chose as it did, in a sentence: the option, the variable or the measurement.
+std::string kernel_why(const PlaybackOptions& o);
 
 // o.scene with the overrides applied, its frames and the kernel.
 Result<Playback> resolve_playback(const PlaybackOptions& o);

@@ -27,6 +27,7 @@ add_library(hdrcast_server STATIC
   pipeline/pipeline.cpp
   pipeline/pipeline_state.cpp
   pipeline/row_team.cpp
+  pipeline/path_cache.cpp
   pipeline/path_choice.cpp
   pipeline/renditions.cpp
   pipeline/stage_stats.cpp

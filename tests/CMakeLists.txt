@@ -77,6 +77,7 @@ add_executable(hdrcast_server_tests
   server/http/stream_sender_test.cpp
   server/pipeline/pipeline_order_test.cpp
   server/pipeline/row_team_test.cpp
+  server/pipeline/path_cache_test.cpp
   server/pipeline/path_choice_test.cpp
 )
 target_link_libraries(hdrcast_server_tests PRIVATE hdrcast_serve_support hdrcast_server GTest::gtest_main

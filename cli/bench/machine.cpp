@@ -6,7 +6,6 @@
 
 #include <chrono>
 #include <cstring>
-#include <fstream>
 #include <thread>
 #include <vector>
 
@@ -14,20 +13,6 @@
 
 namespace hdrcast {
 namespace {
-
-std::string cpu_field(const std::string& name) {
-  std::ifstream in("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind(name, 0) != 0) continue;
-    const size_t colon = line.find(':');
-    if (colon == std::string::npos) continue;
-    std::string v = line.substr(colon + 1);
-    v.erase(0, v.find_first_not_of(' '));
-    return v;
-  }
-  return {};
-}
 
 // Sum of 16-byte lanes over the buffer: loads the core can issue as fast as memory feeds them.
 uint64_t sum_bytes(const uint8_t* p, size_t n) {
@@ -75,8 +60,7 @@ std::string MachineInfo::describe() const {
 
 MachineInfo measure_machine() {
   MachineInfo m;
-  m.cpu = fmt::format("{} (family {}, model {})", cpu_field("model name"), cpu_field("cpu family"),
-                      cpu_field("model"));
+  m.cpu = cpu_description();
   for (KernelIsa isa : supported_kernel_isas()) {
     if (isa == KernelIsa::scalar) continue;
     if (!m.isas.empty()) m.isas += ' ';

@@ -84,7 +84,7 @@ StagesAlone measure_stages_alone(const Scene& scene, const std::vector<FrameRef>
   auto rgbe = std::vector<RgbeImage>(size_t(n));
   auto rgb = std::vector<FloatImage>(size_t(n));
   auto params = std::vector<RgbeToFloatParams>(size_t(n));
-  std::vector<uint8_t> bytes;
+  FrameBytes bytes;
   a.read = median_cpu_ms(
       n, runs, [&](int i) { (void)read_file_bytes(path(i), bytes, decoder.max_file_bytes()); });
   a.decode_rgbe = median_cpu_ms(n, runs, [&](int i) {
@@ -303,6 +303,8 @@ std::vector<BenchRow> bench_pipeline(const PipelineBenchSettings& settings) {
           const double fps = r.extra["fps"].get<double>();
           if (baseline_fps == 0) baseline_fps = fps;
           r.extra["x_float_map_alone"] = fps / baseline_fps;
+          if (v.measured && !settings.kernel_why.empty())
+            r.extra["kernel_why"] = settings.kernel_why;
           // The frame form the run took (the measured variant's may be either).
           const double sum =
               alone.sum(r.extra["rgbe_frames"].get<bool>(), v.srgb == SrgbQuality::fast);
@@ -350,6 +352,8 @@ std::string pipeline_markdown(const std::vector<BenchRow>& rows) {
       out +=
           "\nThe paths the default takes, as measured: " + r.extra["paths_why"].get<std::string>() +
           ".\n";
+      if (r.extra.contains("kernel_why"))
+        out += "The kernels: " + r.extra["kernel_why"].get<std::string>() + ".\n";
       break;
     }
   out +=

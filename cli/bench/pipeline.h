@@ -16,6 +16,7 @@ struct PipelineBenchSettings {
   double min_seconds = 0.25;
   KernelIsa isa = KernelIsa::scalar;
   std::vector<BenchPicture> pictures;  // real content besides the sky
+  std::string kernel_why;              // how `isa` was chosen, for the report
 };
 
 std::vector<BenchRow> bench_pipeline(const PipelineBenchSettings& settings);

@@ -20,7 +20,7 @@ Diff diff_planes(const Yuv420Image& a, const std::vector<uint8_t>& y, const std:
                  const std::vector<uint8_t>& v) {
   Diff d;
   uint64_t sum = 0, n = 0;
-  auto over = [&](const std::vector<uint8_t>& ours, const std::vector<uint8_t>& ref) {
+  auto over = [&](const FrameBytes& ours, const std::vector<uint8_t>& ref) {
     for (size_t i = 0; i < ours.size(); ++i) {
       const int k = std::abs(int(ours[i]) - int(ref[i]));
       d.max = std::max(d.max, k);

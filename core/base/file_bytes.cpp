@@ -11,7 +11,7 @@
 
 namespace hdrcast {
 
-Result<void> read_file_bytes(const std::string& path, std::vector<uint8_t>& out, size_t max_bytes) {
+Result<void> read_file_bytes(const std::string& path, FrameBytes& out, size_t max_bytes) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0)
     return Error{ErrorCode::io, fmt::format("{}: cannot open: {}", path, std::strerror(errno))};

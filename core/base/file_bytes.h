@@ -7,11 +7,12 @@
 #include <vector>
 
 #include "base/error.h"
+#include "base/frame_memory.h"
 
 namespace hdrcast {
 
 // Replaces `out` with the file's bytes (capacity kept for the next call).
-Result<void> read_file_bytes(const std::string& path, std::vector<uint8_t>& out, size_t max_bytes);
+Result<void> read_file_bytes(const std::string& path, FrameBytes& out, size_t max_bytes);
 // Writes `bytes` to `path` atomically enough for frame sequences: to a temporary, then renamed.
 Result<void> write_file_bytes(const std::string& path, const std::vector<uint8_t>& bytes);
 

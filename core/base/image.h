@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "base/frame_memory.h"
+
 namespace hdrcast {
 
 enum class PixelFormat { rgbe, xyze };
@@ -14,7 +16,7 @@ struct RgbeImage {
   int width = 0;
   int height = 0;
   PixelFormat format = PixelFormat::rgbe;
-  std::vector<uint8_t> bytes;  // width * height * 4
+  FrameBytes bytes;  // width * height * 4
 
   size_t pixel_count() const { return size_t(width) * size_t(height); }
   uint8_t* row(int y) { return bytes.data() + size_t(y) * size_t(width) * 4; }
@@ -31,7 +33,7 @@ struct RgbeImage {
 struct FloatImage {
   int width = 0;
   int height = 0;
-  std::vector<float> rgb;  // width * height * 3
+  FrameFloats rgb;  // width * height * 3
 
   size_t pixel_count() const { return size_t(width) * size_t(height); }
   float* row(int y) { return rgb.data() + size_t(y) * size_t(width) * 3; }

@@ -4,13 +4,28 @@
 #include <fmt/format.h>
 
 #include <cstdlib>
+#include <fstream>
 
 namespace hdrcast {
 
 namespace {
 constexpr KernelIsa kAllIsas[] = {KernelIsa::scalar, KernelIsa::sse2, KernelIsa::avx2,
                                   KernelIsa::avx512};
+
+std::string cpu_field(const std::string& name) {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind(name, 0) != 0) continue;
+    const size_t colon = line.find(':');
+    if (colon == std::string::npos) continue;
+    std::string v = line.substr(colon + 1);
+    v.erase(0, v.find_first_not_of(' '));
+    return v;
+  }
+  return {};
 }
+}  // namespace
 
 std::string_view to_string(KernelIsa isa) {
   switch (isa) {
@@ -76,6 +91,12 @@ Result<KernelIsa> default_kernel_isa() {
   auto r = resolve_kernel_isa(env);
   if (!r) return Error{r.error().code, "HDRCAST_KERNEL: " + r.error().message};
   return r;
+}
+
+std::string cpu_description() {
+  const std::string name = cpu_field("model name");
+  return fmt::format("{} (family {}, model {})", name.empty() ? "unknown CPU" : name,
+                     cpu_field("cpu family"), cpu_field("model"));
 }
 
 }  // namespace hdrcast

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <optional>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -26,6 +27,9 @@ Result<KernelIsa> resolve_kernel_isa(std::string_view name);
 // The ISA the process uses unless told otherwise: HDRCAST_KERNEL if set, else the best.
 // An unsupported or unknown HDRCAST_KERNEL is an error.
 Result<KernelIsa> default_kernel_isa();
+
+// /proc/cpuinfo's model name with its family and model, e.g. "AMD EPYC (family 26, model 2)".
+std::string cpu_description();
 
 // A kernel family's table for each instruction set, as its kernel files define them; the
 // family's kernels_dispatch.cpp picks one. (A family without an AVX-512 body names its AVX2

@@ -97,7 +97,7 @@ class RgbeDecoder {
 
   const RgbeKernels& kernels_;
   DecodeLimits limits_;
-  std::vector<uint8_t> file_buffer_;
+  FrameBytes file_buffer_;
   std::vector<uint8_t> planes_;  // four channel planes of one RLE scanline, with slack
   std::vector<uint8_t> line_;    // one interleaved scanline
   RgbeImage file_order_;         // whole picture in file order, for X-first orientations

@@ -16,7 +16,7 @@ namespace hdrcast {
 // Planar 8-bit YCbCr 4:2:0 (JFIF), chroma (w + 1) / 2 x (h + 1) / 2.
 struct Yuv420Image {
   int width = 0, height = 0;
-  std::vector<uint8_t> y, u, v;
+  FrameBytes y, u, v;
   int chroma_width() const { return (width + 1) / 2; }
   int chroma_height() const { return (height + 1) / 2; }
   void resize(int w, int h);

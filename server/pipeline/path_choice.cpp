@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "exposure/exposure_controller.h"
+#include "pipeline/path_cache.h"
 #include "rgbe/decoder.h"
 #include "tonemap/tone_mapper.h"
 
@@ -139,13 +140,52 @@ std::string_view to_string(TonePath p) {
   return "?";
 }
 
+namespace {
+
+// The cached choice for this machine class and build, else a new measurement, stored.
+PathChoice cached_or_measured(KernelIsa isa) {
+  const auto dir = path_cache_dir();
+  const std::string key = machine_class_key(isa);
+  if (dir)
+    if (auto c = load_cached_paths(*dir, key)) return *c;
+  PathChoice c = measure(isa);
+  if (dir) (void)store_cached_paths(*dir, key, c);
+  return c;
+}
+
+}  // namespace
+
 const PathChoice& measured_paths(KernelIsa isa) {
   static std::mutex mutex;
   static std::map<KernelIsa, PathChoice> choices;
   std::lock_guard lock(mutex);
   auto it = choices.find(isa);
-  if (it == choices.end()) it = choices.emplace(isa, measure(isa)).first;
+  if (it == choices.end()) it = choices.emplace(isa, cached_or_measured(isa)).first;
   return it->second;
+}
+
+KernelChoice choose_kernel(KernelIsa best, const PathChoice* wide, const PathChoice* avx2) {
+  if (best != KernelIsa::avx512 || !wide || !avx2)
+    return {best, fmt::format("{}: the widest kernels this CPU runs", to_string(best))};
+  const auto frame_ms = [](const PathChoice& c) {
+    return c.rgbe_frames ? c.rgbe_frame_ms : c.float_frame_ms;
+  };
+  const double a = frame_ms(*wide), b = frame_ms(*avx2);
+  const bool narrow = b < kMargin * a;
+  return {narrow ? KernelIsa::avx2 : KernelIsa::avx512,
+          fmt::format("{}: key and tone map of a 1080p frame {:.2f} ms with the avx512 kernels "
+                      "against {:.2f} ms with avx2 (avx2 only when 3 % faster)",
+                      narrow ? "avx2" : "avx512", a, b)};
+}
+
+const KernelChoice& measured_kernel_isa() {
+  static const KernelChoice choice = [] {
+    const KernelIsa best = best_kernel_isa();
+    if (best != KernelIsa::avx512) return choose_kernel(best, nullptr, nullptr);
+    return choose_kernel(best, &measured_paths(KernelIsa::avx512),
+                         &measured_paths(KernelIsa::avx2));
+  }();
+  return choice;
 }
 
 }  // namespace hdrcast

@@ -30,8 +30,21 @@ struct PathChoice {
 };
 
 // Measured once per process for each instruction set (256 rows of 1920 pixels, a quarter of a
-// 1080p frame, so the frames' memory traffic counts; some 20 ms with the vector kernels);
-// thread-safe.
+// 1080p frame, so the frames' memory traffic counts; some 20 ms with the vector kernels), or
+// read from the cache of this machine class and build (pipeline/path_cache.h), where a
+// measurement is stored; thread-safe.
 const PathChoice& measured_paths(KernelIsa isa);
+
+// The kernels a pipeline runs when nobody names them: on a CPU with AVX-512, whichever of
+// avx512 and avx2 gives the faster key and tone map by measured_paths (avx2 only when 3 %
+// faster); elsewhere the widest. Decided once per process; thread-safe.
+struct KernelChoice {
+  KernelIsa isa = KernelIsa::scalar;
+  std::string why;  // the figures and the choice, in a sentence
+};
+const KernelChoice& measured_kernel_isa();
+// The rule itself, for the tests: `wide` and `avx2` are the two instruction sets' measurements
+// (either null: the widest, `best`).
+KernelChoice choose_kernel(KernelIsa best, const PathChoice* wide, const PathChoice* avx2);
 
 }  // namespace hdrcast

@@ -155,7 +155,7 @@ TEST(Cli, GenerateWritesFramesAndASceneThatLoads) {
   // The same seed writes the same bytes.
   const std::string again = test::temp_path("gen-again");
   ASSERT_EQ(run("generate strobe --out " + again + " --size 40x20 --frames 4 --seed 3").code, 0);
-  std::vector<uint8_t> a, b;
+  FrameBytes a, b;
   ASSERT_TRUE(read_file_bytes(out + "/strobe/0003.hdr", a, 1 << 20).ok());
   ASSERT_TRUE(read_file_bytes(again + "/strobe/0003.hdr", b, 1 << 20).ok());
   EXPECT_EQ(a, b);

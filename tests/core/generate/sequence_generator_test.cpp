@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <map>
+#include <span>
 
 #include "key/image_key.h"
 #include "rgbe/decoder.h"
@@ -12,7 +13,7 @@
 namespace hdrcast {
 namespace {
 
-uint64_t fnv1a(const std::vector<uint8_t>& bytes, uint64_t h = 14695981039346656037ull) {
+uint64_t fnv1a(std::span<const uint8_t> bytes, uint64_t h = 14695981039346656037ull) {
   for (uint8_t b : bytes) h = (h ^ b) * 1099511628211ull;
   return h;
 }

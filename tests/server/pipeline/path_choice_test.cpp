@@ -58,8 +58,8 @@ TEST_P(TonePathTest, FusedYuvAndTurboJpegsConversionMakeTheSamePlanesAndJpegs) {
                                      TJSAMP_420, 0));
       const std::string at =
           std::to_string(w) + "x" + std::to_string(h) + " adapted " + std::to_string(adapted);
-      const auto same = [](const std::vector<uint8_t>& ours, const std::vector<uint8_t>& t,
-                           int width, int height, int stride) {
+      const auto same = [](const FrameBytes& ours, const std::vector<uint8_t>& t, int width,
+                           int height, int stride) {
         for (int r = 0; r < height; ++r)
           for (int c = 0; c < width; ++c)
             if (ours[size_t(r) * size_t(width) + size_t(c)] !=
