@@ -8,9 +8,9 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <ctime>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -87,7 +87,8 @@ std::optional<PathChoice> from_json(const nlohmann::json& j) {
     return std::nullopt;
   const auto why = j.find("why");
   if (why == j.end() || !why->is_string()) return std::nullopt;
-  c.why = fmt::format("{} (measured {}, cached)", why->get<std::string>(), j.value("measured", "?"));
+  c.why =
+      fmt::format("{} (measured {}, cached)", why->get<std::string>(), j.value("measured", "?"));
   return c;
 }
 
@@ -119,7 +120,8 @@ std::optional<std::string> path_cache_dir() {
   }
   if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x == '/')
     return std::string(x) + "/hdrcast";
-  if (const char* h = std::getenv("HOME"); h && *h == '/') return std::string(h) + "/.cache/hdrcast";
+  if (const char* h = std::getenv("HOME"); h && *h == '/')
+    return std::string(h) + "/.cache/hdrcast";
   return std::nullopt;
 }
 

@@ -19,20 +19,18 @@
 namespace hdrcast {
 namespace {
 
-constexpr int kWidth = 1920, kRows = 256, kRuns = 5;
+constexpr int kWidth = 1920, kRows = 256, kRuns = 7;
 // The other path of a pair is taken only when it is this much faster than the first: within
 // the noise of a shared machine the choice would flip from run to run, and the first paths'
 // output is the reference (the fused planes are padded as every plane is; RGBE frames keep
 // values below 2^-126 as 0, float frames as they are).
 constexpr double kMargin = 0.97;
 
-double median(std::vector<double> v) {
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
-
-// Median ms of each step over kRuns rounds (one more first, untimed, warms the buffers), the
-// steps of a round taken in turn so drift of the machine's speed falls on all alike.
+// The fastest ms of each step over kRuns rounds (one more first, untimed, warms the buffers),
+// the steps of a round taken in turn so drift of the machine's speed falls on all alike. The
+// steps do the same work every time, so other load on the machine can only add to a round:
+// the fastest is the one least disturbed. (Medians let a busy moment decide, and the choice
+// is cached for every later process.)
 template <size_t N, class Step>
 std::array<double, N> time_steps(Step step) {
   using clock = std::chrono::steady_clock;
@@ -45,7 +43,8 @@ std::array<double, N> time_steps(Step step) {
       if (round > 0) t[i].push_back(ms);
     }
   std::array<double, N> out{};
-  for (size_t i = 0; i < N; ++i) out[i] = median(t[i]) * (1080.0 / kRows);  // per 1080p frame
+  for (size_t i = 0; i < N; ++i)
+    out[i] = *std::min_element(t[i].begin(), t[i].end()) * (1080.0 / kRows);  // per 1080p frame
   return out;
 }
 

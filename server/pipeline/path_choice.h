@@ -20,8 +20,8 @@ std::string_view to_string(TonePath p);
 struct PathChoice {
   TonePath tone = TonePath::fused_yuv;
   bool rgbe_frames = true;
-  // ms per 1920x1080 frame, medians. Tone map from RGBE bytes: the fused kernel; the RGBX
-  // kernel; TurboJPEG's RGBX to YUV 4:2:0 conversion.
+  // ms per 1920x1080 frame, the fastest of the rounds. Tone map from RGBE bytes: the fused kernel;
+  // the RGBX kernel; TurboJPEG's RGBX to YUV 4:2:0 conversion.
   double fused_ms = 0, rgbx_ms = 0, turbojpeg_ms = 0;
   // The frame forms: key and tone map from RGBE bytes; RGBE to float, key and tone map from
   // float (the tone map by `tone` either way).
@@ -30,7 +30,7 @@ struct PathChoice {
 };
 
 // Measured once per process for each instruction set (256 rows of 1920 pixels, a quarter of a
-// 1080p frame, so the frames' memory traffic counts; some 20 ms with the vector kernels), or
+// 1080p frame, so the frames' memory traffic counts; some 30 ms with the vector kernels), or
 // read from the cache of this machine class and build (pipeline/path_cache.h), where a
 // measurement is stored; thread-safe.
 const PathChoice& measured_paths(KernelIsa isa);
