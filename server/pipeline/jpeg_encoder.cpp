@@ -3,6 +3,7 @@
 
 #include <turbojpeg.h>
 
+#include <algorithm>
 #include <cstring>
 
 namespace hdrcast {
@@ -41,8 +42,24 @@ Result<void> JpegEncoder::compress(int width, int height, std::vector<uint8_t>& 
 }
 
 Result<void> JpegEncoder::encode(const Yuv420Image& f, int quality, std::vector<uint8_t>& out) {
-  const unsigned char* planes[3] = {f.y.data(), f.u.data(), f.v.data()};
-  const int strides[3] = {f.width, f.chroma_width(), f.chroma_width()};
+  // TurboJPEG reads its luma plane at an even width and height for 4:2:0: an odd frame's last
+  // column or row goes twice, from a copy, rather than TurboJPEG reading past the plane.
+  const uint8_t* luma = f.y.data();
+  int luma_stride = f.width;
+  if (f.width % 2 || f.height % 2) {
+    const size_t w = size_t(f.width), h = size_t(f.height);
+    const size_t pw = w + w % 2, ph = h + h % 2;
+    padded_luma_.resize(pw * ph);
+    for (size_t r = 0; r < ph; ++r) {
+      uint8_t* dst = padded_luma_.data() + r * pw;
+      std::memcpy(dst, luma + std::min(r, h - 1) * w, w);
+      if (pw > w) dst[w] = dst[w - 1];
+    }
+    luma = padded_luma_.data();
+    luma_stride = int(pw);
+  }
+  const unsigned char* planes[3] = {luma, f.u.data(), f.v.data()};
+  const int strides[3] = {luma_stride, f.chroma_width(), f.chroma_width()};
   return compress(f.width, f.height, out, [&](unsigned long& size) {
     return tjCompressFromYUVPlanes(handle_, planes, f.width, strides, f.height, TJSAMP_420,
                                    &buffer_, &size, quality, TJFLAG_NOREALLOC | TJFLAG_FASTDCT);

@@ -34,6 +34,7 @@ class JpegEncoder {
   void* handle_;
   unsigned char* buffer_ = nullptr;  // TurboJPEG's, sized by tjBufSize for the frame size
   unsigned long capacity_ = 0;
+  FrameBytes padded_luma_;  // odd sizes: the luma plane with its last column and row repeated
 };
 
 }  // namespace hdrcast
