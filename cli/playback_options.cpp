@@ -74,17 +74,25 @@ Result<void> apply_overrides(const PlaybackOptions& o, Scene& s) {
   return {};
 }
 
+namespace {
+
+// HDRCAST_KERNEL when it names a kernel (set, not empty, not "auto"), else null.
+const char* kernel_named_by_environment() {
+  const char* env = std::getenv("HDRCAST_KERNEL");
+  return env && *env && std::string_view(env) != "auto" ? env : nullptr;
+}
+
+}  // namespace
+
 Result<KernelIsa> resolve_kernel(const PlaybackOptions& o) {
   if (o.kernel != "auto") return resolve_kernel_isa(o.kernel);
-  const char* env = std::getenv("HDRCAST_KERNEL");
-  if (env && *env && std::string_view(env) != "auto") return default_kernel_isa();
+  if (kernel_named_by_environment()) return default_kernel_isa();
   return measured_kernel_isa().isa;
 }
 
 std::string kernel_why(const PlaybackOptions& o) {
   if (o.kernel != "auto") return "--kernel " + o.kernel;
-  const char* env = std::getenv("HDRCAST_KERNEL");
-  if (env && *env && std::string_view(env) != "auto") return std::string("HDRCAST_KERNEL=") + env;
+  if (const char* env = kernel_named_by_environment()) return std::string("HDRCAST_KERNEL=") + env;
   return measured_kernel_isa().why;
 }
 

@@ -11,20 +11,6 @@ namespace hdrcast {
 namespace {
 constexpr KernelIsa kAllIsas[] = {KernelIsa::scalar, KernelIsa::sse2, KernelIsa::avx2,
                                   KernelIsa::avx512};
-
-std::string cpu_field(const std::string& name) {
-  std::ifstream in("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind(name, 0) != 0) continue;
-    const size_t colon = line.find(':');
-    if (colon == std::string::npos) continue;
-    std::string v = line.substr(colon + 1);
-    v.erase(0, v.find_first_not_of(' '));
-    return v;
-  }
-  return {};
-}
 }  // namespace
 
 std::string_view to_string(KernelIsa isa) {
@@ -94,9 +80,25 @@ Result<KernelIsa> default_kernel_isa() {
 }
 
 std::string cpu_description() {
-  const std::string name = cpu_field("model name");
-  return fmt::format("{} (family {}, model {})", name.empty() ? "unknown CPU" : name,
-                     cpu_field("cpu family"), cpu_field("model"));
+  // One pass over /proc/cpuinfo: the first "model name", "cpu family" and "model" lines (the
+  // key before the colon matched whole, so "model" is not "model name").
+  std::ifstream in("/proc/cpuinfo");
+  std::string name, family, model, line;
+  while (std::getline(in, line) && (name.empty() || family.empty() || model.empty())) {
+    const size_t colon = line.find(':');
+    if (colon == std::string::npos) continue;
+    const std::string_view key =
+        std::string_view(line).substr(0, line.find_last_not_of(" \t", colon - 1) + 1);
+    const size_t start = line.find_first_not_of(' ', colon + 1);
+    const std::string value = start == std::string::npos ? "" : line.substr(start);
+    std::string* field = key == "model name"   ? &name
+                         : key == "cpu family" ? &family
+                         : key == "model"      ? &model
+                                               : nullptr;
+    if (field && field->empty()) *field = value;
+  }
+  return fmt::format("{} (family {}, model {})", name.empty() ? "unknown CPU" : name, family,
+                     model);
 }
 
 }  // namespace hdrcast

@@ -126,8 +126,10 @@ std::optional<std::string> path_cache_dir() {
 }
 
 std::string machine_class_key(KernelIsa isa) {
-  return fmt::format("{} | {} threads | {} | build {}", cpu_description(),
-                     std::thread::hardware_concurrency(), to_string(isa), executable_build_id());
+  // The machine and the build do not change while the process runs: read them once.
+  static const std::string cpu = cpu_description(), build = executable_build_id();
+  static const unsigned threads = std::thread::hardware_concurrency();
+  return fmt::format("{} | {} threads | {} | build {}", cpu, threads, to_string(isa), build);
 }
 
 std::optional<PathChoice> load_cached_paths(const std::string& dir, const std::string& key) {

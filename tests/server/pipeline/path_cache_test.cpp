@@ -65,7 +65,8 @@ TEST(PathCache, ABrokenFileIsMeasuredOverNotTrusted) {
   const auto write = [&](const std::string& text) { std::ofstream(file) << text; };
   write("{\"format\": 1, \"machines\": {\"k\": {\"tone_path\": \"fused-yu");  // cut short
   EXPECT_FALSE(load_cached_paths(dir, "k"));
-  nlohmann::json j = {{"format", 1}, {"machines", {{"k", nlohmann::json::object()}}}};
+  write(nlohmann::json{{"format", 1}, {"machines", {{"k", nlohmann::json::object()}}}}.dump());
+  EXPECT_FALSE(load_cached_paths(dir, "k"));                      // an empty entry
   ASSERT_TRUE(store_cached_paths(dir, "good", sample_choice()));  // over the broken file
   EXPECT_TRUE(load_cached_paths(dir, "good"));
   // Entries that lack a field, carry a wrong type or value, or a file of another format.
