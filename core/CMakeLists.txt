@@ -65,16 +65,27 @@ target_link_libraries(hdrcast_core
   PUBLIC fmt::fmt
   PRIVATE hdrcast_warnings hdrcast_options nlohmann_json::nlohmann_json)
 target_link_libraries(hdrcast_core INTERFACE hdrcast_options)
-# Each SIMD file is compiled for its own instruction set and only called when the CPU has it.
+# Each SIMD file is compiled for its own instruction set and only called when the CPU has it
+# (files with options of their own stay out of unity builds).
+# Under AddressSanitizer they leave out the use-after-scope checks: poisoning the stack slot of
+# each of their hundreds of vector temporaries made them compile four times as slowly (the AVX-512
+# tone map 37 s against 9 s), and they keep no pointer to an object whose scope has ended. Every
+# load and store they make through a pointer is still checked.
+set(HDRCAST_SIMD_OPTIONS "")
+if(HDRCAST_SANITIZE MATCHES "address")
+  set(HDRCAST_SIMD_OPTIONS "-fno-sanitize-address-use-after-scope")
+endif()
 set(HDRCAST_KERNEL_FAMILIES rgbe key tonemap envmap)
 foreach(family IN LISTS HDRCAST_KERNEL_FAMILIES)
-  set_source_files_properties(${family}/kernels_sse2.cpp PROPERTIES COMPILE_OPTIONS "-msse2")
-  set_source_files_properties(${family}/kernels_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
+  set_source_files_properties(${family}/kernels_sse2.cpp PROPERTIES
+    COMPILE_OPTIONS "-msse2;${HDRCAST_SIMD_OPTIONS}")
+  set_source_files_properties(${family}/kernels_avx2.cpp PROPERTIES
+    COMPILE_OPTIONS "-mavx2;${HDRCAST_SIMD_OPTIONS}")
   # GCC 12 warns inside its own avx512fintrin.h (the _mm512_undefined_* it passes to masked
   # built-ins), so those files leave that warning out.
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${family}/kernels_avx512.cpp)
     set_source_files_properties(${family}/kernels_avx512.cpp PROPERTIES
-      COMPILE_OPTIONS "-mavx512f;-mavx512bw;-mavx512dq;-Wno-maybe-uninitialized")
+      COMPILE_OPTIONS "-mavx512f;-mavx512bw;-mavx512dq;-Wno-maybe-uninitialized;${HDRCAST_SIMD_OPTIONS}")
   endif()
 endforeach()
 

@@ -51,7 +51,7 @@ void fill(RgbeImage& img, int x0, int y0, int x1, int y1, Kind kind, uint64_t se
     }
 }
 
-void render(const GeneratorRequest& r, int index, RgbeImage& out) {
+void render_extremes(const GeneratorRequest& r, int index, RgbeImage& out) {
   out.resize(r.width, r.height);
   out.format = PixelFormat::rgbe;
   const Kind kind = kOrder[size_t(index) % std::size(kOrder)];
@@ -67,7 +67,7 @@ void render(const GeneratorRequest& r, int index, RgbeImage& out) {
   if (kind == Kind::hot_pixel) std::memset(out.row(r.height / 2) + 4 * (r.width / 2), 255, 4);
 }
 
-void configure(const GeneratorRequest&, Scene& s) {
+void configure_extremes(const GeneratorRequest&, Scene& s) {
   s.adaptation.mode = AdaptMode::exp;
 }
 
@@ -82,8 +82,8 @@ SequenceGenerator extremes_generator() {
       16,
       30.0,
       false,
-      render,
-      configure};
+      render_extremes,
+      configure_extremes};
 }
 
 }  // namespace hdrcast

@@ -11,7 +11,7 @@ namespace {
 constexpr double kLampRadiance = 1.0e4;
 constexpr double kGlintRadiance = 5.0e4;
 
-void render(const GeneratorRequest& r, int index, RgbeImage& out) {
+void render_night_city(const GeneratorRequest& r, int index, RgbeImage& out) {
   const double pan = index * 0.6;  // pixels per frame the street slides by
   FloatImage img;
   img.resize(r.width, r.height);
@@ -63,7 +63,7 @@ void render(const GeneratorRequest& r, int index, RgbeImage& out) {
   encode_rgbe_image(img, out);
 }
 
-void configure(const GeneratorRequest&, Scene& s) {
+void configure_night_city(const GeneratorRequest&, Scene& s) {
   s.adaptation.mode = AdaptMode::exp;
   s.key.ignore_bright = 0.01;  // one hot pixel or lamp must not darken the street
   s.bloom = BloomSettings{};
@@ -80,8 +80,8 @@ SequenceGenerator night_city_generator() {
           90,
           30.0,
           false,
-          render,
-          configure};
+          render_night_city,
+          configure_night_city};
 }
 
 }  // namespace hdrcast

@@ -7,7 +7,7 @@
 namespace hdrcast {
 namespace {
 
-void render(const GeneratorRequest& r, int, RgbeImage& out) {
+void render_orbit(const GeneratorRequest& r, int, RgbeImage& out) {
   if (r.source) {  // a real environment (--from)
     encode_rgbe_image(*r.source, out);
     return;
@@ -21,7 +21,7 @@ void render(const GeneratorRequest& r, int, RgbeImage& out) {
   encode_rgbe_image(sky, out);
 }
 
-void configure(const GeneratorRequest&, Scene& s) {
+void configure_orbit(const GeneratorRequest&, Scene& s) {
   s.view = ViewKind::envmap;
   s.adaptation.mode = AdaptMode::exp;
   s.envmap.object.shape = ShapeKind::sphere;
@@ -41,8 +41,8 @@ SequenceGenerator orbit_generator() {
           1,
           30.0,
           true,
-          render,
-          configure};
+          render_orbit,
+          configure_orbit};
 }
 
 }  // namespace hdrcast

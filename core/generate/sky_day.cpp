@@ -8,7 +8,7 @@
 namespace hdrcast {
 namespace {
 
-void render(const GeneratorRequest& r, int index, RgbeImage& out) {
+void render_sky_day(const GeneratorRequest& r, int index, RgbeImage& out) {
   SkyParams p;
   const double t = r.frames > 1 ? double(index) / (r.frames - 1) : 1.0;
   p.sun_elevation_deg = -4 + 84 * t;  // dawn (just below the horizon) to near noon
@@ -19,7 +19,7 @@ void render(const GeneratorRequest& r, int index, RgbeImage& out) {
   encode_rgbe_image(sky, out);
 }
 
-void configure(const GeneratorRequest&, Scene& s) {
+void configure_sky_day(const GeneratorRequest&, Scene& s) {
   s.adaptation.mode = AdaptMode::exp;
   s.tonemap.white = 4.0;
 }
@@ -27,12 +27,15 @@ void configure(const GeneratorRequest&, Scene& s) {
 }  // namespace
 
 SequenceGenerator sky_day_generator() {
-  return {
-      "sky-day", "equirectangular sky, sun climbing from dawn to noon; direct view or environment",
-      512,       256,
-      120,       30.0,
-      false,     render,
-      configure};
+  return {"sky-day",
+          "equirectangular sky, sun climbing from dawn to noon; direct view or environment",
+          512,
+          256,
+          120,
+          30.0,
+          false,
+          render_sky_day,
+          configure_sky_day};
 }
 
 }  // namespace hdrcast

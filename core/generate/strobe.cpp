@@ -12,7 +12,7 @@ constexpr double kFlashHz = 10.0;
 constexpr double kAmbient = 0.02;
 constexpr double kFlash = 12.0;  // keys about 100x apart, lit against unlit
 
-void render(const GeneratorRequest& r, int index, RgbeImage& out) {
+void render_strobe(const GeneratorRequest& r, int index, RgbeImage& out) {
   const double phase = index / r.fps * kFlashHz;
   const bool lit = phase - std::floor(phase) < 0.5;  // square wave, half on
   FloatImage img;
@@ -36,18 +36,22 @@ void render(const GeneratorRequest& r, int index, RgbeImage& out) {
   encode_rgbe_image(img, out);
 }
 
-void configure(const GeneratorRequest&, Scene& s) {
+void configure_strobe(const GeneratorRequest&, Scene& s) {
   s.adaptation.mode = AdaptMode::exp;
 }
 
 }  // namespace
 
 SequenceGenerator strobe_generator() {
-  return {"strobe", "a room lit by a 10 Hz flash, at 30 fps: lit and unlit keys about 100x apart",
-          256,      144,
-          90,       30.0,
-          false,    render,
-          configure};
+  return {"strobe",
+          "a room lit by a 10 Hz flash, at 30 fps: lit and unlit keys about 100x apart",
+          256,
+          144,
+          90,
+          30.0,
+          false,
+          render_strobe,
+          configure_strobe};
 }
 
 }  // namespace hdrcast

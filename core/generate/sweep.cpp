@@ -10,7 +10,7 @@
 namespace hdrcast {
 namespace {
 
-void render(const GeneratorRequest& r, int index, RgbeImage& out) {
+void render_sweep(const GeneratorRequest& r, int index, RgbeImage& out) {
   FloatImage base;
   if (r.source) {
     base = *r.source;
@@ -25,7 +25,7 @@ void render(const GeneratorRequest& r, int index, RgbeImage& out) {
   encode_rgbe_image(base, out, std::exp2(stops));
 }
 
-void configure(const GeneratorRequest&, Scene& s) {
+void configure_sweep(const GeneratorRequest&, Scene& s) {
   s.adaptation.mode = AdaptMode::exp;
 }
 
@@ -40,8 +40,8 @@ SequenceGenerator sweep_generator() {
       240,
       30.0,
       true,
-      render,
-      configure};
+      render_sweep,
+      configure_sweep};
 }
 
 }  // namespace hdrcast

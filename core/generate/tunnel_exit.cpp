@@ -24,7 +24,7 @@ double tunnel_wall(double angle, double depth, double time, uint64_t seed) {
   return l;
 }
 
-void render(const GeneratorRequest& r, int index, RgbeImage& out) {
+void render_tunnel_exit(const GeneratorRequest& r, int index, RgbeImage& out) {
   const double t = r.frames > 1 ? double(index) / (r.frames - 1) : 0.0;
   const double time = index / r.fps;
   // The exit's apparent radius (in heights) and the next tunnel's mouth, by phase.
@@ -78,7 +78,7 @@ void render(const GeneratorRequest& r, int index, RgbeImage& out) {
   encode_rgbe_image(img, out);
 }
 
-void configure(const GeneratorRequest&, Scene& s) {
+void configure_tunnel_exit(const GeneratorRequest&, Scene& s) {
   s.adaptation.mode = AdaptMode::asym;
   s.adaptation.speed_up = 3.0;
   s.adaptation.speed_down = 1.0;
@@ -94,8 +94,8 @@ SequenceGenerator tunnel_exit_generator() {
           120,
           30.0,
           false,
-          render,
-          configure};
+          render_tunnel_exit,
+          configure_tunnel_exit};
 }
 
 }  // namespace hdrcast

@@ -19,7 +19,7 @@ namespace {
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 
-int run(const std::string& args, std::string* out = nullptr) {
+int run_hdrcast(const std::string& args, std::string* out = nullptr) {
   const std::string out_file = test::temp_path("run.out");
   const int status = std::system(
       (std::string(HDRCAST_EXE) + " " + args + " > " + out_file + " 2>/dev/null").c_str());
@@ -34,8 +34,8 @@ int run(const std::string& args, std::string* out = nullptr) {
 
 std::string generate(const std::string& name, const std::string& size, int frames) {
   const std::string out = test::temp_path("gen-" + name);
-  EXPECT_EQ(run("generate " + name + " --out " + out + " --size " + size + " --frames " +
-                std::to_string(frames)),
+  EXPECT_EQ(run_hdrcast("generate " + name + " --out " + out + " --size " + size + " --frames " +
+                        std::to_string(frames)),
             0);
   return out + "/" + name;
 }
@@ -73,7 +73,7 @@ double jpeg_mean_luma(const std::string& path, int& w, int& h) {
 TEST(Render, WritesEveryFrameAndATraceWhoseOutMeanIsTheJpegs) {
   const std::string seq = generate("tunnel-exit", "80x48", 10);
   const std::string out = test::temp_path("render-out"), trace = test::temp_path("render.csv");
-  ASSERT_EQ(run("render " + seq + " --out " + out + " --frames 15 --trace " + trace), 0);
+  ASSERT_EQ(run_hdrcast("render " + seq + " --out " + out + " --frames 15 --trace " + trace), 0);
   const auto rows = read_csv(trace);
   ASSERT_EQ(rows.size(), 16u);
   EXPECT_EQ(rows[0].size(), 16u);
@@ -102,8 +102,8 @@ TEST(Render, WritesEveryFrameAndATraceWhoseOutMeanIsTheJpegs) {
 TEST(Render, HdrWritesUltraHdrFilesAroundTheSameSdrFrames) {
   const std::string seq = generate("tunnel-exit", "80x48", 4);
   const std::string sdr = test::temp_path("render-sdr"), hdr = test::temp_path("render-hdr");
-  ASSERT_EQ(run("render " + seq + " --out " + sdr + " --frames 4"), 0);
-  ASSERT_EQ(run("render " + seq + " --out " + hdr + " --frames 4 --hdr"), 0);
+  ASSERT_EQ(run_hdrcast("render " + seq + " --out " + sdr + " --frames 4"), 0);
+  ASSERT_EQ(run_hdrcast("render " + seq + " --out " + hdr + " --frames 4 --hdr"), 0);
   double widest = 0;
   for (int i = 0; i < 4; ++i) {
     char name[32];
@@ -144,7 +144,7 @@ TEST(Soak, BadFilesAreCountedByReasonAndPlaybackGoesOn) {
       << "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 32 +X 64\n\x02\x02\x7f\x7f garbage";
   const std::string report_path = test::temp_path("soak.json");
   std::string out;
-  ASSERT_EQ(run("soak " + seq + " --frames 40 --report " + report_path, &out), 0) << out;
+  ASSERT_EQ(run_hdrcast("soak " + seq + " --frames 40 --report " + report_path, &out), 0) << out;
   std::ifstream f(report_path);
   const json r = json::parse(f);
   EXPECT_EQ(r["frames"], 40);
@@ -170,7 +170,7 @@ TEST(Soak, LongRunOnExtremeFramesStaysFiniteFlatAndBounded) {
   const std::string seq = generate("extremes", "64x32", 16);
   const std::string report_path = test::temp_path("soak-long.json");
   std::string out;
-  ASSERT_EQ(run("soak " + seq + " --frames 20000 --report " + report_path, &out), 0) << out;
+  ASSERT_EQ(run_hdrcast("soak " + seq + " --frames 20000 --report " + report_path, &out), 0) << out;
   const json r = json::parse(test::read_file_text(report_path));
   EXPECT_EQ(r["frames"], 20000);
   EXPECT_EQ(r["nonfinite_values"], 0);
@@ -192,7 +192,7 @@ TEST(Soak, ReportCarriesTheStabilityMeasures) {
   const std::string seq = generate("strobe", "64x36", 40);
   const std::string report_path = test::temp_path("soak-stability.json");
   std::string out;
-  ASSERT_EQ(run("soak " + seq + " --frames 40 --report " + report_path, &out), 0) << out;
+  ASSERT_EQ(run_hdrcast("soak " + seq + " --frames 40 --report " + report_path, &out), 0) << out;
   const json r = json::parse(test::read_file_text(report_path));
   ASSERT_TRUE(r.contains("stability")) << r.dump(2);
   const json& ti = r["stability"]["temporal_incoherence"];
@@ -205,7 +205,8 @@ TEST(Soak, ReportCarriesTheStabilityMeasures) {
   EXPECT_GT(b["p50"].get<double>(), 1.0) << "lit and unlit frames are several stops apart";
   EXPECT_GE(b["max"].get<double>(), b["p99"].get<double>());
   EXPECT_GT(b["explained_by_input"].get<double>(), 0.9) << "the input flickers as much";
-  ASSERT_EQ(run("soak " + seq + " --frames 20 --no-measures --report " + report_path, &out), 0);
+  ASSERT_EQ(run_hdrcast("soak " + seq + " --frames 20 --no-measures --report " + report_path, &out),
+            0);
   EXPECT_FALSE(json::parse(test::read_file_text(report_path)).contains("stability"));
 }
 
@@ -214,7 +215,8 @@ TEST(Soak, CompareWritesATableAJsonFileAndAPlotPerVariant) {
   const std::string prefix = test::temp_path("compare");
   std::string out;
   ASSERT_EQ(
-      run("soak " + seq + " --compare none,exp,asym,asym:speed_up=6 --compare-out " + prefix, &out),
+      run_hdrcast(
+          "soak " + seq + " --compare none,exp,asym,asym:speed_up=6 --compare-out " + prefix, &out),
       0)
       << out;
   const std::string md = test::read_file_text(prefix + ".md");
@@ -246,10 +248,10 @@ TEST(Soak, CompareWritesATableAJsonFileAndAPlotPerVariant) {
 TEST(Soak, CompareRejectsAnUnknownModeOrField) {
   const std::string seq = generate("strobe", "32x18", 2);
   const std::string prefix = test::temp_path("compare-bad");
-  EXPECT_EQ(run("soak " + seq + " --compare exp,sideways --compare-out " + prefix), 2);
-  EXPECT_EQ(run("soak " + seq + " --compare exp:speed=3 --compare-out " + prefix), 2);
-  EXPECT_EQ(run("soak " + seq + " --compare exp:speed_up=-1 --compare-out " + prefix), 2);
-  EXPECT_EQ(run("soak " + seq + " --compare exp:speed_up --compare-out " + prefix), 2);
+  EXPECT_EQ(run_hdrcast("soak " + seq + " --compare exp,sideways --compare-out " + prefix), 2);
+  EXPECT_EQ(run_hdrcast("soak " + seq + " --compare exp:speed=3 --compare-out " + prefix), 2);
+  EXPECT_EQ(run_hdrcast("soak " + seq + " --compare exp:speed_up=-1 --compare-out " + prefix), 2);
+  EXPECT_EQ(run_hdrcast("soak " + seq + " --compare exp:speed_up --compare-out " + prefix), 2);
   EXPECT_FALSE(fs::exists(prefix + ".md"));
 }
 
@@ -258,7 +260,7 @@ TEST(Render, TraceCarriesTheStabilityMeasures) {
   const std::string out_dir = test::temp_path("render-stability"),
                     trace = test::temp_path("render-stability.csv");
   std::string out;
-  ASSERT_EQ(run("render " + seq + " --out " + out_dir + " --trace " + trace, &out), 0);
+  ASSERT_EQ(run_hdrcast("render " + seq + " --out " + out_dir + " --trace " + trace, &out), 0);
   const auto rows = read_csv(trace);
   ASSERT_EQ(rows.size(), 25u);
   ASSERT_EQ(rows[0].size(), 16u);
@@ -285,7 +287,7 @@ TEST(Render, EnvmapSceneRunsTheShadeStageOnAOneFrameEnvironment) {
                        << R"(/0000.hdr", "view": "envmap", "size": "64x48",
     "camera": {"degrees_per_second": 90}, "environment": {"face_size": 16, "mode": "exact"}})";
   const std::string out = test::temp_path("envmap-out"), trace = test::temp_path("envmap.csv");
-  ASSERT_EQ(run("render " + scene + " --out " + out + " --frames 4 --trace " + trace), 0);
+  ASSERT_EQ(run_hdrcast("render " + scene + " --out " + out + " --frames 4 --trace " + trace), 0);
   const auto rows = read_csv(trace);
   ASSERT_EQ(rows.size(), 5u);
   EXPECT_GT(std::stod(rows[1][11]), 0) << "render_ms";

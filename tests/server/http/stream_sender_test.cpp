@@ -21,7 +21,7 @@ namespace {
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
-std::shared_ptr<const EncodedFrame> frame_of(int64_t sequence, size_t bytes) {
+std::shared_ptr<const EncodedFrame> shared_frame_of(int64_t sequence, size_t bytes) {
   auto f = std::make_shared<EncodedFrame>();
   f->sequence = sequence;
   f->frame = 1000 + sequence;
@@ -147,7 +147,7 @@ TEST(StreamSender, AStreamGetsTheOpeningTheNewestFrameThenEachNewOneAndEndsWhenT
   sender.watch(hub);
   SocketPair pair;
   ASSERT_GE(pair.server, 0);
-  const auto f1 = frame_of(1, 300000);  // larger than the socket buffer: sent in pieces
+  const auto f1 = shared_frame_of(1, 300000);  // larger than the socket buffer: sent in pieces
   hub.publish(f1);
   auto running =
       std::async(std::launch::async, [&] { return sender.run_stream(pair.server, hub, parts); });
@@ -160,7 +160,7 @@ TEST(StreamSender, AStreamGetsTheOpeningTheNewestFrameThenEachNewOneAndEndsWhenT
   EXPECT_EQ(r.parts[0].second, jpeg_of(*f1));
   EXPECT_EQ(sender.streams(), 1);
 
-  const auto f2 = frame_of(2, 5000);
+  const auto f2 = shared_frame_of(2, 5000);
   hub.publish(f2);
   ASSERT_TRUE(read_until(
       pair.client, r, [](const Received& x) { return x.parts.size() >= 2; }, scaled(5000ms)));
@@ -192,7 +192,7 @@ TEST(StreamSender, AStalledClientIsEndedAndDoesNotDelayAnother) {
   std::atomic<bool> publishing{true};
   std::thread publisher([&] {
     for (int64_t seq = 1; publishing.load(); ++seq) {
-      hub.publish(frame_of(seq, 1 << 20));
+      hub.publish(shared_frame_of(seq, 1 << 20));
       std::this_thread::sleep_for(10ms);
     }
   });
@@ -212,7 +212,7 @@ TEST(StreamSender, AStalledClientIsEndedAndDoesNotDelayAnother) {
   for (size_t i = 1; i < r.parts.size(); ++i)
     EXPECT_GT(r.parts[i].first, r.parts[i - 1].first);  // newer each time
   for (const auto& [frame, jpeg] : r.parts)
-    EXPECT_EQ(jpeg, jpeg_of(*frame_of(frame - 1000, 1 << 20)));
+    EXPECT_EQ(jpeg, jpeg_of(*shared_frame_of(frame - 1000, 1 << 20)));
   EXPECT_EQ(streams_left, 1);  // the reading one
   reading.close_client();
   EXPECT_EQ(reading_run.wait_for(scaled(3000ms)), std::future_status::ready);
@@ -224,7 +224,7 @@ TEST(StreamSender, WithoutANewFrameTheLastOneGoesOutAgain) {
   StreamSender sender({.resend = 200ms, .stall = 2000ms});
   sender.watch(hub);
   SocketPair pair;
-  const auto f = frame_of(1, 2000);
+  const auto f = shared_frame_of(1, 2000);
   hub.publish(f);
   auto running =
       std::async(std::launch::async, [&] { return sender.run_stream(pair.server, hub, parts); });
@@ -248,7 +248,7 @@ TEST(StreamSender, StopEndsEveryStreamAndRefusesNewOnes) {
   StreamParts parts("b0undary");
   StreamSender sender;
   sender.watch(hub);
-  hub.publish(frame_of(1, 1000));
+  hub.publish(shared_frame_of(1, 1000));
   Streams streams(sender, 5, hub, parts);
   StopAtEnd stop_at_end{sender};
   const auto t0 = Clock::now();
@@ -288,7 +288,7 @@ TEST(StreamSender, StreamsOfTwoHubsGetTheirOwnFramesAndEndWithTheirHub) {
   StreamSender sender;
   sender.watch(hub_a);
   sender.watch(hub_b);
-  auto fa = frame_of(1, 3000), fb = frame_of(1, 5000);
+  auto fa = shared_frame_of(1, 3000), fb = shared_frame_of(1, 5000);
   std::const_pointer_cast<EncodedFrame>(fb)->frame = 77;
   hub_a.publish(fa);
   hub_b.publish(fb);
@@ -306,7 +306,7 @@ TEST(StreamSender, StreamsOfTwoHubsGetTheirOwnFramesAndEndWithTheirHub) {
   EXPECT_EQ(ra.parts[0].second, jpeg_of(*fa));
   EXPECT_EQ(rb.parts[0].first, 77);
   EXPECT_EQ(rb.parts[0].second, jpeg_of(*fb));
-  auto fb2 = frame_of(2, 4000);
+  auto fb2 = shared_frame_of(2, 4000);
   hub_b.publish(fb2);
   ASSERT_TRUE(read_until(
       b.client, rb, [](const Received& x) { return x.parts.size() >= 2; }, scaled(5000ms)));
@@ -314,7 +314,7 @@ TEST(StreamSender, StreamsOfTwoHubsGetTheirOwnFramesAndEndWithTheirHub) {
   hub_a.stop();
   EXPECT_EQ(run_a.wait_for(scaled(2000ms)), std::future_status::ready);
   EXPECT_EQ(sender.streams(), 1) << "the other hub's stream goes on";
-  auto fb3 = frame_of(3, 4500);
+  auto fb3 = shared_frame_of(3, 4500);
   hub_b.publish(fb3);
   ASSERT_TRUE(read_until(
       b.client, rb, [](const Received& x) { return x.parts.size() >= 3; }, scaled(5000ms)));
@@ -335,7 +335,7 @@ TEST(StreamSender, ManyStreamsEachGetWholePartsInOrder) {
   std::atomic<bool> publishing{true};
   std::thread publisher([&] {
     for (int64_t seq = 1; publishing.load(); ++seq) {
-      hub.publish(frame_of(seq, size_of(seq)));
+      hub.publish(shared_frame_of(seq, size_of(seq)));
       std::this_thread::sleep_for(3ms);
     }
   });
@@ -358,7 +358,7 @@ TEST(StreamSender, ManyStreamsEachGetWholePartsInOrder) {
     for (size_t i = 1; i < r.parts.size(); ++i) EXPECT_GT(r.parts[i].first, r.parts[i - 1].first);
     for (const auto& [frame, jpeg] : r.parts) {
       const int64_t seq = frame - 1000;
-      EXPECT_EQ(jpeg, jpeg_of(*frame_of(seq, size_of(seq))));
+      EXPECT_EQ(jpeg, jpeg_of(*shared_frame_of(seq, size_of(seq))));
     }
   }
   for (auto& p : streams.pairs) p->close_client();
