@@ -11,7 +11,8 @@ namespace {
 struct Sse2Lanes {
   static constexpr int width = 4;
   static constexpr bool reference = false;
-  static constexpr bool permute16 = false;  // a 16-entry table is not one instruction
+  static constexpr bool permute16 = false;        // a 16-entry table is not one instruction
+  static constexpr bool gathers_by_loads = true;  // no gather instruction: one load a lane
   using F = __m128;
   using I = __m128i;
   using M = __m128;

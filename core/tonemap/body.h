@@ -77,6 +77,23 @@ void with_tone_mode(const ToneKernelParams& p, F&& f) {
   return f(ToneMode<false, false, false>{});
 }
 
+// Whether the exact method takes every code from the table (srgb8_lut) rather than from the
+// guarded series: where V has no gather instruction (SSE2), the series' eight-entry lookup is
+// four loads anyway, and the table's one lookup costs less than the series around it (on a Zen 5
+// core, the 1080p sRGB8 map 6.5 ms against 8.5, and so less than the fast degree-3 series' 7.2:
+// on SSE2 the exact method is also the faster). Where gathers are instructions (AVX2, AVX-512)
+// the series is faster (3.5 against 4.7, 1.7 against 2.7 ms). The same codes either way.
+template <class V>
+constexpr bool exact_by_table() {
+  if constexpr (requires { typename V::Half; }) {
+    return exact_by_table<typename V::Half>();
+  } else if constexpr (requires { V::gathers_by_loads; }) {
+    return V::gathers_by_loads;
+  } else {
+    return false;
+  }
+}
+
 template <class V, class M = ToneMode<false, true, true>>
 struct ToneBody {
   using F = typename V::F;
@@ -202,15 +219,18 @@ struct ToneBody {
     return V::addi(V::srl(entry, 16), below);  // below is -1 or 0
   }
 
-  // 8-bit code of linear c in [0, 1]: the SDK's rounding in mirror mode; the degree-5 series
-  // with a guard around every rounding boundary in exact mode (within kSrgbTieGuard of one,
-  // the group takes the table instead, so every code is correctly rounded); the degree-3
-  // series in fast mode.
+  // 8-bit code of linear c in [0, 1]: the SDK's rounding in mirror mode; in exact mode the
+  // degree-5 series with a guard around every rounding boundary (within kSrgbTieGuard of one,
+  // the group takes the table instead, so every code is correctly rounded), or the table alone
+  // on lanes that gather by loads (exact_by_table); the degree-3 series in fast mode.
   HDRCAST_TONE_INLINE static I encode(F c, const uint32_t* lut, bool maybe_linear = true) {
     if constexpr (M::mirror) {
       (void)lut;
       (void)maybe_linear;
       return V::trunc(V::add(V::mul(c, V::set(255.0f)), V::set(0.5f)));
+    } else if constexpr (M::exact && exact_by_table<V>()) {
+      (void)maybe_linear;
+      return table_code(c, lut);
     } else if constexpr (M::exact) {
       // The series plus kSrgbTieGuard: where its fraction is at least twice the guard, the
       // unbiased value (within the guard of the true one) has the same integer part.
@@ -256,7 +276,7 @@ struct ToneBody {
     // One test for srgb_value's slow case for the three channels (they are rarely in it); the
     // mirror has no sRGB curve and skips it.
     bool maybe_linear = false;
-    if constexpr (!M::mirror)
+    if constexpr (!M::mirror && !(M::exact && exact_by_table<V>()))
       maybe_linear = V::any(V::lt(V::min(V::min(r, g), b), V::set(kSrgbSlowBelow)));
     qr = encode(r, lut, maybe_linear);
     qg = encode(g, lut, maybe_linear);

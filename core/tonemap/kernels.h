@@ -11,7 +11,8 @@ namespace hdrcast {
 
 enum class SrgbQuality {
   exact,  // every code is the correctly rounded sRGB code of the float linear value: a
-          // degree-5 series, and the table (srgb8_lut) near rounding boundaries
+          // degree-5 series, and the table (srgb8_lut) near rounding boundaries (on SSE2,
+          // where it is the faster, the table alone)
   fast,   // degree-3 series: about 0.5 % of codes one level off
 };
 
