@@ -155,7 +155,22 @@ TEST(Bandwidth, AHeldFrameGoesOutAgainOnceASecondAndIsNotEncodedAgain) {
   ASSERT_EQ(test::read_parts(s, 2).size(), 2u);
   ASSERT_EQ(test::status_of(c.Post("/api/control", R"({"action": "pause"})", "application/json")),
             200);
-  // After the pause the same frame comes again: once a second, for liveness.
+  // Frames mapped before the pause may still be in the encoders (on a loaded machine, two or
+  // three): wait until the map stage holds (`unchanged` counts its held ticks) and five of its
+  // ticks pass with nothing more encoded.
+  int64_t last_encoded = -1, unchanged_at_last = 0;
+  ASSERT_TRUE(test::wait_for([&] {
+    const json st = test::get_json(c, "/api/state");
+    const int64_t encoded = st.value("encoded", int64_t(-1));
+    const int64_t unchanged = st.value("unchanged", int64_t(0));
+    if (unchanged == 0 || encoded != last_encoded) {
+      last_encoded = encoded;
+      unchanged_at_last = unchanged;
+      return false;
+    }
+    return unchanged >= unchanged_at_last + 5;
+  }));
+  // Then the same frame comes again: once a second, for liveness.
   const auto parts = test::read_parts(s, 4, 20);
   ASSERT_EQ(parts.size(), 4u);
   const std::string frame = test::part_header(parts[1], "X-Frame");
