@@ -80,9 +80,9 @@ void with_tone_mode(const ToneKernelParams& p, F&& f) {
 // Whether the exact method takes every code from the table (srgb8_lut) rather than from the
 // guarded series: where V has no gather instruction (SSE2), the series' eight-entry lookup is
 // four loads anyway, and the table's one lookup costs less than the series around it (on a Zen 5
-// core, the 1080p sRGB8 map 6.5 ms against 8.5, and so less than the fast degree-3 series' 7.2:
-// on SSE2 the exact method is also the faster). Where gathers are instructions (AVX2, AVX-512)
-// the series is faster (3.5 against 4.7, 1.7 against 2.7 ms). The same codes either way.
+// core, a 1080p frame from RGBE bytes to sRGB8 in 6.9 ms against 8.8; and less than the fast
+// degree-3 series, 6.3-6.5 against 6.7-7.1 ms from float rows). Where gathers are instructions
+// the series is faster (AVX2 3.8 against 4.7 ms, AVX-512 1.7 against 2.7). The same codes.
 template <class V>
 constexpr bool exact_by_table() {
   if constexpr (requires { typename V::Half; }) {
