@@ -13,7 +13,8 @@ enum class SrgbQuality {
   exact,  // every code is the correctly rounded sRGB code of the float linear value: a
           // degree-5 series, and the table (srgb8_lut) near rounding boundaries (on SSE2,
           // where it is the faster, the table alone)
-  fast,   // degree-3 series: about 0.5 % of codes one level off
+  fast,   // degree-3 series: about 0.5 % of codes one level off (on SSE2 the exact codes:
+          // the table is faster there than this series)
 };
 
 struct ToneKernelParams {
@@ -53,6 +54,8 @@ struct ToneKernels {
   // `count` linear values, clamped to [0, 1] (NaN as 0), to 8-bit sRGB codes as the mappers
   // encode them (the encode alone, for its tests and benchmarks).
   void (*encode_srgb8)(const float* linear, uint8_t* codes, int count, SrgbQuality q);
+  // Whether the fast method gives the exact method's codes (where that is the faster: SSE2).
+  bool fast_is_exact = false;
 };
 
 const ToneKernels& tone_kernels(KernelIsa isa);

@@ -7,7 +7,8 @@ namespace hdrcast::tonemap_avx2 {
 const ToneKernels& kernels() {
   using K = ToneKernelSet<Avx2Lanes>;
   static const ToneKernels k{KernelIsa::avx2,    K::float_to_rgbx,  K::rgbe_to_rgbx,
-                             K::float_to_yuv420, K::rgbe_to_yuv420, K::encode_srgb8};
+                             K::float_to_yuv420, K::rgbe_to_yuv420, K::encode_srgb8,
+                             K::fast_is_exact};
   return k;
 }
 

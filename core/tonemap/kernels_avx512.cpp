@@ -11,7 +11,8 @@ namespace hdrcast::tonemap_avx512 {
 const ToneKernels& kernels() {
   using K = ToneKernelSet<Avx512Lanes>;
   static const ToneKernels k{KernelIsa::avx512,  K::float_to_rgbx,  K::rgbe_to_rgbx,
-                             K::float_to_yuv420, K::rgbe_to_yuv420, K::encode_srgb8};
+                             K::float_to_yuv420, K::rgbe_to_yuv420, K::encode_srgb8,
+                             K::fast_is_exact};
   return k;
 }
 

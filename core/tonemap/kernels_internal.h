@@ -13,27 +13,36 @@ namespace {
 // vectors a step (tonemap/body.h); the YUV body makes the same choice.
 template <class V>
 struct ToneKernelSet {
+  // Where the exact method reads the table (exact_by_table), it is also faster than the fast
+  // series, so the fast method runs it there: the same codes as exact, in less time.
+  static constexpr bool fast_is_exact = exact_by_table<ToneStepLanes<V, true>>();
+  static ToneKernelParams as_run(const ToneKernelParams& p) {
+    ToneKernelParams q = p;
+    if (fast_is_exact && q.srgb == SrgbQuality::fast) q.srgb = SrgbQuality::exact;
+    return q;
+  }
+
   static void float_to_rgbx(const float* rgb, uint8_t* out, int n, const ToneKernelParams& p) {
     if (p.mirror) return float_to_rgbx_body<ToneStepLanes<V, false>>(rgb, out, n, p);
-    float_to_rgbx_body<ToneStepLanes<V, true>>(rgb, out, n, p);
+    float_to_rgbx_body<ToneStepLanes<V, true>>(rgb, out, n, as_run(p));
   }
   static void rgbe_to_rgbx(const uint8_t* rgbe, uint8_t* out, int n, const ToneKernelParams& p,
                            const RgbeToFloatParams& d) {
     if (p.mirror) return rgbe_to_rgbx_body<ToneStepLanes<V, false>>(rgbe, out, n, p, d);
-    rgbe_to_rgbx_body<ToneStepLanes<V, true>>(rgbe, out, n, p, d);
+    rgbe_to_rgbx_body<ToneStepLanes<V, true>>(rgbe, out, n, as_run(p), d);
   }
   static void float_to_yuv420(const float* r0, const float* r1, uint8_t* y0, uint8_t* y1,
                               uint8_t* u, uint8_t* v, int n, const ToneKernelParams& p,
                               int32_t* scratch) {
-    to_yuv420_body<V>(r0, r1, y0, y1, u, v, n, p, RgbeToFloatParams{}, scratch);
+    to_yuv420_body<V>(r0, r1, y0, y1, u, v, n, as_run(p), RgbeToFloatParams{}, scratch);
   }
   static void rgbe_to_yuv420(const uint8_t* r0, const uint8_t* r1, uint8_t* y0, uint8_t* y1,
                              uint8_t* u, uint8_t* v, int n, const ToneKernelParams& p,
                              const RgbeToFloatParams& d, int32_t* scratch) {
-    to_yuv420_body<V>(r0, r1, y0, y1, u, v, n, p, d, scratch);
+    to_yuv420_body<V>(r0, r1, y0, y1, u, v, n, as_run(p), d, scratch);
   }
   static void encode_srgb8(const float* linear, uint8_t* codes, int n, SrgbQuality q) {
-    if (q == SrgbQuality::exact)
+    if (q == SrgbQuality::exact || fast_is_exact)
       return encode_srgb8_body<V, ToneMode<false, true, false>>(linear, codes, n);
     encode_srgb8_body<V, ToneMode<false, false, false>>(linear, codes, n);
   }

@@ -42,6 +42,13 @@ std::vector<ToneKernelParams> parameter_grid() {
   return grid;
 }
 
+// The default parameters with the fast method.
+ToneKernelParams fast_method() {
+  ToneKernelParams p;
+  p.srgb = SrgbQuality::fast;
+  return p;
+}
+
 // Row lengths for the kernel comparisons: every short tail, and lengths that run one, two and
 // several whole steps (four vectors a step: 64 pixels on AVX-512) with and without a tail.
 std::vector<int> row_lengths() {
@@ -57,6 +64,12 @@ class ToneKernelTest : public ::testing::TestWithParam<KernelIsa> {
  protected:
   const ToneKernels& simd() const { return tone_kernels(GetParam()); }
   const ToneKernels& spec() const { return tone_kernels(KernelIsa::scalar); }
+  // The scalar twin's parameters for `p`: where the kernel's fast method gives the exact codes
+  // (SSE2), the scalar exact method specifies it.
+  ToneKernelParams twin(ToneKernelParams p) const {
+    if (simd().fast_is_exact && p.srgb == SrgbQuality::fast) p.srgb = SrgbQuality::exact;
+    return p;
+  }
 };
 
 TEST_P(ToneKernelTest, RgbxIsBitIdenticalForEveryParameterTailAndHostileValue) {
@@ -65,7 +78,7 @@ TEST_P(ToneKernelTest, RgbxIsBitIdenticalForEveryParameterTailAndHostileValue) {
     for (int count : row_lengths()) {
       std::vector<uint8_t> a(4 * kLongestRow + 4, 7), b(4 * kLongestRow + 4, 7);
       simd().float_to_rgbx(px.data(), a.data(), count, p);
-      spec().float_to_rgbx(px.data(), b.data(), count, p);
+      spec().float_to_rgbx(px.data(), b.data(), count, twin(p));
       ASSERT_EQ(a, b) << "count " << count << " exposure " << p.exposure << " white " << p.white
                       << " mirror " << p.mirror << " fast " << (p.srgb == SrgbQuality::fast);
     }
@@ -84,7 +97,7 @@ TEST_P(ToneKernelTest, RgbePathIsBitIdentical) {
     for (int count : {1, 7, 8, 9, 70, 127, 200, 263}) {
       std::vector<uint8_t> a(4 * kLongestRow, 1), b(4 * kLongestRow, 1);
       simd().rgbe_to_rgbx(rgbe.data(), a.data(), count, p, d);
-      spec().rgbe_to_rgbx(rgbe.data(), b.data(), count, p, d);
+      spec().rgbe_to_rgbx(rgbe.data(), b.data(), count, twin(p), d);
       ASSERT_EQ(a, b) << "count " << count;
     }
 }
@@ -92,7 +105,8 @@ TEST_P(ToneKernelTest, RgbePathIsBitIdentical) {
 TEST_P(ToneKernelTest, Yuv420IsBitIdenticalForOddAndEvenWidths) {
   constexpr int w = kLongestRow, cw = (w + 1) / 2;
   const auto px = hostile_pixels(2 * w, 3);
-  for (const ToneKernelParams& p : {ToneKernelParams{}, parameter_grid()[7], parameter_grid()[30]})
+  for (const ToneKernelParams& p :
+       {ToneKernelParams{}, fast_method(), parameter_grid()[7], parameter_grid()[30]})
     for (int count : {1, 2, 3, 8, 15, 16, 17, 70, 127, 128, 200, 263}) {
       std::vector<int32_t> scratch(size_t(count) +
                                    1);  // exactly the contract: ASan sees an overrun
@@ -100,7 +114,7 @@ TEST_P(ToneKernelTest, Yuv420IsBitIdenticalForOddAndEvenWidths) {
       simd().float_to_yuv420(px.data(), px.data() + 3 * w, ya.data(), ya.data() + w, ua.data(),
                              va.data(), count, p, scratch.data());
       spec().float_to_yuv420(px.data(), px.data() + 3 * w, yb.data(), yb.data() + w, ub.data(),
-                             vb.data(), count, p, scratch.data());
+                             vb.data(), count, twin(p), scratch.data());
       ASSERT_EQ(ya, yb) << count;
       ASSERT_EQ(ua, ub) << count;
       ASSERT_EQ(va, vb) << count;
@@ -122,7 +136,8 @@ TEST_P(ToneKernelTest, RgbeYuv420IsBitIdenticalAndEqualsTheFloatPath) {
   rgbe_kernels(KernelIsa::scalar).rgbe_to_float(rgbe.data(), px.data(), 2 * w, d);
   for (size_t i = 0; i < 2 * w; ++i)
     if (rgbe[4 * i + 3] < 10) px[3 * i] = px[3 * i + 1] = px[3 * i + 2] = 0.0f;
-  for (const ToneKernelParams& p : {ToneKernelParams{}, parameter_grid()[7], parameter_grid()[30]})
+  for (const ToneKernelParams& p :
+       {ToneKernelParams{}, fast_method(), parameter_grid()[7], parameter_grid()[30]})
     for (int count : {1, 2, 3, 8, 15, 16, 17, 70, 127, 128, 200, 263}) {
       std::vector<int32_t> scratch(size_t(count) + 1);
       std::vector<uint8_t> ya(2 * w), yb(2 * w), yc(2 * w), ua(cw), ub(cw), uc(cw), va(cw), vb(cw),
@@ -130,9 +145,9 @@ TEST_P(ToneKernelTest, RgbeYuv420IsBitIdenticalAndEqualsTheFloatPath) {
       simd().rgbe_to_yuv420(rgbe.data(), rgbe.data() + 4 * w, ya.data(), ya.data() + w, ua.data(),
                             va.data(), count, p, d, scratch.data());
       spec().rgbe_to_yuv420(rgbe.data(), rgbe.data() + 4 * w, yb.data(), yb.data() + w, ub.data(),
-                            vb.data(), count, p, d, scratch.data());
+                            vb.data(), count, twin(p), d, scratch.data());
       spec().float_to_yuv420(px.data(), px.data() + 3 * w, yc.data(), yc.data() + w, uc.data(),
-                             vc.data(), count, p, scratch.data());
+                             vc.data(), count, twin(p), scratch.data());
       ASSERT_EQ(ya, yb) << count;
       ASSERT_EQ(ua, ub) << count;
       ASSERT_EQ(va, vb) << count;
