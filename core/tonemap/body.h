@@ -98,6 +98,8 @@ template <class V, class M = ToneMode<false, true, true>>
 struct ToneBody {
   using F = typename V::F;
   using I = typename V::I;
+  // The exact method from the table alone (exact_by_table): no series, so no slow-case test.
+  static constexpr bool table_alone = M::exact && exact_by_table<V>();
 
   // The run-time parameters as vectors, made once a row: the loops keep them in registers
   // (byte stores may alias any memory, so fields read through a reference would be
@@ -228,7 +230,7 @@ struct ToneBody {
       (void)lut;
       (void)maybe_linear;
       return V::trunc(V::add(V::mul(c, V::set(255.0f)), V::set(0.5f)));
-    } else if constexpr (M::exact && exact_by_table<V>()) {
+    } else if constexpr (table_alone) {
       (void)maybe_linear;
       return table_code(c, lut);
     } else if constexpr (M::exact) {
@@ -276,7 +278,7 @@ struct ToneBody {
     // One test for srgb_value's slow case for the three channels (they are rarely in it); the
     // mirror has no sRGB curve and skips it.
     bool maybe_linear = false;
-    if constexpr (!M::mirror && !(M::exact && exact_by_table<V>()))
+    if constexpr (!M::mirror && !table_alone)
       maybe_linear = V::any(V::lt(V::min(V::min(r, g), b), V::set(kSrgbSlowBelow)));
     qr = encode(r, lut, maybe_linear);
     qg = encode(g, lut, maybe_linear);

@@ -15,7 +15,7 @@ template <class V>
 struct ToneKernelSet {
   // Where the exact method reads the table (exact_by_table), it is also faster than the fast
   // series, so the fast method runs it there: the same codes as exact, in less time.
-  static constexpr bool fast_is_exact = exact_by_table<ToneStepLanes<V, true>>();
+  static constexpr bool fast_is_exact = exact_by_table<V>();
   static ToneKernelParams as_run(const ToneKernelParams& p) {
     ToneKernelParams q = p;
     if (fast_is_exact && q.srgb == SrgbQuality::fast) q.srgb = SrgbQuality::exact;
