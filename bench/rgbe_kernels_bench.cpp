@@ -47,33 +47,44 @@ void BM_interleave_planes(benchmark::State& state, KernelIsa isa) {
   state.SetItemsProcessed(state.iterations() * width);
 }
 
-// A channel of 1920 bytes coded as alternating runs and literals of the given mean length.
-void BM_expand_rle_channel(benchmark::State& state, KernelIsa isa) {
-  const int width = 1920, mean = int(state.range(0));
+// Channels of 1920 bytes coded as runs and literals of the given mean length, kind and length
+// at random: 1024 different ones in turn (up to 2 MB, read in order), so that the branch
+// predictor cannot learn the codes by heart (with 64 it did: the branching loop then ran mean
+// length 4 in 0.7 us a channel, against 2.4 with 1024). `branch_free` picks the kernel's second
+// loop.
+void BM_expand_rle_channel(benchmark::State& state, KernelIsa isa, bool branch_free) {
+  const int width = 1920, mean = int(state.range(0)), channels = 1024;
   std::mt19937 rng(3);
   std::vector<uint8_t> coded;
-  for (int x = 0; x < width;) {
-    const int n = std::min(width - x, 1 + int(rng() % unsigned(2 * mean)));
-    const bool run = (rng() & 1) && n <= 127;
-    if (run) {
-      coded.push_back(uint8_t(128 + n));
-      coded.push_back(uint8_t(rng()));
-    } else {
-      const int lit = std::min(n, 128);
-      coded.push_back(uint8_t(lit));
-      for (int i = 0; i < lit; ++i) coded.push_back(uint8_t(rng()));
-      x += lit;
-      continue;
+  std::vector<size_t> starts;
+  for (int c = 0; c < channels; ++c) {
+    starts.push_back(coded.size());
+    for (int x = 0; x < width;) {
+      const int n = std::min(width - x, 1 + int(rng() % unsigned(2 * mean)));
+      const bool run = (rng() & 1) && n <= 127;
+      if (run) {
+        coded.push_back(uint8_t(128 + n));
+        coded.push_back(uint8_t(rng()));
+      } else {
+        const int lit = std::min(n, 128);
+        coded.push_back(uint8_t(lit));
+        for (int i = 0; i < lit; ++i) coded.push_back(uint8_t(rng()));
+        x += lit;
+        continue;
+      }
+      x += n;
     }
-    x += n;
   }
   coded.resize(coded.size() + 256);  // input slack like a real file's following scanlines
   std::vector<uint8_t> dst(size_t(width) + kRleStoreSlack);
   const RgbeKernels& k = rgbe_kernels(isa);
+  const auto expand = branch_free ? k.expand_rle_channel_branch_free : k.expand_rle_channel;
   RleFault fault;
+  int c = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(
-        k.expand_rle_channel(coded.data(), coded.data() + coded.size(), dst.data(), width, &fault));
+    benchmark::DoNotOptimize(expand(coded.data() + starts[size_t(c)], coded.data() + coded.size(),
+                                    dst.data(), width, &fault));
+    c = (c + 1) % channels;
   }
   state.SetItemsProcessed(state.iterations() * width);
 }
@@ -85,10 +96,13 @@ void register_all() {
         ->Arg(1)
         ->Arg(1080);
     benchmark::RegisterBenchmark(("interleave_planes/" + n).c_str(), BM_interleave_planes, isa);
-    benchmark::RegisterBenchmark(("expand_rle_channel/" + n).c_str(), BM_expand_rle_channel, isa)
-        ->Arg(4)
-        ->Arg(16)
-        ->Arg(64);
+    for (const bool branch_free : {false, true})
+      benchmark::RegisterBenchmark(
+          ((branch_free ? "expand_rle_channel_branch_free/" : "expand_rle_channel/") + n).c_str(),
+          BM_expand_rle_channel, isa, branch_free)
+          ->Arg(4)
+          ->Arg(16)
+          ->Arg(64);
   }
 }
 

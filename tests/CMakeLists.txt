@@ -37,6 +37,7 @@ add_executable(hdrcast_core_tests
   core/rgbe/kernels_test.cpp
   core/rgbe/orientation_test.cpp
   core/rgbe/regression_test.cpp
+  core/rgbe/rle_loop_choice_test.cpp
   core/rgbe/roundtrip_test.cpp
   core/scene/channel_library_test.cpp
   core/scene/frame_sequence_test.cpp

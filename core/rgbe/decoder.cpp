@@ -4,7 +4,11 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstring>
+#if defined(__x86_64__) || defined(__i386__)
+#include <x86intrin.h>
+#endif
 
 #include "base/file_bytes.h"
 #include "rgbe/xyz_to_rec709.h"
@@ -38,6 +42,15 @@ Error file_ends_in_scanline(std::string_view source, int j, size_t at, ptrdiff_t
   const std::string what = fmt::format("{}: scanline {} (byte {}): file ends at pixel {} of {}",
                                        source, j, at, x, length);
   return Error{ErrorCode::truncated, what};
+}
+
+// A cheap steady tick count for RleLoopChoice: the time-stamp counter where there is one.
+uint64_t ticks() {
+#if defined(__x86_64__) || defined(__i386__)
+  return __rdtsc();
+#else
+  return uint64_t(std::chrono::steady_clock::now().time_since_epoch().count());
+#endif
 }
 
 void reverse_pixels(uint8_t* line, int length) {
@@ -209,8 +222,12 @@ Result<void> RgbeDecoder::decode_scanline(const uint8_t*& pos, const uint8_t* be
   const size_t stride = size_t(length + kPlaneSlack);
   for (int c = 0; c < 4; ++c) {
     RleFault fault;
-    const uint8_t* next =
-        kernels_.expand_rle_channel(pos, end, planes_.data() + c * stride, length, &fault);
+    const RleLoopChoice::Pick pick = rle_loops_.pick(j, c);
+    const auto expand =
+        pick.branch_free ? kernels_.expand_rle_channel_branch_free : kernels_.expand_rle_channel;
+    const uint64_t start = pick.timed ? ticks() : 0;
+    const uint8_t* next = expand(pos, end, planes_.data() + c * stride, length, &fault);
+    if (pick.timed) rle_loops_.record(c, pick.branch_free, ticks() - start);
     if (next == nullptr) {
       const size_t code_at = size_t(pos - begin) + size_t(fault.offset);
       const int left = length - fault.position;

@@ -11,6 +11,7 @@
 #include "base/image.h"
 #include "rgbe/header.h"
 #include "rgbe/kernels.h"
+#include "rgbe/rle_loop_choice.h"
 
 namespace hdrcast {
 
@@ -101,6 +102,7 @@ class RgbeDecoder {
   std::vector<uint8_t> planes_;  // four channel planes of one RLE scanline, with slack
   std::vector<uint8_t> line_;    // one interleaved scanline
   RgbeImage file_order_;         // whole picture in file order, for X-first orientations
+  RleLoopChoice rle_loops_;      // which RLE loop each channel runs
 };
 
 }  // namespace hdrcast

@@ -41,6 +41,11 @@ struct RgbeKernels {
   // dst must have room for count + kRleStoreSlack bytes (the kernels may store past count).
   const uint8_t* (*expand_rle_channel)(const uint8_t* src, const uint8_t* end, uint8_t* dst,
                                        int count, RleFault* fault);
+  // The same bytes, end and faults, without a branch on the kind of each code: faster where
+  // runs and literals follow each other unpredictably (real pictures), slower where the
+  // branch predictor knows the pattern (smooth, synthetic ones). RgbeDecoder picks by timing.
+  const uint8_t* (*expand_rle_channel_branch_free)(const uint8_t* src, const uint8_t* end,
+                                                   uint8_t* dst, int count, RleFault* fault);
 
   // Copies 4-byte pixels from src to dst until the first old-RLE repeat marker (1, 1, 1, n)
   // or `count` pixels; returns how many pixels were copied (the marker is not).

@@ -34,11 +34,25 @@ struct Store128 {
       std::memcpy(d, s, size_t(n));
     }
   }
+  // The next byte 128 times (run = 1) or the 128 bytes from s (run = 0), by a blend.
+  static void run_or_literal(uint8_t* d, const uint8_t* s, unsigned run) {
+    const __m256i* in = reinterpret_cast<const __m256i*>(s);
+    const __m256i fill = _mm256_set1_epi8(char(s[0]));
+    const __m256i is_run = _mm256_set1_epi8(char(-int(run)));
+    __m256i* o = reinterpret_cast<__m256i*>(d);
+    for (int k = 0; k < 4; ++k)
+      _mm256_storeu_si256(o + k, _mm256_blendv_epi8(_mm256_loadu_si256(in + k), fill, is_run));
+  }
 };
 
 const uint8_t* expand_rle_channel(const uint8_t* src, const uint8_t* end, uint8_t* dst, int count,
                                   RleFault* fault) {
   return expand_rle_channel_with<Store128>(src, end, dst, count, fault);
+}
+
+const uint8_t* expand_rle_channel_branch_free(const uint8_t* src, const uint8_t* end, uint8_t* dst,
+                                              int count, RleFault* fault) {
+  return expand_rle_channel_with<Store128, true>(src, end, dst, count, fault);
 }
 
 int copy_until_repeat_marker(const uint8_t* src, uint8_t* dst, int count) {
@@ -134,8 +148,9 @@ void rgbe_to_float(const uint8_t* src, float* dst, int count, const RgbeToFloatP
 }  // namespace
 
 const RgbeKernels& kernels() {
-  static const RgbeKernels k{KernelIsa::avx2, expand_rle_channel, copy_until_repeat_marker,
-                             interleave_planes, rgbe_to_float};
+  static const RgbeKernels k{
+      KernelIsa::avx2,          expand_rle_channel, expand_rle_channel_branch_free,
+      copy_until_repeat_marker, interleave_planes,  rgbe_to_float};
   return k;
 }
 

@@ -55,11 +55,39 @@ constexpr int kSmallestNormalExponentByte = 10;
 // The checks are the specification; Store says how a run or a literal reaches dst (see
 // RgbeKernels). In an unnamed namespace so each kernel file compiles its own copy for its own ISA.
 namespace {
+
+// With a Store that writes either kind of code by one blend (Store::run_or_literal), the
+// leading codes that cannot fault (1..255, within the channel, 129 bytes of input from the
+// code on) are expanded without a branch on their kind, and the next code's place is a select:
+// real pictures alternate short runs and literals about at random (blender-data's forest at
+// 1080p: 360,000 codes a frame, 59 % of them runs), so such a branch mispredicts often. The
+// rest of the channel, and any fault, is the checked loop's.
 template <class Store>
+void expand_codes_that_cannot_fault(const uint8_t*& src, const uint8_t* end, uint8_t* dst, int& x,
+                                    int count) {
+  const uint8_t* s = src;
+  int at = x;
+  while (at < count && end - s >= 129) {
+    // In integer steps, so that no compiler makes a branch of them: run is 1 for 129..255.
+    const unsigned code = s[0];
+    const unsigned run = (code + 127) >> 8;
+    const unsigned n = code - (run << 7);
+    // Code 0 makes n - 1 the largest unsigned: one test for both faults.
+    if (__builtin_expect(n - 1 >= unsigned(count - at), 0)) break;
+    Store::run_or_literal(dst + at, s + 1, run);
+    s += code > 128 ? size_t(2) : size_t(code) + 1;  // a conditional move
+    at += int(n);
+  }
+  src = s;
+  x = at;
+}
+
+template <class Store, bool BranchFree = false>
 const uint8_t* expand_rle_channel_with(const uint8_t* src, const uint8_t* end, uint8_t* dst,
                                        int count, RleFault* fault) {
   const uint8_t* const start = src;
   int x = 0;
+  if constexpr (BranchFree) expand_codes_that_cannot_fault<Store>(src, end, dst, x, count);
   while (x < count) {
     if (src >= end) {
       *fault = {RleFault::Kind::truncated, x, 0, int(src - start)};

@@ -26,11 +26,27 @@ struct Store128 {
       std::memcpy(d, s, size_t(n));
     }
   }
+  // The next byte 128 times (run = 1) or the 128 bytes from s (run = 0), by masks.
+  static void run_or_literal(uint8_t* d, const uint8_t* s, unsigned run) {
+    const __m128i* in = reinterpret_cast<const __m128i*>(s);
+    const __m128i fill = _mm_set1_epi8(char(s[0]));
+    const __m128i is_run = _mm_set1_epi8(char(-int(run)));
+    const __m128i fill_where_run = _mm_and_si128(is_run, fill);
+    __m128i* o = reinterpret_cast<__m128i*>(d);
+    for (int k = 0; k < 8; ++k)
+      _mm_storeu_si128(
+          o + k, _mm_or_si128(fill_where_run, _mm_andnot_si128(is_run, _mm_loadu_si128(in + k))));
+  }
 };
 
 const uint8_t* expand_rle_channel(const uint8_t* src, const uint8_t* end, uint8_t* dst, int count,
                                   RleFault* fault) {
   return expand_rle_channel_with<Store128>(src, end, dst, count, fault);
+}
+
+const uint8_t* expand_rle_channel_branch_free(const uint8_t* src, const uint8_t* end, uint8_t* dst,
+                                              int count, RleFault* fault) {
+  return expand_rle_channel_with<Store128, true>(src, end, dst, count, fault);
 }
 
 int copy_until_repeat_marker(const uint8_t* src, uint8_t* dst, int count) {
@@ -114,8 +130,9 @@ void rgbe_to_float(const uint8_t* src, float* dst, int count, const RgbeToFloatP
 }  // namespace
 
 const RgbeKernels& kernels() {
-  static const RgbeKernels k{KernelIsa::sse2, expand_rle_channel, copy_until_repeat_marker,
-                             interleave_planes, rgbe_to_float};
+  static const RgbeKernels k{
+      KernelIsa::sse2,          expand_rle_channel, expand_rle_channel_branch_free,
+      copy_until_repeat_marker, interleave_planes,  rgbe_to_float};
   return k;
 }
 

@@ -131,7 +131,8 @@ TEST_P(RgbeKernelTest, RepeatMarkerSearchStopsAtTheSamePixel) {
   }
 }
 
-// Random code streams, valid and broken, must give the same bytes, end pointer and fault.
+// Random code streams, valid and broken, must give the same bytes, end pointer and fault, in
+// both of a kernel's loops.
 TEST_P(RgbeKernelTest, RleExpansionMatchesOnValidAndCorruptStreams) {
   std::mt19937 rng(13);
   for (int trial = 0; trial < 20000; ++trial) {
@@ -155,21 +156,32 @@ TEST_P(RgbeKernelTest, RleExpansionMatchesOnValidAndCorruptStreams) {
       }
       if (rng() % 3 == 0 && x >= count) break;
     }
+    // Often more bytes after it, as the next channel in a file: the kernels' branch-free loop
+    // (which needs 129 bytes of input from a code on) then meets the last code and the faults.
+    if (rng() % 2 == 0) {
+      const int more = int(rng() % 300);
+      for (int k = 0; k < more; ++k) coded.push_back(uint8_t(rng()));
+    }
     // Sometimes cut the stream short, at any byte.
     if (rng() % 4 == 0 && !coded.empty()) coded.resize(rng() % coded.size());
     const uint8_t* end = coded.data() + coded.size();
-    std::vector<uint8_t> a(size_t(count) + kRleStoreSlack, 0), b(size_t(count) + kRleStoreSlack, 0);
-    RleFault fa, fb;
-    const uint8_t* ra = simd().expand_rle_channel(coded.data(), end, a.data(), count, &fa);
+    std::vector<uint8_t> b(size_t(count) + kRleStoreSlack, 0);
+    RleFault fb;
     const uint8_t* rb = spec().expand_rle_channel(coded.data(), end, b.data(), count, &fb);
-    ASSERT_EQ(ra, rb) << "trial " << trial;
-    if (rb == nullptr) {
-      ASSERT_EQ(int(fa.kind), int(fb.kind)) << "trial " << trial;
-      ASSERT_EQ(fa.position, fb.position);
-      ASSERT_EQ(fa.count, fb.count);
-      ASSERT_EQ(fa.offset, fb.offset);
-    } else {
-      ASSERT_TRUE(std::equal(a.begin(), a.begin() + count, b.begin())) << "trial " << trial;
+    // Both loops of the kernel (the decoder times them and takes the faster).
+    for (const auto expand : {simd().expand_rle_channel, simd().expand_rle_channel_branch_free}) {
+      std::vector<uint8_t> a(size_t(count) + kRleStoreSlack, 0);
+      RleFault fa;
+      const uint8_t* ra = expand(coded.data(), end, a.data(), count, &fa);
+      ASSERT_EQ(ra, rb) << "trial " << trial;
+      if (rb == nullptr) {
+        ASSERT_EQ(int(fa.kind), int(fb.kind)) << "trial " << trial;
+        ASSERT_EQ(fa.position, fb.position);
+        ASSERT_EQ(fa.count, fb.count);
+        ASSERT_EQ(fa.offset, fb.offset);
+      } else {
+        ASSERT_TRUE(std::equal(a.begin(), a.begin() + count, b.begin())) << "trial " << trial;
+      }
     }
   }
 }
