@@ -79,8 +79,10 @@ set(HDRCAST_KERNEL_FAMILIES rgbe key tonemap envmap)
 foreach(family IN LISTS HDRCAST_KERNEL_FAMILIES)
   set_source_files_properties(${family}/kernels_sse2.cpp PROPERTIES
     COMPILE_OPTIONS "-msse2;${HDRCAST_SIMD_OPTIONS}")
+  # AVX2 with FMA, as every AVX2 processor has it (x86-64-v3; cpu_supports asks for both).
+  # -ffp-contract=off stays: only an explicit fused_mul_add fuses.
   set_source_files_properties(${family}/kernels_avx2.cpp PROPERTIES
-    COMPILE_OPTIONS "-mavx2;${HDRCAST_SIMD_OPTIONS}")
+    COMPILE_OPTIONS "-mavx2;-mfma;${HDRCAST_SIMD_OPTIONS}")
   # GCC 12 warns inside its own avx512fintrin.h (the _mm512_undefined_* it passes to masked
   # built-ins), so those files leave that warning out.
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${family}/kernels_avx512.cpp)

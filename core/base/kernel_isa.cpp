@@ -40,7 +40,7 @@ bool cpu_supports(KernelIsa isa) {
     case KernelIsa::sse2:
       return __builtin_cpu_supports("sse2");
     case KernelIsa::avx2:
-      return __builtin_cpu_supports("avx2");
+      return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
     case KernelIsa::avx512:  // libgcc also checks that the OS saves the ZMM and mask state
       return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
              __builtin_cpu_supports("avx512dq");
