@@ -1,6 +1,6 @@
 // AVX2 RGBE kernels: 32-byte runs and literals, 8-pixel marker search, interleave and float build.
-// Compiled with -mavx2 -mfma alone; every helper it instantiates has internal linkage, so no AVX2 code
-// can stand in for another file's copy.
+// Compiled with -mavx2 -mfma alone; every helper it instantiates has internal linkage, so no
+// AVX2 code can stand in for another file's copy.
 #include <immintrin.h>
 
 #include <cstring>
