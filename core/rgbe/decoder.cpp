@@ -160,12 +160,21 @@ Result<RgbeHeader> RgbeDecoder::decode_impl(std::span<const uint8_t> file, std::
   const uint8_t* const begin = file.data();
   const uint8_t* const end = begin + file.size();
   const uint8_t* pos = begin + h.data_offset;
+  // Rows that land in the frame as they are, read next by another stage: streaming stores
+  // (RgbeKernels::interleave_planes_streaming), fenced on every way out of here.
+  const bool streaming = target == Target::rgbe && !transposed && !h.orientation.x_negative;
+  struct FenceOnExit {
+    bool on;
+    ~FenceOnExit() {
+      if (on) fence_streaming_stores();
+    }
+  } fence{streaming};
   for (int j = 0; j < scanlines; ++j) {
     // Rows land in display order directly unless the file stores columns.
     const int row = transposed ? j : (h.orientation.y_negative ? j : h.height - 1 - j);
     uint8_t* line = (target == Target::rgbe || transposed) ? rgbe_target->row(row) : line_.data();
-    if (auto r =
-            decode_scanline(pos, begin, end, source, j, length, line, markers_are_pixels, counts);
+    if (auto r = decode_scanline(pos, begin, end, source, j, length, line, markers_are_pixels,
+                                 streaming, counts);
         !r)
       return r.error();
     if (transposed) continue;
@@ -200,7 +209,7 @@ Result<RgbeHeader> RgbeDecoder::decode_impl(std::span<const uint8_t> file, std::
 Result<void> RgbeDecoder::decode_scanline(const uint8_t*& pos, const uint8_t* begin,
                                           const uint8_t* end, std::string_view source, int j,
                                           int length, uint8_t* line, bool markers_are_pixels,
-                                          ScanlineCounts& counts) {
+                                          bool streaming, ScanlineCounts& counts) {
   const size_t at = size_t(pos - begin);
   if (length < kMinRleLength || length > kMaxRleLength)
     return decode_flat(pos, begin, end, source, j, length, line, markers_are_pixels, counts);
@@ -259,7 +268,8 @@ Result<void> RgbeDecoder::decode_scanline(const uint8_t*& pos, const uint8_t* be
     pos = next;
   }
   const uint8_t* p = planes_.data();
-  kernels_.interleave_planes(p, p + stride, p + 2 * stride, p + 3 * stride, line, length);
+  (streaming ? kernels_.interleave_planes_streaming : kernels_.interleave_planes)(
+      p, p + stride, p + 2 * stride, p + 3 * stride, line, length);
   ++counts.rle;
   return {};
 }

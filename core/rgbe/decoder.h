@@ -88,7 +88,7 @@ class RgbeDecoder {
                                  const FloatDecodeOptions& options, ScanlineCounts* counts);
   Result<void> decode_scanline(const uint8_t*& pos, const uint8_t* begin, const uint8_t* end,
                                std::string_view source, int j, int length, uint8_t* line,
-                               bool markers_are_pixels, ScanlineCounts& counts);
+                               bool markers_are_pixels, bool streaming, ScanlineCounts& counts);
   Result<void> decode_flat(const uint8_t*& pos, const uint8_t* begin, const uint8_t* end,
                            std::string_view source, int j, int length, uint8_t* line,
                            bool markers_are_pixels, ScanlineCounts& counts);

@@ -54,12 +54,26 @@ struct RgbeKernels {
   // Interleaves four planes of `count` bytes into RGBE pixels.
   void (*interleave_planes)(const uint8_t* r, const uint8_t* g, const uint8_t* b, const uint8_t* e,
                             uint8_t* dst, int count);
+  // The same into rows of a frame that is read later, by another stage: where dst is aligned,
+  // by streaming stores, which write whole lines to memory without reading them into the cache
+  // first (a 1080p frame is 8.3 MB, more than the caches keep for the next stage anyway). They
+  // are weakly ordered: call fence_streaming_stores() before another thread may read dst.
+  void (*interleave_planes_streaming)(const uint8_t* r, const uint8_t* g, const uint8_t* b,
+                                      const uint8_t* e, uint8_t* dst, int count);
 
   // Converts `count` RGBE pixels to float RGB (3 floats a pixel).
   void (*rgbe_to_float)(const uint8_t* src, float* dst, int count, const RgbeToFloatParams& params);
 };
 
 const RgbeKernels& rgbe_kernels(KernelIsa isa);
+
+// Orders earlier streaming stores before any later store (sfence), such as the one that hands
+// a frame to another thread.
+inline void fence_streaming_stores() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_sfence();
+#endif
+}
 
 // 2^(E - 136) for the scalar specification, exact (2^-135 is above float's 2^-149).
 float rgbe_exponent_scale(int e);

@@ -72,8 +72,18 @@ int copy_until_repeat_marker(const uint8_t* src, uint8_t* dst, int count) {
   return copy_until_repeat_marker_from(src, dst, i, count);
 }
 
-void interleave_planes(const uint8_t* r, const uint8_t* g, const uint8_t* b, const uint8_t* e,
-                       uint8_t* dst, int count) {
+// Streaming: stores that go to memory without first reading the line into the cache (vmovntdq),
+// where dst is 32-byte aligned (a frame row); the caller fences before other threads read it.
+template <bool Streaming>
+void interleave_planes_with(const uint8_t* r, const uint8_t* g, const uint8_t* b, const uint8_t* e,
+                            uint8_t* dst, int count) {
+  const auto store = [](__m256i* o, __m256i v) {
+    if constexpr (Streaming) {
+      _mm256_stream_si256(o, v);
+    } else {
+      _mm256_storeu_si256(o, v);
+    }
+  };
   int i = 0;
   for (; i + 32 <= count; i += 32) {
     const __m256i vr = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(r + i));
@@ -89,12 +99,26 @@ void interleave_planes(const uint8_t* r, const uint8_t* g, const uint8_t* b, con
     const __m256i c = _mm256_unpacklo_epi16(rg_hi, be_hi);   // 8-11 | 24-27
     const __m256i d = _mm256_unpackhi_epi16(rg_hi, be_hi);   // 12-15 | 28-31
     __m256i* out = reinterpret_cast<__m256i*>(dst + 4 * i);
-    _mm256_storeu_si256(out + 0, _mm256_permute2x128_si256(a, bq, 0x20));
-    _mm256_storeu_si256(out + 1, _mm256_permute2x128_si256(c, d, 0x20));
-    _mm256_storeu_si256(out + 2, _mm256_permute2x128_si256(a, bq, 0x31));
-    _mm256_storeu_si256(out + 3, _mm256_permute2x128_si256(c, d, 0x31));
+    store(out + 0, _mm256_permute2x128_si256(a, bq, 0x20));
+    store(out + 1, _mm256_permute2x128_si256(c, d, 0x20));
+    store(out + 2, _mm256_permute2x128_si256(a, bq, 0x31));
+    store(out + 3, _mm256_permute2x128_si256(c, d, 0x31));
   }
   interleave_planes_from(r, g, b, e, dst, i, count);
+}
+
+void interleave_planes(const uint8_t* r, const uint8_t* g, const uint8_t* b, const uint8_t* e,
+                       uint8_t* dst, int count) {
+  interleave_planes_with<false>(r, g, b, e, dst, count);
+}
+
+void interleave_planes_streaming(const uint8_t* r, const uint8_t* g, const uint8_t* b,
+                                 const uint8_t* e, uint8_t* dst, int count) {
+  if ((reinterpret_cast<uintptr_t>(dst) & 31) == 0) {
+    interleave_planes_with<true>(r, g, b, e, dst, count);
+  } else {
+    interleave_planes_with<false>(r, g, b, e, dst, count);
+  }
 }
 
 void rgbe_to_float(const uint8_t* src, float* dst, int count, const RgbeToFloatParams& p) {
@@ -148,9 +172,13 @@ void rgbe_to_float(const uint8_t* src, float* dst, int count, const RgbeToFloatP
 }  // namespace
 
 const RgbeKernels& kernels() {
-  static const RgbeKernels k{
-      KernelIsa::avx2,          expand_rle_channel, expand_rle_channel_branch_free,
-      copy_until_repeat_marker, interleave_planes,  rgbe_to_float};
+  static const RgbeKernels k{KernelIsa::avx2,
+                             expand_rle_channel,
+                             expand_rle_channel_branch_free,
+                             copy_until_repeat_marker,
+                             interleave_planes,
+                             interleave_planes_streaming,
+                             rgbe_to_float};
   return k;
 }
 

@@ -42,8 +42,9 @@ void rgbe_to_float(const uint8_t* src, float* dst, int count, const RgbeToFloatP
 
 namespace rgbe_scalar {
 const RgbeKernels& kernels() {
-  static const RgbeKernels k{KernelIsa::scalar,        expand_rle_channel, expand_rle_channel,
-                             copy_until_repeat_marker, interleave_planes,  rgbe_to_float};
+  static const RgbeKernels k{
+      KernelIsa::scalar, expand_rle_channel, expand_rle_channel, copy_until_repeat_marker,
+      interleave_planes, interleave_planes,  rgbe_to_float};
   return k;
 }
 }  // namespace rgbe_scalar

@@ -67,8 +67,18 @@ int copy_until_repeat_marker(const uint8_t* src, uint8_t* dst, int count) {
   return copy_until_repeat_marker_from(src, dst, i, count);
 }
 
-void interleave_planes(const uint8_t* r, const uint8_t* g, const uint8_t* b, const uint8_t* e,
-                       uint8_t* dst, int count) {
+// Streaming: stores that go to memory without first reading the line into the cache (movntdq),
+// where dst is 16-byte aligned (a frame row); the caller fences before other threads read it.
+template <bool Streaming>
+void interleave_planes_with(const uint8_t* r, const uint8_t* g, const uint8_t* b, const uint8_t* e,
+                            uint8_t* dst, int count) {
+  const auto store = [](__m128i* o, __m128i v) {
+    if constexpr (Streaming) {
+      _mm_stream_si128(o, v);
+    } else {
+      _mm_storeu_si128(o, v);
+    }
+  };
   int i = 0;
   for (; i + 16 <= count; i += 16) {
     const __m128i vr = _mm_loadu_si128(reinterpret_cast<const __m128i*>(r + i));
@@ -80,12 +90,26 @@ void interleave_planes(const uint8_t* r, const uint8_t* g, const uint8_t* b, con
     const __m128i be_lo = _mm_unpacklo_epi8(vb, ve);
     const __m128i be_hi = _mm_unpackhi_epi8(vb, ve);
     __m128i* out = reinterpret_cast<__m128i*>(dst + 4 * i);
-    _mm_storeu_si128(out + 0, _mm_unpacklo_epi16(rg_lo, be_lo));
-    _mm_storeu_si128(out + 1, _mm_unpackhi_epi16(rg_lo, be_lo));
-    _mm_storeu_si128(out + 2, _mm_unpacklo_epi16(rg_hi, be_hi));
-    _mm_storeu_si128(out + 3, _mm_unpackhi_epi16(rg_hi, be_hi));
+    store(out + 0, _mm_unpacklo_epi16(rg_lo, be_lo));
+    store(out + 1, _mm_unpackhi_epi16(rg_lo, be_lo));
+    store(out + 2, _mm_unpacklo_epi16(rg_hi, be_hi));
+    store(out + 3, _mm_unpackhi_epi16(rg_hi, be_hi));
   }
   interleave_planes_from(r, g, b, e, dst, i, count);
+}
+
+void interleave_planes(const uint8_t* r, const uint8_t* g, const uint8_t* b, const uint8_t* e,
+                       uint8_t* dst, int count) {
+  interleave_planes_with<false>(r, g, b, e, dst, count);
+}
+
+void interleave_planes_streaming(const uint8_t* r, const uint8_t* g, const uint8_t* b,
+                                 const uint8_t* e, uint8_t* dst, int count) {
+  if ((reinterpret_cast<uintptr_t>(dst) & 15) == 0) {
+    interleave_planes_with<true>(r, g, b, e, dst, count);
+  } else {
+    interleave_planes_with<false>(r, g, b, e, dst, count);
+  }
 }
 
 void rgbe_to_float(const uint8_t* src, float* dst, int count, const RgbeToFloatParams& p) {
@@ -130,9 +154,13 @@ void rgbe_to_float(const uint8_t* src, float* dst, int count, const RgbeToFloatP
 }  // namespace
 
 const RgbeKernels& kernels() {
-  static const RgbeKernels k{
-      KernelIsa::sse2,          expand_rle_channel, expand_rle_channel_branch_free,
-      copy_until_repeat_marker, interleave_planes,  rgbe_to_float};
+  static const RgbeKernels k{KernelIsa::sse2,
+                             expand_rle_channel,
+                             expand_rle_channel_branch_free,
+                             copy_until_repeat_marker,
+                             interleave_planes,
+                             interleave_planes_streaming,
+                             rgbe_to_float};
   return k;
 }
 

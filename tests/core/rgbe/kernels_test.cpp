@@ -103,18 +103,26 @@ TEST_P(RgbeKernelTest, TailsAndMisalignedPointersConvertBitIdentically) {
     }
 }
 
+// Both interleaves, the streaming one on aligned rows (its streaming stores) and misaligned ones.
 TEST_P(RgbeKernelTest, InterleaveMatchesForEveryTailLength) {
   std::mt19937 rng(5);
   std::vector<uint8_t> planes(4 * 100);
   for (auto& b : planes) b = uint8_t(rng());
-  for (int misalign = 0; misalign < 3; ++misalign)
-    for (int count = 0; count <= 67; ++count) {
-      std::vector<uint8_t> a(4 * 100, 0xAA), b(4 * 100, 0xAA);
-      const uint8_t* r = planes.data() + misalign;
-      simd().interleave_planes(r, r + 100, r + 200, r + 300 - misalign, a.data() + misalign, count);
-      spec().interleave_planes(r, r + 100, r + 200, r + 300 - misalign, b.data() + misalign, count);
-      ASSERT_EQ(a, b) << "count " << count << " misalign " << misalign;
-    }
+  alignas(64) uint8_t a[4 * 100 + 64], b[4 * 100 + 64];
+  for (const bool streaming : {false, true})
+    for (int misalign : {0, 1, 2, 16, 32})
+      for (int count = 0; count <= 99; ++count) {
+        std::fill(std::begin(a), std::end(a), 0xAA);
+        std::fill(std::begin(b), std::end(b), 0xAA);
+        const uint8_t* r = planes.data() + misalign % 3;
+        const int e = 300 - misalign % 3;
+        (streaming ? simd().interleave_planes_streaming : simd().interleave_planes)(
+            r, r + 100, r + 200, r + e, a + misalign, count);
+        fence_streaming_stores();
+        spec().interleave_planes(r, r + 100, r + 200, r + e, b + misalign, count);
+        ASSERT_TRUE(std::equal(std::begin(a), std::end(a), std::begin(b)))
+            << "count " << count << " misalign " << misalign << " streaming " << streaming;
+      }
 }
 
 TEST_P(RgbeKernelTest, RepeatMarkerSearchStopsAtTheSamePixel) {
