@@ -92,7 +92,7 @@ bool write_random_sequence(const std::string& dir, int w, int h, int count) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   for (int i = 0; i < count; ++i) {
-    char name[16];
+    char name[24];  // room for any int: no truncation warning
     std::snprintf(name, sizeof name, "/%04d.hdr", i);
     if (!write_rgbe_file(dir + name, random_rgbe_image(w, h, uint32_t(i)), {}).ok()) return false;
   }
