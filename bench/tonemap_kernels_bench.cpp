@@ -57,6 +57,28 @@ void BM_tonemap_yuv_rows(benchmark::State& state, KernelIsa isa, int mode) {
   state.SetItemsProcessed(state.iterations() * 2 * n);
 }
 
+// The pipeline's path: two rows of RGBE pixels (mantissas at random, exponents around 1) with
+// the white point at its default, as ToneMapper maps a decoded frame.
+void BM_tonemap_yuv_rgbe_rows(benchmark::State& state, KernelIsa isa, int mode) {
+  const int n = 1920;
+  std::mt19937 rng(1);
+  std::vector<uint8_t> px(8 * size_t(n));
+  for (size_t i = 0; i < px.size(); ++i) px[i] = uint8_t(i % 4 == 3 ? 124 + rng() % 8 : rng());
+  std::vector<uint8_t> y(2 * size_t(n)), u(size_t(n) / 2), v(size_t(n) / 2);
+  std::vector<int32_t> scratch(size_t(n) + 1);
+  ToneKernelParams p = row_params(mode);
+  p.white = ToneKernelParams{}.white;
+  const RgbeToFloatParams d;
+  const ToneKernels& k = tone_kernels(isa);
+  for (auto _ : state) {
+    k.rgbe_to_yuv420(px.data(), px.data() + 4 * size_t(n), y.data(), y.data() + n, u.data(),
+                     v.data(), n, p, d, scratch.data());
+    benchmark::DoNotOptimize(y.data());
+    benchmark::DoNotOptimize(u.data());
+  }
+  state.SetItemsProcessed(state.iterations() * 2 * n);
+}
+
 void BM_key_row(benchmark::State& state, KernelIsa isa, bool fast) {
   const int n = 1920;
   const auto px = row_pixels(n);
@@ -88,6 +110,8 @@ void register_all() {
                                    BM_tonemap_row, isa, mode);
       benchmark::RegisterBenchmark(("tonemap_yuv_rows/" + std::string(m) + "/" + n).c_str(),
                                    BM_tonemap_yuv_rows, isa, mode);
+      benchmark::RegisterBenchmark(("tonemap_yuv_rgbe_rows/" + std::string(m) + "/" + n).c_str(),
+                                   BM_tonemap_yuv_rgbe_rows, isa, mode);
     }
     for (bool fast : {false, true})
       benchmark::RegisterBenchmark(

@@ -81,6 +81,7 @@ add_executable(hdrcast_server_tests
   server/pipeline/path_cache_test.cpp
   server/pipeline/path_choice_test.cpp
   server/pipeline/jpeg_encoder_test.cpp
+  server/pipeline/thread_priority_test.cpp
 )
 target_link_libraries(hdrcast_server_tests PRIVATE hdrcast_serve_support hdrcast_server GTest::gtest_main
   hdrcast_warnings PkgConfig::HTTPLIB PkgConfig::TURBOJPEG Threads::Threads)

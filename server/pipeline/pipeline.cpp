@@ -61,8 +61,15 @@ void Pipeline::start() {
   name_and_pin(m.decode_thread, "hdrcast-decode", 0, pin);
   name_and_pin(m.map_thread, "hdrcast-map", 1, pin);
   for (int i = 0; i < s.encoders; ++i) {
-    m.encode_threads.emplace_back([&m] { EncodeStage(m.state, m.encoded, m.publisher).run(); });
-    // The first beside the decoder, the second beside the map thread.
+    // The first beside the decoder, the second beside the map thread. The map stage is the one
+    // stage with no buffer to absorb a delay, so the encoder that shares its core yields to it
+    // (kBesideMapNice): that encoder then takes its share of frames from the map thread's idle
+    // time, while the other core's encoder takes the rest.
+    const bool beside_map = pins_threads(pin) && i % 2 == 1;
+    m.encode_threads.emplace_back([&m, beside_map] {
+      if (beside_map) lower_own_priority(kBesideMapNice);
+      EncodeStage(m.state, m.encoded, m.publisher).run();
+    });
     name_and_pin(m.encode_threads.back(), i == 0 ? "hdrcast-encode" : "hdrcast-encode2", i % 2,
                  pin);
   }

@@ -30,6 +30,10 @@
 
 namespace hdrcast {
 
+// Nice levels the JPEG encoder on the map thread's core runs below the other threads, when
+// the threads are pinned (docs/design/pipeline.md has the measurement).
+constexpr int kBesideMapNice = 5;
+
 struct PipelineOptions {
   bool realtime = true;        // pace output at the scene's fps; late frames are dropped
   int64_t max_frames = -1;     // stop after this many output frames (-1: until stop())
