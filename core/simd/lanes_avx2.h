@@ -101,6 +101,20 @@ struct Avx2Lanes {
     const __m128i w = _mm_packs_epi32(lo, hi);
     _mm_storel_epi64(reinterpret_cast<__m128i*>(dst), _mm_packus_epi16(w, w));
   }
+  // Two and four vectors of values 0..255 as 16 and 32 bytes: the packs work within 128-bit
+  // halves, so one permute puts the groups of four back in order.
+  static void store_u8_pair(uint8_t* dst, I a, I b) {
+    const __m256i w = _mm256_permute4x64_epi64(_mm256_packs_epi32(a, b), 0xd8);  // a0-7 b0-7
+    const __m256i bytes = _mm256_packus_epi16(w, w);
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(dst), _mm256_castsi256_si128(bytes));
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(dst + 8), _mm256_extracti128_si256(bytes, 1));
+  }
+  static void store_u8_quad(uint8_t* dst, I a, I b, I c, I d) {
+    const __m256i bytes = _mm256_packus_epi16(_mm256_packs_epi32(a, b), _mm256_packs_epi32(c, d));
+    _mm256_storeu_si256(
+        reinterpret_cast<__m256i*>(dst),
+        _mm256_permutevar8x32_epi32(bytes, _mm256_setr_epi32(0, 4, 1, 5, 2, 6, 3, 7)));
+  }
   static I mask_bits(M m) { return _mm256_castps_si256(m); }
   static I maxi(I a, I b) { return _mm256_max_epi32(a, b); }
   static void load_rgb_strided(const float* p, int step, F& r, F& g, F& b) {

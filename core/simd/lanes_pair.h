@@ -180,10 +180,20 @@ struct PairLanes {
     V::store_u32(p, v.a);
     V::store_u32(p + 4 * V::width, v.b);
   }
+  // Bytes of values 0..255: both halves packed together where V can (store_u8_pair), so two or
+  // four vectors take one store and a few packs instead of the packs of each.
   static void store_u8(uint8_t* p, I v) {
-    V::store_u8(p, v.a);
-    V::store_u8(p + V::width, v.b);
+    if constexpr (requires { V::store_u8_pair(p, v.a, v.b); }) {
+      V::store_u8_pair(p, v.a, v.b);
+    } else {
+      V::store_u8(p, v.a);
+      V::store_u8(p + V::width, v.b);
+    }
   }
+  static void store_u8_pair(uint8_t* p, I x, I y) requires requires(typename V::I q) {
+    V::store_u8_quad(p, q, q, q, q);
+  }
+  { V::store_u8_quad(p, x.a, x.b, y.a, y.b); }
   static void store_rgb(float* p, F r, F g, F b) {
     V::store_rgb(p, r.a, g.a, b.a);
     V::store_rgb(p + 3 * V::width, r.b, g.b, b.b);

@@ -61,20 +61,44 @@ constexpr float kSrgbTieGuard = 5e-4f;
 
 // The flags a row is mapped with, as compile-time constants: each combination gets its own
 // loop without branches, and small enough to keep its constants in registers.
-template <bool Mirror, bool Exact, bool White>
+// `Clean`: every input value is finite and non-negative and so is its luminance (clean_input),
+// so the curve's clamps of NaN, negative and infinite values are left out; they would change
+// nothing.
+template <bool Mirror, bool Exact, bool White, bool Clean = false>
 struct ToneMode {
-  static constexpr bool mirror = Mirror, exact = Exact, white = White;
+  static constexpr bool mirror = Mirror, exact = Exact, white = White, clean = Clean;
 };
 
-// Calls f(ToneMode<...>{}) for the combination `p` asks for.
+// Calls f(ToneMode<...>{}) for the combination `p` asks for, with Clean = `clean`.
+template <bool Clean, class F>
+void with_tone_mode_of(const ToneKernelParams& p, F&& f) {
+  if (p.mirror) return f(ToneMode<true, false, false, Clean>{});
+  const bool exact = p.srgb == SrgbQuality::exact, white = p.white > 0;
+  if (exact && white) return f(ToneMode<false, true, true, Clean>{});
+  if (exact) return f(ToneMode<false, true, false, Clean>{});
+  if (white) return f(ToneMode<false, false, true, Clean>{});
+  return f(ToneMode<false, false, false, Clean>{});
+}
 template <class F>
 void with_tone_mode(const ToneKernelParams& p, F&& f) {
-  if (p.mirror) return f(ToneMode<true, false, false>{});
-  const bool exact = p.srgb == SrgbQuality::exact, white = p.white > 0;
-  if (exact && white) return f(ToneMode<false, true, true>{});
-  if (exact) return f(ToneMode<false, true, false>{});
-  if (white) return f(ToneMode<false, false, true>{});
-  return f(ToneMode<false, false, false>{});
+  with_tone_mode_of<false>(p, f);
+}
+// Whether RGBE pixels decoded with `d` are clean for the curve of `p` (ToneMode::Clean): with no
+// scale a channel is (m + offset) 2^(E - 136), at most 255.5 * 2^119, so finite and
+// non-negative; with positive weights that sum to at most 1.5 the luminance is finite too and
+// 0 only where every channel is, and a finite positive exposure keeps the scale finite.
+inline bool clean_input(const ToneKernelParams& p, const RgbeToFloatParams& d) {
+  const float sum = p.weights[0] + p.weights[1] + p.weights[2];
+  return !d.scaled && d.mantissa_offset >= 0 && d.mantissa_offset <= 1 && p.weights[0] > 0 &&
+         p.weights[1] > 0 && p.weights[2] > 0 && sum <= 1.5f && p.exposure > 0 &&
+         p.exposure < 3.4028235e38f;
+}
+
+// For RGBE rows: the clean modes where clean_input holds.
+template <class F>
+void with_tone_mode(const ToneKernelParams& p, const RgbeToFloatParams& d, F&& f) {
+  if (clean_input(p, d)) return with_tone_mode_of<true>(p, f);
+  with_tone_mode_of<false>(p, f);
 }
 
 // Whether the exact method takes every code from the table (srgb8_lut) rather than from the
@@ -121,13 +145,16 @@ struct ToneBody {
     if constexpr (M::mirror) {  // the SDK: c *= middle grey / (adapted + 0.001); c /= 1 + c
       F* ch[3] = {&r, &g, &b};
       for (F* c : ch) {
-        F x = V::min(V::max(V::mul(*c, k.exposure), zero), V::set(1e30f));
+        F x = V::mul(*c, k.exposure);
+        if constexpr (!M::clean) x = V::max(x, zero);
+        x = V::min(x, V::set(1e30f));
         *c = V::div(x, V::add(one, x));
       }
       return;
     }
     F l = V::add(V::add(V::mul(k.w0, r), V::mul(k.w1, g)), V::mul(k.w2, b));
-    l = V::min(V::max(l, zero), V::set(3.4028235e38f));  // NaN and negatives 0, +Inf to max
+    if constexpr (!M::clean)
+      l = V::min(V::max(l, zero), V::set(3.4028235e38f));  // NaN and negatives 0, +Inf to max
     const F ls = V::min(V::mul(l, k.exposure), V::set(1e30f));
     // Every channel is scaled by s = Ld / L, which keeps the hue. With the white point,
     // Ld = Ls (1 + Ls / Lw^2) / (1 + Ls) (Reinhard 2002 eq. 4) up to Ls = Lw, where it reaches
@@ -143,11 +170,19 @@ struct ToneBody {
       num = k.exposure;
       den = V::add(one, ls);
     }
-    const F s = V::select(V::gt(l, zero), V::div(num, den), zero);
+    // Clean, L = 0 gives s = exposure, and every channel is 0 already.
     const F top = V::set(kBelowOne);
-    r = V::min(V::max(V::mul(r, s), zero), top);
-    g = V::min(V::max(V::mul(g, s), zero), top);
-    b = V::min(V::max(V::mul(b, s), zero), top);
+    if constexpr (M::clean) {
+      const F s = V::div(num, den);
+      r = V::min(V::mul(r, s), top);
+      g = V::min(V::mul(g, s), top);
+      b = V::min(V::mul(b, s), top);
+    } else {
+      const F s = V::select(V::gt(l, zero), V::div(num, den), zero);
+      r = V::min(V::max(V::mul(r, s), zero), top);
+      g = V::min(V::max(V::mul(g, s), zero), top);
+      b = V::min(V::max(V::mul(b, s), zero), top);
+    }
   }
 
   // 255 (1.055 c^(5/12) - 0.055) + 0.5 (or 255 * 12.92 c + 0.5 on the linear segment) for c in
@@ -438,7 +473,7 @@ template <class V>
 void rgbe_to_rgbx_body(const uint8_t* rgbe, uint8_t* out, int count, const ToneKernelParams& p,
                        const RgbeToFloatParams& decode) {
   const RgbeToFloatParams d = decode;
-  with_tone_mode(p, [&](auto mode) {
+  with_tone_mode(p, d, [&](auto mode) {
     codes_body<V, decltype(mode)>(
         reinterpret_cast<uint32_t*>(out), count, p,
         [rgbe, d](int i, typename V::F& r, typename V::F& g, typename V::F& b) {
@@ -585,7 +620,7 @@ void to_yuv420_body(const Src* row0, const Src* row1, uint8_t* y0, uint8_t* y1, 
                     int32_t* scratch) {
   int32_t* cbcr = scratch;
   int blocked = 0;  // pixels whose chroma means the second row wrote already
-  with_tone_mode(p, [&](auto mode) {
+  const auto rows = [&](auto mode) {
     using Mode = decltype(mode);
     using W = ToneStepLanes<V, !Mode::mirror>;
     if constexpr (std::is_same_v<Src, float> && has_unordered_rgb<W>) {
@@ -597,7 +632,12 @@ void to_yuv420_body(const Src* row0, const Src* row1, uint8_t* y0, uint8_t* y1, 
     }
     yuv_row_body<W, Mode>(row0, y0, cbcr, count, true, p, p.add, d);
     blocked = yuv_row_body<W, Mode>(row1, y1, cbcr, count, false, p, p.add_second_row, d, u, v);
-  });
+  };
+  if constexpr (std::is_same_v<Src, uint8_t>) {
+    with_tone_mode(p, d, rows);
+  } else {
+    with_tone_mode(p, rows);
+  }
   // The rest (all of it without ChromaBlocks); `blocked` is a whole number of steps, so the
   // blocks' parity (c & 1) is the same counted from there.
   downsample_column_sums(cbcr + blocked, u + blocked / 2, v + blocked / 2, count - blocked);

@@ -84,22 +84,50 @@ TEST_P(ToneKernelTest, RgbxIsBitIdenticalForEveryParameterTailAndHostileValue) {
     }
 }
 
+// The decodes the RGBE tests run: with a scale (the curve keeps its clamps), and without one
+// (clean input: the curve leaves them out, ToneMode::clean).
+std::vector<RgbeToFloatParams> rgbe_decodes() {
+  RgbeToFloatParams scaled;
+  scaled.scaled = true;
+  scaled.scale[1] = 0.5f;
+  scaled.scale[2] = 2.0f;
+  return {scaled, RgbeToFloatParams{}};
+}
+
+// The float path's input for RGBE pixels: decoded, values below 2^-126 as 0 (as the RGBE tone
+// kernels take them).
+std::vector<float> decoded_as_tone_kernels_take(const std::vector<uint8_t>& rgbe,
+                                                const RgbeToFloatParams& d) {
+  const size_t n = rgbe.size() / 4;
+  std::vector<float> px(3 * n);
+  rgbe_kernels(KernelIsa::scalar).rgbe_to_float(rgbe.data(), px.data(), int(n), d);
+  for (size_t i = 0; i < n; ++i)
+    if (rgbe[4 * i + 3] < 10) px[3 * i] = px[3 * i + 1] = px[3 * i + 2] = 0.0f;
+  return px;
+}
+
+// Every byte value at random (E up to 255: channels up to 255.5 * 2^119), black and E < 10
+// among them; every kernel equals the scalar twin, and the RGBE path the float path, with and
+// without the clamps the clean path leaves out.
 TEST_P(ToneKernelTest, RgbePathIsBitIdentical) {
   std::mt19937 rng(2);
   std::vector<uint8_t> rgbe(4 * kLongestRow);
   for (auto& b : rgbe) b = uint8_t(rng());
   for (size_t i = 0; i < kLongestRow; i += 6)
     rgbe[4 * i + 3] = uint8_t(rng() % 12);  // E < 10 and black
-  RgbeToFloatParams d;
-  d.scaled = true;
-  d.scale[1] = 0.5f;
-  for (const ToneKernelParams& p : parameter_grid())
-    for (int count : {1, 7, 8, 9, 70, 127, 200, 263}) {
-      std::vector<uint8_t> a(4 * kLongestRow, 1), b(4 * kLongestRow, 1);
-      simd().rgbe_to_rgbx(rgbe.data(), a.data(), count, p, d);
-      spec().rgbe_to_rgbx(rgbe.data(), b.data(), count, twin(p), d);
-      ASSERT_EQ(a, b) << "count " << count;
-    }
+  for (size_t i = 3; i < kLongestRow; i += 11) rgbe[4 * i + 3] = 255;
+  for (const RgbeToFloatParams& d : rgbe_decodes()) {
+    const std::vector<float> px = decoded_as_tone_kernels_take(rgbe, d);
+    for (const ToneKernelParams& p : parameter_grid())
+      for (int count : {1, 7, 8, 9, 70, 127, 200, 263}) {
+        std::vector<uint8_t> a(4 * kLongestRow, 1), b(4 * kLongestRow, 1), c(4 * kLongestRow, 1);
+        simd().rgbe_to_rgbx(rgbe.data(), a.data(), count, p, d);
+        spec().rgbe_to_rgbx(rgbe.data(), b.data(), count, twin(p), d);
+        spec().float_to_rgbx(px.data(), c.data(), count, twin(p));
+        ASSERT_EQ(a, b) << "count " << count << " scaled " << d.scaled;
+        ASSERT_EQ(b, c) << "count " << count << " scaled " << d.scaled;
+      }
+  }
 }
 
 TEST_P(ToneKernelTest, Yuv420IsBitIdenticalForOddAndEvenWidths) {
@@ -127,34 +155,30 @@ TEST_P(ToneKernelTest, RgbeYuv420IsBitIdenticalAndEqualsTheFloatPath) {
   std::vector<uint8_t> rgbe(4 * 2 * w);
   for (auto& b : rgbe) b = uint8_t(rng());
   for (size_t i = 0; i < 2 * w; i += 7) rgbe[4 * i + 3] = uint8_t(rng() % 12);  // E < 10 and black
-  RgbeToFloatParams d;
-  d.scaled = true;
-  d.scale[2] = 2.0f;
-  // The float path's input: the same pixels decoded, values below 2^-126 as 0 (as the RGBE
-  // kernels take them).
-  std::vector<float> px(3 * 2 * w);
-  rgbe_kernels(KernelIsa::scalar).rgbe_to_float(rgbe.data(), px.data(), 2 * w, d);
-  for (size_t i = 0; i < 2 * w; ++i)
-    if (rgbe[4 * i + 3] < 10) px[3 * i] = px[3 * i + 1] = px[3 * i + 2] = 0.0f;
-  for (const ToneKernelParams& p :
-       {ToneKernelParams{}, fast_method(), parameter_grid()[7], parameter_grid()[30]})
-    for (int count : {1, 2, 3, 8, 15, 16, 17, 70, 127, 128, 200, 263}) {
-      std::vector<int32_t> scratch(size_t(count) + 1);
-      std::vector<uint8_t> ya(2 * w), yb(2 * w), yc(2 * w), ua(cw), ub(cw), uc(cw), va(cw), vb(cw),
-          vc(cw);
-      simd().rgbe_to_yuv420(rgbe.data(), rgbe.data() + 4 * w, ya.data(), ya.data() + w, ua.data(),
-                            va.data(), count, p, d, scratch.data());
-      spec().rgbe_to_yuv420(rgbe.data(), rgbe.data() + 4 * w, yb.data(), yb.data() + w, ub.data(),
-                            vb.data(), count, twin(p), d, scratch.data());
-      spec().float_to_yuv420(px.data(), px.data() + 3 * w, yc.data(), yc.data() + w, uc.data(),
-                             vc.data(), count, twin(p), scratch.data());
-      ASSERT_EQ(ya, yb) << count;
-      ASSERT_EQ(ua, ub) << count;
-      ASSERT_EQ(va, vb) << count;
-      ASSERT_EQ(yb, yc) << count;
-      ASSERT_EQ(ub, uc) << count;
-      ASSERT_EQ(vb, vc) << count;
-    }
+  for (size_t i = 5; i < 2 * w; i += 13) rgbe[4 * i + 3] = 255;
+  for (const RgbeToFloatParams& d : rgbe_decodes()) {
+    const std::vector<float> px = decoded_as_tone_kernels_take(rgbe, d);
+    for (const ToneKernelParams& p :
+         {ToneKernelParams{}, fast_method(), parameter_grid()[7], parameter_grid()[30],
+          parameter_grid()[0], parameter_grid()[parameter_grid().size() - 1]})
+      for (int count : {1, 2, 3, 8, 15, 16, 17, 70, 127, 128, 200, 263}) {
+        std::vector<int32_t> scratch(size_t(count) + 1);
+        std::vector<uint8_t> ya(2 * w), yb(2 * w), yc(2 * w), ua(cw), ub(cw), uc(cw), va(cw),
+            vb(cw), vc(cw);
+        simd().rgbe_to_yuv420(rgbe.data(), rgbe.data() + 4 * w, ya.data(), ya.data() + w, ua.data(),
+                              va.data(), count, p, d, scratch.data());
+        spec().rgbe_to_yuv420(rgbe.data(), rgbe.data() + 4 * w, yb.data(), yb.data() + w, ub.data(),
+                              vb.data(), count, twin(p), d, scratch.data());
+        spec().float_to_yuv420(px.data(), px.data() + 3 * w, yc.data(), yc.data() + w, uc.data(),
+                               vc.data(), count, twin(p), scratch.data());
+        ASSERT_EQ(ya, yb) << count;
+        ASSERT_EQ(ua, ub) << count;
+        ASSERT_EQ(va, vb) << count;
+        ASSERT_EQ(yb, yc) << count;
+        ASSERT_EQ(ub, uc) << count;
+        ASSERT_EQ(vb, vc) << count;
+      }
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Isa, ToneKernelTest, ::testing::ValuesIn(supported_kernel_isas()),
