@@ -54,6 +54,7 @@ struct Avx2Lanes {
   static M lti(I a, I b) { return _mm256_castsi256_ps(_mm256_cmpgt_epi32(b, a)); }
   static F to_float(I a) { return _mm256_cvtepi32_ps(a); }
   static I trunc(F a) { return _mm256_cvttps_epi32(a); }
+  static F floor(F a) { return _mm256_round_ps(a, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC); }
   // A table of at most 16 entries: two in-register permutes and a blend (a gather is slower).
   static F lookup(const float* table, I index) {
     const F lo = _mm256_permutevar8x32_ps(_mm256_loadu_ps(table), index);

@@ -96,6 +96,7 @@ struct Avx512Lanes {
   static I mask_bits(M m) { return _mm512_movm_epi32(m); }  // -1 where set
   static F to_float(I a) { return _mm512_cvtepi32_ps(a); }
   static I trunc(F a) { return _mm512_cvttps_epi32(a); }
+  static F floor(F a) { return _mm512_roundscale_ps(a, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC); }
   static I round_to_int(F a) { return _mm512_cvtps_epi32(a); }  // the current mode, nearest-even
   static I madd16(I a, I b) { return _mm512_madd_epi16(a, b); }
   static F sqrt(F a) { return _mm512_sqrt_ps(a); }

@@ -79,6 +79,10 @@ struct PairLanes {
     V::fraction(v);
   }
   { return {V::fraction(x.a), V::fraction(x.b)}; }
+  static F floor(F x) requires requires(typename V::F v) {
+    V::floor(v);
+  }
+  { return {V::floor(x.a), V::floor(x.b)}; }
   static F fused_mul_add(F x, F y, F z) requires requires(typename V::F v) {
     V::fused_mul_add(v, v, v);
   }

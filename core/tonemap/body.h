@@ -282,6 +282,69 @@ struct ToneBody {
     }
   }
 
+  // Whether the YUV rows take the codes as whole floats (encode_float, ycc_of_float_codes):
+  // where the lanes round to a whole float in one instruction and fuse multiply-adds. The
+  // colour conversion is then nine fused multiply-adds, where the 16-bit products take some
+  // twenty operations, and the exact method's fraction test needs no conversion back.
+  static constexpr bool float_codes = requires(F x) {
+    V::floor(x);
+    V::fused_mul_add(x, x, x);
+  };
+
+  // encode's code as a whole float (float_codes lanes only).
+  HDRCAST_TONE_INLINE static F encode_float(F c, const uint32_t* lut, bool maybe_linear) {
+    if constexpr (M::mirror) {
+      (void)lut;
+      (void)maybe_linear;
+      return V::floor(V::add(V::mul(c, V::set(255.0f)), V::set(0.5f)));
+    } else if constexpr (M::exact) {
+      const F v = srgb_value<5, true>(c, maybe_linear, kSrgbTieGuard);
+      const F code = V::floor(v);
+      const auto near = V::lt(V::sub(v, code), V::set(2.0f * kSrgbTieGuard));
+      return table_code_float_where(near, c, code, lut);
+    } else {
+      (void)lut;
+      return V::floor(srgb_value<3>(c, maybe_linear));
+    }
+  }
+  HDRCAST_TONE_INLINE static F table_code_float_where(typename V::M near, F c, F code,
+                                                      const uint32_t* lut) {
+    if constexpr (requires { typename V::Half; }) {
+      using H = ToneBody<typename V::Half, M>;
+      return {H::table_code_float_where(near.a, c.a, code.a, lut),
+              H::table_code_float_where(near.b, c.b, code.b, lut)};
+    } else {
+      return V::any(near) ? V::to_float(table_code(c, lut)) : code;
+    }
+  }
+
+  // codes() with whole-float codes.
+  HDRCAST_TONE_INLINE static void float_codes_of(F r, F g, F b, const Vecs& k, const float* add,
+                                                 const uint32_t* lut, F& qr, F& qg, F& qb) {
+    curve(r, g, b, k);
+    if (add) add_row(add, r, g, b);
+    bool maybe_linear = false;
+    if constexpr (!M::mirror)
+      maybe_linear = V::any(V::lt(V::min(V::min(r, g), b), V::set(kSrgbSlowBelow)));
+    qr = encode_float(r, lut, maybe_linear);
+    qg = encode_float(g, lut, maybe_linear);
+    qb = encode_float(b, lut, maybe_linear);
+  }
+
+  // ycc from whole-float codes, the same numbers: libjpeg's factors over 2^16 are exact floats,
+  // and every product and partial sum is a multiple of 2^-16 below 256 in magnitude (24 bits),
+  // so each fused multiply-add is exact and truncation does what the shift did.
+  HDRCAST_TONE_INLINE static void ycc_of_float_codes(F r, F g, F b, I& y, I& cbcr) {
+    const auto fma = [](F a, float k, F c) { return V::fused_mul_add(a, V::set(k), c); };
+    constexpr float s = 0x1p-16f;
+    const F yf = fma(b, 7471 * s, fma(g, 38470 * s, fma(r, 19595 * s, V::set(0.5f))));
+    const F chroma_bias = V::set(128.0f + 32767 * s);
+    const F cb = fma(b, 0.5f, fma(g, -21709 * s, fma(r, -11059 * s, chroma_bias)));
+    const F cr = fma(b, -5329 * s, fma(g, -27439 * s, fma(r, 0.5f, chroma_bias)));
+    y = V::trunc(yf);
+    cbcr = V::ori(V::trunc(cb), V::sll(V::trunc(cr), 16));
+  }
+
   // `code` where no lane is `near`, else the table's code, decided for each vector of V alone
   // (a chain of them, simd/lanes_pair.h, splits down to its vectors).
   HDRCAST_TONE_INLINE static I table_code_where(typename V::M near, F c, I code,
@@ -559,8 +622,14 @@ int yuv_row_body(const Src* row, uint8_t* y, int32_t* cbcr, int n, bool first,
     } else {
       load_pixels<V>(row, size_t(i), r, g, b, d);
     }
-    B::codes(r, g, b, k, add ? add + 3 * size_t(i) : nullptr, lut, qr, qg, qb);
-    B::ycc(qr, qg, qb, yv, chroma);
+    if constexpr (B::float_codes) {
+      typename V::F fr, fg, fb;
+      B::float_codes_of(r, g, b, k, add ? add + 3 * size_t(i) : nullptr, lut, fr, fg, fb);
+      B::ycc_of_float_codes(fr, fg, fb, yv, chroma);
+    } else {
+      B::codes(r, g, b, k, add ? add + 3 * size_t(i) : nullptr, lut, qr, qg, qb);
+      B::ycc(qr, qg, qb, yv, chroma);
+    }
     V::store_u8(y + i, in_order(yv));
     if (first) {
       V::store_i(cbcr + i, chroma);
