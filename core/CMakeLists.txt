@@ -90,6 +90,17 @@ foreach(family IN LISTS HDRCAST_KERNEL_FAMILIES)
       COMPILE_OPTIONS "-mavx512f;-mavx512bw;-mavx512dq;-Wno-maybe-uninitialized;${HDRCAST_SIMD_OPTIONS}")
   endif()
 endforeach()
+# The tone map's row loops keep more vectors live than there are registers (four chains of a
+# long computation); GCC's scheduling before register allocation, pressure-aware, is off by
+# default on x86, and with it they spill less: the L1 bench's RGBE rows ran 5 % (AVX2), 3 %
+# (AVX-512) and 7 % (SSE2) faster (docs/BENCHMARKS.md). The key's and the decoder's loops gained
+# nothing, so they keep the default.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  foreach(isa sse2 avx2 avx512)
+    set_property(SOURCE tonemap/kernels_${isa}.cpp APPEND PROPERTY COMPILE_OPTIONS
+      -fschedule-insns -fsched-pressure)
+  endforeach()
+endif()
 
 # The gain map's per-pixel loops select between computed values; GCC if-converts them (and so
 # vectorises them) only when floating-point operations may not trap. hdrcast never enables
