@@ -34,7 +34,8 @@ struct KeyBody {
   using F = typename V::F;
   using I = typename V::I;
 
-  // log2(x) as a whole number and a fraction: log2 = whole + frac, |frac| <= 1/2.
+  // log2(x) as a whole number and a fraction: log2 = whole + frac, |frac| <= 1/2 (with
+  // `Units`, frac in units of 2^-24, as Log2Sum adds it).
   struct Parts {
     I whole;
     F frac;
@@ -45,6 +46,10 @@ struct KeyBody {
   // reduced mantissa (the float after sqrt(1/2)) puts e in the top bits (an arithmetic
   // shift: e may be negative) and m's offset from it in the low 23; it is the same m and e
   // as taking m in [1, 2) and halving it above sqrt(2), in four integer operations.
+  // `Units`: the series' coefficients times 2^24, so frac comes in units of 2^-24 without a
+  // multiplication of its own. Scaling by a power of two is exact at every step (no value
+  // here comes near overflow or the subnormals), so it is the same number as frac * 2^24.
+  template <bool Units = false>
   static Parts log2_parts(F x) {
     const I lowest = V::seti(kReducedMantissaFirstBits);
     const I shifted = V::subi(V::bits(x), lowest);
@@ -53,14 +58,15 @@ struct KeyBody {
     const F one = V::set(1.0f);
     const F t = V::div(V::sub(m, one), V::add(m, one));
     const F t2 = V::mul(t, t);
+    constexpr float u = Units ? 0x1p24f : 1.0f;
     F poly;
     if constexpr (Fast) {
-      poly = V::add(V::set(kLog2C1), V::mul(t2, V::set(kLog2C3)));
+      poly = V::add(V::set(kLog2C1 * u), V::mul(t2, V::set(kLog2C3 * u)));
     } else {
-      poly = V::add(V::set(kLog2C7), V::mul(t2, V::set(kLog2C9)));
-      poly = V::add(V::set(kLog2C5), V::mul(t2, poly));
-      poly = V::add(V::set(kLog2C3), V::mul(t2, poly));
-      poly = V::add(V::set(kLog2C1), V::mul(t2, poly));
+      poly = V::add(V::set(kLog2C7 * u), V::mul(t2, V::set(kLog2C9 * u)));
+      poly = V::add(V::set(kLog2C5 * u), V::mul(t2, poly));
+      poly = V::add(V::set(kLog2C3 * u), V::mul(t2, poly));
+      poly = V::add(V::set(kLog2C1 * u), V::mul(t2, poly));
     }
     return {e, V::mul(t, poly)};
   }
@@ -69,17 +75,19 @@ struct KeyBody {
 
   // log2(delta + L), NaN and negative L as 0, +Inf as FLT_MAX. No clamp is needed for +Inf:
   // log2 above reads its bits as 2^128 exactly, and log2(FLT_MAX) rounds to 128 as well.
+  template <bool Units = false>
   static Parts log2_luminance_parts(F r, F g, F b, const KeyLumParams& p) {
     F l = V::add(V::add(V::mul(V::set(p.weights[0]), r), V::mul(V::set(p.weights[1]), g)),
                  V::mul(V::set(p.weights[2]), b));
     l = V::max(l, V::set(0.0f));  // maxps: the second operand (0) when l is NaN
-    return log2_parts(V::add(l, V::set(p.delta)));
+    return log2_parts<Units>(V::add(l, V::set(p.delta)));
   }
   static F log2_luminance(F r, F g, F b, const KeyLumParams& p) {
     return value(log2_luminance_parts(r, g, b, p));
   }
 
   // log2(L + delta) = log2(lm + delta 2^(136 - E)) + (E - 136), 2^(136 - E) exact; E = 0 black.
+  // The fraction in units of 2^-24 (for Log2Sum).
   static Parts log2_rgbe(I px, const KeyRgbeParams& p) {
     const I e_raw = V::srl(px, 24);
     const I e = V::maxi(e_raw, V::seti(kKeyMinExponentByte));
@@ -95,7 +103,7 @@ struct KeyBody {
     lm = V::select(V::eqi(e_raw, V::seti(0)), V::set(0.0f), lm);
     const F scale = V::from_bits(V::sll(V::subi(V::seti(263), e), 23));
     const F x = V::add(lm, V::mul(V::set(p.delta), scale));
-    const Parts q = KeyBody<V, false>::log2_parts(x);
+    const Parts q = KeyBody<V, false>::template log2_parts<true>(x);
     return {V::addi(q.whole, V::subi(e, V::seti(136))), q.frac};
   }
 };
@@ -113,10 +121,11 @@ struct Log2Sum {
   int pending = 0;
   int64_t whole_total = 0, frac_total = 0;
 
+  // Parts with the fraction in units of 2^-24 (log2_parts<true>).
   template <class Parts>
   HDRCAST_KEY_INLINE void add(const Parts& q) {
     whole = V::addi(whole, q.whole);
-    frac = V::addi(frac, V::round_to_int(V::mul(q.frac, V::set(0x1p24f))));
+    frac = V::addi(frac, V::round_to_int(q.frac));
     if (++pending == kFlushEvery) flush();
   }
   void flush() {
@@ -164,8 +173,8 @@ double sum_log2_float_body(const float* rgb, int count, int step, const KeyLumPa
     typename V::F r, g, b, r2, g2, b2;
     load_rgb_for_sum<V>(rgb + 3 * size_t(i), r, g, b);
     load_rgb_for_sum<V>(rgb + 3 * size_t(i + V::width), r2, g2, b2);
-    sum.add(B::log2_luminance_parts(r, g, b, p));
-    sum2.add(B::log2_luminance_parts(r2, g2, b2, p));
+    sum.add(B::template log2_luminance_parts<true>(r, g, b, p));
+    sum2.add(B::template log2_luminance_parts<true>(r2, g2, b2, p));
   }
   for (; i + V::width <= count; i += V::width) {
     typename V::F r, g, b;
@@ -175,11 +184,12 @@ double sum_log2_float_body(const float* rgb, int count, int step, const KeyLumPa
     } else {
       V::load_rgb_strided(px, step, r, g, b);
     }
-    sum.add(B::log2_luminance_parts(r, g, b, p));
+    sum.add(B::template log2_luminance_parts<true>(r, g, b, p));
   }
   for (; i < count; ++i) {  // the remainder on the scalar lanes
     const float* px = rgb + 3 * size_t(i) * size_t(step);
-    rest.add(KeyBody<ScalarLanes, Fast>::log2_luminance_parts(px[0], px[1], px[2], p));
+    rest.add(
+        KeyBody<ScalarLanes, Fast>::template log2_luminance_parts<true>(px[0], px[1], px[2], p));
   }
   return log2_total(sum, sum2, rest);
 }
