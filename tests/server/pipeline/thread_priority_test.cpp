@@ -94,7 +94,9 @@ TEST_P(ThreadPriority, EncoderBesideTheMapThreadYieldsToIt) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Placement, ThreadPriority, ::testing::Values(true, false),
-                         [](const auto& param_info) { return param_info.param ? "pinned" : "unpinned"; });
+                         [](const auto& param_info) {
+                           return param_info.param ? "pinned" : "unpinned";
+                         });
 
 }  // namespace
 }  // namespace hdrcast
