@@ -301,34 +301,11 @@ struct ToneBody {
       const F v = srgb_value<5, true>(c, maybe_linear, kSrgbTieGuard);
       const F code = V::floor(v);
       const auto near = V::lt(V::sub(v, code), V::set(2.0f * kSrgbTieGuard));
-      return table_code_float_where(near, c, code, lut);
+      return table_code_where(near, c, code, lut);
     } else {
       (void)lut;
       return V::floor(srgb_value<3>(c, maybe_linear));
     }
-  }
-  HDRCAST_TONE_INLINE static F table_code_float_where(typename V::M near, F c, F code,
-                                                      const uint32_t* lut) {
-    if constexpr (requires { typename V::Half; }) {
-      using H = ToneBody<typename V::Half, M>;
-      return {H::table_code_float_where(near.a, c.a, code.a, lut),
-              H::table_code_float_where(near.b, c.b, code.b, lut)};
-    } else {
-      return V::any(near) ? V::to_float(table_code(c, lut)) : code;
-    }
-  }
-
-  // codes() with whole-float codes.
-  HDRCAST_TONE_INLINE static void float_codes_of(F r, F g, F b, const Vecs& k, const float* add,
-                                                 const uint32_t* lut, F& qr, F& qg, F& qb) {
-    curve(r, g, b, k);
-    if (add) add_row(add, r, g, b);
-    bool maybe_linear = false;
-    if constexpr (!M::mirror)
-      maybe_linear = V::any(V::lt(V::min(V::min(r, g), b), V::set(kSrgbSlowBelow)));
-    qr = encode_float(r, lut, maybe_linear);
-    qg = encode_float(g, lut, maybe_linear);
-    qb = encode_float(b, lut, maybe_linear);
   }
 
   // ycc from whole-float codes, the same numbers: libjpeg's factors over 2^16 are exact floats,
@@ -346,17 +323,22 @@ struct ToneBody {
   }
 
   // `code` where no lane is `near`, else the table's code, decided for each vector of V alone
-  // (a chain of them, simd/lanes_pair.h, splits down to its vectors).
-  HDRCAST_TONE_INLINE static I table_code_where(typename V::M near, F c, I code,
-                                                const uint32_t* lut) {
+  // (a chain of them, simd/lanes_pair.h, splits down to its vectors). `Code` is I, or F for
+  // whole-float codes (encode_float).
+  template <class Code>
+  HDRCAST_TONE_INLINE static Code table_code_where(typename V::M near, F c, Code code,
+                                                   const uint32_t* lut) {
     if constexpr (requires { typename V::Half; }) {
       using H = ToneBody<typename V::Half, M>;
       return {H::table_code_where(near.a, c.a, code.a, lut),
               H::table_code_where(near.b, c.b, code.b, lut)};
     } else {
-      return V::any(near) ? table_code(c, lut) : code;
+      return V::any(near) ? table_code_like(code, c, lut) : code;
     }
   }
+  // table_code as an integer, or as a whole float where the codes are whole floats.
+  static I table_code_like(I, F c, const uint32_t* lut) { return table_code(c, lut); }
+  static F table_code_like(F, F c, const uint32_t* lut) { return V::to_float(table_code(c, lut)); }
 
   // v - trunc(v) for v >= 0 (exact in float): one vreduceps where the lanes have it.
   HDRCAST_TONE_INLINE static F fraction(F v, I code) {
@@ -369,8 +351,10 @@ struct ToneBody {
   }
 
   // The 8-bit codes of one group: the curve, the bloom row when there is one, the encode.
+  // `Q` is I, or F for whole-float codes (float_codes lanes: encode_float).
+  template <class Q>
   HDRCAST_TONE_INLINE static void codes(F r, F g, F b, const Vecs& k, const float* add,
-                                        const uint32_t* lut, I& qr, I& qg, I& qb) {
+                                        const uint32_t* lut, Q& qr, Q& qg, Q& qb) {
     curve(r, g, b, k);
     if (add) add_row(add, r, g, b);
     // One test for srgb_value's slow case for the three channels (they are rarely in it); the
@@ -378,9 +362,15 @@ struct ToneBody {
     bool maybe_linear = false;
     if constexpr (!M::mirror && !table_alone)
       maybe_linear = V::any(V::lt(V::min(V::min(r, g), b), V::set(kSrgbSlowBelow)));
-    qr = encode(r, lut, maybe_linear);
-    qg = encode(g, lut, maybe_linear);
-    qb = encode(b, lut, maybe_linear);
+    if constexpr (std::is_same_v<Q, F>) {
+      qr = encode_float(r, lut, maybe_linear);
+      qg = encode_float(g, lut, maybe_linear);
+      qb = encode_float(b, lut, maybe_linear);
+    } else {
+      qr = encode(r, lut, maybe_linear);
+      qg = encode(g, lut, maybe_linear);
+      qb = encode(b, lut, maybe_linear);
+    }
   }
 
   // Bloom: added after the curve, clamped again to kBelowOne.
@@ -624,7 +614,7 @@ int yuv_row_body(const Src* row, uint8_t* y, int32_t* cbcr, int n, bool first,
     }
     if constexpr (B::float_codes) {
       typename V::F fr, fg, fb;
-      B::float_codes_of(r, g, b, k, add ? add + 3 * size_t(i) : nullptr, lut, fr, fg, fb);
+      B::codes(r, g, b, k, add ? add + 3 * size_t(i) : nullptr, lut, fr, fg, fb);
       B::ycc_of_float_codes(fr, fg, fb, yv, chroma);
     } else {
       B::codes(r, g, b, k, add ? add + 3 * size_t(i) : nullptr, lut, qr, qg, qb);
