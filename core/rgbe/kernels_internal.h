@@ -41,6 +41,16 @@ static inline void interleave_planes_from(const uint8_t* r, const uint8_t* g, co
     dst[4 * i + 3] = e[i];
   }
 }
+// RgbeKernels::interleave_planes_streaming from a kernel file's two interleave loops: the
+// streaming one where dst is aligned to Align bytes (a frame row), else the plain one.
+using InterleaveFn = void (*)(const uint8_t*, const uint8_t*, const uint8_t*, const uint8_t*,
+                              uint8_t*, int);
+template <uintptr_t Align, InterleaveFn Streaming, InterleaveFn Plain>
+void interleave_streaming_where_aligned(const uint8_t* r, const uint8_t* g, const uint8_t* b,
+                                        const uint8_t* e, uint8_t* dst, int count) {
+  const bool aligned = (reinterpret_cast<uintptr_t>(dst) & (Align - 1)) == 0;
+  (aligned ? Streaming : Plain)(r, g, b, e, dst, count);
+}
 static inline void rgbe_to_float_from(const uint8_t* src, float* dst, int i, int count,
                                       const RgbeToFloatParams& p) {
   for (; i < count; ++i) rgbe_pixel_to_float(src + 4 * i, dst + 3 * i, p);

@@ -98,20 +98,6 @@ void interleave_planes_with(const uint8_t* r, const uint8_t* g, const uint8_t* b
   interleave_planes_from(r, g, b, e, dst, i, count);
 }
 
-void interleave_planes(const uint8_t* r, const uint8_t* g, const uint8_t* b, const uint8_t* e,
-                       uint8_t* dst, int count) {
-  interleave_planes_with<false>(r, g, b, e, dst, count);
-}
-
-void interleave_planes_streaming(const uint8_t* r, const uint8_t* g, const uint8_t* b,
-                                 const uint8_t* e, uint8_t* dst, int count) {
-  if ((reinterpret_cast<uintptr_t>(dst) & 15) == 0) {
-    interleave_planes_with<true>(r, g, b, e, dst, count);
-  } else {
-    interleave_planes_with<false>(r, g, b, e, dst, count);
-  }
-}
-
 void rgbe_to_float(const uint8_t* src, float* dst, int count, const RgbeToFloatParams& p) {
   const __m128i zero = _mm_setzero_si128();
   const __m128i byte_mask = _mm_set1_epi32(0xff);
@@ -158,8 +144,9 @@ const RgbeKernels& kernels() {
                              expand_rle_channel,
                              expand_rle_channel_branch_free,
                              copy_until_repeat_marker,
-                             interleave_planes,
-                             interleave_planes_streaming,
+                             interleave_planes_with<false>,
+                             interleave_streaming_where_aligned<16, interleave_planes_with<true>,
+                                                                interleave_planes_with<false>>,
                              rgbe_to_float};
   return k;
 }
