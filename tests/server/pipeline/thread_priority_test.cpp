@@ -1,7 +1,6 @@
 // The pipeline's thread placement as the kernel sees it: with pinned threads the encoder on the
 // map thread's core runs kBesideMapNice nice levels lower than the map thread, and every other
 // stage at the map thread's level; unpinned, all at one level.
-#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -11,10 +10,8 @@
 #include <sstream>
 #include <thread>
 
-#include "generate/procedural_sky.h"
 #include "pipeline/frame_hub.h"
 #include "pipeline/pipeline.h"
-#include "rgbe/writer.h"
 #include "support/test_support.h"
 
 namespace hdrcast {
@@ -38,30 +35,16 @@ std::map<std::string, int> pipeline_thread_nice() {
   return out;
 }
 
-class ThreadPriority : public ::testing::TestWithParam<bool> {
- protected:
-  static void SetUpTestSuite() {
-    dir_ = test::temp_path("priority");
-    std::filesystem::create_directories(dir_);
-    FloatImage sky;
-    render_sky(SkyParams{}, 64, 32, sky);
-    ASSERT_TRUE(write_rgbe_file((dir_ / "f0.hdr").string(), sky));
-    ASSERT_TRUE(write_rgbe_file((dir_ / "f1.hdr").string(), sky));
-  }
-  static void TearDownTestSuite() {
-    std::error_code ec;
-    std::filesystem::remove_all(dir_, ec);
-  }
-  static std::filesystem::path dir_;
-};
-std::filesystem::path ThreadPriority::dir_;
+class ThreadPriority : public ::testing::TestWithParam<bool> {};
 
 TEST_P(ThreadPriority, EncoderBesideTheMapThreadYieldsToIt) {
   const bool pinned = GetParam();
   if (pinned && std::thread::hardware_concurrency() < 2) GTEST_SKIP() << "one CPU: no pinning";
+  const std::string dir = test::temp_path(pinned ? "priority-pinned" : "priority-unpinned");
+  ASSERT_TRUE(test::write_random_sequence(dir, 64, 32, 2));
   Scene scene;
   scene.name = "priority";
-  scene.frames = (dir_ / "f%d.hdr").string();
+  scene.frames = dir + "/%04d.hdr";
   scene.fps = 30;
   auto frames = resolve_frames(scene);
   ASSERT_TRUE(frames) << frames.error().message;
