@@ -260,29 +260,34 @@ struct ToneBody {
   // degree-5 series with a guard around every rounding boundary (within kSrgbTieGuard of one,
   // the group takes the table instead, so every code is correctly rounded), or the table alone
   // on lanes that gather by loads (exact_by_table); the degree-3 series in fast mode.
-  HDRCAST_TONE_INLINE static I encode(F c, const uint32_t* lut, bool maybe_linear = true) {
+  // `Q` is I, or F for the code as a whole float (float_codes lanes: a floor where I truncates).
+  template <class Q = I>
+  HDRCAST_TONE_INLINE static Q encode(F c, const uint32_t* lut, bool maybe_linear = true) {
     if constexpr (M::mirror) {
       (void)lut;
       (void)maybe_linear;
-      return V::trunc(V::add(V::mul(c, V::set(255.0f)), V::set(0.5f)));
+      return whole(V::add(V::mul(c, V::set(255.0f)), V::set(0.5f)), Q{});
     } else if constexpr (table_alone) {
       (void)maybe_linear;
-      return table_code(c, lut);
+      return table_code_like(Q{}, c, lut);
     } else if constexpr (M::exact) {
       // The series plus kSrgbTieGuard: where its fraction is at least twice the guard, the
       // unbiased value (within the guard of the true one) has the same integer part.
       const F v = srgb_value<5, true>(c, maybe_linear, kSrgbTieGuard);
-      const I code = V::trunc(v);
+      const Q code = whole(v, Q{});
       const auto near = V::lt(fraction(v, code), V::set(2.0f * kSrgbTieGuard));
       // Otherwise the table, for just the vectors that need it (about 0.1 % of values).
       return table_code_where(near, c, code, lut);
     } else {
       (void)lut;
-      return V::trunc(srgb_value<3>(c, maybe_linear));
+      return whole(srgb_value<3>(c, maybe_linear), Q{});
     }
   }
+  // The whole part of v >= 0 as an integer (truncation), or as a whole float (floor).
+  HDRCAST_TONE_INLINE static I whole(F v, I) { return V::trunc(v); }
+  HDRCAST_TONE_INLINE static F whole(F v, F) { return V::floor(v); }
 
-  // Whether the YUV rows take the codes as whole floats (encode_float, ycc_of_float_codes):
+  // Whether the YUV rows take the codes as whole floats (encode<F>, ycc_of_float_codes):
   // where the lanes round to a whole float in one instruction and fuse multiply-adds. The
   // colour conversion is then nine fused multiply-adds, where the 16-bit products take some
   // twenty operations, and the exact method's fraction test needs no conversion back.
@@ -290,23 +295,6 @@ struct ToneBody {
     V::floor(x);
     V::fused_mul_add(x, x, x);
   };
-
-  // encode's code as a whole float (float_codes lanes only).
-  HDRCAST_TONE_INLINE static F encode_float(F c, const uint32_t* lut, bool maybe_linear) {
-    if constexpr (M::mirror) {
-      (void)lut;
-      (void)maybe_linear;
-      return V::floor(V::add(V::mul(c, V::set(255.0f)), V::set(0.5f)));
-    } else if constexpr (M::exact) {
-      const F v = srgb_value<5, true>(c, maybe_linear, kSrgbTieGuard);
-      const F code = V::floor(v);
-      const auto near = V::lt(V::sub(v, code), V::set(2.0f * kSrgbTieGuard));
-      return table_code_where(near, c, code, lut);
-    } else {
-      (void)lut;
-      return V::floor(srgb_value<3>(c, maybe_linear));
-    }
-  }
 
   // ycc from whole-float codes, the same numbers: libjpeg's factors over 2^16 are exact floats,
   // and every product and partial sum is a multiple of 2^-16 below 256 in magnitude (24 bits),
@@ -324,7 +312,7 @@ struct ToneBody {
 
   // `code` where no lane is `near`, else the table's code, decided for each vector of V alone
   // (a chain of them, simd/lanes_pair.h, splits down to its vectors). `Code` is I, or F for
-  // whole-float codes (encode_float).
+  // whole-float codes (encode<F>).
   template <class Code>
   HDRCAST_TONE_INLINE static Code table_code_where(typename V::M near, F c, Code code,
                                                    const uint32_t* lut) {
@@ -349,9 +337,10 @@ struct ToneBody {
       return V::sub(v, V::to_float(code));
     }
   }
+  HDRCAST_TONE_INLINE static F fraction(F v, F code) { return V::sub(v, code); }  // whole floats
 
   // The 8-bit codes of one group: the curve, the bloom row when there is one, the encode.
-  // `Q` is I, or F for whole-float codes (float_codes lanes: encode_float).
+  // `Q` is I, or F for whole-float codes (encode<F>).
   template <class Q>
   HDRCAST_TONE_INLINE static void codes(F r, F g, F b, const Vecs& k, const float* add,
                                         const uint32_t* lut, Q& qr, Q& qg, Q& qb) {
@@ -362,15 +351,9 @@ struct ToneBody {
     bool maybe_linear = false;
     if constexpr (!M::mirror && !table_alone)
       maybe_linear = V::any(V::lt(V::min(V::min(r, g), b), V::set(kSrgbSlowBelow)));
-    if constexpr (std::is_same_v<Q, F>) {
-      qr = encode_float(r, lut, maybe_linear);
-      qg = encode_float(g, lut, maybe_linear);
-      qb = encode_float(b, lut, maybe_linear);
-    } else {
-      qr = encode(r, lut, maybe_linear);
-      qg = encode(g, lut, maybe_linear);
-      qb = encode(b, lut, maybe_linear);
-    }
+    qr = encode<Q>(r, lut, maybe_linear);
+    qg = encode<Q>(g, lut, maybe_linear);
+    qb = encode<Q>(b, lut, maybe_linear);
   }
 
   // Bloom: added after the curve, clamped again to kBelowOne.
