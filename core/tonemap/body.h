@@ -14,6 +14,7 @@
 // The per-group steps are inlined into the row loops whatever the compiler's budget says:
 // a call would pass the vectors (pairs of them, for PairLanes) through memory.
 #define HDRCAST_TONE_INLINE __attribute__((always_inline)) inline
+#define HDRCAST_TONE_INLINE_LAMBDA __attribute__((always_inline))
 
 namespace hdrcast {
 namespace {
@@ -339,13 +340,17 @@ struct ToneBody {
   }
   HDRCAST_TONE_INLINE static F fraction(F v, F code) { return V::sub(v, code); }  // whole floats
 
-  // The 8-bit codes of one group: the curve, the bloom row when there is one, the encode.
-  // `Q` is I, or F for whole-float codes (encode<F>).
-  template <class Q>
-  HDRCAST_TONE_INLINE static void codes(F r, F g, F b, const Vecs& k, const float* add,
-                                        const uint32_t* lut, Q& qr, Q& qg, Q& qb) {
+  // A group's display values: the curve, then the bloom row when there is one.
+  HDRCAST_TONE_INLINE static void display(F& r, F& g, F& b, const Vecs& k, const float* add) {
     curve(r, g, b, k);
     if (add) add_row(add, r, g, b);
+  }
+
+  // The 8-bit codes of a group's display values. `Q` is I, or F for whole-float codes
+  // (encode<F>).
+  template <class Q>
+  HDRCAST_TONE_INLINE static void encode_rgb(F r, F g, F b, const uint32_t* lut, Q& qr, Q& qg,
+                                             Q& qb) {
     // One test for srgb_value's slow case for the three channels (they are rarely in it); the
     // mirror has no sRGB curve and skips it.
     bool maybe_linear = false;
@@ -354,6 +359,14 @@ struct ToneBody {
     qr = encode<Q>(r, lut, maybe_linear);
     qg = encode<Q>(g, lut, maybe_linear);
     qb = encode<Q>(b, lut, maybe_linear);
+  }
+
+  // The 8-bit codes of one group: display, then encode_rgb.
+  template <class Q>
+  HDRCAST_TONE_INLINE static void codes(F r, F g, F b, const Vecs& k, const float* add,
+                                        const uint32_t* lut, Q& qr, Q& qg, Q& qb) {
+    display(r, g, b, k, add);
+    encode_rgb(r, g, b, lut, qr, qg, qb);
   }
 
   // Bloom: added after the curve, clamped again to kBelowOne.
@@ -372,7 +385,7 @@ struct ToneBody {
 
   // RGBE pixels to linear floats as rgbe_to_float does, with E < 10 (values below 2^-126)
   // taken as 0 so no subnormal arithmetic is needed.
-  static void decode_rgbe(I px, F& r, F& g, F& b, const RgbeToFloatParams& d) {
+  HDRCAST_TONE_INLINE static void decode_rgbe(I px, F& r, F& g, F& b, const RgbeToFloatParams& d) {
     const I e = V::srl(px, 24);
     const auto tiny = V::lti(e, V::seti(10));
     const F f =
@@ -524,13 +537,14 @@ void rgbe_to_rgbx_body(const uint8_t* rgbe, uint8_t* out, int count, const ToneK
 
 // A row's pixel group at i, from float RGB or from RGBE bytes decoded as `d` says.
 template <class V>
-void load_pixels(const float* row, size_t i, typename V::F& r, typename V::F& g, typename V::F& b,
-                 const RgbeToFloatParams&) {
+HDRCAST_TONE_INLINE void load_pixels(const float* row, size_t i, typename V::F& r, typename V::F& g,
+                                     typename V::F& b, const RgbeToFloatParams&) {
   V::load_rgb(row + 3 * i, r, g, b);
 }
 template <class V>
-void load_pixels(const uint8_t* row, size_t i, typename V::F& r, typename V::F& g, typename V::F& b,
-                 const RgbeToFloatParams& d) {
+HDRCAST_TONE_INLINE void load_pixels(const uint8_t* row, size_t i, typename V::F& r,
+                                     typename V::F& g, typename V::F& b,
+                                     const RgbeToFloatParams& d) {
   ToneBody<V>::decode_rgbe(V::load_rgbe(row + 4 * i), r, g, b, d);
 }
 constexpr size_t pixel_stride(const float*) {
@@ -563,6 +577,23 @@ void store_chroma_blocks(uint8_t* u, uint8_t* v, const typename PairLanes<H>::I&
   }
 }
 
+// Whether yuv_row_body runs a row of lanes V in mode M from Src software-pipelined: the next
+// group's display values (the curve, with its division) computed beside this group's encode
+// (the series and the colour conversion), so that two independent chains are in flight where
+// more chains a step would spill. Measured with bench/tonemap_kernels_bench.cpp on a Zen 5
+// core, ns per two 1920-pixel rows (fastest of 5, two alternating rounds), plain / pipelined:
+//                 SSE2          AVX2         AVX-512
+//   exact float   11450 / 11110  6160 / 5690  2840 / 2710
+//   exact RGBE    12170 / 11680  6810 / 6020  2870 / 3310 (an earlier form of the loop)
+//   mirror float   6940 / 5300   3060 / 2690  1410 / 1180
+//   mirror RGBE    7945 / 5890   3145 / 2840  1620 / 1385
+// So everywhere but the AVX-512 lanes (permute16) from RGBE bytes with the sRGB series. Whole
+// frames in the pipeline gained less (docs/BENCHMARKS.md, 2026-12-22).
+template <class V, class M, class Src>
+constexpr bool pipelined_rows() {
+  return M::mirror || !(V::permute16 && std::is_same_v<Src, uint8_t>);
+}
+
 // One row: its Y codes, and its Cb and Cr per column (packed as ToneBody::ycc packs them)
 // stored (`first`) or added to what the row above left (the column sums libjpeg's 2x2 mean
 // divides). The codes go straight from the
@@ -586,36 +617,60 @@ int yuv_row_body(const Src* row, uint8_t* y, int32_t* cbcr, int n, bool first,
     if constexpr (Unordered) return V::to_pixel_order(words);
     return words;
   };
-  int i = 0;
-  for (; i + V::width <= n; i += V::width) {
-    typename V::F r, g, b;
-    I qr, qg, qb, yv, chroma;
+  using F = typename V::F;
+  // A group's display values (ToneBody::display) from its pixels.
+  const auto display = [&](int at, F& r, F& g, F& b) HDRCAST_TONE_INLINE_LAMBDA {
     if constexpr (Unordered) {
-      V::load_rgb_unordered(row + 3 * size_t(i), r, g, b);
+      V::load_rgb_unordered(row + 3 * size_t(at), r, g, b);
     } else {
-      load_pixels<V>(row, size_t(i), r, g, b, d);
+      load_pixels<V>(row, size_t(at), r, g, b, d);
     }
+    B::display(r, g, b, k, add ? add + 3 * size_t(at) : nullptr);
+  };
+  // Their codes, Y and the chroma sums or means.
+  const auto finish = [&](int at, F r, F g, F b) HDRCAST_TONE_INLINE_LAMBDA {
+    I yv, chroma;
     if constexpr (B::float_codes) {
-      typename V::F fr, fg, fb;
-      B::codes(r, g, b, k, add ? add + 3 * size_t(i) : nullptr, lut, fr, fg, fb);
+      F fr, fg, fb;
+      B::encode_rgb(r, g, b, lut, fr, fg, fb);
       B::ycc_of_float_codes(fr, fg, fb, yv, chroma);
     } else {
-      B::codes(r, g, b, k, add ? add + 3 * size_t(i) : nullptr, lut, qr, qg, qb);
+      I qr, qg, qb;
+      B::encode_rgb(r, g, b, lut, qr, qg, qb);
       B::ycc(qr, qg, qb, yv, chroma);
     }
-    V::store_u8(y + i, in_order(yv));
-    if (first) {
-      V::store_i(cbcr + i, chroma);
-      continue;
-    }
-    const I sums = V::addi(V::load_i(cbcr + i), chroma);
+    V::store_u8(y + at, in_order(yv));
+    if (first) return V::store_i(cbcr + at, chroma);
+    const I sums = V::addi(V::load_i(cbcr + at), chroma);
     if constexpr (ChromaBlocks<V>::value) {
-      if (u) {
-        store_chroma_blocks<Unordered, typename V::Half>(u + i / 2, v + i / 2, sums);
-        continue;
-      }
+      if (u) return store_chroma_blocks<Unordered, typename V::Half>(u + at / 2, v + at / 2, sums);
     }
-    V::store_i(cbcr + i, in_order(sums));
+    V::store_i(cbcr + at, in_order(sums));
+  };
+  int i = 0;
+  if constexpr (pipelined_rows<V, M, Src>()) {
+    // The next group's display values beside this group's encode, two independent
+    // computations side by side.
+    if (V::width <= n) {
+      F r, g, b;
+      display(0, r, g, b);
+      for (; i + 2 * V::width <= n; i += V::width) {
+        F next_r, next_g, next_b;
+        display(i + V::width, next_r, next_g, next_b);
+        finish(i, r, g, b);
+        r = next_r;
+        g = next_g;
+        b = next_b;
+      }
+      finish(i, r, g, b);
+      i += V::width;
+    }
+  } else {
+    for (; i + V::width <= n; i += V::width) {
+      F r, g, b;
+      display(i, r, g, b);
+      finish(i, r, g, b);
+    }
   }
   const int blocked = ChromaBlocks<V>::value && u && !first ? i : 0;
   if constexpr (V::width > 1) {
