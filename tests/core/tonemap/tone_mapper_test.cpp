@@ -130,12 +130,18 @@ TEST_P(ToneKernelTest, RgbePathIsBitIdentical) {
   }
 }
 
+// Row lengths for the YUV rows: below one step, exactly one, two and three steps of four
+// chains (SSE2 16 pixels, AVX2 32, AVX-512 64: the software-pipelined loop's first and last
+// group alone, and with the loop between), and remainders.
+constexpr int kYuvRowLengths[] = {1,  2,  3,  8,  15,  16,  17,  32,  33,  48, 63,
+                                  64, 65, 70, 96, 127, 128, 129, 192, 200, 263};
+
 TEST_P(ToneKernelTest, Yuv420IsBitIdenticalForOddAndEvenWidths) {
   constexpr int w = kLongestRow, cw = (w + 1) / 2;
   const auto px = hostile_pixels(2 * w, 3);
   for (const ToneKernelParams& p :
        {ToneKernelParams{}, fast_method(), parameter_grid()[7], parameter_grid()[30]})
-    for (int count : {1, 2, 3, 8, 15, 16, 17, 70, 127, 128, 200, 263}) {
+    for (int count : kYuvRowLengths) {
       std::vector<int32_t> scratch(size_t(count) +
                                    1);  // exactly the contract: ASan sees an overrun
       std::vector<uint8_t> ya(2 * w), yb(2 * w), ua(cw), ub(cw), va(cw), vb(cw);
@@ -161,7 +167,7 @@ TEST_P(ToneKernelTest, RgbeYuv420IsBitIdenticalAndEqualsTheFloatPath) {
     for (const ToneKernelParams& p :
          {ToneKernelParams{}, fast_method(), parameter_grid()[7], parameter_grid()[30],
           parameter_grid()[0], parameter_grid()[parameter_grid().size() - 1]})
-      for (int count : {1, 2, 3, 8, 15, 16, 17, 70, 127, 128, 200, 263}) {
+      for (int count : kYuvRowLengths) {
         std::vector<int32_t> scratch(size_t(count) + 1);
         std::vector<uint8_t> ya(2 * w), yb(2 * w), yc(2 * w), ua(cw), ub(cw), uc(cw), va(cw),
             vb(cw), vc(cw);
