@@ -10,8 +10,11 @@ on PFM copies of them (-qmin 1 so that Q may be 1; -stream_loop so both play eac
 --loops times), Q chosen so its JPEG bytes come closest to
 hdrcast's; its fixed Reinhard curve (no adaptation) makes some pictures darker than ours, which
 no Q makes up for (the table shows both sizes). Both get the
-same two cores; the rate is wall clock and the CPU time per frame is the child's user + system
-time. Prints a Markdown table (and --json FILE)."""
+same two cores; the rate is frames over the process's wall clock (start-up included, for both)
+and the CPU time per frame is the child's user + system time. The two run in turn --rounds
+times, so a change in the host's load between them moves every round's ratio alike; the table
+gives each input's median round and the range of the ratios. Prints a Markdown table (and
+--json FILE)."""
 
 import argparse
 import json
@@ -47,8 +50,14 @@ def mean_jpeg_bytes_of_mjpeg(path, frames):
     return os.path.getsize(path) / frames
 
 
-def bench_input(exe, name, seq, frames, loops, kernel, work):
-    """One sequence folder: hdrcast soak, then FFmpeg at the byte-matched quality."""
+def median(values):
+    v = sorted(values)
+    n = len(v)
+    return v[n // 2] if n % 2 else 0.5 * (v[n // 2 - 1] + v[n // 2])
+
+
+def bench_input(exe, name, seq, frames, loops, rounds, kernel, work):
+    """One sequence folder: FFmpeg's byte-matched quality, then hdrcast soak and FFmpeg in turn."""
     pfm = os.path.join(work, "pfm")
     os.makedirs(pfm, exist_ok=True)
     hdrs = sorted(f for f in os.listdir(seq) if f.endswith(".hdr"))
@@ -62,14 +71,6 @@ def bench_input(exe, name, seq, frames, loops, kernel, work):
                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     jpegs = [os.path.join(out, f) for f in os.listdir(out)]
     ours_bytes = sum(os.path.getsize(f) for f in jpegs) / len(jpegs)
-    # hdrcast soak over every frame `loops` times.
-    report = os.path.join(work, "report.json")
-    wall, cpu = run_timed([exe, "soak", seq, "--frames", str(frames * loops), "--kernel", kernel,
-                           "--no-measures",
-                           "--report", report])
-    with open(report) as fh:
-        r = json.load(fh)
-    h_frames = r["frames"]
     # FFmpeg's quality: the -q:v whose bytes on the first frames come closest to ours.
     trial = min(8, frames)
     best = None
@@ -81,25 +82,43 @@ def bench_input(exe, name, seq, frames, loops, kernel, work):
             best = (q, b)
     q = best[0]
     mj = os.path.join(work, "ffmpeg.mjpg")
-    f_wall, f_cpu = run_timed(ffmpeg_cmd(os.path.join(pfm, "%04d.pfm"), q, mj, loops=loops))
-    f_frames = frames * loops  # the same frames as hdrcast plays, start-up shared alike
-    f_bytes = os.path.getsize(mj) / f_frames
+    report = os.path.join(work, "report.json")
+    played = frames * loops  # both play every frame `loops` times
+    runs = []
+    for _ in range(rounds):
+        wall, cpu = run_timed([exe, "soak", seq, "--frames", str(played), "--kernel", kernel,
+                               "--no-measures", "--report", report])
+        with open(report) as fh:
+            r = json.load(fh)
+        if r["frames"] != played:
+            raise SystemExit(f"bench_ffmpeg: hdrcast soak played {r['frames']} of {played} frames")
+        f_wall, f_cpu = run_timed(ffmpeg_cmd(os.path.join(pfm, "%04d.pfm"), q, mj, loops=loops))
+        runs.append({"fps": played / wall, "cpu_ms": 1000 * cpu / played,
+                     "ffmpeg_fps": played / f_wall, "ffmpeg_cpu_ms": 1000 * f_cpu / played,
+                     "kernel": r.get("kernel", kernel)})
+    f_bytes = os.path.getsize(mj) / played
     shutil.rmtree(pfm)
     shutil.rmtree(out)
+    ratios = [x["fps"] / x["ffmpeg_fps"] for x in runs]
+    mid = sorted(range(len(runs)), key=lambda i: ratios[i])[(len(runs) - 1) // 2]
+    m = runs[mid]  # the round with the median rate ratio (the lower middle one when even)
     return {
         "input": name,
-        "kernel": r.get("kernel", kernel),
-        "hdrcast_fps": r["fps"],
-        "hdrcast_frames": h_frames,
-        "hdrcast_cpu_ms_per_frame": 1000 * cpu / h_frames,
+        "kernel": m["kernel"],
+        "rounds": runs,
+        "hdrcast_fps": m["fps"],
+        "hdrcast_frames": played,
+        "hdrcast_cpu_ms_per_frame": m["cpu_ms"],
         "hdrcast_jpeg_bytes": ours_bytes,
         "ffmpeg_q": q,
-        "ffmpeg_fps": f_frames / f_wall,
-        "ffmpeg_cpu_ms_per_frame": 1000 * f_cpu / f_frames,
+        "ffmpeg_fps": m["ffmpeg_fps"],
+        "ffmpeg_cpu_ms_per_frame": m["ffmpeg_cpu_ms"],
         "ffmpeg_jpeg_bytes": f_bytes,
-        "fps_ratio": r["fps"] / (f_frames / f_wall),
-        "cpu_ratio": (1000 * f_cpu / f_frames) / (1000 * cpu / h_frames),
-        "hdrcast_wall_s": wall,
+        "fps_ratio": ratios[mid],
+        "fps_ratio_median": median(ratios),
+        "fps_ratio_min": min(ratios),
+        "fps_ratio_max": max(ratios),
+        "cpu_ratio": m["ffmpeg_cpu_ms"] / m["cpu_ms"],
     }
 
 
@@ -110,6 +129,8 @@ def main():
     ap.add_argument("--frames", type=int, default=60, help="1080p frames (4K: a quarter)")
     ap.add_argument("--loops", type=int, default=4,
                     help="both play the frames this often (FFmpeg by -stream_loop)")
+    ap.add_argument("--rounds", type=int, default=3,
+                    help="hdrcast and FFmpeg run in turn this often per input (the median is shown)")
     ap.add_argument("--kernel", default="auto")
     ap.add_argument("--pictures", default="third_party_data/blender-studiolights")
     ap.add_argument("--inputs", default="sky,city,forest,night")
@@ -135,22 +156,28 @@ def main():
                 subprocess.run(gen, check=True, stdout=subprocess.DEVNULL,
                                stderr=subprocess.DEVNULL)
                 row = bench_input(a.exe, name, os.path.join(work, name), frames, a.loops,
-                                  a.kernel, work)
+                                  a.rounds, a.kernel, work)
                 row["size"] = size
                 rows.append(row)
-                print(f"bench_ffmpeg: {name} {size}: {row['fps_ratio']:.2f}x the rate, "
-                      f"{row['cpu_ratio']:.2f}x less CPU a frame", file=sys.stderr)
+                each = ", ".join(f"{x['fps'] / x['ffmpeg_fps']:.2f}x" for x in row["rounds"])
+                print(f"bench_ffmpeg: {name} {size}: {row['fps_ratio_median']:.2f}x the rate "
+                      f"(rounds {each}), {row['cpu_ratio']:.2f}x less CPU a frame",
+                      file=sys.stderr)
             finally:
                 shutil.rmtree(work, ignore_errors=True)
     print("| input | size | kernel | hdrcast fps | hdrcast CPU ms/frame | hdrcast KB | FFmpeg "
-          "-q:v | FFmpeg fps | FFmpeg CPU ms/frame | FFmpeg KB | rate ratio | CPU ratio |")
-    print("|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+          "-q:v | FFmpeg fps | FFmpeg CPU ms/frame | FFmpeg KB | rate ratio | ratio range | "
+          "CPU ratio |")
+    print("|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|")
     for r in rows:
         print(f"| {r['input']} | {r['size']} | {r['kernel']} | {r['hdrcast_fps']:.1f} | "
               f"{r['hdrcast_cpu_ms_per_frame']:.2f} | {r['hdrcast_jpeg_bytes'] / 1000:.0f} | "
               f"{r['ffmpeg_q']} | {r['ffmpeg_fps']:.1f} | {r['ffmpeg_cpu_ms_per_frame']:.2f} | "
-              f"{r['ffmpeg_jpeg_bytes'] / 1000:.0f} | {r['fps_ratio']:.2f}x | "
+              f"{r['ffmpeg_jpeg_bytes'] / 1000:.0f} | {r['fps_ratio_median']:.2f}x | "
+              f"{r['fps_ratio_min']:.2f}-{r['fps_ratio_max']:.2f}x ({len(r['rounds'])}) | "
               f"{r['cpu_ratio']:.2f}x |")
+    print(f"\nThe round with the median rate ratio of {a.rounds} (hdrcast, then FFmpeg, in turn); "
+          "the range over all rounds.")
     if a.json:
         with open(a.json, "w") as fh:
             json.dump(rows, fh, indent=2)
