@@ -101,8 +101,13 @@ target_link_libraries(hdrcast_cli_tests PRIVATE hdrcast_serve_support hdrcast_cl
 target_precompile_headers(hdrcast_cli_tests PRIVATE <gtest/gtest.h> <httplib.h>
   <nlohmann/json.hpp>)
 
-gtest_discover_tests(hdrcast_server_tests DISCOVERY_TIMEOUT 60)
-gtest_discover_tests(hdrcast_cli_tests DISCOVERY_TIMEOUT 60)
+# The suites that run the pipeline keep its measured paths (server/pipeline/path_cache.h) in
+# the build tree, so a test run neither reads nor fills the user's cache.
+set(HDRCAST_TEST_CACHE "HDRCAST_CACHE_DIR=${CMAKE_BINARY_DIR}/test-path-cache")
+gtest_discover_tests(hdrcast_server_tests PROPERTIES ENVIRONMENT "${HDRCAST_TEST_CACHE}"
+  DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(hdrcast_cli_tests PROPERTIES ENVIRONMENT "${HDRCAST_TEST_CACHE}"
+  DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(hdrcast_image_io_tests DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(hdrcast_image_io_tests TEST_SUFFIX ".scalar"
   PROPERTIES ENVIRONMENT "HDRCAST_KERNEL=scalar" LABELS "kernel-scalar" DISCOVERY_TIMEOUT 60)
@@ -128,17 +133,21 @@ if(HDRCAST_BROWSER_TESTS)
   add_test(NAME Browser.StreamArrivesAndAControlChangesIt
     COMMAND ${HDRCAST_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/stream_test.mjs $<TARGET_FILE:hdrcast>
             ${PROJECT_SOURCE_DIR}/sample_sequences/sky-day.json ${CMAKE_BINARY_DIR}/browser-screenshot.png)
-  set_tests_properties(Browser.StreamArrivesAndAControlChangesIt PROPERTIES TIMEOUT 120 LABELS browser)
+  set_tests_properties(Browser.StreamArrivesAndAControlChangesIt PROPERTIES TIMEOUT 120 LABELS browser
+    ENVIRONMENT "${HDRCAST_TEST_CACHE}")
   add_test(NAME Browser.LibraryCardsOpenTheirChannel
     COMMAND ${HDRCAST_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/library_test.mjs $<TARGET_FILE:hdrcast>
             ${PROJECT_SOURCE_DIR}/sample_sequences ${CMAKE_BINARY_DIR}/browser-library.png)
-  set_tests_properties(Browser.LibraryCardsOpenTheirChannel PROPERTIES TIMEOUT 120 LABELS browser)
+  set_tests_properties(Browser.LibraryCardsOpenTheirChannel PROPERTIES TIMEOUT 120 LABELS browser
+    ENVIRONMENT "${HDRCAST_TEST_CACHE}")
   add_test(NAME Browser.ControlAuthSignInUnlocksTheControls
     COMMAND ${HDRCAST_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/signin_test.mjs $<TARGET_FILE:hdrcast>
             ${PROJECT_SOURCE_DIR}/sample_sequences/sky-day.json)
-  set_tests_properties(Browser.ControlAuthSignInUnlocksTheControls PROPERTIES TIMEOUT 120 LABELS browser)
+  set_tests_properties(Browser.ControlAuthSignInUnlocksTheControls PROPERTIES TIMEOUT 120 LABELS browser
+    ENVIRONMENT "${HDRCAST_TEST_CACHE}")
   add_test(NAME Browser.HdrStreamDecodesAndFollowsTheScreen
     COMMAND ${HDRCAST_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/hdr_test.mjs $<TARGET_FILE:hdrcast>
             ${PROJECT_SOURCE_DIR}/sample_sequences/sky-day.json)
-  set_tests_properties(Browser.HdrStreamDecodesAndFollowsTheScreen PROPERTIES TIMEOUT 120 LABELS browser)
+  set_tests_properties(Browser.HdrStreamDecodesAndFollowsTheScreen PROPERTIES TIMEOUT 120 LABELS browser
+    ENVIRONMENT "${HDRCAST_TEST_CACHE}")
 endif()
