@@ -137,6 +137,8 @@ def main():
     ap.add_argument("--sizes", default="1920x1080,3840x2160")
     ap.add_argument("--json", help="also write the rows here")
     a = ap.parse_args()
+    if a.rounds < 1:
+        ap.error("--rounds must be at least 1")
     base = "/dev/shm" if os.path.isdir("/dev/shm") else None
     rows = []
     for size in a.sizes.split(","):
