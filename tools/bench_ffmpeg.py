@@ -50,12 +50,6 @@ def mean_jpeg_bytes_of_mjpeg(path, frames):
     return os.path.getsize(path) / frames
 
 
-def median(values):
-    v = sorted(values)
-    n = len(v)
-    return v[n // 2] if n % 2 else 0.5 * (v[n // 2 - 1] + v[n // 2])
-
-
 def bench_input(exe, name, seq, frames, loops, rounds, kernel, work):
     """One sequence folder: FFmpeg's byte-matched quality, then hdrcast soak and FFmpeg in turn."""
     pfm = os.path.join(work, "pfm")
@@ -115,7 +109,6 @@ def bench_input(exe, name, seq, frames, loops, rounds, kernel, work):
         "ffmpeg_cpu_ms_per_frame": m["ffmpeg_cpu_ms"],
         "ffmpeg_jpeg_bytes": f_bytes,
         "fps_ratio": ratios[mid],
-        "fps_ratio_median": median(ratios),
         "fps_ratio_min": min(ratios),
         "fps_ratio_max": max(ratios),
         "cpu_ratio": m["ffmpeg_cpu_ms"] / m["cpu_ms"],
@@ -162,7 +155,7 @@ def main():
                 row["size"] = size
                 rows.append(row)
                 each = ", ".join(f"{x['fps'] / x['ffmpeg_fps']:.2f}x" for x in row["rounds"])
-                print(f"bench_ffmpeg: {name} {size}: {row['fps_ratio_median']:.2f}x the rate "
+                print(f"bench_ffmpeg: {name} {size}: {row['fps_ratio']:.2f}x the rate "
                       f"(rounds {each}), {row['cpu_ratio']:.2f}x less CPU a frame",
                       file=sys.stderr)
             finally:
@@ -175,7 +168,7 @@ def main():
         print(f"| {r['input']} | {r['size']} | {r['kernel']} | {r['hdrcast_fps']:.1f} | "
               f"{r['hdrcast_cpu_ms_per_frame']:.2f} | {r['hdrcast_jpeg_bytes'] / 1000:.0f} | "
               f"{r['ffmpeg_q']} | {r['ffmpeg_fps']:.1f} | {r['ffmpeg_cpu_ms_per_frame']:.2f} | "
-              f"{r['ffmpeg_jpeg_bytes'] / 1000:.0f} | {r['fps_ratio_median']:.2f}x | "
+              f"{r['ffmpeg_jpeg_bytes'] / 1000:.0f} | {r['fps_ratio']:.2f}x | "
               f"{r['fps_ratio_min']:.2f}-{r['fps_ratio_max']:.2f}x ({len(r['rounds'])}) | "
               f"{r['cpu_ratio']:.2f}x |")
     print(f"\nThe round with the median rate ratio of {a.rounds} (hdrcast, then FFmpeg, in turn); "
