@@ -52,6 +52,7 @@ Command add_render_command(CLI::App& app) {
             PipelineOptions options;
             options.realtime = false;
             options.encode_always = true;
+            options.end_when_unreadable = true;
             options.isa = playback->isa;
             options.max_frames = o->frames > 0 ? o->frames : int64_t(playback->frames.size());
             options.stability = !o->trace.empty();
@@ -89,6 +90,10 @@ Command add_render_command(CLI::App& app) {
             if (stats.measured()) {
               fmt::print("{}\n", stats.to_json().dump(2));
               fmt::print(stderr, "render: {}\n", stats.summary_line());
+            }
+            if (s.unreadable) {
+              fmt::print(stderr, "hdrcast render: {}\n", no_frame_read_message(s));
+              return kExitFailure;
             }
             if (write_failed) {
               fmt::print(stderr, "hdrcast render: could not write every frame to {}\n", o->out);

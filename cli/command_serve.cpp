@@ -25,6 +25,7 @@ Command add_serve_command(CLI::App& app) {
     double idle_stop_s = 30;
     std::vector<std::string> playlist;
     std::optional<double> dwell_s;
+    double head_time_s = 10, idle_s = 5;
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("serve", "Play scenes to browsers as MJPEG over HTTP");
@@ -73,6 +74,22 @@ Command add_serve_command(CLI::App& app) {
         return v.empty() || v.find_first_of("\r\n") != std::string::npos ? "expected an origin"
                                                                          : "";
       });
+  cmd->add_option("--allow-host", o->http.allow_hosts,
+                  "Host names a loopback server answers besides loopback ones (as NAME,NAME; * "
+                  "for any): a proxy's public name; other names get 403 (DNS rebinding)")
+      ->delimiter(',');
+  cmd->add_option("--max-head", o->http.limits.head_bytes,
+                  "Largest request head (request line and headers) in bytes; larger gets 431")
+      ->check(CLI::Range(size_t(1024), size_t(1) << 20));
+  cmd->add_option("--max-headers", o->http.limits.headers,
+                  "Most header lines of a request; more gets 431")
+      ->check(CLI::Range(8, 10000));
+  cmd->add_option("--head-timeout", o->head_time_s,
+                  "Seconds a client has to send a request head (and body) once it began; then 408")
+      ->check(CLI::Range(0.5, 3600.0));
+  cmd->add_option("--keep-alive", o->idle_s,
+                  "Seconds an idle connection is kept open for its next request")
+      ->check(CLI::Range(0.5, 3600.0));
   cmd->add_option("--web-root", o->http.web_root, "Serve the page from this folder (development)")
       ->check(CLI::ExistingDirectory);
   return {cmd, [o]() {
@@ -99,6 +116,7 @@ Command add_serve_command(CLI::App& app) {
             sigemptyset(&signals);
             sigaddset(&signals, SIGINT);
             sigaddset(&signals, SIGTERM);
+            sigaddset(&signals, SIGHUP);
             pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
             ChannelManager channels(std::move(library->channels), copt);
@@ -118,7 +136,11 @@ Command add_serve_command(CLI::App& app) {
             std::unique_ptr<Playlist> playlist;
             if (!items.empty())
               playlist = std::make_unique<Playlist>(channels, items, dwell, copt.boundary);
-            HttpService http(channels, o->http, playlist.get());
+            HttpOptions http_options = o->http;
+            http_options.limits.head_time =
+                std::chrono::milliseconds(int64_t(o->head_time_s * 1000));
+            http_options.limits.idle = std::chrono::milliseconds(int64_t(o->idle_s * 1000));
+            HttpService http(channels, http_options, playlist.get());
             auto port = http.bind();
             if (!port) return fail(port.error());
             for (const auto& c : channels.channels())
@@ -142,7 +164,11 @@ Command add_serve_command(CLI::App& app) {
             std::fflush(stdout);
             int sig = 0;
             sigwait(&signals, &sig);
-            spdlog::info("signal {}: stopping", sig);
+            // SIGHUP too: a terminal that closes, or `systemctl reload`, stops the service
+            // cleanly (its socket file removed); nothing is reloaded.
+            spdlog::info("{}: stopping", sig == SIGHUP   ? "SIGHUP"
+                                         : sig == SIGINT ? "SIGINT"
+                                                         : "SIGTERM");
             http.stop();
             if (playlist) playlist->stop();
             channels.stop_all();

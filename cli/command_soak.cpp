@@ -38,6 +38,11 @@ int compare(const Playback& playback, int64_t frames, const std::string& list,
   settings.frames = frames;
   settings.progress = isatty(2);
   const std::vector<CompareRun> runs = run_compare(*variants, playback.frames, settings);
+  for (const CompareRun& run : runs)
+    if (!run.unreadable.empty()) {
+      fmt::print(stderr, "hdrcast soak: {}: {}\n", run.name, run.unreadable);
+      return kExitFailure;
+    }
   const std::string md = compare_markdown(playback.scene.name, runs);
   const std::pair<std::string, std::string> files[] = {
       {prefix + ".md", md},
@@ -106,6 +111,7 @@ Command add_soak_command(CLI::App& app) {
         options.stability = !o->no_measures;
         options.realtime = o->realtime;
         options.encode_always = true;
+        options.end_when_unreadable = true;
         options.isa = playback->isa;
         options.max_frames =
             o->frames > 0 ? o->frames : (o->seconds > 0 ? -1 : int64_t(playback->frames.size()));
@@ -143,8 +149,9 @@ Command add_soak_command(CLI::App& app) {
         std::thread([] {}).join();
         const int threads_before = thread_count(), fds_before = open_descriptors();
         pipeline.start();
-        if (o->seconds > 0) {
-          std::this_thread::sleep_for(std::chrono::duration<double>(o->seconds));
+        if (o->seconds > 0) {  // ends early only when no frame can be read
+          pipeline.wait_for(std::chrono::duration_cast<std::chrono::milliseconds>(
+              std::chrono::duration<double>(o->seconds)));
         } else {
           pipeline.wait();
         }
@@ -154,6 +161,10 @@ Command add_soak_command(CLI::App& app) {
         if (progress) fmt::print(stderr, "\n");
         const int64_t rss_end = resident_bytes();
         const PipelineSnapshot s = pipeline.snapshot();
+        if (s.unreadable) {
+          fmt::print(stderr, "hdrcast soak: {}\n", no_frame_read_message(s));
+          return kExitFailure;
+        }
         int64_t failed = 0;
         for (const auto& [k, v] : s.failed) failed += v;
         nlohmann::json stages = nlohmann::json::object();

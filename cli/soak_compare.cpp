@@ -123,6 +123,7 @@ std::vector<CompareRun> run_compare(const std::vector<CompareVariant>& variants,
     o.isa = settings.isa;
     o.max_frames = total;
     o.stability = true;
+    o.end_when_unreadable = true;
     auto last = std::chrono::steady_clock::now();
     o.on_frame = [&](const EncodedFrame&, const TraceRow& r) {
       run.stats.add(r);
@@ -143,6 +144,11 @@ std::vector<CompareRun> run_compare(const std::vector<CompareVariant>& variants,
     pipeline.start();
     pipeline.wait();
     pipeline.stop();
+    if (const PipelineSnapshot s = pipeline.snapshot(); s.unreadable) {
+      run.unreadable = no_frame_read_message(s);
+      runs.push_back(std::move(run));
+      break;
+    }
     run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     run.response = frequency_response(v.scene, lit, unlit, standard_strobe_rates());
     runs.push_back(std::move(run));

@@ -29,6 +29,7 @@ Result<std::vector<CompareVariant>> parse_compare_variants(const std::string& li
 // What one variant's run gave: its figures, and per frame the curves the plot draws.
 struct CompareRun {
   std::string name;
+  std::string unreadable;  // no_frame_read_message() when no frame could be read, else empty
   SoakStats stats;
   std::vector<FrequencyPoint> response;
   double seconds = 0;

@@ -33,7 +33,9 @@ add_library(hdrcast_server STATIC
   pipeline/stage_stats.cpp
   pipeline/trace_log.cpp
   http/basic_auth.cpp
-  http/connection_socket.cpp
+  http/connection_gate.cpp
+  http/connection_stream.cpp
+  http/listen_socket.cpp
   http/http_service.cpp
   http/lifo_thread_pool.cpp
   http/params_json.cpp
@@ -41,6 +43,7 @@ add_library(hdrcast_server STATIC
   http/stream_parts.cpp
   http/stream_query.cpp
   http/stream_sender.cpp
+  http/viewer_text.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp
 )
 target_include_directories(hdrcast_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -18,9 +18,11 @@ function card(c) {
   const about = document.createElement("span");
   const state = document.createElement("span");
   state.className = "state";
-  a.append(img, name, about, state);
+  const fault = document.createElement("span");
+  fault.className = "fault";
+  a.append(img, name, about, state, fault);
   grid.append(a);
-  return { a, img, about, state };
+  return { a, img, about, state, fault };
 }
 
 async function refresh() {
@@ -43,6 +45,11 @@ async function refresh() {
     k.about.textContent = size + ", " + c.fps + " fps, " + c.frames + " frames";
     k.state.textContent = c.running ? "running · " + c.viewers + (c.viewers === 1 ? " viewer" : " viewers") : "stopped";
     k.a.classList.toggle("running", c.running);
+    // Why the channel cannot show its frames: the reader's line, and since when.
+    k.fault.textContent = c.fault
+      ? c.fault.message + " (since " + new Date(c.fault.since * 1000).toLocaleTimeString() + ")"
+      : "";
+    k.a.classList.toggle("faulty", !!c.fault);
     if (c.running && c.viewers > 0) k.img.src = c.thumbnail + "?t=" + Date.now();
   }
 }

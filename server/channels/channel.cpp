@@ -37,7 +37,11 @@ Result<void> Channel::start() {
   std::lock_guard lock(mutex_);
   if (pipeline_) return {};
   auto frames = resolve_frames(entry_.scene);
-  if (!frames) return frames.error();
+  if (!frames) {
+    set_fault(start_fault_, "start", frames.error());
+    return frames.error();
+  }
+  start_fault_.reset();
   PipelineOptions options;
   options.isa = isa_;
   options.renditions = &renditions_;
@@ -112,8 +116,50 @@ int Channel::starts() const {
   return starts_;
 }
 
-Result<std::shared_ptr<const std::vector<uint8_t>>> Channel::thumbnail() {
+namespace {
+
+// One poster at a time in the process: each is a pipeline of its own, on both cores.
+std::timed_mutex& poster_turn() {
+  static std::timed_mutex turn;
+  return turn;
+}
+
+std::atomic<bool> posters_cancelled{false};
+constexpr auto kSlice = std::chrono::milliseconds(100);
+
+double unix_now() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+}  // namespace
+
+void Channel::cancel_posters() {
+  posters_cancelled = true;
+}
+
+void Channel::set_fault(std::optional<Fault>& slot, std::string what, const Error& e,
+                        std::string file) {
+  if (!slot || slot->message != e.message) spdlog::warn("channel {}: {}", entry_.name, e.message);
+  slot = Fault{std::move(what), e.message, std::move(file), unix_now()};
+}
+
+std::optional<Channel::Fault> Channel::fault() const {
+  {
+    std::lock_guard lock(mutex_);
+    if (start_fault_) return start_fault_;
+    if (pipeline_) {
+      const PipelineSnapshot s = pipeline_->snapshot();
+      if (s.unreadable && s.last_failure)
+        return Fault{"frames", no_frame_read_message(s), s.last_failure->file,
+                     s.last_failure->unix_time};
+    }
+  }
   std::lock_guard lock(thumbnail_mutex_);
+  return poster_fault_;
+}
+
+Result<std::shared_ptr<const std::vector<uint8_t>>> Channel::thumbnail() {
+  std::unique_lock lock(thumbnail_mutex_);
   const auto now = SteadyClock::now();
   if (viewers() > 0) {
     if (live_ && now - live_made_ < kLiveThumbnailAge) return live_;
@@ -127,18 +173,54 @@ Result<std::shared_ptr<const std::vector<uint8_t>>> Channel::thumbnail() {
       return live_;
     }
   }
-  if (!poster_) {
-    auto poster = make_poster();
-    if (!poster) return poster.error();
-    poster_ = std::move(*poster);
+  if (poster_) return poster_;
+  if (poster_making_) {  // another request makes it: wait for that one, a while
+    const auto until = SteadyClock::now() + kPosterWait;
+    while (poster_making_ && !posters_cancelled && SteadyClock::now() < until)
+      poster_done_.wait_for(lock, kSlice);
+    if (poster_) return poster_;
+    if (poster_making_)
+      return Error{ErrorCode::limit,
+                   fmt::format("channel {}: its poster is still being made", entry_.name)};
+    return poster_error_;
   }
-  return poster_;
+  if (now < poster_retry_at_) return poster_error_;
+  poster_making_ = true;
+  lock.unlock();
+  Result<std::shared_ptr<const std::vector<uint8_t>>> made =
+      Error{ErrorCode::limit,
+            fmt::format("channel {}: another poster is being made; try again", entry_.name)};
+  bool busy = true;
+  std::string poster_file;  // the file that failed, if one did
+  for (auto until = SteadyClock::now() + kPosterWait;
+       !posters_cancelled && SteadyClock::now() < until;)
+    if (poster_turn().try_lock_for(kSlice)) {
+      busy = false;
+      made = make_poster(poster_file);
+      poster_turn().unlock();
+      break;
+    }
+  lock.lock();
+  poster_making_ = false;
+  if (made) {
+    poster_ = *made;
+    poster_fault_.reset();
+    poster_backoff_ = kPosterRetry;
+  } else if (!busy) {  // waiting for another channel's poster is no fault of this one
+    poster_error_ = made.error();
+    set_fault(poster_fault_, "poster", made.error(), poster_file);
+    poster_retry_at_ = SteadyClock::now() + poster_backoff_;
+    poster_backoff_ = std::min<SteadyClock::duration>(poster_backoff_ * 2, std::chrono::minutes(5));
+  }
+  poster_done_.notify_all();
+  if (made) return poster_;
+  return made.error();
 }
 
 // The middle frame (the first is often a fade from black) through a pipeline of its own:
 // unpaced, unpinned, one encoder, played once, with the live parameters. An unreadable middle
 // frame falls back to the frames after it.
-Result<std::shared_ptr<const std::vector<uint8_t>>> Channel::make_poster() {
+Result<std::shared_ptr<const std::vector<uint8_t>>> Channel::make_poster(std::string& failed_file) {
   auto frames = resolve_frames(entry_.scene);
   if (!frames) return frames.error();
   frames->erase(frames->begin(), frames->begin() + std::ptrdiff_t(frames->size() / 2));
@@ -153,21 +235,32 @@ Result<std::shared_ptr<const std::vector<uint8_t>>> Channel::make_poster() {
   options.pin_threads = false;
   options.row_helpers = 0;
   options.encoders = 1;
+  options.end_when_unreadable = true;
   std::vector<uint8_t> jpeg;
   options.on_frame = [&jpeg](const EncodedFrame& f, const TraceRow&) {
     if (jpeg.empty()) jpeg = f.jpeg;
   };
   FrameHub hub;
   LiveParamsStore params(LiveParams::from_scene(scene));
+  PipelineSnapshot ran;
+  bool in_time = true;
   {
     Pipeline pipeline(scene, std::move(*frames), options, hub, params);
     pipeline.start();
-    pipeline.wait();
+    for (const auto until = SteadyClock::now() + kPosterTime;
+         !(in_time = pipeline.wait_for(kSlice)) && !posters_cancelled &&
+         SteadyClock::now() < until;) {
+    }
     pipeline.stop();
+    ran = pipeline.snapshot();
   }
+  if (ran.last_failure) failed_file = ran.last_failure->file;
+  if (jpeg.empty() && ran.unreadable)
+    return Error{ErrorCode::corrupt, fmt::format("poster: {}", no_frame_read_message(ran))};
   if (jpeg.empty())
     return Error{ErrorCode::corrupt,
-                 fmt::format("channel {}: no frame could be read for a poster", entry_.name)};
+                 fmt::format("poster: no frame could be made into one{}",
+                             in_time ? "" : fmt::format(" within {} s", kPosterTime.count()))};
   auto small = shrink_jpeg(jpeg, kThumbnailWidth);
   if (!small) return small.error();
   return std::make_shared<const std::vector<uint8_t>>(std::move(*small));

@@ -5,9 +5,11 @@
 
 #include <array>
 #include <chrono>
+#include <condition_variable>
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -69,11 +71,33 @@ class Channel {
   int starts() const;  // runs so far
 
   // A small JPEG of the channel: from the newest frame while it streams (made again at most
-  // every two seconds), else a poster (its middle frame, tone mapped once and kept).
+  // every two seconds), else a poster (its middle frame, tone mapped once and kept). One
+  // poster is made at a time in the process, within kPosterTime; a caller waits at most
+  // kPosterWait for another's. A poster that failed is tried again only after a backoff
+  // (doubling from kPosterRetry), and until then its error is the answer.
   Result<std::shared_ptr<const std::vector<uint8_t>>> thumbnail();
 
+  // Why the channel cannot show its frames, if it cannot (else nothing): its frames could not
+  // be listed at its last start, a whole pass over them decoded none, or its poster failed.
+  struct Fault {
+    std::string what;     // "start", "frames" or "poster"
+    std::string message;  // the one-line error, naming the file
+    std::string file;     // the file at fault, when one is known
+    double unix_time = 0;
+  };
+  std::optional<Fault> fault() const;
+  // Ends every poster being made, and any wait for one, in the process (the service stops).
+  static void cancel_posters();
+
+  static constexpr auto kPosterTime = std::chrono::seconds(20);
+  static constexpr auto kPosterWait = std::chrono::seconds(5);
+  static constexpr auto kPosterRetry = std::chrono::seconds(5);
+
  private:
-  Result<std::shared_ptr<const std::vector<uint8_t>>> make_poster();
+  // The poster, or why not (and the file that failed, if one did).
+  Result<std::shared_ptr<const std::vector<uint8_t>>> make_poster(std::string& failed_file);
+  void set_fault(std::optional<Fault>& slot, std::string what, const Error& e,
+                 std::string file = "");
 
   const LibraryChannel entry_;
   const KernelIsa isa_;
@@ -91,8 +115,16 @@ class Channel {
   bool paused_ = false;
   int starts_ = 0;
 
-  std::mutex thumbnail_mutex_;  // guards what follows
+  std::optional<Fault> start_fault_;  // guarded by mutex_
+
+  mutable std::mutex thumbnail_mutex_;  // guards what follows; never held across a wait
+  std::condition_variable poster_done_;
+  bool poster_making_ = false;
   std::shared_ptr<const std::vector<uint8_t>> poster_, live_;
+  std::optional<Fault> poster_fault_;
+  Error poster_error_{ErrorCode::corrupt, ""};
+  SteadyClock::time_point poster_retry_at_{};
+  SteadyClock::duration poster_backoff_ = kPosterRetry;
   int64_t live_sequence_ = 0;
   SteadyClock::time_point live_made_;
 };

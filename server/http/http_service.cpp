@@ -1,16 +1,17 @@
 // Routes of `serve`, one named handler each, registered from two tables: the service's
 // (service_routes()) and each channel's (channel_routes(), at /c/NAME/ and at / for the default
 // channel). A channel name in a path is looked up among the channels, never used as a path.
-// One thread sends every stream (stream_sender.h); each stream's worker thread only waits for
-// it to end. Every stream takes the newest frame from its channel's hub, so a slow client skips
-// frames and delays no one.
+// Connections come through the ConnectionGate (a whole, bounded head before any worker sees
+// them); a worker answers one request through cpp-httplib's router and gives the connection
+// back. Before routing: the Host (a loopback server answers loopback names and --allow-host
+// ones), credentials, and for the routes that steer the Origin and a JSON Content-Type. One
+// thread sends every stream (stream_sender.h); each stream's worker only waits for it to end.
 #include "http/http_service.h"
 
 #include <fmt/format.h>
 #include <httplib.h>
-#include <sys/socket.h>
-#include <sys/stat.h>
-#include <sys/un.h>
+#include <spdlog/spdlog.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -25,13 +26,16 @@
 
 #include "channels/channel_manager.h"
 #include "http/basic_auth.h"
-#include "http/connection_socket.h"
+#include "http/connection_gate.h"
+#include "http/connection_stream.h"
 #include "http/lifo_thread_pool.h"
+#include "http/listen_socket.h"
 #include "http/params_json.h"
 #include "http/state_json.h"
 #include "http/stream_parts.h"
 #include "http/stream_query.h"
 #include "http/stream_sender.h"
+#include "http/viewer_text.h"
 #include "http/web_assets.h"
 
 namespace hdrcast {
@@ -49,19 +53,68 @@ void send_error(Response& res, int status, const std::string& message) {
   res.set_content(json{{"error", message}}.dump(), "application/json");
 }
 
+// The connection a worker answers now: its socket (a stream hands it to the sender), and
+// whether it must close after this answer (a refusal that left a body unread).
+struct Serving {
+  int fd = -1;
+  bool close_after = false;
+};
+thread_local Serving* serving = nullptr;
+
+// cpp-httplib's router and response writer, driven one request at a time on a stream of ours.
+class RequestServer : public httplib::Server {
+ public:
+  bool serve(httplib::Stream& stream, bool last, bool& closed) {
+    return process_request(stream, last, closed, [](Request&) {});
+  }
+  // cpp-httplib takes a server without a listening socket of its own for one shutting down
+  // (and ends every response body at once): `running` gives it a descriptor to see, one that
+  // it never uses (the gate's stop descriptor), until the service stops.
+  void set_running(int descriptor) { svr_sock_ = descriptor; }
+};
+
+std::string lowercase(std::string s) {
+  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// "host:port", "[v6]:port" or "host" -> the host, lowercased, without brackets.
+std::string host_of(const std::string& authority) {
+  if (!authority.empty() && authority.front() == '[') {
+    const size_t close = authority.find(']');
+    return lowercase(
+        authority.substr(1, close == std::string::npos ? std::string::npos : close - 1));
+  }
+  return lowercase(authority.substr(0, authority.find(':')));
+}
+
+// Processes may open many connections (each stream one, each waiting head one): take every
+// descriptor the hard limit allows. Returns the soft limit now in force.
+size_t raise_descriptor_limit() {
+  rlimit r{};
+  if (getrlimit(RLIMIT_NOFILE, &r) != 0) return 1024;
+  if (r.rlim_cur < r.rlim_max) {
+    r.rlim_cur = std::min<rlim_t>(r.rlim_max, 1 << 20);
+    setrlimit(RLIMIT_NOFILE, &r);
+    getrlimit(RLIMIT_NOFILE, &r);
+  }
+  return size_t(r.rlim_cur);
+}
+
 }  // namespace
 
 struct HttpService::Impl {
   ChannelManager& channels;
   HttpOptions options;
   Playlist* playlist;
-  httplib::Server server;
-  std::thread thread;
+  RequestServer server;
   std::atomic<int> streams{0};
   StreamSender sender;
-  std::mutex thumbnail_mutex;  // one poster made at a time
-  socket_t listen_socket = -1;
-  std::string unix_bound;  // the Unix socket's file, removed at stop()
+  LifoThreadPool workers;
+  ConnectionGate gate;
+  ListenSocket listener;
+  bool check_host = false;  // a loopback TCP server: only loopback and --allow-host names
+  std::string unix_bound;   // the Unix socket's file, removed at stop()
 
   enum class Method { get, post };
   using ServiceHandler = void (Impl::*)(const Request&, Response&);
@@ -108,26 +161,21 @@ struct HttpService::Impl {
   }
 
   Impl(ChannelManager& c, HttpOptions o, Playlist* p)
-      : channels(c), options(std::move(o)), playlist(p) {
+      : channels(c),
+        options(std::move(o)),
+        playlist(p),
+        workers(size_t(options.max_clients) + 16),
+        gate(gate_limits(options), [this](Connection conn) { dispatch(std::move(conn)); }) {
     for (const auto& channel : channels.channels()) {
       sender.watch(channel->hub());
       for (int i = 0; i < kMaxRenditions; ++i) sender.watch(channel->renditions().hub(i));
     }
     if (playlist) sender.watch(playlist->hub());
-    const size_t workers = size_t(options.max_clients) + 16;
-    server.new_task_queue = [workers] { return new LifoThreadPool(workers); };
-    server.set_write_timeout(2, 0);
-    server.set_read_timeout(5, 0);
-    server.set_keep_alive_timeout(2);
-    server.set_payload_max_length(64 * 1024);
-    // cpp-httplib listens with a backlog of 5 (compiled into Debian's library): a burst of
-    // connections then waits a second per dropped SYN. Remember the socket to listen again
-    // with a real backlog after binding.
-    server.set_socket_options([this](socket_t sock) {
-      httplib::default_socket_options(sock);
-      listen_socket = sock;
-    });
-    require_authorization();
+    // What the answers' Keep-Alive header announces: the gate's idle time and request count.
+    server.set_keep_alive_timeout(time_t(options.limits.idle.count() / 1000));
+    server.set_keep_alive_max_count(size_t(options.limits.requests_per_connection));
+    server.set_payload_max_length(kMaxBody);
+    check_before_routing();
     allow_cross_origin();
     std::vector<std::pair<std::string, Method>> registered;
     auto add = [&](Method method, const std::string& pattern, httplib::Server::Handler handler) {
@@ -176,22 +224,124 @@ struct HttpService::Impl {
     return false;
   }
 
-  // Basic authentication, when asked for, before routing: `--auth` on every route, and
-  // `--control-auth` on the routes that steer (whose credentials also pass `--auth`).
-  void require_authorization() {
-    if (options.auth.empty() && options.control_auth.empty()) return;
-    const std::string view = options.auth.empty() ? "" : basic_authorization(options.auth);
+  static ConnectionLimits gate_limits(const HttpOptions& o) {
+    ConnectionLimits limits = o.limits;
+    // Room for the streams, their workers and the files the pipelines read, beside the heads.
+    const size_t descriptors = raise_descriptor_limit();
+    const size_t reserved = size_t(o.max_clients) * 2 + 256;
+    limits.max_waiting =
+        std::min(limits.max_waiting, descriptors > reserved + 64 ? descriptors - reserved : 64);
+    return limits;
+  }
+
+  // A complete head from the gate: answered on a worker.
+  void dispatch(Connection conn) {
+    workers.enqueue([this, c = std::make_shared<Connection>(std::move(conn))]() mutable {
+      serve_connection(std::move(*c));
+    });
+  }
+
+  // One request of the connection; then it goes back to the gate to wait for the next, or is
+  // closed.
+  void serve_connection(Connection c) {
+    if (gate.stopping()) {
+      ::close(c.fd);
+      return;
+    }
+    ConnectionStream stream(c, gate.stop_fd(), gate.limits().head_time, {});
+    ++c.served;
+    const bool last = c.served >= gate.limits().requests_per_connection;
+    Serving now{c.fd};
+    serving = &now;
+    bool closed = false;
+    const bool answered = server.serve(stream, last, closed);
+    serving = nullptr;
+    if (answered && !closed && !last && !now.close_after && !stream.failed()) {
+      stream.keep_unread();
+      gate.give_back(std::move(c));
+    } else {
+      ::close(c.fd);
+    }
+  }
+
+  // A refusal before routing: the answer, and the connection closed after it (a body the
+  // client sent is not read).
+  static httplib::Server::HandlerResponse refuse(Response& res, int status,
+                                                 const std::string& message) {
+    send_error(res, status, message);
+    if (serving) serving->close_after = true;
+    return httplib::Server::HandlerResponse::Handled;  // CORS headers: allow_cross_origin()
+  }
+
+  // Whether the request's Host names this server: any, unless it listens on loopback; then a
+  // loopback name or address, or one of --allow-host (a page on another name that resolves to
+  // 127.0.0.1, DNS rebinding, is refused). A request without Host (HTTP/1.0) passes.
+  bool host_allowed(const Request& req) const {
+    if (!check_host || !req.has_header("Host")) return true;
+    const std::string host = host_of(req.get_header_value("Host"));
+    if (is_loopback_host(host)) return true;
+    for (const std::string& allowed : options.allow_hosts)
+      if (allowed == "*" || lowercase(allowed) == host) return true;
+    return false;
+  }
+
+  // Whether a request that steers may come from its page: one with no Origin (not a browser's
+  // cross-origin request), the server's own, or --allow-origin's.
+  bool origin_allowed(const Request& req) const {
+    if (!req.has_header("Origin")) return true;
+    const std::string origin = req.get_header_value("Origin");
+    if (!options.allow_origin.empty() &&
+        (options.allow_origin == "*" || origin == options.allow_origin))
+      return true;
+    const size_t scheme = origin.find("://");
+    if (scheme == std::string::npos || !req.has_header("Host")) return false;
+    return lowercase(origin.substr(scheme + 3)) == lowercase(req.get_header_value("Host"));
+  }
+
+  // Before routing, in order: the Host, the credentials (`--auth` on every route,
+  // `--control-auth` on the routes that steer, whose credentials also pass `--auth`), and for
+  // a route that steers its Origin and a JSON body (a cross-origin form or no-cors fetch can
+  // send no such body without a preflight, which is refused).
+  void check_before_routing() {
+    const std::string view = options.auth.empty() ? "" : basic_credentials(options.auth);
     const std::string control =
-        options.control_auth.empty() ? "" : basic_authorization(options.control_auth);
+        options.control_auth.empty() ? "" : basic_credentials(options.control_auth);
     server.set_pre_routing_handler([view, control, this](const Request& req, Response& res) {
+      if (!host_allowed(req))
+        return refuse(res, 403,
+                      fmt::format("this server does not answer for the host '{}' (--allow-host "
+                                  "names the ones it may)",
+                                  host_of(req.get_header_value("Host"))));
       if (req.method == "OPTIONS" && !options.allow_origin.empty())
         return httplib::Server::HandlerResponse::Unhandled;  // a CORS preflight has no credentials
+      if (const auto denied = authorize(req, res, view, control)) return *denied;
+      if (!steers(req)) return httplib::Server::HandlerResponse::Unhandled;
+      if (!origin_allowed(req))
+        return refuse(res, 403,
+                      fmt::format("changes are not taken from pages of {} (--allow-origin)",
+                                  req.get_header_value("Origin")));
+      const std::string type = req.get_header_value("Content-Type");
+      std::string media = lowercase(type.substr(0, type.find(';')));
+      while (!media.empty() && media.back() == ' ') media.pop_back();
+      if (media != "application/json")
+        return refuse(res, 415, "the body must be JSON, sent with Content-Type: application/json");
+      return httplib::Server::HandlerResponse::Unhandled;
+    });
+  }
+
+  // Basic authentication, when asked for: nothing if the request may go on, else the 401.
+  std::optional<httplib::Server::HandlerResponse> authorize(const Request& req, Response& res,
+                                                            const std::string& view,
+                                                            const std::string& control) const {
+    if (view.empty() && control.empty()) return std::nullopt;
+    {
       const std::string given = req.get_header_value("Authorization");
       const bool operator_only = !control.empty() && steers(req);
-      const bool allowed =
-          operator_only ? given == control
-                        : view.empty() || given == view || (!control.empty() && given == control);
-      if (allowed) return httplib::Server::HandlerResponse::Unhandled;
+      const bool is_control = !control.empty() && authorization_matches(given, control);
+      const bool allowed = operator_only
+                               ? is_control
+                               : view.empty() || authorization_matches(given, view) || is_control;
+      if (allowed) return std::nullopt;
       res.status = 401;
       res.set_header("WWW-Authenticate", operator_only
                                              ? "Basic realm=\"hdrcast control\", charset=\"UTF-8\""
@@ -201,8 +351,9 @@ struct HttpService::Impl {
                                                    : "authentication required"}}
                           .dump(),
                       "application/json");
+      if (serving) serving->close_after = true;
       return httplib::Server::HandlerResponse::Handled;  // CORS headers: allow_cross_origin()
-    });
+    }
   }
 
   // --allow-origin: the header on every response, and preflights answered for any path.
@@ -267,6 +418,7 @@ struct HttpService::Impl {
     r.running = c.running();
     r.viewers = c.viewers();
     r.renditions = c.renditions().keys();
+    r.fault = c.fault();
     r.width = c.entry().width;
     r.height = c.entry().height;
     if (const auto frame = c.hub().latest()) {
@@ -285,19 +437,25 @@ struct HttpService::Impl {
   // Starts the channel for a viewer; false (and 503 with the reason) if it cannot start.
   bool use(Channel& c, Response& res, bool attach = false) {
     auto r = channels.use(c, attach);
-    if (!r) send_error(res, 503, r.error().message);
+    if (!r) send_error(res, 503, without_folders(r.error().message));
     return r.ok();
   }
 
   // A file of the page: from --web-root if given, else the copy built in.
   bool serve_asset(const std::string& name, Response& res) {
     if (!options.web_root.empty()) {
-      // Only plain names of files directly in the folder: no separators, no dot-dot.
+      // Only plain names of files directly in the folder: no separators, no dot-dot, no dot
+      // files; and the file, links resolved, must be a regular file inside the folder.
       if (name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789._-") != std::string::npos ||
-          name.find("..") != std::string::npos)
+          name.find("..") != std::string::npos || name.front() == '.')
         return false;
-      std::ifstream f(std::filesystem::path(options.web_root) / name,
-                      std::ios::binary | std::ios::ate);
+      std::error_code ec;
+      const auto root = std::filesystem::canonical(options.web_root, ec);
+      if (ec) return false;
+      const auto file = std::filesystem::canonical(root / name, ec);
+      if (ec || file.parent_path() != root || !std::filesystem::is_regular_file(file, ec))
+        return false;
+      std::ifstream f(file, std::ios::binary | std::ios::ate);
       if (!f) return false;
       std::string body(size_t(f.tellg()), '\0');
       f.seekg(0);
@@ -416,7 +574,7 @@ struct HttpService::Impl {
       if (!r_ok) {
         r.release(slot);
         streams.fetch_sub(1);
-        return send_error(res, 503, r_ok.error().message);
+        return send_error(res, 503, without_folders(r_ok.error().message));
       }
       return send_stream(res, req, r.hub(slot), c.rendition_parts(slot), limits, [this, &c, slot] {
         channels.detach(c, c.renditions().hub(slot));
@@ -486,35 +644,14 @@ struct HttpService::Impl {
     res.set_header("Cache-Control", "no-store, no-cache, must-revalidate");
     res.set_header("Pragma", "no-cache");
     res.set_header("Connection", "close");
-    auto seen = std::make_shared<int64_t>(0);
-    auto first = std::make_shared<bool>(true);
+    (void)req;
     res.set_content_provider(
         fmt::format("multipart/x-mixed-replace;boundary={}", kBoundary),
-        [this, &hub, &parts, seen, first, limits, ip = req.remote_addr, port = req.remote_port,
-         local = req.local_port](size_t, httplib::DataSink& sink) {
-          if (*first) {
-            *first = false;
-            // The sender thread sends the stream when this connection's socket can be found;
-            // once it ends, so does the connection. Otherwise this thread sends it.
-            const int fd = find_connection_socket(ip, port, local);
-            if (fd >= 0 && sender.run_stream(fd, hub, parts, limits)) return false;
-            const std::string& opening = parts.opening();
-            if (!sink.write(opening.data(), opening.size())) return false;
-          } else if (limits.min_interval.count() > 0) {
-            // Capped: no next part before the interval is over (in slices, to see a stop).
-            const auto due = std::chrono::steady_clock::now() + limits.min_interval;
-            while (!hub.stopped() && std::chrono::steady_clock::now() < due)
-              std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(
-                  due - std::chrono::steady_clock::now(), std::chrono::milliseconds(100)));
-          }
-          // A new frame, or the last one again after a second without one.
-          const auto frame = hub.wait_newer(*seen, std::chrono::milliseconds(1000));
-          if (hub.stopped()) return false;
-          if (!frame) return true;
-          *seen = frame->sequence;
-          // The frame's part, built once for every stream: one write.
-          const auto part = parts.part_for(*frame);
-          return sink.write(part->data(), part->size());
+        [this, &hub, &parts, limits](size_t, httplib::DataSink&) {
+          // The headers are out: the sender thread sends the stream on this connection's
+          // socket, and this worker waits for it to end (then so does the connection).
+          if (serving) (void)sender.run_stream(serving->fd, hub, parts, limits);
+          return false;
         },
         [done = std::move(done)](bool) { done(); });
   }
@@ -550,9 +687,8 @@ struct HttpService::Impl {
   // A small picture for the library: live while the channel streams, else its poster. Does not
   // start the channel.
   void thumbnail(Channel& c, const Request&, Response& res) {
-    std::lock_guard lock(thumbnail_mutex);
     auto jpeg = c.thumbnail();
-    if (!jpeg) return send_error(res, 503, jpeg.error().message);
+    if (!jpeg) return send_error(res, 503, without_folders(jpeg.error().message));
     res.set_header("Cache-Control", "no-cache");
     res.set_content(std::string(reinterpret_cast<const char*>((*jpeg)->data()), (*jpeg)->size()),
                     "image/jpeg");
@@ -633,47 +769,22 @@ HttpService::~HttpService() {
 
 Result<int> HttpService::bind() {
   Impl& m = *impl_;
-  if (!m.options.unix_path.empty()) return bind_unix(m.options.unix_path);
-  int port = m.options.port;
-  if (port == 0)
-    port = m.server.bind_to_any_port(m.options.host);
-  else if (!m.server.bind_to_port(m.options.host, port))
-    port = -1;
-  if (port <= 0)
-    return Error{ErrorCode::io,
-                 fmt::format("cannot listen on {}:{}", m.options.host, m.options.port)};
-  if (m.listen_socket >= 0) ::listen(m.listen_socket, 1024);
-  return port;
-}
-
-Result<int> HttpService::bind_unix(const std::string& path) {
-  Impl& m = *impl_;
-  if (path.size() >= sizeof(sockaddr_un::sun_path))
-    return Error{ErrorCode::usage, fmt::format("--unix {}: longer than a socket path may be ({})",
-                                               path, sizeof(sockaddr_un::sun_path) - 1)};
-  struct stat st {};
-  if (lstat(path.c_str(), &st) == 0) {
-    if (!S_ISSOCK(st.st_mode))
-      return Error{ErrorCode::io,
-                   fmt::format("--unix {}: the file exists and is not a socket", path)};
-    ::unlink(path.c_str());  // left by an earlier run
-  }
-  m.server.set_address_family(AF_UNIX);
-  if (!m.server.bind_to_port(path, 80))
-    return Error{ErrorCode::io, fmt::format("cannot listen on the Unix socket {}: {}", path,
-                                            std::strerror(errno))};
-  // As open as a loopback port (any local user may connect): the folder it is in decides who
-  // can reach it.
-  ::chmod(path.c_str(), 0666);
-  if (m.listen_socket >= 0) ::listen(m.listen_socket, 1024);
-  m.unix_bound = path;
-  return 0;
+  auto listener = m.options.unix_path.empty() ? listen_tcp(m.options.host, m.options.port)
+                                              : listen_unix(m.options.unix_path);
+  if (!listener) return listener.error();
+  m.listener = *listener;
+  if (m.options.unix_path.empty())
+    m.check_host = is_loopback_host(m.options.host);
+  else
+    m.unix_bound = m.options.unix_path;
+  return m.listener.port;
 }
 
 void HttpService::start() {
   Impl& m = *impl_;
-  m.thread = std::thread([&m] { m.server.listen_after_bind(); });
-  pthread_setname_np(m.thread.native_handle(), "hdrcast-http");
+  m.server.set_running(m.gate.stop_fd());
+  if (auto r = m.gate.start(m.listener.fd); !r) spdlog::error("{}", r.error().message);
+  m.listener.fd = -1;  // the gate's now
 }
 
 void HttpService::stop() {
@@ -683,9 +794,13 @@ void HttpService::stop() {
     channel->renditions().stop();
   }
   if (m.playlist) m.playlist->hub().stop();
+  Channel::cancel_posters();
+  m.server.set_running(-1);
+  m.gate.stop();  // no new connection; every worker's wait on a socket ends
   m.sender.stop();
-  m.server.stop();
-  if (m.thread.joinable()) m.thread.join();
+  m.workers.shutdown();
+  if (m.listener.fd >= 0) ::close(m.listener.fd);
+  m.listener.fd = -1;
   if (!m.unix_bound.empty()) {
     ::unlink(m.unix_bound.c_str());
     m.unix_bound.clear();

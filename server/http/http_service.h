@@ -6,10 +6,12 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "base/error.h"
 #include "channels/channel_manager.h"
 #include "channels/playlist.h"
+#include "http/connection_gate.h"
 
 namespace hdrcast {
 
@@ -17,7 +19,8 @@ struct HttpOptions {
   std::string host = "127.0.0.1";
   int port = 8080;  // 0: any free port
   // Listen on this Unix socket instead of host:port (a proxy on the same host). A socket file
-  // left there by an earlier run is replaced; any other file is an error.
+  // left there by an earlier run is replaced; one a server listens on, or any other file, is
+  // an error.
   std::string unix_path;
   int max_clients = 128;  // streams at once; one more gets 503
   std::string web_root;   // serve the page from this folder instead of the built-in copy
@@ -26,8 +29,16 @@ struct HttpOptions {
   // "user:password" for the routes that change state (POST api/params, POST api/control);
   // the others stay open (or under `auth`, which these credentials also pass).
   std::string control_auth;
-  std::string allow_origin;  // CORS: Access-Control-Allow-Origin on every response, if set
+  // CORS: Access-Control-Allow-Origin on every response, if set; also the one other origin
+  // whose pages may POST (besides the server's own).
+  std::string allow_origin;
+  // Host names a loopback server answers besides loopback ones ("*": any); others get 403.
+  std::vector<std::string> allow_hosts;
+  ConnectionLimits limits;  // of each connection before and between its requests
 };
+
+// The largest request body taken (a POST of api/params or api/control), in bytes.
+constexpr size_t kMaxBody = 64 * 1024;
 
 class HttpService {
  public:
@@ -41,7 +52,6 @@ class HttpService {
   void stop();   // closes the listener and ends every stream; idempotent (channels run on)
 
  private:
-  Result<int> bind_unix(const std::string& path);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -3,11 +3,27 @@
 
 #include <fmt/format.h>
 
+#include <filesystem>
 #include <functional>
+
+#include "http/viewer_text.h"
 
 namespace hdrcast {
 
 using json = nlohmann::json;
+
+namespace {
+
+// A channel's fault as a viewer may see it: no folder of the library in it.
+json fault_json(const std::optional<Channel::Fault>& f) {
+  if (!f) return nullptr;
+  return {{"what", f->what},
+          {"message", without_folders(f->message)},
+          {"file", std::filesystem::path(f->file).filename().string()},
+          {"since", f->unix_time}};
+}
+
+}  // namespace
 
 json state_json(const ChannelReport& c, const ServiceFigures& service) {
   const PipelineSnapshot& s = c.snapshot;
@@ -57,7 +73,9 @@ json state_json(const ChannelReport& c, const ServiceFigures& service) {
           {"kiosk", service.kiosk},
           {"control", service.control_auth ? "credentials" : "open"},
           {"width", c.width},
-          {"height", c.height}};
+          {"height", c.height},
+          {"unreadable", s.unreadable},
+          {"fault", fault_json(c.fault)}};
 }
 
 json trace_json(const std::vector<TraceRow>& rows) {
@@ -95,6 +113,7 @@ json channels_json(const std::vector<ChannelReport>& channels, const std::string
                     {"live", c.snapshot.live},
                     {"running", c.running},
                     {"viewers", c.viewers},
+                    {"fault", fault_json(c.fault)},
                     {"url", fmt::format("/c/{}/", c.name)},
                     {"thumbnail", fmt::format("/c/{}/thumbnail.jpg", c.name)}});
   return {{"default", default_channel},
@@ -124,6 +143,9 @@ std::string metrics_text(const std::vector<ChannelReport>& channels,
   using R = const ChannelReport&;
   per_channel("hdrcast_channel_running", "gauge", "1 while the channel's pipeline runs.", false,
               [](R c) { return c.running ? 1.0 : 0.0; });
+  per_channel("hdrcast_channel_faulty", "gauge",
+              "1 while the channel cannot show its frames (its state's fault says why).", false,
+              [](R c) { return c.fault ? 1.0 : 0.0; });
   per_channel("hdrcast_clients", "gauge", "Streams attached, by channel.", false,
               [](R c) { return double(c.viewers); });
   per_channel("hdrcast_renditions", "gauge", "Renditions (?width=, ?hdr=) in use, by channel.",

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "channels/channel.h"
 #include "pipeline/pipeline.h"
 #include "pipeline/renditions.h"
 #include "pipeline/trace_log.h"
@@ -20,7 +21,8 @@ struct ChannelReport {
   int viewers = 0;                       // streams attached to its hub and its renditions
   std::vector<RenditionKey> renditions;  // of ?width= and ?hdr= in use (kMaxRenditions at most)
   int width = 0, height = 0;             // output size (0 when unknown)
-  PipelineSnapshot snapshot;  // a stopped channel's holds its scene, plan and frame count
+  PipelineSnapshot snapshot;            // a stopped channel's holds its scene, plan and frame count
+  std::optional<Channel::Fault> fault;  // why it cannot show its frames, if it cannot
 };
 
 // What the service adds.

@@ -22,7 +22,7 @@ DecodeStage::DecodeStage(PipelineState& state)
     : s_(state), decoder_(rgbe_kernels(state.options.isa)), lead_(state.period()) {}
 
 void DecodeStage::run() {
-  int64_t pos = 0, src = 0;
+  int64_t pos = 0, src = 0, failed_in_row = 0;
   uint64_t gen = 0;
   while (!s_.stop.stopped()) {
     if (int64_t seek = s_.seek_to.exchange(-1); seek >= 0) {
@@ -71,14 +71,30 @@ void DecodeStage::run() {
       if (s_.stop.stopped()) break;
     }
     if (!decode_into(*slot, src)) {
-      s_.decoded.free.enqueue(slot);
       ++src;
-      if (s_.single) {  // nothing else to show: wait, then try again
-        for (int i = 0; i < 20 && !s_.stop.stopped(); ++i) std::this_thread::sleep_for(kPoll);
-        src = 0;
+      if (++failed_in_row < int64_t(s_.frames.size())) {
+        s_.decoded.free.enqueue(slot);
+        continue;
       }
+      // A whole pass decoded nothing: give up (render, soak, a poster), or wait and try again.
+      s_.unreadable = true;
+      failed_in_row = 0;
+      if (s_.options.end_when_unreadable) {
+        slot->end = true;
+        slot->generation = gen;
+        slot->pos = pos;
+        s_.decoded.full.enqueue(slot);
+        return;
+      }
+      s_.decoded.free.enqueue(slot);
+      back_off();
+      if (s_.single) src = 0;
+      s_.clock.reset(pos);  // the wait was no lateness
       continue;
     }
+    failed_in_row = 0;
+    backoff_ = kFirstBackoff;
+    s_.unreadable = false;
     s_.timings[Timing::decode].record(slot->decode_ms);
     slot->end = false;
     slot->pos = pos++;
@@ -92,6 +108,17 @@ void DecodeStage::run() {
       return;
     }
   }
+}
+
+// Sleeps for the backoff (ended early by the stop, a seek or a new frame of a followed folder),
+// then doubles it up to kUnreadableBackoffMax.
+void DecodeStage::back_off() {
+  const auto until = Clock::now() + backoff_;
+  const size_t listed = s_.frames.size();
+  while (!s_.stop.stopped() && s_.seek_to.load() < 0 && Clock::now() < until &&
+         s_.frames.size() == listed)
+    s_.stop.sleep_until(std::min(until, Clock::now() + kPoll));
+  backoff_ = std::min<Clock::duration>(backoff_ * 2, kUnreadableBackoffMax);
 }
 
 // Decode just in time, so the latency from decode start to JPEG out stays short (the pool
@@ -125,7 +152,7 @@ bool DecodeStage::decode_into(DecodedSlot& slot, int64_t src) {
   }
   slot.decode_ms = ms_since(t0);
   if (!header) {
-    s_.fail(src, failure_reason(header.error(), ref.path), header.error().message);
+    s_.fail(src, failure_reason(header.error(), ref.path), ref.path, header.error().message);
     return false;
   }
   return true;

@@ -17,11 +17,16 @@ class DecodeStage {
   bool decode_into(DecodedSlot& slot, int64_t src);
   // Paced: sleeps until just before position `pos` is due (by the decode's own p99).
   void wait_for_turn(int64_t pos);
+  // No frame of a whole pass could be read: waits before the next pass.
+  void back_off();
+
+  static constexpr Clock::duration kFirstBackoff = std::chrono::milliseconds(500);
 
   PipelineState& s_;
   RgbeDecoder decoder_;
   double lead_;  // seconds before its turn a frame's decode starts
   int64_t decoded_since_lead_ = 0;
+  Clock::duration backoff_ = kFirstBackoff;
 };
 
 }  // namespace hdrcast

@@ -40,7 +40,7 @@ void EncodeStage::run() {
         r = wrap_ultrahdr(*m, primary_, frame->jpeg);
       }
       if (!r) {
-        s_.fail(m->row.src_frame, "encode", r.error().message);
+        s_.fail(m->row.src_frame, "encode", "", r.error().message);
         frame.reset();
       } else {
         m->row.encode_ms = ms_since(t0);
@@ -117,7 +117,7 @@ RenditionFrames EncodeStage::make_renditions(const MappedSlot& m, const EncodedF
         r = wrap_ultrahdr(m, reuse ? std::span<const uint8_t>(full->jpeg) : primary_, frame->jpeg);
     }
     if (!r) {
-      s_.fail(m.row.src_frame, "encode", r.error().message);
+      s_.fail(m.row.src_frame, "encode", "", r.error().message);
       continue;
     }
     frame->frame = m.row.frame;

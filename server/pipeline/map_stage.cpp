@@ -60,7 +60,8 @@ void MapStage::run() {
       }
       if (next->end) {
         s_.decoded.free.enqueue(next);
-        if (!realtime) break;  // render and soak: the sequence is done
+        // Render and soak: the sequence is done; so is any run that gave up on its frames.
+        if (!realtime || (s_.options.end_when_unreadable && s_.unreadable)) break;
         at_end = true;
         continue;
       }

@@ -2,6 +2,7 @@
 // their placement on the cores, and the controls and snapshot the HTTP side uses.
 #include "pipeline/pipeline.h"
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -90,6 +91,10 @@ void Pipeline::wait() {
   impl_->state.wait_finished();
 }
 
+bool Pipeline::wait_for(std::chrono::milliseconds timeout) {
+  return impl_->state.wait_finished_for(timeout);
+}
+
 void Pipeline::pause() {
   impl_->state.paused = true;
 }
@@ -108,6 +113,12 @@ void Pipeline::seek(int64_t src_frame) {
   if (n == 0) return;  // a followed folder with no frame yet
   s.seek_to = std::clamp<int64_t>(src_frame, 0, n - 1);
   s.resume = true;
+}
+
+std::string no_frame_read_message(const PipelineSnapshot& s) {
+  std::string last;
+  if (s.last_failure) last = fmt::format(" (the last: {})", s.last_failure->message);
+  return fmt::format("no frame of {} could be read{}", s.scene, last);
 }
 
 PipelineSnapshot Pipeline::snapshot() const {
@@ -139,6 +150,8 @@ PipelineSnapshot Pipeline::snapshot() const {
   s.exposure = exposure.exposure;
   s.out_mean = out_mean;
   s.failed = m.failures();
+  s.unreadable = m.unreadable;
+  s.last_failure = m.last_failure();
   for (Timing t : kTimings) s.stages[std::string(to_string(t))] = m.timings[t].summary();
   return s;
 }

@@ -67,6 +67,18 @@ struct PipelineOptions {
   // Called for every output frame in order, on an encode thread, one call at a time (its
   // JPEG empty when not encoded).
   std::function<void(const EncodedFrame&, const TraceRow&)> on_frame;
+  // End the run when a whole pass over the frames decoded none (render, soak, a poster); else
+  // the decoder tries again after a backoff that doubles up to kUnreadableBackoffMax (a served
+  // channel, whose files may yet be fixed or written).
+  bool end_when_unreadable = false;
+};
+
+// The newest frame that could not be read: why, which file, and when.
+struct FrameFailure {
+  std::string reason;   // as counted in PipelineSnapshot::failed ("format", "missing", ...)
+  std::string file;     // its path
+  std::string message;  // the reader's one line (file and position)
+  double unix_time = 0;
 };
 
 struct PipelineSnapshot {
@@ -86,7 +98,14 @@ struct PipelineSnapshot {
   std::map<std::string, int64_t> failed;              // by reason
   std::map<std::string, StageStats::Summary> stages;  // by stage name
   int64_t nonfinite = 0;
+  // No frame of a whole pass over the source could be read (and none since); last_failure
+  // says which and why.
+  bool unreadable = false;
+  std::optional<FrameFailure> last_failure;
 };
+
+// "no frame of SCENE could be read (FILE: WHY)": the one line a run that ended unreadable says.
+std::string no_frame_read_message(const PipelineSnapshot& s);
 
 class Pipeline {
  public:
@@ -98,8 +117,11 @@ class Pipeline {
 
   void start();
   void stop();  // joins the threads; idempotent
-  // Blocks until max_frames were output, the sequence ended (no loop, not realtime) or stop().
+  // Blocks until max_frames were output, the sequence ended (no loop, not realtime), no frame
+  // could be read (end_when_unreadable) or stop().
   void wait();
+  // wait() for at most `timeout`; true if the run is over.
+  bool wait_for(std::chrono::milliseconds timeout);
   void pause();
   void play();
   void seek(int64_t src_frame);  // source frame index, clamped

@@ -28,9 +28,13 @@ PipelineState::PipelineState(const Scene& sc, std::vector<FrameRef> f, PipelineO
       encoders(std::thread::hardware_concurrency() >= 2 ? std::clamp(options.encoders, 1, 2) : 1),
       clock(sc.fps) {}
 
-void PipelineState::fail(int64_t src, const std::string& reason, const std::string& message) {
+void PipelineState::fail(int64_t src, const std::string& reason, const std::string& file,
+                         const std::string& message) {
+  const double now =
+      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
   std::lock_guard lock(failed_mutex_);
   ++failed_[reason];
+  last_failure_ = FrameFailure{reason, file, message, now};
   if (logged_.size() < 10000 && logged_.insert({src, reason}).second)
     spdlog::warn("frame {} skipped ({}): {}", src, reason, message);
 }
@@ -38,6 +42,11 @@ void PipelineState::fail(int64_t src, const std::string& reason, const std::stri
 std::map<std::string, int64_t> PipelineState::failures() const {
   std::lock_guard lock(failed_mutex_);
   return failed_;
+}
+
+std::optional<FrameFailure> PipelineState::last_failure() const {
+  std::lock_guard lock(failed_mutex_);
+  return last_failure_;
 }
 
 int64_t PipelineState::demand() const {
@@ -64,6 +73,11 @@ void PipelineState::finish() {
 void PipelineState::wait_finished() {
   std::unique_lock lock(done_mutex_);
   done_cv_.wait(lock, [&] { return finished.load(); });
+}
+
+bool PipelineState::wait_finished_for(std::chrono::milliseconds timeout) {
+  std::unique_lock lock(done_mutex_);
+  return done_cv_.wait_for(lock, timeout, [&] { return finished.load(); });
 }
 
 }  // namespace hdrcast

@@ -11,6 +11,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -30,6 +31,9 @@ constexpr int kDecodedSlots = 4;
 constexpr int kMappedSlots = 4;
 constexpr int kEncodedFrames = 6 + 2 * 4;  // the full frames' and the renditions' (4 at most)
 constexpr auto kPoll = std::chrono::milliseconds(50);
+// A served source none of whose frames can be read is tried again after 0.5 s, then after
+// twice as long each time, up to this.
+constexpr auto kUnreadableBackoffMax = std::chrono::seconds(30);
 
 // A decoded frame, from the decode thread to the map thread.
 struct DecodedSlot {
@@ -114,8 +118,12 @@ struct PipelineState {
   RateMeter rate_in, rate_out;
   StageTimings timings;
   // A frame skipped as unreadable: counted by reason, logged once per frame and reason.
-  void fail(int64_t src, const std::string& reason, const std::string& message);
+  void fail(int64_t src, const std::string& reason, const std::string& file,
+            const std::string& message);
   std::map<std::string, int64_t> failures() const;
+  std::optional<FrameFailure> last_failure() const;
+  // Set by the decoder when a whole pass over the frames decoded none; cleared by a decode.
+  std::atomic<bool> unreadable{false};
   // The exposure of the newest mapped frame.
   void set_last_exposure(const FrameExposure& fe, double out_mean);
   std::pair<FrameExposure, double> last_exposure() const;
@@ -126,12 +134,14 @@ struct PipelineState {
   // The run is over (every encoder finished, or stop()).
   void finish();
   void wait_finished();
+  bool wait_finished_for(std::chrono::milliseconds timeout);  // true if finished
   std::atomic<bool> finished{false};
 
  private:
   mutable std::mutex failed_mutex_;
   std::map<std::string, int64_t> failed_;
   std::set<std::pair<int64_t, std::string>> logged_;
+  std::optional<FrameFailure> last_failure_;
   mutable std::mutex exposure_mutex_;
   FrameExposure last_exposure_;
   double last_out_mean_ = 0;

@@ -70,7 +70,7 @@ int send_get(int port, const std::string& path, bool small_buffer = false) {
     int small = 2048;
     setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &small, sizeof small);
   }
-  const std::string req = "GET " + path + " HTTP/1.1\r\nHost: x\r\n\r\n";
+  const std::string req = "GET " + path + " HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
   send(fd, req.data(), req.size(), MSG_NOSIGNAL);
   return fd;
 }
@@ -234,19 +234,19 @@ TEST(Hostile, SlowlorisDoesNotKeepOthersOutAndIsCutOffWhenItPauses) {
 TEST(Hostile, OversizedBodiesAndHeadersGetAStatus) {
   ServeProcess s;
   const std::string big(1 << 20, 'a');
-  const int body =
-      raw_status(s.port(),
-                 "POST /api/params HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
-                 "Content-Length: " +
-                     std::to_string(big.size()) + "\r\n\r\n" + big);
+  const int body = raw_status(
+      s.port(),
+      "POST /api/params HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
+      "Content-Length: " +
+          std::to_string(big.size()) + "\r\n\r\n" + big);
   EXPECT_EQ(body, 413);
-  const int header = raw_status(s.port(), "GET /api/state HTTP/1.1\r\nHost: x\r\nX-Big: " +
+  const int header = raw_status(s.port(), "GET /api/state HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Big: " +
                                               std::string(100000, 'b') + "\r\n\r\n");
   EXPECT_TRUE(header == 400 || header == 431 || header == 0)
       << header;  // httplib answers 400 or closes
-  const int uri =
-      raw_status(s.port(), "GET /" + std::string(20000, 'c') + " HTTP/1.1\r\nHost: x\r\n\r\n");
-  EXPECT_TRUE(uri == 414 || uri == 400 || uri == 0) << uri;
+  const int uri = raw_status(
+      s.port(), "GET /" + std::string(20000, 'c') + " HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n");
+  EXPECT_TRUE(uri == 414 || uri == 431) << uri;  // past the head limit (16 KiB): 431
   EXPECT_EQ(raw_status(s.port(), "BLAH\r\n\r\n"), 400);
   httplib::Client c("127.0.0.1", s.port());
   EXPECT_EQ(test::status_of(c.Get("/api/state")), 200) << "the server survived";
@@ -265,7 +265,7 @@ TEST(Hostile, PathTraversalFindsNothing) {
           "/web/../../secret.txt", "/....//secret.txt", "/..\\secret.txt", "/%252e%252e/secret.txt",
           "//etc/passwd", "/index.html/../../secret.txt", "/.hidden.js"}) {
       const int status =
-          raw_status(s.port(), std::string("GET ") + path + " HTTP/1.1\r\nHost: x\r\n\r\n");
+          raw_status(s.port(), std::string("GET ") + path + " HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n");
       EXPECT_TRUE(status == 404 || status == 400) << path << " gave " << status;
     }
     httplib::Client c("127.0.0.1", s.port());

@@ -206,7 +206,7 @@ TEST(Serve, FiftyClientsReceiveFramesBesideOneThatNeverReads) {
   int small = 4096;
   setsockopt(stalled, SOL_SOCKET, SO_RCVBUF, &small, sizeof small);
   ASSERT_EQ(connect(stalled, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
-  const std::string req = "GET /stream.mjpg HTTP/1.1\r\nHost: x\r\n\r\n";
+  const std::string req = "GET /stream.mjpg HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
   ASSERT_EQ(send(stalled, req.data(), req.size(), 0), ssize_t(req.size()));
   std::atomic<int> satisfied{0};
   std::vector<std::thread> clients;

@@ -1,0 +1,96 @@
+// ConnectionGate: one thread (hdrcast-gate) that accepts every connection and reads each
+// request head into memory under fixed limits before any worker sees it: a head of at most
+// head_bytes and `headers` lines, sent within head_time of its first byte, a first byte within
+// `idle` of the connection's opening or its last answer. A head over a limit gets 431, a late
+// one 408, an idle connection is closed; when `max_waiting` connections wait, the one that has
+// waited longest is closed for a new one. So a slow or idle client costs one small buffer and
+// never a worker thread, and nothing a connection sends before its head is complete (its
+// credentials included) can make the server hold more than head_bytes for it.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <unordered_map>
+#include <vector>
+
+#include "base/error.h"
+
+namespace hdrcast {
+
+struct ConnectionLimits {
+  size_t head_bytes = 16 * 1024;                // request line and headers, CRLFs included
+  int headers = 100;                            // header lines
+  std::chrono::milliseconds head_time{10'000};  // the head, from its first byte; also the body
+  std::chrono::milliseconds idle{5'000};        // before a request's first byte
+  size_t max_waiting = 4096;                    // connections waiting for a head at once
+  int requests_per_connection = 100;            // then the answer says Connection: close
+};
+
+// An open connection whose head is complete (or that waits for its next one).
+struct Connection {
+  int fd = -1;
+  std::string buffered;  // bytes read from the socket and not yet served: a head, and more
+  std::string remote_ip, local_ip;
+  int remote_port = 0, local_port = 0;
+  int served = 0;                                   // requests answered on it
+  std::chrono::steady_clock::time_point head_done;  // when its head was complete
+};
+
+class ConnectionGate {
+ public:
+  // `serve` takes a connection whose buffer starts with a whole head; it runs on the gate's
+  // thread and must only hand the connection on (to a worker queue).
+  ConnectionGate(ConnectionLimits limits, std::function<void(Connection)> serve);
+  ~ConnectionGate();  // stop()
+  ConnectionGate(const ConnectionGate&) = delete;
+  ConnectionGate& operator=(const ConnectionGate&) = delete;
+
+  // Takes a bound, listening socket (made non-blocking here) and starts the thread.
+  Result<void> start(int listen_fd);
+  // A served connection waits for its next request here (keep-alive); closed if stopped.
+  void give_back(Connection c);
+  // Closes the listener and every connection waiting here, now; idempotent. stop_fd() stays
+  // readable from then on, so a worker that polls it with its socket wakes at once.
+  void stop();
+  int stop_fd() const { return stop_fd_; }
+  bool stopping() const;
+  const ConnectionLimits& limits() const { return limits_; }
+
+  struct Figures {
+    int64_t accepted = 0, too_large = 0, timed_out = 0, idle_closed = 0, evicted = 0;
+    size_t waiting = 0;
+  };
+  Figures figures() const;
+
+ private:
+  struct Waiting;
+  void loop();
+  void accept_all();
+  void add(Connection c);
+  void read_from(Waiting& w);
+  void check_head(Waiting& w);  // dispatches, refuses or leaves it waiting
+  void refuse(Waiting& w, int status, const char* reason, const std::string& why);
+  void close_waiting(int fd);
+  void expire(std::chrono::steady_clock::time_point now);
+  void evict_oldest();
+
+  const ConnectionLimits limits_;
+  const std::function<void(Connection)> serve_;
+  int listen_fd_ = -1, epoll_fd_ = -1, wake_fd_ = -1, stop_fd_ = -1;
+  bool listening_ = true;  // false while accept() fails for want of descriptors
+
+  mutable std::mutex mutex_;  // guards incoming_, stopping_ and figures_
+  std::vector<Connection> incoming_;
+  bool stopping_ = false;
+  Figures figures_;
+
+  std::unordered_map<int, std::unique_ptr<Waiting>> waiting_;  // the gate thread's alone
+  std::thread thread_;
+};
+
+}  // namespace hdrcast
