@@ -108,6 +108,7 @@ Command add_serve_command(CLI::App& app) {
             if (!isa) return fail(isa.error());
             ChannelManagerOptions copt = o->channels;
             copt.isa = *isa;
+            if (o->play.max_frame_pixels) copt.max_frame_pixels = *o->play.max_frame_pixels;
             copt.idle_stop = std::chrono::milliseconds(int64_t(o->idle_stop_s * 1000));
             if (samples && copt.default_channel.empty()) copt.default_channel = "sky-day";
             // SIGINT and SIGTERM go to this thread only (sigwait below): block them before any

@@ -112,6 +112,7 @@ Command add_soak_command(CLI::App& app) {
         options.realtime = o->realtime;
         options.encode_always = true;
         options.end_when_unreadable = true;
+        if (o->play.max_frame_pixels) options.max_frame_pixels = *o->play.max_frame_pixels;
         options.isa = playback->isa;
         options.max_frames =
             o->frames > 0 ? o->frames : (o->seconds > 0 ? -1 : int64_t(playback->frames.size()));

@@ -29,6 +29,10 @@ void add_playback_options(CLI::App* cmd, PlaybackOptions& o) {
       ->check(CLI::Range(1e-6, 1e4));
   cmd->add_option("--quality", o.quality, "JPEG quality")->check(CLI::Range(1, 100));
   cmd->add_option("--size", o.size, "Output size WxH (envmap scenes)");
+  cmd->add_option("--max-frame-pixels", o.max_frame_pixels,
+                  "Largest frame taken, in pixels (default 33554432, 8192x4096: about 2 GiB for "
+                  "the decoded frames in flight); a larger one is skipped")
+      ->check(CLI::Range(uint64_t(1), uint64_t(1) << 28));
   cmd->add_option(
          "--kernel", o.kernel,
          "auto (HDRCAST_KERNEL, else as measured on this machine), scalar, sse2, avx2 or avx512")

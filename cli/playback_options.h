@@ -22,6 +22,8 @@ struct PlaybackOptions {
   std::optional<std::string> adapt, size;
   std::optional<int> quality;
   std::string kernel = "auto";
+  // --max-frame-pixels: the largest frame a pipeline takes (PipelineOptions::max_frame_pixels).
+  std::optional<uint64_t> max_frame_pixels;
 };
 
 // The overrides and --kernel (each command adds its own positional arguments).

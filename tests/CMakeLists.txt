@@ -66,6 +66,7 @@ target_link_libraries(hdrcast_image_io_tests PRIVATE hdrcast_test_support hdrcas
 # tests/server: the pipeline's threads and order, the HTTP pieces, and the service end to end.
 add_executable(hdrcast_server_tests
   server/channels/channel_manager_test.cpp
+  server/channels/channel_fault_test.cpp
   server/channels/channels_serve_test.cpp
   server/http/hostile_test.cpp
   server/http/lifo_thread_pool_test.cpp
@@ -77,6 +78,7 @@ add_executable(hdrcast_server_tests
   server/http/stream_parts_test.cpp
   server/http/stream_sender_test.cpp
   server/pipeline/pipeline_order_test.cpp
+  server/pipeline/unreadable_frames_test.cpp
   server/pipeline/row_team_test.cpp
   server/pipeline/path_cache_test.cpp
   server/pipeline/path_choice_test.cpp

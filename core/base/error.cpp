@@ -19,6 +19,8 @@ std::string_view to_string(ErrorCode code) {
       return "usage";
     case ErrorCode::unsupported:
       return "unsupported";
+    case ErrorCode::size:
+      return "size";
   }
   return "unknown";
 }

@@ -9,7 +9,8 @@
 
 namespace hdrcast {
 
-enum class ErrorCode { io, format, corrupt, truncated, limit, usage, unsupported };
+// size: a picture of another size than the one required (a sequence's frames share one).
+enum class ErrorCode { io, format, corrupt, truncated, limit, usage, unsupported, size };
 
 std::string_view to_string(ErrorCode code);
 

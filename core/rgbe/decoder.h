@@ -77,6 +77,7 @@ class RgbeDecoder {
 
   const RgbeKernels& kernels() const { return kernels_; }
   const DecodeLimits& limits() const { return limits_; }
+  void set_limits(const DecodeLimits& limits) { limits_ = limits; }
   // The largest file that could hold a picture within the limits.
   size_t max_file_bytes() const;
 

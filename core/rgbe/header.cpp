@@ -231,6 +231,11 @@ class HeaderParser {
                       "and {} pixels",
                       source_, line_start_, w, h, limits_.max_width, limits_.max_height,
                       limits_.max_pixels)};
+    if (limits_.width > 0 && (w != limits_.width || h != limits_.height))
+      return Error{ErrorCode::size,
+                   fmt::format("{}: resolution line (byte {}): {} x {}, not the {} x {} of the "
+                               "sequence's frames",
+                               source_, line_start_, w, h, limits_.width, limits_.height)};
     header_.orientation = o;
     header_.width = int(w);
     header_.height = int(h);

@@ -21,6 +21,8 @@ struct DecodeLimits {
   int max_width = 32768;
   int max_height = 32768;
   uint64_t max_pixels = uint64_t(1) << 28;
+  // Nonzero: pictures of exactly this size only (a sequence's), refused with ErrorCode::size.
+  int width = 0, height = 0;
 };
 
 constexpr size_t kMaxHeaderLineBytes = 2048;

@@ -88,10 +88,17 @@ bool add_frame_file(const Scene& scene, const std::string& name, std::vector<Fra
       frames.push_back({*n, (dir / name).string()});
       return true;
     }
+    auto at = std::lower_bound(frames.begin(), frames.end(), *n,
+                               [](const FrameRef& f, int number) { return f.number < number; });
+    // Listed (a missing frame of a gap is decoded now that it exists), or too many.
+    if ((at != frames.end() && at->number == *n) || frames.size() >= max_frames) return false;
+    if (at != frames.end()) {  // inside a jump of the numbering, or before the first
+      frames.insert(at, {*n, (dir / name).string()});
+      return true;
+    }
     const int last = frames.back().number;
-    if (*n <= last || size_t(*n - frames.front().number) >= max_frames)
-      return false;  // listed (a gap it fills is decoded now it exists), or too far
-    for (int k = last + 1; k <= *n; ++k)
+    const int from = *n - last - 1 <= kLongestListedGap ? last + 1 : *n;
+    for (int k = from; k <= *n && frames.size() < max_frames; ++k)
       frames.push_back({k, (dir / format_number(*pattern, k)).string()});
     return true;
   }
@@ -129,12 +136,16 @@ Result<std::vector<FrameRef>> resolve_frames(const Scene& scene, size_t max_fram
     if (found.empty())
       return Error{ErrorCode::io,
                    fmt::format("{}: no frames match {}", scene.source, spec.string())};
-    const int first = found.begin()->first, last = found.rbegin()->first;
-    if (size_t(last - first) >= max_frames)
-      return Error{ErrorCode::limit, fmt::format("{}: frames {}..{} are more than {}", scene.source,
-                                                 first, last, max_frames)};
-    for (int n = first; n <= last; ++n)
-      out.push_back({n, (dir / format_number(*pattern, n)).string()});
+    int previous = found.begin()->first - 1;
+    for (const auto& [number, path] : found) {
+      const int from = number - previous - 1 <= kLongestListedGap ? previous + 1 : number;
+      for (int n = from; n <= number; ++n)
+        out.push_back({n, (dir / format_number(*pattern, n)).string()});
+      previous = number;
+      if (out.size() > max_frames)
+        return Error{ErrorCode::limit, fmt::format("{}: {} matches more than {} frames",
+                                                   scene.source, spec.string(), max_frames)};
+    }
     return out;
   }
   if (fs::is_directory(spec, ec)) {

@@ -149,6 +149,7 @@ void read_scene(Fields& f, Scene& s) {
   f.number("fps", s.fps, 0.0, 1000.0, true);
   f.boolean("loop", s.loop);
   f.boolean("follow", s.follow);
+  f.boolean("mixed_sizes", s.mixed_sizes);
   f.choice("view", s.view, {ViewKind::direct, ViewKind::envmap});
   if (auto k = f.object("key")) {
     k->number("delta", s.key.delta, 1e-20, 1.0);
@@ -355,6 +356,7 @@ std::string scene_to_json(const Scene& s) {
   j["fps"] = s.fps;
   j["loop"] = s.loop;
   j["follow"] = s.follow;
+  j["mixed_sizes"] = s.mixed_sizes;
   j["view"] = std::string(to_string(s.view));
   j["key"] = {{"delta", s.key.delta},
               {"subsample", s.key.subsample},

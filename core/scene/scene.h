@@ -96,6 +96,9 @@ struct Scene {
   // A sequence folder that grows while it plays (a renderer writing frames): new frames are
   // played as they are closed or renamed into place; the end waits for the next one.
   bool follow = false;
+  // Frames may differ in size; else every frame must have the first one's (another is
+  // skipped, counted as `size`).
+  bool mixed_sizes = false;
   ViewKind view = ViewKind::direct;
   KeySettings key;
   AdaptationSettings adaptation;

@@ -15,9 +15,11 @@ constexpr auto kLiveThumbnailAge = std::chrono::seconds(2);
 
 }  // namespace
 
-Channel::Channel(LibraryChannel entry, KernelIsa isa, const std::string& boundary)
+Channel::Channel(LibraryChannel entry, KernelIsa isa, const std::string& boundary,
+                 uint64_t max_frame_pixels)
     : entry_(std::move(entry)),
       isa_(isa),
+      max_frame_pixels_(max_frame_pixels),
       plan_(plan_stages(entry_.scene, entry_.frame_count)),
       parts_(boundary),
       params_(LiveParams::from_scene(entry_.scene)) {
@@ -45,6 +47,7 @@ Result<void> Channel::start() {
   PipelineOptions options;
   options.isa = isa_;
   options.renditions = &renditions_;
+  options.max_frame_pixels = max_frame_pixels_;
   pipeline_ = std::make_unique<Pipeline>(entry_.scene, std::move(*frames), options, hub_, params_);
   if (paused_) pipeline_->pause();
   pipeline_->start();
@@ -229,6 +232,7 @@ Result<std::shared_ptr<const std::vector<uint8_t>>> Channel::make_poster(std::st
   params_.snapshot()->apply_to(scene);
   PipelineOptions options;
   options.isa = isa_;
+  options.max_frame_pixels = max_frame_pixels_;
   options.realtime = false;
   options.max_frames = 1;
   options.encode_always = true;

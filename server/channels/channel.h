@@ -31,7 +31,8 @@ constexpr double kStabilityWanted = 10.0;
 
 class Channel {
  public:
-  Channel(LibraryChannel entry, KernelIsa isa, const std::string& boundary);
+  Channel(LibraryChannel entry, KernelIsa isa, const std::string& boundary,
+          uint64_t max_frame_pixels = kDefaultMaxFramePixels);
   ~Channel();  // stop()
   Channel(const Channel&) = delete;
   Channel& operator=(const Channel&) = delete;
@@ -101,6 +102,7 @@ class Channel {
 
   const LibraryChannel entry_;
   const KernelIsa isa_;
+  const uint64_t max_frame_pixels_;
   const StagePlan plan_;
   FrameHub hub_;
   StreamParts parts_;

@@ -21,7 +21,8 @@ struct ChannelManagerOptions {
   std::chrono::milliseconds idle_stop{30'000};  // 0: a channel once started never stops
   std::string default_channel;                  // empty: the first
   KernelIsa isa = KernelIsa::scalar;
-  std::string boundary = "hdrcastframe";  // of every channel's MJPEG parts
+  uint64_t max_frame_pixels = kDefaultMaxFramePixels;  // of every channel's pipeline
+  std::string boundary = "hdrcastframe";               // of every channel's MJPEG parts
 };
 
 class ChannelManager {

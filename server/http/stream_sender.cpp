@@ -2,9 +2,11 @@
 // sockets themselves stay as cpp-httplib set them; woken by an eventfd the hub signals.
 #include "http/stream_sender.h"
 
+#include <linux/sockios.h>
 #include <spdlog/spdlog.h>
 #include <sys/epoll.h>
 #include <sys/eventfd.h>
+#include <sys/ioctl.h>
 #include <sys/socket.h>
 #include <sys/uio.h>
 #include <unistd.h>
@@ -47,8 +49,25 @@ struct StreamSender::Stream {
   int64_t seen = 0;                         // EncodedFrame::sequence of the last part started
   Clock::time_point last_start, last_progress;
   Clock::time_point due{};  // with a min_interval: no new part before this
+  // Bytes the client has taken (sent less what its socket still queues: over TCP what it
+  // acknowledged, over a Unix socket what it read), and when that last grew. A client that
+  // reads nothing takes nothing once its receive buffer is full, while our send buffer, which
+  // the kernel grows to megabytes, would go on taking parts for half a minute.
+  uint64_t sent = 0, taken = 0;
+  Clock::time_point took;
   bool gone = false;
 };
+
+namespace {
+
+// Bytes in the socket's send queue not yet taken by the peer (TCP: not acknowledged; Unix:
+// not read); -1 where the kernel cannot say.
+int send_queue_bytes(int fd) {
+  int queued = 0;
+  return ioctl(fd, SIOCOUTQ, &queued) == 0 ? queued : -1;
+}
+
+}  // namespace
 
 StreamSender::StreamSender(StreamSenderOptions options) : options_(options) {
   epoll_fd_ = epoll_create1(EPOLL_CLOEXEC);
@@ -133,7 +152,7 @@ void StreamSender::adopt_new_streams() {
     auto s = std::make_unique<Stream>();
     s->pending = pending;
     s->opening_left = pending->parts->opening().size();
-    s->last_start = s->last_progress = now;
+    s->last_start = s->last_progress = s->took = now;
     epoll_event ev{};
     ev.events = EPOLLOUT | EPOLLET;  // EPOLLERR and EPOLLHUP come regardless
     ev.data.ptr = s.get();
@@ -182,6 +201,7 @@ void StreamSender::flush(Stream& s, Clock::time_point now) {
         s.gone = true;  // the client went (EPIPE, ECONNRESET)
       return;           // otherwise EPOLLOUT says when the socket takes more
     }
+    s.sent += uint64_t(sent);
     size_t left = size_t(sent);
     const size_t from_opening = std::min(left, s.opening_left);
     s.opening_left -= from_opening;
@@ -248,6 +268,19 @@ void StreamSender::loop() {
           ((frame->sequence > s.seen && now >= s.due) || now - s.last_start >= resend))
         start_part(s, frame, now);
       if (s.gone) continue;
+      // Ended when, with bytes waiting for it, the client has taken none for `stall`.
+      if (const int queued = send_queue_bytes(s.pending->fd); queued >= 0) {
+        const uint64_t taken = s.sent - uint64_t(queued);
+        if (queued == 0 || taken > s.taken) s.took = now;
+        s.taken = taken;
+        if (queued > 0 && now - s.took >= options_.stall) {
+          spdlog::info("stream on socket {} ended: the client took nothing for {} ms",
+                       s.pending->fd, options_.stall.count());
+          s.gone = true;
+          continue;
+        }
+        if (queued > 0) next = std::min(next, s.took + options_.stall);
+      }
       if (!s.part) {
         next = std::min(next, s.last_start + resend);
         if (frame && frame->sequence > s.seen) next = std::min(next, s.due);  // capped: waits

@@ -18,8 +18,29 @@ std::string failure_reason(const Error& e, const std::string& path) {
 
 }  // namespace
 
+namespace {
+
+DecodeLimits frame_limits(const PipelineOptions& o) {
+  DecodeLimits limits;
+  limits.max_pixels = std::min(limits.max_pixels, o.max_frame_pixels);
+  return limits;
+}
+
+// Gives back a buffer that holds more than twice what its frame needs (and over 16 MiB
+// more): after a large frame of a mixed-size sequence, the slot keeps no large allocation.
+template <class Buffer>
+void give_back_excess(Buffer& b) {
+  const size_t excess = (b.capacity() - b.size()) * sizeof(typename Buffer::value_type);
+  if (b.capacity() > 2 * b.size() && excess > (size_t(16) << 20))
+    Buffer(b.begin(), b.end()).swap(b);
+}
+
+}  // namespace
+
 DecodeStage::DecodeStage(PipelineState& state)
-    : s_(state), decoder_(rgbe_kernels(state.options.isa)), lead_(state.period()) {}
+    : s_(state),
+      decoder_(rgbe_kernels(state.options.isa), frame_limits(state.options)),
+      lead_(state.period()) {}
 
 void DecodeStage::run() {
   int64_t pos = 0, src = 0, failed_in_row = 0;
@@ -136,6 +157,10 @@ void DecodeStage::wait_for_turn(int64_t pos) {
 bool DecodeStage::decode_into(DecodedSlot& slot, int64_t src) {
   const FrameRef ref = s_.frames.at(size_t(src));
   const FloatDecodeOptions float_options{};
+  // A followed folder's file as it is before the read: a failed read is tried again once the
+  // file differs from this (the writer was not done).
+  const FrameList::FileStamp before =
+      s_.live ? FrameList::stamp_of(ref.path) : FrameList::FileStamp{};
   const auto t0 = Clock::now();
   slot.decode_start = t0;
   const bool bytes = s_.envmap || s_.stay_rgbe;
@@ -151,8 +176,21 @@ bool DecodeStage::decode_into(DecodedSlot& slot, int64_t src) {
     }
   }
   slot.decode_ms = ms_since(t0);
+  if (header && !s_.scene.mixed_sizes && decoder_.limits().width == 0) {
+    // The first frame decides the sequence's size: another size is refused from now on.
+    DecodeLimits limits = decoder_.limits();
+    limits.width = header->width;
+    limits.height = header->height;
+    decoder_.set_limits(limits);
+  }
+  give_back_excess(slot.rgbe.bytes);
+  give_back_excess(slot.rgb.rgb);
   if (!header) {
     s_.fail(src, failure_reason(header.error(), ref.path), ref.path, header.error().message);
+    if (s_.live && s_.frames.note_failed(size_t(src), before)) {
+      s_.seek_to = src;  // changed while it was read: again, now
+      s_.resume = true;
+    }
     return false;
   }
   return true;

@@ -5,7 +5,9 @@
 
 #include <chrono>
 #include <condition_variable>
+#include <map>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,6 +26,20 @@ class FrameList {
   // Waits until there are more than `count` frames, or `timeout` passes; true if there are.
   bool wait_for_more(size_t count, std::chrono::milliseconds timeout) const;
   int64_t added() const;  // frames listed after the start
+  // A file's size and modification time (size -1: it cannot be read).
+  struct FileStamp {
+    int64_t size = -1;
+    int64_t mtime_ns = 0;
+    bool operator==(const FileStamp&) const = default;
+  };
+  static FileStamp stamp_of(const std::string& path);
+  // The frame at `index` could not be read; its file was as `before` when the read began.
+  // Remembered, so that a later change of the file has it read again (changed()). True when
+  // the file has changed already (written while it was read): read it again now.
+  bool note_failed(size_t index, const FileStamp& before);
+  // A file called `name` was closed or renamed into the folder again: the index of its frame
+  // when that frame failed and the file's size or time has changed since; else nothing.
+  std::optional<size_t> changed(const std::string& name);
 
  private:
   const Scene& scene_;
@@ -31,6 +47,7 @@ class FrameList {
   mutable std::condition_variable grew_;
   std::vector<FrameRef> frames_;
   int64_t added_ = 0;
+  std::map<std::string, FileStamp> failed_;  // by path: the file as it was when it failed
 };
 
 }  // namespace hdrcast

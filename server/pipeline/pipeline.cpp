@@ -52,8 +52,14 @@ void Pipeline::start() {
   if (s.live)
     if (auto r = m.watch.start(frames_folder(scene_),
                                [&s](const std::string& name) {
-                                 if (s.frames.add_file(name))
+                                 if (s.frames.add_file(name)) {
                                    spdlog::info("followed folder: {} added", name);
+                                 } else if (const auto i = s.frames.changed(name)) {
+                                   // Written again after a failed read: on from that frame.
+                                   spdlog::info("followed folder: {} changed: read again", name);
+                                   s.seek_to = int64_t(*i);
+                                   s.resume = true;
+                                 }
                                });
         !r)
       spdlog::warn("{}", r.error().message);

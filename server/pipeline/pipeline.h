@@ -30,6 +30,10 @@
 
 namespace hdrcast {
 
+// The default of PipelineOptions::max_frame_pixels: 8192 x 4096 (an 8K panorama), about
+// 0.5 GiB a slot, 2 GiB for the four decoded slots.
+constexpr uint64_t kDefaultMaxFramePixels = uint64_t(8192) * 4096;
+
 // Nice levels the JPEG encoder on the map thread's core runs below the other threads, when
 // the threads are pinned (docs/design/pipeline.md has the measurement).
 constexpr int kBesideMapNice = 5;
@@ -71,6 +75,9 @@ struct PipelineOptions {
   // the decoder tries again after a backoff that doubles up to kUnreadableBackoffMax (a served
   // channel, whose files may yet be fixed or written).
   bool end_when_unreadable = false;
+  // The largest frame taken, in pixels (a larger one is skipped before anything is
+  // allocated for it): a frame costs about 16 bytes a pixel in each of the pool's slots.
+  uint64_t max_frame_pixels = kDefaultMaxFramePixels;
 };
 
 // The newest frame that could not be read: why, which file, and when.

@@ -174,3 +174,26 @@ TEST(RgbeHeader, LimitsAreConfigurable) {
 
 }  // namespace
 }  // namespace hdrcast
+
+namespace hdrcast {
+namespace {
+
+// A sequence's size, once known, is the only one taken: another is ErrorCode::size, before
+// anything is allocated, and the message names both sizes.
+TEST(RgbeHeader, ARequiredSizeRefusesAnotherWithItsOwnCode) {
+  DecodeLimits limits;
+  limits.width = 256;
+  limits.height = 144;
+  EXPECT_TRUE(parse("#?RADIANCE\n\n-Y 144 +X 256\n", limits).ok());
+  auto other = parse("#?RADIANCE\n\n-Y 16384 +X 16384\n", limits);
+  ASSERT_FALSE(other.ok());
+  EXPECT_EQ(other.error().code, ErrorCode::size);
+  EXPECT_NE(other.error().message.find("16384 x 16384, not the 256 x 144"), std::string::npos)
+      << other.error().message;
+  EXPECT_EQ(to_string(ErrorCode::size), "size");
+  EXPECT_EQ(parse("#?RADIANCE\n\n-Y 256 +X 144\n", limits).error().code, ErrorCode::size)
+      << "a transposed size is another size";
+}
+
+}  // namespace
+}  // namespace hdrcast
