@@ -49,6 +49,7 @@ void DecodeStage::run() {
     if (int64_t seek = s_.seek_to.exchange(-1); seek >= 0) {
       src = seek;
       gen = ++s_.generation;
+      s_.clock.reset(pos);  // the frame sought is due now, not late by the time before it
     }
     DecodedSlot* slot = nullptr;
     if (!s_.decoded.free.wait_dequeue_timed(slot, kPoll)) continue;
