@@ -50,7 +50,10 @@ void MapStage::run() {
     if (s_.resume.exchange(false)) at_end = false;
     // Paused before the first frame came, the first is still shown (then held): a viewer of a
     // channel paused at its start sees a picture.
-    const bool hold = (s_.paused.load() && current) || at_end || (s_.single && current);
+    // At the end, a frame decoded after it (a seek, a followed folder's new or rewritten
+    // frame) ends the hold, whether or not its `resume` came before the end marker.
+    const bool ended = at_end && s_.decoded.full.size_approx() == 0;
+    const bool hold = (s_.paused.load() && current) || ended || (s_.single && current);
     if (!hold) {
       DecodedSlot* next = nullptr;
       if (!s_.decoded.full.wait_dequeue_timed(next, kPoll)) continue;
@@ -65,6 +68,7 @@ void MapStage::run() {
         at_end = true;
         continue;
       }
+      at_end = false;
       if (resync || next->generation != gen) {
         gen = next->generation;
         s_.clock.reset(next->pos);

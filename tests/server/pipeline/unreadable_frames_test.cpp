@@ -217,7 +217,9 @@ TEST(UnreadableFrames, AFollowedFrameWrittenInTwoClosesIsShown) {
   std::ofstream(dir / "0001.hdr", std::ios::binary | std::ios::app)
       << whole.substr(whole.size() / 2);
   EXPECT_TRUE(test::wait_for([&] { return p.snapshot().src_frame == 1; }))
-      << "the completed frame was never shown";
+      << "the completed frame was never shown: " << p.snapshot().frames_in << " decoded, "
+      << failures(p.snapshot()) << " failed, " << p.snapshot().dropped << " dropped, "
+      << p.snapshot().frames_out << " out, of " << p.snapshot().source_frames;
   p.stop();
 }
 
