@@ -3,6 +3,7 @@ add_library(hdrcast_core STATIC
   base/error.cpp
   base/file_bytes.cpp
   base/kernel_isa.cpp
+  base/viewer_text.cpp
   rgbe/decoder.cpp
   rgbe/encode.cpp
   rgbe/header.cpp

@@ -43,7 +43,6 @@ add_library(hdrcast_server STATIC
   http/stream_parts.cpp
   http/stream_query.cpp
   http/stream_sender.cpp
-  http/viewer_text.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp
 )
 target_include_directories(hdrcast_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -69,6 +69,8 @@ add_executable(hdrcast_server_tests
   server/channels/channel_fault_test.cpp
   server/channels/channels_serve_test.cpp
   server/http/hostile_test.cpp
+  server/http/connection_limits_test.cpp
+  server/http/connection_gate_test.cpp
   server/http/lifo_thread_pool_test.cpp
   server/http/bandwidth_test.cpp
   server/http/hdr_stream_test.cpp

@@ -4,6 +4,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include <filesystem>
+
+#include "base/viewer_text.h"
 #include "channels/thumbnail.h"
 #include "scene/frame_sequence.h"
 
@@ -144,6 +147,12 @@ void Channel::set_fault(std::optional<Fault>& slot, std::string what, const Erro
                         std::string file) {
   if (!slot || slot->message != e.message) spdlog::warn("channel {}: {}", entry_.name, e.message);
   slot = Fault{std::move(what), e.message, std::move(file), unix_now()};
+}
+
+std::string Channel::viewer_text(const std::string& message) const {
+  const Scene& s = entry_.scene;
+  return without_folders(message, {frames_folder(s), s.base_dir,
+                                   std::filesystem::path(s.source).parent_path().string()});
 }
 
 std::optional<Channel::Fault> Channel::fault() const {

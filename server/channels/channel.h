@@ -87,6 +87,8 @@ class Channel {
     double unix_time = 0;
   };
   std::optional<Fault> fault() const;
+  // `message` as a viewer may read it: the channel's folders, and any other, cut from it.
+  std::string viewer_text(const std::string& message) const;
   // Ends every poster being made, and any wait for one, in the process (the service stops).
   static void cancel_posters();
 

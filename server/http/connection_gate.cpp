@@ -43,25 +43,33 @@ void address_of(const sockaddr_storage& a, std::string& ip, int& port) {
   ip = text;
 }
 
-// The end of the head in `b` (the index past its empty line), searching from `from`; npos if it
-// is not complete. Lines end with CRLF or, as some clients send, LF alone.
-size_t head_end(const std::string& b, size_t from) {
-  for (size_t i = from; i < b.size(); ++i) {
-    if (b[i] != '\n') continue;
-    if (i + 1 < b.size() && b[i + 1] == '\n') return i + 2;
-    if (i + 2 < b.size() && b[i + 1] == '\r' && b[i + 2] == '\n') return i + 3;
-  }
-  return std::string::npos;
-}
-
 }  // namespace
+
+HeadCheck check_head(std::string_view b, const ConnectionLimits& limits, HeadScan& scan) {
+  // One byte past the limit says all there is to say (and the gate reads no more): the verdict
+  // is then the same however the bytes came.
+  b = b.substr(0, limits.head_bytes + 1);
+  while (scan.line_start < b.size()) {
+    const size_t nl = b.find('\n', scan.line_start);
+    const size_t line_end = nl == std::string_view::npos ? b.size() : nl + 1;
+    if (line_end - scan.line_start > limits.line_bytes) return {HeadCheck::line_too_long};
+    if (line_end > limits.head_bytes) return {HeadCheck::too_large};
+    if (nl == std::string_view::npos) break;
+    const size_t length = nl - scan.line_start - (nl > scan.line_start && b[nl - 1] == '\r');
+    if (length > 0 && scan.lines == 0) scan.request_line = scan.line_start;
+    scan.line_start = nl + 1;
+    if (length == 0 && scan.lines > 0) return {HeadCheck::complete, scan.request_line, nl + 1};
+    if (length > 0 && ++scan.lines - 1 > limits.headers) return {HeadCheck::too_many_headers};
+  }
+  return {HeadCheck::incomplete};
+}
 
 struct ConnectionGate::Waiting {
   Connection c;
   Clock::time_point since;           // opened, or given back
   Clock::time_point first_byte{};    // of the head; zero until it comes
   Clock::time_point linger_until{};  // refused: reading and dropping until then
-  size_t scanned = 0;                // bytes of c.buffered searched for the head's end
+  HeadScan scan;                     // how far its head has been looked at
 };
 
 ConnectionGate::ConnectionGate(ConnectionLimits limits, std::function<void(Connection)> serve)
@@ -231,7 +239,7 @@ void ConnectionGate::add(Connection c) {
   }
   if (!ref.c.buffered.empty()) {  // pipelined: the next head may be here already
     ref.first_byte = ref.since;
-    check_head(ref);
+    look_at_head(ref);
   }
 }
 
@@ -257,29 +265,32 @@ void ConnectionGate::read_from(Waiting& w) {
     if (lingering) continue;  // dropped
     if (w.first_byte == Clock::time_point{}) w.first_byte = Clock::now();
     w.c.buffered.append(chunk, size_t(got));
-    check_head(w);
+    look_at_head(w);
     if (waiting_.find(fd) == waiting_.end()) return;  // handed on
   }
 }
 
-void ConnectionGate::check_head(Waiting& w) {
-  std::string& b = w.c.buffered;
-  const size_t end = head_end(b, w.scanned > 2 ? w.scanned - 2 : 0);
-  if (end == std::string::npos || end > limits_.head_bytes) {
-    w.scanned = b.size();
-    if (b.size() > limits_.head_bytes)
-      refuse(w, 431, "Request Header Fields Too Large",
-             fmt::format("the request head is over {} bytes", limits_.head_bytes));
-    return;
+void ConnectionGate::look_at_head(Waiting& w) {
+  const HeadCheck head = check_head(w.c.buffered, limits_, w.scan);
+  switch (head.verdict) {
+    case HeadCheck::incomplete:
+      return;
+    case HeadCheck::too_large:
+      return refuse(w, 431, "Request Header Fields Too Large",
+                    fmt::format("the request head is over {} bytes", limits_.head_bytes));
+    case HeadCheck::line_too_long:
+      return refuse(w, 431, "Request Header Fields Too Large",
+                    fmt::format("a line of the request head is over {} bytes", limits_.line_bytes));
+    case HeadCheck::too_many_headers:
+      return refuse(w, 431, "Request Header Fields Too Large",
+                    fmt::format("the request has over {} header lines", limits_.headers));
+    case HeadCheck::complete:
+      break;
   }
-  // Lines in the head: the request line, the headers, the empty line.
-  const int lines = int(std::count(b.begin(), b.begin() + std::ptrdiff_t(end), '\n'));
-  if (lines - 2 > limits_.headers)
-    return refuse(w, 431, "Request Header Fields Too Large",
-                  fmt::format("the request has over {} header lines", limits_.headers));
   const int fd = w.c.fd;
   epoll_ctl(epoll_fd_, EPOLL_CTL_DEL, fd, nullptr);
   Connection c = std::move(w.c);
+  c.buffered.erase(0, head.start);  // empty lines before the request line
   c.head_done = Clock::now();
   waiting_.erase(fd);
   {

@@ -14,6 +14,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <unordered_map>
 #include <vector>
@@ -24,6 +25,7 @@ namespace hdrcast {
 
 struct ConnectionLimits {
   size_t head_bytes = 16 * 1024;                // request line and headers, CRLFs included
+  size_t line_bytes = 8 * 1024;                 // one line (cpp-httplib's own limit)
   int headers = 100;                            // header lines
   std::chrono::milliseconds head_time{10'000};  // the head, from its first byte; also the body
   std::chrono::milliseconds idle{5'000};        // before a request's first byte
@@ -40,6 +42,25 @@ struct Connection {
   int served = 0;                                   // requests answered on it
   std::chrono::steady_clock::time_point head_done;  // when its head was complete
 };
+
+// What the bytes read so far say of a request head.
+struct HeadCheck {
+  enum Verdict { incomplete, complete, too_large, too_many_headers, line_too_long } verdict;
+  size_t start = 0;  // complete: where its request line starts (after empty lines)
+  size_t end = 0;    // complete: where it ends, its empty line included
+};
+// Where a look at a growing head stopped: the next look starts there, so a head that comes a
+// byte at a time is scanned once, not once a byte.
+struct HeadScan {
+  size_t line_start = 0;    // the first line not yet complete
+  int lines = 0;            // complete non-empty lines before it
+  size_t request_line = 0;  // where the first of them starts
+};
+// Looks at `bytes` (a connection's, from a request's first byte; only ever appended to since
+// `scan` began) under `limits`. A line ends with CRLF or LF alone; empty lines before the
+// request line are passed over (RFC 9112 2.2); the head ends with an empty line. Bytes past
+// head_bytes + 1 are not looked at (the gate reads no more).
+HeadCheck check_head(std::string_view bytes, const ConnectionLimits& limits, HeadScan& scan);
 
 class ConnectionGate {
  public:
@@ -73,7 +94,7 @@ class ConnectionGate {
   void accept_all();
   void add(Connection c);
   void read_from(Waiting& w);
-  void check_head(Waiting& w);  // dispatches, refuses or leaves it waiting
+  void look_at_head(Waiting& w);  // dispatches, refuses or leaves it waiting
   void refuse(Waiting& w, int status, const char* reason, const std::string& why);
   void close_waiting(int fd);
   void expire(std::chrono::steady_clock::time_point now);

@@ -31,11 +31,11 @@
 #include "http/lifo_thread_pool.h"
 #include "http/listen_socket.h"
 #include "http/params_json.h"
+#include "http/request_server.h"
 #include "http/state_json.h"
 #include "http/stream_parts.h"
 #include "http/stream_query.h"
 #include "http/stream_sender.h"
-#include "http/viewer_text.h"
 #include "http/web_assets.h"
 
 namespace hdrcast {
@@ -60,18 +60,6 @@ struct Serving {
   bool close_after = false;
 };
 thread_local Serving* serving = nullptr;
-
-// cpp-httplib's router and response writer, driven one request at a time on a stream of ours.
-class RequestServer : public httplib::Server {
- public:
-  bool serve(httplib::Stream& stream, bool last, bool& closed) {
-    return process_request(stream, last, closed, [](Request&) {});
-  }
-  // cpp-httplib takes a server without a listening socket of its own for one shutting down
-  // (and ends every response body at once): `running` gives it a descriptor to see, one that
-  // it never uses (the gate's stop descriptor), until the service stops.
-  void set_running(int descriptor) { svr_sock_ = descriptor; }
-};
 
 std::string lowercase(std::string s) {
   for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
@@ -419,6 +407,7 @@ struct HttpService::Impl {
     r.viewers = c.viewers();
     r.renditions = c.renditions().keys();
     r.fault = c.fault();
+    if (r.fault) r.fault->message = c.viewer_text(r.fault->message);
     r.width = c.entry().width;
     r.height = c.entry().height;
     if (const auto frame = c.hub().latest()) {
@@ -437,7 +426,7 @@ struct HttpService::Impl {
   // Starts the channel for a viewer; false (and 503 with the reason) if it cannot start.
   bool use(Channel& c, Response& res, bool attach = false) {
     auto r = channels.use(c, attach);
-    if (!r) send_error(res, 503, without_folders(r.error().message));
+    if (!r) send_error(res, 503, c.viewer_text(r.error().message));
     return r.ok();
   }
 
@@ -574,7 +563,7 @@ struct HttpService::Impl {
       if (!r_ok) {
         r.release(slot);
         streams.fetch_sub(1);
-        return send_error(res, 503, without_folders(r_ok.error().message));
+        return send_error(res, 503, c.viewer_text(r_ok.error().message));
       }
       return send_stream(res, req, r.hub(slot), c.rendition_parts(slot), limits, [this, &c, slot] {
         channels.detach(c, c.renditions().hub(slot));
@@ -688,7 +677,7 @@ struct HttpService::Impl {
   // start the channel.
   void thumbnail(Channel& c, const Request&, Response& res) {
     auto jpeg = c.thumbnail();
-    if (!jpeg) return send_error(res, 503, without_folders(jpeg.error().message));
+    if (!jpeg) return send_error(res, 503, c.viewer_text(jpeg.error().message));
     res.set_header("Cache-Control", "no-cache");
     res.set_content(std::string(reinterpret_cast<const char*>((*jpeg)->data()), (*jpeg)->size()),
                     "image/jpeg");

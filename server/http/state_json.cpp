@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <functional>
 
-#include "http/viewer_text.h"
+#include "base/viewer_text.h"
 
 namespace hdrcast {
 

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -172,6 +173,33 @@ TEST(Cli, DecodeOfAMissingFileFailsWithOne) {
   const CommandRun r = run("decode /nonexistent/x.hdr --out " + test::temp_path("never.pfm"));
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("/nonexistent/x.hdr"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace hdrcast
+
+namespace hdrcast {
+namespace {
+
+// A sequence none of whose frames can be read: render and soak (plain, timed, compared) end
+// with 1 and a line that says so, instead of going round for ever ("timeout" bounds the run:
+// 124 would be its code).
+TEST(Cli, RenderAndSoakOfASequenceWithNoReadableFrameExitWithOne) {
+  const std::string dir = test::temp_path("all-garbage");
+  std::filesystem::create_directories(dir);
+  for (int i = 0; i < 3; ++i)
+    std::ofstream(dir + "/" + std::to_string(1000 + i).substr(1) + ".hdr")
+        << std::string(3000, 'g');
+  const std::string out = test::temp_path("all-garbage-out");
+  for (const std::string& args :
+       {"render " + dir + " --out " + out, "soak " + dir + " --frames 500",
+        "soak " + dir + " --seconds 120", "soak " + dir + " --compare none,exp --frames 100"}) {
+    const CommandRun r = run(args, "timeout 60");
+    EXPECT_EQ(r.code, 1) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find("no frame of all-garbage could be read"), std::string::npos)
+        << args << "\n"
+        << r.err;
+  }
 }
 
 }  // namespace

@@ -1,9 +1,12 @@
 // ServeProcess: fork and exec of the hdrcast executable, its stdout read for the port.
 #include "support/serve_process.h"
 
+#include <arpa/inet.h>
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <netinet/in.h>
 #include <signal.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <turbojpeg.h>
 #include <unistd.h>
@@ -88,9 +91,9 @@ httplib::Client ServeProcess::client() const {
   return c;
 }
 
-std::pair<int, double> ServeProcess::terminate() {
+std::pair<int, double> ServeProcess::terminate(int sig) {
   const auto t0 = Clock::now();
-  kill(pid_, SIGTERM);
+  kill(pid_, sig);
   int status = 0;
   for (int i = 0; i < 500; ++i) {
     if (waitpid(pid_, &status, WNOHANG) == pid_) {
@@ -101,6 +104,42 @@ std::pair<int, double> ServeProcess::terminate() {
   }
   const double secs = std::chrono::duration<double>(Clock::now() - t0).count();
   return {exited_ && WIFEXITED(status) ? WEXITSTATUS(status) : -1, secs};
+}
+
+std::string ServeProcess::log() const {
+  return read_file_text(log_);
+}
+
+int connect_loopback(int port) {
+  const int fd = socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(uint16_t(port));
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (fd < 0 || connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
+    if (fd >= 0) close(fd);
+    return -1;
+  }
+  timeval tv{5, 0};
+  setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  return fd;
+}
+
+int raw_status(int port, const std::string& request) {
+  const int fd = connect_loopback(port);
+  if (fd < 0) return -1;
+  size_t sent = 0;
+  while (sent < request.size()) {
+    const ssize_t n = send(fd, request.data() + sent, request.size() - sent, MSG_NOSIGNAL);
+    if (n <= 0) break;
+    sent += size_t(n);
+  }
+  char buf[512];
+  const ssize_t n = recv(fd, buf, sizeof buf - 1, 0);
+  close(fd);
+  if (n <= 12) return 0;
+  buf[n] = 0;
+  return std::atoi(buf + 9);  // "HTTP/1.1 400 ..."
 }
 
 double time_scale() {

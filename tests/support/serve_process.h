@@ -39,6 +39,11 @@ nlohmann::json get_json(httplib::Client& c, const std::string& path);
 
 class ServeProcess;
 
+// A TCP connection to 127.0.0.1:port with a 5 s receive timeout; -1 if it cannot connect.
+int connect_loopback(int port);
+// Sends raw bytes and returns the response's status code (0 if the connection closed first).
+int raw_status(int port, const std::string& request);
+
 // One part of an MJPEG stream.
 struct Part {
   std::string headers;
@@ -70,8 +75,10 @@ class ServeProcess {
   ~ServeProcess();
   int port() const { return port_; }
   httplib::Client client() const;
-  // SIGTERM; returns the exit status (-1 if it did not exit within 5 s) and how long it took.
-  std::pair<int, double> terminate();
+  // SIGTERM (or `sig`); returns the exit status (-1 if it did not exit within 5 s) and how long
+  // it took.
+  std::pair<int, double> terminate(int sig = 15);
+  std::string log() const;         // what the server wrote to stderr so far
   int64_t resident_bytes() const;  // the server's VmRSS
   int thread_count() const;        // the server's threads now
   // Whether a mapped file of the server's has `name` in its path (/proc/PID/maps).

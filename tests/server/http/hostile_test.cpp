@@ -28,37 +28,10 @@ using json = nlohmann::json;
 using Clock = std::chrono::steady_clock;
 using test::ServeProcess;
 
-int connect_to(int port) {
-  const int fd = socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_port = htons(uint16_t(port));
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
-    close(fd);
-    return -1;
-  }
-  timeval tv{5, 0};
-  setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
-  return fd;
-}
+using test::raw_status;
 
-// Sends raw bytes, returns the status code of the response (0 if the connection closed first).
-int raw_status(int port, const std::string& request) {
-  const int fd = connect_to(port);
-  if (fd < 0) return -1;
-  size_t sent = 0;
-  while (sent < request.size()) {
-    const ssize_t n = send(fd, request.data() + sent, request.size() - sent, MSG_NOSIGNAL);
-    if (n <= 0) break;
-    sent += size_t(n);
-  }
-  char buf[512];
-  const ssize_t n = recv(fd, buf, sizeof buf - 1, 0);
-  close(fd);
-  if (n <= 12) return 0;
-  buf[n] = 0;
-  return std::atoi(buf + 9);  // "HTTP/1.1 400 ..."
+int connect_to(int port) {
+  return test::connect_loopback(port);
 }
 
 // A connection that has sent `GET path` (-1 if it could not connect); a small receive buffer

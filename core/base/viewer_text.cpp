@@ -1,5 +1,5 @@
 // without_folders: a scan over the words of a message.
-#include "http/viewer_text.h"
+#include "base/viewer_text.h"
 
 namespace hdrcast {
 namespace {
@@ -11,7 +11,15 @@ bool ends_word(char c) {
 
 }  // namespace
 
-std::string without_folders(std::string_view message) {
+std::string without_folders(std::string_view original, const std::vector<std::string>& known) {
+  std::string cut(original);
+  for (std::string folder : known) {
+    while (folder.size() > 1 && folder.back() == '/') folder.pop_back();
+    if (folder.empty() || folder == "." || folder == "/") continue;
+    folder += '/';
+    for (size_t at; (at = cut.find(folder)) != std::string::npos;) cut.erase(at, folder.size());
+  }
+  const std::string_view message = cut;
   std::string out;
   out.reserve(message.size());
   size_t i = 0;
