@@ -26,6 +26,7 @@ Command add_serve_command(CLI::App& app) {
     std::vector<std::string> playlist;
     std::optional<double> dwell_s;
     double head_time_s = 10, idle_s = 5;
+    bool links_out = false;
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("serve", "Play scenes to browsers as MJPEG over HTTP");
@@ -90,6 +91,9 @@ Command add_serve_command(CLI::App& app) {
   cmd->add_option("--keep-alive", o->idle_s,
                   "Seconds an idle connection is kept open for its next request")
       ->check(CLI::Range(0.5, 3600.0));
+  cmd->add_flag("--links-out-of-library", o->links_out,
+                "Follow symbolic links in a library folder that lead out of it (by default they "
+                "are skipped, and said so)");
   cmd->add_option("--web-root", o->http.web_root, "Serve the page from this folder (development)")
       ->check(CLI::ExistingDirectory);
   return {cmd, [o]() {
@@ -98,8 +102,8 @@ Command add_serve_command(CLI::App& app) {
               return e.code == ErrorCode::usage ? kExitUsage : kExitFailure;
             };
             const bool samples = o->sources.empty();
-            auto library =
-                load_channel_library(samples ? std::vector{sample_library_path()} : o->sources);
+            auto library = load_channel_library(
+                samples ? std::vector{sample_library_path()} : o->sources, {}, o->links_out);
             if (!library) return fail(library.error());
             for (const std::string& why : library->skipped) spdlog::warn("skipped: {}", why);
             for (LibraryChannel& c : library->channels)

@@ -71,8 +71,24 @@ struct Found {
   std::vector<fs::path> sequence_folders;
 };
 
-void walk(const fs::path& dir, int depth, Found& found) {
+// One library folder's walk: its root (canonical), whether links may lead out of it, and the
+// folders already walked or taken (canonical), so that a link loop or a second way to the same
+// folder adds nothing.
+struct Walk {
+  fs::path root;
+  bool links_out = false;
+  std::set<fs::path> seen;
+  std::vector<std::string>& skipped;
+};
+
+bool inside(const fs::path& p, const fs::path& root) {
+  const fs::path rel = p.lexically_relative(root);
+  return !rel.empty() && *rel.begin() != "..";
+}
+
+void walk(const fs::path& dir, int depth, Found& found, Walk& w) {
   std::error_code ec;
+  if (!w.seen.insert(fs::weakly_canonical(dir, ec)).second) return;  // a loop, or met before
   std::vector<fs::path> entries;
   for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
     const std::string name = it->path().filename().string();
@@ -80,13 +96,27 @@ void walk(const fs::path& dir, int depth, Found& found) {
     entries.push_back(it->path());
     if (entries.size() > kMaxChannels) break;
   }
-  std::sort(entries.begin(), entries.end());
+  // By name, links after the rest: a folder met both ways is taken by its own path.
+  std::sort(entries.begin(), entries.end(), [](const fs::path& a, const fs::path& b) {
+    std::error_code e;
+    const bool la = fs::is_symlink(a, e), lb = fs::is_symlink(b, e);
+    return la != lb ? lb : a < b;
+  });
   for (const fs::path& p : entries) {
+    if (fs::is_symlink(p, ec)) {
+      const fs::path target = fs::weakly_canonical(p, ec);
+      if (!w.links_out && (ec || !inside(target, w.root))) {
+        w.skipped.push_back(fmt::format("{}: a link out of the library folder ({}), not followed",
+                                        p.string(), ec ? ec.message() : target.string()));
+        continue;
+      }
+    }
     if (fs::is_directory(p, ec)) {
-      if (fs::is_regular_file(p / "scene.json", ec) || holds_hdr_files(p.string()))
-        found.sequence_folders.push_back(p);
-      else if (depth < kMaxDepth)
-        walk(p, depth + 1, found);
+      if (fs::is_regular_file(p / "scene.json", ec) || holds_hdr_files(p.string())) {
+        if (w.seen.insert(fs::weakly_canonical(p, ec)).second) found.sequence_folders.push_back(p);
+      } else if (depth < kMaxDepth) {
+        walk(p, depth + 1, found, w);
+      }
     } else if (p.extension() == ".json" && fs::is_regular_file(p, ec)) {
       found.scene_files.push_back(p);
     }
@@ -95,10 +125,13 @@ void walk(const fs::path& dir, int depth, Found& found) {
 
 // Every channel of one library folder.
 // A failed adjustment is no skip: it ends the load (`failure`).
-void read_library_folder(const fs::path& dir, const SceneAdjustment& adjust, ChannelLibrary& out,
-                         std::vector<std::string>& sources, std::optional<Error>& failure) {
+void read_library_folder(const fs::path& dir, const SceneAdjustment& adjust, bool links_out,
+                         ChannelLibrary& out, std::vector<std::string>& sources,
+                         std::optional<Error>& failure) {
   Found found;
-  walk(dir, 0, found);
+  std::error_code ec;
+  Walk w{fs::weakly_canonical(dir, ec), links_out, {}, out.skipped};
+  walk(dir, 0, found, w);
   std::set<fs::path> played;  // folders some scene file beside them plays
   std::vector<std::pair<Scene, std::string>> scenes;
   for (const fs::path& file : found.scene_files) {
@@ -165,13 +198,13 @@ bool is_library_folder(const std::string& path) {
 }
 
 Result<ChannelLibrary> load_channel_library(const std::vector<std::string>& sources,
-                                            const SceneAdjustment& adjust) {
+                                            const SceneAdjustment& adjust, bool links_out) {
   ChannelLibrary out;
   std::vector<std::string> source_of;  // beside out.channels: the file or folder it came from
   for (const std::string& source : sources) {
     if (is_library_folder(source)) {
       std::optional<Error> failure;
-      read_library_folder(source, adjust, out, source_of, failure);
+      read_library_folder(source, adjust, links_out, out, source_of, failure);
       if (failure) return *failure;
       continue;
     }

@@ -43,7 +43,11 @@ bool is_library_folder(const std::string& path);
 // `adjust`, if given, changes each scene before its frames are listed (the command line's
 // overrides); its error stops the load.
 using SceneAdjustment = std::function<Result<void>(Scene&)>;
+// A library folder's symbolic links are followed once each (a loop is walked no further) and,
+// unless `links_out`, only to what lies inside the folder: a link out of it (to / say) is
+// skipped and says so in `skipped`.
 Result<ChannelLibrary> load_channel_library(const std::vector<std::string>& sources,
-                                            const SceneAdjustment& adjust = {});
+                                            const SceneAdjustment& adjust = {},
+                                            bool links_out = false);
 
 }  // namespace hdrcast

@@ -31,7 +31,11 @@ std::chrono::milliseconds Playlist::dwell_of(const Channel& c) const {
 
 bool Playlist::prepare(Channel& c) {
   if (auto r = channels_.use(c, true); !r) {
-    spdlog::warn("playlist: channel {} cannot go on air: {}", c.name(), r.error().message);
+    const std::string why =
+        fmt::format("channel {} cannot go on air: {}", c.name(), r.error().message);
+    std::lock_guard lock(mutex_);
+    if (why != cannot_switch_) spdlog::warn("playlist: {}", why);
+    cannot_switch_ = why;
     return false;
   }
   // The stream keeps the old picture until the new channel has one (or a few seconds pass).
@@ -71,6 +75,11 @@ void Playlist::run() {
     if (SteadyClock::now() < switch_at_) continue;
     const size_t index = (index_ + 1) % items_.size();
     Channel& next = *items_[index];
+    if (&next == attached_) {  // the others were passed over: it stays on, no switch
+      index_ = index;
+      switch_at_ = SteadyClock::now() + dwell_of(next);
+      continue;
+    }
     lock.unlock();  // api/state reads the status meanwhile
     const bool ready = prepare(next);
     lock.lock();
@@ -85,6 +94,7 @@ void Playlist::run() {
     }
     put_on_air(next, index);
     ++switches_;
+    cannot_switch_.clear();
   }
 }
 
@@ -118,6 +128,7 @@ PlaylistStatus Playlist::status() const {
   s.seconds_left =
       std::max(0.0, std::chrono::duration<double>(switch_at_ - SteadyClock::now()).count());
   s.switches = switches_;
+  s.cannot_switch = cannot_switch_;
   return s;
 }
 

@@ -20,7 +20,9 @@ struct PlaylistStatus {
   std::vector<std::string> items;
   std::string on, next;
   double seconds_left = 0;  // until the switch to `next`
-  int switches = 0;
+  int switches = 0;         // switches that happened (to another channel)
+  // Why the last switch could not be made (the next channel could not start), until one is.
+  std::string cannot_switch;
 };
 
 class Playlist {
@@ -63,6 +65,7 @@ class Playlist {
   Channel* attached_ = nullptr;  // the channel on air: the playlist watches it, it relays
   SteadyClock::time_point switch_at_;
   int switches_ = 0;
+  std::string cannot_switch_;  // PlaylistStatus::cannot_switch
   bool stopping_ = false;
   std::thread thread_;
 };

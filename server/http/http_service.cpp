@@ -24,6 +24,7 @@
 #include <span>
 #include <thread>
 
+#include "base/viewer_text.h"
 #include "channels/channel_manager.h"
 #include "http/basic_auth.h"
 #include "http/connection_gate.h"
@@ -612,11 +613,14 @@ struct HttpService::Impl {
     const PlaylistStatus p = playlist->status();
     Channel* on = channels.find(p.on);
     json j = state_json(report(on ? *on : playlist->on_air()), service_figures());
-    j["playlist"] = {{"items", p.items},
-                     {"on", p.on},
-                     {"next", p.next},
-                     {"seconds_left", p.seconds_left},
-                     {"switches", p.switches}};
+    j["playlist"] = {
+        {"items", p.items},
+        {"on", p.on},
+        {"next", p.next},
+        {"seconds_left", p.seconds_left},
+        {"switches", p.switches},
+        {"cannot_switch",
+         p.cannot_switch.empty() ? json(nullptr) : json(without_folders(p.cannot_switch))}};
     res.set_content(j.dump(), "application/json");
   }
 

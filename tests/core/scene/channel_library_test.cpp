@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -97,6 +98,30 @@ TEST(ChannelLibrary, AScenePlayingNothingIsAnErrorAloneAndSkippedInALibrary) {
   EXPECT_EQ(library->skipped.size(), 1u);
   auto empty = load_channel_library({(root / "lib/nowhere").string()});
   EXPECT_FALSE(empty.ok());
+}
+
+// Links: a loop is walked once (no false clash), a second way to a folder adds nothing, and a
+// link out of the library (to / say) is skipped and said so, unless links out are asked for.
+TEST(ChannelLibrary, LinksAreFollowedOnceAndNeverOutOfTheLibraryUnlessAsked) {
+  const fs::path root = test::temp_path("links");
+  write_sequence(root / "lib/shots/a", 8, 8);
+  write_sequence(root / "outside/b", 8, 8);
+  fs::create_directory_symlink(root / "lib", root / "lib/shots/loop");  // lib/shots/loop -> lib
+  fs::create_directory_symlink(root / "lib/shots/a", root / "lib/again");
+  fs::create_directory_symlink("/", root / "lib/everything");
+  fs::create_directory_symlink(root / "outside/b", root / "lib/b");
+  auto library = load_channel_library({(root / "lib").string()});
+  ASSERT_TRUE(library.ok()) << library.error().message;
+  EXPECT_EQ(names_of(*library), std::vector<std::string>{"a"});
+  int out_links = 0;
+  for (const std::string& why : library->skipped)
+    out_links += why.find("a link out of the library folder") != std::string::npos;
+  EXPECT_EQ(out_links, 2) << "everything and b";
+  fs::remove(root / "lib/everything");  // followed, it would walk the whole file system
+  auto with_out = load_channel_library({(root / "lib").string()}, {}, true);
+  ASSERT_TRUE(with_out.ok()) << with_out.error().message;
+  std::vector<std::string> names = names_of(*with_out);
+  EXPECT_NE(std::find(names.begin(), names.end(), "b"), names.end());
 }
 
 TEST(ChannelLibrary, TheSampleLibraryHasNoClashAndNoFolderOfItsScenesAsAChannel) {

@@ -267,6 +267,26 @@ TEST(ServeChannels, APlaylistStreamGoesFromChannelToChannelOnOneConnection) {
   EXPECT_EQ(test::status_of(c.Get("/c/strobe/api/state")), 200);
 }
 
+// With room for one running channel, the one on air is watched by the playlist: the next cannot
+// start. No switch is counted, and the state says why.
+TEST(ServeChannels, APlaylistThatCannotSwitchCountsNoSwitchAndSaysWhy) {
+  ServeProcess s({"--playlist", "sky-day,strobe", "--dwell", "0.3", "--max-active", "1"},
+                 test::tiny_library());
+  auto c = s.client();
+  json state;
+  EXPECT_TRUE(test::wait_for([&] {
+    state = test::get_json(c, "/api/state");
+    return state["playlist"]["cannot_switch"].is_string();
+  }));
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // several dwells
+  state = test::get_json(c, "/api/state");
+  EXPECT_EQ(state["playlist"]["switches"], 0) << state["playlist"].dump();
+  EXPECT_EQ(state["playlist"]["on"], "sky-day");
+  EXPECT_NE(state["playlist"]["cannot_switch"].get<std::string>().find("--max-active"),
+            std::string::npos)
+      << state["playlist"].dump();
+}
+
 TEST(ServeChannels, APlaylistOfAnUnknownChannelIsAUsageError) {
   const std::string cmd = "timeout 60 " + std::string(HDRCAST_EXE) + " serve " +
                           test::tiny_library() +
