@@ -124,9 +124,33 @@ int Channel::starts() const {
 
 namespace {
 
-// One poster at a time in the process: each is a pipeline of its own, on both cores.
-std::timed_mutex& poster_turn() {
-  static std::timed_mutex turn;
+// One poster at a time in the process: each is a pipeline of its own, on both cores. (A flag
+// under a condition variable rather than a timed mutex, whose timed lock ThreadSanitizer does
+// not follow.)
+class PosterTurn {
+ public:
+  bool take(std::chrono::milliseconds within) {
+    std::unique_lock lock(mutex_);
+    if (!free_.wait_for(lock, within, [&] { return !taken_; })) return false;
+    taken_ = true;
+    return true;
+  }
+  void give() {
+    {
+      std::lock_guard lock(mutex_);
+      taken_ = false;
+    }
+    free_.notify_one();
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable free_;
+  bool taken_ = false;
+};
+
+PosterTurn& poster_turn() {
+  static PosterTurn turn;
   return turn;
 }
 
@@ -206,10 +230,10 @@ Result<std::shared_ptr<const std::vector<uint8_t>>> Channel::thumbnail() {
   std::string poster_file;  // the file that failed, if one did
   for (auto until = SteadyClock::now() + kPosterWait;
        !posters_cancelled && SteadyClock::now() < until;)
-    if (poster_turn().try_lock_for(kSlice)) {
+    if (poster_turn().take(kSlice)) {
       busy = false;
       made = make_poster(poster_file);
-      poster_turn().unlock();
+      poster_turn().give();
       break;
     }
   lock.lock();

@@ -3,6 +3,7 @@
 // meanwhile every other channel starts, stops and makes its poster (the ThreadSanitizer suite
 // runs this).
 #include <gtest/gtest.h>
+#include <spdlog/spdlog.h>
 
 #include <atomic>
 #include <chrono>
@@ -17,10 +18,15 @@ namespace hdrcast {
 namespace {
 
 namespace fs = std::filesystem;
+
+// spdlog's default logger made now, on the main thread, before any pipeline thread logs: made
+// first inside Debian's libspdlog (no TSan there) on a pipeline thread, ThreadSanitizer could
+// not see its making ordered before the reads of another thread.
+[[maybe_unused]] const spdlog::logger* const kLogger = spdlog::default_logger_raw();
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
-double seconds_since(Clock::time_point t0) {
+double fault_seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
@@ -50,7 +56,7 @@ TEST(Channels, AnUnreadableChannelsPosterFailsInTimeAndWaitsOutABackoff) {
   auto t0 = Clock::now();
   auto poster = bad.thumbnail();
   ASSERT_FALSE(poster.ok());
-  EXPECT_LT(seconds_since(t0), 10.0) << "the poster's failure took too long";
+  EXPECT_LT(fault_seconds_since(t0), 10.0) << "the poster's failure took too long";
   EXPECT_NE(poster.error().message.find("no frame of"), std::string::npos)
       << poster.error().message;
   const auto fault = bad.fault();
@@ -62,7 +68,7 @@ TEST(Channels, AnUnreadableChannelsPosterFailsInTimeAndWaitsOutABackoff) {
   t0 = Clock::now();
   auto again = bad.thumbnail();
   EXPECT_FALSE(again.ok());
-  EXPECT_LT(seconds_since(t0), 0.5);
+  EXPECT_LT(fault_seconds_since(t0), 0.5);
   EXPECT_EQ(again.error().message, poster.error().message);
   // The good one has a poster and no fault.
   Channel& good = *m.channels()[0];
@@ -75,7 +81,7 @@ TEST(Channels, AnUnreadableRunningChannelSaysSoAndStopsPromptly) {
   Channel& bad = *m.channels()[1];
   ASSERT_TRUE(m.use(bad).ok());
   const auto t0 = Clock::now();
-  while (!(bad.fault() && bad.fault()->what == "frames") && seconds_since(t0) < 20)
+  while (!(bad.fault() && bad.fault()->what == "frames") && fault_seconds_since(t0) < 20)
     std::this_thread::sleep_for(10ms);
   const auto fault = bad.fault();
   ASSERT_TRUE(fault) << "no fault reported";
@@ -83,7 +89,7 @@ TEST(Channels, AnUnreadableRunningChannelSaysSoAndStopsPromptly) {
   EXPECT_TRUE(bad.snapshot().unreadable);
   const auto stop0 = Clock::now();
   bad.stop();
-  EXPECT_LT(seconds_since(stop0), 1.0) << "a backing-off decoder held up the stop";
+  EXPECT_LT(fault_seconds_since(stop0), 1.0) << "a backing-off decoder held up the stop";
   EXPECT_FALSE(bad.running());
 }
 
@@ -106,7 +112,7 @@ TEST(Channels, ABadChannelsPosterHoldsUpNoOtherChannel) {
     ASSERT_TRUE(m.use(good).ok());
     (void)good.thumbnail();
     good.stop();
-    slowest = std::max(slowest, seconds_since(t0));
+    slowest = std::max(slowest, fault_seconds_since(t0));
   }
   done = true;
   for (auto& t : askers) t.join();

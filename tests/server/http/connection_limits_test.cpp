@@ -35,11 +35,11 @@ using test::raw_status;
 using test::ServeProcess;
 namespace fs = std::filesystem;
 
-double seconds_since(Clock::time_point t0) {
+double limits_seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-void send_all(int fd, const std::string& bytes) {
+void send_whole(int fd, const std::string& bytes) {
   size_t sent = 0;
   while (sent < bytes.size()) {
     const ssize_t n = send(fd, bytes.data() + sent, bytes.size() - sent, MSG_NOSIGNAL);
@@ -55,7 +55,7 @@ std::string read_until_closed(int fd, double seconds) {
   timeval tv{0, 100'000};
   setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
   char buf[4096];
-  while (seconds_since(t0) < seconds) {
+  while (limits_seconds_since(t0) < seconds) {
     const ssize_t n = recv(fd, buf, sizeof buf, 0);
     if (n == 0) break;
     if (n > 0) got.append(buf, size_t(n));
@@ -67,7 +67,7 @@ std::string read_until_closed(int fd, double seconds) {
 bool closed_within(int fd, double seconds) {
   const auto t0 = Clock::now();
   read_until_closed(fd, seconds);
-  return seconds_since(t0) < seconds;
+  return limits_seconds_since(t0) < seconds;
 }
 
 int status_in(const std::string& response) {
@@ -121,10 +121,10 @@ TEST(Hostile, EndlessHeaderLinesCostTheServerNoMemory) {
     floods.emplace_back([&] {
       const int fd = test::connect_loopback(s.port());
       if (fd < 0) return;
-      send_all(fd, "GET /api/state HTTP/1.1\r\nHost: 127.0.0.1\r\n");
+      send_whole(fd, "GET /api/state HTTP/1.1\r\nHost: 127.0.0.1\r\n");
       const std::string line = "X-Flood: " + std::string(4000, 'f') + "\r\n";
       const auto t0 = Clock::now();
-      for (int64_t sent = 0; sent < (int64_t(100) << 20) && seconds_since(t0) < 10;) {
+      for (int64_t sent = 0; sent < (int64_t(100) << 20) && limits_seconds_since(t0) < 10;) {
         const ssize_t n = send(fd, line.data(), line.size(), MSG_NOSIGNAL);
         if (n <= 0) break;  // cut off
         sent += n;
@@ -154,7 +154,7 @@ TEST(Hostile, AHeadSentTooSlowlyGets408AndAnIdleConnectionIsClosed) {
   }
   answer += read_until_closed(slow, 3 * scale);
   EXPECT_EQ(status_in(answer), 408) << answer;
-  EXPECT_LT(seconds_since(t0), 3 * scale);
+  EXPECT_LT(limits_seconds_since(t0), 3 * scale);
   close(slow);
   // Connected, nothing sent: closed after the keep-alive time.
   const int idle = test::connect_loopback(s.port());
@@ -162,10 +162,10 @@ TEST(Hostile, AHeadSentTooSlowlyGets408AndAnIdleConnectionIsClosed) {
   close(idle);
   // After an answer: kept for the next request, then closed when none comes.
   const int kept = test::connect_loopback(s.port());
-  send_all(kept, get("/api/state"));
+  send_whole(kept, get("/api/state"));
   char buf[8192];
   EXPECT_GT(recv(kept, buf, sizeof buf, 0), 12);
-  send_all(kept, get("/api/params"));  // the same connection answers again
+  send_whole(kept, get("/api/params"));  // the same connection answers again
   EXPECT_GT(recv(kept, buf, sizeof buf, 0), 12);
   EXPECT_TRUE(closed_within(kept, 4 * scale));
   close(kept);
@@ -181,7 +181,7 @@ TEST(Hostile, AThousandIdleAndSlowlorisConnectionsLeaveAGoodClientAnswered) {
     if (const int fd = test::connect_loopback(s.port()); fd >= 0) idle.push_back(fd);
   for (int i = 0; i < 250; ++i)
     if (const int fd = test::connect_loopback(s.port()); fd >= 0) {
-      send_all(fd, "GET / HTTP/1.1\r\n");
+      send_whole(fd, "GET / HTTP/1.1\r\n");
       slow.push_back(fd);
     }
   ASSERT_GT(idle.size() + slow.size(), 1200u);
@@ -200,13 +200,13 @@ TEST(Hostile, AThousandIdleAndSlowlorisConnectionsLeaveAGoodClientAnswered) {
     c.set_read_timeout(5, 0);
     const auto t0 = Clock::now();
     EXPECT_EQ(test::status_of(c.Get("/api/state")), 200);
-    worst_state = std::max(worst_state, seconds_since(t0));
+    worst_state = std::max(worst_state, limits_seconds_since(t0));
   }
   EXPECT_LT(worst_state, 1.0 * scale);
   const auto t0 = Clock::now();
   const auto parts = test::read_parts(s, 1, 10);
   EXPECT_EQ(parts.size(), 1u);
-  EXPECT_LT(seconds_since(t0), 2.0 * scale) << "the stream's first part";
+  EXPECT_LT(limits_seconds_since(t0), 2.0 * scale) << "the stream's first part";
   done = true;
   drip.join();
   for (int fd : idle) close(fd);
@@ -222,7 +222,7 @@ TEST(Hostile, StreamsThatNeverReadGiveBackTheirSlots) {
     const int fd = test::connect_loopback(s.port());
     int small = 4096;
     setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &small, sizeof small);
-    send_all(fd, get("/stream.mjpg"));
+    send_whole(fd, get("/stream.mjpg"));
     stuck.push_back(fd);
   }
   httplib::Client c = s.client();
@@ -230,7 +230,7 @@ TEST(Hostile, StreamsThatNeverReadGiveBackTheirSlots) {
   const auto t0 = Clock::now();
   EXPECT_TRUE(test::wait_for([&] { return test::get_json(c, "/api/state")["clients"] == 0; }, 15))
       << "the stuck streams kept their slots";
-  EXPECT_LT(seconds_since(t0), 8 * test::time_scale());
+  EXPECT_LT(limits_seconds_since(t0), 8 * test::time_scale());
   EXPECT_EQ(test::read_parts(s, 2, 10).size(), 2u) << "a new viewer gets the stream";
   for (int fd : stuck) close(fd);
 }
@@ -239,13 +239,13 @@ TEST(Hostile, SigtermEndsTheProcessWithinASecondWhateverClientsDo) {
   ServeProcess s;
   ASSERT_EQ(test::read_parts(s, 1, 10).size(), 1u);
   const int drip = test::connect_loopback(s.port());
-  send_all(drip, "GET /api/state HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Drip: ");
+  send_whole(drip, "GET /api/state HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Drip: ");
   const int half = test::connect_loopback(s.port());
-  send_all(half,
-           "POST /api/params HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
-           "Content-Length: 1000\r\n\r\n{\"middle_grey\": ");
+  send_whole(half,
+             "POST /api/params HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
+             "Content-Length: 1000\r\n\r\n{\"middle_grey\": ");
   const int stream = test::connect_loopback(s.port());
-  send_all(stream, get("/stream.mjpg"));
+  send_whole(stream, get("/stream.mjpg"));
   std::atomic<bool> done{false};
   std::thread dripping([&] {
     while (!done) {
@@ -388,13 +388,13 @@ TEST(Hostile, AnUndecodableChannelIsItsOwnFailureOnly) {
     const auto t0 = Clock::now();
     auto r = c.Get(path);
     EXPECT_TRUE(r) << path;
-    EXPECT_LT(seconds_since(t0), 1.0 * scale) << path;
+    EXPECT_LT(limits_seconds_since(t0), 1.0 * scale) << path;
     return r ? r->status : -1;
   };
   const auto t0 = Clock::now();
   auto thumb = c.Get("/thumbnail.jpg");
   ASSERT_TRUE(thumb);
-  EXPECT_LT(seconds_since(t0), 10 * scale);
+  EXPECT_LT(limits_seconds_since(t0), 10 * scale);
   EXPECT_EQ(thumb->status, 503);
   EXPECT_NE(thumb->body.find("bad.hdr"), std::string::npos) << thumb->body;
   EXPECT_EQ(thumb->body.find(dir), std::string::npos) << "a folder in the answer: " << thumb->body;

@@ -4,6 +4,7 @@
 // again once its file changes.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <spdlog/spdlog.h>
 
 #include <chrono>
 #include <cmath>
@@ -22,6 +23,11 @@ namespace hdrcast {
 namespace {
 
 namespace fs = std::filesystem;
+
+// spdlog's default logger made now, on the main thread, before any pipeline thread logs: made
+// first inside Debian's libspdlog (no TSan there) on a pipeline thread, ThreadSanitizer could
+// not see its making ordered before the reads of another thread.
+[[maybe_unused]] const spdlog::logger* const kLogger = spdlog::default_logger_raw();
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
@@ -50,7 +56,7 @@ PipelineOptions run_options() {
   return o;
 }
 
-int64_t failures(const PipelineSnapshot& s) {
+int64_t failed_count(const PipelineSnapshot& s) {
   int64_t n = 0;
   for (const auto& [reason, count] : s.failed) n += count;
   return n;
@@ -76,7 +82,7 @@ TEST(UnreadableFrames, ARunThatAsksEndsWhenNoFrameOfAPassDecodes) {
   const PipelineSnapshot s = p.snapshot();
   EXPECT_TRUE(s.unreadable);
   EXPECT_EQ(s.frames_out, 0);
-  EXPECT_EQ(failures(s), 3) << "one pass, then the end";
+  EXPECT_EQ(failed_count(s), 3) << "one pass, then the end";
   ASSERT_TRUE(s.last_failure);
   EXPECT_EQ(s.last_failure->reason, "format");
   EXPECT_EQ(fs::path(s.last_failure->file).filename(), "0002.hdr");
@@ -105,7 +111,7 @@ TEST(UnreadableFrames, AServedSourceBacksOffAndRecoversWhenAFrameIsFixed) {
   std::this_thread::sleep_for(2s);
   const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   // Passes at about 0, 0.5, 1.5 (and 3.5) s: without the backoff, thousands of reads.
-  const int64_t tried = failures(p.snapshot());
+  const int64_t tried = failed_count(p.snapshot());
   EXPECT_GE(tried, 3);
   EXPECT_LE(tried, 3 * (2 + int64_t(std::log2(1 + seconds / 0.5)) + 1)) << seconds << " s";
   write_frame(dir / "0001.hdr", 32, 16, 7);
@@ -212,13 +218,13 @@ TEST(UnreadableFrames, AFollowedFrameWrittenInTwoClosesIsShown) {
   p.start();
   ASSERT_TRUE(test::wait_for([&] { return p.snapshot().frames_in >= 1; }));
   std::ofstream(dir / "0001.hdr", std::ios::binary) << whole.substr(0, whole.size() / 2);
-  ASSERT_TRUE(test::wait_for([&] { return failures(p.snapshot()) >= 1; }))
+  ASSERT_TRUE(test::wait_for([&] { return failed_count(p.snapshot()) >= 1; }))
       << "the half frame was not read";
   std::ofstream(dir / "0001.hdr", std::ios::binary | std::ios::app)
       << whole.substr(whole.size() / 2);
   EXPECT_TRUE(test::wait_for([&] { return p.snapshot().src_frame == 1; }))
       << "the completed frame was never shown: " << p.snapshot().frames_in << " decoded, "
-      << failures(p.snapshot()) << " failed, " << p.snapshot().dropped << " dropped, "
+      << failed_count(p.snapshot()) << " failed, " << p.snapshot().dropped << " dropped, "
       << p.snapshot().frames_out << " out, of " << p.snapshot().source_frames;
   p.stop();
 }
