@@ -323,7 +323,8 @@ def attack_unix(exe):
     if code == "running":
         p.send_signal(signal.SIGTERM); p.wait(5)
     first.stop()
-    return {"a second server on a live --unix path": f"exit {code}; the first {'still reached' if reached else 'unreachable'}"}
+    second = "refused (exit 1)" if code == 1 else ("took the path" if code == "running" else f"exit {code}")
+    return {"a second server on a live --unix path": f"{second}; a server {'answers' if reached else 'does not answer'} there"}
 
 
 def attack_render(exe):

@@ -110,12 +110,20 @@ void ConnectionGate::give_back(Connection c) {
       c.fd = -1;
     }
   }
+  --handed_out_;
   if (c.fd >= 0) {
     close(c.fd);
     return;
   }
   const uint64_t one = 1;
   [[maybe_unused]] const ssize_t n = write(wake_fd_, &one, sizeof one);
+}
+
+void ConnectionGate::closed() {
+  if (handed_out_.fetch_sub(1) >= limits_.max_open) {  // the gate may be waiting for room
+    const uint64_t one = 1;
+    [[maybe_unused]] const ssize_t n = write(wake_fd_, &one, sizeof one);
+  }
 }
 
 void ConnectionGate::stop() {
@@ -163,6 +171,7 @@ void ConnectionGate::loop() {
       incoming.swap(incoming_);
     }
     for (Connection& c : incoming) add(std::move(c));
+    if (!listening_ && waiting_.size() + handed_out_ < limits_.max_open) resume_accepting();
     for (int i = 0; i < n; ++i) {
       const int fd = events[i].data.fd;
       if (fd == wake_fd_) {
@@ -184,6 +193,13 @@ void ConnectionGate::loop() {
 
 void ConnectionGate::accept_all() {
   while (true) {
+    // At max_open with none waiting (all are being answered), accepting pauses until one
+    // closes (the kernel's backlog holds the newcomers); with some waiting, add() makes room.
+    if (waiting_.empty() && handed_out_ >= limits_.max_open) {
+      epoll_ctl(epoll_fd_, EPOLL_CTL_DEL, listen_fd_, nullptr);
+      listening_ = false;
+      return;
+    }
     sockaddr_storage remote{};
     socklen_t len = sizeof remote;
     const int fd = accept4(listen_fd_, reinterpret_cast<sockaddr*>(&remote), &len,
@@ -219,7 +235,9 @@ void ConnectionGate::accept_all() {
 }
 
 void ConnectionGate::add(Connection c) {
-  while (waiting_.size() >= limits_.max_waiting && !waiting_.empty()) evict_oldest();
+  while (!waiting_.empty() && (waiting_.size() >= limits_.max_waiting ||
+                               waiting_.size() + handed_out_ >= limits_.max_open))
+    evict_oldest();
   auto w = std::make_unique<Waiting>();
   w->since = Clock::now();
   w->c = std::move(c);
@@ -297,6 +315,7 @@ void ConnectionGate::look_at_head(Waiting& w) {
     std::lock_guard lock(mutex_);
     figures_.waiting = waiting_.size();
   }
+  ++handed_out_;
   serve_(std::move(c));
 }
 
@@ -350,12 +369,14 @@ void ConnectionGate::expire(Clock::time_point now) {
       if (waiting_[fd]->linger_until == Clock::time_point{}) ++figures_.idle_closed;
   }
   for (int fd : closing) close_waiting(fd);
-  if (!listening_) {
-    epoll_event ev{};
-    ev.events = EPOLLIN;
-    ev.data.fd = listen_fd_;
-    listening_ = epoll_ctl(epoll_fd_, EPOLL_CTL_ADD, listen_fd_, &ev) == 0;
-  }
+  if (!listening_) resume_accepting();
+}
+
+void ConnectionGate::resume_accepting() {
+  epoll_event ev{};
+  ev.events = EPOLLIN;
+  ev.data.fd = listen_fd_;
+  listening_ = epoll_ctl(epoll_fd_, EPOLL_CTL_ADD, listen_fd_, &ev) == 0;
 }
 
 void ConnectionGate::evict_oldest() {

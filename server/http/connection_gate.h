@@ -8,6 +8,7 @@
 // credentials included) can make the server hold more than head_bytes for it.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -30,7 +31,10 @@ struct ConnectionLimits {
   std::chrono::milliseconds head_time{10'000};  // the head, from its first byte; also the body
   std::chrono::milliseconds idle{5'000};        // before a request's first byte
   size_t max_waiting = 4096;                    // connections waiting for a head at once
-  int requests_per_connection = 100;            // then the answer says Connection: close
+  // Connections open at once, waiting or being answered: with the head limit, what all of them
+  // can make the server hold before authentication (8192 x 16 KiB = 128 MiB at most).
+  size_t max_open = 8192;
+  int requests_per_connection = 100;  // then the answer says Connection: close
 };
 
 // An open connection whose head is complete (or that waits for its next one).
@@ -75,6 +79,8 @@ class ConnectionGate {
   Result<void> start(int listen_fd);
   // A served connection waits for its next request here (keep-alive); closed if stopped.
   void give_back(Connection c);
+  // A served connection was closed by its worker: room for another.
+  void closed();
   // Closes the listener and every connection waiting here, now; idempotent. stop_fd() stays
   // readable from then on, so a worker that polls it with its socket wakes at once.
   void stop();
@@ -99,11 +105,13 @@ class ConnectionGate {
   void close_waiting(int fd);
   void expire(std::chrono::steady_clock::time_point now);
   void evict_oldest();
+  void resume_accepting();
 
   const ConnectionLimits limits_;
   const std::function<void(Connection)> serve_;
   int listen_fd_ = -1, epoll_fd_ = -1, wake_fd_ = -1, stop_fd_ = -1;
-  bool listening_ = true;  // false while accept() fails for want of descriptors
+  bool listening_ = true;  // false while accept() fails for want of descriptors, or max_open
+  std::atomic<size_t> handed_out_{0};  // connections given to `serve` and not back or closed
 
   mutable std::mutex mutex_;  // guards incoming_, stopping_ and figures_
   std::vector<Connection> incoming_;

@@ -218,8 +218,9 @@ struct HttpService::Impl {
     // Room for the streams, their workers and the files the pipelines read, beside the heads.
     const size_t descriptors = raise_descriptor_limit();
     const size_t reserved = size_t(o.max_clients) * 2 + 256;
-    limits.max_waiting =
-        std::min(limits.max_waiting, descriptors > reserved + 64 ? descriptors - reserved : 64);
+    const size_t room = descriptors > reserved + 64 ? descriptors - reserved : 64;
+    limits.max_waiting = std::min(limits.max_waiting, room);
+    limits.max_open = std::min(limits.max_open, room + size_t(o.max_clients) + 16);
     return limits;
   }
 
@@ -235,6 +236,7 @@ struct HttpService::Impl {
   void serve_connection(Connection c) {
     if (gate.stopping()) {
       ::close(c.fd);
+      gate.closed();
       return;
     }
     ConnectionStream stream(c, gate.stop_fd(), gate.limits().head_time, {});
@@ -250,6 +252,7 @@ struct HttpService::Impl {
       gate.give_back(std::move(c));
     } else {
       ::close(c.fd);
+      gate.closed();
     }
   }
 

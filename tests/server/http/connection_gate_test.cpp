@@ -3,10 +3,15 @@
 #include "http/connection_gate.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <mutex>
 #include <string>
+#include <thread>
 
 #include "base/viewer_text.h"
+#include "http/listen_socket.h"
+#include "support/serve_process.h"
 
 namespace hdrcast {
 namespace {
@@ -54,6 +59,75 @@ TEST(ConnectionGate, EachLimitHasItsVerdictAndAByteAtATimeGivesTheSame) {
     EXPECT_EQ(pieces.verdict, whole.verdict) << bytes;
     EXPECT_EQ(pieces.end, whole.end) << bytes;
   }
+}
+
+ConnectionLimits limits_with_two_waiting() {
+  ConnectionLimits limits;
+  limits.max_waiting = 2;
+  return limits;
+}
+
+// A gate of its own: at max_open the next connection waits in the kernel until a served one
+// closes, and at max_waiting a new connection closes the one that has waited longest.
+TEST(ConnectionGate, OpenAndWaitingConnectionsAreBounded) {
+  auto listener = listen_tcp("127.0.0.1", 0);
+  ASSERT_TRUE(listener) << listener.error().message;
+  std::mutex mutex;
+  std::vector<Connection> served;
+  ConnectionLimits limits;
+  limits.max_open = 2;
+  ConnectionGate gate(limits, [&](Connection c) {
+    std::lock_guard lock(mutex);
+    served.push_back(std::move(c));
+  });
+  ASSERT_TRUE(gate.start(listener->fd));
+  auto served_count = [&] {
+    std::lock_guard lock(mutex);
+    return served.size();
+  };
+  const std::string head = "GET / HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
+  std::vector<int> clients;
+  auto client = [&] {
+    clients.push_back(test::connect_loopback(listener->port));
+    ASSERT_GE(clients.back(), 0);
+    ASSERT_EQ(send(clients.back(), head.data(), head.size(), MSG_NOSIGNAL), ssize_t(head.size()));
+  };
+  client();
+  client();
+  ASSERT_TRUE(test::wait_for([&] { return served_count() == 2; }));
+  client();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_EQ(served_count(), 2u) << "a third was taken past max_open";
+  {
+    std::lock_guard lock(mutex);
+    close(served.front().fd);
+  }
+  gate.closed();
+  EXPECT_TRUE(test::wait_for([&] { return served_count() == 3; })) << "no room was made";
+  {
+    std::lock_guard lock(mutex);
+    for (size_t i = 1; i < served.size(); ++i) close(served[i].fd);
+  }
+  gate.closed();
+  gate.closed();
+  // With room for two waiting connections (nothing sent on them), a third closes the first.
+  ConnectionGate waiting_gate(limits_with_two_waiting(), [](Connection c) { close(c.fd); });
+  auto second_listener = listen_tcp("127.0.0.1", 0);
+  ASSERT_TRUE(second_listener);
+  ASSERT_TRUE(waiting_gate.start(second_listener->fd));
+  const int first = test::connect_loopback(second_listener->port);
+  ASSERT_TRUE(test::wait_for([&] { return waiting_gate.figures().waiting == 1; }, 3))
+      << waiting_gate.figures().waiting << " waiting, " << waiting_gate.figures().accepted
+      << " accepted, " << waiting_gate.figures().evicted << " evicted";
+  const int second = test::connect_loopback(second_listener->port);
+  ASSERT_TRUE(test::wait_for([&] { return waiting_gate.figures().waiting == 2; }));
+  const int third = test::connect_loopback(second_listener->port);
+  ASSERT_TRUE(test::wait_for([&] { return waiting_gate.figures().evicted == 1; }));
+  char byte;
+  EXPECT_EQ(recv(first, &byte, 1, 0), 0) << "the longest waiting was not the one closed";
+  gate.stop();
+  for (int fd : clients) close(fd);
+  for (int fd : {first, second, third}) close(fd);
 }
 
 TEST(ViewerText, PathsLoseTheirFoldersAndTheRestStays) {
