@@ -18,7 +18,7 @@ target_compile_definitions(hdrcast_test_support PUBLIC
 # `hdrcast serve` as a child process, for the suites that test the service end to end.
 add_library(hdrcast_serve_support STATIC support/serve_process.cpp)
 target_link_libraries(hdrcast_serve_support PUBLIC hdrcast_test_support nlohmann_json::nlohmann_json
-  PkgConfig::HTTPLIB PRIVATE hdrcast_warnings PkgConfig::TURBOJPEG)
+  PkgConfig::HTTPLIB PRIVATE hdrcast_warnings PkgConfig::TURBOJPEG spdlog::spdlog)
 add_dependencies(hdrcast_serve_support hdrcast)
 
 # tests/core: no OpenImageIO, so each test process starts in milliseconds.

@@ -249,31 +249,37 @@ def follow_folder(exe):
     return d
 
 
-def attack_live_folder(exe):
-    out = {}
+def followed_server(exe):
+    """A server on a followed copy of the tiny sequence (%04d.hdr), its first frame shown."""
     d = follow_folder(exe)
     s = Server(exe, [os.path.join(d, "%04d.hdr"), "--follow"])
-    s.get("/snapshot.jpg"); time.sleep(1)
+    s.get("/snapshot.jpg")
+    time.sleep(1)
+    return d, s
+
+
+def state_of(s):
+    return json.load(urllib.request.urlopen(f"http://127.0.0.1:{s.port}/api/state", timeout=5))
+
+
+def attack_live_folder(exe):
+    out = {}
+    d, s = followed_server(exe)
     r0, c0 = rss_mb(s.p.pid), cpu_s(s.p.pid)
     shutil.copy(os.path.join(d, "0000.hdr"), os.path.join(d, "9999999.hdr"))
     time.sleep(4)
-    st = json.load(urllib.request.urlopen(f"http://127.0.0.1:{s.port}/api/state", timeout=5))
+    st = state_of(s)
     out["9999999.hdr in a followed folder: source_frames, resident MB, CPU"] = (
         f"{st['source_frames']}, {r0:.0f} -> {rss_mb(s.p.pid):.0f}, {100 * (cpu_s(s.p.pid) - c0) / 4:.0f} % of a core")
     s.stop()
-    d = follow_folder(exe)
-    s = Server(exe, [os.path.join(d, "%04d.hdr"), "--follow"])
-    s.get("/snapshot.jpg"); time.sleep(1)
+    d, s = followed_server(exe)
     r0 = rss_mb(s.p.pid)
     flat_rle_file(os.path.join(d, "0012.hdr"), 16384, 16384)
     time.sleep(6)
-    st = json.load(urllib.request.urlopen(f"http://127.0.0.1:{s.port}/api/state", timeout=5))
     out["a 16384x16384 frame among 256x144: resident MB, failed"] = (
-        f"{r0:.0f} -> {rss_mb(s.p.pid):.0f}, {st['failed']['reasons']}")
+        f"{r0:.0f} -> {rss_mb(s.p.pid):.0f}, {state_of(s)['failed']['reasons']}")
     s.stop()
-    d = follow_folder(exe)
-    s = Server(exe, [os.path.join(d, "%04d.hdr"), "--follow"])
-    s.get("/snapshot.jpg"); time.sleep(1)
+    d, s = followed_server(exe)
     whole = open(os.path.join(d, "0003.hdr"), "rb").read()
     with open(os.path.join(d, "0012.hdr"), "wb") as f: f.write(whole[:len(whole) // 2])
     time.sleep(1)
@@ -281,8 +287,7 @@ def attack_live_folder(exe):
     shown = False
     t0 = time.time()
     while time.time() - t0 < 5 and not shown:
-        st = json.load(urllib.request.urlopen(f"http://127.0.0.1:{s.port}/api/state", timeout=5))
-        shown = st["src_frame"] == 12
+        shown = state_of(s)["src_frame"] == 12
         time.sleep(0.1)
     out["a frame written in two closes"] = "shown" if shown else "lost"
     s.stop()

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <signal.h>
+#include <spdlog/spdlog.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <turbojpeg.h>
@@ -22,6 +23,16 @@
 #include "support/test_support.h"
 
 namespace hdrcast::test {
+
+namespace {
+
+// spdlog's default logger made at start-up, on the main thread, as the executable makes it
+// before any thread: made first on a pipeline thread of an in-process test, inside Debian's
+// libspdlog (built without TSan), ThreadSanitizer could not see it ordered before another
+// thread's use.
+[[maybe_unused]] const spdlog::logger* const kLoggerMadeFirst = spdlog::default_logger_raw();
+
+}  // namespace
 
 using Clock = std::chrono::steady_clock;
 

@@ -3,7 +3,6 @@
 // meanwhile every other channel starts, stops and makes its poster (the ThreadSanitizer suite
 // runs this).
 #include <gtest/gtest.h>
-#include <spdlog/spdlog.h>
 
 #include <atomic>
 #include <chrono>
@@ -18,11 +17,6 @@ namespace hdrcast {
 namespace {
 
 namespace fs = std::filesystem;
-
-// spdlog's default logger made now, on the main thread, before any pipeline thread logs: made
-// first inside Debian's libspdlog (no TSan there) on a pipeline thread, ThreadSanitizer could
-// not see its making ordered before the reads of another thread.
-[[maybe_unused]] const spdlog::logger* const kLogger = spdlog::default_logger_raw();
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 

@@ -4,12 +4,12 @@
 // again once its file changes.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
-#include <spdlog/spdlog.h>
 
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <thread>
 
 #include "pipeline/frame_hub.h"
@@ -23,11 +23,6 @@ namespace hdrcast {
 namespace {
 
 namespace fs = std::filesystem;
-
-// spdlog's default logger made now, on the main thread, before any pipeline thread logs: made
-// first inside Debian's libspdlog (no TSan there) on a pipeline thread, ThreadSanitizer could
-// not see its making ordered before the reads of another thread.
-[[maybe_unused]] const spdlog::logger* const kLogger = spdlog::default_logger_raw();
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
@@ -56,6 +51,36 @@ PipelineOptions run_options() {
   return o;
 }
 
+// Plays the scene's frames once, unpaced, up to max_frames, and returns what the run saw.
+PipelineSnapshot play_once(const Scene& scene, PipelineOptions o) {
+  auto frames = resolve_frames(scene);
+  EXPECT_TRUE(frames) << frames.error().message;
+  if (!frames) return {};
+  FrameHub hub;
+  LiveParamsStore params(LiveParams::from_scene(scene));
+  Pipeline p(scene, *frames, o, hub, params);
+  p.start();
+  EXPECT_TRUE(p.wait_for(20s)) << "the run did not end";
+  p.stop();
+  return p.snapshot();
+}
+
+// A paced (served) pipeline over the scene's frames, started; stopped when it goes.
+struct PacedRun {
+  explicit PacedRun(const Scene& scene) : params(LiveParams::from_scene(scene)) {
+    auto frames = resolve_frames(scene);
+    EXPECT_TRUE(frames);
+    PipelineOptions o = run_options();
+    o.realtime = true;
+    pipeline = std::make_unique<Pipeline>(scene, frames ? *frames : std::vector<FrameRef>{}, o, hub,
+                                          params);
+    pipeline->start();
+  }
+  FrameHub hub;
+  LiveParamsStore params;
+  std::unique_ptr<Pipeline> pipeline;
+};
+
 int64_t failed_count(const PipelineSnapshot& s) {
   int64_t n = 0;
   for (const auto& [reason, count] : s.failed) n += count;
@@ -68,18 +93,10 @@ TEST(UnreadableFrames, ARunThatAsksEndsWhenNoFrameOfAPassDecodes) {
   for (int i = 0; i < 3; ++i) write_garbage(dir / fmt::format("{:04d}.hdr", i));
   Scene scene = folder_scene(dir);
   scene.loop = true;  // would go round for ever
-  auto frames = resolve_frames(scene);
-  ASSERT_TRUE(frames) << frames.error().message;
-  FrameHub hub;
-  LiveParamsStore params(LiveParams::from_scene(scene));
   PipelineOptions o = run_options();
   o.end_when_unreadable = true;
   o.max_frames = 1000;
-  Pipeline p(scene, *frames, o, hub, params);
-  p.start();
-  ASSERT_TRUE(p.wait_for(20s)) << "the run did not end";
-  p.stop();
-  const PipelineSnapshot s = p.snapshot();
+  const PipelineSnapshot s = play_once(scene, o);
   EXPECT_TRUE(s.unreadable);
   EXPECT_EQ(s.frames_out, 0);
   EXPECT_EQ(failed_count(s), 3) << "one pass, then the end";
@@ -97,15 +114,10 @@ TEST(UnreadableFrames, AServedSourceBacksOffAndRecoversWhenAFrameIsFixed) {
   const fs::path dir = test::temp_path("unreadable-served");
   fs::create_directories(dir);
   for (int i = 0; i < 3; ++i) write_garbage(dir / fmt::format("{:04d}.hdr", i));
-  Scene scene = folder_scene(dir);
-  auto frames = resolve_frames(scene);
-  ASSERT_TRUE(frames);
-  FrameHub hub;
-  LiveParamsStore params(LiveParams::from_scene(scene));
-  PipelineOptions o = run_options();
-  o.realtime = true;
-  Pipeline p(scene, *frames, o, hub, params);
-  p.start();
+  const Scene scene = folder_scene(dir);
+  PacedRun run(scene);
+  Pipeline& p = *run.pipeline;
+  FrameHub& hub = run.hub;
   const auto t0 = Clock::now();
   ASSERT_TRUE(test::wait_for([&] { return p.snapshot().unreadable; }));
   std::this_thread::sleep_for(2s);
@@ -130,17 +142,9 @@ TEST(UnreadableFrames, AFrameOfAnotherSizeIsSkippedAsSizeUnlessTheSceneMixesSize
     Scene scene = folder_scene(dir);
     scene.loop = false;
     scene.mixed_sizes = mixed;
-    auto frames = resolve_frames(scene);
-    ASSERT_TRUE(frames);
-    FrameHub hub;
-    LiveParamsStore params(LiveParams::from_scene(scene));
     PipelineOptions o = run_options();
     o.max_frames = 4;
-    Pipeline p(scene, *frames, o, hub, params);
-    p.start();
-    ASSERT_TRUE(p.wait_for(20s));
-    p.stop();
-    const PipelineSnapshot s = p.snapshot();
+    const PipelineSnapshot s = play_once(scene, o);
     EXPECT_EQ(s.frames_out, mixed ? 4 : 3) << "mixed " << mixed;
     EXPECT_EQ(s.failed.count("size") ? s.failed.at("size") : 0, mixed ? 0 : 1);
   }
@@ -154,18 +158,10 @@ TEST(UnreadableFrames, AFrameOverThePixelLimitIsSkippedBeforeItIsRead) {
   Scene scene = folder_scene(dir);
   scene.loop = false;
   scene.mixed_sizes = true;
-  auto frames = resolve_frames(scene);
-  ASSERT_TRUE(frames);
-  FrameHub hub;
-  LiveParamsStore params(LiveParams::from_scene(scene));
   PipelineOptions o = run_options();
   o.max_frames = 3;
   o.max_frame_pixels = 64 * 64;
-  Pipeline p(scene, *frames, o, hub, params);
-  p.start();
-  ASSERT_TRUE(p.wait_for(20s));
-  p.stop();
-  const PipelineSnapshot s = p.snapshot();
+  const PipelineSnapshot s = play_once(scene, o);
   EXPECT_EQ(s.frames_out, 2);
   ASSERT_EQ(s.failed.count("limit"), 1u);
   EXPECT_EQ(s.failed.at("limit"), 1);
@@ -208,14 +204,8 @@ TEST(UnreadableFrames, AFollowedFrameWrittenInTwoClosesIsShown) {
   fs::remove(dir / "whole.tmp");
   Scene scene = folder_scene(dir);
   scene.follow = true;
-  auto frames = resolve_frames(scene);
-  ASSERT_TRUE(frames);
-  FrameHub hub;
-  LiveParamsStore params(LiveParams::from_scene(scene));
-  PipelineOptions o = run_options();
-  o.realtime = true;
-  Pipeline p(scene, *frames, o, hub, params);
-  p.start();
+  PacedRun run(scene);
+  Pipeline& p = *run.pipeline;
   ASSERT_TRUE(test::wait_for([&] { return p.snapshot().frames_in >= 1; }));
   std::ofstream(dir / "0001.hdr", std::ios::binary) << whole.substr(0, whole.size() / 2);
   ASSERT_TRUE(test::wait_for([&] { return failed_count(p.snapshot()) >= 1; }))
