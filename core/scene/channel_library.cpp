@@ -129,8 +129,8 @@ void read_library_folder(const fs::path& dir, const SceneAdjustment& adjust, boo
                          ChannelLibrary& out, std::vector<std::string>& sources,
                          std::optional<Error>& failure) {
   Found found;
-  std::error_code ec;
-  Walk w{fs::weakly_canonical(dir, ec), links_out, {}, out.skipped};
+  std::error_code root_error;
+  Walk w{fs::weakly_canonical(dir, root_error), links_out, {}, out.skipped};
   walk(dir, 0, found, w);
   std::set<fs::path> played;  // folders some scene file beside them plays
   std::vector<std::pair<Scene, std::string>> scenes;
