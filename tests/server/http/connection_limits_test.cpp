@@ -122,7 +122,8 @@ TEST(Hostile, EndlessHeaderLinesCostTheServerNoMemory) {
       const int fd = test::connect_loopback(s.port());
       if (fd < 0) return;
       send_whole(fd, "GET /api/state HTTP/1.1\r\nHost: 127.0.0.1\r\n");
-      const std::string line = "X-Flood: " + std::string(4000, 'f') + "\r\n";
+      std::string line = "X-Flood: ";  // built in steps: GCC 12 warns wrongly on a + b + c
+      line.append(4000, 'f').append("\r\n");
       const auto t0 = Clock::now();
       for (int64_t sent = 0; sent < (int64_t(100) << 20) && limits_seconds_since(t0) < 10;) {
         const ssize_t n = send(fd, line.data(), line.size(), MSG_NOSIGNAL);
