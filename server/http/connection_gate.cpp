@@ -6,6 +6,7 @@
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <netinet/in.h>
+#include <netinet/tcp.h>
 #include <spdlog/spdlog.h>
 #include <sys/epoll.h>
 #include <sys/eventfd.h>
@@ -218,6 +219,12 @@ void ConnectionGate::accept_all() {
         spdlog::warn("connection gate: out of file descriptors; accepting again shortly");
       }
       return;  // EAGAIN: all taken
+    }
+    if (remote.ss_family == AF_INET || remote.ss_family == AF_INET6) {
+      // An answer goes out in two writes (head, body): without this, the second waits for the
+      // client's delayed acknowledgement of the first, 40 ms a request on a kept connection.
+      const int one = 1;
+      setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
     }
     Connection c;
     c.fd = fd;
