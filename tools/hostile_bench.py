@@ -346,10 +346,33 @@ def attack_render(exe):
     return {"render of three unreadable frames": f"{time.time() - t0:.2f} s (exit {code})"}
 
 
+def request_rate(exe):
+    """Not an attack: what the path a request takes costs, /api/state answered a second on one
+    kept connection and on a new connection each (one client, 4 s each)."""
+    import http.client
+    s = Server(exe, [tiny_sequence(exe)])
+    def rate(keep):
+        n, t0 = 0, time.time()
+        c = http.client.HTTPConnection("127.0.0.1", s.port, timeout=5)
+        while time.time() - t0 < 4:
+            if not keep:
+                c = http.client.HTTPConnection("127.0.0.1", s.port, timeout=5)
+            c.request("GET", "/api/state")
+            c.getresponse().read()
+            n += 1
+            if not keep:
+                c.close()
+        return n / (time.time() - t0)
+    out = {"answers a second, one kept connection": f"{rate(True):.0f}",
+           "answers a second, a new connection each": f"{rate(False):.0f}"}
+    s.stop()
+    return out
+
+
 ATTACKS = {"bad_channel": attack_bad_channel, "header_flood": attack_header_flood,
            "slow_and_idle": attack_slow_and_idle, "nonreading_streams": attack_nonreading_streams,
            "signals": attack_sigterm, "live_folder": attack_live_folder, "origins": attack_origins,
-           "unix": attack_unix, "render": attack_render}
+           "unix": attack_unix, "render": attack_render, "request_rate": request_rate}
 
 
 def main():
