@@ -569,7 +569,7 @@ struct HttpService::Impl {
         streams.fetch_sub(1);
         return send_error(res, 503, c.viewer_text(r_ok.error().message));
       }
-      return send_stream(res, req, r.hub(slot), c.rendition_parts(slot), limits, [this, &c, slot] {
+      return send_stream(res, r.hub(slot), c.rendition_parts(slot), limits, [this, &c, slot] {
         channels.detach(c, c.renditions().hub(slot));
         c.renditions().release(slot);
         streams.fetch_sub(1);
@@ -579,7 +579,7 @@ struct HttpService::Impl {
       streams.fetch_sub(1);
       return;
     }
-    send_stream(res, req, c.hub(), c.parts(), limits, [this, &c] {
+    send_stream(res, c.hub(), c.parts(), limits, [this, &c] {
       channels.detach(c);
       streams.fetch_sub(1);
     });
@@ -604,7 +604,7 @@ struct HttpService::Impl {
                                     query->width > 0 ? "width" : "hdr"));
     if (!take_stream_slot(res)) return;
     playlist->hub().attach();
-    send_stream(res, req, playlist->hub(), playlist->parts(), limits_for(*query), [this] {
+    send_stream(res, playlist->hub(), playlist->parts(), limits_for(*query), [this] {
       playlist->hub().detach();
       streams.fetch_sub(1);
     });
@@ -635,12 +635,11 @@ struct HttpService::Impl {
   }
 
   // The MJPEG response of `hub`'s frames; `done` runs when the stream ends.
-  void send_stream(Response& res, const Request& req, FrameHub& hub, StreamParts& parts,
-                   StreamLimits limits, std::function<void()> done) {
+  void send_stream(Response& res, FrameHub& hub, StreamParts& parts, StreamLimits limits,
+                   std::function<void()> done) {
     res.set_header("Cache-Control", "no-store, no-cache, must-revalidate");
     res.set_header("Pragma", "no-cache");
     res.set_header("Connection", "close");
-    (void)req;
     res.set_content_provider(
         fmt::format("multipart/x-mixed-replace;boundary={}", kBoundary),
         [this, &hub, &parts, limits](size_t, httplib::DataSink&) {
