@@ -8,6 +8,7 @@
 
 #include "base/viewer_text.h"
 #include "channels/thumbnail.h"
+#include "pipeline/pacing.h"
 #include "scene/frame_sequence.h"
 
 namespace hdrcast {
@@ -154,23 +155,18 @@ PosterTurn& poster_turn() {
   return turn;
 }
 
-std::atomic<bool> posters_cancelled{false};
 constexpr auto kSlice = std::chrono::milliseconds(100);
-
-double unix_now() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
 
 }  // namespace
 
-void Channel::cancel_posters() {
-  posters_cancelled = true;
+void Channel::cancel_poster() {
+  poster_cancelled_ = true;
 }
 
 void Channel::set_fault(std::optional<Fault>& slot, std::string what, const Error& e,
                         std::string file) {
   if (!slot || slot->message != e.message) spdlog::warn("channel {}: {}", entry_.name, e.message);
-  slot = Fault{std::move(what), e.message, std::move(file), unix_now()};
+  slot = Fault{std::move(what), e.message, std::move(file), unix_seconds()};
 }
 
 std::string Channel::viewer_text(const std::string& message) const {
@@ -183,12 +179,9 @@ std::optional<Channel::Fault> Channel::fault() const {
   {
     std::lock_guard lock(mutex_);
     if (start_fault_) return start_fault_;
-    if (pipeline_) {
-      const PipelineSnapshot s = pipeline_->snapshot();
-      if (s.unreadable && s.last_failure)
-        return Fault{"frames", no_frame_read_message(s), s.last_failure->file,
-                     s.last_failure->unix_time};
-    }
+    if (const auto failure = pipeline_ ? pipeline_->unreadable() : std::nullopt)
+      return Fault{"frames", no_frame_read_message(entry_.scene.name, failure), failure->file,
+                   failure->unix_time};
   }
   std::lock_guard lock(thumbnail_mutex_);
   return poster_fault_;
@@ -212,7 +205,7 @@ Result<std::shared_ptr<const std::vector<uint8_t>>> Channel::thumbnail() {
   if (poster_) return poster_;
   if (poster_making_) {  // another request makes it: wait for that one, a while
     const auto until = SteadyClock::now() + kPosterWait;
-    while (poster_making_ && !posters_cancelled && SteadyClock::now() < until)
+    while (poster_making_ && !poster_cancelled_ && SteadyClock::now() < until)
       poster_done_.wait_for(lock, kSlice);
     if (poster_) return poster_;
     if (poster_making_)
@@ -229,7 +222,7 @@ Result<std::shared_ptr<const std::vector<uint8_t>>> Channel::thumbnail() {
   bool busy = true;
   std::string poster_file;  // the file that failed, if one did
   for (auto until = SteadyClock::now() + kPosterWait;
-       !posters_cancelled && SteadyClock::now() < until;)
+       !poster_cancelled_ && SteadyClock::now() < until;)
     if (poster_turn().take(kSlice)) {
       busy = false;
       made = make_poster(poster_file);
@@ -285,7 +278,7 @@ Result<std::shared_ptr<const std::vector<uint8_t>>> Channel::make_poster(std::st
     Pipeline pipeline(scene, std::move(*frames), options, hub, params);
     pipeline.start();
     for (const auto until = SteadyClock::now() + kPosterTime;
-         !(in_time = pipeline.wait_for(kSlice)) && !posters_cancelled &&
+         !(in_time = pipeline.wait_for(kSlice)) && !poster_cancelled_ &&
          SteadyClock::now() < until;) {
     }
     pipeline.stop();

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -89,8 +90,8 @@ class Channel {
   std::optional<Fault> fault() const;
   // `message` as a viewer may read it: the channel's folders, and any other, cut from it.
   std::string viewer_text(const std::string& message) const;
-  // Ends every poster being made, and any wait for one, in the process (the service stops).
-  static void cancel_posters();
+  // Ends the poster being made, and any wait for one, for good (the service stops).
+  void cancel_poster();
 
   static constexpr auto kPosterTime = std::chrono::seconds(20);
   static constexpr auto kPosterWait = std::chrono::seconds(5);
@@ -124,6 +125,7 @@ class Channel {
   mutable std::mutex thumbnail_mutex_;  // guards what follows; never held across a wait
   std::condition_variable poster_done_;
   bool poster_making_ = false;
+  std::atomic<bool> poster_cancelled_{false};  // read without the lock, in the waits
   std::shared_ptr<const std::vector<uint8_t>> poster_, live_;
   std::optional<Fault> poster_fault_;
   Error poster_error_{ErrorCode::corrupt, ""};

@@ -326,26 +326,19 @@ struct HttpService::Impl {
                                                             const std::string& view,
                                                             const std::string& control) const {
     if (view.empty() && control.empty()) return std::nullopt;
-    {
-      const std::string given = req.get_header_value("Authorization");
-      const bool operator_only = !control.empty() && steers(req);
-      const bool is_control = !control.empty() && authorization_matches(given, control);
-      const bool allowed = operator_only
-                               ? is_control
-                               : view.empty() || authorization_matches(given, view) || is_control;
-      if (allowed) return std::nullopt;
-      res.status = 401;
-      res.set_header("WWW-Authenticate", operator_only
-                                             ? "Basic realm=\"hdrcast control\", charset=\"UTF-8\""
-                                             : "Basic realm=\"hdrcast\", charset=\"UTF-8\"");
-      res.set_content(json{{"error", operator_only ? "changing this needs the operator's "
-                                                     "credentials (--control-auth)"
-                                                   : "authentication required"}}
-                          .dump(),
-                      "application/json");
-      if (serving) serving->close_after = true;
-      return httplib::Server::HandlerResponse::Handled;  // CORS headers: allow_cross_origin()
-    }
+    const std::string given = req.get_header_value("Authorization");
+    const bool operator_only = !control.empty() && steers(req);
+    const bool is_control = !control.empty() && authorization_matches(given, control);
+    const bool allowed = operator_only
+                             ? is_control
+                             : view.empty() || authorization_matches(given, view) || is_control;
+    if (allowed) return std::nullopt;
+    res.set_header("WWW-Authenticate", operator_only
+                                           ? "Basic realm=\"hdrcast control\", charset=\"UTF-8\""
+                                           : "Basic realm=\"hdrcast\", charset=\"UTF-8\"");
+    return refuse(res, 401,
+                  operator_only ? "changing this needs the operator's credentials (--control-auth)"
+                                : "authentication required");
   }
 
   // --allow-origin: the header on every response, and preflights answered for any path.
@@ -411,7 +404,10 @@ struct HttpService::Impl {
     r.viewers = c.viewers();
     r.renditions = c.renditions().keys();
     r.fault = c.fault();
-    if (r.fault) r.fault->message = c.viewer_text(r.fault->message);
+    if (r.fault) {  // as a viewer may read it
+      r.fault->message = c.viewer_text(r.fault->message);
+      r.fault->file = std::filesystem::path(r.fault->file).filename().string();
+    }
     r.width = c.entry().width;
     r.height = c.entry().height;
     if (const auto frame = c.hub().latest()) {
@@ -787,9 +783,9 @@ void HttpService::stop() {
   for (const auto& channel : m.channels.channels()) {
     channel->hub().stop();
     channel->renditions().stop();
+    channel->cancel_poster();
   }
   if (m.playlist) m.playlist->hub().stop();
-  Channel::cancel_posters();
   m.server.set_running(-1);
   m.gate.stop();  // no new connection; every worker's wait on a socket ends
   m.sender.stop();

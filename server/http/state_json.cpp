@@ -3,10 +3,7 @@
 
 #include <fmt/format.h>
 
-#include <filesystem>
 #include <functional>
-
-#include "base/viewer_text.h"
 
 namespace hdrcast {
 
@@ -14,13 +11,10 @@ using json = nlohmann::json;
 
 namespace {
 
-// A channel's fault as a viewer may see it: no folder of the library in it.
+// A channel's fault (cut for viewers by the caller, as ChannelReport says).
 json fault_json(const std::optional<Channel::Fault>& f) {
   if (!f) return nullptr;
-  return {{"what", f->what},
-          {"message", without_folders(f->message)},
-          {"file", std::filesystem::path(f->file).filename().string()},
-          {"since", f->unix_time}};
+  return {{"what", f->what}, {"message", f->message}, {"file", f->file}, {"since", f->unix_time}};
 }
 
 }  // namespace

@@ -21,8 +21,10 @@ struct ChannelReport {
   int viewers = 0;                       // streams attached to its hub and its renditions
   std::vector<RenditionKey> renditions;  // of ?width= and ?hdr= in use (kMaxRenditions at most)
   int width = 0, height = 0;             // output size (0 when unknown)
-  PipelineSnapshot snapshot;            // a stopped channel's holds its scene, plan and frame count
-  std::optional<Channel::Fault> fault;  // why it cannot show its frames, if it cannot
+  PipelineSnapshot snapshot;  // a stopped channel's holds its scene, plan and frame count
+  // Why it cannot show its frames, if it cannot: as a viewer may read it (no folder in the
+  // message, the file's name alone).
+  std::optional<Channel::Fault> fault;
 };
 
 // What the service adds.

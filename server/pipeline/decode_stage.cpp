@@ -188,10 +188,8 @@ bool DecodeStage::decode_into(DecodedSlot& slot, int64_t src) {
   give_back_excess(slot.rgb.rgb);
   if (!header) {
     s_.fail(src, failure_reason(header.error(), ref.path), ref.path, header.error().message);
-    if (s_.live && s_.frames.note_failed(size_t(src), before)) {
-      s_.seek_to = src;  // changed while it was read: again, now
-      s_.resume = true;
-    }
+    if (s_.live && s_.frames.note_failed(size_t(src), before))
+      s_.seek(src);  // changed while it was read: again, now
     return false;
   }
   return true;

@@ -130,8 +130,7 @@ void MapStage::run() {
 bool MapStage::map_frame(DecodedSlot& in, bool fresh, bool held, double dt, int64_t out_index,
                          MappedSlot& out) {
   const auto frame_start = Clock::now();
-  out.unix_time =
-      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  out.unix_time = unix_seconds();
   update_stability(frame_start);
   Scene& sc = frame_scene_;
   s_.params.snapshot()->apply_to(sc);

@@ -57,8 +57,7 @@ void Pipeline::start() {
                                  } else if (const auto i = s.frames.changed(name)) {
                                    // Written again after a failed read: on from that frame.
                                    spdlog::info("followed folder: {} changed: read again", name);
-                                   s.seek_to = int64_t(*i);
-                                   s.resume = true;
+                                   s.seek(int64_t(*i));
                                  }
                                });
         !r)
@@ -117,14 +116,22 @@ void Pipeline::seek(int64_t src_frame) {
   PipelineState& s = impl_->state;
   const int64_t n = int64_t(s.frames.size());
   if (n == 0) return;  // a followed folder with no frame yet
-  s.seek_to = std::clamp<int64_t>(src_frame, 0, n - 1);
-  s.resume = true;
+  s.seek(std::clamp<int64_t>(src_frame, 0, n - 1));
+}
+
+std::string no_frame_read_message(const std::string& scene,
+                                  const std::optional<FrameFailure>& last) {
+  return fmt::format("no frame of {} could be read{}", scene,
+                     last ? fmt::format(" (the last: {})", last->message) : "");
 }
 
 std::string no_frame_read_message(const PipelineSnapshot& s) {
-  std::string last;
-  if (s.last_failure) last = fmt::format(" (the last: {})", s.last_failure->message);
-  return fmt::format("no frame of {} could be read{}", s.scene, last);
+  return no_frame_read_message(s.scene, s.last_failure);
+}
+
+std::optional<FrameFailure> Pipeline::unreadable() const {
+  const PipelineState& m = impl_->state;
+  return m.unreadable ? m.last_failure() : std::nullopt;
 }
 
 PipelineSnapshot Pipeline::snapshot() const {

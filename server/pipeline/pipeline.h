@@ -112,6 +112,8 @@ struct PipelineSnapshot {
 };
 
 // "no frame of SCENE could be read (FILE: WHY)": the one line a run that ended unreadable says.
+std::string no_frame_read_message(const std::string& scene,
+                                  const std::optional<FrameFailure>& last);
 std::string no_frame_read_message(const PipelineSnapshot& s);
 
 class Pipeline {
@@ -139,6 +141,9 @@ class Pipeline {
   const Scene& scene() const { return scene_; }
   TraceLog& trace() { return trace_; }
   PipelineSnapshot snapshot() const;
+  // While no frame of a whole pass could be read: the newest failure (a snapshot's
+  // `unreadable` and `last_failure`, without the rest of a snapshot).
+  std::optional<FrameFailure> unreadable() const;
 
  private:
   struct Impl;

@@ -30,8 +30,7 @@ PipelineState::PipelineState(const Scene& sc, std::vector<FrameRef> f, PipelineO
 
 void PipelineState::fail(int64_t src, const std::string& reason, const std::string& file,
                          const std::string& message) {
-  const double now =
-      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  const double now = unix_seconds();
   std::lock_guard lock(failed_mutex_);
   ++failed_[reason];
   last_failure_ = FrameFailure{reason, file, message, now};

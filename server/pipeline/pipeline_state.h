@@ -100,6 +100,12 @@ struct PipelineState {
   std::atomic<int64_t> seek_to{-1};
   std::atomic<uint64_t> generation{0};
   std::atomic<bool> resume{false};  // a seek after the end
+  // Plays on from source frame `src` (in range): the decoder jumps there, the map stage leaves
+  // an end's hold.
+  void seek(int64_t src) {
+    seek_to = src;
+    resume = true;
+  }
   // Measure stability until this time (Clock ticks): a page that shows the live incoherence
   // asks again while it is open; with nobody asking, the frames do not pay for it.
   std::atomic<int64_t> stability_until{0};

@@ -113,7 +113,7 @@ std::pair<int, double> ServeProcess::terminate(int sig) {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  const double secs = std::chrono::duration<double>(Clock::now() - t0).count();
+  const double secs = seconds_since(t0);
   return {exited_ && WIFEXITED(status) ? WEXITSTATUS(status) : -1, secs};
 }
 
@@ -136,15 +136,23 @@ int connect_loopback(int port) {
   return fd;
 }
 
+void send_all(int fd, const std::string& bytes) {
+  size_t sent = 0;
+  while (sent < bytes.size()) {
+    const ssize_t n = send(fd, bytes.data() + sent, bytes.size() - sent, MSG_NOSIGNAL);
+    if (n <= 0) return;
+    sent += size_t(n);
+  }
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
 int raw_status(int port, const std::string& request) {
   const int fd = connect_loopback(port);
   if (fd < 0) return -1;
-  size_t sent = 0;
-  while (sent < request.size()) {
-    const ssize_t n = send(fd, request.data() + sent, request.size() - sent, MSG_NOSIGNAL);
-    if (n <= 0) break;
-    sent += size_t(n);
-  }
+  send_all(fd, request);
   char buf[512];
   const ssize_t n = recv(fd, buf, sizeof buf - 1, 0);
   close(fd);

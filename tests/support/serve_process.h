@@ -6,6 +6,7 @@
 #include <httplib.h>
 #include <sys/types.h>
 
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -28,6 +29,9 @@ const std::string& tiny_library();
 // it and rate floors divided by it.
 double time_scale();
 
+// Seconds on the steady clock since `t0`.
+double seconds_since(std::chrono::steady_clock::time_point t0);
+
 // Waits for `done` (polled every 20 ms) up to `seconds` times time_scale(); true if it came.
 bool wait_for(const std::function<bool()>& done, double seconds = 20);
 
@@ -41,6 +45,8 @@ class ServeProcess;
 
 // A TCP connection to 127.0.0.1:port with a 5 s receive timeout; -1 if it cannot connect.
 int connect_loopback(int port);
+// Sends all of `bytes` (less when the connection fails first).
+void send_all(int fd, const std::string& bytes);
 // Sends raw bytes and returns the response's status code (0 if the connection closed first).
 int raw_status(int port, const std::string& request);
 

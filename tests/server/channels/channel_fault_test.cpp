@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "channels/channel_manager.h"
+#include "support/serve_process.h"
 #include "support/test_support.h"
 
 namespace hdrcast {
@@ -19,10 +20,6 @@ namespace {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
-
-double fault_seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 // A library of one good sequence and one file that is no picture (one frame: the case that
 // used to retry for ever while holding the thumbnail lock).
@@ -50,7 +47,7 @@ TEST(Channels, AnUnreadableChannelsPosterFailsInTimeAndWaitsOutABackoff) {
   auto t0 = Clock::now();
   auto poster = bad.thumbnail();
   ASSERT_FALSE(poster.ok());
-  EXPECT_LT(fault_seconds_since(t0), 10.0) << "the poster's failure took too long";
+  EXPECT_LT(test::seconds_since(t0), 10.0) << "the poster's failure took too long";
   EXPECT_NE(poster.error().message.find("no frame of"), std::string::npos)
       << poster.error().message;
   const auto fault = bad.fault();
@@ -62,7 +59,7 @@ TEST(Channels, AnUnreadableChannelsPosterFailsInTimeAndWaitsOutABackoff) {
   t0 = Clock::now();
   auto again = bad.thumbnail();
   EXPECT_FALSE(again.ok());
-  EXPECT_LT(fault_seconds_since(t0), 0.5);
+  EXPECT_LT(test::seconds_since(t0), 0.5);
   EXPECT_EQ(again.error().message, poster.error().message);
   // The good one has a poster and no fault.
   Channel& good = *m.channels()[0];
@@ -75,7 +72,7 @@ TEST(Channels, AnUnreadableRunningChannelSaysSoAndStopsPromptly) {
   Channel& bad = *m.channels()[1];
   ASSERT_TRUE(m.use(bad).ok());
   const auto t0 = Clock::now();
-  while (!(bad.fault() && bad.fault()->what == "frames") && fault_seconds_since(t0) < 20)
+  while (!(bad.fault() && bad.fault()->what == "frames") && test::seconds_since(t0) < 20)
     std::this_thread::sleep_for(10ms);
   const auto fault = bad.fault();
   ASSERT_TRUE(fault) << "no fault reported";
@@ -83,7 +80,7 @@ TEST(Channels, AnUnreadableRunningChannelSaysSoAndStopsPromptly) {
   EXPECT_TRUE(bad.snapshot().unreadable);
   const auto stop0 = Clock::now();
   bad.stop();
-  EXPECT_LT(fault_seconds_since(stop0), 1.0) << "a backing-off decoder held up the stop";
+  EXPECT_LT(test::seconds_since(stop0), 1.0) << "a backing-off decoder held up the stop";
   EXPECT_FALSE(bad.running());
 }
 
@@ -106,7 +103,7 @@ TEST(Channels, ABadChannelsPosterHoldsUpNoOtherChannel) {
     ASSERT_TRUE(m.use(good).ok());
     (void)good.thumbnail();
     good.stop();
-    slowest = std::max(slowest, fault_seconds_since(t0));
+    slowest = std::max(slowest, test::seconds_since(t0));
   }
   done = true;
   for (auto& t : askers) t.join();

@@ -35,19 +35,6 @@ using test::raw_status;
 using test::ServeProcess;
 namespace fs = std::filesystem;
 
-double limits_seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-void send_whole(int fd, const std::string& bytes) {
-  size_t sent = 0;
-  while (sent < bytes.size()) {
-    const ssize_t n = send(fd, bytes.data() + sent, bytes.size() - sent, MSG_NOSIGNAL);
-    if (n <= 0) return;
-    sent += size_t(n);
-  }
-}
-
 // What the connection gets within `seconds`: its bytes until the server closes it (or time).
 std::string read_until_closed(int fd, double seconds) {
   std::string got;
@@ -55,7 +42,7 @@ std::string read_until_closed(int fd, double seconds) {
   timeval tv{0, 100'000};
   setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
   char buf[4096];
-  while (limits_seconds_since(t0) < seconds) {
+  while (test::seconds_since(t0) < seconds) {
     const ssize_t n = recv(fd, buf, sizeof buf, 0);
     if (n == 0) break;
     if (n > 0) got.append(buf, size_t(n));
@@ -67,7 +54,7 @@ std::string read_until_closed(int fd, double seconds) {
 bool closed_within(int fd, double seconds) {
   const auto t0 = Clock::now();
   read_until_closed(fd, seconds);
-  return limits_seconds_since(t0) < seconds;
+  return test::seconds_since(t0) < seconds;
 }
 
 int status_in(const std::string& response) {
@@ -121,11 +108,11 @@ TEST(Hostile, EndlessHeaderLinesCostTheServerNoMemory) {
     floods.emplace_back([&] {
       const int fd = test::connect_loopback(s.port());
       if (fd < 0) return;
-      send_whole(fd, "GET /api/state HTTP/1.1\r\nHost: 127.0.0.1\r\n");
+      test::send_all(fd, "GET /api/state HTTP/1.1\r\nHost: 127.0.0.1\r\n");
       std::string line = "X-Flood: ";  // built in steps: GCC 12 warns wrongly on a + b + c
       line.append(4000, 'f').append("\r\n");
       const auto t0 = Clock::now();
-      for (int64_t sent = 0; sent < (int64_t(100) << 20) && limits_seconds_since(t0) < 10;) {
+      for (int64_t sent = 0; sent < (int64_t(100) << 20) && test::seconds_since(t0) < 10;) {
         const ssize_t n = send(fd, line.data(), line.size(), MSG_NOSIGNAL);
         if (n <= 0) break;  // cut off
         sent += n;
@@ -155,7 +142,7 @@ TEST(Hostile, AHeadSentTooSlowlyGets408AndAnIdleConnectionIsClosed) {
   }
   answer += read_until_closed(slow, 3 * scale);
   EXPECT_EQ(status_in(answer), 408) << answer;
-  EXPECT_LT(limits_seconds_since(t0), 3 * scale);
+  EXPECT_LT(test::seconds_since(t0), 3 * scale);
   close(slow);
   // Connected, nothing sent: closed after the keep-alive time.
   const int idle = test::connect_loopback(s.port());
@@ -163,10 +150,10 @@ TEST(Hostile, AHeadSentTooSlowlyGets408AndAnIdleConnectionIsClosed) {
   close(idle);
   // After an answer: kept for the next request, then closed when none comes.
   const int kept = test::connect_loopback(s.port());
-  send_whole(kept, get("/api/state"));
+  test::send_all(kept, get("/api/state"));
   char buf[8192];
   EXPECT_GT(recv(kept, buf, sizeof buf, 0), 12);
-  send_whole(kept, get("/api/params"));  // the same connection answers again
+  test::send_all(kept, get("/api/params"));  // the same connection answers again
   EXPECT_GT(recv(kept, buf, sizeof buf, 0), 12);
   EXPECT_TRUE(closed_within(kept, 4 * scale));
   close(kept);
@@ -182,7 +169,7 @@ TEST(Hostile, AThousandIdleAndSlowlorisConnectionsLeaveAGoodClientAnswered) {
     if (const int fd = test::connect_loopback(s.port()); fd >= 0) idle.push_back(fd);
   for (int i = 0; i < 250; ++i)
     if (const int fd = test::connect_loopback(s.port()); fd >= 0) {
-      send_whole(fd, "GET / HTTP/1.1\r\n");
+      test::send_all(fd, "GET / HTTP/1.1\r\n");
       slow.push_back(fd);
     }
   ASSERT_GT(idle.size() + slow.size(), 1200u);
@@ -201,13 +188,13 @@ TEST(Hostile, AThousandIdleAndSlowlorisConnectionsLeaveAGoodClientAnswered) {
     c.set_read_timeout(5, 0);
     const auto t0 = Clock::now();
     EXPECT_EQ(test::status_of(c.Get("/api/state")), 200);
-    worst_state = std::max(worst_state, limits_seconds_since(t0));
+    worst_state = std::max(worst_state, test::seconds_since(t0));
   }
   EXPECT_LT(worst_state, 1.0 * scale);
   const auto t0 = Clock::now();
   const auto parts = test::read_parts(s, 1, 10);
   EXPECT_EQ(parts.size(), 1u);
-  EXPECT_LT(limits_seconds_since(t0), 2.0 * scale) << "the stream's first part";
+  EXPECT_LT(test::seconds_since(t0), 2.0 * scale) << "the stream's first part";
   done = true;
   drip.join();
   for (int fd : idle) close(fd);
@@ -223,7 +210,7 @@ TEST(Hostile, StreamsThatNeverReadGiveBackTheirSlots) {
     const int fd = test::connect_loopback(s.port());
     int small = 4096;
     setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &small, sizeof small);
-    send_whole(fd, get("/stream.mjpg"));
+    test::send_all(fd, get("/stream.mjpg"));
     stuck.push_back(fd);
   }
   httplib::Client c = s.client();
@@ -231,7 +218,7 @@ TEST(Hostile, StreamsThatNeverReadGiveBackTheirSlots) {
   const auto t0 = Clock::now();
   EXPECT_TRUE(test::wait_for([&] { return test::get_json(c, "/api/state")["clients"] == 0; }, 15))
       << "the stuck streams kept their slots";
-  EXPECT_LT(limits_seconds_since(t0), 8 * test::time_scale());
+  EXPECT_LT(test::seconds_since(t0), 8 * test::time_scale());
   EXPECT_EQ(test::read_parts(s, 2, 10).size(), 2u) << "a new viewer gets the stream";
   for (int fd : stuck) close(fd);
 }
@@ -240,13 +227,14 @@ TEST(Hostile, SigtermEndsTheProcessWithinASecondWhateverClientsDo) {
   ServeProcess s;
   ASSERT_EQ(test::read_parts(s, 1, 10).size(), 1u);
   const int drip = test::connect_loopback(s.port());
-  send_whole(drip, "GET /api/state HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Drip: ");
+  test::send_all(drip, "GET /api/state HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Drip: ");
   const int half = test::connect_loopback(s.port());
-  send_whole(half,
-             "POST /api/params HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
-             "Content-Length: 1000\r\n\r\n{\"middle_grey\": ");
+  test::send_all(
+      half,
+      "POST /api/params HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
+      "Content-Length: 1000\r\n\r\n{\"middle_grey\": ");
   const int stream = test::connect_loopback(s.port());
-  send_whole(stream, get("/stream.mjpg"));
+  test::send_all(stream, get("/stream.mjpg"));
   std::atomic<bool> done{false};
   std::thread dripping([&] {
     while (!done) {
@@ -389,13 +377,13 @@ TEST(Hostile, AnUndecodableChannelIsItsOwnFailureOnly) {
     const auto t0 = Clock::now();
     auto r = c.Get(path);
     EXPECT_TRUE(r) << path;
-    EXPECT_LT(limits_seconds_since(t0), 1.0 * scale) << path;
+    EXPECT_LT(test::seconds_since(t0), 1.0 * scale) << path;
     return r ? r->status : -1;
   };
   const auto t0 = Clock::now();
   auto thumb = c.Get("/thumbnail.jpg");
   ASSERT_TRUE(thumb);
-  EXPECT_LT(limits_seconds_since(t0), 10 * scale);
+  EXPECT_LT(test::seconds_since(t0), 10 * scale);
   EXPECT_EQ(thumb->status, 503);
   EXPECT_NE(thumb->body.find("bad.hdr"), std::string::npos) << thumb->body;
   EXPECT_EQ(thumb->body.find(dir), std::string::npos) << "a folder in the answer: " << thumb->body;

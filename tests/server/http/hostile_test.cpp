@@ -30,14 +30,10 @@ using test::ServeProcess;
 
 using test::raw_status;
 
-int connect_to(int port) {
-  return test::connect_loopback(port);
-}
-
 // A connection that has sent `GET path` (-1 if it could not connect); a small receive buffer
 // when `small_buffer`, for a client that never reads.
 int send_get(int port, const std::string& path, bool small_buffer = false) {
-  const int fd = connect_to(port);
+  const int fd = test::connect_loopback(port);
   if (fd < 0) return -1;
   if (small_buffer) {
     int small = 2048;
@@ -171,7 +167,7 @@ TEST(Hostile, SlowlorisDoesNotKeepOthersOutAndIsCutOffWhenItPauses) {
   Watcher good(s);
   std::vector<int> slow;
   for (int i = 0; i < 30; ++i) {
-    const int fd = connect_to(s.port());
+    const int fd = test::connect_loopback(s.port());
     send(fd, "GET / HTTP/1.1\r\n", 16, MSG_NOSIGNAL);
     slow.push_back(fd);
   }

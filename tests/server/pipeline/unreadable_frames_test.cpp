@@ -121,7 +121,7 @@ TEST(UnreadableFrames, AServedSourceBacksOffAndRecoversWhenAFrameIsFixed) {
   const auto t0 = Clock::now();
   ASSERT_TRUE(test::wait_for([&] { return p.snapshot().unreadable; }));
   std::this_thread::sleep_for(2s);
-  const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  const double seconds = test::seconds_since(t0);
   // Passes at about 0, 0.5, 1.5 (and 3.5) s: without the backoff, thousands of reads.
   const int64_t tried = failed_count(p.snapshot());
   EXPECT_GE(tried, 3);
