@@ -212,7 +212,9 @@ std::vector<Part> read_parts(const ServeProcess& s, size_t count, double seconds
   auto c = s.client();
   c.Get(path, [&](const char* data, size_t n) {
     buffer.append(data, n);
-    while (true) {
+    // One read can carry several parts (a client slowed down by a loaded machine): keep only
+    // the ones asked for.
+    while (parts.size() < count) {
       const auto head_end = buffer.find("\r\n\r\n");
       if (head_end == std::string::npos) break;
       const auto len_at = buffer.find("Content-Length: ");
