@@ -75,6 +75,7 @@ add_executable(hdrcast_server_tests
   server/http/bandwidth_test.cpp
   server/http/hdr_stream_test.cpp
   server/http/clients_test.cpp
+  server/http/stream_http_test.cpp
   server/http/serve_test.cpp
   server/http/state_json_test.cpp
   server/http/stream_parts_test.cpp

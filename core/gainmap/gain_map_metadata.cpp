@@ -30,10 +30,12 @@ std::string number(double v) {
   return fmt::format("{:.7g}", v);
 }
 
+// In the xpacket wrapper the XMP specification (part 1, 7.3) puts around a packet in a file.
 const char* const kXmpHead =
+    "<?xpacket begin=\"\xEF\xBB\xBF\" id=\"W5M0MpCehiHzreSzNTczkc9d\"?>\n"
     "<x:xmpmeta xmlns:x=\"adobe:ns:meta/\" x:xmptk=\"hdrcast\">\n"
     " <rdf:RDF xmlns:rdf=\"http://www.w3.org/1999/02/22-rdf-syntax-ns#\">\n";
-const char* const kXmpTail = " </rdf:RDF>\n</x:xmpmeta>\n";
+const char* const kXmpTail = " </rdf:RDF>\n</x:xmpmeta>\n<?xpacket end=\"w\"?>";
 
 // Reads the block big-endian, refusing to go past its end.
 class BlockReader {

@@ -1,6 +1,7 @@
 // Ultra HDR files: the primary image gets an APP1 XMP, an APP2 ISO version block and an APP2 MPF
-// index after its SOI; the gain map an APP1 XMP and an APP2 ISO metadata block. The reader walks
-// the marker segments before the first scan of each image.
+// index after its SOI (and its JFIF APP0, which JFIF puts right after the SOI); the gain map an
+// APP1 XMP and an APP2 ISO metadata block. The reader walks the marker segments before the first
+// scan of each image.
 #include "gainmap/ultrahdr_file.h"
 
 #include <fmt/format.h>
@@ -24,6 +25,15 @@ constexpr uint32_t kMpPrimary = 0x030000;  // MP entry attribute: baseline prima
 
 bool is_jpeg(std::span<const uint8_t> b) {
   return b.size() >= 4 && b[0] == 0xFF && b[1] == kSoi;
+}
+
+// Where a JPEG's own segments go on after its SOI and its JFIF APP0 (if it opens with one):
+// the segments added here follow those, as JFIF asks.
+size_t after_app0(std::span<const uint8_t> jpeg) {
+  constexpr uint8_t kApp0 = 0xE0;
+  if (jpeg.size() < 6 || jpeg[2] != 0xFF || jpeg[3] != kApp0) return 2;
+  const size_t end = 4 + ((size_t(jpeg[4]) << 8) | jpeg[5]);
+  return end <= jpeg.size() ? end : 2;
 }
 
 using big_endian::put_u16;
@@ -133,21 +143,22 @@ Result<void> assemble_ultrahdr(std::span<const uint8_t> primary, std::span<const
   if (!is_jpeg(gain_map)) return Error{ErrorCode::usage, "Ultra HDR: the gain map is no JPEG"};
   if (auto ok = check_gain_map_metadata(metadata); !ok) return ok;
   // The gain map image first: its length goes into the primary image's XMP.
-  std::vector<uint8_t> map_head = {0xFF, kSoi};
+  const size_t map_own = after_app0(gain_map), primary_own = after_app0(primary);
+  std::vector<uint8_t> map_head(gain_map.begin(), gain_map.begin() + ptrdiff_t(map_own));
   if (auto r = put_segment(map_head, kApp1, kXmpName, bytes_of(gain_map_xmp(metadata))); !r)
     return r;
   if (auto r = put_segment(map_head, kApp2, kIsoName, iso_gain_map_block(metadata)); !r) return r;
-  const size_t map_size = map_head.size() + gain_map.size() - 2;
+  const size_t map_size = map_head.size() + gain_map.size() - map_own;
 
   out.clear();
   out.reserve(primary.size() + map_size + 2048);
-  out.insert(out.end(), {0xFF, kSoi});
+  out.insert(out.end(), primary.begin(), primary.begin() + ptrdiff_t(primary_own));
   if (auto r = put_segment(out, kApp1, kXmpName, bytes_of(primary_image_xmp(map_size))); !r)
     return r;
   if (auto r = put_segment(out, kApp2, kIsoName, iso_version_block()); !r) return r;
   const size_t mpf_segment = 4 + sizeof kMpfName + kMpfTiffSize;
   const size_t tiff_at = out.size() + 4 + sizeof kMpfName;
-  const size_t primary_size = out.size() + mpf_segment + primary.size() - 2;
+  const size_t primary_size = out.size() + mpf_segment + primary.size() - primary_own;
   if (primary_size + map_size > 0xFFFFFFFFu)
     return Error{ErrorCode::limit, "Ultra HDR: the images pass the 4 GiB MPF can index"};
   if (auto r = put_segment(out, kApp2, kMpfName,
@@ -155,9 +166,9 @@ Result<void> assemble_ultrahdr(std::span<const uint8_t> primary, std::span<const
                                        uint32_t(primary_size - tiff_at)));
       !r)
     return r;
-  out.insert(out.end(), primary.begin() + 2, primary.end());
+  out.insert(out.end(), primary.begin() + ptrdiff_t(primary_own), primary.end());
   out.insert(out.end(), map_head.begin(), map_head.end());
-  out.insert(out.end(), gain_map.begin() + 2, gain_map.end());
+  out.insert(out.end(), gain_map.begin() + ptrdiff_t(map_own), gain_map.end());
   return {};
 }
 

@@ -59,6 +59,7 @@ void send_error(Response& res, int status, const std::string& message) {
 struct Serving {
   int fd = -1;
   bool close_after = false;
+  httplib::Request* request = nullptr;  // the request being answered, as parsed
 };
 thread_local Serving* serving = nullptr;
 
@@ -245,7 +246,12 @@ struct HttpService::Impl {
     Serving now{c.fd};
     serving = &now;
     bool closed = false;
-    const bool answered = server.serve(stream, last, closed);
+    const bool answered = server.serve(stream, last, closed, [&now](httplib::Request& req) {
+      // No route answers with a part of a body (a stream has no length; pages and pictures are
+      // small): a Range is ignored, as RFC 9110 allows, and the answer is a 200 with it all.
+      req.ranges.clear();
+      now.request = &req;
+    });
     serving = nullptr;
     if (answered && !closed && !last && !now.close_after && !stream.failed()) {
       stream.keep_unread();
@@ -529,17 +535,17 @@ struct HttpService::Impl {
   // Whether the query asks for another rendition than the channel's own stream.
   static bool wants_rendition(const StreamQuery& q) { return q.width > 0 || q.hdr; }
 
+  // `?width=` at or above channel `c`'s own width asks for the frame as it is: a client set up
+  // with one width for every channel gets the small ones whole.
+  static StreamQuery for_channel(StreamQuery q, const Channel& c) {
+    if (q.width > 0 && c.entry().width > 0 && q.width >= c.entry().width) q.width = 0;
+    return q;
+  }
+
   // The rendition slot the query asks of channel `c`, or a response that says why not (-1).
+  // (A width the frame turns out to be narrower than is encoded at the frame's own.)
   int take_rendition(Channel& c, const StreamQuery& q, Response& res) {
-    const int width = q.width, full = c.entry().width;
-    if (width > 0 && full > 0 && width >= full) {
-      send_error(res, 400,
-                 fmt::format("'width' must be below the frame's width ({}); leave it out for the "
-                             "full frame",
-                             full));
-      return -1;
-    }
-    auto slot = c.renditions().acquire(RenditionKey{width, q.hdr});
+    auto slot = c.renditions().acquire(RenditionKey{q.width, q.hdr});
     if (!slot) {
       send_error(res, 503, slot.error().message);
       return -1;
@@ -548,8 +554,9 @@ struct HttpService::Impl {
   }
 
   void stream(Channel& c, const Request& req, Response& res) {
-    const auto query = stream_query(req, res);
+    auto query = stream_query(req, res);
     if (!query) return;
+    query = for_channel(*query, c);
     if (!take_stream_slot(res)) return;
     const StreamLimits limits = limits_for(*query);
     if (wants_rendition(*query)) {
@@ -630,12 +637,24 @@ struct HttpService::Impl {
     return false;
   }
 
+  // This answer ends its connection (a stream's does). cpp-httplib writes its one Connection
+  // header from the request's: `Connection: close`, and no Keep-Alive beside it.
+  static void close_after_answer() {
+    if (!serving) return;
+    serving->close_after = true;
+    if (httplib::Request* req = serving->request) {
+      req->headers.erase("Connection");
+      req->headers.emplace("Connection", "close");
+    }
+  }
+
   // The MJPEG response of `hub`'s frames; `done` runs when the stream ends.
   void send_stream(Response& res, FrameHub& hub, StreamParts& parts, StreamLimits limits,
                    std::function<void()> done) {
     res.set_header("Cache-Control", "no-store, no-cache, must-revalidate");
     res.set_header("Pragma", "no-cache");
-    res.set_header("Connection", "close");
+    res.set_header("Accept-Ranges", "none");  // a stream has no byte ranges to ask for
+    close_after_answer();
     res.set_content_provider(
         fmt::format("multipart/x-mixed-replace;boundary={}", kBoundary),
         [this, &hub, &parts, limits](size_t, httplib::DataSink&) {
@@ -650,8 +669,9 @@ struct HttpService::Impl {
   // The newest frame; with no stream attached, the next one encoded (a stopped channel starts
   // and answers with its first frame).
   void snapshot(Channel& c, const Request& req, Response& res) {
-    const auto query = stream_query(req, res);
+    auto query = stream_query(req, res);
     if (!query) return;
+    query = for_channel(*query, c);
     if (!wants_rendition(*query)) return snapshot_of(c, c.hub(), res);
     const int slot = take_rendition(c, *query, res);
     if (slot < 0) return;
@@ -661,13 +681,17 @@ struct HttpService::Impl {
 
   void snapshot_of(Channel& c, FrameHub& hub, Response& res) {
     if (!use(c, res)) return;
-    auto frame = hub.latest();
-    // Nothing is being encoded (ask for the next frame), or a stream has just started: wait.
+    auto frame = hub.current();
+    // Nothing is being encoded (ask for the next frame), or a stream has just started, or the
+    // hub's frame is older than the newest one made: wait for a new one.
     if (hub.watchers() == 0 || !frame) {
+      const auto old = hub.latest();
       if (hub.watchers() == 0) hub.want_frame();
-      frame = hub.wait_newer(frame ? frame->sequence : 0, std::chrono::milliseconds(3000));
+      const int64_t seen = old ? old->sequence : 0;
+      frame = hub.wait_newer(seen, std::chrono::milliseconds(3000));
+      if (frame && frame->sequence <= seen) frame.reset();  // only an old picture
     }
-    if (!frame) return send_error(res, 503, "no frame yet");
+    if (!frame) return send_error(res, 503, "no new frame within 3 s");
     res.set_header("Cache-Control", "no-store");
     res.set_header("X-Frame", std::to_string(frame->frame));
     res.set_content(

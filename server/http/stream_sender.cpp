@@ -258,7 +258,7 @@ void StreamSender::loop() {
       Stream& s = *owned;
       if (s.pending->hub != looked_at) {
         looked_at = s.pending->hub;
-        frame = looked_at->latest();
+        frame = looked_at->current();  // never a picture older than the pipeline's newest
       }
       if (looked_at->stopped()) s.gone = true;
       // A capped stream slower than one frame a second resends at its own rate.

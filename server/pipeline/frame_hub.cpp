@@ -14,6 +14,7 @@ void FrameHub::publish(std::shared_ptr<const EncodedFrame> frame) {
       relay_->publish(std::move(copy));
     }
     latest_ = std::move(frame);
+    stale_ = false;
     if (listener_) listener_();
   }
   changed_.notify_all();
@@ -29,6 +30,16 @@ std::shared_ptr<const EncodedFrame> FrameHub::latest() const {
   return latest_;
 }
 
+std::shared_ptr<const EncodedFrame> FrameHub::current() const {
+  std::lock_guard lock(mutex_);
+  return stale_ ? nullptr : latest_;
+}
+
+void FrameHub::mark_stale() {
+  std::lock_guard lock(mutex_);
+  stale_ = latest_ != nullptr;
+}
+
 std::shared_ptr<const EncodedFrame> FrameHub::wait_newer(int64_t seen,
                                                          std::chrono::milliseconds timeout) const {
   std::unique_lock lock(mutex_);
@@ -41,6 +52,7 @@ std::shared_ptr<const EncodedFrame> FrameHub::wait_newer(int64_t seen,
 void FrameHub::clear() {
   std::lock_guard lock(mutex_);
   latest_.reset();
+  stale_ = false;
 }
 
 void FrameHub::stop() {

@@ -33,6 +33,12 @@ class FrameHub {
   // Lets go of the newest frame (a stopped channel keeps no frame buffer).
   void clear();
   std::shared_ptr<const EncodedFrame> latest() const;
+  // The newest frame while it is still the picture the pipeline would show: null once a newer
+  // frame was made without being encoded here (nobody watched), until the next publish. A new
+  // stream's first part and a snapshot come from this, so they are never an old picture.
+  std::shared_ptr<const EncodedFrame> current() const;
+  // A frame newer than latest() went by unencoded (called in output order).
+  void mark_stale();
   // The newest frame once its sequence is above `seen`, or the current one after `timeout`
   // (null if there is none yet); null at once after stop().
   std::shared_ptr<const EncodedFrame> wait_newer(int64_t seen,
@@ -70,6 +76,7 @@ class FrameHub {
   mutable std::mutex mutex_;
   mutable std::condition_variable changed_;
   std::shared_ptr<const EncodedFrame> latest_;
+  bool stale_ = false;  // latest_ is older than the pipeline's newest frame
   std::function<void()> listener_;
   FrameHub* relay_ = nullptr;
   std::atomic<bool> stopped_{false};

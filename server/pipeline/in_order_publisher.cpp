@@ -30,6 +30,8 @@ void InOrderPublisher::publish(MappedSlot& m, std::shared_ptr<EncodedFrame> fram
     frame->sequence = s_.hub.next_sequence();
     s_.hub.publish(frame);
     s_.timings[Timing::latency].record(ms_since(m.decode_start));
+  } else {
+    s_.hub.mark_stale();  // mapped but not encoded: the hub's frame is no longer the newest
   }
   for (int i = 0; i < renditions.count; ++i)
     s_.options.renditions->publish(renditions.targets[size_t(i)],

@@ -53,7 +53,11 @@ int Renditions::needed(std::array<RenditionTarget, kMaxRenditions>& out) {
   int n = 0;
   for (int i = 0; i < kMaxRenditions; ++i) {
     Slot& s = slots_[size_t(i)];
-    if (s.taken && s.hub.frame_needed()) out[size_t(n++)] = {i, s.key, s.generation};
+    if (!s.taken) continue;
+    if (s.hub.frame_needed())
+      out[size_t(n++)] = {i, s.key, s.generation};
+    else
+      s.hub.mark_stale();  // this frame goes by without it
   }
   return n;
 }

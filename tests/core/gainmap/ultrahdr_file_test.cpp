@@ -7,10 +7,12 @@
 #include <sys/wait.h>
 #include <turbojpeg.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "support/test_support.h"
 
@@ -93,6 +95,42 @@ TEST(UltraHdrFile, BothImagesAndTheMetadataComeBackFromTheFile) {
                             "hdrgm:Gamma=\"1\"", "hdrgm:OffsetSDR=\"0.015625\"",
                             "hdrgm:HDRCapacityMax=\"3.375\"", "hdrgm:BaseRenditionIsHDR=\"False\""})
     EXPECT_NE(parts->gain_map_xmp.find(field), std::string::npos) << field;
+}
+
+// The markers of the segments of the image starting at `at`, up to its first scan.
+std::vector<uint8_t> segment_markers(std::span<const uint8_t> file, size_t at) {
+  std::vector<uint8_t> markers;
+  at += 2;
+  while (at + 4 <= file.size() && file[at] == 0xFF && file[at + 1] != 0xDA) {
+    markers.push_back(file[at + 1]);
+    at += 2 + ((size_t(file[at + 2]) << 8) | file[at + 3]);
+  }
+  return markers;
+}
+
+TEST(UltraHdrFile, EachImageKeepsItsJfifSegmentRightAfterItsStart) {
+  const auto primary = test_jpeg(64, 32, false), map = test_jpeg(16, 8, true);
+  ASSERT_EQ(segment_markers(primary, 0).front(), 0xE0) << "TurboJPEG writes a JFIF APP0";
+  const auto file = *assemble_ultrahdr(primary, map, sample_metadata());
+  const auto parts = *split_ultrahdr(file);
+  // JFIF: APP0 right after SOI; then the XMP (APP1), the ISO version and the MPF index (APP2).
+  const auto head = segment_markers(file, 0);
+  ASSERT_GE(head.size(), 4u);
+  EXPECT_EQ(std::vector<uint8_t>(head.begin(), head.begin() + 4),
+            (std::vector<uint8_t>{0xE0, 0xE1, 0xE2, 0xE2}));
+  EXPECT_EQ(std::count(head.begin(), head.end(), 0xE0), 1) << "one APP0, not two";
+  const auto map_head = segment_markers(file, parts.gain_map_offset);
+  ASSERT_GE(map_head.size(), 3u);
+  EXPECT_EQ(std::vector<uint8_t>(map_head.begin(), map_head.begin() + 3),
+            (std::vector<uint8_t>{0xE0, 0xE1, 0xE2}));
+  // A primary image without APP0 gets none: the added segments follow the SOI.
+  std::vector<uint8_t> bare = {0xFF, 0xD8};
+  const size_t app0_end = 4 + ((size_t(primary[4]) << 8) | primary[5]);
+  bare.insert(bare.end(), primary.begin() + ptrdiff_t(app0_end), primary.end());
+  const auto without = *assemble_ultrahdr(bare, map, sample_metadata());
+  EXPECT_EQ(segment_markers(without, 0).front(), 0xE1);
+  EXPECT_EQ(decoded_size(without), std::make_pair(64, 32));
+  EXPECT_EQ(split_ultrahdr(without)->gain_map.size(), parts.gain_map.size());
 }
 
 TEST(UltraHdrFile, TheIsoBlockReadsBackInEitherFormAndRefusesWhatIsWrong) {
@@ -221,6 +259,19 @@ TEST(UltraHdrFile, ExiftoolListsTheImagesAndTheFields) {
   EXPECT_DOUBLE_EQ(tags.value("XMP-hdrgm:HDRCapacityMin", -1.0), 0.0) << text;
   EXPECT_DOUBLE_EQ(tags.value("XMP-hdrgm:HDRCapacityMax", 0.0), 3.375) << text;
   EXPECT_EQ(tags.value("XMP-hdrgm:BaseRenditionIsHDR", true), false) << text;
+  // exiftool's own check of the file's structure: nothing but the ISO 21496-1 APP2 segment,
+  // which Debian 12's exiftool (12.57) does not know yet.
+  const std::string check = test::temp_path("validate.txt");
+  ASSERT_EQ(std::system(("exiftool -validate -warning -a " + path + " > " + check).c_str()), 0);
+  std::istringstream lines(test::read_file_text(check));
+  std::string line;
+  int warnings = 0;
+  while (std::getline(lines, line)) {
+    if (line.rfind("Warning", 0) != 0) continue;
+    ++warnings;
+    EXPECT_NE(line.find("Unknown APP2 segment"), std::string::npos) << line;
+  }
+  EXPECT_LE(warnings, 1) << test::read_file_text(check);
 }
 
 }  // namespace

@@ -110,8 +110,8 @@ TEST(Bandwidth, MalformedOrTooManyWidthsAndRatesAreRefused) {
   for (const char* path :
        {"/stream.mjpg?fps=0", "/stream.mjpg?fps=abc", "/stream.mjpg?fps=1e9",
         "/stream.mjpg?fps=", "/stream.mjpg?fps=nan", "/stream.mjpg?width=10",
-        "/stream.mjpg?width=48.5", "/stream.mjpg?width=96", "/stream.mjpg?width=-64",
-        "/snapshot.jpg?width=x", "/snapshot.jpg?fps=-1", "/?action=stream&width=5"}) {
+        "/stream.mjpg?width=48.5", "/stream.mjpg?width=-64", "/snapshot.jpg?width=x",
+        "/snapshot.jpg?fps=-1", "/?action=stream&width=5"}) {
     auto r = c.Get(path);
     ASSERT_TRUE(r) << path;
     EXPECT_EQ(r->status, 400) << path;
