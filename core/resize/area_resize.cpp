@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 namespace hdrcast {
 
@@ -26,6 +27,20 @@ AreaAxis::AreaAxis(int n, int m) : source(n), output(m) {
     for (size_t k = start; k < weights.size(); ++k) weights[k] = float(double(weights[k]) / sum);
     count.push_back(int(weights.size() - start));
   }
+}
+
+LetterBox letter_box(int w, int h, int box_w, int box_h) {
+  LetterBox b;
+  if (int64_t(w) * box_h <= int64_t(h) * box_w) {  // as tall as the box: bars left and right
+    b.height = box_h;
+    b.width = std::clamp(int(std::lround(double(w) * box_h / h)), 1, box_w);
+  } else {  // as wide: bars above and below
+    b.width = box_w;
+    b.height = std::clamp(int(std::lround(double(h) * box_w / w)), 1, box_h);
+  }
+  b.x = ((box_w - b.width) / 2) & ~1;
+  b.y = ((box_h - b.height) / 2) & ~1;
+  return b;
 }
 
 const AreaAxis& AreaResizer::axis(std::vector<AreaAxis>& cache, int source, int output) {

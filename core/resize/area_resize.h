@@ -1,6 +1,8 @@
-// Area-average downscaling of 8-bit images, for the stream's smaller renditions: each output
-// pixel is the mean of the source area it covers (partly covered pixels by their share), the
-// antialiasing filter for any ratio. Same bytes on every machine (no SIMD kernel to differ).
+// Area-average scaling of 8-bit images, for the stream's smaller renditions and a playlist's
+// letterboxed items: each output pixel is the mean of the source area it covers (partly covered
+// pixels by their share), the antialiasing filter for any ratio; enlarged, each output pixel
+// takes the one or two source pixels under it by their share (a box filter). Same bytes on every
+// machine (no SIMD kernel to differ).
 #pragma once
 
 #include <cstddef>
@@ -22,11 +24,18 @@ struct AreaAxis {
   std::vector<float> weights;  // shares of each covered pixel; they sum to 1 per output
 };
 
+// Where a w x h picture goes in a box_w x box_h frame: as large as fits with its aspect kept,
+// centred, at even offsets (so 4:2:0 chroma lines up with its luma).
+struct LetterBox {
+  int x = 0, y = 0, width = 0, height = 0;
+};
+LetterBox letter_box(int w, int h, int box_w, int box_h);
+
 // Keeps its weight tables and scratch row between calls (a rendition resizes every frame).
 class AreaResizer {
  public:
   // `src`: w x h pixels of `channels` interleaved bytes, rows `src_stride` bytes apart; `dst`:
-  // dw x dh (1 <= dw <= w, 1 <= dh <= h), rows `dst_stride` bytes apart.
+  // dw x dh (at least 1 x 1, smaller or larger), rows `dst_stride` bytes apart.
   void resize(const uint8_t* src, int w, int h, size_t src_stride, int channels, uint8_t* dst,
               int dw, int dh, size_t dst_stride);
   // Every plane of `in` into `out`, whose width and height the caller sets (out.resize) no

@@ -2,6 +2,7 @@
 // it takes the relay, so the stream shows the old channel until the new one has a picture.
 #include "channels/playlist.h"
 
+#include <fmt/format.h>
 #include <pthread.h>
 #include <spdlog/spdlog.h>
 
@@ -16,7 +17,19 @@ constexpr auto kFirstFrameWait = std::chrono::seconds(3);
 
 Playlist::Playlist(ChannelManager& channels, std::vector<Channel*> items,
                    std::optional<std::chrono::milliseconds> dwell, const std::string& boundary)
-    : channels_(channels), items_(std::move(items)), dwell_(dwell), parts_(boundary) {}
+    : channels_(channels), items_(std::move(items)), dwell_(dwell), parts_(boundary) {
+  for (const Channel* c : items_)
+    if (c->entry().width > 0 && c->entry().height > 0) {
+      width_ = c->entry().width;
+      height_ = c->entry().height;
+      break;
+    }
+}
+
+bool Playlist::letterboxed(const Channel& c) const {
+  const int w = c.entry().width, h = c.entry().height;
+  return width_ > 0 && w > 0 && h > 0 && (w != width_ || h != height_);
+}
 
 Playlist::~Playlist() {
   stop();
@@ -29,38 +42,66 @@ std::chrono::milliseconds Playlist::dwell_of(const Channel& c) const {
   return std::max<std::chrono::milliseconds>(pass, kMinimumDwell);
 }
 
-bool Playlist::prepare(Channel& c) {
-  if (auto r = channels_.use(c, true); !r) {
+std::optional<Playlist::Feed> Playlist::prepare(Channel& c) {
+  Feed feed{&c, &c.hub(), -1};
+  Result<void> r;
+  if (letterboxed(c)) {
+    auto slot = c.renditions().acquire(RenditionKey{.width = width_, .box_height = height_});
+    if (slot) {
+      feed.slot = *slot;
+      feed.hub = &c.renditions().hub(*slot);
+      r = channels_.use(c, *feed.hub);
+      if (!r) c.renditions().release(*slot);
+    } else {
+      r = slot.error();
+    }
+  } else {
+    r = channels_.use(c, true);
+  }
+  if (!r) {
     const std::string why =
         fmt::format("channel {} cannot go on air: {}", c.name(), r.error().message);
     std::lock_guard lock(mutex_);
     if (why != cannot_switch_) spdlog::warn("playlist: {}", why);
     cannot_switch_ = why;
-    return false;
+    return std::nullopt;
   }
   // The stream keeps the old picture until the new channel has one (or a few seconds pass).
-  const auto latest = c.hub().latest();
-  c.hub().wait_newer(latest ? latest->sequence : 0, kFirstFrameWait);
-  return true;
+  const auto latest = feed.hub->latest();
+  feed.hub->wait_newer(latest ? latest->sequence : 0, kFirstFrameWait);
+  return feed;
 }
 
-void Playlist::put_on_air(Channel& c, size_t index) {
-  Channel* previous = attached_;
-  if (previous) previous->hub().set_relay(nullptr);
-  c.hub().set_relay(&hub_);
-  attached_ = &c;
-  if (previous) channels_.detach(*previous);  // after the attach of c: one playlist of one
+void Playlist::release(const Feed& feed) {
+  feed.hub->set_relay(nullptr);
+  if (feed.slot < 0) {
+    channels_.detach(*feed.channel);
+    return;
+  }
+  channels_.detach(*feed.channel, *feed.hub);
+  feed.channel->renditions().release(feed.slot);
+}
+
+void Playlist::put_on_air(const Feed& feed, size_t index) {
+  const Feed previous = feed_;
+  if (previous.hub) previous.hub->set_relay(nullptr);
+  feed.hub->set_relay(&hub_);
+  feed_ = feed;
+  attached_ = feed.channel;
+  if (previous.hub) release(previous);  // after the attach of the new one: one playlist of one
   index_ = index;
-  switch_at_ = SteadyClock::now() + dwell_of(c);
-  spdlog::info("playlist: {} on air for {} s", c.name(), dwell_of(c).count() / 1000.0);
+  switch_at_ = SteadyClock::now() + dwell_of(*feed.channel);
+  spdlog::info("playlist: {} on air for {} s{}", feed.channel->name(),
+               dwell_of(*feed.channel).count() / 1000.0,
+               feed.slot >= 0 ? fmt::format(", letterboxed into {}x{}", width_, height_) : "");
 }
 
 void Playlist::start() {
   if (thread_.joinable() || items_.empty()) return;
-  const bool ready = prepare(*items_[0]);
+  const auto ready = prepare(*items_[0]);
   std::lock_guard lock(mutex_);
   if (ready) {
-    put_on_air(*items_[0], 0);
+    put_on_air(*ready, 0);
   } else {
     switch_at_ = SteadyClock::now() + std::chrono::seconds(1);  // the next one, soon
   }
@@ -81,10 +122,10 @@ void Playlist::run() {
       continue;
     }
     lock.unlock();  // api/state reads the status meanwhile
-    const bool ready = prepare(next);
+    const auto ready = prepare(next);
     lock.lock();
     if (stopping_) {
-      if (ready) channels_.detach(next);
+      if (ready) release(*ready);
       break;
     }
     if (!ready) {
@@ -92,7 +133,7 @@ void Playlist::run() {
       switch_at_ = SteadyClock::now() + std::chrono::seconds(1);
       continue;
     }
-    put_on_air(next, index);
+    put_on_air(*ready, index);
     ++switches_;
     cannot_switch_.clear();
   }
@@ -106,9 +147,9 @@ void Playlist::stop() {
   wake_.notify_all();
   if (thread_.joinable()) thread_.join();
   std::lock_guard lock(mutex_);
-  if (attached_) {
-    attached_->hub().set_relay(nullptr);
-    channels_.detach(*attached_);
+  if (feed_.hub) {
+    release(feed_);
+    feed_ = Feed{};
     attached_ = nullptr;
   }
   hub_.stop();
@@ -129,6 +170,10 @@ PlaylistStatus Playlist::status() const {
       std::max(0.0, std::chrono::duration<double>(switch_at_ - SteadyClock::now()).count());
   s.switches = switches_;
   s.cannot_switch = cannot_switch_;
+  s.width = width_;
+  s.height = height_;
+  for (const Channel* c : items_)
+    if (letterboxed(*c)) s.letterboxed.push_back(c->name());
   return s;
 }
 

@@ -545,7 +545,7 @@ struct HttpService::Impl {
   // The rendition slot the query asks of channel `c`, or a response that says why not (-1).
   // (A width the frame turns out to be narrower than is encoded at the frame's own.)
   int take_rendition(Channel& c, const StreamQuery& q, Response& res) {
-    auto slot = c.renditions().acquire(RenditionKey{q.width, q.hdr});
+    auto slot = c.renditions().acquire(RenditionKey{.width = q.width, .hdr = q.hdr});
     if (!slot) {
       send_error(res, 503, slot.error().message);
       return -1;
@@ -619,12 +619,19 @@ struct HttpService::Impl {
     const PlaylistStatus p = playlist->status();
     Channel* on = channels.find(p.on);
     json j = state_json(report(on ? *on : playlist->on_air()), service_figures());
+    if (p.width > 0) {  // the playlist's stream has one size, whichever channel is on air
+      j["width"] = p.width;
+      j["height"] = p.height;
+    }
     j["playlist"] = {
         {"items", p.items},
         {"on", p.on},
         {"next", p.next},
         {"seconds_left", p.seconds_left},
         {"switches", p.switches},
+        {"width", p.width},
+        {"height", p.height},
+        {"letterboxed", p.letterboxed},
         {"cannot_switch",
          p.cannot_switch.empty() ? json(nullptr) : json(without_folders(p.cannot_switch))}};
     res.set_content(j.dump(), "application/json");

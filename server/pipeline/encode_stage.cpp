@@ -88,6 +88,35 @@ Result<void> EncodeStage::encode_sdr(const MappedSlot& m, int w, int h, std::vec
   return encoder_.encode(small_yuv_, m.quality, out);
 }
 
+Result<void> EncodeStage::encode_boxed(const MappedSlot& m, int w, int h,
+                                       std::vector<uint8_t>& out) {
+  if (w == m.width && h == m.height) return encode_sdr(m, w, h, out);
+  const LetterBox box = letter_box(m.width, m.height, w, h);
+  if (m.is_rgbx) {
+    small_rgbx_.assign(size_t(w) * size_t(h) * 4, 0);
+    const size_t stride = size_t(w) * 4;
+    resizer_.resize(m.rgbx.data(), m.width, m.height, size_t(m.width) * 4, 4,
+                    small_rgbx_.data() + size_t(box.y) * stride + size_t(box.x) * 4, box.width,
+                    box.height, stride);
+    return encoder_.encode_rgbx(small_rgbx_.data(), w, h, m.quality, out);
+  }
+  small_yuv_.resize(w, h);
+  std::fill(small_yuv_.y.begin(), small_yuv_.y.end(), uint8_t(0));  // black: Y 0, Cb Cr 128
+  std::fill(small_yuv_.u.begin(), small_yuv_.u.end(), uint8_t(128));
+  std::fill(small_yuv_.v.begin(), small_yuv_.v.end(), uint8_t(128));
+  resizer_.resize(m.yuv.y.data(), m.width, m.height, size_t(m.width), 1,
+                  small_yuv_.y.data() + size_t(box.y) * size_t(w) + size_t(box.x), box.width,
+                  box.height, size_t(w));
+  const int cw = small_yuv_.chroma_width();
+  const int fcw = (box.width + 1) / 2, fch = (box.height + 1) / 2;
+  const size_t at = size_t(box.y / 2) * size_t(cw) + size_t(box.x / 2);
+  resizer_.resize(m.yuv.u.data(), m.yuv.chroma_width(), m.yuv.chroma_height(),
+                  size_t(m.yuv.chroma_width()), 1, small_yuv_.u.data() + at, fcw, fch, size_t(cw));
+  resizer_.resize(m.yuv.v.data(), m.yuv.chroma_width(), m.yuv.chroma_height(),
+                  size_t(m.yuv.chroma_width()), 1, small_yuv_.v.data() + at, fcw, fch, size_t(cw));
+  return encoder_.encode(small_yuv_, m.quality, out);
+}
+
 RenditionFrames EncodeStage::make_renditions(const MappedSlot& m, const EncodedFrame* full) {
   RenditionFrames made;
   if (!s_.options.renditions) return made;
@@ -102,13 +131,19 @@ RenditionFrames EncodeStage::make_renditions(const MappedSlot& m, const EncodedF
       continue;
     }
     const auto t0 = Clock::now();
-    // The height follows the aspect ratio; a width past the frame's is the frame's.
-    const int w = t.key.width > 0 ? std::min(t.key.width, m.width) : m.width;
-    const int h =
-        w == m.width ? m.height : std::max(1, int(std::lround(double(m.height) * w / m.width)));
+    // The height follows the aspect ratio; a width past the frame's is the frame's. A box is
+    // its own size.
+    const bool boxed = t.key.box_height > 0;
+    const int w = boxed ? t.key.width : t.key.width > 0 ? std::min(t.key.width, m.width) : m.width;
+    const int h = boxed ? t.key.box_height
+                  : w == m.width
+                      ? m.height
+                      : std::max(1, int(std::lround(double(m.height) * w / m.width)));
     std::shared_ptr<EncodedFrame> frame = pool_.take();
     Result<void> r;
-    if (!t.key.hdr) {
+    if (boxed) {
+      r = encode_boxed(m, w, h, frame->jpeg);
+    } else if (!t.key.hdr) {
       r = encode_sdr(m, w, h, frame->jpeg);
     } else {
       const bool reuse = full && w == m.width;

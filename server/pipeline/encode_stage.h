@@ -44,6 +44,8 @@ class EncodeStage {
   RenditionFrames make_renditions(const MappedSlot& m, const EncodedFrame* full);
   // The SDR picture of `m` at w x h into `out`.
   Result<void> encode_sdr(const MappedSlot& m, int w, int h, std::vector<uint8_t>& out);
+  // The frame fitted into w x h (aspect kept, centred, black around it), encoded.
+  Result<void> encode_boxed(const MappedSlot& m, int w, int h, std::vector<uint8_t>& out);
 
   PipelineState& s_;
   EncodedFramePool& pool_;

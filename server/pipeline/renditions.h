@@ -21,10 +21,13 @@ namespace hdrcast {
 constexpr int kMaxRenditions = 4;
 constexpr int kMinRenditionWidth = 32;
 
-// What a rendition is: a width (0: the frame's own) and whether it carries a gain map.
+// What a rendition is: a width (0: the frame's own) and whether it carries a gain map; or, with
+// a box height, exactly box_width x box_height with the picture fitted inside (aspect kept,
+// black bars: a playlist's items of another size than the playlist's).
 struct RenditionKey {
   int width = 0;
   bool hdr = false;
+  int box_height = 0;  // > 0: `width` x `box_height`, letterboxed (SDR only)
   bool operator==(const RenditionKey&) const = default;
 };
 

@@ -101,3 +101,54 @@ TEST(AreaResize, YuvPlanesTakeTheirOwnSizes) {
 
 }  // namespace
 }  // namespace hdrcast
+
+namespace hdrcast {
+namespace {
+
+TEST(AreaResize, EnlargingTakesThePixelsUnderEachOutputByTheirShare) {
+  // 2 -> 3: the middle output pixel lies half on each source pixel; a constant stays constant.
+  const std::vector<uint8_t> src = {0, 200};
+  std::vector<uint8_t> out(3);
+  AreaResizer r;
+  r.resize(src.data(), 2, 1, 2, 1, out.data(), 3, 1, 3);
+  EXPECT_EQ(out, (std::vector<uint8_t>{0, 100, 200}));
+  const std::vector<uint8_t> flat(4 * 3, 77);
+  std::vector<uint8_t> big(11 * 7);
+  r.resize(flat.data(), 4, 3, 4, 1, big.data(), 11, 7, 11);
+  for (uint8_t v : big) EXPECT_EQ(v, 77);
+}
+
+TEST(AreaResize, ALetterBoxFitsThePictureCentredAtEvenOffsets) {
+  // Narrower than the box: as tall, bars left and right.
+  LetterBox b = letter_box(64, 36, 96, 48);
+  EXPECT_EQ(b.height, 48);
+  EXPECT_EQ(b.width, 85);  // 64 x 48 / 36 = 85.3
+  EXPECT_EQ(b.x, 4);       // (96 - 85) / 2 = 5, even: 4
+  EXPECT_EQ(b.y, 0);
+  // Wider: as wide, bars above and below; larger or smaller than the box alike.
+  b = letter_box(1920, 800, 1280, 720);
+  EXPECT_EQ(b.width, 1280);
+  EXPECT_EQ(b.height, 533);
+  EXPECT_EQ(b.y, 92);  // (720 - 533) / 2 = 93, even: 92
+  b = letter_box(40, 20, 1920, 1080);
+  EXPECT_EQ(b.width, 1920);
+  EXPECT_EQ(b.height, 960);
+  EXPECT_EQ(b.y, 60);
+  // The same aspect fills the box; the picture always stays inside it.
+  b = letter_box(48, 24, 96, 48);
+  EXPECT_EQ(b.x, 0);
+  EXPECT_EQ(b.width, 96);
+  for (int w : {1, 3, 17, 1000, 8191})
+    for (int h : {1, 5, 64, 4095}) {
+      const LetterBox f = letter_box(w, h, 333, 201);
+      EXPECT_GE(f.width, 1);
+      EXPECT_GE(f.height, 1);
+      EXPECT_LE(f.x + f.width, 333) << w << "x" << h;
+      EXPECT_LE(f.y + f.height, 201) << w << "x" << h;
+      EXPECT_EQ(f.x % 2, 0);
+      EXPECT_EQ(f.y % 2, 0);
+    }
+}
+
+}  // namespace
+}  // namespace hdrcast

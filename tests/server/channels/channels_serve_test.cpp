@@ -251,17 +251,28 @@ TEST(ServeChannels, APlaylistStreamGoesFromChannelToChannelOnOneConnection) {
   const std::string on = state["playlist"]["on"], next = state["playlist"]["next"];
   EXPECT_NE(on, next);
   EXPECT_EQ(state["channel"], on);
-  // One connection, read until it has shown sky-day (96 wide), strobe (64), then sky-day again.
+  // One size for the whole playlist: the first item's. strobe (64x36) goes on air letterboxed
+  // into sky-day's 96x48: as tall as the frame, 85 wide, black bars left and right.
+  EXPECT_EQ(state["playlist"]["width"], 96);
+  EXPECT_EQ(state["playlist"]["height"], 48);
+  EXPECT_EQ(state["playlist"]["letterboxed"], json::parse(R"(["strobe"])"));
+  // One connection, read until it has shown sky-day, strobe, then sky-day again.
   const auto parts = test::read_parts(s, 240, 20);  // 8 s at 30 fps: several switches
-  std::vector<int> widths;
+  std::vector<bool> runs;  // letterboxed or not, one entry per run of parts
   for (const auto& p : parts) {
     int w = 0, h = 0;
-    ASSERT_TRUE(test::jpeg_size(p.jpeg, w, h));
-    if (widths.empty() || widths.back() != w) widths.push_back(w);
+    const auto rgb = test::decode_jpeg_rgb(test::bytes_of(p.jpeg), w, h);
+    ASSERT_EQ(w, 96);
+    ASSERT_EQ(h, 48);
+    double edge = 0;  // the mean of the two outer columns on either side
+    for (int y = 0; y < h; ++y)
+      for (int x : {0, 1, w - 2, w - 1})
+        for (int ch = 0; ch < 3; ++ch) edge += rgb[size_t((y * w + x) * 3 + ch)];
+    edge /= double(h * 4 * 3);
+    const bool boxed = edge < 6;
+    if (runs.empty() || runs.back() != boxed) runs.push_back(boxed);
   }
-  ASSERT_GE(widths.size(), 3u) << parts.size() << " parts, all of one channel";
-  for (int w : widths) EXPECT_TRUE(w == 96 || w == 64) << w;
-  for (size_t i = 1; i < widths.size(); ++i) EXPECT_NE(widths[i], widths[i - 1]);
+  ASSERT_GE(runs.size(), 3u) << parts.size() << " parts, all of one channel";
   EXPECT_GE(test::get_json(c, "/api/state")["playlist"]["switches"].get<int>(), 2);
   // A channel of the playlist keeps its own routes.
   EXPECT_EQ(test::status_of(c.Get("/c/strobe/api/state")), 200);
