@@ -25,7 +25,7 @@ struct PlaylistStatus {
   int switches = 0;         // switches that happened (to another channel)
   // Why the last switch could not be made (the next channel could not start), until one is.
   std::string cannot_switch;
-  int width = 0, height = 0;           // of every frame of the playlist's stream (0: unknown)
+  int width = 0, height = 0;             // of every frame of the playlist's stream (0: unknown)
   std::vector<std::string> letterboxed;  // the items of another size, scaled into it
 };
 

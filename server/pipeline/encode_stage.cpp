@@ -135,10 +135,9 @@ RenditionFrames EncodeStage::make_renditions(const MappedSlot& m, const EncodedF
     // its own size.
     const bool boxed = t.key.box_height > 0;
     const int w = boxed ? t.key.width : t.key.width > 0 ? std::min(t.key.width, m.width) : m.width;
-    const int h = boxed ? t.key.box_height
-                  : w == m.width
-                      ? m.height
-                      : std::max(1, int(std::lround(double(m.height) * w / m.width)));
+    const int h = boxed          ? t.key.box_height
+                  : w == m.width ? m.height
+                                 : std::max(1, int(std::lround(double(m.height) * w / m.width)));
     std::shared_ptr<EncodedFrame> frame = pool_.take();
     Result<void> r;
     if (boxed) {

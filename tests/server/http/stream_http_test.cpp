@@ -124,17 +124,16 @@ TEST(Clients, AStreamsFirstPartAndASnapshotAreMadeAfterTheyAsked) {
     EXPECT_GE(std::stoll(snap->get_header_value("X-Frame")), snap_asked);
     // And again after the channel ran on unwatched.
     const int64_t now = test::get_json(c, "/api/state")["frame"].get<int64_t>();
-    ASSERT_TRUE(test::wait_for([&] {
-      return test::get_json(c, "/api/state").value("frame", int64_t(0)) > now + 30;
-    }));
+    ASSERT_TRUE(test::wait_for(
+        [&] { return test::get_json(c, "/api/state").value("frame", int64_t(0)) > now + 30; }));
   }
 }
 
 TEST(Clients, AWidthAtOrAboveTheFramesIsTheFrameAsItIs) {
   ServeProcess s;  // 96 wide
   auto c = s.client();
-  for (const char* path : {"/snapshot.jpg?width=96", "/snapshot.jpg?width=4000",
-                           "/?action=snapshot&width=1920"}) {
+  for (const char* path :
+       {"/snapshot.jpg?width=96", "/snapshot.jpg?width=4000", "/?action=snapshot&width=1920"}) {
     auto r = c.Get(path);
     ASSERT_TRUE(r) << path;
     ASSERT_EQ(r->status, 200) << path << ": " << r->body;
