@@ -150,6 +150,17 @@ if(HDRCAST_BROWSER_TESTS)
             ${PROJECT_SOURCE_DIR}/sample_sequences/sky-day.json)
   set_tests_properties(Browser.ControlAuthSignInUnlocksTheControls PROPERTIES TIMEOUT 120 LABELS browser
     ENVIRONMENT "${HDRCAST_TEST_CACHE}")
+  add_test(NAME Browser.AKioskComesBackAfterEveryRestart
+    COMMAND ${HDRCAST_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/kiosk_test.mjs $<TARGET_FILE:hdrcast>
+            ${PROJECT_SOURCE_DIR}/sample_sequences/sky-day.json ${PROJECT_SOURCE_DIR}/sample_sequences)
+  set_tests_properties(Browser.AKioskComesBackAfterEveryRestart PROPERTIES TIMEOUT 240 LABELS browser
+    ENVIRONMENT "${HDRCAST_TEST_CACHE}")
+  add_test(NAME Browser.ThePageFitsAPhoneAndALaptop
+    COMMAND ${HDRCAST_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/layout_test.mjs $<TARGET_FILE:hdrcast>
+            ${PROJECT_SOURCE_DIR}/sample_sequences/sky-day.json ${CMAKE_BINARY_DIR}/browser-phone.png
+            ${CMAKE_BINARY_DIR}/browser-laptop.png)
+  set_tests_properties(Browser.ThePageFitsAPhoneAndALaptop PROPERTIES TIMEOUT 120 LABELS browser
+    ENVIRONMENT "${HDRCAST_TEST_CACHE}")
   add_test(NAME Browser.HdrStreamDecodesAndFollowsTheScreen
     COMMAND ${HDRCAST_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/hdr_test.mjs $<TARGET_FILE:hdrcast>
             ${PROJECT_SOURCE_DIR}/sample_sequences/sky-day.json)

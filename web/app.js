@@ -2,8 +2,6 @@
 "use strict";
 const $ = (id) => document.getElementById(id);
 const kiosk = new URLSearchParams(location.search).get("kiosk") === "1";
-const img = $("stream");
-let streamAlive = false;
 
 // The HDR picture (?hdr=1: Ultra HDR parts) where the browser reports an HDR screen, the SDR
 // one elsewhere; the checkbox, or ?hdr=1 / ?hdr=0 on the page's URL, chooses otherwise. A
@@ -16,24 +14,15 @@ function showHdr() {
   $("hdr").checked = hdrOn;
   $("screen").textContent = "(this screen: " + (hdrScreen.matches ? "HDR" : "SDR") + ")";
 }
-function connect() {
-  img.src = "stream.mjpg?" + (hdrOn ? "hdr=1&" : "") + "t=" + Date.now();
-}
 function setHdr(on) {
   if (on === hdrOn) return;
   hdrOn = on;
   showHdr();
-  connect();
+  streamWatch.connect();
 }
 $("hdr").addEventListener("change", () => { hdrChosen = true; setHdr($("hdr").checked); });
 hdrScreen.addEventListener("change", () => { showHdr(); if (!hdrChosen) setHdr(hdrScreen.matches); });
 showHdr();
-img.addEventListener("load", () => { streamAlive = true; $("offline").hidden = true; });
-img.addEventListener("error", () => {
-  streamAlive = false;
-  $("offline").hidden = false;
-  setTimeout(connect, 1000);  // the server restarted or went away: try again
-});
 
 async function getJson(url) {
   const r = await fetch(url, { cache: "no-store" });
@@ -116,23 +105,7 @@ async function refreshPlot() {
   // stability=1: the server measures the temporal incoherence while this page asks for it.
   try { rows = await getJson("api/trace?last=" + 1800 + "&stability=1"); } catch (e) { return; }
   showIncoherence(rows);
-  const c = $("plot"), g = c.getContext("2d");
-  g.clearRect(0, 0, c.width, c.height);
-  if (rows.length < 2) return;
-  const t1 = rows[rows.length - 1].t, t0 = Math.max(rows[0].t, t1 - 60);
-  rows = rows.filter((r) => r.t >= t0);
-  const logs = rows.flatMap((r) => [r.key, r.adapted]).filter((v) => v > 0).map(Math.log2);
-  const lo = Math.min(...logs) - 0.5, hi = Math.max(...logs) + 0.5;
-  const x = (t) => (t - t0) / Math.max(1e-6, t1 - t0) * c.width;
-  const line = (color, f) => {
-    g.strokeStyle = color; g.beginPath();
-    rows.forEach((r, i) => { const y = f(r); i ? g.lineTo(x(r.t), y) : g.moveTo(x(r.t), y); });
-    g.stroke();
-  };
-  const ly = (v) => c.height - (Math.log2(Math.max(v, 1e-30)) - lo) / Math.max(1e-6, hi - lo) * c.height;
-  line("#aaa", (r) => c.height - r.out_mean / 255 * c.height);
-  line("#fc6", (r) => ly(r.key));
-  line("#6cf", (r) => ly(r.adapted));
+  drawTracePlot($("plot"), rows);
 }
 
 if (kiosk) document.body.classList.add("kiosk");
@@ -141,14 +114,10 @@ if (location.pathname.startsWith("/c/")) {
   $("back").hidden = false;
   $("back").href = new URL("../../", location.href).pathname;
 }
-connect();
+streamWatch.start(() => "stream.mjpg" + (hdrOn ? "?hdr=1" : ""));
 if (!kiosk) {
   loadParams().catch(() => {});
   setInterval(refreshState, 500);
   setInterval(refreshPlot, 1000);
   refreshState();
 }
-// A kiosk also checks that frames keep coming, and reconnects when they stop.
-setInterval(async () => {
-  try { await getJson("api/state"); if (!streamAlive) connect(); } catch (e) { streamAlive = false; $("offline").hidden = false; }
-}, 3000);

@@ -38,6 +38,7 @@
 #include "http/stream_query.h"
 #include "http/stream_sender.h"
 #include "http/web_assets.h"
+#include "pipeline/pacing.h"
 
 namespace hdrcast {
 namespace {
@@ -99,6 +100,7 @@ struct HttpService::Impl {
   Playlist* playlist;
   RequestServer server;
   std::atomic<int> streams{0};
+  const double started = unix_seconds();  // ServiceFigures::started
   StreamSender sender;
   LifoThreadPool workers;
   ConnectionGate gate;
@@ -394,7 +396,8 @@ struct HttpService::Impl {
             .kiosk = options.kiosk,
             .active = channels.active(),
             .max_active = channels.options().max_active,
-            .control_auth = !options.control_auth.empty()};
+            .control_auth = !options.control_auth.empty(),
+            .started = started};
   }
 
   // The channel the routes at / mean: the playlist's on air, else the default.
@@ -465,11 +468,11 @@ struct HttpService::Impl {
     return true;
   }
 
-  // `/`: the library, unless there is one channel or this is a kiosk: then the default
-  // channel's page.
+  // `/`: the library, unless there is one channel or this is a kiosk (--kiosk, or `?kiosk=1`
+  // asked of any server): then the page of the default channel or the playlist on air.
   void front_page(const Request& req, Response& res) {
     if (mjpg_streamer_action(nullptr, req, res)) return;
-    if (options.kiosk || channels.channels().size() == 1)
+    if (options.kiosk || channels.channels().size() == 1 || req.get_param_value("kiosk") == "1")
       return channel_page(root_channel(), req, res);
     if (!serve_asset("library.html", res)) send_error(res, 500, "the library page is missing");
   }

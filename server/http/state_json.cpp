@@ -65,6 +65,7 @@ json state_json(const ChannelReport& c, const ServiceFigures& service) {
           {"nonfinite", s.nonfinite},
           {"paused", s.paused},
           {"kiosk", service.kiosk},
+          {"started", service.started},
           {"control", service.control_auth ? "credentials" : "open"},
           {"width", c.width},
           {"height", c.height},

@@ -35,6 +35,9 @@ struct ServiceFigures {
   int active = 0;             // channels running
   int max_active = 0;         // at most
   bool control_auth = false;  // steering needs the operator's credentials
+  // When this server process started, seconds since the Unix epoch: a page that sees it change
+  // knows the server restarted (and that its stream's connection is gone).
+  double started = 0;
 };
 
 nlohmann::json state_json(const ChannelReport& c, const ServiceFigures& service);
