@@ -332,6 +332,11 @@ def real_clients(tmp, port, width):
     said = err or ""
     check(parts >= 3, f"VLC (cvlc) reads /?action=stream and writes its frames again ({parts} parts)"
           + ("" if parts >= 3 else said[-500:]))
+    # VLC asks with `Range: bytes=0-` first: a 206 without Content-Range made it log this and
+    # retry over HTTP/1.0.
+    http_failed = "HTTP connection failure" in said
+    check(not http_failed, "VLC's first connection does not fail"
+          + (": " + said[-500:] if http_failed else ""))
 
 
 def main():
