@@ -27,33 +27,9 @@ import tempfile
 import time
 import urllib.request
 
+from checks import SCALE, check, failures, free_port, wait_for
+
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-SCALE = max(1.0, float(os.environ.get("HDRCAST_TEST_TIME_SCALE", "1")))
-failures = []
-
-
-def check(ok, what):
-    print(("ok   " if ok else "FAIL ") + what, flush=True)
-    if not ok:
-        failures.append(what)
-    return ok
-
-
-def wait_for(probe, seconds, what):
-    end = time.monotonic() + seconds * SCALE
-    while time.monotonic() < end:
-        value = probe()
-        if value:
-            return value
-        time.sleep(0.1)
-    raise RuntimeError("timed out waiting for " + what)
-
-
-def free_port():
-    import socket
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 def start_hdrcast(exe, scene, tmp):

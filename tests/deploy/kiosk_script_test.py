@@ -9,43 +9,15 @@ be started again and stream again; SIGTERM must end the script and its browser.
 """
 import json
 import os
-import re
 import signal
-import socket
 import subprocess
 import sys
 import tempfile
-import time
 import urllib.request
 
+from checks import SCALE, check, failures, free_port, poll
+
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-SCALE = max(1.0, float(os.environ.get("HDRCAST_TEST_TIME_SCALE", "1")))
-failures = []
-
-
-def check(ok, what):
-    print(("ok   " if ok else "FAIL ") + what, flush=True)
-    if not ok:
-        failures.append(what)
-    return ok
-
-
-def wait_for(probe, seconds):
-    end = time.monotonic() + seconds * SCALE
-    while time.monotonic() < end:
-        value = probe()
-        if value:
-            return value
-        time.sleep(0.2)
-    return None
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
 def children(pid):
     try:
         with open(f"/proc/{pid}/task/{pid}/children") as f:
@@ -55,11 +27,12 @@ def children(pid):
 
 
 def browser_of(script):
-    """The browser the script runs (its child that is not a sleep), or None."""
+    """The browser the script runs (its child named chromium or chrome, not its curl or sleep),
+    or None."""
     for c in children(script.pid):
         try:
             with open(f"/proc/{c}/comm") as f:
-                if f.read().strip() != "sleep":
+                if f.read().strip().startswith("chrom"):
                     return c
         except OSError:
             pass
@@ -98,21 +71,24 @@ def main():
     server = None
     try:
         # Nothing listens: the script waits, and says so, with no browser.
-        said = wait_for(lambda: "waiting for" in open(log.name).read(), 10)
+        said = poll(lambda: "waiting for" in open(log.name).read(), 10)
         check(bool(said), "the kiosk says it waits for the server")
-        early = wait_for(lambda: browser_of(script), 2)
+        early = poll(lambda: browser_of(script), 2)
         check(early is None, "no browser while the server does not answer")
         server = subprocess.Popen([exe, "serve", scene, "--port", str(port)],
                                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        first = wait_for(lambda: browser_of(script), 20)
+        first = poll(lambda: browser_of(script), 20)
         check(first is not None, "the browser starts once the server answers")
-        check(bool(wait_for(lambda: clients(port) >= 1, 30)), "the kiosk's page streams")
+        check(bool(poll(lambda: clients(port) >= 1, 30)), "the kiosk's page streams")
         # The browser dies: the script starts another, which streams too.
         if first:
-            os.kill(first, signal.SIGKILL)
-            second = wait_for(lambda: (lambda b: b if b and b != first else None)(browser_of(script)), 20)
+            try:
+                os.kill(first, signal.SIGKILL)
+            except ProcessLookupError:
+                check(False, "the first browser ended by itself")
+            second = poll(lambda: (lambda b: b if b and b != first else None)(browser_of(script)), 20)
             check(second is not None, "a killed browser is started again")
-            check(bool(wait_for(lambda: clients(port) >= 1, 30)), "the new browser's page streams")
+            check(bool(poll(lambda: clients(port) >= 1, 30)), "the new browser's page streams")
         else:
             second = None
         # SIGTERM: the browser and then the script end.
@@ -123,8 +99,8 @@ def main():
             code = None
         check(code == 0, f"SIGTERM ends the kiosk script (exit {code})")
         if second:
-            check(bool(wait_for(lambda: not alive(second), 10)), "and its browser")
-        check(bool(wait_for(lambda: clients(port) == 0, 20)), "the server sees the kiosk go")
+            check(bool(poll(lambda: not alive(second), 10)), "and its browser")
+        check(bool(poll(lambda: clients(port) == 0, 20)), "the server sees the kiosk go")
     finally:
         if script.poll() is None:
             script.kill()
@@ -133,7 +109,9 @@ def main():
             server.wait(timeout=10)
         log.seek(0)
         said = log.read()
-        print(re.sub(r"(?m)^", "  kiosk: ", said.strip()) if said.strip() else "", flush=True)
+        # The script's own lines; the browser's too (it is noisy: no D-Bus here) on a failure.
+        lines = [l for l in said.splitlines() if failures or l.startswith("hdrcast-kiosk:")]
+        print("\n".join("  kiosk: " + l for l in lines[-80:]), flush=True)
     if failures:
         print(f"{len(failures)} kiosk check(s) failed", file=sys.stderr)
         sys.exit(1)

@@ -19,17 +19,7 @@ import time
 import urllib.request
 
 import cv2
-
-SCALE = max(1.0, float(os.environ.get("HDRCAST_TEST_TIME_SCALE", "1")))
-failures = []
-
-
-def check(ok, what):
-    print(("ok   " if ok else "FAIL ") + what, flush=True)
-    if not ok:
-        failures.append(what)
-    return ok
-
+from checks import SCALE, check, failures
 
 def get_json(url):
     with urllib.request.urlopen(url, timeout=10) as r:

@@ -1,0 +1,40 @@
+"""What the deploy tests share: a check that prints and counts its failures, polling for a
+condition (times HDRCAST_TEST_TIME_SCALE), a free loopback port."""
+import os
+import socket
+import time
+
+SCALE = max(1.0, float(os.environ.get("HDRCAST_TEST_TIME_SCALE", "1")))
+failures = []
+
+
+def check(ok, what):
+    print(("ok   " if ok else "FAIL ") + what, flush=True)
+    if not ok:
+        failures.append(what)
+    return ok
+
+
+def poll(probe, seconds, every=0.1):
+    """`probe()` once it is true, or None after `seconds` (times SCALE)."""
+    end = time.monotonic() + seconds * SCALE
+    while time.monotonic() < end:
+        value = probe()
+        if value:
+            return value
+        time.sleep(every)
+    return None
+
+
+def wait_for(probe, seconds, what):
+    """The same, raising when the time runs out."""
+    value = poll(probe, seconds)
+    if not value:
+        raise RuntimeError("timed out waiting for " + what)
+    return value
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
