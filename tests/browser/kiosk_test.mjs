@@ -45,14 +45,17 @@ try {
   await page.goto(url + "?kiosk=1");
   await waitForStream(page);
   if (!(await moves(page, 10))) fail("the kiosk's picture does not move at the start");
-  const recoveries = [];
+  const recoveries = [], stops = [];
   for (let i = 0; i < restarts; i++) {
     const signal = i % 2 ? "SIGKILL" : "SIGTERM";
     const t0 = Date.now();
     server.kill(signal);
     await stopped(server);
     const stopMs = Date.now() - t0;
-    if (signal === "SIGTERM" && stopMs > 1500) fail(`SIGTERM with a kiosk attached took ${stopMs} ms`);
+    if (signal === "SIGTERM") {
+      stops.push(stopMs);
+      if (stopMs > 1500) fail(`SIGTERM with a kiosk attached took ${stopMs} ms`);
+    }
     await new Promise((r) => setTimeout(r, Math.random() * 2500));
     ({ server } = await startServer(exe, ["serve", scene, "--port", port]));
     const listening = Date.now();
@@ -62,7 +65,7 @@ try {
     if (!ok) fail(`restart ${i + 1} (${signal}): the picture did not move within ${recoverSeconds} s of the server listening`);
   }
   const reconnects = await page.evaluate(() => document.body.dataset.reconnects || "0");
-  console.log(`${process.exitCode ? "failed" : "ok"}: ${restarts} restarts, the picture moved again after ${recoveries.map((s) => s.toFixed(1)).join(", ")} s; ${reconnects} reconnects`);
+  console.log(`${process.exitCode ? "failed" : "ok"}: ${restarts} restarts, the picture moved again after ${recoveries.map((s) => s.toFixed(1)).join(", ")} s; ${reconnects} reconnects; SIGTERM took ${stops.join(", ")} ms`);
 } catch (e) {
   fail(e.message);
 } finally {
