@@ -241,6 +241,26 @@ TEST(ServeChannels, ThumbnailsAreSmallJpegsAndDoNotStartAChannel) {
   }
 }
 
+// `?kiosk=1` asks for the stream alone on any server: on a library (no --kiosk) `/?kiosk=1` is
+// the default channel's page, and `/` still the library; with a playlist, the page whose
+// stream is the playlist's.
+TEST(ServeChannels, KioskOnTheRootIsTheStreamsPageOnALibraryAndAPlaylist) {
+  for (const bool with_playlist : {false, true}) {
+    std::vector<std::string> args;
+    if (with_playlist) args = {"--playlist", "sky-day,strobe"};
+    ServeProcess s(args, test::tiny_library());
+    auto c = s.client();
+    auto kiosk = c.Get("/?kiosk=1");
+    ASSERT_TRUE(kiosk);
+    EXPECT_EQ(kiosk->status, 200);
+    EXPECT_NE(kiosk->body.find("<img id=\"stream\""), std::string::npos) << with_playlist;
+    auto root = c.Get("/");
+    ASSERT_TRUE(root);
+    EXPECT_NE(root->body.find("id=\"library\""), std::string::npos) << with_playlist;
+    EXPECT_EQ(test::status_of(c.Get("/?kiosk=0")), 200);
+  }
+}
+
 TEST(ServeChannels, APlaylistStreamGoesFromChannelToChannelOnOneConnection) {
   ServeProcess s({"--kiosk", "--playlist", "sky-day,strobe", "--dwell", "1"}, test::tiny_library());
   ASSERT_GT(s.port(), 0);
