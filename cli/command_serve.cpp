@@ -139,8 +139,7 @@ Command add_serve_command(CLI::App& app) {
             std::optional<std::chrono::milliseconds> dwell;
             if (o->dwell_s) dwell = std::chrono::milliseconds(int64_t(*o->dwell_s * 1000));
             std::unique_ptr<Playlist> playlist;
-            if (!items.empty())
-              playlist = std::make_unique<Playlist>(channels, items, dwell, copt.boundary);
+            if (!items.empty()) playlist = std::make_unique<Playlist>(channels, items, dwell);
             HttpOptions http_options = o->http;
             http_options.limits.head_time =
                 std::chrono::milliseconds(int64_t(o->head_time_s * 1000));

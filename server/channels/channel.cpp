@@ -19,16 +19,12 @@ constexpr auto kLiveThumbnailAge = std::chrono::seconds(2);
 
 }  // namespace
 
-Channel::Channel(LibraryChannel entry, KernelIsa isa, const std::string& boundary,
-                 uint64_t max_frame_pixels)
+Channel::Channel(LibraryChannel entry, KernelIsa isa, uint64_t max_frame_pixels)
     : entry_(std::move(entry)),
       isa_(isa),
       max_frame_pixels_(max_frame_pixels),
       plan_(plan_stages(entry_.scene, entry_.frame_count)),
-      parts_(boundary),
-      params_(LiveParams::from_scene(entry_.scene)) {
-  for (auto& parts : rendition_parts_) parts = std::make_unique<StreamParts>(boundary);
-}
+      params_(LiveParams::from_scene(entry_.scene)) {}
 
 Channel::~Channel() {
   stop();
@@ -68,9 +64,7 @@ void Channel::stop() {
   pipeline_->stop();
   pipeline_.reset();
   hub_.clear();
-  parts_.clear();
   renditions_.clear();
-  for (auto& parts : rendition_parts_) parts->clear();
   {
     std::lock_guard thumbnail_lock(thumbnail_mutex_);
     live_.reset();

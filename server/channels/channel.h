@@ -1,4 +1,4 @@
-// One channel of the service: a library entry, its hub and stream parts, its live parameters
+// One channel of the service: a library entry, its hub and renditions, its live parameters
 // and controls (kept while it is stopped), and the pipeline behind it while it runs. Started
 // and stopped by the ChannelManager; a stopped channel holds no thread and no frame buffer.
 #pragma once
@@ -17,7 +17,6 @@
 #include "base/error.h"
 #include "base/kernel_isa.h"
 #include "exposure/live_params.h"
-#include "http/stream_parts.h"
 #include "pipeline/frame_hub.h"
 #include "pipeline/pipeline.h"
 #include "pipeline/renditions.h"
@@ -32,8 +31,7 @@ constexpr double kStabilityWanted = 10.0;
 
 class Channel {
  public:
-  Channel(LibraryChannel entry, KernelIsa isa, const std::string& boundary,
-          uint64_t max_frame_pixels = kDefaultMaxFramePixels);
+  Channel(LibraryChannel entry, KernelIsa isa, uint64_t max_frame_pixels = kDefaultMaxFramePixels);
   ~Channel();  // stop()
   Channel(const Channel&) = delete;
   Channel& operator=(const Channel&) = delete;
@@ -41,10 +39,8 @@ class Channel {
   const std::string& name() const { return entry_.name; }
   const LibraryChannel& entry() const { return entry_; }
   FrameHub& hub() { return hub_; }
-  StreamParts& parts() { return parts_; }
-  // The smaller renditions (`?width=W`) and each one's stream parts.
+  // The other renditions (`?width=W`, `?hdr=1`, a playlist's letterbox), a hub each.
   Renditions& renditions() { return renditions_; }
-  StreamParts& rendition_parts(int slot) { return *rendition_parts_[size_t(slot)]; }
   LiveParamsStore& params() { return params_; }
   std::mutex& params_mutex() { return params_mutex_; }  // read-modify-write of the params
 
@@ -108,9 +104,7 @@ class Channel {
   const uint64_t max_frame_pixels_;
   const StagePlan plan_;
   FrameHub hub_;
-  StreamParts parts_;
   Renditions renditions_;
-  std::array<std::unique_ptr<StreamParts>, kMaxRenditions> rendition_parts_;
   LiveParamsStore params_;
   std::mutex params_mutex_;
   std::atomic<SteadyClock::rep> last_use_{0};

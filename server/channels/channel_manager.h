@@ -22,7 +22,6 @@ struct ChannelManagerOptions {
   std::string default_channel;                  // empty: the first
   KernelIsa isa = KernelIsa::scalar;
   uint64_t max_frame_pixels = kDefaultMaxFramePixels;  // of every channel's pipeline
-  std::string boundary = "hdrcastframe";               // of every channel's MJPEG parts
 };
 
 class ChannelManager {

@@ -16,8 +16,8 @@ constexpr auto kFirstFrameWait = std::chrono::seconds(3);
 }  // namespace
 
 Playlist::Playlist(ChannelManager& channels, std::vector<Channel*> items,
-                   std::optional<std::chrono::milliseconds> dwell, const std::string& boundary)
-    : channels_(channels), items_(std::move(items)), dwell_(dwell), parts_(boundary) {
+                   std::optional<std::chrono::milliseconds> dwell)
+    : channels_(channels), items_(std::move(items)), dwell_(dwell) {
   for (const Channel* c : items_)
     if (c->entry().width > 0 && c->entry().height > 0) {
       width_ = c->entry().width;

@@ -33,7 +33,7 @@ class Playlist {
  public:
   // `items` are channels of `channels`; `dwell` empty: each item's own.
   Playlist(ChannelManager& channels, std::vector<Channel*> items,
-           std::optional<std::chrono::milliseconds> dwell, const std::string& boundary);
+           std::optional<std::chrono::milliseconds> dwell);
   ~Playlist();  // stop()
   Playlist(const Playlist&) = delete;
   Playlist& operator=(const Playlist&) = delete;
@@ -45,7 +45,6 @@ class Playlist {
 
   Channel& on_air() const;
   FrameHub& hub() { return hub_; }
-  StreamParts& parts() { return parts_; }
   PlaylistStatus status() const;
 
  private:
@@ -70,7 +69,6 @@ class Playlist {
   const std::optional<std::chrono::milliseconds> dwell_;
   int width_ = 0, height_ = 0;  // the first item's with a known size
   FrameHub hub_;
-  StreamParts parts_;
 
   mutable std::mutex mutex_;  // guards what follows
   std::condition_variable wake_;

@@ -46,7 +46,6 @@ namespace {
 using json = nlohmann::json;
 using Request = httplib::Request;
 using Response = httplib::Response;
-constexpr const char* kBoundary = "hdrcastframe";
 constexpr const char* kAssetPattern = R"(([a-z0-9._-]+\.(js|css|svg|html)))";
 constexpr const char* kChannelPrefix = "/c/([^/]+)/";
 
@@ -575,7 +574,7 @@ struct HttpService::Impl {
         streams.fetch_sub(1);
         return send_error(res, 503, c.viewer_text(r_ok.error().message));
       }
-      return send_stream(res, r.hub(slot), c.rendition_parts(slot), limits, [this, &c, slot] {
+      return send_stream(res, r.hub(slot), limits, [this, &c, slot] {
         channels.detach(c, c.renditions().hub(slot));
         c.renditions().release(slot);
         streams.fetch_sub(1);
@@ -585,7 +584,7 @@ struct HttpService::Impl {
       streams.fetch_sub(1);
       return;
     }
-    send_stream(res, c.hub(), c.parts(), limits, [this, &c] {
+    send_stream(res, c.hub(), limits, [this, &c] {
       channels.detach(c);
       streams.fetch_sub(1);
     });
@@ -599,7 +598,7 @@ struct HttpService::Impl {
     return limits;
   }
 
-  // The playlist's stream: its parts come from whichever channel is on air.
+  // The playlist's stream: its frames come from whichever channel is on air.
   void playlist_stream(const Request& req, Response& res) {
     const auto query = stream_query(req, res);
     if (!query) return;
@@ -610,7 +609,7 @@ struct HttpService::Impl {
                                     query->width > 0 ? "width" : "hdr"));
     if (!take_stream_slot(res)) return;
     playlist->hub().attach();
-    send_stream(res, playlist->hub(), playlist->parts(), limits_for(*query), [this] {
+    send_stream(res, playlist->hub(), limits_for(*query), [this] {
       playlist->hub().detach();
       streams.fetch_sub(1);
     });
@@ -659,18 +658,17 @@ struct HttpService::Impl {
   }
 
   // The MJPEG response of `hub`'s frames; `done` runs when the stream ends.
-  void send_stream(Response& res, FrameHub& hub, StreamParts& parts, StreamLimits limits,
-                   std::function<void()> done) {
+  void send_stream(Response& res, FrameHub& hub, StreamLimits limits, std::function<void()> done) {
     res.set_header("Cache-Control", "no-store, no-cache, must-revalidate");
     res.set_header("Pragma", "no-cache");
     res.set_header("Accept-Ranges", "none");  // a stream has no byte ranges to ask for
     close_after_answer();
     res.set_content_provider(
-        fmt::format("multipart/x-mixed-replace;boundary={}", kBoundary),
-        [this, &hub, &parts, limits](size_t, httplib::DataSink&) {
+        fmt::format("multipart/x-mixed-replace;boundary={}", kMjpegBoundary),
+        [this, &hub, limits](size_t, httplib::DataSink&) {
           // The headers are out: the sender thread sends the stream on this connection's
           // socket, and this worker waits for it to end (then so does the connection).
-          if (serving) (void)sender.run_stream(serving->fd, hub, parts, limits);
+          if (serving) (void)sender.run_stream(serving->fd, hub, limits);
           return false;
         },
         [done = std::move(done)](bool) { done(); });

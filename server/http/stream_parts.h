@@ -12,6 +12,9 @@
 
 namespace hdrcast {
 
+// The boundary between the parts of every stream (the Content-Type names it).
+constexpr const char* kMjpegBoundary = "hdrcastframe";
+
 class StreamParts {
  public:
   explicit StreamParts(std::string boundary);

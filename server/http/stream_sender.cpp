@@ -93,21 +93,22 @@ StreamSender::~StreamSender() {
 
 void StreamSender::watch(FrameHub& hub) {
   std::lock_guard lock(mutex_);
-  if (stopping_ || std::find(watched_.begin(), watched_.end(), &hub) != watched_.end()) return;
-  watched_.push_back(&hub);
+  if (stopping_ || watched_.contains(&hub)) return;
+  watched_.emplace(&hub, std::make_unique<StreamParts>(options_.boundary));
   hub.set_listener([this] { wake(); });
 }
 
-bool StreamSender::run_stream(int fd, FrameHub& hub, StreamParts& parts, StreamLimits limits) {
+bool StreamSender::run_stream(int fd, FrameHub& hub, StreamLimits limits) {
   auto pending = std::make_shared<Pending>();
   pending->fd = fd;
   pending->hub = &hub;
-  pending->parts = &parts;
   pending->limits = limits;
   std::future<void> done = pending->done.get_future();
   {
     std::lock_guard lock(mutex_);
-    if (stopping_) return false;
+    const auto parts = watched_.find(&hub);
+    if (stopping_ || parts == watched_.end()) return false;
+    pending->parts = parts->second.get();
     incoming_.push_back(pending);
     ++count_;
   }
@@ -121,13 +122,14 @@ void StreamSender::stop() {
   {
     std::lock_guard lock(mutex_);
     stopping_ = true;
-    watched.swap(watched_);
+    for (const auto& w : watched_) watched.push_back(w.first);
   }
   for (FrameHub* hub : watched) hub->set_listener({});
   if (thread_.joinable()) {
     wake();
     thread_.join();
   }
+  // The parts stay (a late run_stream may still look one up) until the sender goes.
 }
 
 int StreamSender::streams() const {
@@ -292,9 +294,19 @@ void StreamSender::loop() {
         next = std::min(next, s.last_progress + options_.stall);
       }
     }
+    std::vector<StreamParts*> left;  // of the streams that ended
     for (auto& owned : streams_)
-      if (owned->gone) finish(*owned);
+      if (owned->gone) {
+        left.push_back(owned->pending->parts);
+        finish(*owned);
+      }
     std::erase_if(streams_, [](const std::unique_ptr<Stream>& s) { return s->gone; });
+    // A hub's last stream ended: its parts let go of their buffers (a channel nobody watches
+    // keeps no part; the next stream makes one).
+    for (StreamParts* parts : left)
+      if (std::none_of(streams_.begin(), streams_.end(),
+                       [parts](const auto& s) { return s->pending->parts == parts; }))
+        parts->clear();
     timeout_ms = -1;
     if (!streams_.empty()) {
       const auto wait = std::chrono::ceil<std::chrono::milliseconds>(next - Clock::now());

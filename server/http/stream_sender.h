@@ -1,14 +1,17 @@
 // One thread that sends every MJPEG stream of every channel: each stream's socket is
 // non-blocking in one epoll set, and the thread wakes once per new frame for all of them,
 // instead of one thread per stream waking per frame (a context switch each, which dominated the
-// cost of 100 clients).
+// cost of 100 clients). It owns the MJPEG framing: each watched hub's parts, made once per frame
+// for all its streams and let go when its last stream ends.
 #pragma once
 
 #include <chrono>
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <string>
 #include <thread>
+#include <unordered_map>
 #include <vector>
 
 #include "http/stream_parts.h"
@@ -22,6 +25,7 @@ struct StreamSenderOptions {
   // A stream whose socket takes no byte of a pending part for this long is ended (a client
   // that stopped reading), as cpp-httplib's write timeout ends a blocked write.
   std::chrono::milliseconds stall{2000};
+  std::string boundary = kMjpegBoundary;  // between the parts
 };
 
 // What one client asked of its stream (`?fps=N`).
@@ -42,12 +46,12 @@ class StreamSender {
   // stop()). Every hub a stream comes from must be watched, and outlive the sender's stop().
   void watch(FrameHub& hub);
 
-  // Sends the stream of `hub`'s frames, as parts made by `parts`, on the connected socket `fd`
-  // (its response headers already written): the opening boundary, the newest frame's part, then
-  // each newer one, skipping frames the client is too slow for. Blocks the caller until the
-  // client goes, stalls, the hub stops, or stop(); `fd` is back in blocking mode and still open
-  // when it returns. False if the sender had already stopped.
-  bool run_stream(int fd, FrameHub& hub, StreamParts& parts, StreamLimits limits = {});
+  // Sends the stream of `hub`'s frames on the connected socket `fd` (its response headers
+  // already written): the opening boundary, the newest frame's part, then each newer one,
+  // skipping frames the client is too slow for. Blocks the caller until the client goes,
+  // stalls, the hub stops, or stop(); `fd` is back in blocking mode and still open when it
+  // returns. False if the sender had already stopped or `hub` is not watched.
+  bool run_stream(int fd, FrameHub& hub, StreamLimits limits = {});
   // Ends every stream and the thread; idempotent.
   void stop();
 
@@ -71,7 +75,8 @@ class StreamSender {
   std::vector<std::shared_ptr<Pending>> incoming_;
   bool stopping_ = false;
   int count_ = 0;
-  std::vector<FrameHub*> watched_;                // guarded by mutex_
+  // Each watched hub's parts (guarded by mutex_; a part is made on the sender thread alone).
+  std::unordered_map<FrameHub*, std::unique_ptr<StreamParts>> watched_;
   std::vector<std::unique_ptr<Stream>> streams_;  // the sender thread's alone
   std::thread thread_;
 };

@@ -117,6 +117,13 @@ bool read_until(int fd, Received& r, Done done, std::chrono::milliseconds limit)
 
 // Stops the sender when a test ends, before the futures of its streams wait for them: a failed
 // assertion then fails the test instead of hanging it.
+// The boundary the parser above expects.
+StreamSenderOptions test_options() {
+  StreamSenderOptions o;
+  o.boundary = "b0undary";
+  return o;
+}
+
 struct StopAtEnd {
   StreamSender& sender;
   ~StopAtEnd() { sender.stop(); }
@@ -126,11 +133,11 @@ struct StopAtEnd {
 struct Streams {
   std::vector<std::unique_ptr<SocketPair>> pairs;
   std::vector<std::future<bool>> runs;
-  Streams(StreamSender& sender, int count, FrameHub& hub, StreamParts& parts) {
+  Streams(StreamSender& sender, int count, FrameHub& hub) {
     for (int i = 0; i < count; ++i) {
       pairs.push_back(std::make_unique<SocketPair>());
       runs.push_back(std::async(std::launch::async, [&, fd = pairs.back()->server] {
-        return sender.run_stream(fd, hub, parts);
+        return sender.run_stream(fd, hub);
       }));
     }
   }
@@ -142,15 +149,14 @@ std::string jpeg_of(const EncodedFrame& f) {
 
 TEST(StreamSender, AStreamGetsTheOpeningTheNewestFrameThenEachNewOneAndEndsWhenTheClientCloses) {
   FrameHub hub;
-  StreamParts parts("b0undary");
-  StreamSender sender;
+  StreamSender sender(test_options());
   sender.watch(hub);
   SocketPair pair;
   ASSERT_GE(pair.server, 0);
   const auto f1 = shared_frame_of(1, 300000);  // larger than the socket buffer: sent in pieces
   hub.publish(f1);
   auto running =
-      std::async(std::launch::async, [&] { return sender.run_stream(pair.server, hub, parts); });
+      std::async(std::launch::async, [&] { return sender.run_stream(pair.server, hub); });
   StopAtEnd stop_at_end{sender};
 
   Received r;
@@ -176,16 +182,15 @@ TEST(StreamSender, AStreamGetsTheOpeningTheNewestFrameThenEachNewOneAndEndsWhenT
 
 TEST(StreamSender, AStalledClientIsEndedAndDoesNotDelayAnother) {
   FrameHub hub;
-  StreamParts parts("b0undary");
-  StreamSender sender({.resend = 1000ms, .stall = scaled(400ms)});
+  StreamSender sender({.resend = 1000ms, .stall = scaled(400ms), .boundary = "b0undary"});
   sender.watch(hub);
   SocketPair stalled, reading;
   ASSERT_GE(stalled.server, 0);
   ASSERT_GE(reading.server, 0);
   auto stalled_run =
-      std::async(std::launch::async, [&] { return sender.run_stream(stalled.server, hub, parts); });
+      std::async(std::launch::async, [&] { return sender.run_stream(stalled.server, hub); });
   auto reading_run =
-      std::async(std::launch::async, [&] { return sender.run_stream(reading.server, hub, parts); });
+      std::async(std::launch::async, [&] { return sender.run_stream(reading.server, hub); });
   StopAtEnd stop_at_end{sender};
 
   // Frames of 1 MB, far more than a socket buffer: the stalled stream is stuck on its first.
@@ -220,14 +225,13 @@ TEST(StreamSender, AStalledClientIsEndedAndDoesNotDelayAnother) {
 
 TEST(StreamSender, WithoutANewFrameTheLastOneGoesOutAgain) {
   FrameHub hub;
-  StreamParts parts("b0undary");
-  StreamSender sender({.resend = 200ms, .stall = 2000ms});
+  StreamSender sender({.resend = 200ms, .stall = 2000ms, .boundary = "b0undary"});
   sender.watch(hub);
   SocketPair pair;
   const auto f = shared_frame_of(1, 2000);
   hub.publish(f);
   auto running =
-      std::async(std::launch::async, [&] { return sender.run_stream(pair.server, hub, parts); });
+      std::async(std::launch::async, [&] { return sender.run_stream(pair.server, hub); });
   StopAtEnd stop_at_end{sender};
   Received r;
   const auto t0 = Clock::now();
@@ -245,11 +249,10 @@ TEST(StreamSender, WithoutANewFrameTheLastOneGoesOutAgain) {
 
 TEST(StreamSender, StopEndsEveryStreamAndRefusesNewOnes) {
   FrameHub hub;
-  StreamParts parts("b0undary");
-  StreamSender sender;
+  StreamSender sender(test_options());
   sender.watch(hub);
   hub.publish(shared_frame_of(1, 1000));
-  Streams streams(sender, 5, hub, parts);
+  Streams streams(sender, 5, hub);
   StopAtEnd stop_at_end{sender};
   const auto t0 = Clock::now();
   while (sender.streams() < 5 && Clock::now() - t0 < scaled(5000ms))
@@ -261,17 +264,26 @@ TEST(StreamSender, StopEndsEveryStreamAndRefusesNewOnes) {
     EXPECT_TRUE(run.get());
   }
   SocketPair late;
-  EXPECT_FALSE(sender.run_stream(late.server, hub, parts));  // at once: the caller sends it itself
+  EXPECT_FALSE(sender.run_stream(late.server, hub));  // at once: the caller sends it itself
+}
+
+TEST(StreamSender, AHubItDoesNotWatchIsRefusedAtOnce) {
+  FrameHub watched, other;
+  StreamSender sender(test_options());
+  sender.watch(watched);
+  StopAtEnd stop_at_end{sender};
+  SocketPair pair;
+  EXPECT_FALSE(sender.run_stream(pair.server, other));  // it has no parts for that hub
+  EXPECT_EQ(sender.streams(), 0);
 }
 
 TEST(StreamSender, TheHubStoppingEndsTheStreams) {
   FrameHub hub;
-  StreamParts parts("b0undary");
-  StreamSender sender;
+  StreamSender sender(test_options());
   sender.watch(hub);
   SocketPair pair;
   auto running =
-      std::async(std::launch::async, [&] { return sender.run_stream(pair.server, hub, parts); });
+      std::async(std::launch::async, [&] { return sender.run_stream(pair.server, hub); });
   StopAtEnd stop_at_end{sender};
   Received r;
   ASSERT_TRUE(read_until(
@@ -284,8 +296,7 @@ TEST(StreamSender, TheHubStoppingEndsTheStreams) {
 // stopping ends its streams alone.
 TEST(StreamSender, StreamsOfTwoHubsGetTheirOwnFramesAndEndWithTheirHub) {
   FrameHub hub_a, hub_b;
-  StreamParts parts_a("b0undary"), parts_b("b0undary");
-  StreamSender sender;
+  StreamSender sender(test_options());
   sender.watch(hub_a);
   sender.watch(hub_b);
   auto fa = shared_frame_of(1, 3000), fb = shared_frame_of(1, 5000);
@@ -293,10 +304,8 @@ TEST(StreamSender, StreamsOfTwoHubsGetTheirOwnFramesAndEndWithTheirHub) {
   hub_a.publish(fa);
   hub_b.publish(fb);
   SocketPair a, b;
-  auto run_a =
-      std::async(std::launch::async, [&] { return sender.run_stream(a.server, hub_a, parts_a); });
-  auto run_b =
-      std::async(std::launch::async, [&] { return sender.run_stream(b.server, hub_b, parts_b); });
+  auto run_a = std::async(std::launch::async, [&] { return sender.run_stream(a.server, hub_a); });
+  auto run_b = std::async(std::launch::async, [&] { return sender.run_stream(b.server, hub_b); });
   StopAtEnd stop_at_end{sender};
   Received ra, rb;
   ASSERT_TRUE(read_until(
@@ -325,11 +334,10 @@ TEST(StreamSender, StreamsOfTwoHubsGetTheirOwnFramesAndEndWithTheirHub) {
 // frames, exactly their bytes.
 TEST(StreamSender, ManyStreamsEachGetWholePartsInOrder) {
   FrameHub hub;
-  StreamParts parts("b0undary");
-  StreamSender sender;
+  StreamSender sender(test_options());
   sender.watch(hub);
   constexpr int kStreams = 12;
-  Streams streams(sender, kStreams, hub, parts);
+  Streams streams(sender, kStreams, hub);
   StopAtEnd stop_at_end{sender};
   auto size_of = [](int64_t seq) { return size_t(20000 + (seq % 5) * 70000); };
   std::atomic<bool> publishing{true};
