@@ -8,7 +8,7 @@
 #include <string_view>
 
 #include "base/error.h"
-#include "tonemap/kernels.h"
+#include "scene/srgb_quality.h"
 
 namespace hdrcast {
 

@@ -6,16 +6,9 @@
 
 #include "base/kernel_isa.h"
 #include "rgbe/kernels.h"
+#include "scene/srgb_quality.h"
 
 namespace hdrcast {
-
-enum class SrgbQuality {
-  exact,  // every code is the correctly rounded sRGB code of the float linear value: a
-          // degree-5 series, and the table (srgb8_lut) near rounding boundaries (on SSE2,
-          // where it is the faster, the table alone)
-  fast,   // degree-3 series: about 0.5 % of codes one level off (on SSE2 the exact codes:
-          // the table is faster there than this series)
-};
 
 struct ToneKernelParams {
   float exposure = 1.0f;  // Ls = exposure * L
