@@ -158,10 +158,8 @@ TEST(Hostile, HdrConnectionStormsAndStalledReadersAreLetGo) {
   EXPECT_LT(s.resident_bytes() - rss_before, 64 << 20) << "memory grew";
 }
 
-// cpp-httplib has a read timeout per recv (5 s here) but no deadline for a whole header, so a
-// client sending a byte a second holds one worker for as long as it keeps sending. What must
-// hold: the pool is larger than the stream limit, so 30 of them do not keep anyone else out,
-// and once they pause they are cut off.
+// Clients sending a header byte a second wait in the connection gate, not on a worker: 30 of
+// them keep nobody else out, and the head time (10 s for the whole head) cuts them off.
 TEST(Hostile, SlowlorisDoesNotKeepOthersOutAndIsCutOffWhenItPauses) {
   ServeProcess s;
   Watcher good(s);
@@ -187,14 +185,20 @@ TEST(Hostile, SlowlorisDoesNotKeepOthersOutAndIsCutOffWhenItPauses) {
   EXPECT_LT(std::chrono::duration<double>(Clock::now() - t0).count(), 1.0 * test::time_scale());
   EXPECT_GT(good.over(2.0), 30 / test::time_scale()) << "the stream slowed down";
   dribble.join();
-  // Paused: the read timeout (5 s) closes every one of them.
-  std::this_thread::sleep_for(std::chrono::seconds(7));
+  // Paused: the head time (10 s from each connection's start) closes every one of them.
+  std::vector<bool> ended(slow.size(), false);
   int closed = 0;
-  for (int fd : slow) {
-    char buf[64];
-    const ssize_t n = recv(fd, buf, sizeof buf, MSG_DONTWAIT);
-    closed += n >= 0;  // 0: closed; > 0: an error status, then closed
-  }
+  test::wait_for(
+      [&] {
+        for (size_t i = 0; i < slow.size(); ++i) {
+          char buf[64];
+          if (ended[i] || recv(slow[i], buf, sizeof buf, MSG_DONTWAIT) < 0) continue;
+          ended[i] = true;  // 0: closed; > 0: an error status, then closed
+          ++closed;
+        }
+        return closed == int(slow.size());
+      },
+      20);
   done = true;
   for (int fd : slow) close(fd);
   EXPECT_EQ(closed, 30);

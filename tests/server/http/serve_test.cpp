@@ -50,7 +50,8 @@ TEST(Serve, PageSnapshotStateAndMetrics) {
   ASSERT_TRUE(jpeg_size(snap->body, w, h));
   EXPECT_EQ(w, 96);
   EXPECT_EQ(h, 48);
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  ASSERT_TRUE(test::wait_for(
+      [&] { return test::get_json(c, "/api/state").value("frames_out", int64_t(0)) > 5; }));
   const json state = test::get_json(c, "/api/state");
   EXPECT_EQ(state["scene"], "sky-day");
   EXPECT_EQ(state["stages"], json::parse(R"(["decode","key","adapt","tonemap","encode"])"));
@@ -183,8 +184,7 @@ TEST(Serve, PausedStreamStillResendsAboutOnceASecond) {
   auto c = s.client();
   ASSERT_EQ(test::status_of(c.Post("/api/control", R"({"action": "pause"})", "application/json")),
             200);
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  EXPECT_TRUE(test::get_json(c, "/api/state")["paused"].get<bool>());
+  EXPECT_TRUE(test::get_json(c, "/api/state")["paused"].get<bool>());  // at once
   const auto t0 = Clock::now();
   const auto parts = read_parts(s, 3, 8);
   EXPECT_GE(parts.size(), 3u);
@@ -252,7 +252,9 @@ TEST(Serve, SigtermStopsCleanlyWithinASecond) {
   Server s;
   ASSERT_GT(s.port(), 0);
   std::thread watcher([&] { read_parts(s, 1000, 5); });  // a stream is open while it stops
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  auto c = s.client();
+  EXPECT_TRUE(
+      test::wait_for([&] { return test::get_json(c, "/api/state").value("clients", 0) > 0; }));
   const auto [status, secs] = s.terminate();
   watcher.join();
   EXPECT_EQ(status, 0);
