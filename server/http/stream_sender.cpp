@@ -76,9 +76,9 @@ StreamSender::StreamSender(StreamSenderOptions options) : options_(options) {
   ev.events = EPOLLIN;
   ev.data.ptr = nullptr;  // the wake eventfd; streams carry their Stream
   if (epoll_fd_ < 0 || wake_fd_ < 0 || epoll_ctl(epoll_fd_, EPOLL_CTL_ADD, wake_fd_, &ev) != 0) {
-    spdlog::warn("stream sender unavailable ({}); each stream sends from its own thread",
-                 std::strerror(errno));
-    stopping_ = true;  // run_stream refuses, and the caller sends the stream itself
+    // There is no other stream path: every stream then ends after its headers.
+    spdlog::error("stream sender unavailable ({}): no stream can be sent", std::strerror(errno));
+    stopping_ = true;  // run_stream refuses
     return;
   }
   thread_ = std::thread([this] { loop(); });

@@ -264,7 +264,7 @@ TEST(StreamSender, StopEndsEveryStreamAndRefusesNewOnes) {
     EXPECT_TRUE(run.get());
   }
   SocketPair late;
-  EXPECT_FALSE(sender.run_stream(late.server, hub));  // at once: the caller sends it itself
+  EXPECT_FALSE(sender.run_stream(late.server, hub));  // at once: the stream ends
 }
 
 TEST(StreamSender, AHubItDoesNotWatchIsRefusedAtOnce) {
