@@ -8,6 +8,7 @@
 #include <string_view>
 
 #include "pipeline/path_choice.h"
+#include "scene/live_param_table.h"
 
 namespace hdrcast {
 
@@ -17,17 +18,23 @@ void add_playback_options(CLI::App* cmd, PlaybackOptions& o) {
   cmd->add_flag("--no-loop", o.no_loop, "Play the sequence once");
   cmd->add_flag("--follow", o.follow,
                 "Follow a sequence folder that grows while it plays (a renderer writing frames)");
-  cmd->add_option("--middle-grey", o.middle_grey, "Middle grey (key value)")
-      ->check(CLI::Range(1e-4, 100.0));
-  cmd->add_option("--white", o.white, "Luminance mapped to white (0: none)")
-      ->check(CLI::Range(0.0, 1e6));
-  cmd->add_option("--adapt", o.adapt, "Adaptation: none, clamp, exp or asym")
-      ->check(CLI::IsMember({"none", "clamp", "exp", "asym"}));
-  cmd->add_option("--speed-up", o.speed_up, "Adaptation speed when brightening")
-      ->check(CLI::Range(1e-6, 1e4));
-  cmd->add_option("--speed-down", o.speed_down, "Adaptation speed when darkening")
-      ->check(CLI::Range(1e-6, 1e4));
-  cmd->add_option("--quality", o.quality, "JPEG quality")->check(CLI::Range(1, 100));
+  // The live parameters: one flag each, from the table, checked by its range.
+  const auto specs = live_param_specs();
+  o.live.assign(specs.size(), std::nullopt);
+  for (size_t i = 0; i < specs.size(); ++i) {
+    const LiveParamSpec& p = specs[i];
+    const std::string unit = *p.unit ? fmt::format(" ({})", p.unit) : "";
+    cmd->add_option(live_param_flag(p), o.live[i], fmt::format("{}{}", p.doc, unit))
+        ->type_name(p.kind == LiveParamKind::mode      ? "MODE"
+                    : p.kind == LiveParamKind::integer ? "INT"
+                                                       : "NUMBER")
+        ->check(CLI::Validator(
+            [&p](std::string& text) {
+              auto v = parse_live_value(p, text);
+              return v ? std::string() : v.error().message;
+            },
+            live_param_range(p)));
+  }
   cmd->add_option("--size", o.size, "Output size WxH (envmap scenes)");
   cmd->add_option("--max-frame-pixels", o.max_frame_pixels,
                   "Largest frame taken, in pixels (default 33554432, 8192x4096: about 2 GiB for "
@@ -54,12 +61,13 @@ Result<void> apply_overrides(const PlaybackOptions& o, Scene& s) {
   if (o.loop) s.loop = true;
   if (o.no_loop) s.loop = false;
   if (o.follow) s.follow = true;
-  if (o.middle_grey) s.tonemap.middle_grey = *o.middle_grey;
-  if (o.white) s.tonemap.white = *o.white;
-  if (o.adapt) s.adaptation.mode = *adapt_mode_from_string(*o.adapt);
-  if (o.speed_up) s.adaptation.speed_up = *o.speed_up;
-  if (o.speed_down) s.adaptation.speed_down = *o.speed_down;
-  if (o.quality) s.quality = *o.quality;
+  const auto specs = live_param_specs();
+  for (size_t i = 0; i < o.live.size() && i < specs.size(); ++i) {
+    if (!o.live[i]) continue;
+    auto v = parse_live_value(specs[i], *o.live[i]);
+    if (!v) return Error{ErrorCode::usage, live_param_flag(specs[i]) + ": " + v.error().message};
+    set_live_value(specs[i], s, *v);
+  }
   if (o.size) {
     int w = 0, h = 0;
     char x = 0;

@@ -16,11 +16,13 @@ namespace hdrcast {
 
 struct PlaybackOptions {
   std::string scene;  // render and soak: the SCENE argument
-  std::optional<double> fps, middle_grey, white, speed_up, speed_down;
+  std::optional<double> fps;
   bool loop = false, no_loop = false;  // --loop, --no-loop: override the scene's
   bool follow = false;                 // --follow
-  std::optional<std::string> adapt, size;
-  std::optional<int> quality;
+  std::optional<std::string> size;
+  // The live parameters given on the command line (--middle-grey ...), in the table's order
+  // (scene/live_param_table.h), as written; each checked by the table when parsed.
+  std::vector<std::optional<std::string>> live;
   std::string kernel = "auto";
   // --max-frame-pixels: the largest frame a pipeline takes (PipelineOptions::max_frame_pixels).
   std::optional<uint64_t> max_frame_pixels;

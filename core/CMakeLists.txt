@@ -39,6 +39,7 @@ add_library(hdrcast_core STATIC
   envmap/renderer.cpp
   scene/channel_library.cpp
   scene/frame_sequence.cpp
+  scene/live_param_table.cpp
   scene/scene.cpp
   scene/stage_plan.cpp
   generate/cuts.cpp

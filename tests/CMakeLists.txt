@@ -100,9 +100,11 @@ add_executable(hdrcast_cli_tests
   cli/cli_test.cpp
   cli/playback_test.cpp
   cli/soak_stats_test.cpp
+  cli/live_params_entry_test.cpp
 )
 target_link_libraries(hdrcast_cli_tests PRIVATE hdrcast_serve_support hdrcast_cli GTest::gtest_main
   hdrcast_warnings)
+target_compile_definitions(hdrcast_cli_tests PRIVATE HDRCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_precompile_headers(hdrcast_cli_tests PRIVATE <gtest/gtest.h> <httplib.h>
   <nlohmann/json.hpp>)
 

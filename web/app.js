@@ -36,9 +36,16 @@ async function post(url, body) {
   return j;
 }
 
+// The sliders' ranges and help come from the server's table of parameters (api/schema).
 const numeric = ["middle_grey", "white", "exposure_bias", "speed_up", "speed_down", "quality", "hdr_max_stops"];
 function showValue(input) { input.nextElementSibling.textContent = input.value; }
 async function loadParams() {
+  for (const e of await getJson("api/schema")) {
+    const el = $(e.name);
+    if (!el) continue;
+    el.closest("label").title = e.doc + (e.unit ? " (" + e.unit + ")" : "") + (e.range ? "; " + e.range : "");
+    if (e.slider) { el.min = e.slider.min; el.max = e.slider.max; el.step = e.slider.step; }
+  }
   const p = await getJson("api/params");
   for (const k of numeric) { $(k).value = p[k]; showValue($(k)); }
   $("adapt").value = p.adapt;

@@ -10,6 +10,8 @@
 #include <sstream>
 #include <vector>
 
+#include "scene/live_param_table.h"
+
 namespace hdrcast {
 namespace {
 
@@ -47,6 +49,14 @@ class Fields {
     if (!v->is_number_integer() || v->get<int64_t>() < lo || v->get<int64_t>() > hi)
       fail(key, fmt::format("expected a whole number in [{}, {}], got {}", lo, hi, shown(*v)));
     out = int(v->get<int64_t>());
+  }
+  // A live parameter, by its range in the table (live_param_table.h).
+  void live(const char* name, Scene& s) {
+    const LiveParamSpec& p = *find_live_param(name);
+    if (p.kind == LiveParamKind::integer)
+      integer(p.scene_key, *p.integer_in(s), int(p.lo), int(p.hi));
+    else
+      number(p.scene_key, *p.number_in(s), p.lo, p.hi, p.lo_open);
   }
   void boolean(const char* key, bool& out) {
     const json* v = take(key);
@@ -165,8 +175,8 @@ void read_scene(Fields& f, Scene& s) {
       s.adaptation.speed_up = 3.0;
       s.adaptation.speed_down = 1.0;
     }
-    a->number("speed_up", s.adaptation.speed_up, 0.0, 1e4, true);
-    a->number("speed_down", s.adaptation.speed_down, 0.0, 1e4, true);
+    a->live("speed_up", s);
+    a->live("speed_down", s);
     a->number("clamp_stops", s.adaptation.clamp_stops, 0.0, 20.0, true);
     a->number("fixed_key", s.adaptation.fixed_key, 1e-30, 1e30);
     a->boolean("cut_detection", s.adaptation.cut_detection);
@@ -175,16 +185,16 @@ void read_scene(Fields& f, Scene& s) {
     a->finish();
   }
   if (auto t = f.object("tonemap")) {
-    t->number("middle_grey", s.tonemap.middle_grey, 0.0, 10.0, true);
-    t->number("white", s.tonemap.white, 0.0, 1e30);
-    t->number("exposure_bias", s.tonemap.exposure_bias, -40.0, 40.0);
+    t->live("middle_grey", s);
+    t->live("white", s);
+    t->live("exposure_bias", s);
     t->boolean("mirror", s.tonemap.mirror);
     t->choice("srgb", s.tonemap.srgb, {SrgbQuality::exact, SrgbQuality::fast});
     t->finish();
   }
   if (auto e = f.object("encode")) {
-    e->integer("quality", s.quality, 1, 100);
-    e->number("hdr_max_stops", s.hdr_max_stops, 1.0 / 64, 16.0);
+    e->live("quality", s);
+    e->live("hdr_max_stops", s);
     e->finish();
   }
   if (auto b = f.object("bloom")) {

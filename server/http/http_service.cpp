@@ -144,6 +144,7 @@ struct HttpService::Impl {
         {Method::get, "thumbnail.jpg", &Impl::thumbnail},
         {Method::get, "api/state", &Impl::state},
         {Method::get, "api/params", &Impl::get_params},
+        {Method::get, "api/schema", &Impl::params_schema},
         {Method::post, "api/params", &Impl::post_params},
         {Method::post, "api/control", &Impl::control},
         {Method::get, "api/trace", &Impl::trace},
@@ -723,6 +724,10 @@ struct HttpService::Impl {
 
   void get_params(Channel& c, const Request&, Response& res) {
     res.set_content(params_to_json(*c.params().snapshot()), "application/json");
+  }
+
+  void params_schema(Channel&, const Request&, Response& res) {
+    res.set_content(params_schema_json(), "application/json");
   }
 
   void post_params(Channel& c, const Request& req, Response& res) {

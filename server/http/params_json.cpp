@@ -1,26 +1,48 @@
-// Parsing and writing the live parameters with nlohmann-json.
+// Parsing and writing the live parameters with nlohmann-json, by the table of
+// scene/live_param_table.h.
 #include "http/params_json.h"
 
 #include <fmt/format.h>
 
-#include <cmath>
 #include <nlohmann/json.hpp>
-#include <optional>
+
+#include "scene/live_param_table.h"
 
 namespace hdrcast {
 namespace {
 
 using json = nlohmann::json;
 
-// A number field in [lo, hi] (open at lo when lo_open).
-std::optional<std::string> take_number(const json& v, const char* key, double lo, double hi,
-                                       bool lo_open, double& out) {
-  if (!v.is_number()) return fmt::format("'{}' must be a number", key);
-  const double x = v.get<double>();
-  if (!std::isfinite(x) || x > hi || (lo_open ? x <= lo : x < lo))
-    return fmt::format("'{}' must be in {}{:g}, {:g}]", key, lo_open ? "(" : "[", lo, hi);
-  out = x;
-  return std::nullopt;
+// The JSON value as a value of `p`'s kind, or why it is not one.
+Result<LiveValue> live_value_from_json(const LiveParamSpec& p, const json& v) {
+  LiveValue value;
+  switch (p.kind) {
+    case LiveParamKind::mode: {
+      const auto m = v.is_string() ? adapt_mode_from_string(v.get<std::string>()) : std::nullopt;
+      if (!m)
+        return Error{
+            ErrorCode::format,
+            fmt::format("'{}' must be one of \"none\", \"clamp\", \"exp\", \"asym\"", p.name)};
+      value = *m;
+      break;
+    }
+    case LiveParamKind::integer:
+      if (!v.is_number_integer())
+        return Error{ErrorCode::format, fmt::format("'{}' must be an integer", p.name)};
+      if (v.get<int64_t>() < int64_t(p.lo) || v.get<int64_t>() > int64_t(p.hi))
+        return Error{ErrorCode::format,
+                     fmt::format("'{}' must be in {}", p.name, live_param_range(p))};
+      value = int(v.get<int64_t>());
+      break;
+    case LiveParamKind::number:
+      if (!v.is_number())
+        return Error{ErrorCode::format, fmt::format("'{}' must be a number", p.name)};
+      value = v.get<double>();
+      break;
+  }
+  if (auto ok = check_live_value(p, value); !ok)
+    return Error{ErrorCode::format, ok.error().message};
+  return value;
 }
 
 }  // namespace
@@ -33,55 +55,59 @@ Result<LiveParams> parse_params_update(const std::string& body, const LiveParams
     return Error{ErrorCode::format, fmt::format("the body is not JSON: {}", e.what())};
   }
   if (!j.is_object()) return Error{ErrorCode::format, "the body must be a JSON object"};
-  LiveParams p = current;
+  Scene s;
+  current.apply_to(s);
   for (const auto& [key, v] : j.items()) {
-    std::optional<std::string> bad;
-    if (key == "middle_grey")
-      bad = take_number(v, "middle_grey", 0, 100, true, p.middle_grey);
-    else if (key == "white")
-      bad = take_number(v, "white", 0, 1e6, false, p.white);
-    else if (key == "exposure_bias")
-      bad = take_number(v, "exposure_bias", -20, 20, false, p.exposure_bias);
-    else if (key == "speed_up")
-      bad = take_number(v, "speed_up", 0, 10000, true, p.speed_up);
-    else if (key == "speed_down")
-      bad = take_number(v, "speed_down", 0, 10000, true, p.speed_down);
-    else if (key == "hdr_max_stops")
-      bad = take_number(v, "hdr_max_stops", 1.0 / 64, 16, false, p.hdr_max_stops);
-    else if (key == "quality") {
-      if (!v.is_number_integer())
-        bad = "'quality' must be an integer";
-      else if (v.get<int64_t>() < 1 || v.get<int64_t>() > 100)
-        bad = "'quality' must be in [1, 100]";
-      else
-        p.quality = v.get<int>();
-    } else if (key == "adapt") {
-      const auto m = v.is_string() ? adapt_mode_from_string(v.get<std::string>()) : std::nullopt;
-      if (!m)
-        bad = "'adapt' must be one of \"none\", \"clamp\", \"exp\", \"asym\"";
-      else
-        p.mode = *m;
-    } else {
-      bad = fmt::format(
-          "unknown key '{}' (keys: middle_grey, white, exposure_bias, adapt, speed_up, speed_down, "
-          "quality, hdr_max_stops)",
-          key);
-    }
-    if (bad) return Error{ErrorCode::format, *bad};
+    const LiveParamSpec* p = find_live_param(key);
+    if (!p)
+      return Error{ErrorCode::format,
+                   fmt::format("unknown key '{}' (keys: {})", key, live_param_names())};
+    auto value = live_value_from_json(*p, v);
+    if (!value) return value.error();
+    set_live_value(*p, s, *value);
   }
-  return p;
+  return LiveParams::from_scene(s);
 }
 
-std::string params_to_json(const LiveParams& p) {
-  return json{{"middle_grey", p.middle_grey},
-              {"white", p.white},
-              {"exposure_bias", p.exposure_bias},
-              {"adapt", std::string(to_string(p.mode))},
-              {"speed_up", p.speed_up},
-              {"speed_down", p.speed_down},
-              {"quality", p.quality},
-              {"hdr_max_stops", p.hdr_max_stops}}
-      .dump();
+std::string params_to_json(const LiveParams& params) {
+  Scene s;
+  params.apply_to(s);
+  json j = json::object();
+  for (const LiveParamSpec& p : live_param_specs()) {
+    const LiveValue v = live_value_of(p, s);
+    if (const auto* m = std::get_if<AdaptMode>(&v))
+      j[p.name] = std::string(to_string(*m));
+    else if (const auto* i = std::get_if<int>(&v))
+      j[p.name] = *i;
+    else
+      j[p.name] = std::get<double>(v);
+  }
+  return j.dump();
+}
+
+std::string params_schema_json() {
+  json list = json::array();
+  for (const LiveParamSpec& p : live_param_specs()) {
+    json e = {{"name", p.name},
+              {"kind", p.kind == LiveParamKind::mode      ? "mode"
+                       : p.kind == LiveParamKind::integer ? "integer"
+                                                          : "number"},
+              {"unit", p.unit},
+              {"doc", p.doc},
+              {"flag", live_param_flag(p)},
+              {"scene", fmt::format("{}.{}", p.section, p.scene_key)}};
+    if (p.kind == LiveParamKind::mode) {
+      e["choices"] = {"none", "clamp", "exp", "asym"};
+    } else {
+      e["min"] = p.lo;
+      e["max"] = p.hi;
+      e["min_open"] = p.lo_open;
+      e["range"] = live_param_range(p);
+      e["slider"] = {{"min", p.slider_lo}, {"max", p.slider_hi}, {"step", p.slider_step}};
+    }
+    list.push_back(e);
+  }
+  return list.dump();
 }
 
 }  // namespace hdrcast

@@ -13,5 +13,8 @@ namespace hdrcast {
 // unknown key, wrong type, out of range); nothing is applied on error.
 Result<LiveParams> parse_params_update(const std::string& body, const LiveParams& current);
 std::string params_to_json(const LiveParams& p);
+// GET api/schema: each parameter's name, kind, unit, doc, flag, scene key, range (or choices)
+// and the page's slider, from the one table (scene/live_param_table.h).
+std::string params_schema_json();
 
 }  // namespace hdrcast
