@@ -1,72 +1,40 @@
 # core: formats and numerics, no threads and no sockets. One folder a part (see docs/ARCHITECTURE.md).
-add_library(hdrcast_core STATIC
-  base/error.cpp
-  base/file_bytes.cpp
-  base/kernel_isa.cpp
-  base/viewer_text.cpp
-  rgbe/decoder.cpp
-  rgbe/encode.cpp
-  rgbe/header.cpp
-  rgbe/kernels_avx2.cpp
-  rgbe/kernels_dispatch.cpp
-  rgbe/kernels_scalar.cpp
-  rgbe/kernels_sse2.cpp
-  rgbe/orientation.cpp
-  rgbe/writer.cpp
-  rgbe/xyz_to_rec709.cpp
-  key/image_key.cpp
-  key/kernels_avx2.cpp
-  key/kernels_dispatch.cpp
-  key/kernels_avx512.cpp
-  key/kernels_scalar.cpp
-  key/kernels_sse2.cpp
-  exposure/adaptation.cpp
-  exposure/exposure_controller.cpp
-  exposure/live_params.cpp
-  tonemap/effects.cpp
-  tonemap/kernels_avx2.cpp
-  tonemap/kernels_dispatch.cpp
-  tonemap/kernels_avx512.cpp
-  tonemap/kernels_scalar.cpp
-  tonemap/kernels_sse2.cpp
-  tonemap/tone_mapper.cpp
-  envmap/cube_map.cpp
-  envmap/kernels_avx2.cpp
-  envmap/kernels_dispatch.cpp
-  envmap/kernels_avx512.cpp
-  envmap/kernels_scalar.cpp
-  envmap/kernels_sse2.cpp
-  envmap/renderer.cpp
-  scene/channel_library.cpp
-  scene/frame_sequence.cpp
-  scene/live_param_table.cpp
-  scene/scene.cpp
-  scene/stage_plan.cpp
-  generate/cuts.cpp
-  generate/extremes.cpp
-  generate/fit_picture.cpp
-  generate/night_city.cpp
-  generate/orbit.cpp
-  generate/procedural_sky.cpp
-  generate/sequence_generator.cpp
-  generate/sky_day.cpp
-  generate/strobe.cpp
-  generate/sweep.cpp
-  generate/tunnel_exit.cpp
-  stability/brightness_change.cpp
-  stability/frequency_response.cpp
-  stability/stability_meter.cpp
-  stability/temporal_incoherence.cpp
-  resize/area_resize.cpp
-  gainmap/gain_map.cpp
-  gainmap/gain_map_metadata.cpp
-  gainmap/ultrahdr_file.cpp
-)
-target_include_directories(hdrcast_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(hdrcast_core
-  PUBLIC fmt::fmt
-  PRIVATE hdrcast_warnings hdrcast_options nlohmann_json::nlohmann_json)
-target_link_libraries(hdrcast_core INTERFACE hdrcast_options)
+include(${PROJECT_SOURCE_DIR}/cmake/parts.cmake)
+set(root ${CMAKE_CURRENT_SOURCE_DIR})
+hdrcast_part(base ${root} SOURCES base/error.cpp base/file_bytes.cpp base/kernel_isa.cpp
+  base/viewer_text.cpp LIBS fmt::fmt)
+hdrcast_part(simd ${root})
+hdrcast_part(rgbe ${root} DEPENDS base simd SOURCES rgbe/decoder.cpp rgbe/encode.cpp
+  rgbe/header.cpp rgbe/kernels_avx2.cpp rgbe/kernels_dispatch.cpp rgbe/kernels_scalar.cpp
+  rgbe/kernels_sse2.cpp rgbe/orientation.cpp rgbe/writer.cpp rgbe/xyz_to_rec709.cpp)
+hdrcast_part(scene ${root} DEPENDS base rgbe SOURCES scene/channel_library.cpp
+  scene/frame_sequence.cpp scene/live_param_table.cpp scene/scene.cpp scene/stage_plan.cpp
+  LIBS nlohmann_json::nlohmann_json)
+hdrcast_part(key ${root} DEPENDS base rgbe simd SOURCES key/image_key.cpp key/kernels_avx2.cpp
+  key/kernels_dispatch.cpp key/kernels_avx512.cpp key/kernels_scalar.cpp key/kernels_sse2.cpp)
+hdrcast_part(tonemap ${root} DEPENDS base key rgbe scene simd SOURCES tonemap/effects.cpp
+  tonemap/kernels_avx2.cpp tonemap/kernels_dispatch.cpp tonemap/kernels_avx512.cpp
+  tonemap/kernels_scalar.cpp tonemap/kernels_sse2.cpp tonemap/tone_mapper.cpp)
+hdrcast_part(exposure ${root} DEPENDS key scene tonemap SOURCES exposure/adaptation.cpp
+  exposure/exposure_controller.cpp exposure/live_params.cpp)
+hdrcast_part(envmap ${root} DEPENDS base rgbe scene simd SOURCES envmap/cube_map.cpp
+  envmap/kernels_avx2.cpp envmap/kernels_dispatch.cpp envmap/kernels_avx512.cpp
+  envmap/kernels_scalar.cpp envmap/kernels_sse2.cpp envmap/renderer.cpp)
+hdrcast_part(generate ${root} DEPENDS base key rgbe scene SOURCES generate/cuts.cpp
+  generate/extremes.cpp generate/fit_picture.cpp generate/night_city.cpp generate/orbit.cpp
+  generate/procedural_sky.cpp generate/sequence_generator.cpp generate/sky_day.cpp
+  generate/strobe.cpp generate/sweep.cpp generate/tunnel_exit.cpp)
+hdrcast_part(stability ${root} DEPENDS base exposure rgbe scene tonemap SOURCES
+  stability/brightness_change.cpp stability/frequency_response.cpp stability/stability_meter.cpp
+  stability/temporal_incoherence.cpp)
+hdrcast_part(resize ${root} DEPENDS tonemap SOURCES resize/area_resize.cpp)
+hdrcast_part(gainmap ${root} DEPENDS base rgbe tonemap SOURCES gainmap/gain_map.cpp
+  gainmap/gain_map_metadata.cpp gainmap/ultrahdr_file.cpp)
+# Every part of core, for what uses core as a whole (the server, the tools, the tests).
+add_library(hdrcast_core INTERFACE)
+target_link_libraries(hdrcast_core INTERFACE hdrcast_base hdrcast_simd hdrcast_rgbe hdrcast_scene
+  hdrcast_key hdrcast_tonemap hdrcast_exposure hdrcast_envmap hdrcast_generate hdrcast_stability
+  hdrcast_resize hdrcast_gainmap)
 # Each SIMD file is compiled for its own instruction set and only called when the CPU has it
 # (files with options of their own stay out of unity builds).
 # Under AddressSanitizer they leave out the use-after-scope checks: poisoning the stack slot of
@@ -118,8 +86,8 @@ set_target_properties(hdrcast_openimageio PROPERTIES PREFIX "" OUTPUT_NAME hdrca
 target_include_directories(hdrcast_openimageio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hdrcast_openimageio PRIVATE PkgConfig::OIIO fmt::fmt hdrcast_options
   hdrcast_warnings)
-add_library(hdrcast_image_io STATIC image_io/float_image_io.cpp)
-target_link_libraries(hdrcast_image_io PUBLIC hdrcast_core PRIVATE ${CMAKE_DL_LIBS} hdrcast_warnings)
+hdrcast_part(image_io ${root} DEPENDS base SOURCES image_io/float_image_io.cpp)
+target_link_libraries(hdrcast_image_io PRIVATE ${CMAKE_DL_LIBS})
 target_compile_definitions(hdrcast_image_io PRIVATE
   HDRCAST_OPENIMAGEIO_MODULE_PATH="$<TARGET_FILE:hdrcast_openimageio>")
 add_dependencies(hdrcast_image_io hdrcast_openimageio)
