@@ -121,9 +121,9 @@ TEST(LiveParamTable, SpecListsEveryParameterWithItsRange) {
   ss << f.rdbuf();
   const std::string spec = ss.str();
   for (const LiveParamSpec& p : live_param_specs()) {
-    const std::string row = fmt::format("| `{}` | `{}` | `{}.{}` | {} |", p.name,
-                                        live_param_flag(p), p.section, p.scene_key,
-                                        live_param_range(p));
+    const std::string row =
+        fmt::format("| `{}` | `{}` | `{}.{}` | {} |", p.name, live_param_flag(p), p.section,
+                    p.scene_key, live_param_range(p));
     EXPECT_NE(spec.find(row), std::string::npos) << "SPEC.md lacks the row starting " << row;
   }
 }
