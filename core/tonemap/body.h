@@ -588,7 +588,7 @@ void store_chroma_blocks(uint8_t* u, uint8_t* v, const typename PairLanes<H>::I&
 //   mirror float   6940 / 5300   3060 / 2690  1410 / 1180
 //   mirror RGBE    7945 / 5890   3145 / 2840  1620 / 1385
 // So everywhere but the AVX-512 lanes (permute16) from RGBE bytes with the sRGB series. Whole
-// frames in the pipeline gained less (docs/BENCHMARKS.md, 2026-12-22).
+// frames in the pipeline gained less (docs/benchmarks/2026-12-22-pipelined-yuv-rows.md).
 template <class V, class M, class Src>
 constexpr bool pipelined_rows() {
   return M::mirror || !(V::permute16 && std::is_same_v<Src, uint8_t>);
