@@ -15,7 +15,6 @@ The clients share one thread with non-blocking sockets; they count parts by the 
 import argparse
 import json
 import os
-import re
 import selectors
 import socket
 import subprocess
@@ -23,19 +22,19 @@ import sys
 import tempfile
 import time
 
-import client_load  # tools/ siblings: the same /proc and HTTP helpers
-import serve_soak
+from hdrcast_serve import Serve, cpu_seconds, proc_status
+from hdrcast_serve import get_json as get_json_of
 
 BOUNDARY = b"--hdrcastframe"
 
 
 def get_json(port, path):
-    return serve_soak.get_json(port, path, timeout=30)
+    return get_json_of(port, path, timeout=30)
 
 
 def proc_figures(pid):
     """CPU seconds (user + system) and resident bytes of a process."""
-    return client_load.cpu_seconds(pid), serve_soak.proc_status(pid)[0]
+    return cpu_seconds(pid), proc_status(pid)[0]
 
 
 def make_library(folder, frames_dir, count, fps, prefix="c"):
@@ -46,22 +45,10 @@ def make_library(folder, frames_dir, count, fps, prefix="c"):
     return folder
 
 
-class Server:
+class Server(Serve):
     def __init__(self, exe, sources, extra):
         self.log = tempfile.TemporaryFile()
-        self.p = subprocess.Popen([exe, "serve", *sources, "--port", "0", "--max-clients", "400", *extra],
-                                  stdout=subprocess.PIPE, stderr=self.log)
-        deadline = time.monotonic() + 60
-        self.port = None
-        while time.monotonic() < deadline:
-            m = re.search(rb"listening on http://[^:]+:(\d+)", self.p.stdout.readline())
-            if m:
-                self.port = int(m.group(1))
-                break
-        if not self.port:
-            self.p.kill()
-            self.log.seek(0)
-            raise RuntimeError("the server did not start: " + self.log.read()[-2000:].decode(errors="replace"))
+        super().__init__(exe, [*sources, "--max-clients", "400", *extra], log=self.log)
 
     def state(self, name):
         return get_json(self.port, f"/c/{name}/api/state")

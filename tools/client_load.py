@@ -10,10 +10,8 @@ The clients run in this process on one thread with non-blocking sockets and a re
 so they cost the machine about what the kernel's loopback copies cost, not Python's."""
 
 import argparse
-import http.client
 import json
 import os
-import re
 import selectors
 import socket
 import subprocess
@@ -21,34 +19,16 @@ import sys
 import tempfile
 import time
 
-
-def get_state(port):
-    c = http.client.HTTPConnection("127.0.0.1", port, timeout=10)
-    try:
-        c.request("GET", "/api/state")
-        return json.loads(c.getresponse().read())
-    finally:
-        c.close()
-
-
-def cpu_seconds(pid):
-    """User plus system CPU seconds of a process, all its threads, from /proc."""
-    with open(f"/proc/{pid}/stat") as f:
-        fields = f.read().rsplit(")", 1)[1].split()
-    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+from hdrcast_serve import Serve, cpu_seconds, get_json
 
 
 def start_server(exe, scene, fps, extra):
-    server = subprocess.Popen([exe, "serve", scene, "--port", "0", "--fps", str(fps), "--max-clients", "200", *extra],
-                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
-    deadline = time.monotonic() + 30
-    while time.monotonic() < deadline:
-        line = server.stdout.readline()
-        m = re.search(rb"listening on http://[^:]+:(\d+)", line)
-        if m:
-            return server, int(m.group(1))
-    server.kill()
-    raise RuntimeError("the server did not start")
+    serve = Serve(exe, [scene, "--fps", str(fps), "--max-clients", "200", *extra], timeout=30)
+    return serve.p, serve.port
+
+
+def get_state(port):
+    return get_json(port, "/api/state")
 
 
 def run(exe, scene, fps, clients, seconds, warmup, extra):

@@ -10,40 +10,24 @@ Run it against two builds (before and after a change) to fill a table. A figure 
 import argparse, json, os, shutil, signal, socket, subprocess, tempfile, threading, time
 import urllib.request
 
+from hdrcast_serve import Serve, cpu_seconds, proc_status
+
 WORK = tempfile.mkdtemp(prefix="hdrcast-hostile-")
 
 
 def rss_mb(pid):
     try:
-        for line in open(f"/proc/{pid}/status"):
-            if line.startswith("VmRSS:"):
-                return int(line.split()[1]) / 1024
+        return proc_status(pid)[0] / 2**20
     except OSError:
-        pass
-    return float("nan")
+        return float("nan")
 
 
-def cpu_s(pid):
-    f = open(f"/proc/{pid}/stat").read().rsplit(")", 1)[1].split()
-    return (int(f[11]) + int(f[12])) / os.sysconf("SC_CLK_TCK")
+cpu_s = cpu_seconds
 
 
-class Server:
+class Server(Serve):
     def __init__(self, exe, args, unix=None):
-        self.log = open(os.path.join(WORK, "serve.log"), "ab")
-        port_args = [] if unix else ["--port", "0"]
-        self.p = subprocess.Popen([exe, "serve", *args, *port_args], stdout=subprocess.PIPE,
-                                  stderr=self.log)
-        self.port = None
-        t0 = time.time()
-        while time.time() - t0 < 30:
-            line = self.p.stdout.readline().decode()
-            if not line:
-                break
-            if "listening on" in line:
-                if "127.0.0.1:" in line:
-                    self.port = int(line.rsplit(":", 1)[1].strip(" /\n"))
-                break
+        super().__init__(exe, args, log=open(os.path.join(WORK, "serve.log"), "ab"), timeout=30)
 
     def get(self, path, timeout=5, headers=None):
         """(status, seconds); status None when no answer came within timeout."""

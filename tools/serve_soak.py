@@ -13,42 +13,7 @@ import sys
 import threading
 import time
 
-
-def proc_status(pid):
-    """Resident memory (bytes), thread count and open descriptors of a process."""
-    rss = threads = 0
-    with open(f"/proc/{pid}/status") as f:
-        for line in f:
-            if line.startswith("VmRSS:"):
-                rss = int(line.split()[1]) * 1024
-            elif line.startswith("Threads:"):
-                threads = int(line.split()[1])
-    fds = len(os.listdir(f"/proc/{pid}/fd"))
-    return rss, threads, fds
-
-
-def get_json(port, path, timeout=10):
-    c = http.client.HTTPConnection("127.0.0.1", port, timeout=timeout)
-    try:
-        c.request("GET", path)
-        r = c.getresponse()
-        body = r.read()
-        if r.status != 200:
-            raise RuntimeError(f"GET {path}: HTTP {r.status}: {body[:200]!r}")
-        return json.loads(body)
-    finally:
-        c.close()
-
-
-def post_json(port, path, body):
-    c = http.client.HTTPConnection("127.0.0.1", port, timeout=10)
-    try:
-        c.request("POST", path, json.dumps(body), {"Content-Type": "application/json"})
-        r = c.getresponse()
-        r.read()
-        return r.status
-    finally:
-        c.close()
+from hdrcast_serve import Serve, get_json, post_json, proc_status
 
 
 class StreamClient(threading.Thread):
@@ -120,16 +85,8 @@ def main():
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
 
-    server = subprocess.Popen([a.exe, "serve", a.scene, "--port", "0", *a.serve_args],
-                              stdout=subprocess.PIPE, stderr=open(os.path.join(a.out, "server.log"), "w"))
-    port = None
-    for line in server.stdout:
-        m = re.search(rb"listening on http://[^:]+:(\d+)", line)
-        if m:
-            port = int(m.group(1))
-            break
-    if port is None:
-        sys.exit("the server did not say where it listens")
+    serve = Serve(a.exe, [a.scene, *a.serve_args], log=open(os.path.join(a.out, "server.log"), "w"))
+    server, port = serve.p, serve.port
     threading.Thread(target=lambda: server.stdout.read(), daemon=True).start()
 
     steady = StreamClient(port)                      # attached the whole time
@@ -145,7 +102,7 @@ def main():
         rss, threads, fds = proc_status(server.pid)
         # A live change now and then, as a user at the page would make.
         bias = [0.0, 0.5, -0.5][len(samples) % 3]
-        if post_json(port, "/api/params", {"exposure_bias": bias}) == 200:
+        if post_json(port, "/api/params", {"exposure_bias": bias})[0] == 200:
             params_posted += 1
         else:
             params_refused += 1

@@ -14,7 +14,7 @@ class RequestServer : public httplib::Server {
   // when `last`). False when the stream ended or a write failed; `closed` when the request
   // asked for the connection to close. `setup` sees the parsed request before it is routed.
   bool serve(httplib::Stream& stream, bool last, bool& closed,
-             const std::function<void(httplib::Request&)>& setup) {
+             const std::function<void(httplib::Request&)>& setup = {}) {
     return process_request(stream, last, closed, setup);
   }
   // cpp-httplib takes a server without a listening socket of its own for one shutting down

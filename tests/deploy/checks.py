@@ -1,8 +1,13 @@
 """What the deploy tests share: a check that prints and counts its failures, polling for a
-condition (times HDRCAST_TEST_TIME_SCALE), a free loopback port."""
+condition (times HDRCAST_TEST_TIME_SCALE), a free loopback port; and tools/hdrcast_serve.py
+(starting serve, JSON, /proc figures) on the import path."""
 import os
 import socket
+import sys
 import time
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(
+    os.path.abspath(__file__)))), "tools"))
 
 SCALE = max(1.0, float(os.environ.get("HDRCAST_TEST_TIME_SCALE", "1")))
 failures = []

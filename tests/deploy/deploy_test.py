@@ -28,19 +28,14 @@ import time
 import urllib.request
 
 from checks import SCALE, check, failures, free_port, wait_for
+from hdrcast_serve import Serve
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 
 def start_hdrcast(exe, scene, tmp):
-    log = open(os.path.join(tmp, "hdrcast.log"), "w")
-    p = subprocess.Popen([exe, "serve", scene, "--port", "0", "--max-clients", "400"],
-                         stdout=subprocess.PIPE, stderr=log, text=True)
-    line = p.stdout.readline()
-    m = re.search(r"listening on http://127\.0\.0\.1:(\d+)/", line)
-    if not m:
-        raise RuntimeError("hdrcast did not start: " + line)
-    return p, int(m.group(1))
+    serve = Serve(exe, [scene, "--max-clients", "400"], log=open(os.path.join(tmp, "hdrcast.log"), "w"))
+    return serve.p, serve.port
 
 
 def start_nginx(tmp, hdrcast_port):

@@ -11,7 +11,6 @@ Runs with Debian's /usr/bin/python3 (the one python3-opencv installs into).
 """
 import json
 import os
-import re
 import subprocess
 import sys
 import tempfile
@@ -20,6 +19,7 @@ import urllib.request
 
 import cv2
 from checks import SCALE, check, failures
+from hdrcast_serve import Serve
 
 def get_json(url):
     with urllib.request.urlopen(url, timeout=10) as r:
@@ -62,13 +62,9 @@ def main():
     exe, library, items = sys.argv[1], sys.argv[2], sys.argv[3]
     tmp = tempfile.mkdtemp(prefix="hdrcast-clients-")
     log = open(os.path.join(tmp, "hdrcast.log"), "w+")
-    server = subprocess.Popen([exe, "serve", library, "--port", "0", "--playlist", items,
-                               "--dwell", "1"], stdout=subprocess.PIPE, stderr=log, text=True)
+    server = Serve(exe, [library, "--playlist", items, "--dwell", "1"], log=log)
     try:
-        m = re.search(r"listening on (http://127\.0\.0\.1:\d+)/", server.stdout.readline())
-        if not m:
-            raise RuntimeError("hdrcast did not start")
-        base = m.group(1)
+        base = server.url.rstrip("/")
         first = items.split(",")[0]
         channel = f"{base}/c/{first}"
         info = {c["name"]: c for c in get_json(base + "/api/channels")["channels"]}
@@ -121,8 +117,7 @@ def main():
         log.seek(0)
         print(log.read()[-3000:])
     finally:
-        server.terminate()
-        server.wait(timeout=10)
+        server.stop(timeout=10)
     if failures:
         print(f"{len(failures)} client check(s) failed", file=sys.stderr)
         sys.exit(1)
