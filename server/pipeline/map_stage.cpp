@@ -155,24 +155,24 @@ bool MapStage::map_frame(DecodedSlot& in, bool fresh, bool held, double dt, int6
       s_.options.hdr || (s_.options.renditions && s_.options.renditions->hdr_wanted());
   if (!s_.envmap) {  // an envmap scene's camera moves: its output changes every frame
     const int64_t demand = s_.demand();
-    OutputInputs inputs{&in,
-                        in.src,
-                        in.generation,
-                        tone_params.exposure,
-                        tone_params.white,
-                        tone_params.mirror,
-                        tone_params.srgb,
-                        tone_params.input_scale_log2,
-                        sc.bloom ? fe.exposure : 0.0,
-                        sc.blue_shift ? fe.adapted : 0.0,
-                        sc.bloom.has_value(),
-                        sc.blue_shift,
-                        sc.bloom ? sc.bloom->threshold : 0.0,
-                        sc.bloom ? sc.bloom->offset : 0.0,
-                        sc.bloom ? sc.bloom->strength : 0.0,
-                        sc.quality,
-                        gain_map,
-                        gain_map ? sc.hdr_max_stops : 0.0};
+    const OutputInputs inputs{.frame = &in,
+                              .src = in.src,
+                              .generation = in.generation,
+                              .exposure = tone_params.exposure,
+                              .white = tone_params.white,
+                              .mirror = tone_params.mirror,
+                              .srgb = tone_params.srgb,
+                              .input_scale_log2 = tone_params.input_scale_log2,
+                              .effect_exposure = sc.bloom ? fe.exposure : 0.0,
+                              .effect_adapted = sc.blue_shift ? fe.adapted : 0.0,
+                              .bloom = sc.bloom.has_value(),
+                              .blue_shift = sc.blue_shift,
+                              .bloom_threshold = sc.bloom ? sc.bloom->threshold : 0.0,
+                              .bloom_offset = sc.bloom ? sc.bloom->offset : 0.0,
+                              .bloom_strength = sc.bloom ? sc.bloom->strength : 0.0,
+                              .quality = sc.quality,
+                              .gain_map = gain_map,
+                              .hdr_max_stops = gain_map ? sc.hdr_max_stops : 0.0};
     const bool same = held && !fresh && inputs == last_inputs_ && demand == last_demand_;
     last_inputs_ = inputs;
     last_demand_ = demand;
