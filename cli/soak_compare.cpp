@@ -8,7 +8,7 @@
 #include <cmath>
 
 #include "generate/sequence_generator.h"
-#include "key/image_key.h"
+#include "key/key_meter.h"
 #include "pipeline/frame_hub.h"
 
 namespace hdrcast {

@@ -10,7 +10,7 @@ hdrcast_part(rgbe ${root} DEPENDS base simd SOURCES rgbe/decoder.cpp rgbe/encode
 hdrcast_part(scene ${root} DEPENDS base rgbe SOURCES scene/channel_library.cpp
   scene/frame_sequence.cpp scene/live_param_table.cpp scene/scene.cpp scene/stage_plan.cpp
   LIBS nlohmann_json::nlohmann_json)
-hdrcast_part(key ${root} DEPENDS base rgbe simd SOURCES key/image_key.cpp key/kernels_avx2.cpp
+hdrcast_part(key ${root} DEPENDS base rgbe simd SOURCES key/key_meter.cpp key/kernels_avx2.cpp
   key/kernels_dispatch.cpp key/kernels_avx512.cpp key/kernels_scalar.cpp key/kernels_sse2.cpp)
 hdrcast_part(tonemap ${root} DEPENDS base key rgbe scene simd SOURCES tonemap/effects.cpp
   tonemap/kernels_avx2.cpp tonemap/kernels_dispatch.cpp tonemap/kernels_avx512.cpp

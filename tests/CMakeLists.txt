@@ -31,7 +31,7 @@ add_executable(hdrcast_core_tests
   core/exposure/live_params_test.cpp
   core/exposure/whole_range_test.cpp
   core/generate/sequence_generator_test.cpp
-  core/key/image_key_test.cpp
+  core/key/key_meter_test.cpp
   core/key/kernels_test.cpp
   core/rgbe/header_test.cpp
   core/rgbe/kernels_test.cpp

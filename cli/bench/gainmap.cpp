@@ -13,7 +13,7 @@
 
 #include "gainmap/gain_map.h"
 #include "gainmap/ultrahdr_file.h"
-#include "key/image_key.h"
+#include "key/key_meter.h"
 #include "pipeline/jpeg_encoder.h"
 #include "rgbe/decoder.h"
 #include "rgbe/encode.h"

@@ -10,7 +10,7 @@
 #include <tuple>
 
 #include "bench/frames.h"
-#include "key/image_key.h"
+#include "key/key_meter.h"
 
 namespace hdrcast {
 namespace {

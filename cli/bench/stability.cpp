@@ -5,7 +5,7 @@
 
 #include <fmt/format.h>
 
-#include "key/image_key.h"
+#include "key/key_meter.h"
 #include "pipeline/jpeg_encoder.h"
 #include "rgbe/encode.h"
 #include "stability/stability_meter.h"

@@ -3,7 +3,7 @@
 #pragma once
 
 #include "exposure/adaptation.h"
-#include "key/image_key.h"
+#include "key/key_meter.h"
 #include "scene/scene.h"
 
 namespace hdrcast {

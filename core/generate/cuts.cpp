@@ -5,7 +5,7 @@
 #include "generate/camera.h"
 #include "generate/procedural_sky.h"
 #include "generate/sequence_generator.h"
-#include "key/image_key.h"
+#include "key/key_meter.h"
 #include "rgbe/encode.h"
 
 namespace hdrcast {

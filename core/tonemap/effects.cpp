@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "key/image_key.h"
+#include "key/key_meter.h"
 
 namespace hdrcast {
 

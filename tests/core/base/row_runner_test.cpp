@@ -11,7 +11,7 @@
 #include "envmap/cube_map.h"
 #include "envmap/renderer.h"
 #include "generate/procedural_sky.h"
-#include "key/image_key.h"
+#include "key/key_meter.h"
 #include "support/envmap_support.h"
 #include "support/test_support.h"
 #include "tonemap/effects.h"

@@ -7,7 +7,7 @@
 #include <map>
 #include <span>
 
-#include "key/image_key.h"
+#include "key/key_meter.h"
 #include "rgbe/decoder.h"
 
 namespace hdrcast {

@@ -7,7 +7,7 @@
 #include <cfloat>
 #include <cmath>
 
-#include "key/image_key.h"
+#include "key/key_meter.h"
 #include "support/test_support.h"
 #include "tonemap/tone_mapper.h"
 

@@ -1,5 +1,5 @@
 // The image key: reference, kernel-driven exact and fast means, the SDK reduction, robust metering.
-#include "key/image_key.h"
+#include "key/key_meter.h"
 
 #include <algorithm>
 #include <cfloat>

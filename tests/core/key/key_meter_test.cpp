@@ -1,5 +1,5 @@
 // The key's methods against the double reference, on random, real-looking and extreme frames.
-#include "key/image_key.h"
+#include "key/key_meter.h"
 
 #include <gtest/gtest.h>
 
