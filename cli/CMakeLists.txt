@@ -1,19 +1,19 @@
 # cli: the hdrcast commands as a library (the tests run them in process too), the `hdrcast bench`
 # stages, and the thin hdrcast executable, written to the top of the build folder.
 add_library(hdrcast_cli STATIC
-  bench/decode.cpp
-  bench/frames.cpp
-  bench/gainmap.cpp
-  bench/key.cpp
-  bench/machine.cpp
-  bench/peers.cpp
-  bench/pictures.cpp
-  bench/pipeline.cpp
-  bench/report.cpp
-  bench/shade.cpp
-  bench/stability.cpp
-  bench/thread_cpu.cpp
-  bench/tonemap.cpp
+  bench_stages/decode.cpp
+  bench_stages/frames.cpp
+  bench_stages/gainmap.cpp
+  bench_stages/key.cpp
+  bench_stages/machine.cpp
+  bench_stages/peers.cpp
+  bench_stages/pictures.cpp
+  bench_stages/pipeline.cpp
+  bench_stages/report.cpp
+  bench_stages/shade.cpp
+  bench_stages/stability.cpp
+  bench_stages/thread_cpu.cpp
+  bench_stages/tonemap.cpp
   command_bench.cpp
   compare_plot.cpp
   command_decode.cpp

@@ -4,7 +4,7 @@
 
 #include <vector>
 
-#include "bench/report.h"
+#include "bench_stages/report.h"
 
 namespace hdrcast {
 

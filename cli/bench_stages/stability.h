@@ -4,8 +4,8 @@
 
 #include <vector>
 
-#include "bench/pictures.h"
-#include "bench/report.h"
+#include "bench_stages/pictures.h"
+#include "bench_stages/report.h"
 
 namespace hdrcast {
 

@@ -1,5 +1,5 @@
 // CPU identification from /proc/cpuinfo and a single-core memory bandwidth measurement.
-#include "bench/machine.h"
+#include "bench_stages/machine.h"
 
 #include <emmintrin.h>
 #include <fmt/format.h>

@@ -1,5 +1,5 @@
 // Decode measurements: every kernel and output of ours, the peers, and memcpy of the same bytes.
-#include "bench/decode.h"
+#include "bench_stages/decode.h"
 
 #include <fcntl.h>
 #include <fmt/format.h>
@@ -13,7 +13,7 @@
 #include <filesystem>
 
 #include "base/file_bytes.h"
-#include "bench/peers.h"
+#include "bench_stages/peers.h"
 #include "generate/procedural_sky.h"
 #include "image_io/float_image_io.h"
 #include "rgbe/decoder.h"

@@ -1,5 +1,5 @@
 // Timing, ratios and the three renderings of bench rows.
-#include "bench/report.h"
+#include "bench_stages/report.h"
 
 #include <fmt/format.h>
 

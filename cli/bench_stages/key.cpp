@@ -1,6 +1,6 @@
 // Key measurements: the double reference, exact and fast per kernel, from RGBE, subsampled,
 // the SDK reduction and robust metering, on the shared 1080p frame.
-#include "bench/key.h"
+#include "bench_stages/key.h"
 
 #include <emmintrin.h>
 #include <fmt/format.h>
@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <tuple>
 
-#include "bench/frames.h"
+#include "bench_stages/frames.h"
 #include "key/key_meter.h"
 
 namespace hdrcast {

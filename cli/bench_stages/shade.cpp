@@ -1,7 +1,7 @@
 // Shade measurements: cube map build from a 2048x1024 sky, then each kernel rendering and
 // tone mapping a 1080p frame, 8-bit output compared with the double reference of its mode and
 // with the exact mode's reference.
-#include "bench/shade.h"
+#include "bench_stages/shade.h"
 
 #include <fmt/format.h>
 

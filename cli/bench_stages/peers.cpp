@@ -1,5 +1,5 @@
 // stb_image compiled for HDR only, with an allocator that hands back the same block each call.
-#include "bench/peers.h"
+#include "bench_stages/peers.h"
 
 #include <cstdlib>
 #include <cstring>

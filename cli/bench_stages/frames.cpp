@@ -1,5 +1,5 @@
 // Builds the shared benchmark frame.
-#include "bench/frames.h"
+#include "bench_stages/frames.h"
 
 #include "generate/procedural_sky.h"
 #include "rgbe/encode.h"

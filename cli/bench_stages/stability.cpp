@@ -1,7 +1,7 @@
 // Stability measures per 1080p frame: the output's mean log2 display luminance alone, the whole
 // meter (with full 11-frame windows), mean_luma (what the frame pays for out_mean without
 // them), and the frame's key, tone map and JPEG for comparison.
-#include "bench/stability.h"
+#include "bench_stages/stability.h"
 
 #include <fmt/format.h>
 

@@ -3,7 +3,7 @@
 // JPEG, the container); the error is a decoder's: both JPEGs decoded by TurboJPEG, the primary
 // taken to linear, the gain map applied at the full capacity, against the frame at the tone
 // map's exposure, in stops, over the pixels inside the capacity.
-#include "bench/gainmap.h"
+#include "bench_stages/gainmap.h"
 
 #include <fmt/format.h>
 #include <turbojpeg.h>

@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "base/kernel_isa.h"
-#include "bench/pictures.h"
-#include "bench/report.h"
+#include "bench_stages/pictures.h"
+#include "bench_stages/report.h"
 
 namespace hdrcast {
 

@@ -1,5 +1,5 @@
 // Reads per-thread run time from /proc/self/task and the process's from the CPU-time clock.
-#include "bench/thread_cpu.h"
+#include "bench_stages/thread_cpu.h"
 
 #include <time.h>
 

@@ -2,7 +2,7 @@
 // 4K) through the whole pipeline in each of its configurations, as `soak` runs it: the rate,
 // the CPU time per frame and each thread's share of it, against the same frames' stages run
 // alone on one thread in the same run.
-#include "bench/pipeline.h"
+#include "bench_stages/pipeline.h"
 
 #include <fmt/format.h>
 #include <unistd.h>
@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "base/file_bytes.h"
-#include "bench/thread_cpu.h"
+#include "bench_stages/thread_cpu.h"
 #include "exposure/exposure_controller.h"
 #include "pipeline/frame_hub.h"
 #include "pipeline/jpeg_encoder.h"

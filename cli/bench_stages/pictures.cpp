@@ -1,5 +1,5 @@
 // Locates and reads the blender-data HDRIs for the benchmarks.
-#include "bench/pictures.h"
+#include "bench_stages/pictures.h"
 
 #include <fmt/format.h>
 

@@ -1,13 +1,13 @@
 // Tone-mapping measurements: the double reference, each kernel to RGBX (exact and fast sRGB),
 // from RGBE bytes, to YUV 4:2:0, and the SDK mirror, on the shared 1080p frame.
-#include "bench/tonemap.h"
+#include "bench_stages/tonemap.h"
 
 #include <fmt/format.h>
 #include <turbojpeg.h>
 
 #include <cmath>
 
-#include "bench/frames.h"
+#include "bench_stages/frames.h"
 #include "tonemap/effects.h"
 #include "tonemap/tone_mapper.h"
 
