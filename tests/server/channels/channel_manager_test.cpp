@@ -11,29 +11,18 @@
 #include <random>
 #include <thread>
 
+#include "support/serve_process.h"
 #include "support/test_support.h"
 
 namespace hdrcast {
 namespace {
 
 using namespace std::chrono_literals;
-using Clock = std::chrono::steady_clock;
 
 int threads_of_this_process() {
   const std::string status = test::read_file_text("/proc/self/status");
   const auto at = status.find("Threads:");
   return at == std::string::npos ? 0 : std::atoi(status.c_str() + at + 8);
-}
-
-// Waits (up to a generous limit) for `done`; true if it came.
-template <class Done>
-bool wait_for(Done done, std::chrono::milliseconds limit = 20s) {
-  const auto deadline = Clock::now() + limit;
-  while (!done()) {
-    if (Clock::now() > deadline) return false;
-    std::this_thread::sleep_for(5ms);
-  }
-  return true;
 }
 
 std::vector<LibraryChannel> tiny_channels(int count) {
@@ -73,9 +62,9 @@ TEST(Channels, AChannelStartsOnUseAndIdlingReleasesItsThreadsAndFrame) {
   std::this_thread::sleep_for(400ms);  // longer than the idle time: a viewer keeps it running
   EXPECT_TRUE(c.running());
   m.detach(c);
-  ASSERT_TRUE(wait_for([&] { return !c.running(); })) << "idle for longer than idle_stop";
+  ASSERT_TRUE(test::wait_for([&] { return !c.running(); })) << "idle for longer than idle_stop";
   EXPECT_EQ(c.hub().latest(), nullptr) << "a stopped channel holds no frame";
-  EXPECT_TRUE(wait_for([&] { return threads_of_this_process() <= before; }))
+  EXPECT_TRUE(test::wait_for([&] { return threads_of_this_process() <= before; }))
       << threads_of_this_process() << " threads, " << before << " before";
   EXPECT_EQ(c.starts(), 1);
   ASSERT_TRUE(m.use(c).ok());
