@@ -94,6 +94,10 @@ ServeProcess::~ServeProcess() {
   for (const char* bad : {"Sanitizer", "runtime error:"})
     if (text.find(bad) != std::string::npos)
       ADD_FAILURE() << "the server reported:\n" << text.substr(0, 4000);
+  // A test that failed shows what the server logged (the end of it), to tell why.
+  if (::testing::Test::HasFailure())
+    std::fprintf(stderr, "--- the server's log (its last 6000 bytes):\n%s\n---\n",
+                 text.substr(text.size() > 6000 ? text.size() - 6000 : 0).c_str());
 }
 
 httplib::Client ServeProcess::client() const {

@@ -156,7 +156,8 @@ TEST(ServeChannels, AViewerStartsAChannelAndIdlingStopsItAndFreesItsThreads) {
   ServeProcess s({"--idle-stop", "1"}, test::tiny_library());
   auto c = s.client();
   // The default channel (dusk, the first) starts with the server, and stops once idle.
-  ASSERT_TRUE(wait_for([&] { return channel_entry(c, "dusk")["running"] == false; }));
+  ASSERT_TRUE(wait_for([&] { return channel_entry(c, "dusk")["running"] == false; }))
+      << test::get_json(c, "/api/channels").dump();
   ASSERT_TRUE(wait_for([&] { return test::get_json(c, "/api/channels")["active"] == 0; }));
   const int idle_threads = s.thread_count();
   EXPECT_EQ(channel_entry(c, "tunnel-exit")["running"], false);
