@@ -8,6 +8,7 @@
 #include "http/params_json.h"
 #include "http/stream_query.h"
 #include "pipeline/renditions.h"
+#include "scene/live_param_table.h"
 
 using namespace hdrcast;
 
@@ -45,12 +46,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     return 0;
   }
   const LiveParams& p = *next;
-  const bool in_range = p.middle_grey > 0 && p.middle_grey <= 100 && p.white >= 0 &&
-                        p.white <= 1e6 && std::fabs(p.exposure_bias) <= 20 && p.speed_up > 0 &&
-                        p.speed_up <= 1e4 && p.speed_down > 0 && p.speed_down <= 1e4 &&
-                        p.quality >= 1 && p.quality <= 100 && p.hdr_max_stops >= 1.0 / 64 &&
-                        p.hdr_max_stops <= 16;
-  if (!in_range) __builtin_trap();
+  // Every accepted value lies in its range in the one table (scene/live_param_table.h).
+  Scene s;
+  p.apply_to(s);
+  for (const LiveParamSpec& spec : live_param_specs())
+    if (!check_live_value(spec, live_value_of(spec, s))) __builtin_trap();
   // The accepted parameters, written out and parsed again, are the same.
   auto again = parse_params_update(params_to_json(p), LiveParams{});
   if (!again || params_to_json(*again) != params_to_json(p)) __builtin_trap();
