@@ -87,7 +87,6 @@ void Playlist::put_on_air(const Feed& feed, size_t index) {
   if (previous.hub) previous.hub->set_relay(nullptr);
   feed.hub->set_relay(&hub_);
   feed_ = feed;
-  attached_ = feed.channel;
   if (previous.hub) release(previous);  // after the attach of the new one: one playlist of one
   index_ = index;
   switch_at_ = SteadyClock::now() + dwell_of(*feed.channel);
@@ -116,7 +115,7 @@ void Playlist::run() {
     if (SteadyClock::now() < switch_at_) continue;
     const size_t index = (index_ + 1) % items_.size();
     Channel& next = *items_[index];
-    if (&next == attached_) {  // the others were passed over: it stays on, no switch
+    if (&next == feed_.channel) {  // the others were passed over: it stays on, no switch
       index_ = index;
       switch_at_ = SteadyClock::now() + dwell_of(next);
       continue;
@@ -150,21 +149,20 @@ void Playlist::stop() {
   if (feed_.hub) {
     release(feed_);
     feed_ = Feed{};
-    attached_ = nullptr;
   }
   hub_.stop();
 }
 
 Channel& Playlist::on_air() const {
   std::lock_guard lock(mutex_);
-  return attached_ ? *attached_ : *items_[index_];
+  return feed_.channel ? *feed_.channel : *items_[index_];
 }
 
 PlaylistStatus Playlist::status() const {
   std::lock_guard lock(mutex_);
   PlaylistStatus s;
   for (const Channel* c : items_) s.items.push_back(c->name());
-  s.on = attached_ ? attached_->name() : "";
+  s.on = feed_.channel ? feed_.channel->name() : "";
   s.next = items_[(index_ + 1) % items_.size()]->name();
   s.seconds_left =
       std::max(0.0, std::chrono::duration<double>(switch_at_ - SteadyClock::now()).count());

@@ -72,9 +72,8 @@ class Playlist {
 
   mutable std::mutex mutex_;  // guards what follows
   std::condition_variable wake_;
-  size_t index_ = 0;             // the item on air, or the last one tried
-  Channel* attached_ = nullptr;  // the channel on air: the playlist watches it, it relays
-  Feed feed_;                    // and what of it relays
+  size_t index_ = 0;  // the item on air, or the last one tried
+  Feed feed_;  // the channel on air (the playlist watches it) and what of it relays; empty: none
   SteadyClock::time_point switch_at_;
   int switches_ = 0;
   std::string cannot_switch_;  // PlaylistStatus::cannot_switch
