@@ -15,7 +15,7 @@ hdrcast_part(pipeline ${root} DEPENDS base envmap exposure gainmap resize rgbe s
   tonemap SOURCES pipeline/decode_stage.cpp pipeline/encode_stage.cpp pipeline/folder_watch.cpp
   pipeline/frame_hub.cpp pipeline/frame_list.cpp pipeline/in_order_publisher.cpp
   pipeline/jpeg_encoder.cpp pipeline/map_stage.cpp pipeline/pacing.cpp pipeline/pipeline.cpp
-  pipeline/pipeline_state.cpp pipeline/row_team.cpp pipeline/path_cache.cpp
+  pipeline/pipeline_state.cpp pipeline/stage_status.cpp pipeline/row_team.cpp pipeline/path_cache.cpp
   pipeline/path_choice.cpp pipeline/renditions.cpp pipeline/stage_stats.cpp
   pipeline/trace_log.cpp
   LIBS nlohmann_json::nlohmann_json fmt::fmt spdlog::spdlog Threads::Threads PkgConfig::TURBOJPEG)

@@ -58,6 +58,7 @@ struct BloomSettings {
   double threshold = 5.0;  // the SDK's bright-pass threshold and offset
   double offset = 10.0;
   double strength = 1.0;
+  bool operator==(const BloomSettings&) const = default;
 };
 
 struct CameraSettings {

@@ -25,6 +25,7 @@ struct ToneKernelParams {
   // exactly. ToneMapper and the reference apply it (into the RGBE decode's scale, or to a copy
   // of each float row); the kernels themselves never see it set.
   int input_scale_log2 = 0;
+  bool operator==(const ToneKernelParams&) const = default;
 };
 
 struct ToneKernels {

@@ -46,9 +46,9 @@ void DecodeStage::run() {
   int64_t pos = 0, src = 0, failed_in_row = 0;
   uint64_t gen = 0;
   while (!s_.stop.stopped()) {
-    if (int64_t seek = s_.seek_to.exchange(-1); seek >= 0) {
-      src = seek;
-      gen = ++s_.generation;
+    if (const auto seek = s_.controls.take_seek()) {
+      src = *seek;
+      gen = ++s_.decode.generation;
       s_.clock.reset(pos);  // the frame sought is due now, not late by the time before it
     }
     DecodedSlot* slot = nullptr;
@@ -61,17 +61,14 @@ void DecodeStage::run() {
       s_.decoded.full.enqueue(slot);
       // Wait for a seek, a new frame of a followed folder, or the stop, before decoding again.
       bool grew = false;
-      while (!s_.stop.stopped() && s_.seek_to.load() < 0 && !grew) {
+      while (!s_.stop.stopped() && !s_.controls.seek_asked() && !grew) {
         if (s_.live)
           grew = s_.frames.wait_for_more(size_t(src), kPoll);
         else
           std::this_thread::sleep_for(kPoll);
       }
-      if (grew) {  // on from the new frame, due now, as after a seek
-        gen = ++s_.generation;
-        s_.resume = true;
-      }
-      s_.clock.reset(pos);  // the wait was no lateness
+      if (grew) gen = ++s_.decode.generation;  // on from the new frame, due now, as after a seek
+      s_.clock.reset(pos);                     // the wait was no lateness
       continue;
     }
     if (at_end) src = 0;
@@ -82,13 +79,13 @@ void DecodeStage::run() {
            s_.decoded.full.size_approx() > 0 && s_.late(pos))
       std::this_thread::sleep_for(std::chrono::microseconds(500));
     if (s_.late(pos) && !s_.single) {  // already too late to be shown: skip it undecoded
-      ++s_.dropped;
+      ++s_.decode.skipped_late;
       ++pos;
       ++src;
       s_.decoded.free.enqueue(slot);
       continue;
     }
-    if (s_.options.realtime && !s_.single && !s_.paused.load()) {
+    if (s_.options.realtime && !s_.single && !s_.controls.paused()) {
       wait_for_turn(pos);
       if (s_.stop.stopped()) break;
     }
@@ -99,7 +96,7 @@ void DecodeStage::run() {
         continue;
       }
       // A whole pass decoded nothing: give up (render, soak, a poster), or wait and try again.
-      s_.unreadable = true;
+      s_.decode.unreadable = true;
       failed_in_row = 0;
       if (s_.options.end_when_unreadable) {
         slot->end = true;
@@ -116,14 +113,14 @@ void DecodeStage::run() {
     }
     failed_in_row = 0;
     backoff_ = kFirstBackoff;
-    s_.unreadable = false;
+    s_.decode.unreadable = false;
     s_.timings[Timing::decode].record(slot->decode_ms);
     slot->end = false;
     slot->pos = pos++;
     slot->src = src++;
     slot->generation = gen;
-    ++s_.frames_in;
-    s_.rate_in.tick();
+    ++s_.decode.frames_in;
+    s_.decode.rate_in.tick();
     s_.decoded.full.enqueue(slot);
     if (s_.single) {  // decoded once; the map stage keeps it
       while (!s_.stop.stopped()) std::this_thread::sleep_for(kPoll);
@@ -137,7 +134,7 @@ void DecodeStage::run() {
 void DecodeStage::back_off() {
   const auto until = Clock::now() + backoff_;
   const size_t listed = s_.frames.size();
-  while (!s_.stop.stopped() && s_.seek_to.load() < 0 && Clock::now() < until &&
+  while (!s_.stop.stopped() && !s_.controls.seek_asked() && Clock::now() < until &&
          s_.frames.size() == listed)
     s_.stop.sleep_until(std::min(until, Clock::now() + kPoll));
   backoff_ = std::min<Clock::duration>(backoff_ * 2, kUnreadableBackoffMax);
@@ -187,9 +184,10 @@ bool DecodeStage::decode_into(DecodedSlot& slot, int64_t src) {
   give_back_excess(slot.rgbe.bytes);
   give_back_excess(slot.rgb.rgb);
   if (!header) {
-    s_.fail(src, failure_reason(header.error(), ref.path), ref.path, header.error().message);
+    s_.failures.fail(src, failure_reason(header.error(), ref.path), ref.path,
+                     header.error().message);
     if (s_.live && s_.frames.note_failed(size_t(src), before))
-      s_.seek(src);  // changed while it was read: again, now
+      s_.controls.seek(src);  // changed while it was read: again, now
     return false;
   }
   return true;

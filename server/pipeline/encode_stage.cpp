@@ -40,7 +40,7 @@ void EncodeStage::run() {
         r = wrap_ultrahdr(*m, primary_, frame->jpeg);
       }
       if (!r) {
-        s_.fail(m->row.src_frame, "encode", "", r.error().message);
+        s_.failures.fail(m->row.src_frame, "encode", "", r.error().message);
         frame.reset();
       } else {
         m->row.encode_ms = ms_since(t0);
@@ -49,7 +49,7 @@ void EncodeStage::run() {
         frame->width = m->width;
         frame->height = m->height;
         frame->unix_time = m->unix_time;
-        ++s_.encoded;
+        ++s_.output.encoded;
       }
     }
     // Renditions reuse the frame's own JPEG only while it is the plain SDR one.
@@ -151,7 +151,7 @@ RenditionFrames EncodeStage::make_renditions(const MappedSlot& m, const EncodedF
         r = wrap_ultrahdr(m, reuse ? std::span<const uint8_t>(full->jpeg) : primary_, frame->jpeg);
     }
     if (!r) {
-      s_.fail(m.row.src_frame, "encode", "", r.error().message);
+      s_.failures.fail(m.row.src_frame, "encode", "", r.error().message);
       continue;
     }
     frame->frame = m.row.frame;

@@ -37,15 +37,15 @@ void InOrderPublisher::publish(MappedSlot& m, std::shared_ptr<EncodedFrame> fram
     s_.options.renditions->publish(renditions.targets[size_t(i)],
                                    std::move(renditions.frames[size_t(i)]));
   if (s_.options.on_frame) s_.options.on_frame(frame ? *frame : EncodedFrame{}, m.row);
-  ++s_.frames_out;
-  s_.rate_out.tick();
+  ++s_.output.frames_out;
+  s_.output.rate_out.tick();
   s_.mapped.free.enqueue(&m);
   ++next_;
 }
 
 void InOrderPublisher::encoder_ended() {
   std::lock_guard lock(mutex_);
-  if (--encoders_left_ == 0) s_.finish();
+  if (--encoders_left_ == 0) s_.end.finish();
 }
 
 }  // namespace hdrcast

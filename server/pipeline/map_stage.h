@@ -4,6 +4,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 
 #include "envmap/cube_map.h"
 #include "envmap/renderer.h"
@@ -26,27 +27,49 @@ class MapStage {
   // What decides a held frame's bytes, besides the frame itself: the same twice, and no new
   // client since, means the frame need not be mapped or encoded again.
   struct OutputInputs {
-    const DecodedSlot* frame = nullptr;
+    const DecodedSlot* frame = nullptr;  // the picture
     int64_t src = -1;
     uint64_t generation = 0;
-    float exposure = 0, white = 0;
-    bool mirror = false;
-    SrgbQuality srgb = SrgbQuality::exact;
-    int input_scale_log2 = 0;
+    ToneKernelParams tone;  // the curve as the kernels get it
+    std::optional<BloomSettings> bloom;
+    bool blue_shift = false;
     double effect_exposure = 0, effect_adapted = 0;  // what the bloom and blue shift apply
-    bool bloom = false, blue_shift = false;
-    double bloom_threshold = 0, bloom_offset = 0, bloom_strength = 0;
-    int quality = 0;
+    int quality = 0;                                 // the encode
     bool gain_map = false;
     double hdr_max_stops = 0;
     bool operator==(const OutputInputs&) const = default;
   };
+  // One frame's work in progress, from step to step.
+  struct FrameWork {
+    Clock::time_point start, tone_start;
+    double t = 0;            // the trace's time of this frame
+    bool from_rgbe = false;  // tone mapped from the RGBE bytes
+    bool gain_map = false;
+    FrameExposure exposure;
+    ToneKernelParams tone;
+    double key_ms = 0, render_ms = 0, tonemap_ms = 0;
+  };
 
   // One output frame from `in` (`fresh`: first time shown, so its key and cube are new). False
   // when `held` and its output would be the last one again, which every client has: the
-  // adaptation advanced, nothing else was done, and `out` was not written.
+  // adaptation advanced, nothing else was done, and `out` was not written. Its steps follow.
   bool map_frame(DecodedSlot& in, bool fresh, bool held, double dt, int64_t out_index,
                  MappedSlot& out);
+  // The live parameters, the trace row's header, whether a gain map is made.
+  FrameWork begin_frame(const DecodedSlot& in, bool fresh, int64_t out_index, MappedSlot& out);
+  // The key (when fresh), the adaptation over dt, the curve's parameters.
+  void adapt(DecodedSlot& in, bool fresh, double dt, FrameWork& f);
+  // A held frame whose output would be the last one again (remembers these inputs).
+  bool output_unchanged(const DecodedSlot& in, bool fresh, bool held, const FrameWork& f);
+  // What is tone mapped: the shaded environment, the frame with its effects, or the frame.
+  const FloatImage& make_picture(DecodedSlot& in, bool fresh, FrameWork& f);
+  void tone_map(const DecodedSlot& in, const FloatImage& picture, FrameWork& f, MappedSlot& out);
+  void make_frame_gain_map(const DecodedSlot& in, const FloatImage& picture, const FrameWork& f,
+                           MappedSlot& out);
+  void measure_stability(const DecodedSlot& in, const FloatImage& picture, const FrameWork& f,
+                         MappedSlot& out);
+  // The trace row's figures and the map stage's status.
+  void finish_row(const DecodedSlot& in, bool fresh, const FrameWork& f, MappedSlot& out);
   // The stability meter on (always with PipelineOptions::stability, else while a page asks).
   void start_stability();
   void update_stability(Clock::time_point now);

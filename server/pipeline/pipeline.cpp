@@ -57,7 +57,7 @@ void Pipeline::start() {
                                  } else if (const auto i = s.frames.changed(name)) {
                                    // Written again after a failed read: on from that frame.
                                    spdlog::info("followed folder: {} changed: read again", name);
-                                   s.seek(int64_t(*i));
+                                   s.controls.seek(int64_t(*i));
                                  }
                                });
         !r)
@@ -89,34 +89,34 @@ void Pipeline::stop() {
   for (auto& t : m.encode_threads)
     if (t.joinable()) t.join();
   if (m.decode_thread.joinable()) m.decode_thread.join();
-  m.state.finish();
+  m.state.end.finish();
 }
 
 void Pipeline::wait() {
-  impl_->state.wait_finished();
+  impl_->state.end.wait();
 }
 
 bool Pipeline::wait_for(std::chrono::milliseconds timeout) {
-  return impl_->state.wait_finished_for(timeout);
+  return impl_->state.end.wait_for(timeout);
 }
 
 void Pipeline::pause() {
-  impl_->state.paused = true;
+  impl_->state.controls.set_paused(true);
 }
 void Pipeline::play() {
-  impl_->state.paused = false;
+  impl_->state.controls.set_paused(false);
 }
 void Pipeline::want_stability(double seconds) {
   const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                         std::chrono::duration<double>(seconds));
-  impl_->state.stability_until = until.time_since_epoch().count();
+  impl_->state.controls.want_stability_until(until);
 }
 
 void Pipeline::seek(int64_t src_frame) {
   PipelineState& s = impl_->state;
   const int64_t n = int64_t(s.frames.size());
   if (n == 0) return;  // a followed folder with no frame yet
-  s.seek(std::clamp<int64_t>(src_frame, 0, n - 1));
+  s.controls.seek(std::clamp<int64_t>(src_frame, 0, n - 1));
 }
 
 std::string no_frame_read_message(const std::string& scene,
@@ -131,7 +131,7 @@ std::string no_frame_read_message(const PipelineSnapshot& s) {
 
 std::optional<FrameFailure> Pipeline::unreadable() const {
   const PipelineState& m = impl_->state;
-  return m.unreadable ? m.last_failure() : std::nullopt;
+  return m.decode.unreadable ? m.failures.last() : std::nullopt;
 }
 
 PipelineSnapshot Pipeline::snapshot() const {
@@ -141,30 +141,30 @@ PipelineSnapshot Pipeline::snapshot() const {
   s.plan = plan_;
   s.tone_path = std::string(to_string(m.tone_path));
   s.rgbe_frames = m.stay_rgbe;
-  s.frame = m.last_frame;
-  s.src_frame = m.last_src;
-  s.frames_in = m.frames_in;
-  s.frames_out = m.frames_out;
-  s.dropped = m.dropped;
-  s.unchanged = m.unchanged;
-  s.encoded = m.encoded;
+  s.frame = m.map.last_frame;
+  s.src_frame = m.map.last_src;
+  s.frames_in = m.decode.frames_in;
+  s.frames_out = m.output.frames_out;
+  s.dropped = m.decode.skipped_late + m.map.dropped_late + m.map.dropped_busy;
+  s.unchanged = m.map.unchanged;
+  s.encoded = m.output.encoded;
   s.fps = scene_.fps;
-  s.fps_in = m.rate_in.per_second();
-  s.fps_out = m.rate_out.per_second();
-  s.paused = m.paused;
-  s.finished = m.finished;
+  s.fps_in = m.decode.rate_in.per_second();
+  s.fps_out = m.output.rate_out.per_second();
+  s.paused = m.controls.paused();
+  s.finished = m.end.finished();
   s.source_frames = m.frames.size();
   s.live = m.live;
-  s.nonfinite = m.nonfinite;
-  const auto [exposure, out_mean] = m.last_exposure();
+  s.nonfinite = m.map.nonfinite;
+  const auto [exposure, out_mean] = m.map.last_exposure();
   s.key = exposure.key;
   s.target = exposure.target;
   s.adapted = exposure.adapted;
   s.exposure = exposure.exposure;
   s.out_mean = out_mean;
-  s.failed = m.failures();
-  s.unreadable = m.unreadable;
-  s.last_failure = m.last_failure();
+  s.failed = m.failures.counts();
+  s.unreadable = m.decode.unreadable;
+  s.last_failure = m.failures.last();
   for (Timing t : kTimings) s.stages[std::string(to_string(t))] = m.timings[t].summary();
   return s;
 }
