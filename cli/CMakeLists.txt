@@ -3,7 +3,7 @@
 add_library(hdrcast_cli STATIC
   bench_stages/decode.cpp
   bench_stages/frames.cpp
-  bench_stages/gainmap.cpp
+  bench_stages/gain_map.cpp
   bench_stages/key.cpp
   bench_stages/machine.cpp
   bench_stages/peers.cpp

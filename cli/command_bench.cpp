@@ -6,7 +6,7 @@
 
 #include "base/file_bytes.h"
 #include "bench_stages/decode.h"
-#include "bench_stages/gainmap.h"
+#include "bench_stages/gain_map.h"
 #include "bench_stages/key.h"
 #include "bench_stages/machine.h"
 #include "bench_stages/pipeline.h"
@@ -21,10 +21,15 @@ namespace hdrcast {
 namespace {
 
 const std::vector<std::string> kStages = {"decode",    "key",      "tonemap", "shade",
-                                          "stability", "pipeline", "gainmap"};
+                                          "stability", "pipeline", "gain_map"};
 
 bool is_stage(const std::string& s) {
   return std::find(kStages.begin(), kStages.end(), s) != kStages.end();
+}
+
+// The stage's name, also for the name it had before (gainmap).
+std::string stage_name(const std::string& s) {
+  return s == "gainmap" ? "gain_map" : s;
 }
 
 }  // namespace
@@ -39,11 +44,11 @@ Command add_bench_command(CLI::App& app) {
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("bench",
                                  "Error against run time for each stage and method (decode "
-                                 "[FILE...], key, tonemap, shade, stability, pipeline, gainmap "
+                                 "[FILE...], key, tonemap, shade, stability, pipeline, gain_map "
                                  "[FILE...])");
   cmd->add_option(
       "ARGS", o->args,
-      "Stages to run (default: all); after 'decode' or 'gainmap', RGBE files to measure");
+      "Stages to run (default: all); after 'decode' or 'gain_map', RGBE files to measure");
   cmd->add_flag("--json", o->json, "Print one JSON array of rows instead of the Markdown table");
   cmd->add_option("--markdown", o->markdown, "Also write the table as Markdown to this file");
   cmd->add_option("--plot", o->plot, "Also write a plot of error against time (SVG) to this file");
@@ -58,19 +63,20 @@ Command add_bench_command(CLI::App& app) {
                   "stage plays besides the sky (default: third_party_data/blender-studiolights)");
   return {cmd, [o]() {
             std::vector<std::string> stages;
-            std::vector<std::string> files, gainmap_files;
-            for (const std::string& a : o->args) {
+            std::vector<std::string> files, gain_map_files;
+            for (const std::string& arg : o->args) {
+              const std::string a = stage_name(arg);
               if (is_stage(a)) {
                 stages.push_back(a);
               } else if (!stages.empty() && stages.back() == "decode") {
-                files.push_back(a);
-              } else if (!stages.empty() && stages.back() == "gainmap") {
-                gainmap_files.push_back(a);
+                files.push_back(arg);
+              } else if (!stages.empty() && stages.back() == "gain_map") {
+                gain_map_files.push_back(arg);
               } else {
                 fmt::print(stderr,
                            "hdrcast bench: '{}' is not a stage (stages: decode, key, tonemap, "
-                           "shade, stability, pipeline, gainmap)\n",
-                           a);
+                           "shade, stability, pipeline, gain_map)\n",
+                           arg);
                 return kExitUsage;
               }
             }
@@ -101,9 +107,10 @@ Command add_bench_command(CLI::App& app) {
                 rows.insert(rows.end(), r.begin(), r.end());
                 continue;
               }
-              if (stage == "gainmap") {
-                auto r = bench_gainmap(
-                    o->seconds, read_bench_pictures(find_pictures_dir(o->pictures)), gainmap_files);
+              if (stage == "gain_map") {
+                auto r =
+                    bench_gain_map(o->seconds, read_bench_pictures(find_pictures_dir(o->pictures)),
+                                   gain_map_files);
                 rows.insert(rows.end(), r.begin(), r.end());
                 continue;
               }

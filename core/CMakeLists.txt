@@ -28,13 +28,13 @@ hdrcast_part(stability ${root} DEPENDS base exposure rgbe scene tonemap SOURCES
   stability/brightness_change.cpp stability/frequency_response.cpp stability/stability_meter.cpp
   stability/temporal_incoherence.cpp)
 hdrcast_part(resize ${root} DEPENDS tonemap SOURCES resize/area_resize.cpp)
-hdrcast_part(gainmap ${root} DEPENDS base rgbe tonemap SOURCES gainmap/gain_map.cpp
-  gainmap/gain_map_metadata.cpp gainmap/ultrahdr_file.cpp)
+hdrcast_part(gain_map ${root} DEPENDS base rgbe tonemap SOURCES gain_map/gain_map.cpp
+  gain_map/gain_map_metadata.cpp gain_map/ultrahdr_file.cpp)
 # Every part of core, for what uses core as a whole (the server, the tools, the tests).
 add_library(hdrcast_core INTERFACE)
 target_link_libraries(hdrcast_core INTERFACE hdrcast_base hdrcast_simd hdrcast_rgbe hdrcast_scene
   hdrcast_key hdrcast_tonemap hdrcast_exposure hdrcast_envmap hdrcast_generate hdrcast_stability
-  hdrcast_resize hdrcast_gainmap)
+  hdrcast_resize hdrcast_gain_map)
 # Each SIMD file is compiled for its own instruction set and only called when the CPU has it
 # (files with options of their own stay out of unity builds).
 # Under AddressSanitizer they leave out the use-after-scope checks: poisoning the stack slot of
@@ -75,7 +75,7 @@ endif()
 # The gain map's per-pixel loops select between computed values; GCC if-converts them (and so
 # vectorises them) only when floating-point operations may not trap. hdrcast never enables
 # floating-point traps.
-set_source_files_properties(gainmap/gain_map.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")
+set_source_files_properties(gain_map/gain_map.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")
 
 # OpenImageIO in a module of its own, loaded on first use (image_io/openimageio_module.h): it
 # brings some 260 shared libraries, 0.4 s of CPU and 110 MB at start-up, which only a command

@@ -44,8 +44,8 @@ add_executable(hdrcast_core_tests
   core/scene/sample_sequences_test.cpp
   core/scene/scene_test.cpp
   core/scene/stage_plan_test.cpp
-  core/gainmap/gain_map_test.cpp
-  core/gainmap/ultrahdr_file_test.cpp
+  core/gain_map/gain_map_test.cpp
+  core/gain_map/ultrahdr_file_test.cpp
   core/resize/area_resize_test.cpp
   core/stability/brightness_change_test.cpp
   core/stability/frequency_response_test.cpp

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "gainmap/ultrahdr_file.h"
+#include "gain_map/ultrahdr_file.h"
 
 namespace hdrcast {
 

@@ -19,7 +19,7 @@
 
 #include "base/kernel_isa.h"
 #include "exposure/live_params.h"
-#include "gainmap/gain_map.h"
+#include "gain_map/gain_map.h"
 #include "pipeline/frame_hub.h"
 #include "pipeline/path_choice.h"
 #include "pipeline/stage_stats.h"
@@ -62,7 +62,7 @@ struct PipelineOptions {
   // pays for it. The key is then measured in every mode (none included).
   bool stability = false;
   // Every frame as an Ultra HDR JPEG: the SDR picture with a gain map that gives HDR screens
-  // the frame back (core/gainmap; render --hdr), from RGBE or float frames as the path has
+  // the frame back (core/gain_map; render --hdr), from RGBE or float frames as the path has
   // them.
   std::optional<GainMapSettings> hdr;
   // The smaller renditions to make while someone watches them (a served channel's); null:

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "base/image.h"
-#include "gainmap/gain_map.h"
+#include "gain_map/gain_map.h"
 #include "pipeline/pacing.h"
 #include "pipeline/pipeline.h"
 #include "rgbe/kernels.h"

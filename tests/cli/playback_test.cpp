@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "gainmap/ultrahdr_file.h"
+#include "gain_map/ultrahdr_file.h"
 #include "support/serve_process.h"
 #include "support/test_support.h"
 

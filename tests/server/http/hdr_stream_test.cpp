@@ -11,7 +11,7 @@
 #include <thread>
 #include <vector>
 
-#include "gainmap/ultrahdr_file.h"
+#include "gain_map/ultrahdr_file.h"
 #include "support/serve_process.h"
 #include "support/test_support.h"
 

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "base/error.h"
-#include "gainmap/gain_map_metadata.h"
+#include "gain_map/gain_map_metadata.h"
 
 namespace hdrcast {
 

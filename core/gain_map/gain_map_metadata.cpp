@@ -1,12 +1,12 @@
 // Gain map metadata: XMP text by hand (a fixed shape, numbers with enough digits to read back
 // within 1e-6) and the ISO 21496-1 block, big-endian, as the standard lays it out.
-#include "gainmap/gain_map_metadata.h"
+#include "gain_map/gain_map_metadata.h"
 
 #include <fmt/format.h>
 
 #include <cmath>
 
-#include "gainmap/big_endian.h"
+#include "gain_map/big_endian.h"
 
 namespace hdrcast {
 namespace {

@@ -3,7 +3,7 @@
 // JPEG, the container); the error is a decoder's: both JPEGs decoded by TurboJPEG, the primary
 // taken to linear, the gain map applied at the full capacity, against the frame at the tone
 // map's exposure, in stops, over the pixels inside the capacity.
-#include "bench_stages/gainmap.h"
+#include "bench_stages/gain_map.h"
 
 #include <fmt/format.h>
 #include <turbojpeg.h>
@@ -11,8 +11,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "gainmap/gain_map.h"
-#include "gainmap/ultrahdr_file.h"
+#include "gain_map/gain_map.h"
+#include "gain_map/ultrahdr_file.h"
 #include "key/key_meter.h"
 #include "pipeline/jpeg_encoder.h"
 #include "rgbe/decoder.h"
@@ -133,7 +133,8 @@ void bench_one(const GainmapInput& in, double min_seconds, std::vector<BenchRow>
   (void)assemble_ultrahdr(sdr, flat_jpeg, none, sdr_file);
   const StopsError sdr_err = reconstruction_error(sdr_file, frame, tone);
   auto add = [&](std::string method, std::string output, double ms, const StopsError& e) {
-    BenchRow r = BenchRow::make("gainmap", std::move(method), std::move(output), in.name, w, h, ms);
+    BenchRow r =
+        BenchRow::make("gain_map", std::move(method), std::move(output), in.name, w, h, ms);
     r.error = e.p99;
     r.error_kind = "p99_stops";
     r.extra["p50_stops"] = e.p50;
@@ -145,10 +146,10 @@ void bench_one(const GainmapInput& in, double min_seconds, std::vector<BenchRow>
   add("sdr-jpeg", "jpeg", sdr_ms, sdr_err);
   rows.back().extra["bytes"] = sdr_bytes;
   rows.back().extra["note"] = "tone map + q85 encode; the error is the SDR picture's own";
-  add("gain-map", "gainmap", map_ms, err);
+  add("gain-map", "gain_map", map_ms, err);
   rows.back().extra["note"] =
       fmt::format("{}x{} values from the float frame", map.width, map.height);
-  add("gain-map-from-rgbe", "gainmap", rgbe_ms, err);
+  add("gain-map-from-rgbe", "gain_map", rgbe_ms, err);
   rows.back().extra["note"] = "the same map from RGBE bytes, decoded a row at a time";
   add("ultrahdr", "jpeg", file_ms, err);
   auto add_file = [&](size_t bytes) {
@@ -173,8 +174,8 @@ void bench_one(const GainmapInput& in, double min_seconds, std::vector<BenchRow>
 
 }  // namespace
 
-std::vector<BenchRow> bench_gainmap(double min_seconds, const std::vector<BenchPicture>& pictures,
-                                    const std::vector<std::string>& files) {
+std::vector<BenchRow> bench_gain_map(double min_seconds, const std::vector<BenchPicture>& pictures,
+                                     const std::vector<std::string>& files) {
   std::vector<BenchRow> rows;
   for (const BenchInput& b : bench_inputs_at(1920, 1080, pictures)) {
     GainmapInput in;

@@ -1,7 +1,7 @@
 // make_gain_map: the boost of every pixel in double, multiplied over its block and averaged in
 // stops by one logarithm, then the frame's range and the 8-bit encode; apply_gain_map: the
 // decoder's side, for the tests and the error table.
-#include "gainmap/gain_map.h"
+#include "gain_map/gain_map.h"
 
 #include <fmt/format.h>
 

@@ -2,7 +2,7 @@
 // decoded to linear as a browser does), with the gain map applied at full headroom, gives the
 // frame at the tone map's exposure back within a stated error; at no headroom, the SDR picture
 // unchanged; the range and capacity follow the frame.
-#include "gainmap/gain_map.h"
+#include "gain_map/gain_map.h"
 
 #include <gtest/gtest.h>
 

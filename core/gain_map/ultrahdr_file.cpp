@@ -2,14 +2,14 @@
 // index after its SOI (and its JFIF APP0, which JFIF puts right after the SOI); the gain map an
 // APP1 XMP and an APP2 ISO metadata block. The reader walks the marker segments before the first
 // scan of each image.
-#include "gainmap/ultrahdr_file.h"
+#include "gain_map/ultrahdr_file.h"
 
 #include <fmt/format.h>
 
 #include <cstring>
 #include <optional>
 
-#include "gainmap/big_endian.h"
+#include "gain_map/big_endian.h"
 
 namespace hdrcast {
 namespace {

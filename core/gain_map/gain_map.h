@@ -10,7 +10,7 @@
 
 #include "base/image.h"
 #include "base/row_runner.h"
-#include "gainmap/gain_map_metadata.h"
+#include "gain_map/gain_map_metadata.h"
 #include "rgbe/kernels.h"
 #include "tonemap/kernels.h"
 

@@ -1,7 +1,7 @@
 // Ultra HDR files: assembled from two TurboJPEG images and split again, the MPF index and the
 // metadata read back, every malformed file refused by name and byte, and (where Debian's
 // exiftool is installed: scripts/test installs it) an independent reader's view of the file.
-#include "gainmap/ultrahdr_file.h"
+#include "gain_map/ultrahdr_file.h"
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>

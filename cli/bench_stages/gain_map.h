@@ -1,4 +1,4 @@
-// The gainmap stage of `hdrcast bench`: what an Ultra HDR frame costs over the SDR JPEG alone,
+// The gain_map stage of `hdrcast bench`: what an Ultra HDR frame costs over the SDR JPEG alone,
 // and how closely a decoder's reconstruction from the two JPEGs gives the HDR frame back.
 #pragma once
 
@@ -11,7 +11,7 @@
 namespace hdrcast {
 
 // At 1080p on the sky and each real picture, then on each RGBE file in `files` at its own size.
-std::vector<BenchRow> bench_gainmap(double min_seconds, const std::vector<BenchPicture>& pictures,
-                                    const std::vector<std::string>& files);
+std::vector<BenchRow> bench_gain_map(double min_seconds, const std::vector<BenchPicture>& pictures,
+                                     const std::vector<std::string>& files);
 
 }  // namespace hdrcast
