@@ -18,13 +18,13 @@ namespace {
 
 using Diff = ByteDiff;
 
-ToneKernelParams tone_for(ShaderMode mode) {
+ToneKernelParams tone_for(EnvmapMode mode) {
   ToneSettings t;
-  t.mirror = mode == ShaderMode::mirror;
+  t.mirror = mode == EnvmapMode::mirror;
   return tone_kernel_params(t, 0.6);
 }
 
-EnvmapSettings view_1080p(ShaderMode mode) {
+EnvmapSettings view_1080p(EnvmapMode mode) {
   EnvmapSettings s;
   s.width = 1920;
   s.height = 1080;
@@ -82,12 +82,12 @@ std::vector<BenchRow> bench_shade(double min_seconds) {
   }
 
   const std::string frame_name = "sphere-1920x1080";
-  for (ShaderMode mode : {ShaderMode::mirror, ShaderMode::exact}) {
+  for (EnvmapMode mode : {EnvmapMode::mirror, EnvmapMode::exact}) {
     const EnvmapSettings s = view_1080p(mode);
     std::vector<uint8_t> ref;
     const double ref_ms = median_ms([&] { ref = reference_frame(s, cube, t); }, 1, 0);
     const std::vector<uint8_t> exact_ref =
-        mode == ShaderMode::exact ? ref : reference_frame(view_1080p(ShaderMode::exact), cube, t);
+        mode == EnvmapMode::exact ? ref : reference_frame(view_1080p(EnvmapMode::exact), cube, t);
     BenchRow rr = BenchRow::make("shade", fmt::format("reference-{}", to_string(mode)), "srgb8",
                                  frame_name, s.width, s.height, ref_ms);
     rr.error = 0;
@@ -95,7 +95,7 @@ std::vector<BenchRow> bench_shade(double min_seconds) {
     rr.extra["mode"] = std::string(to_string(mode));
     rows.push_back(rr);
     for (KernelIsa isa : supported_kernel_isas()) {
-      EnvmapRenderer renderer(s, shade_kernels(isa));
+      EnvmapRenderer renderer(s, envmap_kernels(isa));
       ToneMapper mapper(tone_kernels(isa));
       FloatImage img;
       std::vector<uint8_t> out;
@@ -123,9 +123,9 @@ std::vector<BenchRow> bench_shade(double min_seconds) {
   }
   // The second shape, on the best kernel.
   {
-    EnvmapSettings s = view_1080p(ShaderMode::mirror);
+    EnvmapSettings s = view_1080p(EnvmapMode::mirror);
     s.object.shape = ShapeKind::torus;
-    EnvmapRenderer renderer(s, shade_kernels(best_kernel_isa()));
+    EnvmapRenderer renderer(s, envmap_kernels(best_kernel_isa()));
     FloatImage img;
     const double ms = median_ms([&] { renderer.render(cube, t, img); }, 5, min_seconds);
     BenchRow r =

@@ -1,6 +1,6 @@
 // The environment-mapping pixel shader, written once over a lane type in the shading layer,
 // as the article's ps_2_0 effect and the SDK's HDRFormats ScenePS write it. Included by the
-// shade kernel files only; everything here has internal linkage.
+// envmap kernel files only; everything here has internal linkage.
 #pragma once
 
 #include "envmap/kernels.h"
@@ -11,11 +11,11 @@ namespace hdrcast {
 namespace {
 namespace shading {
 
-// Vectors a shade kernel runs a step as independent chains (simd/lanes_pair.h ChainLanes): the
+// Vectors an envmap kernel runs a step as independent chains (simd/lanes_pair.h ChainLanes): the
 // shader is one long dependent chain a pixel. `hdrcast bench shade`, sphere 1080p on a Zen 5
 // core, four chains against two in two alternating runs: mirror 1.39-1.42x (AVX-512),
 // 1.49-1.50x (AVX2), 1.42-1.44x (SSE2); exact 1.22-1.42x, 1.21-1.36x, 1.23-1.36x.
-constexpr int kShadeChains = 4;
+constexpr int kEnvmapChains = 4;
 
 // A uniform vector of the frame.
 template <class V>
@@ -200,7 +200,7 @@ void shade_span(const ShadeParams& p, const CubeMap& cube, int y, int x_begin, i
 // A row on lanes V, the remainder on the scalar lanes: every pixel computed the same way.
 template <class V, class Out>
 void shade_row_body(const ShadeParams& p, const CubeMap& cube, int y, Out* rgb) {
-  if (p.mode == ShaderMode::exact)
+  if (p.mode == EnvmapMode::exact)
     shade_span<V, true>(p, cube, y, 0, p.width, rgb);
   else
     shade_span<V, false>(p, cube, y, 0, p.width, rgb);

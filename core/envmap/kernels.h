@@ -21,19 +21,19 @@ struct ShadeParams {
   double model_color[3] = {0, 0, 0.4};
   double reflectivity = 0.2;
   bool background = true;
-  ShaderMode mode = ShaderMode::mirror;
+  EnvmapMode mode = EnvmapMode::mirror;
 };
 
 // The uniforms of `settings` at time t (seconds): the camera orbits the object's centre.
 ShadeParams shade_params(const EnvmapSettings& settings, double t);
 
-struct ShadeKernels {
+struct EnvmapKernels {
   KernelIsa isa;
   // Row y as linear RGB, 3 floats a pixel. Mirror mode reads cube.rgbe; exact, cube.linear.
   void (*shade_row)(const ShadeParams& p, const CubeMap& cube, int y, float* rgb);
 };
 
-const ShadeKernels& shade_kernels(KernelIsa isa);
+const EnvmapKernels& envmap_kernels(KernelIsa isa);
 
 // The same shader in double with exact library math: the reference of the stage.
 void shade_row_reference(const ShadeParams& p, const CubeMap& cube, int y, double* rgb);

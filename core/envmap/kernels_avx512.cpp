@@ -1,4 +1,4 @@
-// AVX-512 shade kernels: the shader of envmap/body.h on kShadeChains vectors of
+// AVX-512 envmap kernels: the shader of envmap/body.h on kEnvmapChains vectors of
 // Avx512Lanes a step (independent chains, see simd/lanes_pair.h).
 #include "envmap/body.h"
 #include "simd/lanes_avx512.h"
@@ -7,12 +7,12 @@
 namespace hdrcast::envmap_avx512 {
 namespace {
 void shade_row(const ShadeParams& p, const CubeMap& cube, int y, float* rgb) {
-  shading::shade_row_body<ChainLanes<Avx512Lanes, shading::kShadeChains>>(p, cube, y, rgb);
+  shading::shade_row_body<ChainLanes<Avx512Lanes, shading::kEnvmapChains>>(p, cube, y, rgb);
 }
 }  // namespace
 
-const ShadeKernels& kernels() {
-  static const ShadeKernels k{KernelIsa::avx512, shade_row};
+const EnvmapKernels& kernels() {
+  static const EnvmapKernels k{KernelIsa::avx512, shade_row};
   return k;
 }
 

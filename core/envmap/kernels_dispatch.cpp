@@ -4,21 +4,21 @@
 namespace hdrcast {
 
 namespace envmap_scalar {
-const ShadeKernels& kernels();
+const EnvmapKernels& kernels();
 }
 namespace envmap_sse2 {
-const ShadeKernels& kernels();
+const EnvmapKernels& kernels();
 }
 namespace envmap_avx2 {
-const ShadeKernels& kernels();
+const EnvmapKernels& kernels();
 }
 namespace envmap_avx512 {
-const ShadeKernels& kernels();
+const EnvmapKernels& kernels();
 }
 
-const ShadeKernels& shade_kernels(KernelIsa isa) {
-  static constexpr KernelTables<ShadeKernels> kTables{envmap_scalar::kernels, envmap_sse2::kernels,
-                                                      envmap_avx2::kernels, envmap_avx512::kernels};
+const EnvmapKernels& envmap_kernels(KernelIsa isa) {
+  static constexpr KernelTables<EnvmapKernels> kTables{
+      envmap_scalar::kernels, envmap_sse2::kernels, envmap_avx2::kernels, envmap_avx512::kernels};
   return kTables.pick(isa);
 }
 

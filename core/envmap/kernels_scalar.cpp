@@ -1,4 +1,4 @@
-// Scalar shade kernels (the specification) and the double reference.
+// Scalar envmap kernels (the specification) and the double reference.
 #include "envmap/body.h"
 #include "simd/lanes_double.h"
 #include "simd/lanes_scalar.h"
@@ -16,8 +16,8 @@ void shade_row_reference(const ShadeParams& p, const CubeMap& cube, int y, doubl
 }
 
 namespace envmap_scalar {
-const ShadeKernels& kernels() {
-  static const ShadeKernels k{KernelIsa::scalar, shade_row_scalar};
+const EnvmapKernels& kernels() {
+  static const EnvmapKernels k{KernelIsa::scalar, shade_row_scalar};
   return k;
 }
 }  // namespace envmap_scalar

@@ -1,4 +1,4 @@
-// SSE2 shade kernels: the shader of envmap/body.h on kShadeChains vectors of
+// SSE2 envmap kernels: the shader of envmap/body.h on kEnvmapChains vectors of
 // Sse2Lanes a step (independent chains, see simd/lanes_pair.h).
 #include "envmap/body.h"
 #include "simd/lanes_pair.h"
@@ -7,12 +7,12 @@
 namespace hdrcast::envmap_sse2 {
 namespace {
 void shade_row(const ShadeParams& p, const CubeMap& cube, int y, float* rgb) {
-  shading::shade_row_body<ChainLanes<Sse2Lanes, shading::kShadeChains>>(p, cube, y, rgb);
+  shading::shade_row_body<ChainLanes<Sse2Lanes, shading::kEnvmapChains>>(p, cube, y, rgb);
 }
 }  // namespace
 
-const ShadeKernels& kernels() {
-  static const ShadeKernels k{KernelIsa::sse2, shade_row};
+const EnvmapKernels& kernels() {
+  static const EnvmapKernels k{KernelIsa::sse2, shade_row};
   return k;
 }
 

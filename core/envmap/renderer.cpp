@@ -60,7 +60,7 @@ void render_envmap_reference(const EnvmapSettings& settings, const CubeMap& cube
 
 ToneSettings envmap_tone_settings(const Scene& scene) {
   ToneSettings t = scene.tonemap;
-  if (scene.envmap.mode == ShaderMode::mirror) t.mirror = true;
+  if (scene.envmap.mode == EnvmapMode::mirror) t.mirror = true;
   return t;
 }
 

@@ -1,5 +1,5 @@
 // Frames of an envmap scene: the orbiting camera's uniforms and a whole frame through the
-// shade kernels, as linear RGB for the tone mapper (mirror mode: its per-channel operator).
+// envmap kernels, as linear RGB for the tone mapper (mirror mode: its per-channel operator).
 #pragma once
 
 #include <vector>
@@ -14,7 +14,7 @@ namespace hdrcast {
 
 class EnvmapRenderer {
  public:
-  EnvmapRenderer(const EnvmapSettings& settings, const ShadeKernels& kernels)
+  EnvmapRenderer(const EnvmapSettings& settings, const EnvmapKernels& kernels)
       : settings_(settings), kernels_(kernels) {}
   // The frame at time t (seconds since the start) into `out` (resized to the scene's size).
   // `rows`, when given, shares the rows among its workers (the same image).
@@ -23,7 +23,7 @@ class EnvmapRenderer {
 
  private:
   EnvmapSettings settings_;
-  const ShadeKernels& kernels_;
+  const EnvmapKernels& kernels_;
 };
 
 // The same frame through the double reference, 3 doubles a pixel.

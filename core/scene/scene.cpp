@@ -226,7 +226,7 @@ void read_scene(Fields& f, Scene& s) {
   }
   if (auto e = f.object("environment")) {
     e->integer("face_size", v.face_size, 4, 1024);
-    e->choice("mode", v.mode, {ShaderMode::mirror, ShaderMode::exact});
+    e->choice("mode", v.mode, {EnvmapMode::mirror, EnvmapMode::exact});
     e->boolean("background", v.background);
     e->finish();
   }
@@ -264,8 +264,8 @@ std::string_view to_string(AdaptMode m) {
 std::string_view to_string(ShapeKind s) {
   return s == ShapeKind::sphere ? "sphere" : "torus";
 }
-std::string_view to_string(ShaderMode s) {
-  return s == ShaderMode::mirror ? "mirror" : "exact";
+std::string_view to_string(EnvmapMode s) {
+  return s == EnvmapMode::mirror ? "mirror" : "exact";
 }
 std::string_view to_string(SrgbQuality q) {
   return q == SrgbQuality::fast ? "fast" : "exact";

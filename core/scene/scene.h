@@ -15,11 +15,11 @@ namespace hdrcast {
 enum class ViewKind { direct, envmap };
 enum class AdaptMode { none, clamp, exp, asym };
 enum class ShapeKind { sphere, torus };
-enum class ShaderMode { mirror, exact };
+enum class EnvmapMode { mirror, exact };
 std::string_view to_string(ViewKind v);
 std::string_view to_string(AdaptMode m);
 std::string_view to_string(ShapeKind s);
-std::string_view to_string(ShaderMode s);
+std::string_view to_string(EnvmapMode s);
 std::string_view to_string(SrgbQuality q);
 std::optional<AdaptMode> adapt_mode_from_string(std::string_view s);
 
@@ -81,7 +81,7 @@ struct EnvmapSettings {
   int width = 1280;
   int height = 720;
   int face_size = 256;  // cube map face, texels
-  ShaderMode mode = ShaderMode::mirror;
+  EnvmapMode mode = EnvmapMode::mirror;
   bool background = true;  // draw the environment behind the object
   CameraSettings camera;
   ObjectSettings object;

@@ -13,7 +13,7 @@ MapStage::MapStage(PipelineState& state)
       controller_(key_kernels(state.options.isa)),
       mapper_(tone_kernels(state.options.isa)),
       cube_builder_(rgbe_kernels(state.options.isa)),
-      renderer_(state.scene.envmap, shade_kernels(state.options.isa)),
+      renderer_(state.scene.envmap, envmap_kernels(state.options.isa)),
       frame_scene_(state.scene) {
   const int helpers = std::thread::hardware_concurrency() >= 2 ? s_.options.row_helpers : 0;
   if (helpers > 0) team_ = std::make_unique<RowTeam>(helpers, 0, s_.options.pin_threads);
@@ -201,7 +201,7 @@ const FloatImage& MapStage::make_picture(DecodedSlot& in, bool fresh, FrameWork&
     const auto t0 = Clock::now();
     if (fresh)
       cube_builder_.build(in.rgbe, sc.envmap.face_size, in.decode,
-                          sc.envmap.mode == ShaderMode::exact, cube_);
+                          sc.envmap.mode == EnvmapMode::exact, cube_);
     renderer_.render(cube_, f.t, work_, team_.get());
     f.render_ms = ms_since(t0);
     s_.timings[Timing::render].record(f.render_ms);

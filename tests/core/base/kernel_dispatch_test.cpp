@@ -17,7 +17,7 @@ TEST(KernelDispatch, EveryFamilyPicksTheTableOfTheAskedInstructionSet) {
     SCOPED_TRACE(std::string(to_string(isa)));
     EXPECT_EQ(key_kernels(isa).isa, isa);
     EXPECT_EQ(tone_kernels(isa).isa, isa);
-    EXPECT_EQ(shade_kernels(isa).isa, isa);
+    EXPECT_EQ(envmap_kernels(isa).isa, isa);
     EXPECT_EQ(rgbe_kernels(isa).isa, isa == KernelIsa::avx512 ? KernelIsa::avx2 : isa);
   }
 }

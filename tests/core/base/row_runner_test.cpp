@@ -119,7 +119,7 @@ TEST(RowRunner, SharedShaderRowsAreTheSerialImage) {
   EnvmapSettings s;
   s.width = 61;
   s.height = 37;
-  const EnvmapRenderer renderer(s, shade_kernels(best_kernel_isa()));
+  const EnvmapRenderer renderer(s, envmap_kernels(best_kernel_isa()));
   FloatImage a, b;
   ShuffledRows rows(3);
   renderer.render(cube, 0.5, a);

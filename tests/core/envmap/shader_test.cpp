@@ -25,7 +25,7 @@ void ray(const ShadeParams& p, int x, int y, double d[3]) {
   for (int k = 0; k < 3; ++k) d[k] /= l;
 }
 
-EnvmapSettings small_view(int w, int h, ShaderMode mode) {
+EnvmapSettings small_view(int w, int h, EnvmapMode mode) {
   EnvmapSettings s;
   s.width = w;
   s.height = h;
@@ -47,13 +47,13 @@ CubeMap cube_of(const RgbeImage& env, int face,
 
 class ShaderTest : public ::testing::TestWithParam<KernelIsa> {
  protected:
-  const ShadeKernels& kernels() const { return shade_kernels(GetParam()); }
+  const EnvmapKernels& kernels() const { return envmap_kernels(GetParam()); }
 };
 
 TEST_P(ShaderTest, UniformEnvironmentGivesTheAnalyticColour) {
   const uint8_t texel[4] = {200, 100, 50, 130};
   const CubeMap cube = cube_of(test::uniform_environment(64, 32, texel), 8);
-  for (ShaderMode mode : {ShaderMode::mirror, ShaderMode::exact}) {
+  for (EnvmapMode mode : {EnvmapMode::mirror, EnvmapMode::exact}) {
     const EnvmapSettings s = small_view(33, 31, mode);
     const ShadeParams p = shade_params(s, 0.0);
     FloatImage img;
@@ -61,7 +61,7 @@ TEST_P(ShaderTest, UniformEnvironmentGivesTheAnalyticColour) {
     // Mirror decodes m / 255 * 2^(E - 128); exact (m + 0.5) / 256 * 2^(E - 128).
     double env[3];
     for (int c = 0; c < 3; ++c)
-      env[c] = (mode == ShaderMode::mirror ? texel[c] / 255.0 : (texel[c] + 0.5) / 256) * 4;
+      env[c] = (mode == EnvmapMode::mirror ? texel[c] / 255.0 : (texel[c] + 0.5) / 256) * 4;
     int object = 0, back = 0;
     for (int y = 0; y < s.height; ++y)
       for (int x = 0; x < s.width; ++x) {
@@ -92,7 +92,7 @@ TEST_P(ShaderTest, MirrorDecodeIsExactForEveryExponent) {
   for (int e = 3; e <= 255; e += 4) {
     const uint8_t texel[4] = {255, 128, 1, uint8_t(e)};
     const CubeMap cube = cube_of(test::uniform_environment(16, 8, texel), 4);
-    EnvmapSettings s = small_view(8, 8, ShaderMode::mirror);
+    EnvmapSettings s = small_view(8, 8, EnvmapMode::mirror);
     s.camera.distance = 1000;  // the object is far smaller than a pixel: background only
     FloatImage img;
     EnvmapRenderer(s, kernels()).render(cube, 0.0, img);
@@ -111,7 +111,7 @@ TEST_P(ShaderTest, CameraOnASymmetryPlaneGivesAMirrorSymmetricImage) {
     rgb[2] = 1 + d[1] * d[1] + 0.5 * d[0];
   });
   const CubeMap cube = cube_of(env, 32);
-  for (ShaderMode mode : {ShaderMode::mirror, ShaderMode::exact}) {
+  for (EnvmapMode mode : {EnvmapMode::mirror, EnvmapMode::exact}) {
     EnvmapSettings s = small_view(64, 48, mode);
     s.camera.start_deg = 0;
     s.camera.elevation_deg = 25;
@@ -128,14 +128,14 @@ TEST_P(ShaderTest, CameraOnASymmetryPlaneGivesAMirrorSymmetricImage) {
           // neighbouring pixels of this environment differ by a few percent.
           ASSERT_NEAR(a, b, 0.08 * std::max(a, b)) << to_string(mode) << " " << x << "," << y;
         }
-    EXPECT_GE(double(same) / double(total), mode == ShaderMode::mirror ? 0.99 : 0.9);
+    EXPECT_GE(double(same) / double(total), mode == EnvmapMode::mirror ? 0.99 : 0.9);
   }
 }
 
 TEST_P(ShaderTest, CentreOfTheSphereReflectsWhatIsBehindTheCamera) {
   const RgbeImage env = test::environment_of(512, 256, test::direction_colour);
   const CubeMap cube = cube_of(env, 64);
-  for (ShaderMode mode : {ShaderMode::mirror, ShaderMode::exact}) {
+  for (EnvmapMode mode : {EnvmapMode::mirror, EnvmapMode::exact}) {
     EnvmapSettings s = small_view(65, 65, mode);
     s.object.reflectivity = 1.0;  // the environment alone
     const ShadeParams p = shade_params(s, 0.0);
@@ -148,7 +148,7 @@ TEST_P(ShaderTest, CentreOfTheSphereReflectsWhatIsBehindTheCamera) {
     test::direction_colour(behind, want);
     for (int c = 0; c < 3; ++c)
       EXPECT_NEAR(centre[c], want[c], 0.03 * want[c]) << to_string(mode) << " " << c;
-    if (mode == ShaderMode::mirror) {  // exactly the texel that direction selects
+    if (mode == EnvmapMode::mirror) {  // exactly the texel that direction selects
       int face;
       double u, v;
       cube_face_coords(behind, face, u, v);
@@ -164,23 +164,23 @@ TEST_P(ShaderTest, SimdLanesEqualTheScalarShader) {
   const RgbeImage env = test::random_rgbe_image(256, 128, 7);
   const CubeMap cube = cube_of(env, 32);
   for (ShapeKind shape : {ShapeKind::sphere, ShapeKind::torus})
-    for (ShaderMode mode : {ShaderMode::mirror, ShaderMode::exact})
+    for (EnvmapMode mode : {EnvmapMode::mirror, EnvmapMode::exact})
       for (double t : {0.0, 1.3, 7.9}) {
         EnvmapSettings s = small_view(67, 37, mode);  // 67: a tail on every lane width
         s.object.shape = shape;
         s.camera.degrees_per_second = 33;
         FloatImage a, b;
         EnvmapRenderer(s, kernels()).render(cube, t, a);
-        EnvmapRenderer(s, shade_kernels(KernelIsa::scalar)).render(cube, t, b);
+        EnvmapRenderer(s, envmap_kernels(KernelIsa::scalar)).render(cube, t, b);
         ASSERT_EQ(0, std::memcmp(a.rgb.data(), b.rgb.data(), a.rgb.size() * sizeof(float)))
             << to_string(shape) << " " << to_string(mode) << " t " << t;
       }
 }
 
 // Eight-bit output of a frame: tone mapped as the pipeline does (mirror: the SDK's operator).
-std::vector<uint8_t> tone_mapped(const FloatImage& img, ShaderMode mode) {
+std::vector<uint8_t> tone_mapped(const FloatImage& img, EnvmapMode mode) {
   ToneSettings tone;
-  tone.mirror = mode == ShaderMode::mirror;
+  tone.mirror = mode == EnvmapMode::mirror;
   ToneMapper mapper(tone_kernels(KernelIsa::scalar));
   std::vector<uint8_t> out;
   mapper.to_rgbx(img, tone_kernel_params(tone, 0.5), out);
@@ -188,12 +188,12 @@ std::vector<uint8_t> tone_mapped(const FloatImage& img, ShaderMode mode) {
 }
 
 std::vector<uint8_t> reference_mapped(const std::vector<double>& rgb, int w, int h,
-                                      ShaderMode mode) {
+                                      EnvmapMode mode) {
   FloatImage img;
   img.resize(w, h);
   for (size_t i = 0; i < rgb.size(); ++i) img.rgb[i] = float(rgb[i]);
   ToneSettings tone;
-  tone.mirror = mode == ShaderMode::mirror;
+  tone.mirror = mode == EnvmapMode::mirror;
   std::vector<uint8_t> out;
   reference_tonemap_rgbx(img, tone_kernel_params(tone, 0.5), out);
   return out;
@@ -205,10 +205,10 @@ TEST(ShaderReference, FloatShaderIsWithinALevelOfTheDoubleReferenceAlmostEverywh
   RgbeImage env;
   encode_rgbe_image(sky, env);
   const CubeMap cube = cube_of(env, 64);
-  for (ShaderMode mode : {ShaderMode::mirror, ShaderMode::exact}) {
+  for (EnvmapMode mode : {EnvmapMode::mirror, EnvmapMode::exact}) {
     const EnvmapSettings s = small_view(160, 90, mode);
     FloatImage img;
-    EnvmapRenderer(s, shade_kernels(KernelIsa::scalar)).render(cube, 0.5, img);
+    EnvmapRenderer(s, envmap_kernels(KernelIsa::scalar)).render(cube, 0.5, img);
     std::vector<double> ref;
     render_envmap_reference(s, cube, 0.5, ref);
     const auto a = tone_mapped(img, mode), b = reference_mapped(ref, s.width, s.height, mode);
@@ -222,7 +222,7 @@ TEST(ShaderReference, FloatShaderIsWithinALevelOfTheDoubleReferenceAlmostEverywh
 TEST_P(ShaderTest, TorusShowsTheBackgroundThroughItsHole) {
   const uint8_t texel[4] = {200, 100, 50, 129};
   const CubeMap cube = cube_of(test::uniform_environment(32, 16, texel), 8);
-  EnvmapSettings s = small_view(41, 41, ShaderMode::mirror);
+  EnvmapSettings s = small_view(41, 41, EnvmapMode::mirror);
   s.object.shape = ShapeKind::torus;
   s.object.radius = 1.0;
   s.object.minor_radius = 0.3;
@@ -251,7 +251,7 @@ TEST_P(ShaderTest, TorusShowsTheBackgroundThroughItsHole) {
 TEST_P(ShaderTest, WithoutBackgroundOnlyTheObjectIsLit) {
   const uint8_t texel[4] = {200, 100, 50, 129};
   const CubeMap cube = cube_of(test::uniform_environment(32, 16, texel), 8);
-  EnvmapSettings s = small_view(32, 32, ShaderMode::exact);
+  EnvmapSettings s = small_view(32, 32, EnvmapMode::exact);
   s.background = false;
   FloatImage img;
   EnvmapRenderer(s, kernels()).render(cube, 0.0, img);
@@ -266,7 +266,7 @@ INSTANTIATE_TEST_SUITE_P(Isa, ShaderTest, ::testing::ValuesIn(supported_kernel_i
 
 // A 64x64 frame of the procedural sky, tone mapped, against the committed one. Regenerate
 // with HDRCAST_UPDATE_GOLDEN=1 after an intended change (and say why in the commit).
-void check_golden(ShaderMode mode, const std::string& name) {
+void check_golden(EnvmapMode mode, const std::string& name) {
   FloatImage sky;
   render_sky(SkyParams{}, 256, 128, sky);
   RgbeImage env;
@@ -275,7 +275,7 @@ void check_golden(ShaderMode mode, const std::string& name) {
   EnvmapSettings s = small_view(64, 64, mode);
   s.object.reflectivity = 0.6;
   FloatImage img;
-  EnvmapRenderer(s, shade_kernels(KernelIsa::scalar)).render(cube, 1.5, img);
+  EnvmapRenderer(s, envmap_kernels(KernelIsa::scalar)).render(cube, 1.5, img);
   const auto rgbx = tone_mapped(img, mode);
   std::vector<uint8_t> rgb;
   for (size_t i = 0; i < rgbx.size(); i += 4)
@@ -304,10 +304,10 @@ void check_golden(ShaderMode mode, const std::string& name) {
 }
 
 TEST(ShaderGolden, Mirror64) {
-  check_golden(ShaderMode::mirror, "envmap_mirror_64.ppm");
+  check_golden(EnvmapMode::mirror, "envmap_mirror_64.ppm");
 }
 TEST(ShaderGolden, Exact64) {
-  check_golden(ShaderMode::exact, "envmap_exact_64.ppm");
+  check_golden(EnvmapMode::exact, "envmap_exact_64.ppm");
 }
 
 }  // namespace

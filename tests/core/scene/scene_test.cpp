@@ -51,7 +51,7 @@ TEST(Scene, ReadsTheSpecExampleAndEnvmapFields) {
   EXPECT_EQ(e->envmap.camera.distance, 5);
   EXPECT_EQ(e->envmap.object.shape, ShapeKind::torus);
   EXPECT_EQ(e->envmap.object.color[1], 0.5);
-  EXPECT_EQ(e->envmap.mode, ShaderMode::exact);
+  EXPECT_EQ(e->envmap.mode, EnvmapMode::exact);
   EXPECT_FALSE(e->envmap.background);
   ASSERT_TRUE(e->bloom.has_value());
   EXPECT_EQ(e->bloom->threshold, 2);
