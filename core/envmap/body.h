@@ -1,14 +1,15 @@
 // The environment-mapping pixel shader, written once over a lane type in the shading layer,
 // as the article's ps_2_0 effect and the SDK's HDRFormats ScenePS write it. Included by the
-// envmap kernel files only; everything here has internal linkage.
+// envmap kernel files only; everything here is in the ISA's namespace (simd/isa_namespace.h).
 #pragma once
 
 #include "envmap/kernels.h"
 #include "envmap/shading.h"
+#include "simd/isa_namespace.h"
 #include "simd/lanes_scalar.h"
 
 namespace hdrcast {
-namespace {
+inline namespace HDRCAST_ISA_NAMESPACE {
 namespace shading {
 
 // Vectors an envmap kernel runs a step as independent chains (simd/lanes_pair.h ChainLanes): the
@@ -207,5 +208,5 @@ void shade_row_body(const ShadeParams& p, const CubeMap& cube, int y, Out* rgb) 
 }
 
 }  // namespace shading
-}  // namespace
+}  // namespace HDRCAST_ISA_NAMESPACE
 }  // namespace hdrcast

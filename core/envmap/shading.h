@@ -1,12 +1,15 @@
 // A small HLSL-like shading layer over a lane type (simd/lanes_*.h): float, float2, float3, float4,
 // dot, normalize, reflect, lerp, saturate, exp2, so a pixel shader reads like its HLSL and
 // compiles for one lane (the specification), 4 (SSE2) and 8 (AVX2) lanes, and for double
-// (simd/lanes_double.h, the reference). For kernel files only: everything has internal linkage.
+// (simd/lanes_double.h, the reference). For kernel files only: in the ISA's namespace
+// (simd/isa_namespace.h).
 #pragma once
 
 #include <cmath>
 #include <cstdint>
 #include <type_traits>
+
+#include "simd/isa_namespace.h"
 
 // Every operation is inlined: passed by value through a call, a vector wrapper goes through
 // memory, which costs more than the operation.
@@ -14,7 +17,7 @@
 #define HDRCAST_LAMBDA_INLINE __attribute__((always_inline))
 
 namespace hdrcast {
-namespace {
+inline namespace HDRCAST_ISA_NAMESPACE {
 namespace shading {
 
 template <class V>
@@ -301,5 +304,5 @@ HDRCAST_INLINE float3<V> select(Mask<V> m, const float3<V>& a, const float3<V>& 
 }
 
 }  // namespace shading
-}  // namespace
+}  // namespace HDRCAST_ISA_NAMESPACE
 }  // namespace hdrcast

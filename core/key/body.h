@@ -1,5 +1,6 @@
 // The image-key body, written once over a lane type (simd/lanes_*.h). Included by the key
-// kernel files only (one per instruction set); everything here has internal linkage.
+// kernel files only (one per instruction set); everything here is in the ISA's namespace
+// (simd/isa_namespace.h).
 #pragma once
 
 #include <bit>
@@ -7,10 +8,11 @@
 #include <cstdint>
 
 #include "key/kernels.h"
+#include "simd/isa_namespace.h"
 #include "simd/lanes_scalar.h"
 
 namespace hdrcast {
-namespace {
+inline namespace HDRCAST_ISA_NAMESPACE {
 
 #define HDRCAST_KEY_INLINE __attribute__((always_inline)) inline
 
@@ -256,5 +258,5 @@ KeyKernels key_kernels_of(KernelIsa isa) {
   return KeyKernels{isa, sum_log2_float_of<V>, sum_log2_rgbe_of<V>, log2_float_of<V>};
 }
 
-}  // namespace
+}  // namespace HDRCAST_ISA_NAMESPACE
 }  // namespace hdrcast

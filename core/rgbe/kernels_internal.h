@@ -4,6 +4,7 @@
 #include <cstdint>
 
 #include "rgbe/kernels.h"
+#include "simd/isa_namespace.h"
 
 namespace hdrcast {
 
@@ -63,8 +64,8 @@ constexpr int kSmallestNormalExponentByte = 10;
 // New RLE (docs/design/reader.md): a code c > 128 is a run of c - 128 copies of the next
 // byte; 1..128 is that many literal bytes; 0 is corrupt; no code may pass the end of the channel.
 // The checks are the specification; Store says how a run or a literal reaches dst (see
-// RgbeKernels). In an unnamed namespace so each kernel file compiles its own copy for its own ISA.
-namespace {
+// RgbeKernels). In the ISA's namespace, so each kernel file uses its own ISA's copy.
+inline namespace HDRCAST_ISA_NAMESPACE {
 
 // With a Store that writes either kind of code by one blend (Store::run_or_literal), the
 // leading codes that cannot fault (1..255, within the channel, 129 bytes of input from the
@@ -136,7 +137,7 @@ const uint8_t* expand_rle_channel_with(const uint8_t* src, const uint8_t* end, u
   }
   return src;
 }
-}  // namespace
+}  // namespace HDRCAST_ISA_NAMESPACE
 
 namespace rgbe_scalar {
 const RgbeKernels& kernels();

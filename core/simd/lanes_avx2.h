@@ -5,10 +5,11 @@
 
 #include <cstdint>
 
+#include "simd/isa_namespace.h"
 #include "simd/lanes_sse2.h"
 
 namespace hdrcast {
-namespace {
+inline namespace HDRCAST_ISA_NAMESPACE {
 
 struct Avx2Lanes {
   static constexpr int width = 8;
@@ -156,5 +157,5 @@ struct Avx2Lanes {
   }
 };
 
-}  // namespace
+}  // namespace HDRCAST_ISA_NAMESPACE
 }  // namespace hdrcast

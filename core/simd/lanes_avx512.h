@@ -9,10 +9,11 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "simd/isa_namespace.h"
 #include "simd/lanes_avx2.h"
 
 namespace hdrcast {
-namespace {
+inline namespace HDRCAST_ISA_NAMESPACE {
 
 // Which pixel Avx512Lanes::load_rgb_unordered puts in lane i of channel c's blended plane:
 // the one of the three 16-float loads with channel c in that lane.
@@ -273,5 +274,5 @@ struct Avx512Lanes {
   }
 };
 
-}  // namespace
+}  // namespace HDRCAST_ISA_NAMESPACE
 }  // namespace hdrcast

@@ -6,8 +6,10 @@
 #include <cmath>
 #include <cstdint>
 
+#include "simd/isa_namespace.h"
+
 namespace hdrcast {
-namespace {
+inline namespace HDRCAST_ISA_NAMESPACE {
 
 struct DoubleLanes {
   static constexpr int width = 1;
@@ -55,5 +57,5 @@ struct DoubleLanes {
   }
 };
 
-}  // namespace
+}  // namespace HDRCAST_ISA_NAMESPACE
 }  // namespace hdrcast

@@ -7,8 +7,10 @@
 
 #include <cstdint>
 
+#include "simd/isa_namespace.h"
+
 namespace hdrcast {
-namespace {
+inline namespace HDRCAST_ISA_NAMESPACE {
 
 template <class V>
 struct PairLanes {
@@ -217,5 +219,5 @@ struct ChainLanesOf<V, 1> {
 template <class V, int N>
 using ChainLanes = typename ChainLanesOf<V, N>::type;
 
-}  // namespace
+}  // namespace HDRCAST_ISA_NAMESPACE
 }  // namespace hdrcast

@@ -7,8 +7,10 @@
 #include <cstdint>
 #include <cstring>
 
+#include "simd/isa_namespace.h"
+
 namespace hdrcast {
-namespace {
+inline namespace HDRCAST_ISA_NAMESPACE {
 
 struct ScalarLanes {
   static constexpr int width = 1;
@@ -105,5 +107,5 @@ struct ScalarLanes {
   }
 };
 
-}  // namespace
+}  // namespace HDRCAST_ISA_NAMESPACE
 }  // namespace hdrcast

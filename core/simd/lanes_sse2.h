@@ -5,8 +5,10 @@
 
 #include <cstdint>
 
+#include "simd/isa_namespace.h"
+
 namespace hdrcast {
-namespace {
+inline namespace HDRCAST_ISA_NAMESPACE {
 
 struct Sse2Lanes {
   static constexpr int width = 4;
@@ -138,5 +140,5 @@ struct Sse2Lanes {
   }
 };
 
-}  // namespace
+}  // namespace HDRCAST_ISA_NAMESPACE
 }  // namespace hdrcast

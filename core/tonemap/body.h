@@ -1,5 +1,6 @@
 // The tone-mapping body, written once over a lane type (simd/lanes_*.h). Included by the
-// tonemap kernel files only (one per instruction set); everything here has internal linkage.
+// tonemap kernel files only (one per instruction set); everything here is in the ISA's namespace
+// (simd/isa_namespace.h).
 #pragma once
 
 #include <algorithm>
@@ -7,6 +8,7 @@
 #include <cstdint>
 #include <type_traits>
 
+#include "simd/isa_namespace.h"
 #include "simd/lanes_pair.h"
 #include "simd/lanes_scalar.h"
 #include "tonemap/kernels.h"
@@ -17,7 +19,7 @@
 #define HDRCAST_TONE_INLINE_LAMBDA __attribute__((always_inline))
 
 namespace hdrcast {
-namespace {
+inline namespace HDRCAST_ISA_NAMESPACE {
 
 // m^(5/12) on [1, 2) in x = m - 1 for the fast method (tools/fit_srgb_polynomial.py: 1.1e-4
 // relative).
@@ -740,5 +742,5 @@ void to_yuv420_body(const Src* row0, const Src* row1, uint8_t* y0, uint8_t* y1, 
   downsample_column_sums(cbcr + blocked, u + blocked / 2, v + blocked / 2, count - blocked);
 }
 
-}  // namespace
+}  // namespace HDRCAST_ISA_NAMESPACE
 }  // namespace hdrcast

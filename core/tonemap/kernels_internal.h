@@ -1,12 +1,13 @@
 // Shared by the tone-mapping kernel files only: the instantiation helper and the SIMD tables.
 #pragma once
 
+#include "simd/isa_namespace.h"
 #include "simd/lanes_pair.h"
 #include "simd/lanes_scalar.h"
 #include "tonemap/body.h"
 
 namespace hdrcast {
-namespace {
+inline namespace HDRCAST_ISA_NAMESPACE {
 
 // The kernels of one lane type; each row's remainder runs on the scalar lanes (inside the
 // bodies), so every instance computes every pixel the same way. A row runs tone_chains
@@ -48,7 +49,7 @@ struct ToneKernelSet {
   }
 };
 
-}  // namespace
+}  // namespace HDRCAST_ISA_NAMESPACE
 
 namespace tonemap_scalar {
 const ToneKernels& kernels();
