@@ -1,5 +1,5 @@
 # The GoogleTest suites, one executable per source tree (core, image_io, server, cli); the
-# decoder suites run once per kernel the CPU supports.
+# kernel families' suites run once per kernel the CPU supports.
 include(GoogleTest)
 
 # Under the sanitizers the test code itself (not the libraries it tests, which keep their
@@ -119,14 +119,28 @@ gtest_discover_tests(hdrcast_image_io_tests DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(hdrcast_image_io_tests TEST_SUFFIX ".scalar"
   PROPERTIES ENVIRONMENT "HDRCAST_KERNEL=scalar" LABELS "kernel-scalar" DISCOVERY_TIMEOUT 60)
 
-# Every test once with the best kernel (AVX-512 where the CPU has it); the decoder suites again
-# with each older kernel forced, so the whole decoder runs on the scalar path too (a kernel
-# the CPU lacks is skipped, not failed).
+# Every test once with the best kernel (AVX-512 where the CPU has it); then, by a rule and not a
+# list, every suite of a kernel family's folder (tests/core/{rgbe,key,tonemap,envmap}) again with
+# each older kernel forced, so the decoder, key, tone map and shader run on the scalar path too
+# (a kernel the CPU lacks is skipped, not failed). A suite renamed or added there keeps its runs.
 gtest_discover_tests(hdrcast_core_tests DISCOVERY_TIMEOUT 60)
-set(HDRCAST_DECODER_SUITES "CubeMap*:ImageKey*:ToneMapper*:RgbeRoundTrip*:RgbeEncode*:RgbeDecode*:RgbeOrientation*:Isa/RgbeRegression*:RgbeRegressionValues*:RgbeLiteralMarkers*:RgbeTruncation*")
+set(HDRCAST_PER_ISA_FILTER "")
+foreach(family rgbe key tonemap envmap)
+  file(GLOB family_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/${family}/*_test.cpp)
+  foreach(test_file IN LISTS family_tests)
+    file(STRINGS ${test_file} test_lines REGEX "^TEST(_P|_F)?\\([A-Za-z0-9_]+,")
+    foreach(line IN LISTS test_lines)
+      string(REGEX REPLACE "^TEST(_P|_F)?\\(([A-Za-z0-9_]+),.*" "\\2" suite "${line}")
+      # A plain suite, and a parameterised one under any instantiation prefix.
+      list(APPEND HDRCAST_PER_ISA_FILTER "${suite}.*" "*/${suite}.*")
+    endforeach()
+  endforeach()
+endforeach()
+list(REMOVE_DUPLICATES HDRCAST_PER_ISA_FILTER)
+list(JOIN HDRCAST_PER_ISA_FILTER ":" HDRCAST_PER_ISA_FILTER)
 foreach(isa scalar sse2 avx2)
   gtest_discover_tests(hdrcast_core_tests
-    TEST_FILTER "Files/RgbeRegression*:${HDRCAST_DECODER_SUITES}"
+    TEST_FILTER "${HDRCAST_PER_ISA_FILTER}"
     TEST_SUFFIX ".${isa}"
     PROPERTIES ENVIRONMENT "HDRCAST_KERNEL=${isa}" LABELS "kernel-${isa}"
     DISCOVERY_TIMEOUT 60)

@@ -20,7 +20,7 @@ inline void PrintTo(KernelIsa isa, std::ostream* os) {
 
 namespace hdrcast::test {
 
-// The kernels the decoder suites use: HDRCAST_KERNEL if set (ctest runs the suites once per
+// The kernels the kernel families' suites use: HDRCAST_KERNEL if set (ctest runs the suites once per
 // ISA), else the best. Skips the calling test when the CPU lacks the forced ISA.
 const RgbeKernels* kernels_under_test();
 #define HDRCAST_KERNELS_OR_SKIP(var)                                         \
