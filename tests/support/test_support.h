@@ -20,8 +20,8 @@ inline void PrintTo(KernelIsa isa, std::ostream* os) {
 
 namespace hdrcast::test {
 
-// The kernels the kernel families' suites use: HDRCAST_KERNEL if set (ctest runs the suites once per
-// ISA), else the best. Skips the calling test when the CPU lacks the forced ISA.
+// The kernels the kernel families' suites use: HDRCAST_KERNEL if set (ctest runs the suites once
+// per ISA), else the best. Skips the calling test when the CPU lacks the forced ISA.
 const RgbeKernels* kernels_under_test();
 #define HDRCAST_KERNELS_OR_SKIP(var)                                         \
   const ::hdrcast::RgbeKernels* var = ::hdrcast::test::kernels_under_test(); \
