@@ -12,7 +12,7 @@
 #include "commands.h"
 #include "http/http_service.h"
 #include "playback_options.h"
-#include "scene/channel_library.h"
+#include "scene/scene_library.h"
 
 namespace hdrcast {
 
@@ -102,11 +102,11 @@ Command add_serve_command(CLI::App& app) {
               return e.code == ErrorCode::usage ? kExitUsage : kExitFailure;
             };
             const bool samples = o->sources.empty();
-            auto library = load_channel_library(
+            auto library = load_scene_library(
                 samples ? std::vector{sample_library_path()} : o->sources, {}, o->links_out);
             if (!library) return fail(library.error());
             for (const std::string& why : library->skipped) spdlog::warn("skipped: {}", why);
-            for (LibraryChannel& c : library->channels)
+            for (LibraryScene& c : library->scenes)
               if (auto r = apply_overrides(o->play, c.scene); !r) return fail(r.error());
             auto isa = resolve_kernel(o->play);
             if (!isa) return fail(isa.error());
@@ -124,7 +124,7 @@ Command add_serve_command(CLI::App& app) {
             sigaddset(&signals, SIGHUP);
             pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
-            ChannelManager channels(std::move(library->channels), copt);
+            ChannelManager channels(std::move(library->scenes), copt);
             if (auto r = channels.validate(); !r) return fail(r.error());
             std::vector<Channel*> items;
             for (const std::string& name : o->playlist) {

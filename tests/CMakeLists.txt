@@ -39,7 +39,7 @@ add_executable(hdrcast_core_tests
   core/rgbe/regression_test.cpp
   core/rgbe/rle_loop_choice_test.cpp
   core/rgbe/roundtrip_test.cpp
-  core/scene/channel_library_test.cpp
+  core/scene/scene_library_test.cpp
   core/scene/frame_sequence_test.cpp
   core/scene/sample_sequences_test.cpp
   core/scene/scene_test.cpp

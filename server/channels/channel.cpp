@@ -19,7 +19,7 @@ constexpr auto kLiveThumbnailAge = std::chrono::seconds(2);
 
 }  // namespace
 
-Channel::Channel(LibraryChannel entry, KernelIsa isa, uint64_t max_frame_pixels)
+Channel::Channel(LibraryScene entry, KernelIsa isa, uint64_t max_frame_pixels)
     : entry_(std::move(entry)),
       isa_(isa),
       max_frame_pixels_(max_frame_pixels),

@@ -20,7 +20,7 @@
 #include "pipeline/frame_hub.h"
 #include "pipeline/pipeline.h"
 #include "pipeline/renditions.h"
-#include "scene/channel_library.h"
+#include "scene/scene_library.h"
 
 namespace hdrcast {
 
@@ -31,13 +31,13 @@ constexpr double kStabilityWanted = 10.0;
 
 class Channel {
  public:
-  Channel(LibraryChannel entry, KernelIsa isa, uint64_t max_frame_pixels = kDefaultMaxFramePixels);
+  Channel(LibraryScene entry, KernelIsa isa, uint64_t max_frame_pixels = kDefaultMaxFramePixels);
   ~Channel();  // stop()
   Channel(const Channel&) = delete;
   Channel& operator=(const Channel&) = delete;
 
   const std::string& name() const { return entry_.name; }
-  const LibraryChannel& entry() const { return entry_; }
+  const LibraryScene& entry() const { return entry_; }
   FrameHub& hub() { return hub_; }
   // The other renditions (`?width=W`, `?hdr=1`, a playlist's letterbox), a hub each.
   Renditions& renditions() { return renditions_; }
@@ -99,7 +99,7 @@ class Channel {
   void set_fault(std::optional<Fault>& slot, std::string what, const Error& e,
                  std::string file = "");
 
-  const LibraryChannel entry_;
+  const LibraryScene entry_;
   const KernelIsa isa_;
   const uint64_t max_frame_pixels_;
   const StagePlan plan_;

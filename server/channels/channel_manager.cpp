@@ -9,7 +9,7 @@
 
 namespace hdrcast {
 
-ChannelManager::ChannelManager(std::vector<LibraryChannel> channels, ChannelManagerOptions options)
+ChannelManager::ChannelManager(std::vector<LibraryScene> channels, ChannelManagerOptions options)
     : options_(std::move(options)) {
   for (auto& c : channels)
     channels_.push_back(

@@ -26,7 +26,7 @@ struct ChannelManagerOptions {
 
 class ChannelManager {
  public:
-  ChannelManager(std::vector<LibraryChannel> channels, ChannelManagerOptions options);
+  ChannelManager(std::vector<LibraryScene> channels, ChannelManagerOptions options);
   ~ChannelManager();  // stop_all()
   ChannelManager(const ChannelManager&) = delete;
   ChannelManager& operator=(const ChannelManager&) = delete;

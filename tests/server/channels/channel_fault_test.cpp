@@ -23,14 +23,14 @@ using Clock = std::chrono::steady_clock;
 
 // A library of one good sequence and one file that is no picture (one frame: the case that
 // used to retry for ever while holding the thumbnail lock).
-std::vector<LibraryChannel> good_and_bad() {
+std::vector<LibraryScene> good_and_bad() {
   const std::string root = test::temp_path("faults");
   EXPECT_TRUE(test::write_random_sequence(root + "/good", 32, 16, 4));
   fs::create_directories(root + "/bad");
   std::ofstream(root + "/bad/0000.hdr", std::ios::binary) << std::string(4000, '\x13');
-  auto library = load_channel_library({root + "/good", root + "/bad/0000.hdr"});
+  auto library = load_scene_library({root + "/good", root + "/bad/0000.hdr"});
   EXPECT_TRUE(library.ok()) << library.error().message;
-  return library.ok() ? std::move(library->channels) : std::vector<LibraryChannel>{};
+  return library.ok() ? std::move(library->scenes) : std::vector<LibraryScene>{};
 }
 
 ChannelManagerOptions fast_idle() {

@@ -25,7 +25,7 @@ int threads_of_this_process() {
   return at == std::string::npos ? 0 : std::atoi(status.c_str() + at + 8);
 }
 
-std::vector<LibraryChannel> tiny_channels(int count) {
+std::vector<LibraryScene> tiny_channels(int count) {
   const std::string root = test::temp_path("channels");
   std::vector<std::string> sources;
   for (int i = 0; i < count; ++i) {
@@ -33,9 +33,9 @@ std::vector<LibraryChannel> tiny_channels(int count) {
     EXPECT_TRUE(test::write_random_sequence(dir, 32 + 8 * i, 16, 4));
     sources.push_back(dir);
   }
-  auto library = load_channel_library(sources);
+  auto library = load_scene_library(sources);
   EXPECT_TRUE(library.ok()) << library.error().message;
-  return library.ok() ? std::move(library->channels) : std::vector<LibraryChannel>{};
+  return library.ok() ? std::move(library->scenes) : std::vector<LibraryScene>{};
 }
 
 ChannelManagerOptions options(int max_active, std::chrono::milliseconds idle) {

@@ -1,6 +1,6 @@
-// Library folders walked to a bounded depth; each channel's frames listed and its first frame's
+// Library folders walked to a bounded depth; each scene's frames listed and its first frame's
 // header read once, for the size the channel list shows.
-#include "scene/channel_library.h"
+#include "scene/scene_library.h"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -52,13 +52,13 @@ std::pair<int, int> output_size(const Scene& s, const std::vector<FrameRef>& fra
   return {0, 0};
 }
 
-Result<LibraryChannel> make_channel(Scene scene, const SceneAdjustment& adjust) {
+Result<LibraryScene> make_library_scene(Scene scene, const SceneAdjustment& adjust) {
   if (adjust)
     if (auto r = adjust(scene); !r) return r.error();
   auto frames = resolve_frames(scene);
   if (!frames) return frames.error();
-  LibraryChannel c;
-  c.name = channel_name_for(scene.name);
+  LibraryScene c;
+  c.name = url_safe_name(scene.name);
   c.frame_count = frames->size();
   std::tie(c.width, c.height) = output_size(scene, *frames);
   c.scene = std::move(scene);
@@ -123,10 +123,10 @@ void walk(const fs::path& dir, int depth, Found& found, Walk& w) {
   }
 }
 
-// Every channel of one library folder.
+// Every scene of one library folder.
 // A failed adjustment is no skip: it ends the load (`failure`).
 void read_library_folder(const fs::path& dir, const SceneAdjustment& adjust, bool links_out,
-                         ChannelLibrary& out, std::vector<std::string>& sources,
+                         SceneLibrary& out, std::vector<std::string>& sources,
                          std::optional<Error>& failure) {
   Found found;
   std::error_code root_error;
@@ -160,23 +160,23 @@ void read_library_folder(const fs::path& dir, const SceneAdjustment& adjust, boo
         failure = r.error();
         return;
       }
-    auto channel = make_channel(std::move(scene), {});
-    if (!channel) {
-      out.skipped.push_back(channel.error().message);
+    auto named = make_library_scene(std::move(scene), {});
+    if (!named) {
+      out.skipped.push_back(named.error().message);
       continue;
     }
-    if (out.channels.size() >= kMaxChannels) {
+    if (out.scenes.size() >= kMaxChannels) {
       out.skipped.push_back(fmt::format("{}: more than {} channels", dir.string(), kMaxChannels));
       return;
     }
-    out.channels.push_back(std::move(*channel));
+    out.scenes.push_back(std::move(*named));
     sources.push_back(source);
   }
 }
 
 }  // namespace
 
-std::string channel_name_for(std::string_view scene_name) {
+std::string url_safe_name(std::string_view scene_name) {
   std::string out;
   for (char c : scene_name) {
     if (is_name_char(c))
@@ -197,10 +197,10 @@ bool is_library_folder(const std::string& path) {
          !fs::is_regular_file(p / "scene.json", ec) && !holds_hdr_files(path);
 }
 
-Result<ChannelLibrary> load_channel_library(const std::vector<std::string>& sources,
-                                            const SceneAdjustment& adjust, bool links_out) {
-  ChannelLibrary out;
-  std::vector<std::string> source_of;  // beside out.channels: the file or folder it came from
+Result<SceneLibrary> load_scene_library(const std::vector<std::string>& sources,
+                                        const SceneAdjustment& adjust, bool links_out) {
+  SceneLibrary out;
+  std::vector<std::string> source_of;  // beside out.scenes: the file or folder it came from
   for (const std::string& source : sources) {
     if (is_library_folder(source)) {
       std::optional<Error> failure;
@@ -210,20 +210,20 @@ Result<ChannelLibrary> load_channel_library(const std::vector<std::string>& sour
     }
     auto scene = load_scene(source);
     if (!scene) return scene.error();
-    auto channel = make_channel(std::move(*scene), adjust);
-    if (!channel) return channel.error();
-    out.channels.push_back(std::move(*channel));
+    auto named = make_library_scene(std::move(*scene), adjust);
+    if (!named) return named.error();
+    out.scenes.push_back(std::move(*named));
     source_of.push_back(source);
   }
   std::map<std::string, size_t> by_name;
-  for (size_t i = 0; i < out.channels.size(); ++i) {
-    auto [it, inserted] = by_name.emplace(out.channels[i].name, i);
+  for (size_t i = 0; i < out.scenes.size(); ++i) {
+    auto [it, inserted] = by_name.emplace(out.scenes[i].name, i);
     if (!inserted)
       return Error{ErrorCode::usage,
                    fmt::format("two channels are named '{}': {} and {} (rename one scene)",
-                               out.channels[i].name, source_of[it->second], source_of[i])};
+                               out.scenes[i].name, source_of[it->second], source_of[i])};
   }
-  if (out.channels.empty())
+  if (out.scenes.empty())
     return Error{ErrorCode::usage,
                  fmt::format("no channel to serve: {} hold no playable scene or sequence{}",
                              fmt::join(sources, ", "),
