@@ -7,13 +7,16 @@
 #include "simd/isa_namespace.h"
 
 namespace hdrcast {
+// Everything up to the kernel tables is compiled into each kernel file for its own ISA
+// (simd/isa_namespace.h): an AVX2-compiled copy never stands in for the scalar file's.
+inline namespace HDRCAST_ISA_NAMESPACE {
 
-static inline bool is_repeat_marker(const uint8_t* p) {
+inline bool is_repeat_marker(const uint8_t* p) {
   return p[0] == 1 && p[1] == 1 && p[2] == 1;
 }
 
 // One pixel, the specification: exact value, then the optional per-channel scale.
-static inline void rgbe_pixel_to_float(const uint8_t* px, float* out, const RgbeToFloatParams& p) {
+inline void rgbe_pixel_to_float(const uint8_t* px, float* out, const RgbeToFloatParams& p) {
   const int e = px[3];
   const float f = e == 0 ? 0.0f : rgbe_exponent_scale(e);
   for (int c = 0; c < 3; ++c) {
@@ -24,8 +27,7 @@ static inline void rgbe_pixel_to_float(const uint8_t* px, float* out, const Rgbe
 }
 
 // The scalar loops from pixel `i` on: the whole scalar kernels, and every SIMD kernel's tail.
-static inline int copy_until_repeat_marker_from(const uint8_t* src, uint8_t* dst, int i,
-                                                int count) {
+inline int copy_until_repeat_marker_from(const uint8_t* src, uint8_t* dst, int i, int count) {
   for (; i < count; ++i) {
     const uint8_t* p = src + 4 * i;
     if (is_repeat_marker(p)) break;
@@ -33,8 +35,8 @@ static inline int copy_until_repeat_marker_from(const uint8_t* src, uint8_t* dst
   }
   return i;
 }
-static inline void interleave_planes_from(const uint8_t* r, const uint8_t* g, const uint8_t* b,
-                                          const uint8_t* e, uint8_t* dst, int i, int count) {
+inline void interleave_planes_from(const uint8_t* r, const uint8_t* g, const uint8_t* b,
+                                   const uint8_t* e, uint8_t* dst, int i, int count) {
   for (; i < count; ++i) {
     dst[4 * i + 0] = r[i];
     dst[4 * i + 1] = g[i];
@@ -52,8 +54,8 @@ void interleave_streaming_where_aligned(const uint8_t* r, const uint8_t* g, cons
   const bool aligned = (reinterpret_cast<uintptr_t>(dst) & (Align - 1)) == 0;
   (aligned ? Streaming : Plain)(r, g, b, e, dst, count);
 }
-static inline void rgbe_to_float_from(const uint8_t* src, float* dst, int i, int count,
-                                      const RgbeToFloatParams& p) {
+inline void rgbe_to_float_from(const uint8_t* src, float* dst, int i, int count,
+                               const RgbeToFloatParams& p) {
   for (; i < count; ++i) rgbe_pixel_to_float(src + 4 * i, dst + 3 * i, p);
 }
 
@@ -65,7 +67,6 @@ constexpr int kSmallestNormalExponentByte = 10;
 // byte; 1..128 is that many literal bytes; 0 is corrupt; no code may pass the end of the channel.
 // The checks are the specification; Store says how a run or a literal reaches dst (see
 // RgbeKernels). In the ISA's namespace, so each kernel file uses its own ISA's copy.
-inline namespace HDRCAST_ISA_NAMESPACE {
 
 // With a Store that writes either kind of code by one blend (Store::run_or_literal), the
 // leading codes that cannot fault (1..255, within the channel, 129 bytes of input from the

@@ -149,11 +149,47 @@ struct Avx2Lanes {
   static I madd16(I a, I b) { return _mm256_madd_epi16(a, b); }
   static I gather_i(const int32_t* base, I index) { return _mm256_i32gather_epi32(base, index, 4); }
   static F gather_f(const float* base, I index) { return _mm256_i32gather_ps(base, index, 4); }
-  static void store_rgb(float* p, F r, F g, F b) {  // SSE2's interleave on each 128-bit half
-    Sse2Lanes::store_rgb(p, _mm256_castps256_ps128(r), _mm256_castps256_ps128(g),
-                         _mm256_castps256_ps128(b));
-    Sse2Lanes::store_rgb(p + 12, _mm256_extractf128_ps(r, 1), _mm256_extractf128_ps(g, 1),
-                         _mm256_extractf128_ps(b, 1));
+  // Bytes, 4 * width to a vector (the RGBE decoder's runs, literals and planes).
+  static I load_bytes(const uint8_t* p) {
+    return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p));
+  }
+  static void store_bytes(uint8_t* p, I v) {
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(p), v);
+  }
+  static void stream_bytes(uint8_t* p, I v) {  // p 32-byte aligned; the caller fences
+    _mm256_stream_si256(reinterpret_cast<__m256i*>(p), v);
+  }
+  static I splat_byte(uint8_t v) { return _mm256_set1_epi8(char(v)); }
+  static I select_bytes(I mask, I a, I b) { return _mm256_blendv_epi8(b, a, mask); }
+  static uint32_t equal_byte_bits(I a, I b) {
+    return uint32_t(_mm256_movemask_epi8(_mm256_cmpeq_epi8(a, b)));
+  }
+  // SSE2's unpacks work within each 128-bit half; the permutes put the halves in pixel order.
+  static void interleave_bytes(I r, I g, I b, I e, I out[4]) {
+    const __m256i rg_lo = _mm256_unpacklo_epi8(r, g);  // pixels 0-7 | 16-23
+    const __m256i rg_hi = _mm256_unpackhi_epi8(r, g);  // pixels 8-15 | 24-31
+    const __m256i be_lo = _mm256_unpacklo_epi8(b, e);
+    const __m256i be_hi = _mm256_unpackhi_epi8(b, e);
+    const __m256i p0 = _mm256_unpacklo_epi16(rg_lo, be_lo);  // 0-3 | 16-19
+    const __m256i p1 = _mm256_unpackhi_epi16(rg_lo, be_lo);  // 4-7 | 20-23
+    const __m256i p2 = _mm256_unpacklo_epi16(rg_hi, be_hi);  // 8-11 | 24-27
+    const __m256i p3 = _mm256_unpackhi_epi16(rg_hi, be_hi);  // 12-15 | 28-31
+    out[0] = _mm256_permute2x128_si256(p0, p1, 0x20);
+    out[1] = _mm256_permute2x128_si256(p2, p3, 0x20);
+    out[2] = _mm256_permute2x128_si256(p0, p1, 0x31);
+    out[3] = _mm256_permute2x128_si256(p2, p3, 0x31);
+  }
+  static void store_rgb(float* p, F r, F g, F b) {  // SSE2's shuffles per half, then the halves
+    const __m256 rg_lo = _mm256_unpacklo_ps(r, g);
+    const __m256 rg_hi = _mm256_unpackhi_ps(r, g);
+    const __m256 x = _mm256_shuffle_ps(b, rg_lo, _MM_SHUFFLE(3, 2, 1, 0));
+    const __m256 y = _mm256_shuffle_ps(b, rg_hi, _MM_SHUFFLE(3, 2, 3, 2));
+    const __m256 v0 = _mm256_shuffle_ps(rg_lo, x, _MM_SHUFFLE(2, 0, 1, 0));
+    const __m256 v1 = _mm256_shuffle_ps(x, rg_hi, _MM_SHUFFLE(1, 0, 1, 3));
+    const __m256 v2 = _mm256_shuffle_ps(y, y, _MM_SHUFFLE(1, 3, 2, 0));
+    _mm256_storeu_ps(p + 0, _mm256_permute2f128_ps(v0, v1, 0x20));
+    _mm256_storeu_ps(p + 8, _mm256_permute2f128_ps(v2, v0, 0x30));
+    _mm256_storeu_ps(p + 16, _mm256_permute2f128_ps(v1, v2, 0x31));
   }
 };
 

@@ -127,6 +127,30 @@ struct Sse2Lanes {
     return _mm_setr_epi32(base[k[0]], base[k[1]], base[k[2]], base[k[3]]);
   }
   static F gather_f(const float* base, I index) { return lookup(base, index); }
+  // Bytes, 4 * width to a vector (the RGBE decoder's runs, literals and planes).
+  static I load_bytes(const uint8_t* p) {
+    return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
+  }
+  static void store_bytes(uint8_t* p, I v) { _mm_storeu_si128(reinterpret_cast<__m128i*>(p), v); }
+  static void stream_bytes(uint8_t* p, I v) {  // p 16-byte aligned; the caller fences
+    _mm_stream_si128(reinterpret_cast<__m128i*>(p), v);
+  }
+  static I splat_byte(uint8_t v) { return _mm_set1_epi8(char(v)); }
+  static I select_bytes(I mask, I a, I b) {  // a where mask's bytes are 0xff, else b
+    return _mm_or_si128(_mm_and_si128(mask, a), _mm_andnot_si128(mask, b));
+  }
+  static uint32_t equal_byte_bits(I a, I b) {  // bit k: byte k of a equals byte k of b
+    return uint32_t(_mm_movemask_epi8(_mm_cmpeq_epi8(a, b)));
+  }
+  // Four planes of 4 * width bytes into 4 * width RGBE pixels, out[k] the k-th quarter.
+  static void interleave_bytes(I r, I g, I b, I e, I out[4]) {
+    const __m128i rg_lo = _mm_unpacklo_epi8(r, g), rg_hi = _mm_unpackhi_epi8(r, g);
+    const __m128i be_lo = _mm_unpacklo_epi8(b, e), be_hi = _mm_unpackhi_epi8(b, e);
+    out[0] = _mm_unpacklo_epi16(rg_lo, be_lo);
+    out[1] = _mm_unpackhi_epi16(rg_lo, be_lo);
+    out[2] = _mm_unpacklo_epi16(rg_hi, be_hi);
+    out[3] = _mm_unpackhi_epi16(rg_hi, be_hi);
+  }
   static void store_rgb(float* p, F r, F g, F b) {  // the inverse of load_rgb's shuffles
     const __m128 rg_lo = _mm_unpacklo_ps(r, g),
                  rg_hi = _mm_unpackhi_ps(r, g);  // r0 g0 r1 g1 | r2 g2 r3 g3
