@@ -22,7 +22,7 @@ import sys
 import tempfile
 import time
 
-from hdrcast_serve import Serve, cpu_seconds, proc_status
+from hdrcast_serve import Serve, cpu_seconds, proc_status, write_report
 from hdrcast_serve import get_json as get_json_of
 
 BOUNDARY = b"--hdrcastframe"
@@ -258,9 +258,7 @@ def main():
         for name in a.scenarios.split(","):
             results[name] = scenarios[name](a, tmp)
             sys.stdout.flush()
-    if a.json:
-        with open(a.json, "w") as f:
-            json.dump(results, f, indent=1)
+    write_report(a.json, results)
     return 0
 
 

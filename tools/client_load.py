@@ -10,7 +10,6 @@ The clients run in this process on one thread with non-blocking sockets and a re
 so they cost the machine about what the kernel's loopback copies cost, not Python's."""
 
 import argparse
-import json
 import os
 import selectors
 import socket
@@ -19,7 +18,7 @@ import sys
 import tempfile
 import time
 
-from hdrcast_serve import Serve, cpu_seconds, get_json
+from hdrcast_serve import Serve, cpu_seconds, get_json, write_report
 
 
 def start_server(exe, scene, fps, extra):
@@ -114,9 +113,7 @@ def main():
               f"latency p50 {r['stage_ms']['latency']['p50']:.1f} / p99 {r['stage_ms']['latency']['p99']:.1f} ms, "
               f"server {r['server_cores']:.2f} cores (+{100 * r['server_extra_share']:.1f} % of the machine), "
               f"clients {r['client_cores']:.2f} cores")
-    if a.json:
-        with open(a.json, "w") as f:
-            json.dump(results, f, indent=1)
+    write_report(a.json, results)
     return 0
 
 

@@ -90,3 +90,10 @@ def proc_status(pid):
                 threads = int(line.split()[1])
     fds = len(os.listdir(f"/proc/{pid}/fd"))
     return rss, threads, fds
+
+
+def write_report(path, results):
+    """Writes `results` as indented JSON to `path`, when a path was given."""
+    if path:
+        with open(path, "w") as f:
+            json.dump(results, f, indent=1)

@@ -40,6 +40,14 @@ export function waitForStream(page) {
   return page.waitForFunction(() => document.getElementById("stream").naturalWidth > 0, null, { timeout: 15000 });
 }
 
+// A new page of `browser` (newPage's `options`) at `url`, once its stream shows a frame.
+export async function openStream(browser, url, options = { viewport: { width: 1280, height: 720 } }) {
+  const page = await browser.newPage(options);
+  await page.goto(url);
+  await waitForStream(page);
+  return page;
+}
+
 // Polls `probe` until it returns true or `seconds` pass.
 export async function within(seconds, probe) {
   const end = Date.now() + seconds * 1000;

@@ -3,7 +3,7 @@
 // an HDR snapshot of a smaller width, decodes in Chromium (img.decode() resolves) at the
 // frame's size; on a Chromium told its screen is HDR10 the page takes the HDR stream itself.
 // Usage: node hdr_test.mjs HDRCAST_EXE SCENE
-import { fail, launchBrowser, startServer, waitForStream, within } from "./harness.mjs";
+import { fail, launchBrowser, openStream, startServer, within } from "./harness.mjs";
 
 const [, , exe, scene] = process.argv;
 const kParts = 12;
@@ -11,9 +11,7 @@ const kParts = 12;
 const { server, url } = await startServer(exe, ["serve", scene, "--port", "0"]);
 const browser = await launchBrowser();
 try {
-  const page = await browser.newPage({ viewport: { width: 1280, height: 720 } });
-  await page.goto(url);
-  await waitForStream(page);
+  const page = await openStream(browser, url);
   const state = await (await fetch(url + "api/state")).json();
   // By default: HDR exactly where the browser reports an HDR screen.
   const view = () => page.evaluate(() => ({
@@ -81,9 +79,7 @@ try {
   if (!small.ok || small.w !== 64) fail("the 64-wide HDR snapshot: " + JSON.stringify(small));
 
   // ?hdr=1 on the page's URL: the HDR stream in the <img>, whatever the screen.
-  const asked = await browser.newPage({ viewport: { width: 800, height: 450 } });
-  await asked.goto(url + "?hdr=1");
-  await waitForStream(asked);
+  const asked = await openStream(browser, url + "?hdr=1", { viewport: { width: 800, height: 450 } });
   const askedSrc = await asked.evaluate(() => document.getElementById("stream").src);
   if (!askedSrc.includes("hdr=1")) fail("?hdr=1 did not choose the HDR stream: " + askedSrc);
   const served = await within(10, async () => {
@@ -97,9 +93,7 @@ try {
   const hdrBrowser = await launchBrowser(["--force-color-profile=hdr10"]);
   let onHdr = null;
   try {
-    const p = await hdrBrowser.newPage({ viewport: { width: 800, height: 450 } });
-    await p.goto(url);
-    await waitForStream(p);
+    const p = await openStream(hdrBrowser, url, { viewport: { width: 800, height: 450 } });
     onHdr = await p.evaluate(() => ({
       hdrScreen: matchMedia("(dynamic-range: high)").matches,
       src: document.getElementById("stream").src,

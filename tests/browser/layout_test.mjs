@@ -3,7 +3,7 @@
 // takes most of the width and the plot, with its scales, shows without scrolling. A screenshot
 // of each is saved.
 // Usage: node layout_test.mjs HDRCAST_EXE SCENE PHONE.png LAPTOP.png
-import { fail, launchBrowser, startServer, waitForStream } from "./harness.mjs";
+import { fail, launchBrowser, openStream, startServer } from "./harness.mjs";
 
 const [, , exe, scene, phoneShot, laptopShot] = process.argv;
 const { server, url } = await startServer(exe, ["serve", scene, "--port", "0"]);
@@ -16,9 +16,8 @@ const picture = (page) => page.$eval("#stream", (img) => {
   return { w: img.naturalWidth * scale, h: img.naturalHeight * scale, top: r.y, bottom: r.y + r.height };
 });
 try {
-  const phone = await browser.newPage({ viewport: { width: 412, height: 915 }, deviceScaleFactor: 2, isMobile: true, hasTouch: true });
-  await phone.goto(url);
-  await waitForStream(phone);
+  const phone = await openStream(browser, url,
+    { viewport: { width: 412, height: 915 }, deviceScaleFactor: 2, isMobile: true, hasTouch: true });
   await phone.waitForFunction(() => document.getElementById("figures").children.length >= 20, null, { timeout: 10000 });
   const p = await picture(phone), panel = await box(phone, "#panel");
   const pageWidth = await phone.evaluate(() => document.documentElement.scrollWidth);
@@ -28,9 +27,7 @@ try {
   if (pageWidth > 412 + 1) fail(`phone: the page is ${pageWidth} px wide: it scrolls sideways`);
   await phone.screenshot({ path: phoneShot, fullPage: true });
 
-  const laptop = await browser.newPage({ viewport: { width: 1280, height: 800 } });
-  await laptop.goto(url);
-  await waitForStream(laptop);
+  const laptop = await openStream(browser, url, { viewport: { width: 1280, height: 800 } });
   await laptop.waitForTimeout(2500);  // two plot refreshes
   const q = await picture(laptop), plot = await box(laptop, "#plot");
   if (q.w < 800) fail(`laptop: the stream is ${q.w.toFixed(0)} px wide`);

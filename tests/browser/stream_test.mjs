@@ -2,16 +2,14 @@
 // `hdrcast serve`. Frames must arrive in the <img>, a control must change what the stream
 // shows, the figures must fill in, kiosk mode must hide the panel; a screenshot is saved.
 // Usage: node stream_test.mjs HDRCAST_EXE SCENE SCREENSHOT.png
-import { fail, launchBrowser, startServer, waitForStream, within } from "./harness.mjs";
+import { fail, launchBrowser, openStream, startServer, within } from "./harness.mjs";
 
 const [, , exe, scene, screenshot] = process.argv;
 
 const { server, url } = await startServer(exe, ["serve", scene, "--port", "0"]);
 const browser = await launchBrowser();
 try {
-  const page = await browser.newPage({ viewport: { width: 1280, height: 720 } });
-  await page.goto(url);
-  await waitForStream(page);
+  const page = await openStream(browser, url);
   // The stream's current picture, averaged, as the browser has decoded it.
   const brightness = () => page.evaluate(() => {
     const img = document.getElementById("stream");
@@ -68,9 +66,7 @@ try {
   await page.waitForTimeout(1200);  // one plot refresh
   await page.screenshot({ path: screenshot });
   // Kiosk: the stream alone.
-  const kiosk = await browser.newPage({ viewport: { width: 800, height: 450 } });
-  await kiosk.goto(url + "?kiosk=1");
-  await waitForStream(kiosk);
+  const kiosk = await openStream(browser, url + "?kiosk=1", { viewport: { width: 800, height: 450 } });
   if (await kiosk.isVisible("#panel")) fail("kiosk mode shows the panel");
   console.log(`ok: frames arrive (${s1.encoded - s0.encoded} in the first poll), brightness ${before.toFixed(1)} -> ${after.toFixed(1)}, incoherence ${shown}, screenshot ${screenshot}`);
 } catch (e) {
