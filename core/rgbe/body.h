@@ -120,7 +120,11 @@ void rgbe_to_float_of(const uint8_t* src, float* dst, int count, const RgbeToFlo
         V::select(e_zero, V::set(0.0f), V::from_bits(V::sll(V::addi(e, exponent_offset), 23)));
     typename V::F ch[3];
     for (int c = 0; c < 3; ++c) {
-      const auto m = V::andi(c == 0 ? px : V::srl(px, 8 * c), byte_mask);
+      typename V::I m;
+      if constexpr (requires { V::lane_byte(px, c); })
+        m = V::lane_byte(px, c);
+      else
+        m = V::andi(c == 0 ? px : V::srl(px, 8 * c), byte_mask);
       ch[c] = V::mul(V::add(V::to_float(m), offset), f);  // exact
       if (p.scaled) ch[c] = V::mul(ch[c], scale[c]);
     }

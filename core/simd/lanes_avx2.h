@@ -179,6 +179,14 @@ struct Avx2Lanes {
     out[2] = _mm256_permute2x128_si256(p0, p1, 0x31);
     out[3] = _mm256_permute2x128_si256(p2, p3, 0x31);
   }
+  // Byte c (0..3) of each 32-bit lane, zero-extended, by one byte shuffle (the table's 0x80
+  // bytes give zeros; adding c as a 32-bit value moves only each lane's low index).
+  static I lane_byte(I v, int c) {
+    const __m256i first = _mm256_setr_epi8(0, -128, -128, -128, 4, -128, -128, -128, 8, -128, -128,
+                                           -128, 12, -128, -128, -128, 0, -128, -128, -128, 4, -128,
+                                           -128, -128, 8, -128, -128, -128, 12, -128, -128, -128);
+    return _mm256_shuffle_epi8(v, _mm256_add_epi32(first, _mm256_set1_epi32(c)));
+  }
   static void store_rgb(float* p, F r, F g, F b) {  // SSE2's shuffles per half, then the halves
     const __m256 rg_lo = _mm256_unpacklo_ps(r, g);
     const __m256 rg_hi = _mm256_unpackhi_ps(r, g);

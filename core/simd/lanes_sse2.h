@@ -151,16 +151,14 @@ struct Sse2Lanes {
     out[2] = _mm_unpacklo_epi16(rg_hi, be_hi);
     out[3] = _mm_unpackhi_epi16(rg_hi, be_hi);
   }
-  static void store_rgb(float* p, F r, F g, F b) {  // the inverse of load_rgb's shuffles
-    const __m128 rg_lo = _mm_unpacklo_ps(r, g),
-                 rg_hi = _mm_unpackhi_ps(r, g);  // r0 g0 r1 g1 | r2 g2 r3 g3
-    const __m128 b0r1 = _mm_shuffle_ps(b, rg_lo, _MM_SHUFFLE(2, 2, 0, 0));       // b0 b0 r1 r1
-    _mm_storeu_ps(p, _mm_shuffle_ps(rg_lo, b0r1, _MM_SHUFFLE(2, 0, 1, 0)));      // r0 g0 b0 r1
-    const __m128 g1b1 = _mm_shuffle_ps(rg_lo, b, _MM_SHUFFLE(1, 1, 3, 3));       // g1 g1 b1 b1
-    _mm_storeu_ps(p + 4, _mm_shuffle_ps(g1b1, rg_hi, _MM_SHUFFLE(1, 0, 2, 0)));  // g1 b1 r2 g2
-    const __m128 b2r3 = _mm_shuffle_ps(b, rg_hi, _MM_SHUFFLE(2, 2, 2, 2));       // b2 b2 r3 r3
-    const __m128 g3b3 = _mm_shuffle_ps(rg_hi, b, _MM_SHUFFLE(3, 3, 3, 3));       // g3 g3 b3 b3
-    _mm_storeu_ps(p + 8, _mm_shuffle_ps(b2r3, g3b3, _MM_SHUFFLE(2, 0, 2, 0)));   // b2 r3 g3 b3
+  static void store_rgb(float* p, F r, F g, F b) {  // seven shuffles for three stores
+    const __m128 rg_lo = _mm_unpacklo_ps(r, g);     // r0 g0 r1 g1
+    const __m128 rg_hi = _mm_unpackhi_ps(r, g);     // r2 g2 r3 g3
+    const __m128 x = _mm_shuffle_ps(b, rg_lo, _MM_SHUFFLE(3, 2, 1, 0));       // b0 b1 r1 g1
+    const __m128 y = _mm_shuffle_ps(b, rg_hi, _MM_SHUFFLE(3, 2, 3, 2));       // b2 b3 r3 g3
+    _mm_storeu_ps(p + 0, _mm_shuffle_ps(rg_lo, x, _MM_SHUFFLE(2, 0, 1, 0)));  // r0 g0 b0 r1
+    _mm_storeu_ps(p + 4, _mm_shuffle_ps(x, rg_hi, _MM_SHUFFLE(1, 0, 1, 3)));  // g1 b1 r2 g2
+    _mm_storeu_ps(p + 8, _mm_shuffle_ps(y, y, _MM_SHUFFLE(1, 3, 2, 0)));      // b2 r3 g3 b3
   }
 };
 
