@@ -10,6 +10,7 @@
 
 namespace hdrcast {
 inline namespace HDRCAST_ISA_NAMESPACE {
+namespace {
 namespace shading {
 
 // Vectors an envmap kernel runs a step as independent chains (simd/lanes_pair.h ChainLanes): the
@@ -208,5 +209,6 @@ void shade_row_body(const ShadeParams& p, const CubeMap& cube, int y, Out* rgb) 
 }
 
 }  // namespace shading
+}  // namespace
 }  // namespace HDRCAST_ISA_NAMESPACE
 }  // namespace hdrcast

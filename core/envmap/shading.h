@@ -18,6 +18,7 @@
 
 namespace hdrcast {
 inline namespace HDRCAST_ISA_NAMESPACE {
+namespace {
 namespace shading {
 
 template <class V>
@@ -304,5 +305,6 @@ HDRCAST_INLINE float3<V> select(Mask<V> m, const float3<V>& a, const float3<V>& 
 }
 
 }  // namespace shading
+}  // namespace
 }  // namespace HDRCAST_ISA_NAMESPACE
 }  // namespace hdrcast

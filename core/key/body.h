@@ -13,6 +13,7 @@
 
 namespace hdrcast {
 inline namespace HDRCAST_ISA_NAMESPACE {
+namespace {
 
 #define HDRCAST_KEY_INLINE __attribute__((always_inline)) inline
 
@@ -258,5 +259,6 @@ KeyKernels key_kernels_of(KernelIsa isa) {
   return KeyKernels{isa, sum_log2_float_of<V>, sum_log2_rgbe_of<V>, log2_float_of<V>};
 }
 
+}  // namespace
 }  // namespace HDRCAST_ISA_NAMESPACE
 }  // namespace hdrcast

@@ -11,6 +11,7 @@
 
 namespace hdrcast {
 inline namespace HDRCAST_ISA_NAMESPACE {
+namespace {
 
 // A code covers at most 128 bytes, so every run and literal stores exactly 128: the same
 // stores each time, and no trip count for the branch predictor to miss. dst has room for that
@@ -145,5 +146,6 @@ RgbeKernels rgbe_kernels_of(KernelIsa isa) {
                      rgbe_to_float_of<V>};
 }
 
+}  // namespace
 }  // namespace HDRCAST_ISA_NAMESPACE
 }  // namespace hdrcast

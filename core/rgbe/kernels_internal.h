@@ -10,6 +10,7 @@ namespace hdrcast {
 // Everything up to the kernel tables is compiled into each kernel file for its own ISA
 // (simd/isa_namespace.h): an AVX2-compiled copy never stands in for the scalar file's.
 inline namespace HDRCAST_ISA_NAMESPACE {
+namespace {
 
 inline bool is_repeat_marker(const uint8_t* p) {
   return p[0] == 1 && p[1] == 1 && p[2] == 1;
@@ -138,6 +139,7 @@ const uint8_t* expand_rle_channel_with(const uint8_t* src, const uint8_t* end, u
   }
   return src;
 }
+}  // namespace
 }  // namespace HDRCAST_ISA_NAMESPACE
 
 namespace rgbe_scalar {

@@ -1,8 +1,10 @@
 // The namespace of code compiled once per instruction set (lane types, kernel bodies): named
 // after the instruction set the including file is compiled for, and inline, so the kernels use
-// its names as if in hdrcast. Each kernel file's inline functions then have names of their own
-// ISA, and the linker never merges an AVX-512 copy with an SSE2 one (the ODR problem an unnamed
-// namespace would solve by giving every file a private copy of every helper).
+// its names as if in hdrcast, and a profile names the ISA of each symbol. Inside it the headers
+// keep an unnamed namespace: internal linkage is what stops the linker from keeping one AVX-512
+// copy of a helper for an SSE2 file, and it is also what GCC's inliner needs. With the ISA
+// namespace alone (external linkage) the AVX-512 tone-map file grew by 6 % of out-of-line
+// helpers and AVX2's fast YUV row ran 4 % slower (docs/benchmarks/2026-12-24-one-definition.md).
 #pragma once
 
 #if defined(__AVX512F__)

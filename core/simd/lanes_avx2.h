@@ -10,6 +10,7 @@
 
 namespace hdrcast {
 inline namespace HDRCAST_ISA_NAMESPACE {
+namespace {
 
 struct Avx2Lanes {
   static constexpr int width = 8;
@@ -201,5 +202,6 @@ struct Avx2Lanes {
   }
 };
 
+}  // namespace
 }  // namespace HDRCAST_ISA_NAMESPACE
 }  // namespace hdrcast

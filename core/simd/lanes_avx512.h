@@ -14,6 +14,7 @@
 
 namespace hdrcast {
 inline namespace HDRCAST_ISA_NAMESPACE {
+namespace {
 
 // Which pixel Avx512Lanes::load_rgb_unordered puts in lane i of channel c's blended plane:
 // the one of the three 16-float loads with channel c in that lane.
@@ -274,5 +275,6 @@ struct Avx512Lanes {
   }
 };
 
+}  // namespace
 }  // namespace HDRCAST_ISA_NAMESPACE
 }  // namespace hdrcast

@@ -10,6 +10,7 @@
 
 namespace hdrcast {
 inline namespace HDRCAST_ISA_NAMESPACE {
+namespace {
 
 struct DoubleLanes {
   static constexpr int width = 1;
@@ -57,5 +58,6 @@ struct DoubleLanes {
   }
 };
 
+}  // namespace
 }  // namespace HDRCAST_ISA_NAMESPACE
 }  // namespace hdrcast

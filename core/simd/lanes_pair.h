@@ -11,6 +11,7 @@
 
 namespace hdrcast {
 inline namespace HDRCAST_ISA_NAMESPACE {
+namespace {
 
 template <class V>
 struct PairLanes {
@@ -219,5 +220,6 @@ struct ChainLanesOf<V, 1> {
 template <class V, int N>
 using ChainLanes = typename ChainLanesOf<V, N>::type;
 
+}  // namespace
 }  // namespace HDRCAST_ISA_NAMESPACE
 }  // namespace hdrcast

@@ -11,6 +11,7 @@
 
 namespace hdrcast {
 inline namespace HDRCAST_ISA_NAMESPACE {
+namespace {
 
 struct ScalarLanes {
   static constexpr int width = 1;
@@ -107,5 +108,6 @@ struct ScalarLanes {
   }
 };
 
+}  // namespace
 }  // namespace HDRCAST_ISA_NAMESPACE
 }  // namespace hdrcast

@@ -9,6 +9,7 @@
 
 namespace hdrcast {
 inline namespace HDRCAST_ISA_NAMESPACE {
+namespace {
 
 struct Sse2Lanes {
   static constexpr int width = 4;
@@ -162,5 +163,6 @@ struct Sse2Lanes {
   }
 };
 
+}  // namespace
 }  // namespace HDRCAST_ISA_NAMESPACE
 }  // namespace hdrcast

@@ -20,6 +20,7 @@
 
 namespace hdrcast {
 inline namespace HDRCAST_ISA_NAMESPACE {
+namespace {
 
 // m^(5/12) on [1, 2) in x = m - 1 for the fast method (tools/fit_srgb_polynomial.py: 1.1e-4
 // relative).
@@ -742,5 +743,6 @@ void to_yuv420_body(const Src* row0, const Src* row1, uint8_t* y0, uint8_t* y1, 
   downsample_column_sums(cbcr + blocked, u + blocked / 2, v + blocked / 2, count - blocked);
 }
 
+}  // namespace
 }  // namespace HDRCAST_ISA_NAMESPACE
 }  // namespace hdrcast

@@ -8,6 +8,7 @@
 
 namespace hdrcast {
 inline namespace HDRCAST_ISA_NAMESPACE {
+namespace {
 
 // The kernels of one lane type; each row's remainder runs on the scalar lanes (inside the
 // bodies), so every instance computes every pixel the same way. A row runs tone_chains
@@ -49,6 +50,7 @@ struct ToneKernelSet {
   }
 };
 
+}  // namespace
 }  // namespace HDRCAST_ISA_NAMESPACE
 
 namespace tonemap_scalar {
