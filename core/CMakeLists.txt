@@ -8,7 +8,7 @@ hdrcast_part(rgbe ${root} DEPENDS base simd SOURCES rgbe/decoder.cpp rgbe/encode
   rgbe/header.cpp rgbe/kernels_avx2.cpp rgbe/kernels_dispatch.cpp rgbe/kernels_scalar.cpp
   rgbe/kernels_sse2.cpp rgbe/orientation.cpp rgbe/writer.cpp rgbe/xyz_to_rec709.cpp)
 hdrcast_part(scene ${root} DEPENDS base rgbe SOURCES scene/scene_library.cpp
-  scene/frame_sequence.cpp scene/live_param_table.cpp scene/scene.cpp scene/stage_plan.cpp
+  scene/frame_format.cpp scene/frame_sequence.cpp scene/live_param_table.cpp scene/scene.cpp scene/stage_plan.cpp
   LIBS nlohmann_json::nlohmann_json)
 hdrcast_part(key ${root} DEPENDS base rgbe simd SOURCES key/key_meter.cpp key/kernels_avx2.cpp
   key/kernels_dispatch.cpp key/kernels_avx512.cpp key/kernels_scalar.cpp key/kernels_sse2.cpp)
@@ -80,13 +80,14 @@ set_source_files_properties(gain_map/gain_map.cpp PROPERTIES COMPILE_OPTIONS "-f
 # OpenImageIO in a module of its own, loaded on first use (image_io/openimageio_module.h): it
 # brings some 260 shared libraries, 0.4 s of CPU and 110 MB at start-up, which only a command
 # that reads or writes another format should pay. hdrcast_image_io is the loader and PFM.
-add_library(hdrcast_openimageio MODULE image_io/openimageio_module.cpp)
+add_library(hdrcast_openimageio MODULE image_io/openimageio_module.cpp image_io/chromaticities.cpp)
 set_target_properties(hdrcast_openimageio PROPERTIES PREFIX "" OUTPUT_NAME hdrcast-openimageio
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR} CXX_VISIBILITY_PRESET hidden)
 target_include_directories(hdrcast_openimageio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hdrcast_openimageio PRIVATE PkgConfig::OIIO fmt::fmt hdrcast_options
   hdrcast_warnings)
-hdrcast_part(image_io ${root} DEPENDS base SOURCES image_io/float_image_io.cpp)
+hdrcast_part(image_io ${root} DEPENDS base SOURCES image_io/float_image_io.cpp
+  image_io/chromaticities.cpp)
 target_link_libraries(hdrcast_image_io PRIVATE ${CMAKE_DL_LIBS})
 target_compile_definitions(hdrcast_image_io PRIVATE
   HDRCAST_OPENIMAGEIO_MODULE_PATH="$<TARGET_FILE:hdrcast_openimageio>")

@@ -11,7 +11,7 @@ add_custom_command(
   COMMENT "Embedding web/"
   VERBATIM)
 set(root ${CMAKE_CURRENT_SOURCE_DIR})
-hdrcast_part(pipeline ${root} DEPENDS base envmap exposure gain_map resize rgbe scene stability
+hdrcast_part(pipeline ${root} DEPENDS base envmap exposure gain_map image_io resize rgbe scene stability
   tonemap SOURCES pipeline/decode_stage.cpp pipeline/encode_stage.cpp pipeline/folder_watch.cpp
   pipeline/frame_hub.cpp pipeline/frame_list.cpp pipeline/in_order_publisher.cpp
   pipeline/jpeg_encoder.cpp pipeline/map_stage.cpp pipeline/pacing.cpp pipeline/pipeline.cpp

@@ -40,6 +40,7 @@ add_executable(hdrcast_core_tests
   core/rgbe/rle_loop_choice_test.cpp
   core/rgbe/roundtrip_test.cpp
   core/scene/scene_library_test.cpp
+  core/scene/frame_format_test.cpp
   core/scene/frame_sequence_test.cpp
   core/scene/sample_sequences_test.cpp
   core/scene/scene_test.cpp
@@ -59,9 +60,10 @@ target_link_libraries(hdrcast_core_tests PRIVATE hdrcast_test_support PkgConfig:
 target_precompile_headers(hdrcast_core_tests PRIVATE <gtest/gtest.h> <vector> <string>)
 
 # Our reader against OpenImageIO's, through the adapter (core/image_io).
-add_executable(hdrcast_image_io_tests core/rgbe/openimageio_test.cpp)
+add_executable(hdrcast_image_io_tests core/rgbe/openimageio_test.cpp
+  core/image_io/float_frame_test.cpp)
 target_link_libraries(hdrcast_image_io_tests PRIVATE hdrcast_test_support hdrcast_image_io GTest::gtest_main
-  hdrcast_warnings)
+  PkgConfig::OIIO hdrcast_warnings)
 
 # tests/server: the pipeline's threads and order, the HTTP pieces, and the service end to end.
 add_executable(hdrcast_server_tests
@@ -101,6 +103,7 @@ add_executable(hdrcast_cli_tests
   cli/playback_test.cpp
   cli/soak_stats_test.cpp
   cli/live_params_entry_test.cpp
+  cli/float_frames_cli_test.cpp
 )
 target_link_libraries(hdrcast_cli_tests PRIVATE hdrcast_serve_support hdrcast_cli GTest::gtest_main
   hdrcast_warnings)

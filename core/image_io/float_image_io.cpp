@@ -85,13 +85,20 @@ Result<void> write_pfm(const std::string& path, const FloatImage& image) {
 
 }  // namespace
 
-Result<void> read_float_image(const std::string& path, FloatImage& out) {
+Result<void> read_float_frame(const std::string& path, const FloatReadOptions& options,
+                              FloatImage& out, FloatFrameInfo* info) {
   const Loaded& l = loaded_module();
   if (!l.module) return Error{ErrorCode::io, fmt::format("{}: cannot read: {}", path, l.error)};
   std::string error;
-  if (const int code = l.module->read(path, out, error); code != 0)
+  FloatFrameInfo read_info;
+  if (const int code = l.module->read(path, options, out, read_info, error); code != 0)
     return module_error(code, std::move(error));
+  if (info) *info = std::move(read_info);
   return {};
+}
+
+Result<void> read_float_image(const std::string& path, FloatImage& out) {
+  return read_float_frame(path, FloatReadOptions{}, out);
 }
 
 Result<void> write_float_image(const std::string& path, const FloatImage& image) {

@@ -2,12 +2,40 @@
 // OpenImageIO. The one file that includes OpenImageIO headers.
 #pragma once
 
+#include <cstddef>
 #include <string>
 
 #include "base/error.h"
 #include "base/image.h"
 
 namespace hdrcast {
+
+// How a frame in a float format is read.
+struct FloatReadOptions {
+  // Refused before any pixel is read when the display or data window holds more.
+  size_t max_pixels = size_t(1) << 28;
+  // The layer of a multi-layer file (OpenEXR: the channel names' prefix, as Blender's
+  // "ViewLayer.Combined"); empty: the unnamed R, G, B, else the first layer with R, G and B,
+  // else luminance Y as grey.
+  std::string layer;
+};
+
+// What was read, for `info` and the logs.
+struct FloatFrameInfo {
+  std::string layer;       // the layer read ("" for the unnamed one)
+  std::string channels;    // the channel names read, e.g. "R,G,B" or "Y"
+  std::string pixel_type;  // of those channels as stored: "half", "float", "uint", ...
+  int part = 0;            // the part (subimage) read, of `parts`
+  int parts = 1;
+  bool data_window_placed = false;   // the data window differed from the display window
+  bool primaries_converted = false;  // chromaticities other than Rec.709 were converted
+  float pixel_aspect = 1.0f;
+};
+
+// A frame of a float format (.exr, .pfm, .tif) as float RGB in Rec.709 primaries, the data
+// window placed in the display window (black outside), alpha not shown. Reuses out's storage.
+Result<void> read_float_frame(const std::string& path, const FloatReadOptions& options,
+                              FloatImage& out, FloatFrameInfo* info = nullptr);
 
 // Reads the first three channels as float RGB (one channel is repeated as grey), reusing
 // out's storage.

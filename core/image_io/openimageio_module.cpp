@@ -6,35 +6,178 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
+#include <string>
+#include <vector>
+
+#include "image_io/chromaticities.h"
 
 namespace hdrcast {
 namespace {
 
-int read_image(const std::string& path, FloatImage& out, std::string& error) {
+// The channels a frame is read from: three of one layer, or one (Y) shown as grey.
+struct ChannelChoice {
+  int part = -1;
+  std::string layer;
+  int index[3] = {-1, -1, -1};  // R, G, B (all three the same for Y)
+  bool grey = false;
+};
+
+// In one part's channel names, R, G and B (or Y) of `layer` ("" for the unnamed layer).
+bool find_layer(const std::vector<std::string>& names, const std::string& layer, int part,
+                ChannelChoice& out) {
+  const std::string prefix = layer.empty() ? "" : layer + ".";
+  auto index_of = [&](const char* c) {
+    const auto it = std::find(names.begin(), names.end(), prefix + c);
+    return it == names.end() ? -1 : int(it - names.begin());
+  };
+  const int r = index_of("R"), g = index_of("G"), b = index_of("B"), y = index_of("Y");
+  if (r >= 0 && g >= 0 && b >= 0) {
+    out = ChannelChoice{part, layer, {r, g, b}, false};
+    return true;
+  }
+  if (y >= 0) {
+    out = ChannelChoice{part, layer, {y, y, y}, true};
+    return true;
+  }
+  return false;
+}
+
+// The layers of a part's channel names: every prefix before a final ".R", ".G", ".B" or ".Y".
+std::vector<std::string> layers_of(const std::vector<std::string>& names) {
+  std::vector<std::string> out;
+  for (const std::string& n : names) {
+    const size_t dot = n.rfind('.');
+    if (dot == std::string::npos) continue;
+    const std::string layer = n.substr(0, dot);
+    if (std::find(out.begin(), out.end(), layer) == out.end()) out.push_back(layer);
+  }
+  return out;
+}
+
+// The layer a renderer writes its final picture to: Blender's Combined pass, "beauty", "rgba".
+bool is_beauty_layer(const std::string& layer) {
+  const size_t dot = layer.rfind('.');
+  std::string last = dot == std::string::npos ? layer : layer.substr(dot + 1);
+  std::transform(last.begin(), last.end(), last.begin(),
+                 [](unsigned char c) { return char(std::tolower(c)); });
+  return last == "combined" || last == "beauty" || last == "rgba";
+}
+
+std::string list_of(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+int read_image(const std::string& path, const FloatReadOptions& options, FloatImage& out,
+               FloatFrameInfo& info, std::string& error) {
   auto in = OIIO::ImageInput::open(path);
   if (!in) {
     error = fmt::format("{}: cannot read: {}", path, OIIO::geterror());
-    return status_of(ErrorCode::io);
-  }
-  const OIIO::ImageSpec& spec = in->spec();
-  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 || spec.depth != 1) {
-    error = fmt::format("{}: not a 2D image ({} x {} x {}, {} channels)", path, spec.width,
-                        spec.height, spec.depth, spec.nchannels);
     return status_of(ErrorCode::format);
   }
-  out.resize(spec.width, spec.height);
-  const int channels = std::min(spec.nchannels, 3);
-  const OIIO::stride_t xstride = 3 * sizeof(float);
-  if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, out.rgb.data(), xstride)) {
+  // The layer: the one asked for, else the unnamed R, G, B (or Y) of any part, else the first
+  // layer with them.
+  ChannelChoice choice;
+  std::vector<std::string> all_layers;
+  int parts = 0;
+  for (; in->seek_subimage(parts, 0); ++parts) {
+    const std::vector<std::string>& names = in->spec().channelnames;
+    for (const std::string& l : layers_of(names))
+      if (std::find(all_layers.begin(), all_layers.end(), l) == all_layers.end())
+        all_layers.push_back(l);
+    if (choice.part < 0 && find_layer(names, options.layer, parts, choice)) continue;
+  }
+  // Else the renderer's beauty layer (Blender's "ViewLayer.Combined"), else the first with colour.
+  for (const bool beauty_only : {true, false}) {
+    for (int part = 0; choice.part < 0 && options.layer.empty() && in->seek_subimage(part, 0);
+         ++part)
+      for (const std::string& l : layers_of(in->spec().channelnames))
+        if ((!beauty_only || is_beauty_layer(l)) &&
+            find_layer(in->spec().channelnames, l, part, choice))
+          break;
+  }
+  if (choice.part < 0) {
+    error = options.layer.empty()
+                ? fmt::format("{}: no colour channels (R, G, B or Y) in any of its {} part(s)",
+                              path, parts)
+                : fmt::format("{}: no layer '{}' with R, G, B or Y (layers: {})", path,
+                              options.layer, all_layers.empty() ? "none" : list_of(all_layers));
+    return status_of(ErrorCode::format);
+  }
+  if (!in->seek_subimage(choice.part, 0)) {
+    error = fmt::format("{}: part {}: {}", path, choice.part, in->geterror());
+    return status_of(ErrorCode::format);
+  }
+  const OIIO::ImageSpec& spec = in->spec();
+  const int64_t full_w = spec.full_width > 0 ? spec.full_width : spec.width;
+  const int64_t full_h = spec.full_height > 0 ? spec.full_height : spec.height;
+  if (spec.width <= 0 || spec.height <= 0 || spec.depth != 1 || full_w <= 0 || full_h <= 0) {
+    error =
+        fmt::format("{}: not a 2D image ({} x {} x {})", path, spec.width, spec.height, spec.depth);
+    return status_of(ErrorCode::format);
+  }
+  if (uint64_t(full_w) * uint64_t(full_h) > options.max_pixels ||
+      uint64_t(spec.width) * uint64_t(spec.height) > options.max_pixels) {
+    error = fmt::format("{}: {} x {} pixels (data window {} x {}) is more than the {} allowed",
+                        path, full_w, full_h, spec.width, spec.height, options.max_pixels);
+    return status_of(ErrorCode::limit);
+  }
+  const OIIO::TypeDesc stored = spec.channelformat(choice.index[0]);
+  if (stored == OIIO::TypeDesc::UINT8 || stored == OIIO::TypeDesc::INT8) {
+    error = fmt::format("{}: 8-bit channels ({}); frames are HDR: half, float or 32-bit", path,
+                        stored.c_str());
+    return status_of(ErrorCode::format);
+  }
+  // One read of the channel range that holds the three (a layer's channels are adjacent: a
+  // Blender layer is A, B, G, R), into a buffer of the data window.
+  const int lo = *std::min_element(choice.index, choice.index + 3);
+  const int hi = *std::max_element(choice.index, choice.index + 3);
+  const int span = hi - lo + 1;
+  const size_t data_pixels = size_t(spec.width) * size_t(spec.height);
+  std::vector<float> data(data_pixels * size_t(span));
+  if (!in->read_image(choice.part, 0, lo, hi + 1, OIIO::TypeDesc::FLOAT, data.data())) {
     error = fmt::format("{}: {}", path, in->geterror());
     return status_of(ErrorCode::format);
   }
-  if (channels < 3) {
-    for (size_t i = 0; i < out.pixel_count(); ++i) {
-      float* p = &out.rgb[3 * i];
-      if (channels == 1) p[1] = p[0];
-      p[2] = channels == 1 ? p[0] : 0.0f;
+  out.resize(int(full_w), int(full_h));
+  const bool placed = spec.x != spec.full_x || spec.y != spec.full_y || spec.width != full_w ||
+                      spec.height != full_h;
+  if (placed) std::fill(out.rgb.begin(), out.rgb.end(), 0.0f);
+  for (int y = 0; y < spec.height; ++y) {
+    const int64_t oy = int64_t(spec.y) + y - spec.full_y;
+    if (oy < 0 || oy >= full_h) continue;
+    for (int x = 0; x < spec.width; ++x) {
+      const int64_t ox = int64_t(spec.x) + x - spec.full_x;
+      if (ox < 0 || ox >= full_w) continue;
+      const float* px = &data[(size_t(y) * size_t(spec.width) + size_t(x)) * size_t(span)];
+      float* o = &out.rgb[(size_t(oy) * size_t(full_w) + size_t(ox)) * 3];
+      for (int c = 0; c < 3; ++c) o[c] = px[choice.index[c] - lo];
     }
+  }
+  info = FloatFrameInfo{};
+  info.layer = choice.layer;
+  info.channels = choice.grey ? spec.channelnames[size_t(choice.index[0])]
+                              : list_of({spec.channelnames[size_t(choice.index[0])],
+                                         spec.channelnames[size_t(choice.index[1])],
+                                         spec.channelnames[size_t(choice.index[2])]});
+  info.pixel_type = stored.c_str();
+  info.part = choice.part;
+  info.parts = parts;
+  info.data_window_placed = placed;
+  info.pixel_aspect = spec.get_float_attribute("PixelAspectRatio", 1.0f);
+  Chromaticities chroma;
+  if (spec.getattribute("chromaticities", OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, 8),
+                        chroma.data()) &&
+      !is_rec709(chroma)) {
+    Matrix3 m;
+    if (!to_rec709_matrix(chroma, m)) {
+      error = fmt::format("{}: chromaticities that make no RGB space", path);
+      return status_of(ErrorCode::format);
+    }
+    apply_matrix(m, out.rgb.data(), out.pixel_count());
+    info.primaries_converted = true;
   }
   return 0;
 }

@@ -8,18 +8,20 @@
 
 #include "base/error.h"
 #include "base/image.h"
+#include "image_io/float_image_io.h"
 
 namespace hdrcast {
 
 struct OpenImageIoModule {
   int abi;  // kOpenImageIoModuleAbi
   // 0 on success, else status_of(code) with the message in `error`.
-  int (*read)(const std::string& path, FloatImage& out, std::string& error);
+  int (*read)(const std::string& path, const FloatReadOptions& options, FloatImage& out,
+              FloatFrameInfo& info, std::string& error);
   int (*write)(const std::string& path, const FloatImage& image, std::string& error);
   const char* version;
 };
 
-constexpr int kOpenImageIoModuleAbi = 1;
+constexpr int kOpenImageIoModuleAbi = 2;
 constexpr int status_of(ErrorCode code) {
   return int(code) + 1;
 }

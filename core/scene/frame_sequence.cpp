@@ -8,6 +8,8 @@
 #include <map>
 #include <optional>
 
+#include "scene/frame_format.h"
+
 namespace hdrcast {
 namespace {
 
@@ -103,9 +105,10 @@ bool add_frame_file(const Scene& scene, const std::string& name, std::vector<Fra
     return true;
   }
   std::error_code ec;
-  if (!fs::is_directory(spec, ec) || fs::path(name).extension() != ".hdr" ||
-      frames.size() >= max_frames)
-    return false;
+  const auto format = frame_format_of(name);
+  if (!fs::is_directory(spec, ec) || !format || frames.size() >= max_frames) return false;
+  // One format per sequence: the first frame's.
+  if (!frames.empty() && frame_format_of(frames.front().path) != format) return false;
   const std::string path = (dir / name).string();
   auto at = std::lower_bound(frames.begin(), frames.end(), path,
                              [](const FrameRef& f, const std::string& p) { return f.path < p; });
@@ -122,6 +125,9 @@ Result<std::vector<FrameRef>> resolve_frames(const Scene& scene, size_t max_fram
   std::vector<FrameRef> out;
   const std::string name = spec.filename().string();
   if (name.find('%') != std::string::npos) {
+    if (!frame_format_of(name))
+      return Error{ErrorCode::usage, fmt::format("{}: field 'frames': {}", scene.source,
+                                                 not_a_frame_message(spec.string()))};
     auto pattern = parse_pattern(name);
     if (!pattern)
       return Error{ErrorCode::usage,
@@ -149,19 +155,20 @@ Result<std::vector<FrameRef>> resolve_frames(const Scene& scene, size_t max_fram
     return out;
   }
   if (fs::is_directory(spec, ec)) {
-    std::vector<std::string> files;
-    for (const auto& e : fs::directory_iterator(spec, ec))
-      if (e.path().extension() == ".hdr") files.push_back(e.path().string());
-    std::sort(files.begin(), files.end());
-    for (size_t i = 0; i < files.size() && i < max_frames; ++i) out.push_back({int(i), files[i]});
+    auto files = frame_files_of_folder(spec.string());
+    if (!files) return Error{files.error().code, scene.source + ": " + files.error().message};
+    for (size_t i = 0; i < files->size() && i < max_frames; ++i)
+      out.push_back({int(i), (*files)[i]});
     if (out.empty() && !scene.follow)
-      return Error{ErrorCode::io,
-                   fmt::format("{}: no .hdr frames in {}", scene.source, spec.string())};
+      return Error{ErrorCode::io, fmt::format("{}: no frames (.hdr, .exr, .pfm, .tif) in {}",
+                                              scene.source, spec.string())};
     return out;
   }
   if (!fs::exists(spec, ec))
     return Error{ErrorCode::io,
                  fmt::format("{}: frames {} do not exist", scene.source, spec.string())};
+  if (!frame_format_of(spec.string()))
+    return Error{ErrorCode::usage, scene.source + ": " + not_a_frame_message(spec.string())};
   out.push_back({0, spec.string()});
   return out;
 }

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <vector>
 
+#include "scene/frame_format.h"
 #include "scene/live_param_table.h"
 
 namespace hdrcast {
@@ -160,6 +161,7 @@ void read_scene(Fields& f, Scene& s) {
   f.boolean("loop", s.loop);
   f.boolean("follow", s.follow);
   f.boolean("mixed_sizes", s.mixed_sizes);
+  f.text("layer", s.layer);
   f.choice("view", s.view, {ViewKind::direct, ViewKind::envmap});
   if (auto k = f.object("key")) {
     k->number("delta", s.key.delta, 1e-20, 1.0);
@@ -336,26 +338,32 @@ Result<Scene> load_scene(const std::string& spec) {
     return from_frames(spec, p.parent_path().filename().string());
   if (fs::is_directory(p, ec)) {
     if (fs::is_regular_file(p / "scene.json", ec)) return read_file(p / "scene.json");
-    if (holds_hdr_files(p.string()))
-      return from_frames(p.string(), fs::absolute(p).filename().string());
+    auto files = frame_files_of_folder(p.string());
+    if (!files) return files.error();
+    if (!files->empty()) return from_frames(p.string(), fs::absolute(p).filename().string());
     return Error{ErrorCode::usage,
-                 fmt::format("{}: folder holds neither scene.json nor .hdr frames", spec)};
+                 fmt::format("{}: folder holds neither scene.json nor frames (.hdr, .exr, .pfm, "
+                             ".tif)",
+                             spec)};
   }
   if (fs::is_regular_file(p, ec)) {
     if (p.extension() == ".json") return read_file(p);
-    if (p.extension() == ".hdr") return from_frames(p.string(), p.stem().string());
-    return Error{ErrorCode::usage, fmt::format("{}: a scene is a .json file, a folder, a .hdr file "
-                                               "or a printf pattern such as frames/%04d.hdr",
-                                               spec)};
+    if (frame_format_of(p.string())) return from_frames(p.string(), p.stem().string());
+    if (is_eight_bit_picture(p.string()))
+      return Error{ErrorCode::usage, not_a_frame_message(p.string())};
+    return Error{ErrorCode::usage,
+                 fmt::format("{}: a scene is a .json file, a folder, a frame (.hdr, .exr, .pfm, "
+                             ".tif) or a printf pattern such as frames/%04d.exr",
+                             spec)};
   }
   return Error{ErrorCode::io, fmt::format("{}: no such scene file, folder or frame", spec)};
 }
 
-bool holds_hdr_files(const std::string& folder) {
+bool holds_frame_files(const std::string& folder) {
   namespace fs = std::filesystem;
   std::error_code ec;
   for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec))
-    if (it->path().extension() == ".hdr") return true;
+    if (frame_format_of(it->path().string())) return true;
   return false;
 }
 
@@ -367,6 +375,7 @@ std::string scene_to_json(const Scene& s) {
   j["loop"] = s.loop;
   j["follow"] = s.follow;
   j["mixed_sizes"] = s.mixed_sizes;
+  if (!s.layer.empty()) j["layer"] = s.layer;
   j["view"] = std::string(to_string(s.view));
   j["key"] = {{"delta", s.key.delta},
               {"subsample", s.key.subsample},

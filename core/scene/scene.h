@@ -100,6 +100,9 @@ struct Scene {
   // Frames may differ in size; else every frame must have the first one's (another is
   // skipped, counted as `size`).
   bool mixed_sizes = false;
+  // The layer a multi-layer frame is read from (OpenEXR: the channels' prefix, as Blender's
+  // "ViewLayer.Combined"); empty: the unnamed R, G, B, else the first layer that has them.
+  std::string layer;
   ViewKind view = ViewKind::direct;
   KeySettings key;
   AdaptationSettings adaptation;
@@ -122,8 +125,9 @@ Result<Scene> parse_scene(std::string_view json_text, const std::string& source,
 // SCENE as the command line takes it: a scene file (*.json), a folder holding scene.json, a
 // folder of .hdr frames, a single .hdr file or a printf pattern (frames/%04d.hdr).
 Result<Scene> load_scene(const std::string& spec);
-// Whether `folder` holds .hdr files directly (a sequence folder); false if it cannot be read.
-bool holds_hdr_files(const std::string& folder);
+// Whether `folder` holds frame files (.hdr, .exr, .pfm, .tif) directly (a sequence folder);
+// false if it cannot be read.
+bool holds_frame_files(const std::string& folder);
 // The scene as JSON (every field, defaults included), e.g. for start-up logs and generate.
 std::string scene_to_json(const Scene& scene);
 

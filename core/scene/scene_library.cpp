@@ -13,6 +13,7 @@
 #include <set>
 
 #include "rgbe/header.h"
+#include "scene/frame_format.h"
 #include "scene/frame_sequence.h"
 
 namespace hdrcast {
@@ -45,9 +46,13 @@ std::pair<int, int> output_size(const Scene& s, const std::vector<FrameRef>& fra
     std::vector<uint8_t> head(kMaxHeaderBytes + 64);
     in.read(reinterpret_cast<char*>(head.data()), std::streamsize(head.size()));
     head.resize(size_t(in.gcount()));
+    if (frame_format_of(f.path) == FrameFormat::openexr) {
+      if (const auto size = exr_display_size(head)) return *size;
+      break;
+    }
     auto header = parse_rgbe_header(head, f.path);
     if (header) return {header->width, header->height};
-    break;  // an unreadable first frame: the size is unknown until it plays
+    break;  // an unreadable first frame (or a PFM, TIFF): the size is unknown until it plays
   }
   return {0, 0};
 }
@@ -112,7 +117,7 @@ void walk(const fs::path& dir, int depth, Found& found, Walk& w) {
       }
     }
     if (fs::is_directory(p, ec)) {
-      if (fs::is_regular_file(p / "scene.json", ec) || holds_hdr_files(p.string())) {
+      if (fs::is_regular_file(p / "scene.json", ec) || holds_frame_files(p.string())) {
         if (w.seen.insert(fs::weakly_canonical(p, ec)).second) found.sequence_folders.push_back(p);
       } else if (depth < kMaxDepth) {
         walk(p, depth + 1, found, w);
@@ -194,7 +199,7 @@ bool is_library_folder(const std::string& path) {
   std::error_code ec;
   const fs::path p(path);
   return path.find('%') == std::string::npos && fs::is_directory(p, ec) &&
-         !fs::is_regular_file(p / "scene.json", ec) && !holds_hdr_files(path);
+         !fs::is_regular_file(p / "scene.json", ec) && !holds_frame_files(path);
 }
 
 Result<SceneLibrary> load_scene_library(const std::vector<std::string>& sources,

@@ -39,6 +39,8 @@ json state_json(const ChannelReport& c, const ServiceFigures& service) {
           {"pipeline", s.plan.describe()},
           {"tone_path", s.tone_path},
           {"rgbe_frames", s.rgbe_frames},
+          {"frame_format", s.frame_format},
+          {"frame_form", s.frame_form},
           {"frame", s.frame},
           {"src_frame", s.src_frame},
           {"source_frames", s.source_frames},

@@ -1,9 +1,15 @@
 // The decode stage: pacing of decodes, skips, seeks, the end of a sequence, failures by reason.
 #include "pipeline/decode_stage.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <thread>
+
+#include "image_io/float_image_io.h"
+#include "rgbe/encode.h"
+#include "scene/frame_format.h"
 
 namespace hdrcast {
 namespace {
@@ -154,6 +160,7 @@ void DecodeStage::wait_for_turn(int64_t pos) {
 
 bool DecodeStage::decode_into(DecodedSlot& slot, int64_t src) {
   const FrameRef ref = s_.frames.at(size_t(src));
+  if (frame_format_of(ref.path) != FrameFormat::rgbe) return decode_float_into(slot, src, ref);
   const FloatDecodeOptions float_options{};
   // A followed folder's file as it is before the read: a failed read is tried again once the
   // file differs from this (the writer was not done).
@@ -188,6 +195,42 @@ bool DecodeStage::decode_into(DecodedSlot& slot, int64_t src) {
                      header.error().message);
     if (s_.live && s_.frames.note_failed(size_t(src), before))
       s_.controls.seek(src);  // changed while it was read: again, now
+    return false;
+  }
+  return true;
+}
+
+// A frame of a float format (OpenEXR, PFM, TIFF), through OpenImageIO: float RGB in Rec.709;
+// the envmap's cube map gets RGBE texels made from it.
+bool DecodeStage::decode_float_into(DecodedSlot& slot, int64_t src, const FrameRef& ref) {
+  const FrameList::FileStamp before =
+      s_.live ? FrameList::stamp_of(ref.path) : FrameList::FileStamp{};
+  const auto t0 = Clock::now();
+  slot.decode_start = t0;
+  FloatReadOptions options;
+  options.max_pixels = decoder_.limits().max_pixels;
+  options.layer = s_.scene.layer;
+  Result<void> read = read_float_frame(ref.path, options, slot.rgb);
+  if (read && !s_.scene.mixed_sizes) {
+    // As for RGBE frames: the first frame decides the sequence's size.
+    if (float_size_.first == 0) {
+      float_size_ = {slot.rgb.width, slot.rgb.height};
+    } else if (float_size_ != std::pair{slot.rgb.width, slot.rgb.height}) {
+      read = Error{
+          ErrorCode::size,
+          fmt::format("{}: {} x {}, not the sequence's {} x {} (mixed_sizes is off)", ref.path,
+                      slot.rgb.width, slot.rgb.height, float_size_.first, float_size_.second)};
+    }
+  }
+  slot.has_float = true;
+  slot.decode = RgbeToFloatParams{};
+  if (read && s_.envmap) encode_rgbe_image(slot.rgb, slot.rgbe);
+  slot.decode_ms = ms_since(t0);
+  give_back_excess(slot.rgb.rgb);
+  give_back_excess(slot.rgbe.bytes);
+  if (!read) {
+    s_.failures.fail(src, failure_reason(read.error(), ref.path), ref.path, read.error().message);
+    if (s_.live && s_.frames.note_failed(size_t(src), before)) s_.controls.seek(src);
     return false;
   }
   return true;

@@ -141,6 +141,8 @@ PipelineSnapshot Pipeline::snapshot() const {
   s.plan = plan_;
   s.tone_path = std::string(to_string(m.tone_path));
   s.rgbe_frames = m.stay_rgbe;
+  s.frame_format = std::string(to_string(m.format));
+  s.frame_form = m.format == FrameFormat::rgbe && (m.stay_rgbe || m.envmap) ? "rgbe" : "float";
   s.frame = m.map.last_frame;
   s.src_frame = m.map.last_src;
   s.frames_in = m.decode.frames_in;

@@ -93,6 +93,9 @@ struct PipelineSnapshot {
   StagePlan plan;
   std::string tone_path;     // fused-yuv or rgbx-turbojpeg (to_string(TonePath))
   bool rgbe_frames = false;  // frames stay RGBE bytes from decode to tone map
+  // The frames' file format (RGBE, OpenEXR, PFM, TIFF: the first frame's), and the form they
+  // are decoded into ("rgbe" bytes or "float" RGB).
+  std::string frame_format, frame_form;
   int64_t frame = 0, src_frame = 0, frames_in = 0, frames_out = 0, dropped = 0, encoded = 0;
   // Held frames (paused, ended, one frame) neither mapped nor encoded again: nothing that
   // decides their bytes had changed and every client had them.

@@ -7,6 +7,17 @@
 #include "pipeline/renditions.h"
 
 namespace hdrcast {
+namespace {
+
+// The sequence's format: its first frame's, else (a followed folder with no frame yet) the
+// frames spec's own extension, else RGBE.
+FrameFormat sequence_format(const Scene& scene, const FrameList& frames) {
+  if (frames.size() > 0)
+    if (const auto f = frame_format_of(frames.at(0).path)) return *f;
+  return frame_format_of(scene.frames).value_or(FrameFormat::rgbe);
+}
+
+}  // namespace
 
 PipelineState::PipelineState(const Scene& sc, std::vector<FrameRef> f, PipelineOptions o,
                              FrameHub& h, LiveParamsStore& p)
@@ -15,10 +26,11 @@ PipelineState::PipelineState(const Scene& sc, std::vector<FrameRef> f, PipelineO
       options(std::move(o)),
       hub(h),
       params(p),
+      format(sequence_format(sc, frames)),
       envmap(sc.view == ViewKind::envmap),
       single(frames.size() == 1 && !sc.follow),
       stay_rgbe(
-          frames_stay_rgbe(sc) &&
+          format == FrameFormat::rgbe && frames_stay_rgbe(sc) &&
           (options.rgbe_frames ? *options.rgbe_frames : measured_paths(options.isa).rgbe_frames)),
       tone_path(options.tone_path == TonePath::measured ? measured_paths(options.isa).tone
                                                         : options.tone_path),

@@ -12,6 +12,7 @@
 #include "pipeline/stage_slots.h"
 #include "pipeline/stage_stats.h"
 #include "pipeline/stage_status.h"
+#include "scene/frame_format.h"
 
 namespace hdrcast {
 
@@ -26,6 +27,7 @@ struct PipelineState {
   const PipelineOptions options;
   FrameHub& hub;
   LiveParamsStore& params;
+  const FrameFormat format;  // of the frames (the first listed, else the scene's frames spec)
   const bool envmap, single, stay_rgbe;
   const TonePath tone_path;  // resolved: never `measured`
   const bool live;           // scene.follow

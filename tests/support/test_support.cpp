@@ -1,6 +1,7 @@
 // Implementation of the shared test helpers.
 #include "support/test_support.h"
 
+#include <sys/wait.h>
 #include <turbojpeg.h>
 #include <unistd.h>
 
@@ -129,6 +130,13 @@ std::string read_file_text(const std::string& path) {
   char chunk[4096];
   while (f.read(chunk, sizeof chunk) || f.gcount() > 0) text.append(chunk, size_t(f.gcount()));
   return text;
+}
+
+CommandRun run_hdrcast_command(const std::string& args, const std::string& env) {
+  const std::string out = temp_path("command.out"), err = temp_path("command.err");
+  const std::string cmd = env + " " + HDRCAST_EXE + " " + args + " >" + out + " 2>" + err;
+  const int status = std::system(cmd.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_file_text(out), read_file_text(err)};
 }
 
 }  // namespace hdrcast::test

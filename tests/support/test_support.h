@@ -48,6 +48,14 @@ std::span<const uint8_t> bytes_of(const std::string& s);
 std::vector<uint8_t> decode_jpeg_rgb(std::span<const uint8_t> jpeg, int& w, int& h,
                                      int* sub = nullptr);
 
+// `hdrcast ARGS` run to its end (with `env` before it, e.g. "HDRCAST_KERNEL=sse2"): its exit
+// status (-1 if it did not exit) and what it printed.
+struct CommandRun {
+  int code;
+  std::string out, err;
+};
+CommandRun run_hdrcast_command(const std::string& args, const std::string& env = "");
+
 std::string data_dir();                               // tests/data in the source tree
 std::string read_file_text(const std::string& path);  // the whole file, empty if unreadable
 std::string temp_path(const std::string& name);       // a fresh path in a per-process folder

@@ -39,7 +39,7 @@ TEST(FrameSequence, PatternListsEveryNumberBetweenTheFirstAndLastWithGaps) {
 TEST(FrameSequence, FolderIsReadInNameOrderAndAFileIsOneFrame) {
   const fs::path dir = test::temp_path("frames-folder");
   fs::create_directories(dir);
-  for (const char* n : {"b.hdr", "a.hdr", "c.exr"}) std::ofstream(dir / n) << "x";
+  for (const char* n : {"b.hdr", "a.hdr", "c.txt"}) std::ofstream(dir / n) << "x";
   auto frames = resolve_frames(scene_for(dir.string(), ""));
   ASSERT_TRUE(frames.ok());
   ASSERT_EQ(frames->size(), 2u);

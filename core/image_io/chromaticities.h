@@ -1,0 +1,25 @@
+// Linear RGB of other primaries to the Rec.709 primaries the tone map assumes: the file's
+// chromaticities (OpenEXR's attribute: red, green, blue and white x, y) to XYZ, a Bradford
+// adaptation of its white to D65 where the whites differ, and XYZ to Rec.709.
+#pragma once
+
+#include <array>
+#include <cstddef>
+
+namespace hdrcast {
+
+using Chromaticities = std::array<float, 8>;  // rx ry gx gy bx by wx wy
+using Matrix3 = std::array<std::array<double, 3>, 3>;
+
+constexpr Chromaticities kRec709Chromaticities = {0.64f, 0.33f, 0.30f,   0.60f,
+                                                  0.15f, 0.06f, 0.3127f, 0.3290f};
+
+// Whether `c` are Rec.709's primaries and D65 (to 1e-4): no conversion needed.
+bool is_rec709(const Chromaticities& c);
+// The matrix taking linear RGB of primaries `c` to linear Rec.709; false (and `out` untouched)
+// when `c` is degenerate (no three independent primaries, a white with y = 0).
+bool to_rec709_matrix(const Chromaticities& c, Matrix3& out);
+// Applies `m` to `count` interleaved RGB pixels in place.
+void apply_matrix(const Matrix3& m, float* rgb, size_t count);
+
+}  // namespace hdrcast

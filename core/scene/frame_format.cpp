@@ -1,0 +1,132 @@
+// Frame formats by extension, and a folder's frames of one format.
+#include "scene/frame_format.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <climits>
+#include <cstdint>
+#include <filesystem>
+#include <map>
+
+namespace hdrcast {
+namespace {
+
+std::string lower_extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return char(std::tolower(c)); });
+  return ext;
+}
+
+}  // namespace
+
+std::string_view to_string(FrameFormat f) {
+  switch (f) {
+    case FrameFormat::rgbe:
+      return "RGBE";
+    case FrameFormat::openexr:
+      return "OpenEXR";
+    case FrameFormat::pfm:
+      return "PFM";
+    case FrameFormat::tiff:
+      return "TIFF";
+  }
+  return "?";
+}
+
+std::optional<FrameFormat> frame_format_of(const std::string& path) {
+  const std::string ext = lower_extension(path);
+  if (ext == ".hdr") return FrameFormat::rgbe;
+  if (ext == ".exr") return FrameFormat::openexr;
+  if (ext == ".pfm") return FrameFormat::pfm;
+  if (ext == ".tif" || ext == ".tiff") return FrameFormat::tiff;
+  return std::nullopt;
+}
+
+bool is_eight_bit_picture(const std::string& path) {
+  static constexpr std::array<std::string_view, 7> kEightBit = {".png", ".jpg",  ".jpeg", ".bmp",
+                                                                ".gif", ".webp", ".tga"};
+  const std::string ext = lower_extension(path);
+  return std::find(kEightBit.begin(), kEightBit.end(), ext) != kEightBit.end();
+}
+
+std::string not_a_frame_message(const std::string& path) {
+  if (is_eight_bit_picture(path))
+    return fmt::format(
+        "{}: a {} file holds an 8-bit picture; frames are HDR: .hdr (RGBE), .exr "
+        "(OpenEXR), .pfm or float .tif",
+        path, lower_extension(path));
+  return fmt::format("{}: not a frame format (frames are .hdr, .exr, .pfm or float .tif)", path);
+}
+
+std::optional<std::pair<int, int>> exr_display_size(const std::vector<uint8_t>& head) {
+  static constexpr uint8_t kMagic[4] = {0x76, 0x2f, 0x31, 0x01};
+  if (head.size() < 8 || !std::equal(kMagic, kMagic + 4, head.begin())) return std::nullopt;
+  const auto int32_at = [&](size_t at) {
+    return int32_t(uint32_t(head[at]) | uint32_t(head[at + 1]) << 8 | uint32_t(head[at + 2]) << 16 |
+                   uint32_t(head[at + 3]) << 24);
+  };
+  // Attributes after the magic and version: name, type (both ending in 0), size, value.
+  size_t at = 8;
+  while (at < head.size() && head[at] != 0) {
+    const auto end_of = [&](size_t from) {
+      const auto it = std::find(head.begin() + std::ptrdiff_t(from), head.end(), uint8_t(0));
+      return it == head.end() ? std::string::npos : size_t(it - head.begin());
+    };
+    const size_t name_end = end_of(at);
+    if (name_end == std::string::npos) return std::nullopt;
+    const size_t type_end = end_of(name_end + 1);
+    if (type_end == std::string::npos || type_end + 5 > head.size()) return std::nullopt;
+    const std::string name(head.begin() + std::ptrdiff_t(at),
+                           head.begin() + std::ptrdiff_t(name_end));
+    const std::string type(head.begin() + std::ptrdiff_t(name_end + 1),
+                           head.begin() + std::ptrdiff_t(type_end));
+    const int32_t size = int32_at(type_end + 1);
+    const size_t value = type_end + 5;
+    if (size < 0 || value + size_t(size) > head.size()) return std::nullopt;
+    if (name == "displayWindow" && type == "box2i" && size == 16) {
+      const int64_t w = int64_t(int32_at(value + 8)) - int32_at(value) + 1;
+      const int64_t h = int64_t(int32_at(value + 12)) - int32_at(value + 4) + 1;
+      if (w <= 0 || h <= 0 || w > INT32_MAX || h > INT32_MAX) return std::nullopt;
+      return std::pair{int(w), int(h)};
+    }
+    at = value + size_t(size);
+  }
+  return std::nullopt;
+}
+
+Result<std::vector<std::string>> frame_files_of_folder(const std::string& folder) {
+  namespace fs = std::filesystem;
+  std::map<FrameFormat, std::vector<std::string>> by_format;
+  std::string eight_bit;
+  std::error_code ec;
+  for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string path = it->path().string();
+    if (const auto f = frame_format_of(path))
+      by_format[*f].push_back(path);
+    else if (eight_bit.empty() && is_eight_bit_picture(path))
+      eight_bit = path;
+  }
+  if (by_format.size() > 1) {
+    const auto first = by_format.begin(), second = std::next(first);
+    return Error{
+        ErrorCode::usage,
+        fmt::format("{}: the folder mixes {} frames ({}) and {} frames ({}): a sequence "
+                    "is frames of one format",
+                    folder, to_string(first->first),
+                    fs::path(first->second.front()).filename().string(), to_string(second->first),
+                    fs::path(second->second.front()).filename().string())};
+  }
+  if (by_format.empty()) {
+    if (!eight_bit.empty()) return Error{ErrorCode::usage, not_a_frame_message(eight_bit)};
+    return std::vector<std::string>{};
+  }
+  std::vector<std::string> files = std::move(by_format.begin()->second);
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+}  // namespace hdrcast

@@ -1,0 +1,260 @@
+// Frames in float formats through the OpenImageIO module: OpenEXR as renderers write it (half and
+// float, every compression, scanline and tiled, Blender's layer names, a data window, other
+// primaries, luminance only), and the errors a bad file gets.
+#include <OpenImageIO/imageio.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "image_io/chromaticities.h"
+#include "image_io/float_image_io.h"
+#include "support/test_support.h"
+
+namespace hdrcast {
+namespace {
+
+struct ExrFile {
+  int width = 48, height = 20;
+  std::vector<std::string> channels = {"R", "G", "B"};
+  OIIO::TypeDesc type = OIIO::TypeDesc::HALF;
+  std::string compression = "zip";
+  int tile = 0;                // > 0: tiled
+  int x = 0, y = 0;            // the data window's origin
+  int full_w = 0, full_h = 0;  // the display window (0: the data window)
+  const float* chromaticities = nullptr;
+};
+
+// Channel c of pixel i: a smooth, positive pattern, different per channel.
+float value_of(int c, size_t i) {
+  return 0.05f + 0.37f * float(c + 1) + 0.013f * float(i % 97) + float(i % 5) * 0.25f;
+}
+
+void write_exr(const std::string& path, const ExrFile& f) {
+  OIIO::ImageSpec spec(f.width, f.height, int(f.channels.size()), f.type);
+  spec.channelnames = f.channels;
+  spec.x = f.x;
+  spec.y = f.y;
+  spec.full_x = 0;
+  spec.full_y = 0;
+  spec.full_width = f.full_w > 0 ? f.full_w : f.width;
+  spec.full_height = f.full_h > 0 ? f.full_h : f.height;
+  spec.attribute("compression", f.compression);
+  if (f.tile > 0) {
+    spec.tile_width = f.tile;
+    spec.tile_height = f.tile;
+  }
+  if (f.chromaticities)
+    spec.attribute("chromaticities", OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, 8), f.chromaticities);
+  std::vector<float> data(size_t(f.width) * size_t(f.height) * f.channels.size());
+  for (size_t i = 0; i < size_t(f.width) * size_t(f.height); ++i)
+    for (size_t c = 0; c < f.channels.size(); ++c)
+      data[i * f.channels.size() + c] = value_of(int(c), i);
+  auto out = OIIO::ImageOutput::create(path);
+  ASSERT_TRUE(out) << OIIO::geterror();
+  ASSERT_TRUE(out->open(path, spec)) << out->geterror();
+  ASSERT_TRUE(out->write_image(OIIO::TypeDesc::FLOAT, data.data())) << out->geterror();
+  ASSERT_TRUE(out->close());
+}
+
+// v rounded to half, as a half channel stores it.
+float as_half(float v) {
+  uint16_t h = 0;
+  float back = 0;
+  OIIO::convert_pixel_values(OIIO::TypeDesc::FLOAT, &v, OIIO::TypeDesc::HALF, &h, 1);
+  OIIO::convert_pixel_values(OIIO::TypeDesc::HALF, &h, OIIO::TypeDesc::FLOAT, &back, 1);
+  return back;
+}
+
+TEST(FloatFrames, EveryCompressionScanlineAndTiledGivesTheValuesWritten) {
+  const std::vector<std::pair<std::string, double>> compressions = {
+      {"none", 0},  {"rle", 0},   {"zips", 0},   {"zip", 0},    {"piz", 0},
+      {"pxr24", 0}, {"b44", 0.1}, {"b44a", 0.1}, {"dwaa", 0.1}, {"dwab", 0.1}};
+  for (const auto& [compression, tolerance] : compressions)
+    for (int tile : {0, 16}) {
+      ExrFile f;
+      f.compression = compression;
+      f.tile = tile;
+      const std::string path = test::temp_path("frame-" + compression + ".exr");
+      write_exr(path, f);
+      FloatImage img;
+      FloatFrameInfo info;
+      ASSERT_TRUE(read_float_frame(path, {}, img, &info).ok()) << compression;
+      ASSERT_EQ(img.width, f.width);
+      ASSERT_EQ(img.height, f.height);
+      EXPECT_EQ(info.channels, "R, G, B");
+      EXPECT_EQ(info.pixel_type, "half");
+      double worst = 0;
+      for (size_t i = 0; i < img.pixel_count(); ++i)
+        for (int c = 0; c < 3; ++c) {
+          const float want = as_half(value_of(c, i));
+          worst = std::max(worst, std::fabs(double(img.rgb[3 * i + c]) - want) / want);
+        }
+      EXPECT_LE(worst, tolerance) << compression << (tile ? " tiled" : " scanline");
+    }
+}
+
+TEST(FloatFrames, FloatAndUintChannelsAreRead) {
+  for (OIIO::TypeDesc type :
+       {OIIO::TypeDesc(OIIO::TypeDesc::FLOAT), OIIO::TypeDesc(OIIO::TypeDesc::UINT)}) {
+    ExrFile f;
+    f.type = type;
+    const std::string path = test::temp_path("frame-typed.exr");
+    write_exr(path, f);
+    FloatImage img;
+    FloatFrameInfo info;
+    ASSERT_TRUE(read_float_frame(path, {}, img, &info).ok()) << type.c_str();
+    EXPECT_EQ(info.pixel_type, std::string(type.c_str()));
+    if (type == OIIO::TypeDesc::FLOAT) EXPECT_EQ(img.rgb[3 * 7 + 1], value_of(1, 7));
+  }
+}
+
+TEST(FloatFrames, BlenderLayersByDefaultAndByName) {
+  ExrFile f;
+  f.channels = {"ViewLayer.Combined.A",
+                "ViewLayer.Combined.B",
+                "ViewLayer.Combined.G",
+                "ViewLayer.Combined.R",
+                "ViewLayer.Depth.Z",
+                "Mist.B",
+                "Mist.G",
+                "Mist.R"};
+  f.type = OIIO::TypeDesc::FLOAT;
+  const std::string path = test::temp_path("frame-layers.exr");
+  write_exr(path, f);
+  FloatImage img;
+  FloatFrameInfo info;
+  ASSERT_TRUE(read_float_frame(path, {}, img, &info).ok());
+  EXPECT_EQ(info.layer, "ViewLayer.Combined");
+  // The file's channel order is as written here (alphabetical, as OpenEXR keeps it): R is 3.
+  const size_t px = 11;
+  EXPECT_EQ(img.rgb[3 * px + 0], value_of(3, px));
+  EXPECT_EQ(img.rgb[3 * px + 1], value_of(2, px));
+  EXPECT_EQ(img.rgb[3 * px + 2], value_of(1, px));
+  FloatReadOptions mist;
+  mist.layer = "Mist";
+  ASSERT_TRUE(read_float_frame(path, mist, img, &info).ok());
+  EXPECT_EQ(info.layer, "Mist");
+  EXPECT_EQ(img.rgb[3 * px + 0], value_of(7, px));
+  FloatReadOptions missing;
+  missing.layer = "ViewLayer.Normal";
+  const auto r = read_float_frame(path, missing, img);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("no layer 'ViewLayer.Normal'"), std::string::npos)
+      << r.error().message;
+  EXPECT_NE(r.error().message.find("ViewLayer.Combined"), std::string::npos) << r.error().message;
+}
+
+TEST(FloatFrames, LuminanceOnlyIsGrey) {
+  ExrFile f;
+  f.channels = {"Y"};
+  const std::string path = test::temp_path("frame-y.exr");
+  write_exr(path, f);
+  FloatImage img;
+  FloatFrameInfo info;
+  ASSERT_TRUE(read_float_frame(path, {}, img, &info).ok());
+  EXPECT_EQ(info.channels, "Y");
+  EXPECT_EQ(img.rgb[30], img.rgb[31]);
+  EXPECT_EQ(img.rgb[30], img.rgb[32]);
+  EXPECT_EQ(img.rgb[30], as_half(value_of(0, 10)));
+}
+
+TEST(FloatFrames, TheDataWindowIsPlacedInTheDisplayWindowWithBlackAround) {
+  ExrFile f;
+  f.width = 10;
+  f.height = 6;
+  f.x = 5;
+  f.y = 3;
+  f.full_w = 32;
+  f.full_h = 16;
+  f.type = OIIO::TypeDesc::FLOAT;
+  const std::string path = test::temp_path("frame-window.exr");
+  write_exr(path, f);
+  FloatImage img;
+  FloatFrameInfo info;
+  ASSERT_TRUE(read_float_frame(path, {}, img, &info).ok());
+  ASSERT_EQ(img.width, 32);
+  ASSERT_EQ(img.height, 16);
+  EXPECT_TRUE(info.data_window_placed);
+  EXPECT_EQ(img.row(0)[0], 0.0f);
+  EXPECT_EQ(img.row(2)[3 * 5], 0.0f);
+  EXPECT_EQ(img.row(3)[3 * 4], 0.0f);
+  EXPECT_EQ(img.row(3)[3 * 5], value_of(0, 0));                // the data window's first pixel
+  EXPECT_EQ(img.row(8)[3 * 14 + 2], value_of(2, 5 * 10 + 9));  // its last
+  EXPECT_EQ(img.row(9)[3 * 14], 0.0f);
+}
+
+TEST(FloatFrames, Ap0PrimariesAreConvertedToRec709) {
+  // ACES2065-1: AP0 primaries and the ACES white (about D60).
+  const float ap0[8] = {0.7347f, 0.2653f, 0.0f, 1.0f, 0.0001f, -0.0770f, 0.32168f, 0.33767f};
+  Matrix3 m;
+  ASSERT_TRUE(
+      to_rec709_matrix({ap0[0], ap0[1], ap0[2], ap0[3], ap0[4], ap0[5], ap0[6], ap0[7]}, m));
+  // The ACES white is Rec.709's white after the adaptation; and the matrix is the one
+  // published for ACES2065-1 to linear Rec.709 with Bradford (colour-science).
+  const Matrix3 published = {{{2.52169, -1.13413, -0.38756},
+                              {-0.27648, 1.37272, -0.09624},
+                              {-0.01538, -0.15298, 1.16835}}};
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(m[i][0] + m[i][1] + m[i][2], 1.0, 1e-6) << "row " << i;
+    for (int j = 0; j < 3; ++j) EXPECT_NEAR(m[i][j], published[i][j], 2e-3) << i << "," << j;
+  }
+  ExrFile f;
+  f.type = OIIO::TypeDesc::FLOAT;
+  f.chromaticities = ap0;
+  const std::string path = test::temp_path("frame-ap0.exr");
+  write_exr(path, f);
+  FloatImage img;
+  FloatFrameInfo info;
+  ASSERT_TRUE(read_float_frame(path, {}, img, &info).ok());
+  EXPECT_TRUE(info.primaries_converted);
+  const size_t px = 3;
+  float want[3] = {value_of(0, px), value_of(1, px), value_of(2, px)};
+  apply_matrix(m, want, 1);
+  for (int c = 0; c < 3; ++c) EXPECT_FLOAT_EQ(img.rgb[3 * px + c], want[c]);
+  const float rec709[8] = {0.64f, 0.33f, 0.30f, 0.60f, 0.15f, 0.06f, 0.3127f, 0.3290f};
+  f.chromaticities = rec709;
+  write_exr(path, f);
+  ASSERT_TRUE(read_float_frame(path, {}, img, &info).ok());
+  EXPECT_FALSE(info.primaries_converted);
+  EXPECT_EQ(img.rgb[3 * px], value_of(0, px));
+}
+
+TEST(FloatFrames, BadFilesGetAOneLineErrorNamingTheFile) {
+  ExrFile f;
+  const std::string good = test::temp_path("frame-good.exr");
+  write_exr(good, f);
+  FloatImage img;
+  FloatReadOptions small;
+  small.max_pixels = 100;
+  auto r = read_float_frame(good, small, img);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, ErrorCode::limit);
+  EXPECT_NE(r.error().message.find(good), std::string::npos);
+
+  std::ifstream in(good, std::ios::binary);
+  std::vector<char> bytes((std::istreambuf_iterator<char>(in)), {});
+  const std::string truncated = test::temp_path("frame-truncated.exr");
+  std::ofstream(truncated, std::ios::binary).write(bytes.data(), std::streamsize(bytes.size() / 2));
+  const std::string magic = test::temp_path("frame-magic.exr");
+  std::vector<char> wrong = bytes;
+  wrong[0] = 'X';
+  std::ofstream(magic, std::ios::binary).write(wrong.data(), std::streamsize(wrong.size()));
+  const std::string colourless = test::temp_path("frame-depth.exr");
+  ExrFile depth;
+  depth.channels = {"Z"};
+  write_exr(colourless, depth);
+  for (const std::string& bad : {truncated, magic, colourless}) {
+    r = read_float_frame(bad, {}, img);
+    ASSERT_FALSE(r.ok()) << bad;
+    EXPECT_NE(r.error().message.find(bad), std::string::npos) << r.error().message;
+    EXPECT_EQ(r.error().message.find('\n'), std::string::npos) << r.error().message;
+  }
+}
+
+}  // namespace
+}  // namespace hdrcast
