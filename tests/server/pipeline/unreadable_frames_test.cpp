@@ -17,6 +17,7 @@
 #include "pipeline/pipeline.h"
 #include "rgbe/writer.h"
 #include "support/serve_process.h"
+#include "image_io/float_image_io.h"
 #include "support/test_support.h"
 
 namespace hdrcast {
@@ -216,6 +217,40 @@ TEST(UnreadableFrames, AFollowedFrameWrittenInTwoClosesIsShown) {
       << "the completed frame was never shown: " << p.snapshot().frames_in << " decoded, "
       << failed_count(p.snapshot()) << " failed, " << p.snapshot().dropped << " dropped, "
       << p.snapshot().frames_out << " out, of " << p.snapshot().source_frames;
+  p.stop();
+}
+
+// A renderer writing OpenEXR frames into a followed folder: one renamed into place, one written
+// in place in two halves (read, failed, read again once whole), in a folder that began empty.
+TEST(UnreadableFrames, AFollowedFolderOfExrFramesPlaysThemAsTheyCome) {
+  const fs::path dir = test::temp_path("followed-exr");
+  fs::create_directories(dir);
+  Scene scene;
+  scene.name = "followed-exr";
+  scene.frames = dir.string();
+  scene.fps = 30;
+  scene.follow = true;
+  PacedRun run(scene);
+  Pipeline& p = *run.pipeline;
+  // Written beside the folder (on the same file system), then renamed into it.
+  const std::string first = test::temp_path("followed-exr-0000.exr");
+  ASSERT_TRUE(write_float_image(first, test::random_float_image(32, 16, 5, -4, 4)));
+  fs::rename(first, dir / "0000.exr");
+  ASSERT_TRUE(test::wait_for([&] { return p.snapshot().frames_in >= 1; }))
+      << "the renamed EXR frame was never decoded";
+  EXPECT_EQ(p.snapshot().frame_format, "OpenEXR");
+  EXPECT_EQ(p.snapshot().frame_form, "float");
+  const std::string aside = test::temp_path("followed-exr-whole.exr");
+  ASSERT_TRUE(write_float_image(aside, test::random_float_image(32, 16, 6, -4, 4)));
+  const std::string whole = test::read_file_text(aside);
+  std::ofstream(dir / "0001.exr", std::ios::binary) << whole.substr(0, whole.size() / 2);
+  ASSERT_TRUE(test::wait_for([&] { return failed_count(p.snapshot()) >= 1; }))
+      << "the half EXR frame was not read";
+  std::ofstream(dir / "0001.exr", std::ios::binary | std::ios::app)
+      << whole.substr(whole.size() / 2);
+  EXPECT_TRUE(test::wait_for([&] { return p.snapshot().src_frame == 1; }))
+      << "the completed EXR frame was never shown: " << p.snapshot().frames_in << " decoded, "
+      << failed_count(p.snapshot()) << " failed, of " << p.snapshot().source_frames;
   p.stop();
 }
 
