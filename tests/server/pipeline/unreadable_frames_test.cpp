@@ -12,12 +12,12 @@
 #include <memory>
 #include <thread>
 
+#include "image_io/float_image_io.h"
 #include "pipeline/frame_hub.h"
 #include "pipeline/frame_list.h"
 #include "pipeline/pipeline.h"
 #include "rgbe/writer.h"
 #include "support/serve_process.h"
-#include "image_io/float_image_io.h"
 #include "support/test_support.h"
 
 namespace hdrcast {
