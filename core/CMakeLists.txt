@@ -1,7 +1,7 @@
 # core: formats and numerics, no threads and no sockets. One folder a part (see docs/ARCHITECTURE.md).
 include(${PROJECT_SOURCE_DIR}/cmake/parts.cmake)
 set(root ${CMAKE_CURRENT_SOURCE_DIR})
-hdrcast_part(base ${root} SOURCES base/error.cpp base/file_bytes.cpp base/kernel_isa.cpp
+hdrcast_part(base ${root} SOURCES base/color_matrix.cpp base/error.cpp base/file_bytes.cpp base/kernel_isa.cpp
   base/viewer_text.cpp LIBS fmt::fmt)
 hdrcast_part(simd ${root})
 hdrcast_part(rgbe ${root} DEPENDS base simd SOURCES rgbe/decoder.cpp rgbe/encode.cpp
@@ -80,7 +80,8 @@ set_source_files_properties(gain_map/gain_map.cpp PROPERTIES COMPILE_OPTIONS "-f
 # OpenImageIO in a module of its own, loaded on first use (image_io/openimageio_module.h): it
 # brings some 260 shared libraries, 0.4 s of CPU and 110 MB at start-up, which only a command
 # that reads or writes another format should pay. hdrcast_image_io is the loader and PFM.
-add_library(hdrcast_openimageio MODULE image_io/openimageio_module.cpp image_io/chromaticities.cpp)
+add_library(hdrcast_openimageio MODULE image_io/openimageio_module.cpp image_io/chromaticities.cpp
+  base/color_matrix.cpp)
 set_target_properties(hdrcast_openimageio PROPERTIES PREFIX "" OUTPUT_NAME hdrcast-openimageio
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR} CXX_VISIBILITY_PRESET hidden)
 target_include_directories(hdrcast_openimageio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

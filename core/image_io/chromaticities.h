@@ -6,10 +6,11 @@
 #include <array>
 #include <cstddef>
 
+#include "base/color_matrix.h"
+
 namespace hdrcast {
 
 using Chromaticities = std::array<float, 8>;  // rx ry gx gy bx by wx wy
-using Matrix3 = std::array<std::array<double, 3>, 3>;
 
 constexpr Chromaticities kRec709Chromaticities = {0.64f, 0.33f, 0.30f,   0.60f,
                                                   0.15f, 0.06f, 0.3127f, 0.3290f};
@@ -18,8 +19,6 @@ constexpr Chromaticities kRec709Chromaticities = {0.64f, 0.33f, 0.30f,   0.60f,
 bool is_rec709(const Chromaticities& c);
 // The matrix taking linear RGB of primaries `c` to linear Rec.709; false (and `out` untouched)
 // when `c` is degenerate (no three independent primaries, a white with y = 0).
-bool to_rec709_matrix(const Chromaticities& c, Matrix3& out);
-// Applies `m` to `count` interleaved RGB pixels in place.
-void apply_matrix(const Matrix3& m, float* rgb, size_t count);
+bool to_rec709_matrix(const Chromaticities& c, ColorMatrix& out);
 
 }  // namespace hdrcast

@@ -171,12 +171,12 @@ int read_image(const std::string& path, const FloatReadOptions& options, FloatIm
   if (spec.getattribute("chromaticities", OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, 8),
                         chroma.data()) &&
       !is_rec709(chroma)) {
-    Matrix3 m;
+    ColorMatrix m;
     if (!to_rec709_matrix(chroma, m)) {
       error = fmt::format("{}: chromaticities that make no RGB space", path);
       return status_of(ErrorCode::format);
     }
-    apply_matrix(m, out.rgb.data(), out.pixel_count());
+    apply_in_place(to_float(m), out.rgb.data(), out.pixel_count());
     info.primaries_converted = true;
   }
   return 0;

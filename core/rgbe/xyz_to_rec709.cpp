@@ -1,27 +1,12 @@
 // The XYZ to Rec.709 matrix, derived once in double from the published primaries.
 #include "rgbe/xyz_to_rec709.h"
 
+#include "base/color_matrix.h"
+
 namespace hdrcast {
 namespace {
 
-using Mat = std::array<double, 9>;
-
-Mat mul(const Mat& a, const Mat& b) {
-  Mat c{};
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
-      for (int k = 0; k < 3; ++k) c[3 * i + j] += a[3 * i + k] * b[3 * k + j];
-  return c;
-}
-
-std::array<double, 3> apply(const Mat& m, std::array<double, 3> v) {
-  return {m[0] * v[0] + m[1] * v[1] + m[2] * v[2], m[3] * v[0] + m[4] * v[1] + m[5] * v[2],
-          m[6] * v[0] + m[7] * v[1] + m[8] * v[2]};
-}
-
-Mat diag(std::array<double, 3> d) {
-  return {d[0], 0, 0, 0, d[1], 0, 0, 0, d[2]};
-}
+using Mat = ColorMatrix;
 
 Mat build() {
   // IEC 61966-2-1 (sRGB, Rec.709 primaries, D65) XYZ to linear RGB.
@@ -37,8 +22,9 @@ Mat build() {
   const auto src = apply(bradford, white_e);
   const auto dst = apply(bradford, white_d65);
   const Mat adapt =
-      mul(bradford_inv, mul(diag({dst[0] / src[0], dst[1] / src[1], dst[2] / src[2]}), bradford));
-  const Mat m = mul(xyz_to_709, adapt);
+      multiply(bradford_inv,
+               multiply(diagonal({dst[0] / src[0], dst[1] / src[1], dst[2] / src[2]}), bradford));
+  const Mat m = multiply(xyz_to_709, adapt);
   // Normalise rows so that the white maps to exactly 1 (the published digits are rounded).
   Mat out{};
   for (int i = 0; i < 3; ++i) {
@@ -51,24 +37,12 @@ Mat build() {
 }  // namespace
 
 const std::array<float, 9>& xyz_to_rec709_matrix() {
-  static const std::array<float, 9> m = [] {
-    const Mat d = build();
-    std::array<float, 9> f{};
-    for (int i = 0; i < 9; ++i) f[i] = float(d[i]);
-    return f;
-  }();
+  static const std::array<float, 9> m = to_float(build());
   return m;
 }
 
 void xyz_to_rec709_in_place(float* pixels, size_t count) {
-  const auto& m = xyz_to_rec709_matrix();
-  for (size_t i = 0; i < count; ++i) {
-    float* p = pixels + 3 * i;
-    const float x = p[0], y = p[1], z = p[2];
-    p[0] = m[0] * x + m[1] * y + m[2] * z;
-    p[1] = m[3] * x + m[4] * y + m[5] * z;
-    p[2] = m[6] * x + m[7] * y + m[8] * z;
-  }
+  apply_in_place(xyz_to_rec709_matrix(), pixels, count);
 }
 
 }  // namespace hdrcast

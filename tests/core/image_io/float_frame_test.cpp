@@ -191,17 +191,17 @@ TEST(FloatFrames, TheDataWindowIsPlacedInTheDisplayWindowWithBlackAround) {
 TEST(FloatFrames, Ap0PrimariesAreConvertedToRec709) {
   // ACES2065-1: AP0 primaries and the ACES white (about D60).
   const float ap0[8] = {0.7347f, 0.2653f, 0.0f, 1.0f, 0.0001f, -0.0770f, 0.32168f, 0.33767f};
-  Matrix3 m;
+  ColorMatrix m;
   ASSERT_TRUE(
       to_rec709_matrix({ap0[0], ap0[1], ap0[2], ap0[3], ap0[4], ap0[5], ap0[6], ap0[7]}, m));
   // The ACES white is Rec.709's white after the adaptation; and the matrix is the one
   // published for ACES2065-1 to linear Rec.709 with Bradford (colour-science).
-  const Matrix3 published = {{{2.52169, -1.13413, -0.38756},
-                              {-0.27648, 1.37272, -0.09624},
-                              {-0.01538, -0.15298, 1.16835}}};
+  const ColorMatrix published = {2.52169,  -1.13413, -0.38756, -0.27648, 1.37272,
+                                 -0.09624, -0.01538, -0.15298, 1.16835};
   for (int i = 0; i < 3; ++i) {
-    EXPECT_NEAR(m[i][0] + m[i][1] + m[i][2], 1.0, 1e-6) << "row " << i;
-    for (int j = 0; j < 3; ++j) EXPECT_NEAR(m[i][j], published[i][j], 2e-3) << i << "," << j;
+    const size_t r = 3 * size_t(i);
+    EXPECT_NEAR(m[r] + m[r + 1] + m[r + 2], 1.0, 1e-6) << "row " << i;
+    for (size_t j = 0; j < 3; ++j) EXPECT_NEAR(m[r + j], published[r + j], 2e-3) << i << "," << j;
   }
   ExrFile f;
   f.type = OIIO::TypeDesc::FLOAT;
@@ -214,7 +214,7 @@ TEST(FloatFrames, Ap0PrimariesAreConvertedToRec709) {
   EXPECT_TRUE(info.primaries_converted);
   const size_t px = 3;
   float want[3] = {value_of(0, px), value_of(1, px), value_of(2, px)};
-  apply_matrix(m, want, 1);
+  apply_in_place(to_float(m), want, 1);
   for (int c = 0; c < 3; ++c) EXPECT_FLOAT_EQ(img.rgb[3 * px + c], want[c]);
   const float rec709[8] = {0.64f, 0.33f, 0.30f, 0.60f, 0.15f, 0.06f, 0.3127f, 0.3290f};
   f.chromaticities = rec709;
