@@ -31,7 +31,7 @@ ColorMatrix diagonal(const std::array<double, 3>& d) {
   return {d[0], 0, 0, 0, d[1], 0, 0, 0, d[2]};
 }
 
-std::array<double, 3> apply(const ColorMatrix& m, const std::array<double, 3>& v) {
+std::array<double, 3> times(const ColorMatrix& m, const std::array<double, 3>& v) {
   return {m[0] * v[0] + m[1] * v[1] + m[2] * v[2], m[3] * v[0] + m[4] * v[1] + m[5] * v[2],
           m[6] * v[0] + m[7] * v[1] + m[8] * v[2]};
 }

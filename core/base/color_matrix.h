@@ -13,7 +13,7 @@ ColorMatrix multiply(const ColorMatrix& a, const ColorMatrix& b);
 // False when `a` has no inverse (a determinant of about 0).
 bool invert(const ColorMatrix& a, ColorMatrix& out);
 ColorMatrix diagonal(const std::array<double, 3>& d);
-std::array<double, 3> apply(const ColorMatrix& m, const std::array<double, 3>& v);
+std::array<double, 3> times(const ColorMatrix& m, const std::array<double, 3>& v);
 // `count` interleaved RGB pixels in place, in float (each row's three products added in order).
 void apply_in_place(const std::array<float, 9>& m, float* pixels, size_t count);
 std::array<float, 9> to_float(const ColorMatrix& m);

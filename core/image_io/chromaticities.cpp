@@ -18,12 +18,12 @@ bool rgb_to_xyz(const Chromaticities& c, ColorMatrix& out) {
   if (!(c[7] > 0)) return false;
   ColorMatrix p{};
   for (size_t k = 0; k < 3; ++k) {
-    const auto v = xyz_of(c[2 * k], c[2 * k + 1]);
+    const auto v = xyz_of(double(c[2 * k]), double(c[2 * k + 1]));
     for (size_t i = 0; i < 3; ++i) p[3 * i + k] = v[i];
   }
   ColorMatrix inv;
   if (!invert(p, inv)) return false;
-  const auto s = apply(inv, xyz_of(c[6], c[7]));
+  const auto s = times(inv, xyz_of(double(c[6]), double(c[7])));
   out = multiply(p, diagonal(s));
   return true;
 }
@@ -33,7 +33,7 @@ constexpr ColorMatrix kBradford = {0.8951, 0.2664, -0.1614, -0.7502, 1.7135,
                                    0.0367, 0.0389, -0.0685, 1.0296};
 
 ColorMatrix bradford(double wx, double wy, double tx, double ty) {
-  const auto from = apply(kBradford, xyz_of(wx, wy)), to = apply(kBradford, xyz_of(tx, ty));
+  const auto from = times(kBradford, xyz_of(wx, wy)), to = times(kBradford, xyz_of(tx, ty));
   ColorMatrix inv;
   invert(kBradford, inv);
   return multiply(
@@ -54,7 +54,9 @@ bool to_rec709_matrix(const Chromaticities& c, ColorMatrix& out) {
     return false;
   const Chromaticities& d = kRec709Chromaticities;
   const bool same_white = std::fabs(c[6] - d[6]) < 1e-4f && std::fabs(c[7] - d[7]) < 1e-4f;
-  const ColorMatrix adapt = same_white ? diagonal({1, 1, 1}) : bradford(c[6], c[7], d[6], d[7]);
+  const ColorMatrix adapt = same_white
+                                ? diagonal({1, 1, 1})
+                                : bradford(double(c[6]), double(c[7]), double(d[6]), double(d[7]));
   out = multiply(dst_inv, multiply(adapt, src));
   return true;
 }

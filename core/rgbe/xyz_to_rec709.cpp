@@ -19,8 +19,8 @@ Mat build() {
                             0.0492912, -0.0085287, 0.0400428, 0.9684867};
   const std::array<double, 3> white_e = {1.0, 1.0, 1.0};
   const std::array<double, 3> white_d65 = {0.95047, 1.0, 1.08883};
-  const auto src = apply(bradford, white_e);
-  const auto dst = apply(bradford, white_d65);
+  const auto src = times(bradford, white_e);
+  const auto dst = times(bradford, white_d65);
   const Mat adapt =
       multiply(bradford_inv,
                multiply(diagonal({dst[0] / src[0], dst[1] / src[1], dst[2] / src[2]}), bradford));
