@@ -1,10 +1,13 @@
-// `hdrcast info FILE...`: the header facts and scanline encodings of RGBE files, as JSON.
+// `hdrcast info FILE...`: the header facts and scanline encodings of RGBE files, and the parts,
+// layers and channels of float files (OpenEXR, PFM, TIFF), as JSON.
 #include <fmt/format.h>
 
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "image_io/float_image_io.h"
 #include "rgbe/decoder.h"
+#include "scene/frame_format.h"
 
 namespace hdrcast {
 namespace {
@@ -34,9 +37,9 @@ nlohmann::json header_json(const RgbeHeader& h) {
 
 Command add_info_command(CLI::App& app) {
   auto* cmd =
-      app.add_subcommand("info", "Header facts of RGBE files as JSON (one object per file)");
+      app.add_subcommand("info", "Header facts of frame files as JSON (one object per file)");
   auto files = std::make_shared<std::vector<std::string>>();
-  cmd->add_option("FILE", *files, "RGBE (.hdr) files")->required();
+  cmd->add_option("FILE", *files, "Frame files (.hdr, .exr, .pfm, .tif)")->required();
   return {cmd, [files]() {
             auto isa = default_kernel_isa();
             if (!isa) {
@@ -48,10 +51,24 @@ Command add_info_command(CLI::App& app) {
             nlohmann::json out = nlohmann::json::array();
             int failures = 0;
             for (const std::string& path : *files) {
-              ScanlineCounts counts;
-              auto r = decoder.decode_file(path, image, &counts);
               nlohmann::json j;
               j["file"] = path;
+              const auto format = frame_format_of(path);
+              if (format && *format != FrameFormat::rgbe) {
+                auto described = describe_float_file(path);
+                if (!described) {
+                  fmt::print(stderr, "hdrcast info: {}\n", described.error().message);
+                  j["error"] = described.error().message;
+                  j["error_code"] = std::string(to_string(described.error().code));
+                  ++failures;
+                } else {
+                  j.update(nlohmann::json::parse(*described));
+                }
+                out.push_back(std::move(j));
+                continue;
+              }
+              ScanlineCounts counts;
+              auto r = decoder.decode_file(path, image, &counts);
               if (!r) {
                 fmt::print(stderr, "hdrcast info: {}\n", r.error().message);
                 j["error"] = r.error().message;

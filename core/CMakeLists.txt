@@ -85,7 +85,7 @@ add_library(hdrcast_openimageio MODULE image_io/openimageio_module.cpp image_io/
 set_target_properties(hdrcast_openimageio PROPERTIES PREFIX "" OUTPUT_NAME hdrcast-openimageio
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR} CXX_VISIBILITY_PRESET hidden)
 target_include_directories(hdrcast_openimageio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(hdrcast_openimageio PRIVATE PkgConfig::OIIO fmt::fmt hdrcast_options
+target_link_libraries(hdrcast_openimageio PRIVATE PkgConfig::OIIO fmt::fmt nlohmann_json::nlohmann_json hdrcast_options
   hdrcast_warnings)
 hdrcast_part(image_io ${root} DEPENDS base SOURCES image_io/float_image_io.cpp
   image_io/chromaticities.cpp)

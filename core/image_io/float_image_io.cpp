@@ -101,6 +101,15 @@ Result<void> read_float_image(const std::string& path, FloatImage& out) {
   return read_float_frame(path, FloatReadOptions{}, out);
 }
 
+Result<std::string> describe_float_file(const std::string& path) {
+  const Loaded& l = loaded_module();
+  if (!l.module) return Error{ErrorCode::io, fmt::format("{}: cannot read: {}", path, l.error)};
+  std::string json, error;
+  if (const int code = l.module->describe(path, json, error); code != 0)
+    return module_error(code, std::move(error));
+  return json;
+}
+
 Result<void> write_float_image(const std::string& path, const FloatImage& image) {
   if (std::filesystem::path(path).extension() == ".pfm") return write_pfm(path, image);
   const Loaded& l = loaded_module();

@@ -40,6 +40,9 @@ Result<void> read_float_frame(const std::string& path, const FloatReadOptions& o
 // Reads the first three channels as float RGB (one channel is repeated as grey), reusing
 // out's storage.
 Result<void> read_float_image(const std::string& path, FloatImage& out);
+// A float file's parts (windows, channels and types, compression, tiles, chromaticities, pixel
+// aspect), its layers and the channels a frame reads, as a JSON object's text (`hdrcast info`).
+Result<std::string> describe_float_file(const std::string& path);
 // Writes float RGB; the extension picks the format (.pfm is written here, the rest by
 // OpenImageIO).
 Result<void> write_float_image(const std::string& path, const FloatImage& image);

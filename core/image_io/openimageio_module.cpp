@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -70,6 +71,86 @@ std::string list_of(const std::vector<std::string>& names) {
   return out;
 }
 
+// The layer read: the one asked for, else the unnamed R, G, B (or Y) of any part, else the
+// renderer's beauty layer (Blender's "ViewLayer.Combined"), else the first with colour. Returns
+// the number of parts; `layers` gets every layer named in them.
+int choose_channels(OIIO::ImageInput& in, const std::string& layer, ChannelChoice& choice,
+                    std::vector<std::string>& layers) {
+  int parts = 0;
+  for (; in.seek_subimage(parts, 0); ++parts) {
+    const std::vector<std::string>& names = in.spec().channelnames;
+    for (const std::string& l : layers_of(names))
+      if (std::find(layers.begin(), layers.end(), l) == layers.end()) layers.push_back(l);
+    if (choice.part < 0) find_layer(names, layer, parts, choice);
+  }
+  for (const bool beauty_only : {true, false}) {
+    for (int part = 0; choice.part < 0 && layer.empty() && in.seek_subimage(part, 0); ++part)
+      for (const std::string& l : layers_of(in.spec().channelnames))
+        if ((!beauty_only || is_beauty_layer(l)) &&
+            find_layer(in.spec().channelnames, l, part, choice))
+          break;
+  }
+  return parts;
+}
+
+// What `hdrcast info` shows of a float file: every part with its windows, channels and their
+// types, compression, tiles, chromaticities and pixel aspect, and the channels a frame reads.
+int describe_image(const std::string& path, std::string& json_out, std::string& error) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) {
+    error = fmt::format("{}: cannot read: {}", path, OIIO::geterror());
+    return status_of(ErrorCode::format);
+  }
+  nlohmann::json j;
+  j["format"] = in->format_name();
+  ChannelChoice choice;
+  std::vector<std::string> layers;
+  const int parts = choose_channels(*in, "", choice, layers);
+  nlohmann::json part_list = nlohmann::json::array();
+  for (int part = 0; part < parts && in->seek_subimage(part, 0); ++part) {
+    const OIIO::ImageSpec& spec = in->spec();
+    nlohmann::json p;
+    p["name"] = spec.get_string_attribute("oiio:subimagename");
+    p["display_window"] = {spec.full_x, spec.full_y, spec.full_width, spec.full_height};
+    p["data_window"] = {spec.x, spec.y, spec.width, spec.height};
+    nlohmann::json channels = nlohmann::json::array();
+    for (int c = 0; c < spec.nchannels; ++c)
+      channels.push_back(
+          {{"name", spec.channelnames[size_t(c)]}, {"type", spec.channelformat(c).c_str()}});
+    p["channels"] = channels;
+    p["compression"] = spec.get_string_attribute("compression");
+    p["tiles"] = spec.tile_width > 0 ? nlohmann::json({spec.tile_width, spec.tile_height})
+                                     : nlohmann::json(nullptr);
+    p["pixel_aspect"] = spec.get_float_attribute("PixelAspectRatio", 1.0f);
+    Chromaticities chroma;
+    if (spec.getattribute("chromaticities", OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, 8),
+                          chroma.data())) {
+      p["chromaticities"] = chroma;
+      p["converted_to_rec709"] = !is_rec709(chroma);
+    } else {
+      p["chromaticities"] = nullptr;  // Rec.709 is assumed
+      p["converted_to_rec709"] = false;
+    }
+    part_list.push_back(std::move(p));
+  }
+  j["parts"] = std::move(part_list);
+  j["layers"] = layers;
+  if (choice.part >= 0 && in->seek_subimage(choice.part, 0)) {
+    const auto& names = in->spec().channelnames;
+    j["reads"] = {
+        {"part", choice.part},
+        {"layer", choice.layer},
+        {"channels", choice.grey ? std::vector<std::string>{names[size_t(choice.index[0])]}
+                                 : std::vector<std::string>{names[size_t(choice.index[0])],
+                                                            names[size_t(choice.index[1])],
+                                                            names[size_t(choice.index[2])]}}};
+  } else {
+    j["reads"] = nullptr;  // no colour channel: not a frame
+  }
+  json_out = j.dump();
+  return 0;
+}
+
 int read_image(const std::string& path, const FloatReadOptions& options, FloatImage& out,
                FloatFrameInfo& info, std::string& error) {
   auto in = OIIO::ImageInput::open(path);
@@ -77,27 +158,9 @@ int read_image(const std::string& path, const FloatReadOptions& options, FloatIm
     error = fmt::format("{}: cannot read: {}", path, OIIO::geterror());
     return status_of(ErrorCode::format);
   }
-  // The layer: the one asked for, else the unnamed R, G, B (or Y) of any part, else the first
-  // layer with them.
   ChannelChoice choice;
   std::vector<std::string> all_layers;
-  int parts = 0;
-  for (; in->seek_subimage(parts, 0); ++parts) {
-    const std::vector<std::string>& names = in->spec().channelnames;
-    for (const std::string& l : layers_of(names))
-      if (std::find(all_layers.begin(), all_layers.end(), l) == all_layers.end())
-        all_layers.push_back(l);
-    if (choice.part < 0 && find_layer(names, options.layer, parts, choice)) continue;
-  }
-  // Else the renderer's beauty layer (Blender's "ViewLayer.Combined"), else the first with colour.
-  for (const bool beauty_only : {true, false}) {
-    for (int part = 0; choice.part < 0 && options.layer.empty() && in->seek_subimage(part, 0);
-         ++part)
-      for (const std::string& l : layers_of(in->spec().channelnames))
-        if ((!beauty_only || is_beauty_layer(l)) &&
-            find_layer(in->spec().channelnames, l, part, choice))
-          break;
-  }
+  const int parts = choose_channels(*in, options.layer, choice, all_layers);
   if (choice.part < 0) {
     error = options.layer.empty()
                 ? fmt::format("{}: no colour channels (R, G, B or Y) in any of its {} part(s)",
@@ -197,7 +260,7 @@ int write_image(const std::string& path, const FloatImage& image, std::string& e
   return 0;
 }
 
-const OpenImageIoModule kModule = {kOpenImageIoModuleAbi, read_image, write_image,
+const OpenImageIoModule kModule = {kOpenImageIoModuleAbi, read_image, write_image, describe_image,
                                    OIIO_VERSION_STRING};
 
 }  // namespace

@@ -18,10 +18,12 @@ struct OpenImageIoModule {
   int (*read)(const std::string& path, const FloatReadOptions& options, FloatImage& out,
               FloatFrameInfo& info, std::string& error);
   int (*write)(const std::string& path, const FloatImage& image, std::string& error);
+  // A JSON object of the file's parts, layers and what a frame reads (float_image_io.h).
+  int (*describe)(const std::string& path, std::string& json, std::string& error);
   const char* version;
 };
 
-constexpr int kOpenImageIoModuleAbi = 2;
+constexpr int kOpenImageIoModuleAbi = 3;
 constexpr int status_of(ErrorCode code) {
   return int(code) + 1;
 }

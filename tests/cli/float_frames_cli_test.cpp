@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -135,6 +136,29 @@ TEST(FloatFrameSequences, AnUnreadableExrFrameIsSkippedAndNamed) {
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(rendered_frames(out).size(), 2u) << "the two good frames, and not the bad one";
   EXPECT_NE(r.err.find("0001.exr"), std::string::npos) << r.err;
+}
+
+TEST(FloatFrameSequences, InfoListsPartsLayersAndWhatAFrameReads) {
+  const std::string corpus = std::string(HDRCAST_SOURCE_DIR) + "/tests/fuzz/corpus/exr/";
+  const auto r = test::run_hdrcast_command("info " + corpus + "blender-layers.exr " + corpus +
+                                           "data-window-dwaa.exr");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j.size(), 2u);
+  const auto& layers = j[0];
+  EXPECT_EQ(layers["format"], "openexr");
+  EXPECT_EQ(layers["layers"], nlohmann::json({"ViewLayer.Combined"}));
+  EXPECT_EQ(layers["reads"]["layer"], "ViewLayer.Combined");
+  EXPECT_EQ(
+      layers["reads"]["channels"],
+      nlohmann::json({"ViewLayer.Combined.R", "ViewLayer.Combined.G", "ViewLayer.Combined.B"}));
+  EXPECT_EQ(layers["parts"][0]["channels"].size(), 4u);
+  EXPECT_EQ(layers["parts"][0]["channels"][0]["type"], "half");
+  EXPECT_EQ(layers["parts"][0]["compression"], "rle");
+  const auto& window = j[1]["parts"][0];
+  EXPECT_EQ(window["data_window"], nlohmann::json({2, 1, 8, 4}));
+  EXPECT_EQ(window["display_window"], nlohmann::json({0, 0, 16, 8}));
+  EXPECT_EQ(window["compression"], "dwaa");
 }
 
 }  // namespace
