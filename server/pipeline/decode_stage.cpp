@@ -160,39 +160,20 @@ void DecodeStage::wait_for_turn(int64_t pos) {
 
 bool DecodeStage::decode_into(DecodedSlot& slot, int64_t src) {
   const FrameRef ref = s_.frames.at(size_t(src));
-  if (frame_format_of(ref.path) != FrameFormat::rgbe) return decode_float_into(slot, src, ref);
-  const FloatDecodeOptions float_options{};
   // A followed folder's file as it is before the read: a failed read is tried again once the
   // file differs from this (the writer was not done).
   const FrameList::FileStamp before =
       s_.live ? FrameList::stamp_of(ref.path) : FrameList::FileStamp{};
   const auto t0 = Clock::now();
   slot.decode_start = t0;
-  const bool bytes = s_.envmap || s_.stay_rgbe;
-  Result<RgbeHeader> header = bytes ? decoder_.decode_file(ref.path, slot.rgbe)
-                                    : decoder_.decode_file(ref.path, slot.rgb, float_options);
-  slot.has_float = !bytes;
-  if (header && bytes) {
-    slot.decode = rgbe_float_params(*header, float_options);
-    // The envmap's key is of the float frame; XYZE needs its conversion to RGB.
-    if (s_.envmap || slot.rgbe.format != PixelFormat::rgbe) {
-      rgbe_image_to_float(slot.rgbe, slot.decode, decoder_.kernels(), slot.rgb);
-      slot.has_float = true;
-    }
-  }
+  const Result<void> read = frame_format_of(ref.path) == FrameFormat::rgbe
+                                ? read_rgbe(slot, ref.path)
+                                : read_float(slot, ref.path);
   slot.decode_ms = ms_since(t0);
-  if (header && !s_.scene.mixed_sizes && decoder_.limits().width == 0) {
-    // The first frame decides the sequence's size: another size is refused from now on.
-    DecodeLimits limits = decoder_.limits();
-    limits.width = header->width;
-    limits.height = header->height;
-    decoder_.set_limits(limits);
-  }
   give_back_excess(slot.rgbe.bytes);
   give_back_excess(slot.rgb.rgb);
-  if (!header) {
-    s_.failures.fail(src, failure_reason(header.error(), ref.path), ref.path,
-                     header.error().message);
+  if (!read) {
+    s_.failures.fail(src, failure_reason(read.error(), ref.path), ref.path, read.error().message);
     if (s_.live && s_.frames.note_failed(size_t(src), before))
       s_.controls.seek(src);  // changed while it was read: again, now
     return false;
@@ -200,40 +181,53 @@ bool DecodeStage::decode_into(DecodedSlot& slot, int64_t src) {
   return true;
 }
 
+Result<void> DecodeStage::read_rgbe(DecodedSlot& slot, const std::string& path) {
+  const FloatDecodeOptions float_options{};
+  const bool bytes = s_.envmap || s_.stay_rgbe;
+  Result<RgbeHeader> header = bytes ? decoder_.decode_file(path, slot.rgbe)
+                                    : decoder_.decode_file(path, slot.rgb, float_options);
+  if (!header) return header.error();
+  slot.has_float = !bytes;
+  if (bytes) {
+    slot.decode = rgbe_float_params(*header, float_options);
+    // The envmap's key is of the float frame; XYZE needs its conversion to RGB.
+    if (s_.envmap || slot.rgbe.format != PixelFormat::rgbe) {
+      rgbe_image_to_float(slot.rgbe, slot.decode, decoder_.kernels(), slot.rgb);
+      slot.has_float = true;
+    }
+  }
+  keep_sequence_size(header->width, header->height);
+  return {};
+}
+
 // A frame of a float format (OpenEXR, PFM, TIFF), through OpenImageIO: float RGB in Rec.709;
 // the envmap's cube map gets RGBE texels made from it.
-bool DecodeStage::decode_float_into(DecodedSlot& slot, int64_t src, const FrameRef& ref) {
-  const FrameList::FileStamp before =
-      s_.live ? FrameList::stamp_of(ref.path) : FrameList::FileStamp{};
-  const auto t0 = Clock::now();
-  slot.decode_start = t0;
+Result<void> DecodeStage::read_float(DecodedSlot& slot, const std::string& path) {
   FloatReadOptions options;
   options.max_pixels = decoder_.limits().max_pixels;
   options.layer = s_.scene.layer;
-  Result<void> read = read_float_frame(ref.path, options, slot.rgb);
-  if (read && !s_.scene.mixed_sizes) {
-    // As for RGBE frames: the first frame decides the sequence's size.
-    if (float_size_.first == 0) {
-      float_size_ = {slot.rgb.width, slot.rgb.height};
-    } else if (float_size_ != std::pair{slot.rgb.width, slot.rgb.height}) {
-      read = Error{
-          ErrorCode::size,
-          fmt::format("{}: {} x {}, not the sequence's {} x {} (mixed_sizes is off)", ref.path,
-                      slot.rgb.width, slot.rgb.height, float_size_.first, float_size_.second)};
-    }
-  }
+  if (auto r = read_float_frame(path, options, slot.rgb); !r) return r;
+  // As the RGBE decoder refuses by its limits: another size than the sequence's first frame's.
+  const DecodeLimits& limits = decoder_.limits();
+  if (!s_.scene.mixed_sizes && limits.width != 0 &&
+      (slot.rgb.width != limits.width || slot.rgb.height != limits.height))
+    return Error{ErrorCode::size,
+                 fmt::format("{}: {} x {}, not the sequence's {} x {} (mixed_sizes is off)", path,
+                             slot.rgb.width, slot.rgb.height, limits.width, limits.height)};
+  keep_sequence_size(slot.rgb.width, slot.rgb.height);
   slot.has_float = true;
   slot.decode = RgbeToFloatParams{};
-  if (read && s_.envmap) encode_rgbe_image(slot.rgb, slot.rgbe);
-  slot.decode_ms = ms_since(t0);
-  give_back_excess(slot.rgb.rgb);
-  give_back_excess(slot.rgbe.bytes);
-  if (!read) {
-    s_.failures.fail(src, failure_reason(read.error(), ref.path), ref.path, read.error().message);
-    if (s_.live && s_.frames.note_failed(size_t(src), before)) s_.controls.seek(src);
-    return false;
-  }
-  return true;
+  if (s_.envmap) encode_rgbe_image(slot.rgb, slot.rgbe);
+  return {};
+}
+
+// The first frame decides the sequence's size: another size is refused from now on.
+void DecodeStage::keep_sequence_size(int width, int height) {
+  if (s_.scene.mixed_sizes || decoder_.limits().width != 0) return;
+  DecodeLimits limits = decoder_.limits();
+  limits.width = width;
+  limits.height = height;
+  decoder_.set_limits(limits);
 }
 
 }  // namespace hdrcast

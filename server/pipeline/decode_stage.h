@@ -13,9 +13,12 @@ class DecodeStage {
   void run();  // until the stop
 
  private:
-  // Decodes `ref` into `slot`; false (the failure counted) if the file cannot be read.
+  // Decodes frame `src` into `slot`; false (the failure counted) if the file cannot be read.
   bool decode_into(DecodedSlot& slot, int64_t src);
-  bool decode_float_into(DecodedSlot& slot, int64_t src, const FrameRef& ref);
+  // The frame's file by its format: RGBE by our decoder, the float formats by OpenImageIO.
+  Result<void> read_rgbe(DecodedSlot& slot, const std::string& path);
+  Result<void> read_float(DecodedSlot& slot, const std::string& path);
+  void keep_sequence_size(int width, int height);
   // Paced: sleeps until just before position `pos` is due (by the decode's own p99).
   void wait_for_turn(int64_t pos);
   // No frame of a whole pass could be read: waits before the next pass.
@@ -28,7 +31,6 @@ class DecodeStage {
   double lead_;  // seconds before its turn a frame's decode starts
   int64_t decoded_since_lead_ = 0;
   Clock::duration backoff_ = kFirstBackoff;
-  std::pair<int, int> float_size_{0, 0};  // a float sequence's size, from its first frame
 };
 
 }  // namespace hdrcast

@@ -141,9 +141,7 @@ PipelineSnapshot Pipeline::snapshot() const {
   s.plan = plan_;
   s.tone_path = std::string(to_string(m.tone_path));
   s.rgbe_frames = m.stay_rgbe;
-  // A followed folder that began empty takes its format from its first frame.
-  const FrameFormat format =
-      m.frames.size() > 0 ? frame_format_of(m.frames.at(0).path).value_or(m.format) : m.format;
+  const FrameFormat format = m.frame_format();
   s.frame_format = std::string(to_string(format));
   s.frame_form = format == FrameFormat::rgbe && (m.stay_rgbe || m.envmap) ? "rgbe" : "float";
   s.frame = m.map.last_frame;

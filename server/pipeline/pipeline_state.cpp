@@ -7,17 +7,6 @@
 #include "pipeline/renditions.h"
 
 namespace hdrcast {
-namespace {
-
-// The sequence's format: its first frame's, else (a followed folder with no frame yet) the
-// frames spec's own extension, else RGBE.
-FrameFormat sequence_format(const Scene& scene, const FrameList& frames) {
-  if (frames.size() > 0)
-    if (const auto f = frame_format_of(frames.at(0).path)) return *f;
-  return frame_format_of(scene.frames).value_or(FrameFormat::rgbe);
-}
-
-}  // namespace
 
 PipelineState::PipelineState(const Scene& sc, std::vector<FrameRef> f, PipelineOptions o,
                              FrameHub& h, LiveParamsStore& p)
@@ -26,7 +15,7 @@ PipelineState::PipelineState(const Scene& sc, std::vector<FrameRef> f, PipelineO
       options(std::move(o)),
       hub(h),
       params(p),
-      format(sequence_format(sc, frames)),
+      format(frame_format()),
       envmap(sc.view == ViewKind::envmap),
       single(frames.size() == 1 && !sc.follow),
       stay_rgbe(
@@ -37,6 +26,12 @@ PipelineState::PipelineState(const Scene& sc, std::vector<FrameRef> f, PipelineO
       live(sc.follow),
       encoders(std::thread::hardware_concurrency() >= 2 ? std::clamp(options.encoders, 1, 2) : 1),
       clock(sc.fps) {}
+
+FrameFormat PipelineState::frame_format() const {
+  if (frames.size() > 0)
+    if (const auto f = frame_format_of(frames.at(0).path)) return *f;
+  return frame_format_of(scene.frames).value_or(FrameFormat::rgbe);
+}
 
 int64_t PipelineState::demand() const {
   return hub.demand() + (options.renditions ? options.renditions->demand() : 0);

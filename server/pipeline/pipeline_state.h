@@ -27,7 +27,7 @@ struct PipelineState {
   const PipelineOptions options;
   FrameHub& hub;
   LiveParamsStore& params;
-  const FrameFormat format;  // of the frames (the first listed, else the scene's frames spec)
+  const FrameFormat format;  // frame_format() at the start (it decides stay_rgbe)
   const bool envmap, single, stay_rgbe;
   const TonePath tone_path;  // resolved: never `measured`
   const bool live;           // scene.follow
@@ -45,6 +45,9 @@ struct PipelineState {
   double period() const { return clock.period(); }
   // A frame past its time in a paced run (the drop policy).
   bool late(int64_t pos) const { return options.realtime && clock.late(pos, controls.paused()); }
+  // The frames' format: the first listed frame's (a followed folder that began empty takes its
+  // first frame's), else the scene's frames spec's own extension, else RGBE.
+  FrameFormat frame_format() const;
   // Rises when a client attaches or asks for a frame, on the hub or a rendition.
   int64_t demand() const;
 
