@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cctype>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -63,6 +64,22 @@ bool is_beauty_layer(const std::string& layer) {
   std::transform(last.begin(), last.end(), last.begin(),
                  [](unsigned char c) { return char(std::tolower(c)); });
   return last == "combined" || last == "beauty" || last == "rgba";
+}
+
+// The names of the channels `choice` reads: three, or Y alone.
+std::vector<std::string> chosen_names(const ChannelChoice& choice,
+                                      const std::vector<std::string>& names) {
+  if (choice.grey) return {names[size_t(choice.index[0])]};
+  return {names[size_t(choice.index[0])], names[size_t(choice.index[1])],
+          names[size_t(choice.index[2])]};
+}
+
+// The file's chromaticities attribute, when it has one.
+std::optional<Chromaticities> chromaticities_of(const OIIO::ImageSpec& spec) {
+  Chromaticities c;
+  if (!spec.getattribute("chromaticities", OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, 8), c.data()))
+    return std::nullopt;
+  return c;
 }
 
 std::string list_of(const std::vector<std::string>& names) {
@@ -122,11 +139,9 @@ int describe_image(const std::string& path, std::string& json_out, std::string& 
     p["tiles"] = spec.tile_width > 0 ? nlohmann::json({spec.tile_width, spec.tile_height})
                                      : nlohmann::json(nullptr);
     p["pixel_aspect"] = spec.get_float_attribute("PixelAspectRatio", 1.0f);
-    Chromaticities chroma;
-    if (spec.getattribute("chromaticities", OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, 8),
-                          chroma.data())) {
-      p["chromaticities"] = chroma;
-      p["converted_to_rec709"] = !is_rec709(chroma);
+    if (const auto chroma = chromaticities_of(spec)) {
+      p["chromaticities"] = *chroma;
+      p["converted_to_rec709"] = !is_rec709(*chroma);
     } else {
       p["chromaticities"] = nullptr;  // Rec.709 is assumed
       p["converted_to_rec709"] = false;
@@ -136,14 +151,9 @@ int describe_image(const std::string& path, std::string& json_out, std::string& 
   j["parts"] = std::move(part_list);
   j["layers"] = layers;
   if (choice.part >= 0 && in->seek_subimage(choice.part, 0)) {
-    const auto& names = in->spec().channelnames;
-    j["reads"] = {
-        {"part", choice.part},
-        {"layer", choice.layer},
-        {"channels", choice.grey ? std::vector<std::string>{names[size_t(choice.index[0])]}
-                                 : std::vector<std::string>{names[size_t(choice.index[0])],
-                                                            names[size_t(choice.index[1])],
-                                                            names[size_t(choice.index[2])]}}};
+    j["reads"] = {{"part", choice.part},
+                  {"layer", choice.layer},
+                  {"channels", chosen_names(choice, in->spec().channelnames)}};
   } else {
     j["reads"] = nullptr;  // no colour channel: not a frame
   }
@@ -221,21 +231,15 @@ int read_image(const std::string& path, const FloatReadOptions& options, FloatIm
   }
   info = FloatFrameInfo{};
   info.layer = choice.layer;
-  info.channels = choice.grey ? spec.channelnames[size_t(choice.index[0])]
-                              : list_of({spec.channelnames[size_t(choice.index[0])],
-                                         spec.channelnames[size_t(choice.index[1])],
-                                         spec.channelnames[size_t(choice.index[2])]});
+  info.channels = list_of(chosen_names(choice, spec.channelnames));
   info.pixel_type = stored.c_str();
   info.part = choice.part;
   info.parts = parts;
   info.data_window_placed = placed;
   info.pixel_aspect = spec.get_float_attribute("PixelAspectRatio", 1.0f);
-  Chromaticities chroma;
-  if (spec.getattribute("chromaticities", OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, 8),
-                        chroma.data()) &&
-      !is_rec709(chroma)) {
+  if (const auto chroma = chromaticities_of(spec); chroma && !is_rec709(*chroma)) {
     ColorMatrix m;
-    if (!to_rec709_matrix(chroma, m)) {
+    if (!to_rec709_matrix(*chroma, m)) {
       error = fmt::format("{}: chromaticities that make no RGB space", path);
       return status_of(ErrorCode::format);
     }
