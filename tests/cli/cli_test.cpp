@@ -5,7 +5,6 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "base/file_bytes.h"
 #include "image_io/float_image_io.h"
@@ -18,23 +17,10 @@
 namespace hdrcast {
 namespace {
 
-struct CommandRun {
-  int code;
-  std::string out, err;
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using test::CommandRun;
 
 CommandRun run(const std::string& args, const std::string& env = "") {
-  const std::string out = test::temp_path("cli.out"), err = test::temp_path("cli.err");
-  const std::string cmd = env + " " + HDRCAST_EXE + " " + args + " >" + out + " 2>" + err;
-  const int status = std::system(cmd.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+  return test::run_hdrcast_command(args, env);
 }
 
 std::string sample_file() {

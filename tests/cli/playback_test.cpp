@@ -20,16 +20,9 @@ namespace fs = std::filesystem;
 using json = nlohmann::json;
 
 int run_hdrcast(const std::string& args, std::string* out = nullptr) {
-  const std::string out_file = test::temp_path("run.out");
-  const int status = std::system(
-      (std::string(HDRCAST_EXE) + " " + args + " > " + out_file + " 2>/dev/null").c_str());
-  if (out) {
-    std::ifstream f(out_file);
-    std::stringstream ss;
-    ss << f.rdbuf();
-    *out = ss.str();
-  }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  const test::CommandRun r = test::run_hdrcast_command(args);
+  if (out) *out = r.out;
+  return r.code;
 }
 
 std::string generate(const std::string& name, const std::string& size, int frames) {
