@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -16,6 +17,32 @@
 
 namespace hdrcast {
 namespace {
+
+// The file opened by the reader its extension names, and no other: OpenImageIO's open() tries
+// every format it has when that one fails, and one of them (the DICOM reader) took 2 GB on a
+// fuzzed file named .exr.
+std::unique_ptr<OIIO::ImageInput> open_by_extension(const std::string& path, std::string& why) {
+  // The reader by its format's name, so that no other reader looks at the file's bytes.
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return char(std::tolower(c)); });
+  const char* format = ext == ".exr"                     ? "openexr"
+                       : ext == ".pfm"                   ? "pnm"
+                       : ext == ".tif" || ext == ".tiff" ? "tiff"
+                       : ext == ".hdr"                   ? "hdr"
+                                                         : nullptr;
+  auto in = OIIO::ImageInput::create(format ? std::string(format) : path);
+  if (!in) {
+    why = OIIO::geterror();
+    return nullptr;
+  }
+  OIIO::ImageSpec spec;
+  if (!in->open(path, spec)) {
+    why = in->geterror();
+    return nullptr;
+  }
+  return in;
+}
 
 // The channels a frame is read from: three of one layer, or one (Y) shown as grey.
 struct ChannelChoice {
@@ -113,9 +140,10 @@ int choose_channels(OIIO::ImageInput& in, const std::string& layer, ChannelChoic
 // What `hdrcast info` shows of a float file: every part with its windows, channels and their
 // types, compression, tiles, chromaticities and pixel aspect, and the channels a frame reads.
 int describe_image(const std::string& path, std::string& json_out, std::string& error) {
-  auto in = OIIO::ImageInput::open(path);
+  std::string why;
+  auto in = open_by_extension(path, why);
   if (!in) {
-    error = fmt::format("{}: cannot read: {}", path, OIIO::geterror());
+    error = fmt::format("{}: cannot read: {}", path, why);
     return status_of(ErrorCode::format);
   }
   nlohmann::json j;
@@ -163,9 +191,10 @@ int describe_image(const std::string& path, std::string& json_out, std::string& 
 
 int read_image(const std::string& path, const FloatReadOptions& options, FloatImage& out,
                FloatFrameInfo& info, std::string& error) {
-  auto in = OIIO::ImageInput::open(path);
+  std::string why;
+  auto in = open_by_extension(path, why);
   if (!in) {
-    error = fmt::format("{}: cannot read: {}", path, OIIO::geterror());
+    error = fmt::format("{}: cannot read: {}", path, why);
     return status_of(ErrorCode::format);
   }
   ChannelChoice choice;
