@@ -2,6 +2,8 @@
 find_package(PkgConfig REQUIRED)
 # OpenImageIO through pkg-config: its CMake config names /usr/include/opencv4, absent without OpenCV.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+# OpenEXR's own API for .exr frames (image_io/exr_frame_reader.h): the version OpenImageIO uses.
+pkg_check_modules(OPENEXR REQUIRED IMPORTED_TARGET OpenEXR)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(fmt CONFIG REQUIRED)

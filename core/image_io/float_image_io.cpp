@@ -89,9 +89,15 @@ Result<void> read_float_frame(const std::string& path, const FloatReadOptions& o
                               FloatImage& out, FloatFrameInfo* info) {
   const Loaded& l = loaded_module();
   if (!l.module) return Error{ErrorCode::io, fmt::format("{}: cannot read: {}", path, l.error)};
+  FloatReadOptions resolved = options;
+  if (!resolved.kernel) {
+    auto isa = default_kernel_isa();
+    if (!isa) return isa.error();
+    resolved.kernel = *isa;
+  }
   std::string error;
   FloatFrameInfo read_info;
-  if (const int code = l.module->read(path, options, out, read_info, error); code != 0)
+  if (const int code = l.module->read(path, resolved, out, read_info, error); code != 0)
     return module_error(code, std::move(error));
   if (info) *info = std::move(read_info);
   return {};

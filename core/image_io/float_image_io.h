@@ -3,10 +3,12 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <string>
 
 #include "base/error.h"
 #include "base/image.h"
+#include "base/kernel_isa.h"
 
 namespace hdrcast {
 
@@ -18,6 +20,9 @@ struct FloatReadOptions {
   // "ViewLayer.Combined"); empty: the unnamed R, G, B, else the first layer with R, G and B,
   // else luminance Y as grey.
   std::string layer;
+  // The half-to-float conversion's instruction set (half_to_float.h); unset: HDRCAST_KERNEL,
+  // else the best the CPU has.
+  std::optional<KernelIsa> kernel;
 };
 
 // What was read, for `info` and the logs.

@@ -14,6 +14,8 @@
 #include <vector>
 
 #include "image_io/chromaticities.h"
+#include "image_io/exr_frame_reader.h"
+#include "image_io/layer_choice.h"
 
 namespace hdrcast {
 namespace {
@@ -21,11 +23,16 @@ namespace {
 // The file opened by the reader its extension names, and no other: OpenImageIO's open() tries
 // every format it has when that one fails, and one of them (the DICOM reader) took 2 GB on a
 // fuzzed file named .exr.
-std::unique_ptr<OIIO::ImageInput> open_by_extension(const std::string& path, std::string& why) {
-  // The reader by its format's name, so that no other reader looks at the file's bytes.
+std::string lower_extension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return char(std::tolower(c)); });
+  return ext;
+}
+
+std::unique_ptr<OIIO::ImageInput> open_by_extension(const std::string& path, std::string& why) {
+  // The reader by its format's name, so that no other reader looks at the file's bytes.
+  const std::string ext = lower_extension(path);
   const char* format = ext == ".exr"                     ? "openexr"
                        : ext == ".pfm"                   ? "pnm"
                        : ext == ".tif" || ext == ".tiff" ? "tiff"
@@ -44,63 +51,6 @@ std::unique_ptr<OIIO::ImageInput> open_by_extension(const std::string& path, std
   return in;
 }
 
-// The channels a frame is read from: three of one layer, or one (Y) shown as grey.
-struct ChannelChoice {
-  int part = -1;
-  std::string layer;
-  int index[3] = {-1, -1, -1};  // R, G, B (all three the same for Y)
-  bool grey = false;
-};
-
-// In one part's channel names, R, G and B (or Y) of `layer` ("" for the unnamed layer).
-bool find_layer(const std::vector<std::string>& names, const std::string& layer, int part,
-                ChannelChoice& out) {
-  const std::string prefix = layer.empty() ? "" : layer + ".";
-  auto index_of = [&](const char* c) {
-    const auto it = std::find(names.begin(), names.end(), prefix + c);
-    return it == names.end() ? -1 : int(it - names.begin());
-  };
-  const int r = index_of("R"), g = index_of("G"), b = index_of("B"), y = index_of("Y");
-  if (r >= 0 && g >= 0 && b >= 0) {
-    out = ChannelChoice{part, layer, {r, g, b}, false};
-    return true;
-  }
-  if (y >= 0) {
-    out = ChannelChoice{part, layer, {y, y, y}, true};
-    return true;
-  }
-  return false;
-}
-
-// The layers of a part's channel names: every prefix before a final ".R", ".G", ".B" or ".Y".
-std::vector<std::string> layers_of(const std::vector<std::string>& names) {
-  std::vector<std::string> out;
-  for (const std::string& n : names) {
-    const size_t dot = n.rfind('.');
-    if (dot == std::string::npos) continue;
-    const std::string layer = n.substr(0, dot);
-    if (std::find(out.begin(), out.end(), layer) == out.end()) out.push_back(layer);
-  }
-  return out;
-}
-
-// The layer a renderer writes its final picture to: Blender's Combined pass, "beauty", "rgba".
-bool is_beauty_layer(const std::string& layer) {
-  const size_t dot = layer.rfind('.');
-  std::string last = dot == std::string::npos ? layer : layer.substr(dot + 1);
-  std::transform(last.begin(), last.end(), last.begin(),
-                 [](unsigned char c) { return char(std::tolower(c)); });
-  return last == "combined" || last == "beauty" || last == "rgba";
-}
-
-// The names of the channels `choice` reads: three, or Y alone.
-std::vector<std::string> chosen_names(const ChannelChoice& choice,
-                                      const std::vector<std::string>& names) {
-  if (choice.grey) return {names[size_t(choice.index[0])]};
-  return {names[size_t(choice.index[0])], names[size_t(choice.index[1])],
-          names[size_t(choice.index[2])]};
-}
-
 // The file's chromaticities attribute, when it has one.
 std::optional<Chromaticities> chromaticities_of(const OIIO::ImageSpec& spec) {
   Chromaticities c;
@@ -109,32 +59,11 @@ std::optional<Chromaticities> chromaticities_of(const OIIO::ImageSpec& spec) {
   return c;
 }
 
-std::string list_of(const std::vector<std::string>& names) {
-  std::string out;
-  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+// Every part's channel names, for choose_channels.
+std::vector<std::vector<std::string>> part_channels_of(OIIO::ImageInput& in) {
+  std::vector<std::vector<std::string>> out;
+  for (int part = 0; in.seek_subimage(part, 0); ++part) out.push_back(in.spec().channelnames);
   return out;
-}
-
-// The layer read: the one asked for, else the unnamed R, G, B (or Y) of any part, else the
-// renderer's beauty layer (Blender's "ViewLayer.Combined"), else the first with colour. Returns
-// the number of parts; `layers` gets every layer named in them.
-int choose_channels(OIIO::ImageInput& in, const std::string& layer, ChannelChoice& choice,
-                    std::vector<std::string>& layers) {
-  int parts = 0;
-  for (; in.seek_subimage(parts, 0); ++parts) {
-    const std::vector<std::string>& names = in.spec().channelnames;
-    for (const std::string& l : layers_of(names))
-      if (std::find(layers.begin(), layers.end(), l) == layers.end()) layers.push_back(l);
-    if (choice.part < 0) find_layer(names, layer, parts, choice);
-  }
-  for (const bool beauty_only : {true, false}) {
-    for (int part = 0; choice.part < 0 && layer.empty() && in.seek_subimage(part, 0); ++part)
-      for (const std::string& l : layers_of(in.spec().channelnames))
-        if ((!beauty_only || is_beauty_layer(l)) &&
-            find_layer(in.spec().channelnames, l, part, choice))
-          break;
-  }
-  return parts;
 }
 
 // What `hdrcast info` shows of a float file: every part with its windows, channels and their
@@ -148,9 +77,10 @@ int describe_image(const std::string& path, std::string& json_out, std::string& 
   }
   nlohmann::json j;
   j["format"] = in->format_name();
-  ChannelChoice choice;
+  const auto part_channels = part_channels_of(*in);
+  const int parts = int(part_channels.size());
   std::vector<std::string> layers;
-  const int parts = choose_channels(*in, "", choice, layers);
+  const ChannelChoice choice = choose_channels(part_channels, "", layers);
   nlohmann::json part_list = nlohmann::json::array();
   for (int part = 0; part < parts && in->seek_subimage(part, 0); ++part) {
     const OIIO::ImageSpec& spec = in->spec();
@@ -191,15 +121,17 @@ int describe_image(const std::string& path, std::string& json_out, std::string& 
 
 int read_image(const std::string& path, const FloatReadOptions& options, FloatImage& out,
                FloatFrameInfo& info, std::string& error) {
+  if (lower_extension(path) == ".exr") return read_exr_frame(path, options, out, info, error);
   std::string why;
   auto in = open_by_extension(path, why);
   if (!in) {
     error = fmt::format("{}: cannot read: {}", path, why);
     return status_of(ErrorCode::format);
   }
-  ChannelChoice choice;
+  const auto part_channels = part_channels_of(*in);
+  const int parts = int(part_channels.size());
   std::vector<std::string> all_layers;
-  const int parts = choose_channels(*in, options.layer, choice, all_layers);
+  const ChannelChoice choice = choose_channels(part_channels, options.layer, all_layers);
   if (choice.part < 0) {
     error = options.layer.empty()
                 ? fmt::format("{}: no colour channels (R, G, B or Y) in any of its {} part(s)",

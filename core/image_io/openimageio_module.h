@@ -23,7 +23,7 @@ struct OpenImageIoModule {
   const char* version;
 };
 
-constexpr int kOpenImageIoModuleAbi = 3;
+constexpr int kOpenImageIoModuleAbi = 4;
 constexpr int status_of(ErrorCode code) {
   return int(code) + 1;
 }

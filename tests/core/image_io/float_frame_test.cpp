@@ -1,6 +1,8 @@
 // Frames in float formats through the OpenImageIO module: OpenEXR as renderers write it (half and
 // float, every compression, scanline and tiled, Blender's layer names, a data window, other
-// primaries, luminance only), and the errors a bad file gets.
+// primaries, luminance only and luminance/chroma), and the errors a bad file gets.
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfRgbaFile.h>
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
@@ -91,7 +93,7 @@ TEST(FloatFrames, EveryCompressionScanlineAndTiledGivesTheValuesWritten) {
       double worst = 0;
       for (size_t i = 0; i < img.pixel_count(); ++i)
         for (int c = 0; c < 3; ++c) {
-          const float want = as_half(value_of(c, i));
+          const double want = double(as_half(value_of(c, i)));
           worst = std::max(worst, std::fabs(double(img.rgb[3 * i + c]) - want) / want);
         }
       EXPECT_LE(worst, tolerance) << compression << (tile ? " tiled" : " scanline");
@@ -109,7 +111,9 @@ TEST(FloatFrames, FloatAndUintChannelsAreRead) {
     FloatFrameInfo info;
     ASSERT_TRUE(read_float_frame(path, {}, img, &info).ok()) << type.c_str();
     EXPECT_EQ(info.pixel_type, std::string(type.c_str()));
-    if (type == OIIO::TypeDesc::FLOAT) EXPECT_EQ(img.rgb[3 * 7 + 1], value_of(1, 7));
+    if (type == OIIO::TypeDesc::FLOAT) {
+      EXPECT_EQ(img.rgb[3 * 7 + 1], value_of(1, 7));
+    }
   }
 }
 
@@ -186,6 +190,61 @@ TEST(FloatFrames, TheDataWindowIsPlacedInTheDisplayWindowWithBlackAround) {
   EXPECT_EQ(img.row(3)[3 * 5], value_of(0, 0));                // the data window's first pixel
   EXPECT_EQ(img.row(8)[3 * 14 + 2], value_of(2, 5 * 10 + 9));  // its last
   EXPECT_EQ(img.row(9)[3 * 14], 0.0f);
+}
+
+TEST(FloatFrames, ADataWindowBeyondTheDisplayWindowIsCutToIt) {
+  ExrFile f;  // half: 24 x 12 from (-3, -2), over a 16 x 8 display window
+  f.width = 24;
+  f.height = 12;
+  f.x = -3;
+  f.y = -2;
+  f.full_w = 16;
+  f.full_h = 8;
+  const std::string path = test::temp_path("frame-window-beyond.exr");
+  write_exr(path, f);
+  FloatImage img;
+  FloatFrameInfo info;
+  ASSERT_TRUE(read_float_frame(path, {}, img, &info).ok());
+  ASSERT_EQ(img.width, 16);
+  ASSERT_EQ(img.height, 8);
+  EXPECT_TRUE(info.data_window_placed);
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 16; ++x)
+      for (int c = 0; c < 3; ++c)
+        ASSERT_EQ(img.row(y)[3 * x + c], as_half(value_of(c, size_t(y + 2) * 24 + size_t(x + 3))))
+            << x << ", " << y;
+}
+
+TEST(FloatFrames, LuminanceChromaFilesAreColourAgain) {
+  // OpenEXR's RGBA-to-YCA encoding (Y full size, RY and BY at half size both ways) of a smooth
+  // colour ramp: read back as colour, near the ramp, not as grey.
+  const int w = 64, h = 32;
+  std::vector<Imf::Rgba> ramp(size_t(w) * size_t(h));
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      ramp[size_t(y) * w + size_t(x)] =
+          Imf::Rgba(0.2f + 0.02f * float(x), 0.5f, 1.5f - 0.01f * float(x) + 0.01f * float(y), 1);
+  const std::string path = test::temp_path("frame-yc.exr");
+  {
+    Imf::RgbaOutputFile out(path.c_str(), Imf::Header(w, h), Imf::WRITE_YC);
+    out.setFrameBuffer(ramp.data(), 1, size_t(w));
+    out.writePixels(h);
+  }
+  FloatImage img;
+  FloatFrameInfo info;
+  ASSERT_TRUE(read_float_frame(path, {}, img, &info).ok());
+  EXPECT_EQ(info.channels, "Y, RY, BY");
+  ASSERT_EQ(img.width, w);
+  double worst = 0;
+  for (int y = 7; y < h - 7; ++y)  // the chroma filter's 13 taps reach 6 pixels from the edges
+    for (int x = 7; x < w - 7; ++x)
+      for (int c = 0; c < 3; ++c) {
+        const Imf::Rgba& p = ramp[size_t(y) * w + size_t(x)];
+        const double want = double(c == 0 ? float(p.r) : c == 1 ? float(p.g) : float(p.b));
+        worst = std::max(worst, std::fabs(double(img.row(y)[3 * x + c]) - want) / want);
+      }
+  EXPECT_LT(worst, 0.02);
+  EXPECT_GT(img.row(10)[3 * 5 + 2], 1.5f * img.row(10)[3 * 5 + 0]);  // blue, not grey
 }
 
 TEST(FloatFrames, Ap0PrimariesAreConvertedToRec709) {

@@ -1,0 +1,262 @@
+// The OpenEXR frame reader (exr_frame_reader.h): the layer chosen by layer_choice.h, the data
+// window read whole into a staging buffer of this thread by OpenEXR's chunk threads, then placed
+// in the display window and converted to float RGB row by row.
+#include "image_io/exr_frame_reader.h"
+
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfInputPart.h>
+#include <OpenEXR/ImfMultiPartInputFile.h>
+#include <OpenEXR/ImfPartType.h>
+#include <OpenEXR/ImfRgbaFile.h>
+#include <OpenEXR/ImfStandardAttributes.h>
+#include <OpenEXR/ImfThreading.h>
+#include <fmt/format.h>
+#include <pthread.h>
+#include <sched.h>
+
+#include <algorithm>
+#include <cstring>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "image_io/chromaticities.h"
+#include "image_io/half_to_float.h"
+#include "image_io/layer_choice.h"
+#include "image_io/openimageio_module.h"
+
+namespace hdrcast {
+namespace {
+
+// No frame is wider or taller: OpenEXR sizes its line buffers from the header's data window,
+// so a forged width must be refused before a buffer is made.
+constexpr int kMaxSide = 1 << 17;
+
+// The data window as read: `channels` interleaved samples a pixel, half or float.
+struct Staging {
+  int x = 0, y = 0, width = 0, height = 0;  // the data window
+  int channels = 3;                         // 1 (Y), 3 (R, G, B) or 4 (RGBA from Y, RY, BY)
+  bool half = true;
+  const uint16_t* halves = nullptr;
+  const float* floats = nullptr;
+};
+
+// This thread's staging buffers: kept, so a sequence's frames reuse their pages.
+thread_local std::vector<uint16_t> t_halves;
+thread_local std::vector<float> t_floats;
+thread_local std::vector<float> t_row;
+
+// Copies (half: converts) the part of the data window inside the display window to `out`.
+void place(const Staging& s, int full_x, int full_y, HalfRowKernel convert, FloatImage& out) {
+  const int x0 = std::max(s.x, full_x), x1 = std::min(s.x + s.width, full_x + out.width);
+  const int y0 = std::max(s.y, full_y), y1 = std::min(s.y + s.height, full_y + out.height);
+  if (x0 >= x1) return;
+  const size_t run = size_t(x1 - x0), stride = size_t(s.channels);
+  for (int y = y0; y < y1; ++y) {
+    const size_t at = (size_t(y - s.y) * size_t(s.width) + size_t(x0 - s.x)) * stride;
+    float* o = out.row(y - full_y) + size_t(x0 - full_x) * 3;
+    if (s.channels == 3 && s.half) {
+      convert(s.halves + at, o, run * 3);
+      continue;
+    }
+    if (s.channels == 3) {
+      std::memcpy(o, s.floats + at, run * 3 * sizeof(float));
+      continue;
+    }
+    const float* in = s.floats + at;
+    if (s.half) {
+      t_row.resize(run * stride);
+      convert(s.halves + at, t_row.data(), run * stride);
+      in = t_row.data();
+    }
+    for (size_t i = 0; i < run; ++i)
+      for (size_t c = 0; c < 3; ++c) o[i * 3 + c] = in[i * stride + (s.channels == 1 ? 0 : c)];
+  }
+}
+
+const char* type_name(Imf::PixelType t) {
+  return t == Imf::HALF ? "half" : t == Imf::FLOAT ? "float" : "uint";
+}
+
+// One line: OpenEXR's messages may hold newlines.
+std::string one_line(std::string s) {
+  std::replace(s.begin(), s.end(), '\n', ' ');
+  return s;
+}
+
+// The error for a file with no channel the choice can use.
+std::string no_colour_message(const std::string& path, const FloatReadOptions& options, int parts,
+                              const std::vector<std::string>& layers) {
+  if (options.layer.empty())
+    return fmt::format("{}: no colour channels (R, G, B or Y) in any of its {} part(s)", path,
+                       parts);
+  return fmt::format("{}: no layer '{}' with R, G, B or Y (layers: {})", path, options.layer,
+                     layers.empty() ? "none" : list_of(layers));
+}
+
+// Y, RY and BY back to RGB by OpenEXR's own RGBA interface (its chroma filter and the file's
+// luminance weights), into this thread's half staging as RGBA.
+void read_luminance_chroma(const std::string& path, const std::string& layer, Staging& s) {
+  Imf::RgbaInputFile file(path.c_str(), layer, Imf::globalThreadCount());
+  t_halves.resize(size_t(s.width) * size_t(s.height) * 4);
+  auto* base = reinterpret_cast<Imf::Rgba*>(t_halves.data()) -
+               (ptrdiff_t(s.x) + ptrdiff_t(s.y) * ptrdiff_t(s.width));
+  file.setFrameBuffer(base, 1, size_t(s.width));
+  file.readPixels(s.y, s.y + s.height - 1);
+  s.channels = 4;
+  s.half = true;
+  s.halves = t_halves.data();
+}
+
+// The chosen channels into this thread's staging, as half when all three are half.
+void read_channels(Imf::MultiPartInputFile& file, int part, const std::vector<std::string>& names,
+                   bool all_half, Staging& s) {
+  Imf::InputPart in(file, part);
+  s.channels = int(names.size());
+  s.half = all_half;
+  const size_t samples = size_t(s.width) * size_t(s.height) * size_t(s.channels);
+  const size_t size = all_half ? 2 : 4;
+  char* data;
+  if (all_half) {
+    t_halves.resize(samples);
+    data = reinterpret_cast<char*>(t_halves.data());
+    s.halves = t_halves.data();
+  } else {
+    t_floats.resize(samples);
+    data = reinterpret_cast<char*>(t_floats.data());
+    s.floats = t_floats.data();
+  }
+  const size_t x_stride = size * size_t(s.channels), y_stride = x_stride * size_t(s.width);
+  char* base = data - ptrdiff_t(s.x) * ptrdiff_t(x_stride) - ptrdiff_t(s.y) * ptrdiff_t(y_stride);
+  Imf::FrameBuffer frame;
+  for (size_t c = 0; c < names.size(); ++c)
+    frame.insert(names[c], Imf::Slice(all_half ? Imf::HALF : Imf::FLOAT, base + c * size, x_stride,
+                                      y_stride));
+  in.setFrameBuffer(frame);
+  in.readPixels(s.y, s.y + s.height - 1);
+}
+
+// OpenEXR's chunk threads, one per CPU, made once by a thread free to run on every CPU: a
+// thread inherits its maker's CPU set, and the pipeline's decode thread is pinned to one.
+void start_chunk_threads() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    std::thread([] {
+      cpu_set_t all;
+      CPU_ZERO(&all);
+      const int cpus = int(std::max(1u, std::thread::hardware_concurrency()));
+      for (int c = 0; c < cpus && c < CPU_SETSIZE; ++c) CPU_SET(c, &all);
+      pthread_setaffinity_np(pthread_self(), sizeof all, &all);
+      Imf::setGlobalThreadCount(cpus);
+    }).join();
+  });
+}
+
+int read(const std::string& path, const FloatReadOptions& options, FloatImage& out,
+         FloatFrameInfo& info, std::string& error) {
+  start_chunk_threads();
+  Imf::MultiPartInputFile file(path.c_str(), Imf::globalThreadCount());
+  const int parts = file.parts();
+  std::vector<std::vector<std::string>> part_channels(static_cast<size_t>(parts));
+  for (int p = 0; p < parts; ++p)
+    for (auto it = file.header(p).channels().begin(); it != file.header(p).channels().end(); ++it)
+      part_channels[size_t(p)].push_back(it.name());
+  std::vector<std::string> layers;
+  const ChannelChoice choice = choose_channels(part_channels, options.layer, layers);
+  if (choice.part < 0) {
+    error = no_colour_message(path, options, parts, layers);
+    return status_of(ErrorCode::format);
+  }
+  const Imf::Header& header = file.header(choice.part);
+  if (header.hasType() && Imf::isDeepData(header.type())) {
+    error = fmt::format("{}: part {} holds deep data, not a picture", path, choice.part);
+    return status_of(ErrorCode::format);
+  }
+  const Imath::Box2i data = header.dataWindow(), full = header.displayWindow();
+  const int64_t data_w = int64_t(data.max.x) - data.min.x + 1;
+  const int64_t data_h = int64_t(data.max.y) - data.min.y + 1;
+  const int64_t full_w = int64_t(full.max.x) - full.min.x + 1;
+  const int64_t full_h = int64_t(full.max.y) - full.min.y + 1;
+  if (data_w <= 0 || data_h <= 0 || full_w <= 0 || full_h <= 0) {
+    error = fmt::format("{}: an empty window (data {} x {}, display {} x {})", path, data_w, data_h,
+                        full_w, full_h);
+    return status_of(ErrorCode::format);
+  }
+  if (uint64_t(full_w) * uint64_t(full_h) > options.max_pixels ||
+      uint64_t(data_w) * uint64_t(data_h) > options.max_pixels) {
+    error = fmt::format("{}: {} x {} pixels (data window {} x {}) is more than the {} allowed",
+                        path, full_w, full_h, data_w, data_h, options.max_pixels);
+    return status_of(ErrorCode::limit);
+  }
+  const std::vector<std::string> names = chosen_names(choice, part_channels[size_t(choice.part)]);
+  bool all_half = true;
+  for (size_t c = 0; c < names.size(); ++c) {
+    const Imf::Channel& ch = *header.channels().findChannel(names[c]);
+    all_half = all_half && ch.type == Imf::HALF;
+    if (!choice.luminance_chroma && (ch.xSampling != 1 || ch.ySampling != 1)) {
+      error = fmt::format("{}: channel {} is subsampled ({} x {}); only RY and BY may be", path,
+                          names[c], ch.xSampling, ch.ySampling);
+      return status_of(ErrorCode::format);
+    }
+  }
+  if (choice.luminance_chroma && choice.part != 0) {
+    error = fmt::format("{}: luminance/chroma (Y, RY, BY) in part {}; only part 0 is read", path,
+                        choice.part);
+    return status_of(ErrorCode::format);
+  }
+  Staging s{data.min.x, data.min.y, int(data_w), int(data_h), 3, true, nullptr, nullptr};
+  if (choice.luminance_chroma)
+    read_luminance_chroma(path, choice.layer, s);
+  else
+    read_channels(file, choice.part, names, all_half, s);
+  out.resize(int(full_w), int(full_h));
+  const bool placed =
+      data.min.x != full.min.x || data.min.y != full.min.y || data_w != full_w || data_h != full_h;
+  if (placed) std::fill(out.rgb.begin(), out.rgb.end(), 0.0f);
+  place(s, full.min.x, full.min.y, half_row_kernel(options.kernel.value_or(KernelIsa::scalar)),
+        out);
+
+  info = FloatFrameInfo{};
+  info.layer = choice.layer;
+  info.channels = list_of(names);
+  info.pixel_type = type_name(header.channels().findChannel(names[0])->type);
+  info.part = choice.part;
+  info.parts = parts;
+  info.data_window_placed = placed;
+  info.pixel_aspect = header.pixelAspectRatio();
+  if (Imf::hasChromaticities(header)) {
+    const Imf::Chromaticities& c = Imf::chromaticities(header);
+    const Chromaticities chroma = {c.red.x,  c.red.y,  c.green.x, c.green.y,
+                                   c.blue.x, c.blue.y, c.white.x, c.white.y};
+    if (!is_rec709(chroma)) {
+      ColorMatrix m;
+      if (!to_rec709_matrix(chroma, m)) {
+        error = fmt::format("{}: chromaticities that make no RGB space", path);
+        return status_of(ErrorCode::format);
+      }
+      apply_in_place(to_float(m), out.rgb.data(), out.pixel_count());
+      info.primaries_converted = true;
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+int read_exr_frame(const std::string& path, const FloatReadOptions& options, FloatImage& out,
+                   FloatFrameInfo& info, std::string& error) {
+  Imf::Header::setMaxImageSize(kMaxSide, kMaxSide);
+  Imf::Header::setMaxTileSize(kMaxSide, kMaxSide);
+  try {
+    return read(path, options, out, info, error);
+  } catch (const std::exception& e) {
+    error = fmt::format("{}: {}", path, one_line(e.what()));
+  } catch (...) {
+    error = fmt::format("{}: unreadable OpenEXR file", path);
+  }
+  return status_of(ErrorCode::format);
+}
+
+}  // namespace hdrcast
