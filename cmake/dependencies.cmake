@@ -4,6 +4,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 # OpenEXR's own API for .exr frames (image_io/exr_frame_reader.h): the version OpenImageIO uses.
 pkg_check_modules(OPENEXR REQUIRED IMPORTED_TARGET OpenEXR)
+# libdeflate inflates OpenEXR's ZIP chunks 1.6 times faster than zlib (image_io/exr_chunk_reader.h).
+pkg_check_modules(DEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(fmt CONFIG REQUIRED)

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "image_io/chromaticities.h"
+#include "image_io/exr_chunk_reader.h"
 #include "image_io/half_to_float.h"
 #include "image_io/layer_choice.h"
 #include "image_io/openimageio_module.h"
@@ -110,10 +111,19 @@ void read_luminance_chroma(const std::string& path, const std::string& layer, St
   s.halves = t_halves.data();
 }
 
-// The chosen channels into this thread's staging, as half when all three are half.
-void read_channels(Imf::MultiPartInputFile& file, int part, const std::vector<std::string>& names,
-                   bool all_half, Staging& s) {
-  Imf::InputPart in(file, part);
+// Whether the chunk reader (exr_chunk_reader.h) reads this part: scanline, and uncompressed,
+// RLE, ZIPS or ZIP.
+bool chunk_reader_reads(const Imf::Header& header) {
+  const Imf::Compression c = header.compression();
+  return !header.hasTileDescription() && (c == Imf::NO_COMPRESSION || c == Imf::RLE_COMPRESSION ||
+                                          c == Imf::ZIPS_COMPRESSION || c == Imf::ZIP_COMPRESSION);
+}
+
+// The chosen channels into this thread's staging, as half when all three are half: by the
+// chunk reader where it reads the part, else by OpenEXR's C++ API (which throws on error).
+bool read_channels(Imf::MultiPartInputFile& file, const std::string& path, int part,
+                   const std::vector<std::string>& names, bool all_half, Staging& s,
+                   std::string& error) {
   s.channels = int(names.size());
   s.half = all_half;
   const size_t samples = size_t(s.width) * size_t(s.height) * size_t(s.channels);
@@ -128,6 +138,12 @@ void read_channels(Imf::MultiPartInputFile& file, int part, const std::vector<st
     data = reinterpret_cast<char*>(t_floats.data());
     s.floats = t_floats.data();
   }
+  if (chunk_reader_reads(file.header(part))) {
+    const ChunkTarget target{s.x,      s.y,      s.width,
+                             s.height, all_half, reinterpret_cast<uint8_t*>(data)};
+    return read_scanline_chunks(path, part, names, target, error);
+  }
+  Imf::InputPart in(file, part);
   const size_t x_stride = size * size_t(s.channels), y_stride = x_stride * size_t(s.width);
   char* base = data - ptrdiff_t(s.x) * ptrdiff_t(x_stride) - ptrdiff_t(s.y) * ptrdiff_t(y_stride);
   Imf::FrameBuffer frame;
@@ -136,6 +152,7 @@ void read_channels(Imf::MultiPartInputFile& file, int part, const std::vector<st
                                       y_stride));
   in.setFrameBuffer(frame);
   in.readPixels(s.y, s.y + s.height - 1);
+  return true;
 }
 
 // OpenEXR's chunk threads, one per CPU, made once by a thread free to run on every CPU: a
@@ -209,8 +226,8 @@ int read(const std::string& path, const FloatReadOptions& options, FloatImage& o
   Staging s{data.min.x, data.min.y, int(data_w), int(data_h), 3, true, nullptr, nullptr};
   if (choice.luminance_chroma)
     read_luminance_chroma(path, choice.layer, s);
-  else
-    read_channels(file, choice.part, names, all_half, s);
+  else if (!read_channels(file, path, choice.part, names, all_half, s, error))
+    return status_of(ErrorCode::format);
   out.resize(int(full_w), int(full_h));
   const bool placed =
       data.min.x != full.min.x || data.min.y != full.min.y || data_w != full_w || data_h != full_h;

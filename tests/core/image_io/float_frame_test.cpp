@@ -100,6 +100,49 @@ TEST(FloatFrames, EveryCompressionScanlineAndTiledGivesTheValuesWritten) {
     }
 }
 
+// A picture as a renderer's: smooth light, a flat sky, and noise in the lower half that ZIP
+// cannot shrink (OpenEXR then stores those chunks as they are).
+std::vector<float> rendered_picture(int w, int h) {
+  std::vector<float> px(size_t(w) * size_t(h) * 3);
+  uint32_t seed = 12345;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int c = 0; c < 3; ++c) {
+        seed = seed * 1664525u + 1013904223u;
+        const float noise = float(seed >> 8) / float(1 << 24);
+        const float light = 0.02f + 3.0f * float(x) / float(w) * float(c + 1);
+        px[(size_t(y) * size_t(w) + size_t(x)) * 3 + size_t(c)] =
+            y < h / 4   ? 0.8f
+            : y < h / 2 ? light
+                        : light * (0.5f + 40.0f * noise);
+      }
+  return px;
+}
+
+TEST(FloatFrames, TheChunkReaderGivesOpenImageIOsValuesBitForBit) {
+  const int w = 200, h = 96;
+  const std::vector<float> picture = rendered_picture(w, h);
+  for (const OIIO::TypeDesc& type :
+       {OIIO::TypeDesc(OIIO::TypeDesc::HALF), OIIO::TypeDesc(OIIO::TypeDesc::FLOAT)})
+    for (const char* compression : {"none", "rle", "zips", "zip"}) {
+      const std::string path = test::temp_path(std::string("frame-chunks-") + compression + ".exr");
+      OIIO::ImageSpec spec(w, h, 3, type);
+      spec.attribute("compression", compression);
+      auto out = OIIO::ImageOutput::create(path);
+      ASSERT_TRUE(out && out->open(path, spec));
+      ASSERT_TRUE(out->write_image(OIIO::TypeDesc::FLOAT, picture.data()));
+      ASSERT_TRUE(out->close());
+      std::vector<float> want(picture.size());
+      auto in = OIIO::ImageInput::open(path);
+      ASSERT_TRUE(in && in->read_image(0, 0, 0, 3, OIIO::TypeDesc::FLOAT, want.data()));
+      FloatImage img;
+      ASSERT_TRUE(read_float_frame(path, {}, img).ok()) << compression;
+      ASSERT_EQ(img.pixel_count() * 3, want.size());
+      for (size_t i = 0; i < want.size(); ++i)
+        ASSERT_EQ(img.rgb[i], want[i]) << compression << " " << type.c_str() << " sample " << i;
+    }
+}
+
 TEST(FloatFrames, FloatAndUintChannelsAreRead) {
   for (OIIO::TypeDesc type :
        {OIIO::TypeDesc(OIIO::TypeDesc::FLOAT), OIIO::TypeDesc(OIIO::TypeDesc::UINT)}) {

@@ -1,0 +1,183 @@
+// The chunk reader of exr_chunk_reader.h: one OpenEXR core context per file, its chunks split
+// into tasks on OpenEXR's thread pool, each task one decode pipeline reused chunk to chunk.
+#include "image_io/exr_chunk_reader.h"
+
+#include <OpenEXR/IlmThreadPool.h>
+#include <OpenEXR/openexr.h>
+#include <fmt/format.h>
+#include <libdeflate.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstring>
+#include <memory>
+#include <mutex>
+
+namespace hdrcast {
+namespace {
+
+constexpr int kMaxSide = 1 << 17;  // as exr_frame_reader.cpp: no frame is wider or taller
+
+// The first message OpenEXR's core reports for a context (it reports each, from any thread).
+struct ErrorSink {
+  std::mutex mutex;
+  std::string first;
+};
+
+void on_error(exr_const_context_t context, exr_result_t code, const char* message) {
+  void* user = nullptr;
+  if (exr_get_user_data(context, &user) != EXR_ERR_SUCCESS || !user) return;
+  auto* sink = static_cast<ErrorSink*>(user);
+  std::lock_guard<std::mutex> lock(sink->mutex);
+  if (sink->first.empty()) sink->first = message ? message : exr_get_default_error_message(code);
+}
+
+// ZIP and ZIPS: zlib data inflated by libdeflate, then OpenEXR's two steps undone, the byte
+// predictor (each byte stored as its difference from the one before, plus 128) and the split
+// of even and odd bytes into two halves.
+exr_result_t inflate_zip(exr_decode_pipeline_t* decode) {
+  struct Decompressor {
+    libdeflate_decompressor* d = libdeflate_alloc_decompressor();
+    ~Decompressor() { libdeflate_free_decompressor(d); }
+  };
+  thread_local Decompressor decompressor;
+  thread_local std::vector<uint8_t> split;
+  // The pipeline has made the unpacked buffer, or pointed it at the packed one when the chunk
+  // is stored as it is (compression did not pay).
+  const size_t size = decode->chunk.unpacked_size;
+  if (decode->chunk.packed_size == 0 || !decode->unpacked_buffer) return EXR_ERR_CORRUPT_CHUNK;
+  auto* out = static_cast<uint8_t*>(decode->unpacked_buffer);
+  if (decode->chunk.packed_size == size) {
+    if (decode->unpacked_buffer != decode->packed_buffer)
+      std::memcpy(out, decode->packed_buffer, size);
+    return EXR_ERR_SUCCESS;
+  }
+  if (!decompressor.d) return EXR_ERR_OUT_OF_MEMORY;
+  split.resize(size);
+  size_t got = 0;
+  if (libdeflate_zlib_decompress(decompressor.d, decode->packed_buffer, decode->chunk.packed_size,
+                                 split.data(), size, &got) != LIBDEFLATE_SUCCESS ||
+      got != size)
+    return EXR_ERR_CORRUPT_CHUNK;
+  uint8_t* t = split.data();
+  for (size_t i = 1; i < size; ++i) t[i] = uint8_t(t[i - 1] + t[i] - 128);
+  const uint8_t* even = t;
+  const uint8_t* odd = t + (size + 1) / 2;
+  size_t i = 0;
+  for (; i + 1 < size; i += 2) {
+    out[i] = *even++;
+    out[i + 1] = *odd++;
+  }
+  if (i < size) out[i] = *even;
+  return EXR_ERR_SUCCESS;
+}
+
+// One file's read: what every task shares.
+struct Job {
+  exr_context_t context = nullptr;
+  int part = 0;
+  int lines_per_chunk = 1;
+  const std::vector<std::string>* names = nullptr;
+  const ChunkTarget* target = nullptr;
+  std::atomic<bool> failed{false};
+};
+
+// Points each channel of the chunk at its place in the target (or skips it).
+void aim(const Job& job, const exr_chunk_info_t& chunk, exr_decode_pipeline_t& decode) {
+  const ChunkTarget& t = *job.target;
+  const int bytes = t.half ? 2 : 4;
+  const int pixel = bytes * int(job.names->size());
+  for (int16_t c = 0; c < decode.channel_count; ++c) {
+    exr_coding_channel_info_t& ch = decode.channels[c];
+    const auto it = std::find(job.names->begin(), job.names->end(), ch.channel_name);
+    if (it == job.names->end()) {
+      ch.decode_to_ptr = nullptr;
+      continue;
+    }
+    ch.user_bytes_per_element = int16_t(bytes);
+    ch.user_data_type = t.half ? EXR_PIXEL_HALF : EXR_PIXEL_FLOAT;
+    ch.user_pixel_stride = pixel;
+    ch.user_line_stride = pixel * t.width;
+    ch.decode_to_ptr = t.data + size_t(chunk.start_y - t.y) * size_t(t.width) * size_t(pixel) +
+                       size_t(it - job.names->begin()) * size_t(bytes);
+  }
+}
+
+// Decodes chunks [first, last) with one pipeline.
+class ChunkTask : public IlmThread::Task {
+ public:
+  ChunkTask(IlmThread::TaskGroup* group, Job& job, int first, int last)
+      : IlmThread::Task(group), job_(job), first_(first), last_(last) {}
+
+  void execute() override {
+    exr_decode_pipeline_t decode = EXR_DECODE_PIPELINE_INITIALIZER;
+    bool initialized = false, chosen = false;
+    for (int c = first_; c < last_ && !job_.failed; ++c) {
+      exr_chunk_info_t chunk;
+      const int y = job_.target->y + c * job_.lines_per_chunk;
+      bool ok = exr_read_scanline_chunk_info(job_.context, job_.part, y, &chunk) == EXR_ERR_SUCCESS;
+      if (ok && initialized) {
+        ok = exr_decoding_update(job_.context, job_.part, &chunk, &decode) == EXR_ERR_SUCCESS;
+      } else if (ok) {
+        ok = initialized =
+            exr_decoding_initialize(job_.context, job_.part, &chunk, &decode) == EXR_ERR_SUCCESS;
+      }
+      if (ok) aim(job_, chunk, decode);
+      if (ok && !chosen) {
+        ok = chosen = exr_decoding_choose_default_routines(job_.context, job_.part, &decode) ==
+                      EXR_ERR_SUCCESS;
+        if (chunk.compression == EXR_COMPRESSION_ZIP || chunk.compression == EXR_COMPRESSION_ZIPS)
+          decode.decompress_fn = inflate_zip;
+      }
+      if (!ok || exr_decoding_run(job_.context, job_.part, &decode) != EXR_ERR_SUCCESS)
+        job_.failed = true;
+    }
+    if (initialized) exr_decoding_destroy(job_.context, &decode);
+  }
+
+ private:
+  Job& job_;
+  int first_, last_;
+};
+
+}  // namespace
+
+bool read_scanline_chunks(const std::string& path, int part, const std::vector<std::string>& names,
+                          const ChunkTarget& target, std::string& error) {
+  ErrorSink sink;
+  exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
+  init.error_handler_fn = on_error;
+  init.user_data = &sink;
+  init.max_image_width = init.max_image_height = kMaxSide;
+  init.max_tile_width = init.max_tile_height = kMaxSide;
+  Job job;
+  job.part = part;
+  job.names = &names;
+  job.target = &target;
+  auto fail = [&](const char* what) {
+    error = fmt::format("{}: {}", path, sink.first.empty() ? what : sink.first);
+    std::replace(error.begin(), error.end(), '\n', ' ');
+    return false;
+  };
+  if (exr_start_read(&job.context, path.c_str(), &init) != EXR_ERR_SUCCESS)
+    return fail("cannot read");
+  std::unique_ptr<exr_context_t, void (*)(exr_context_t*)> finish(
+      &job.context, [](exr_context_t* c) { exr_finish(c); });
+  if (exr_get_scanlines_per_chunk(job.context, part, &job.lines_per_chunk) != EXR_ERR_SUCCESS ||
+      job.lines_per_chunk <= 0)
+    return fail("no scanlines per chunk");
+  const int chunks = (target.height + job.lines_per_chunk - 1) / job.lines_per_chunk;
+  // A few tasks a thread, so a slow chunk does not leave a thread idle at the end.
+  const int tasks =
+      std::min(chunks, std::max(1, IlmThread::ThreadPool::globalThreadPool().numThreads()) * 4);
+  {
+    IlmThread::TaskGroup group;  // its end waits for every task
+    for (int t = 0; t < tasks; ++t)
+      IlmThread::ThreadPool::addGlobalTask(
+          new ChunkTask(&group, job, chunks * t / tasks, chunks * (t + 1) / tasks));
+  }
+  if (job.failed) return fail("a chunk that does not decode");
+  return true;
+}
+
+}  // namespace hdrcast
