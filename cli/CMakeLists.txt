@@ -2,6 +2,7 @@
 # stages, and the thin hdrcast executable, written to the top of the build folder.
 add_library(hdrcast_cli STATIC
   bench_stages/decode.cpp
+  bench_stages/float_decode.cpp
   bench_stages/frames.cpp
   bench_stages/gain_map.cpp
   bench_stages/key.cpp

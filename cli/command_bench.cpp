@@ -6,6 +6,7 @@
 
 #include "base/file_bytes.h"
 #include "bench_stages/decode.h"
+#include "bench_stages/float_decode.h"
 #include "bench_stages/gain_map.h"
 #include "bench_stages/key.h"
 #include "bench_stages/machine.h"
@@ -16,6 +17,7 @@
 #include "commands.h"
 #include "playback_options.h"
 #include "rgbe/decoder.h"
+#include "scene/frame_format.h"
 
 namespace hdrcast {
 namespace {
@@ -46,9 +48,9 @@ Command add_bench_command(CLI::App& app) {
                                  "Error against run time for each stage and method (decode "
                                  "[FILE...], key, tonemap, shade, stability, pipeline, gain_map "
                                  "[FILE...])");
-  cmd->add_option(
-      "ARGS", o->args,
-      "Stages to run (default: all); after 'decode' or 'gain_map', RGBE files to measure");
+  cmd->add_option("ARGS", o->args,
+                  "Stages to run (default: all); after 'decode', frame files (.hdr, .exr, .pfm, "
+                  ".tif) to measure; after 'gain_map', RGBE files");
   cmd->add_flag("--json", o->json, "Print one JSON array of rows instead of the Markdown table");
   cmd->add_option("--markdown", o->markdown, "Also write the table as Markdown to this file");
   cmd->add_option("--plot", o->plot, "Also write a plot of error against time (SVG) to this file");
@@ -127,6 +129,17 @@ Command add_bench_command(CLI::App& app) {
                 rows.insert(rows.end(), r.begin(), r.end());
                 continue;
               }
+              std::vector<std::string> float_files, rgbe_files;
+              for (const std::string& f : files)
+                (frame_format_of(f).value_or(FrameFormat::rgbe) == FrameFormat::rgbe ? rgbe_files
+                                                                                     : float_files)
+                    .push_back(f);
+              if (!float_files.empty()) {
+                auto r = bench_float_decode(float_files, o->seconds);
+                rows.insert(rows.end(), r.begin(), r.end());
+                if (rgbe_files.empty()) continue;
+              }
+              files = rgbe_files;
               std::vector<DecodeBenchInput> inputs;
               if (files.empty()) {
                 inputs = default_decode_inputs();

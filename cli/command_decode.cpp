@@ -12,8 +12,8 @@ namespace hdrcast {
 
 Command add_decode_command(CLI::App& app) {
   struct Options {
-    std::string file, out, convention = "radiance", kernel = "auto";
-    bool raw = false;
+    std::string file, out, convention = "radiance", kernel = "auto", compression;
+    bool raw = false, half = false;
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand(
@@ -26,6 +26,10 @@ Command add_decode_command(CLI::App& app) {
                   "radiance: (m+0.5)/256*2^(E-128); rgbe: m/256*2^(E-128)")
       ->check(CLI::IsMember({"radiance", "rgbe"}));
   cmd->add_flag("--raw", o->raw, "Keep file values (do not divide out EXPOSURE and COLORCORR)");
+  cmd->add_flag("--half", o->half, "Half channels (.exr, .tif), as renderers write them");
+  cmd->add_option("--compression", o->compression,
+                  "OpenEXR or TIFF compression as OpenImageIO names it (zip, zips, piz, dwaa, "
+                  "dwab, pxr24, b44, rle, none; default: OpenImageIO's)");
   cmd->add_option("--kernel", o->kernel,
                   "auto, scalar, sse2, avx2 or avx512 (default: HDRCAST_KERNEL or auto; the "
                   "decoder uses AVX2 under avx512)");
@@ -47,8 +51,11 @@ Command add_decode_command(CLI::App& app) {
               fmt::print(stderr, "hdrcast decode: {}\n", header.error().message);
               return kExitFailure;
             }
-            Result<void> written =
-                ext == ".hdr" ? write_rgbe_file(o->out, image) : write_float_image(o->out, image);
+            FloatWriteOptions form;
+            form.half = o->half;
+            form.compression = o->compression;
+            Result<void> written = ext == ".hdr" ? write_rgbe_file(o->out, image)
+                                                 : write_float_image(o->out, image, form);
             if (!written) {
               fmt::print(stderr, "hdrcast decode: {}\n", written.error().message);
               return kExitFailure;

@@ -1,13 +1,15 @@
 #!/usr/bin/env python3
 """hdrcast's whole pipeline against FFmpeg's on the same frames: the procedural sky and the real
 pictures (blender-data's city, forest and night, fitted by `hdrcast generate --size`), at 1080p
-and 4K. hdrcast runs `soak` on RLE .hdr files (decode, key, adaptation, tone map, JPEG q85);
-FFmpeg runs
+and 4K, in each of --forms. Form rgbe: hdrcast runs `soak` on RLE .hdr files (decode, key,
+adaptation, tone map, JPEG q85) and FFmpeg
 
     ffmpeg -i %04d.pfm -vf tonemap=reinhard,format=yuvj420p -c:v mjpeg -q:v Q -f mjpeg
 
-on PFM copies of them (-qmin 1 so that Q may be 1; -stream_loop so both play each frame
---loops times), Q chosen so its JPEG bytes come closest to
+on PFM copies of them. Forms exr-half-zip, exr-half-piz, exr-half-dwaa, exr-float-zip: both read
+the same OpenEXR files (`hdrcast decode --out F.exr --half --compression zip` makes them), FFmpeg
+by its own EXR decoder (`-i %04d.exr`). -qmin 1 so that Q may be 1; -stream_loop so both play
+each frame --loops times; Q chosen so its JPEG bytes come closest to
 hdrcast's; its fixed Reinhard curve (no adaptation) makes some pictures darker than ours, which
 no Q makes up for (the table shows both sizes). Both get the
 same two cores; the rate is frames over the process's wall clock (start-up included, for both)
@@ -50,15 +52,26 @@ def mean_jpeg_bytes_of_mjpeg(path, frames):
     return os.path.getsize(path) / frames
 
 
-def bench_input(exe, name, seq, frames, loops, rounds, kernel, work):
-    """One sequence folder: FFmpeg's byte-matched quality, then hdrcast soak and FFmpeg in turn."""
-    pfm = os.path.join(work, "pfm")
-    os.makedirs(pfm, exist_ok=True)
-    hdrs = sorted(f for f in os.listdir(seq) if f.endswith(".hdr"))
-    for f in hdrs:
+def make_form(exe, seq, form, work):
+    """The .hdr sequence `seq` in `form`: (the folder hdrcast plays, FFmpeg's input pattern, the
+    folders to remove after)."""
+    out = os.path.join(work, form)
+    os.makedirs(out, exist_ok=True)
+    if form == "rgbe":
+        ext, extra = "pfm", []
+    else:
+        _, kind, compression = form.split("-")
+        ext, extra = "exr", ["--compression", compression] + (["--half"] if kind == "half" else [])
+    for f in sorted(f for f in os.listdir(seq) if f.endswith(".hdr")):
         subprocess.run([exe, "decode", os.path.join(seq, f), "--out",
-                        os.path.join(pfm, f[:-4] + ".pfm")], check=True, stdout=subprocess.DEVNULL,
-                       stderr=subprocess.DEVNULL)
+                        os.path.join(out, f[:-4] + "." + ext)] + extra, check=True,
+                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    return (seq if form == "rgbe" else out), os.path.join(out, "%04d." + ext), [out]
+
+
+def bench_input(exe, name, seq, frames, loops, rounds, kernel, work, form="rgbe"):
+    """One sequence folder: FFmpeg's byte-matched quality, then hdrcast soak and FFmpeg in turn."""
+    seq, pattern, made = make_form(exe, seq, form, work)
     # hdrcast's bytes at q85, as it maps them (render writes every frame once).
     out = os.path.join(work, "render")
     subprocess.run([exe, "render", seq, "--no-loop", "--out", out, "--kernel", kernel], check=True,
@@ -70,7 +83,7 @@ def bench_input(exe, name, seq, frames, loops, rounds, kernel, work):
     best = None
     for q in range(1, 10):
         mj = os.path.join(work, f"trial{q}.mjpg")
-        subprocess.run(ffmpeg_cmd(os.path.join(pfm, "%04d.pfm"), q, mj, trial), check=True)
+        subprocess.run(ffmpeg_cmd(pattern, q, mj, trial), check=True)
         b = mean_jpeg_bytes_of_mjpeg(mj, trial)
         if best is None or abs(b - ours_bytes) < abs(best[1] - ours_bytes):
             best = (q, b)
@@ -86,18 +99,20 @@ def bench_input(exe, name, seq, frames, loops, rounds, kernel, work):
             r = json.load(fh)
         if r["frames"] != played:
             raise SystemExit(f"bench_ffmpeg: hdrcast soak played {r['frames']} of {played} frames")
-        f_wall, f_cpu = run_timed(ffmpeg_cmd(os.path.join(pfm, "%04d.pfm"), q, mj, loops=loops))
+        f_wall, f_cpu = run_timed(ffmpeg_cmd(pattern, q, mj, loops=loops))
         runs.append({"fps": played / wall, "cpu_ms": 1000 * cpu / played,
                      "ffmpeg_fps": played / f_wall, "ffmpeg_cpu_ms": 1000 * f_cpu / played,
                      "kernel": r.get("kernel", kernel)})
     f_bytes = os.path.getsize(mj) / played
-    shutil.rmtree(pfm)
+    for d in made:
+        shutil.rmtree(d)
     shutil.rmtree(out)
     ratios = [x["fps"] / x["ffmpeg_fps"] for x in runs]
     mid = sorted(range(len(runs)), key=lambda i: ratios[i])[(len(runs) - 1) // 2]
     m = runs[mid]  # the round with the median rate ratio (the lower middle one when even)
     return {
         "input": name,
+        "form": form,
         "kernel": m["kernel"],
         "rounds": runs,
         "hdrcast_fps": m["fps"],
@@ -128,6 +143,9 @@ def main():
     ap.add_argument("--pictures", default="third_party_data/blender-studiolights")
     ap.add_argument("--inputs", default="sky,city,forest,night")
     ap.add_argument("--sizes", default="1920x1080,3840x2160")
+    ap.add_argument("--forms", default="rgbe,exr-half-zip,exr-half-piz,exr-half-dwaa,exr-float-zip",
+                    help="the frame files both read: rgbe (.hdr for hdrcast, PFM for FFmpeg) or "
+                         "exr-{half,float}-COMPRESSION (the same .exr for both)")
     ap.add_argument("--json", help="also write the rows here")
     a = ap.parse_args()
     if a.rounds < 1:
@@ -150,22 +168,23 @@ def main():
                     gen += ["--from", src]
                 subprocess.run(gen, check=True, stdout=subprocess.DEVNULL,
                                stderr=subprocess.DEVNULL)
-                row = bench_input(a.exe, name, os.path.join(work, name), frames, a.loops,
-                                  a.rounds, a.kernel, work)
-                row["size"] = size
-                rows.append(row)
-                each = ", ".join(f"{x['fps'] / x['ffmpeg_fps']:.2f}x" for x in row["rounds"])
-                print(f"bench_ffmpeg: {name} {size}: {row['fps_ratio']:.2f}x the rate "
-                      f"(rounds {each}), {row['cpu_ratio']:.2f}x less CPU a frame",
-                      file=sys.stderr)
+                for form in a.forms.split(","):
+                    row = bench_input(a.exe, name, os.path.join(work, name), frames, a.loops,
+                                      a.rounds, a.kernel, work, form)
+                    row["size"] = size
+                    rows.append(row)
+                    each = ", ".join(f"{x['fps'] / x['ffmpeg_fps']:.2f}x" for x in row["rounds"])
+                    print(f"bench_ffmpeg: {name} {size} {form}: {row['fps_ratio']:.2f}x the rate "
+                          f"(rounds {each}), {row['cpu_ratio']:.2f}x less CPU a frame",
+                          file=sys.stderr)
             finally:
                 shutil.rmtree(work, ignore_errors=True)
-    print("| input | size | kernel | hdrcast fps | hdrcast CPU ms/frame | hdrcast KB | FFmpeg "
+    print("| input | size | form | kernel | hdrcast fps | hdrcast CPU ms/frame | hdrcast KB | FFmpeg "
           "-q:v | FFmpeg fps | FFmpeg CPU ms/frame | FFmpeg KB | rate ratio | ratio range | "
           "CPU ratio |")
-    print("|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|")
+    print("|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|")
     for r in rows:
-        print(f"| {r['input']} | {r['size']} | {r['kernel']} | {r['hdrcast_fps']:.1f} | "
+        print(f"| {r['input']} | {r['size']} | {r['form']} | {r['kernel']} | {r['hdrcast_fps']:.1f} | "
               f"{r['hdrcast_cpu_ms_per_frame']:.2f} | {r['hdrcast_jpeg_bytes'] / 1000:.0f} | "
               f"{r['ffmpeg_q']} | {r['ffmpeg_fps']:.1f} | {r['ffmpeg_cpu_ms_per_frame']:.2f} | "
               f"{r['ffmpeg_jpeg_bytes'] / 1000:.0f} | {r['fps_ratio']:.2f}x | "

@@ -16,6 +16,7 @@
 #include "base/file_bytes.h"
 #include "bench_stages/thread_cpu.h"
 #include "exposure/exposure_controller.h"
+#include "image_io/float_image_io.h"
 #include "pipeline/frame_hub.h"
 #include "pipeline/jpeg_encoder.h"
 #include "pipeline/path_choice.h"
@@ -34,17 +35,25 @@ void sequence_frame(const FloatImage& base, int i, FloatImage& frame) {
   for (float& v : frame.rgb) v *= scale;
 }
 
-std::string write_sequence(const FloatImage& base, const std::string& name, int frames) {
+// The sequence in tmpfs as RGBE, or as OpenEXR when `exr` is given.
+std::string write_sequence(const FloatImage& base, const std::string& name, int frames,
+                           const FloatWriteOptions* exr = nullptr) {
   const std::filesystem::path tmp = std::filesystem::exists("/dev/shm") ? "/dev/shm" : "/tmp";
   const std::filesystem::path dir = tmp / fmt::format("hdrcast-bench-{}-{}", getpid(), name);
   std::filesystem::create_directories(dir);
   FloatImage frame;
   for (int i = 0; i < frames; ++i) {
     sequence_frame(base, i, frame);
-    (void)write_rgbe_file((dir / fmt::format("{:04d}.hdr", i)).string(), frame);
+    const std::string path = (dir / fmt::format("{:04d}.{}", i, exr ? "exr" : "hdr")).string();
+    (void)(exr ? write_float_image(path, frame, *exr) : write_rgbe_file(path, frame));
   }
   return dir.string();
 }
+
+// The OpenEXR forms a 1080p sequence is also played in: half in the three compressions
+// renderers write most (ZIP is Blender's and Arnold's default), and float ZIP.
+const FloatWriteOptions kExrForms[] = {
+    {true, "zip"}, {true, "piz"}, {true, "dwaa"}, {false, "zip"}};
 
 // The median over `runs` calls of f(i) (i = 0, 1, ...) of the calling thread's CPU time, ms,
 // after one untimed call for each of the `warm` buffers f cycles through: a buffer's first
@@ -252,6 +261,31 @@ BenchRow run_variant(const Scene& base_scene, const std::vector<FrameRef>& frame
   return r;
 }
 
+// The default configuration on the same frames in each OpenEXR form; `rgbe` is its row on the
+// RGBE sequence, the ratio's base.
+void add_exr_rows(const BenchInput& input, const std::string& name, const BenchRow& rgbe,
+                  const PipelineBenchSettings& settings, std::vector<BenchRow>& rows) {
+  const Variant& v = kVariants[std::size(kVariants) - 1];
+  for (const FloatWriteOptions& form : kExrForms) {
+    const std::string exr_name =
+        fmt::format("{}-exr-{}-{}-{}x{}", input.name, form.half ? "half" : "float",
+                    form.compression, input.base.width, input.base.height);
+    Scene scene;
+    scene.name = exr_name;
+    scene.frames = write_sequence(input.base, exr_name, 30, &form) + "/%04d.exr";
+    scene.fps = 30;
+    if (auto frames = resolve_frames(scene)) {
+      BenchRow r = run_variant(scene, *frames, v, settings.isa, input.base.width, input.base.height,
+                               settings.min_seconds);
+      r.extra["x_rgbe_sequence"] = r.extra["fps"].get<double>() / rgbe.extra["fps"].get<double>();
+      r.extra["rgbe_sequence"] = name;
+      rows.push_back(r);
+    }
+    std::error_code ec;
+    std::filesystem::remove_all(std::filesystem::path(scene.frames).parent_path(), ec);
+  }
+}
+
 }  // namespace
 
 std::vector<BenchRow> bench_pipeline(const PipelineBenchSettings& settings) {
@@ -312,6 +346,7 @@ std::vector<BenchRow> bench_pipeline(const PipelineBenchSettings& settings) {
           if (r.extra.contains("cpu_ms_per_frame"))
             r.extra["cpu_over_stages_alone"] = r.extra["cpu_ms_per_frame"].get<double>() / sum;
           rows.push_back(r);
+          if (v.measured && size.w == 1920) add_exr_rows(input, name, r, settings, rows);
         }
       }
       std::error_code ec;
@@ -334,7 +369,7 @@ std::string pipeline_markdown(const std::vector<BenchRow>& rows) {
     const auto& e = r.extra;
     const auto pct = [&](const char* k) { return fmt::format("{:.0f} %", 100 * num(e, k)); };
     out += fmt::format(
-        "| {} | {}{} | {:.1f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {} | {} | {} | {} | "
+        "| {} | {}{} | {:.1f} | {} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {} | {} | {} | {} | "
         "{} "
         "| {:.0f} |\n",
         r.input, r.method,
@@ -342,10 +377,13 @@ std::string pipeline_markdown(const std::vector<BenchRow>& rows) {
             ? fmt::format(" (default: {}, {} frames)", e.value("tone_path", ""),
                           e.value("rgbe_frames", true) ? "RGBE" : "float")
             : "",
-        num(e, "fps"), num(e, "x_float_map_alone"), num(e, "cpu_ms_per_frame"),
-        num(e, "cores_busy"), num(e, "stages_alone_ms"), num(e, "cpu_over_stages_alone"),
-        pct("share_decode_thread"), pct("share_map_thread"), pct("share_row_helper"),
-        pct("share_encoders"), pct("share_other"), num(e, "jpeg_bytes") / 1000);
+        num(e, "fps"),
+        e.contains("x_rgbe_sequence") ? fmt::format("{:.2f} of RGBE", num(e, "x_rgbe_sequence"))
+                                      : fmt::format("{:.2f}", num(e, "x_float_map_alone")),
+        num(e, "cpu_ms_per_frame"), num(e, "cores_busy"), num(e, "stages_alone_ms"),
+        num(e, "cpu_over_stages_alone"), pct("share_decode_thread"), pct("share_map_thread"),
+        pct("share_row_helper"), pct("share_encoders"), pct("share_other"),
+        num(e, "jpeg_bytes") / 1000);
   }
   for (const BenchRow& r : rows)
     if (r.extra.contains("paths_why")) {

@@ -16,8 +16,6 @@
 namespace hdrcast {
 namespace {
 
-constexpr int kMaxSide = 1 << 17;  // as exr_frame_reader.cpp: no frame is wider or taller
-
 // The first message OpenEXR's core reports for a context (it reports each, from any thread).
 struct ErrorSink {
   std::mutex mutex;
@@ -148,8 +146,8 @@ bool read_scanline_chunks(const std::string& path, int part, const std::vector<s
   exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
   init.error_handler_fn = on_error;
   init.user_data = &sink;
-  init.max_image_width = init.max_image_height = kMaxSide;
-  init.max_tile_width = init.max_tile_height = kMaxSide;
+  init.max_image_width = init.max_image_height = kMaxExrSide;
+  init.max_tile_width = init.max_tile_height = kMaxExrSide;
   Job job;
   job.part = part;
   job.names = &names;

@@ -10,6 +10,10 @@
 
 namespace hdrcast {
 
+// No frame is wider or taller: OpenEXR sizes its line buffers from the header's data window,
+// so a forged width is refused before a buffer is made.
+constexpr int kMaxExrSide = 1 << 17;
+
 // Where the chunks go: the data window, `channels` interleaved samples a pixel (the names'
 // order), each half (2 bytes) or float (4 bytes).
 struct ChunkTarget {

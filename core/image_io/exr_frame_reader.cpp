@@ -18,6 +18,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <iterator>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -30,10 +31,6 @@
 
 namespace hdrcast {
 namespace {
-
-// No frame is wider or taller: OpenEXR sizes its line buffers from the header's data window,
-// so a forged width must be refused before a buffer is made.
-constexpr int kMaxSide = 1 << 17;
 
 // The data window as read: `channels` interleaved samples a pixel, half or float.
 struct Staging {
@@ -51,13 +48,16 @@ thread_local std::vector<float> t_row;
 
 // Copies (half: converts) the part of the data window inside the display window to `out`.
 void place(const Staging& s, int full_x, int full_y, HalfRowKernel convert, FloatImage& out) {
-  const int x0 = std::max(s.x, full_x), x1 = std::min(s.x + s.width, full_x + out.width);
-  const int y0 = std::max(s.y, full_y), y1 = std::min(s.y + s.height, full_y + out.height);
+  // In 64 bits: a window's origin may be anywhere in the 32-bit range.
+  const int64_t x0 = std::max<int64_t>(s.x, full_x);
+  const int64_t x1 = std::min<int64_t>(int64_t(s.x) + s.width, int64_t(full_x) + out.width);
+  const int64_t y0 = std::max<int64_t>(s.y, full_y);
+  const int64_t y1 = std::min<int64_t>(int64_t(s.y) + s.height, int64_t(full_y) + out.height);
   if (x0 >= x1) return;
   const size_t run = size_t(x1 - x0), stride = size_t(s.channels);
-  for (int y = y0; y < y1; ++y) {
+  for (int64_t y = y0; y < y1; ++y) {
     const size_t at = (size_t(y - s.y) * size_t(s.width) + size_t(x0 - s.x)) * stride;
-    float* o = out.row(y - full_y) + size_t(x0 - full_x) * 3;
+    float* o = out.row(int(y - full_y)) + size_t(x0 - full_x) * 3;
     if (s.channels == 3 && s.half) {
       convert(s.halves + at, o, run * 3);
       continue;
@@ -66,11 +66,13 @@ void place(const Staging& s, int full_x, int full_y, HalfRowKernel convert, Floa
       std::memcpy(o, s.floats + at, run * 3 * sizeof(float));
       continue;
     }
-    const float* in = s.floats + at;
+    const float* in;
     if (s.half) {
       t_row.resize(run * stride);
       convert(s.halves + at, t_row.data(), run * stride);
       in = t_row.data();
+    } else {
+      in = s.floats + at;
     }
     for (size_t i = 0; i < run; ++i)
       for (size_t c = 0; c < 3; ++c) o[i * 3 + c] = in[i * stride + (s.channels == 1 ? 0 : c)];
@@ -79,6 +81,13 @@ void place(const Staging& s, int full_x, int full_y, HalfRowKernel convert, Floa
 
 const char* type_name(Imf::PixelType t) {
   return t == Imf::HALF ? "half" : t == Imf::FLOAT ? "float" : "uint";
+}
+
+// As OpenImageIO and `oiiotool --compression` name them.
+const char* compression_name(Imf::Compression c) {
+  static const char* const names[] = {"none",  "rle", "zips", "zip",  "piz",
+                                      "pxr24", "b44", "b44a", "dwaa", "dwab"};
+  return unsigned(c) < std::size(names) ? names[c] : "unknown";
 }
 
 // One line: OpenEXR's messages may hold newlines.
@@ -239,6 +248,7 @@ int read(const std::string& path, const FloatReadOptions& options, FloatImage& o
   info.layer = choice.layer;
   info.channels = list_of(names);
   info.pixel_type = type_name(header.channels().findChannel(names[0])->type);
+  info.compression = compression_name(header.compression());
   info.part = choice.part;
   info.parts = parts;
   info.data_window_placed = placed;
@@ -264,8 +274,8 @@ int read(const std::string& path, const FloatReadOptions& options, FloatImage& o
 
 int read_exr_frame(const std::string& path, const FloatReadOptions& options, FloatImage& out,
                    FloatFrameInfo& info, std::string& error) {
-  Imf::Header::setMaxImageSize(kMaxSide, kMaxSide);
-  Imf::Header::setMaxTileSize(kMaxSide, kMaxSide);
+  Imf::Header::setMaxImageSize(kMaxExrSide, kMaxExrSide);
+  Imf::Header::setMaxTileSize(kMaxExrSide, kMaxExrSide);
   try {
     return read(path, options, out, info, error);
   } catch (const std::exception& e) {

@@ -85,8 +85,12 @@ Result<void> write_pfm(const std::string& path, const FloatImage& image) {
 
 }  // namespace
 
-Result<void> read_float_frame(const std::string& path, const FloatReadOptions& options,
-                              FloatImage& out, FloatFrameInfo* info) {
+namespace {
+
+// A read through one of the module's readers, with the kernel resolved.
+Result<void> read_with(decltype(OpenImageIoModule::read) OpenImageIoModule::*reader,
+                       const std::string& path, const FloatReadOptions& options, FloatImage& out,
+                       FloatFrameInfo* info) {
   const Loaded& l = loaded_module();
   if (!l.module) return Error{ErrorCode::io, fmt::format("{}: cannot read: {}", path, l.error)};
   FloatReadOptions resolved = options;
@@ -97,10 +101,23 @@ Result<void> read_float_frame(const std::string& path, const FloatReadOptions& o
   }
   std::string error;
   FloatFrameInfo read_info;
-  if (const int code = l.module->read(path, resolved, out, read_info, error); code != 0)
+  if (const int code = (l.module->*reader)(path, resolved, out, read_info, error); code != 0)
     return module_error(code, std::move(error));
   if (info) *info = std::move(read_info);
   return {};
+}
+
+}  // namespace
+
+Result<void> read_float_frame(const std::string& path, const FloatReadOptions& options,
+                              FloatImage& out, FloatFrameInfo* info) {
+  return read_with(&OpenImageIoModule::read, path, options, out, info);
+}
+
+Result<void> read_float_frame_by_openimageio(const std::string& path,
+                                             const FloatReadOptions& options, FloatImage& out,
+                                             FloatFrameInfo* info) {
+  return read_with(&OpenImageIoModule::read_by_openimageio, path, options, out, info);
 }
 
 Result<void> read_float_image(const std::string& path, FloatImage& out) {
@@ -116,12 +133,13 @@ Result<std::string> describe_float_file(const std::string& path) {
   return json;
 }
 
-Result<void> write_float_image(const std::string& path, const FloatImage& image) {
+Result<void> write_float_image(const std::string& path, const FloatImage& image,
+                               const FloatWriteOptions& options) {
   if (std::filesystem::path(path).extension() == ".pfm") return write_pfm(path, image);
   const Loaded& l = loaded_module();
   if (!l.module) return Error{ErrorCode::io, fmt::format("{}: cannot write: {}", path, l.error)};
   std::string error;
-  if (const int code = l.module->write(path, image, error); code != 0)
+  if (const int code = l.module->write(path, image, options, error); code != 0)
     return module_error(code, std::move(error));
   return {};
 }

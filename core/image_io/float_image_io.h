@@ -27,10 +27,11 @@ struct FloatReadOptions {
 
 // What was read, for `info` and the logs.
 struct FloatFrameInfo {
-  std::string layer;       // the layer read ("" for the unnamed one)
-  std::string channels;    // the channel names read, e.g. "R,G,B" or "Y"
-  std::string pixel_type;  // of those channels as stored: "half", "float", "uint", ...
-  int part = 0;            // the part (subimage) read, of `parts`
+  std::string layer;        // the layer read ("" for the unnamed one)
+  std::string channels;     // the channel names read, e.g. "R,G,B" or "Y"
+  std::string pixel_type;   // of those channels as stored: "half", "float", "uint", ...
+  std::string compression;  // as the format names it: "zip", "piz", "dwaa", ... ("" if none)
+  int part = 0;             // the part (subimage) read, of `parts`
   int parts = 1;
   bool data_window_placed = false;   // the data window differed from the display window
   bool primaries_converted = false;  // chromaticities other than Rec.709 were converted
@@ -42,15 +43,28 @@ struct FloatFrameInfo {
 Result<void> read_float_frame(const std::string& path, const FloatReadOptions& options,
                               FloatImage& out, FloatFrameInfo* info = nullptr);
 
+// The same frame through OpenImageIO's own reader of the format, for the benchmarks: for .exr,
+// the baseline our OpenEXR reader is measured against.
+Result<void> read_float_frame_by_openimageio(const std::string& path,
+                                             const FloatReadOptions& options, FloatImage& out,
+                                             FloatFrameInfo* info = nullptr);
+
 // Reads the first three channels as float RGB (one channel is repeated as grey), reusing
 // out's storage.
 Result<void> read_float_image(const std::string& path, FloatImage& out);
 // A float file's parts (windows, channels and types, compression, tiles, chromaticities, pixel
 // aspect), its layers and the channels a frame reads, as a JSON object's text (`hdrcast info`).
 Result<std::string> describe_float_file(const std::string& path);
+// How a float file is written (the formats that have the choice: OpenEXR, TIFF).
+struct FloatWriteOptions {
+  bool half = false;        // half channels, else float
+  std::string compression;  // as OpenImageIO names it ("zip", "piz", "dwaa", ...); "": its default
+};
+
 // Writes float RGB; the extension picks the format (.pfm is written here, the rest by
 // OpenImageIO).
-Result<void> write_float_image(const std::string& path, const FloatImage& image);
+Result<void> write_float_image(const std::string& path, const FloatImage& image,
+                               const FloatWriteOptions& options = {});
 // OpenImageIO's version string, for reports.
 std::string openimageio_version();
 

@@ -1,6 +1,7 @@
 // Half to float, scalar and F16C (half_to_float.h).
 #include "image_io/half_to_float.h"
 
+#include <cpuid.h>
 #include <immintrin.h>
 
 #include <cstring>
@@ -49,9 +50,15 @@ __attribute__((target("avx,f16c"))) void half_row_to_float_f16c(const uint16_t* 
   for (; i < n; ++i) out[i] = _cvtsh_ss(in[i]);
 }
 
+bool cpu_has_f16c() {
+  unsigned a = 0, b = 0, c = 0, d = 0;
+  return __get_cpuid(1, &a, &b, &c, &d) && (c & bit_F16C);
+}
+
 HalfRowKernel half_row_kernel(KernelIsa isa) {
+  // cpu_supports(avx2) has checked that the system saves the ymm registers.
   const bool f16c = (isa == KernelIsa::avx2 || isa == KernelIsa::avx512) &&
-                    __builtin_cpu_supports("f16c") && __builtin_cpu_supports("avx");
+                    cpu_supports(KernelIsa::avx2) && cpu_has_f16c();
   return f16c ? half_row_to_float_f16c : half_row_to_float_scalar;
 }
 

@@ -17,6 +17,9 @@ using HalfRowKernel = void (*)(const uint16_t* in, float* out, size_t n);
 void half_row_to_float_scalar(const uint16_t* in, float* out, size_t n);
 void half_row_to_float_f16c(const uint16_t* in, float* out, size_t n);  // needs F16C and AVX
 
+// Whether the CPU has F16C (CPUID 1, ECX bit 29).
+bool cpu_has_f16c();
+
 // The conversion for `isa`: F16C for avx2 and avx512 (every such CPU has it), else scalar.
 HalfRowKernel half_row_kernel(KernelIsa isa);
 

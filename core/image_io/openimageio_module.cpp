@@ -119,9 +119,9 @@ int describe_image(const std::string& path, std::string& json_out, std::string& 
   return 0;
 }
 
-int read_image(const std::string& path, const FloatReadOptions& options, FloatImage& out,
-               FloatFrameInfo& info, std::string& error) {
-  if (lower_extension(path) == ".exr") return read_exr_frame(path, options, out, info, error);
+// A frame by OpenImageIO's own reader of its format (for .exr the benchmarks' baseline).
+int read_by_openimageio(const std::string& path, const FloatReadOptions& options, FloatImage& out,
+                        FloatFrameInfo& info, std::string& error) {
   std::string why;
   auto in = open_by_extension(path, why);
   if (!in) {
@@ -194,6 +194,7 @@ int read_image(const std::string& path, const FloatReadOptions& options, FloatIm
   info.layer = choice.layer;
   info.channels = list_of(chosen_names(choice, spec.channelnames));
   info.pixel_type = stored.c_str();
+  info.compression = spec.get_string_attribute("compression");
   info.part = choice.part;
   info.parts = parts;
   info.data_window_placed = placed;
@@ -210,13 +211,22 @@ int read_image(const std::string& path, const FloatReadOptions& options, FloatIm
   return 0;
 }
 
-int write_image(const std::string& path, const FloatImage& image, std::string& error) {
+int read_image(const std::string& path, const FloatReadOptions& options, FloatImage& out,
+               FloatFrameInfo& info, std::string& error) {
+  if (lower_extension(path) == ".exr") return read_exr_frame(path, options, out, info, error);
+  return read_by_openimageio(path, options, out, info, error);
+}
+
+int write_image(const std::string& path, const FloatImage& image, const FloatWriteOptions& options,
+                std::string& error) {
   auto file = OIIO::ImageOutput::create(path);
   if (!file) {
     error = fmt::format("{}: no writer for this extension: {}", path, OIIO::geterror());
     return status_of(ErrorCode::usage);
   }
-  OIIO::ImageSpec spec(image.width, image.height, 3, OIIO::TypeDesc::FLOAT);
+  OIIO::ImageSpec spec(image.width, image.height, 3,
+                       options.half ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT);
+  if (!options.compression.empty()) spec.attribute("compression", options.compression);
   if (!file->open(path, spec) || !file->write_image(OIIO::TypeDesc::FLOAT, image.rgb.data()) ||
       !file->close()) {
     error = fmt::format("{}: cannot write: {}", path, file->geterror());
@@ -225,8 +235,8 @@ int write_image(const std::string& path, const FloatImage& image, std::string& e
   return 0;
 }
 
-const OpenImageIoModule kModule = {kOpenImageIoModuleAbi, read_image, write_image, describe_image,
-                                   OIIO_VERSION_STRING};
+const OpenImageIoModule kModule = {kOpenImageIoModuleAbi, read_image,     read_by_openimageio,
+                                   write_image,           describe_image, OIIO_VERSION_STRING};
 
 }  // namespace
 }  // namespace hdrcast

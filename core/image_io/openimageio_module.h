@@ -17,7 +17,11 @@ struct OpenImageIoModule {
   // 0 on success, else status_of(code) with the message in `error`.
   int (*read)(const std::string& path, const FloatReadOptions& options, FloatImage& out,
               FloatFrameInfo& info, std::string& error);
-  int (*write)(const std::string& path, const FloatImage& image, std::string& error);
+  // The same through OpenImageIO's own reader of the format (the benchmarks' baseline for .exr).
+  int (*read_by_openimageio)(const std::string& path, const FloatReadOptions& options,
+                             FloatImage& out, FloatFrameInfo& info, std::string& error);
+  int (*write)(const std::string& path, const FloatImage& image, const FloatWriteOptions& options,
+               std::string& error);
   // A JSON object of the file's parts, layers and what a frame reads (float_image_io.h).
   int (*describe)(const std::string& path, std::string& json, std::string& error);
   const char* version;

@@ -60,7 +60,7 @@ TEST(HalfToFloat, EveryKernelGivesTheScalarBitsForEveryHalf) {
 TEST(HalfToFloat, AvxKernelsUseF16cAndTheOthersTheScalarConversion) {
   EXPECT_EQ(half_row_kernel(KernelIsa::scalar), &half_row_to_float_scalar);
   EXPECT_EQ(half_row_kernel(KernelIsa::sse2), &half_row_to_float_scalar);
-  if (cpu_supports(KernelIsa::avx2) && __builtin_cpu_supports("f16c")) {
+  if (cpu_supports(KernelIsa::avx2) && cpu_has_f16c()) {
     EXPECT_EQ(half_row_kernel(KernelIsa::avx2), &half_row_to_float_f16c);
   }
 }
