@@ -81,7 +81,7 @@ set_source_files_properties(gain_map/gain_map.cpp PROPERTIES COMPILE_OPTIONS "-f
 # brings some 260 shared libraries, 0.4 s of CPU and 110 MB at start-up, which only a command
 # that reads or writes another format should pay. hdrcast_image_io is the loader and PFM.
 add_library(hdrcast_openimageio MODULE image_io/openimageio_module.cpp image_io/chromaticities.cpp
-  image_io/exr_frame_reader.cpp image_io/exr_chunk_reader.cpp image_io/layer_choice.cpp image_io/half_to_float.cpp
+  image_io/exr_frame_reader.cpp image_io/exr_chunk_reader.cpp image_io/exr_header_check.cpp image_io/layer_choice.cpp image_io/half_to_float.cpp
   base/color_matrix.cpp base/kernel_isa.cpp base/error.cpp)
 set_target_properties(hdrcast_openimageio PROPERTIES PREFIX "" OUTPUT_NAME hdrcast-openimageio
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR} CXX_VISIBILITY_PRESET hidden)

@@ -20,6 +20,7 @@ namespace {
 struct ErrorSink {
   std::mutex mutex;
   std::string first;
+  exr_result_t code = EXR_ERR_SUCCESS;
 };
 
 void on_error(exr_const_context_t context, exr_result_t code, const char* message) {
@@ -27,7 +28,27 @@ void on_error(exr_const_context_t context, exr_result_t code, const char* messag
   if (exr_get_user_data(context, &user) != EXR_ERR_SUCCESS || !user) return;
   auto* sink = static_cast<ErrorSink*>(user);
   std::lock_guard<std::mutex> lock(sink->mutex);
-  if (sink->first.empty()) sink->first = message ? message : exr_get_default_error_message(code);
+  if (!sink->first.empty()) return;
+  sink->first = message ? message : exr_get_default_error_message(code);
+  sink->code = code;
+}
+
+// The reason a frame is counted under (a live folder counts failures by reason).
+ErrorCode reason_of(exr_result_t code) {
+  switch (code) {
+    case EXR_ERR_READ_IO:  // a read past the file's end
+      return ErrorCode::truncated;
+    case EXR_ERR_CORRUPT_CHUNK:
+    case EXR_ERR_BAD_CHUNK_LEADER:
+    case EXR_ERR_INVALID_SAMPLE_DATA:
+      return ErrorCode::corrupt;
+    case EXR_ERR_OUT_OF_MEMORY:
+      return ErrorCode::limit;
+    case EXR_ERR_FILE_ACCESS:
+      return ErrorCode::io;
+    default:
+      return ErrorCode::format;
+  }
 }
 
 // ZIP and ZIPS: zlib data inflated by libdeflate, then OpenEXR's two steps undone, the byte
@@ -141,7 +162,7 @@ class ChunkTask : public IlmThread::Task {
 }  // namespace
 
 bool read_scanline_chunks(const std::string& path, int part, const std::vector<std::string>& names,
-                          const ChunkTarget& target, std::string& error) {
+                          const ChunkTarget& target, std::string& error, ErrorCode& reason) {
   ErrorSink sink;
   exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
   init.error_handler_fn = on_error;
@@ -155,6 +176,11 @@ bool read_scanline_chunks(const std::string& path, int part, const std::vector<s
   auto fail = [&](const char* what) {
     error = fmt::format("{}: {}", path, sink.first.empty() ? what : sink.first);
     std::replace(error.begin(), error.end(), '\n', ' ');
+    reason = sink.first.empty() ? ErrorCode::corrupt : reason_of(sink.code);
+    // The core rebuilds the chunk table when its offsets point past the file's end, as a file
+    // cut short or still being written has them.
+    if (sink.first.find("reconstructing chunk table") != std::string::npos)
+      reason = ErrorCode::truncated;
     return false;
   };
   if (exr_start_read(&job.context, path.c_str(), &init) != EXR_ERR_SUCCESS)

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "base/error.h"
+
 namespace hdrcast {
 
 // No frame is wider or taller: OpenEXR sizes its line buffers from the header's data window,
@@ -23,8 +25,9 @@ struct ChunkTarget {
 };
 
 // Reads `names` of part `part` of `path` into `target`; false with a one-line message naming
-// the file and what is wrong (the target then holds no frame).
+// the file and what is wrong, and the reason it counts under (truncated, corrupt, limit, io or
+// format); the target then holds no frame.
 bool read_scanline_chunks(const std::string& path, int part, const std::vector<std::string>& names,
-                          const ChunkTarget& target, std::string& error);
+                          const ChunkTarget& target, std::string& error, ErrorCode& reason);
 
 }  // namespace hdrcast

@@ -20,11 +20,13 @@
 #include <cstring>
 #include <iterator>
 #include <mutex>
+#include <string_view>
 #include <thread>
 #include <vector>
 
 #include "image_io/chromaticities.h"
 #include "image_io/exr_chunk_reader.h"
+#include "image_io/exr_header_check.h"
 #include "image_io/half_to_float.h"
 #include "image_io/layer_choice.h"
 #include "image_io/openimageio_module.h"
@@ -132,7 +134,7 @@ bool chunk_reader_reads(const Imf::Header& header) {
 // chunk reader where it reads the part, else by OpenEXR's C++ API (which throws on error).
 bool read_channels(Imf::MultiPartInputFile& file, const std::string& path, int part,
                    const std::vector<std::string>& names, bool all_half, Staging& s,
-                   std::string& error) {
+                   std::string& error, ErrorCode& reason) {
   s.channels = int(names.size());
   s.half = all_half;
   const size_t samples = size_t(s.width) * size_t(s.height) * size_t(s.channels);
@@ -150,7 +152,7 @@ bool read_channels(Imf::MultiPartInputFile& file, const std::string& path, int p
   if (chunk_reader_reads(file.header(part))) {
     const ChunkTarget target{s.x,      s.y,      s.width,
                              s.height, all_half, reinterpret_cast<uint8_t*>(data)};
-    return read_scanline_chunks(path, part, names, target, error);
+    return read_scanline_chunks(path, part, names, target, error, reason);
   }
   Imf::InputPart in(file, part);
   const size_t x_stride = size * size_t(s.channels), y_stride = x_stride * size_t(s.width);
@@ -180,8 +182,10 @@ void start_chunk_threads() {
   });
 }
 
+// `pixels` is set once the header is read and the pixels are being read: an exception then is
+// a corrupt (or truncated) file, before it one of no frame format.
 int read(const std::string& path, const FloatReadOptions& options, FloatImage& out,
-         FloatFrameInfo& info, std::string& error) {
+         FloatFrameInfo& info, std::string& error, bool& pixels) {
   start_chunk_threads();
   Imf::MultiPartInputFile file(path.c_str(), Imf::globalThreadCount());
   const int parts = file.parts();
@@ -233,10 +237,18 @@ int read(const std::string& path, const FloatReadOptions& options, FloatImage& o
     return status_of(ErrorCode::format);
   }
   Staging s{data.min.x, data.min.y, int(data_w), int(data_h), 3, true, nullptr, nullptr};
+  if (!file.partComplete(choice.part)) {
+    error =
+        fmt::format("{}: part {} ends before its last chunk (cut short, or still being written)",
+                    path, choice.part);
+    return status_of(ErrorCode::truncated);
+  }
+  pixels = true;
+  ErrorCode reason = ErrorCode::format;
   if (choice.luminance_chroma)
     read_luminance_chroma(path, choice.layer, s);
-  else if (!read_channels(file, path, choice.part, names, all_half, s, error))
-    return status_of(ErrorCode::format);
+  else if (!read_channels(file, path, choice.part, names, all_half, s, error, reason))
+    return status_of(reason);
   out.resize(int(full_w), int(full_h));
   const bool placed =
       data.min.x != full.min.x || data.min.y != full.min.y || data_w != full_w || data_h != full_h;
@@ -276,14 +288,22 @@ int read_exr_frame(const std::string& path, const FloatReadOptions& options, Flo
                    FloatFrameInfo& info, std::string& error) {
   Imf::Header::setMaxImageSize(kMaxExrSide, kMaxExrSide);
   Imf::Header::setMaxTileSize(kMaxExrSide, kMaxExrSide);
+  if (std::string why; !exr_attributes_fit(path, why)) {
+    error = fmt::format("{}: {}", path, why);
+    return status_of(ErrorCode::format);
+  }
+  bool pixels = false;
   try {
-    return read(path, options, out, info, error);
+    return read(path, options, out, info, error, pixels);
   } catch (const std::exception& e) {
     error = fmt::format("{}: {}", path, one_line(e.what()));
+    // OpenEXR says "Early end of file" or "Unexpected end of file" for a short file.
+    if (std::string_view(e.what()).find("end of file") != std::string_view::npos)
+      return status_of(ErrorCode::truncated);
   } catch (...) {
     error = fmt::format("{}: unreadable OpenEXR file", path);
   }
-  return status_of(ErrorCode::format);
+  return status_of(pixels ? ErrorCode::corrupt : ErrorCode::format);
 }
 
 }  // namespace hdrcast

@@ -15,6 +15,7 @@
 
 #include "image_io/chromaticities.h"
 #include "image_io/exr_frame_reader.h"
+#include "image_io/exr_header_check.h"
 #include "image_io/layer_choice.h"
 
 namespace hdrcast {
@@ -33,6 +34,7 @@ std::string lower_extension(const std::string& path) {
 std::unique_ptr<OIIO::ImageInput> open_by_extension(const std::string& path, std::string& why) {
   // The reader by its format's name, so that no other reader looks at the file's bytes.
   const std::string ext = lower_extension(path);
+  if (ext == ".exr" && !exr_attributes_fit(path, why)) return nullptr;
   const char* format = ext == ".exr"                     ? "openexr"
                        : ext == ".pfm"                   ? "pnm"
                        : ext == ".tif" || ext == ".tiff" ? "tiff"

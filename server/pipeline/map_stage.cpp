@@ -189,7 +189,9 @@ bool MapStage::output_unchanged(const DecodedSlot& in, bool fresh, bool held, co
                             .quality = sc.quality,
                             .gain_map = f.gain_map,
                             .hdr_max_stops = f.gain_map ? sc.hdr_max_stops : 0.0};
-  const bool same = held && !fresh && inputs == last_inputs_ && demand == last_demand_;
+  // Render and soak make every frame they are asked for, the same or not.
+  const bool same = !s_.options.encode_always && held && !fresh && inputs == last_inputs_ &&
+                    demand == last_demand_;
   last_inputs_ = inputs;
   last_demand_ = demand;
   return same;

@@ -66,6 +66,22 @@ TEST(FloatFrameSequences, AnExrFolderAndPatternPlayAsTheirRgbeTwinOnEveryKernel)
   EXPECT_GE(kernels_run, 3);
 }
 
+TEST(FloatFrameSequences, OneFileRendersTheFramesAskedForAndEnds) {
+  // A one-frame source is held; with a fixed exposure every frame is the same, and render
+  // used to wait for a changed one without end. Both formats, both adaptations.
+  const std::string rgbe = test::temp_path("one-rgbe"), exr = test::temp_path("one-exr");
+  write_twin_sequences(rgbe, exr, 1);
+  for (const std::string& file : {rgbe + "/0000.hdr", exr + "/0000.exr"})
+    for (const char* adapt : {"none", "exp"}) {
+      const std::string out = test::temp_path(fmt::format("one-out-{}", adapt));
+      fs::remove_all(out);
+      const auto r = test::run_hdrcast_command("render " + file + " --frames 4 --adapt " + adapt +
+                                               " --out " + out);
+      ASSERT_EQ(r.code, 0) << file << " " << adapt << ": " << r.err;
+      EXPECT_EQ(rendered_frames(out).size(), 4u) << file << " " << adapt;
+    }
+}
+
 TEST(FloatFrameSequences, AnEnvmapSceneOnAnExrEnvironmentIsItsRgbeTwin) {
   // A real environment (the generated sky), not random bytes: the cube map's texels are RGBE,
   // so the EXR's floats are encoded again, and only a picture in Radiance's normal form comes

@@ -350,9 +350,28 @@ TEST(FloatFrames, BadFilesGetAOneLineErrorNamingTheFile) {
   ExrFile depth;
   depth.channels = {"Z"};
   write_exr(colourless, depth);
-  for (const std::string& bad : {truncated, magic, colourless}) {
+  // The chunks' compressed data overwritten from `from` (of the file's size) on: ZIP (read by
+  // the chunk reader) and PIZ (by OpenEXR's C++ API).
+  auto corrupted = [&](const std::string& compression, double from) {
+    ExrFile c;
+    c.compression = compression;
+    const std::string path = test::temp_path("frame-corrupt-" + compression + ".exr");
+    write_exr(path, c);
+    std::ifstream file(path, std::ios::binary);
+    std::vector<char> b((std::istreambuf_iterator<char>(file)), {});
+    for (size_t i = size_t(double(b.size()) * from); i < b.size(); ++i) b[i] = char(0xA5 ^ int(i));
+    std::ofstream(path, std::ios::binary).write(b.data(), std::streamsize(b.size()));
+    return path;
+  };
+  const std::pair<std::string, ErrorCode> cases[] = {{truncated, ErrorCode::truncated},
+                                                     {magic, ErrorCode::format},
+                                                     {colourless, ErrorCode::format},
+                                                     {corrupted("zip", 0.95), ErrorCode::corrupt},
+                                                     {corrupted("piz", 0.6), ErrorCode::corrupt}};
+  for (const auto& [bad, reason] : cases) {
     r = read_float_frame(bad, {}, img);
     ASSERT_FALSE(r.ok()) << bad;
+    EXPECT_EQ(r.error().code, reason) << r.error().message;
     EXPECT_NE(r.error().message.find(bad), std::string::npos) << r.error().message;
     EXPECT_EQ(r.error().message.find('\n'), std::string::npos) << r.error().message;
   }
