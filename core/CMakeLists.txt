@@ -79,18 +79,29 @@ set_source_files_properties(gain_map/gain_map.cpp PROPERTIES COMPILE_OPTIONS "-f
 
 # OpenImageIO in a module of its own, loaded on first use (image_io/openimageio_module.h): it
 # brings some 260 shared libraries, 0.4 s of CPU and 110 MB at start-up, which only a command
-# that reads or writes another format should pay. hdrcast_image_io is the loader and PFM.
+# that reads PFM or TIFF, writes a float file or describes one should pay. The OpenEXR reader is
+# a module of its own too (image_io/openexr_module.h), with OpenEXR and libdeflate only.
+# hdrcast_image_io is the loader and PFM.
 add_library(hdrcast_openimageio MODULE image_io/openimageio_module.cpp image_io/chromaticities.cpp
-  image_io/exr_frame_reader.cpp image_io/exr_chunk_reader.cpp image_io/exr_header_check.cpp image_io/layer_choice.cpp image_io/half_to_float.cpp
-  base/color_matrix.cpp base/kernel_isa.cpp base/error.cpp)
+  image_io/exr_header_check.cpp image_io/layer_choice.cpp base/color_matrix.cpp)
 set_target_properties(hdrcast_openimageio PROPERTIES PREFIX "" OUTPUT_NAME hdrcast-openimageio
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR} CXX_VISIBILITY_PRESET hidden)
 target_include_directories(hdrcast_openimageio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(hdrcast_openimageio PRIVATE PkgConfig::OIIO PkgConfig::OPENEXR PkgConfig::DEFLATE fmt::fmt nlohmann_json::nlohmann_json hdrcast_options
-  hdrcast_warnings)
+target_link_libraries(hdrcast_openimageio PRIVATE PkgConfig::OIIO fmt::fmt
+  nlohmann_json::nlohmann_json hdrcast_options hdrcast_warnings)
+add_library(hdrcast_openexr MODULE image_io/openexr_module.cpp image_io/exr_frame_reader.cpp
+  image_io/exr_chunk_reader.cpp image_io/exr_header_check.cpp image_io/layer_choice.cpp
+  image_io/half_to_float.cpp image_io/chromaticities.cpp base/color_matrix.cpp
+  base/kernel_isa.cpp base/error.cpp)
+set_target_properties(hdrcast_openexr PROPERTIES PREFIX "" OUTPUT_NAME hdrcast-openexr
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR} CXX_VISIBILITY_PRESET hidden)
+target_include_directories(hdrcast_openexr PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hdrcast_openexr PRIVATE PkgConfig::OPENEXR PkgConfig::DEFLATE fmt::fmt
+  hdrcast_options hdrcast_warnings)
 hdrcast_part(image_io ${root} DEPENDS base SOURCES image_io/float_image_io.cpp
   image_io/chromaticities.cpp image_io/layer_choice.cpp image_io/half_to_float.cpp)
 target_link_libraries(hdrcast_image_io PRIVATE ${CMAKE_DL_LIBS})
 target_compile_definitions(hdrcast_image_io PRIVATE
-  HDRCAST_OPENIMAGEIO_MODULE_PATH="$<TARGET_FILE:hdrcast_openimageio>")
-add_dependencies(hdrcast_image_io hdrcast_openimageio)
+  HDRCAST_OPENIMAGEIO_MODULE_PATH="$<TARGET_FILE:hdrcast_openimageio>"
+  HDRCAST_OPENEXR_MODULE_PATH="$<TARGET_FILE:hdrcast_openexr>")
+add_dependencies(hdrcast_image_io hdrcast_openimageio hdrcast_openexr)

@@ -101,11 +101,12 @@ struct Job {
   std::atomic<bool> failed{false};
 };
 
-// Points each channel of the chunk at its place in the target (or skips it).
-void aim(const Job& job, const exr_chunk_info_t& chunk, exr_decode_pipeline_t& decode) {
+// Points each channel of the chunk at its place in `rows` (or skips it).
+void aim(const Job& job, std::vector<uint8_t>& rows, exr_decode_pipeline_t& decode) {
   const ChunkTarget& t = *job.target;
   const int bytes = t.half ? 2 : 4;
   const int pixel = bytes * int(job.names->size());
+  rows.resize(size_t(job.lines_per_chunk) * size_t(t.width) * size_t(pixel));
   for (int16_t c = 0; c < decode.channel_count; ++c) {
     exr_coding_channel_info_t& ch = decode.channels[c];
     const auto it = std::find(job.names->begin(), job.names->end(), ch.channel_name);
@@ -117,12 +118,12 @@ void aim(const Job& job, const exr_chunk_info_t& chunk, exr_decode_pipeline_t& d
     ch.user_data_type = t.half ? EXR_PIXEL_HALF : EXR_PIXEL_FLOAT;
     ch.user_pixel_stride = pixel;
     ch.user_line_stride = pixel * t.width;
-    ch.decode_to_ptr = t.data + size_t(chunk.start_y - t.y) * size_t(t.width) * size_t(pixel) +
-                       size_t(it - job.names->begin()) * size_t(bytes);
+    ch.decode_to_ptr = rows.data() + size_t(it - job.names->begin()) * size_t(bytes);
   }
 }
 
-// Decodes chunks [first, last) with one pipeline.
+// Decodes chunks [first, last) with one pipeline, each into a buffer of one chunk's rows that
+// the target takes while it is in this thread's cache.
 class ChunkTask : public IlmThread::Task {
  public:
   ChunkTask(IlmThread::TaskGroup* group, Job& job, int first, int last)
@@ -141,7 +142,7 @@ class ChunkTask : public IlmThread::Task {
         ok = initialized =
             exr_decoding_initialize(job_.context, job_.part, &chunk, &decode) == EXR_ERR_SUCCESS;
       }
-      if (ok) aim(job_, chunk, decode);
+      if (ok) aim(job_, rows_, decode);
       if (ok && !chosen) {
         ok = chosen = exr_decoding_choose_default_routines(job_.context, job_.part, &decode) ==
                       EXR_ERR_SUCCESS;
@@ -150,6 +151,8 @@ class ChunkTask : public IlmThread::Task {
       }
       if (!ok || exr_decoding_run(job_.context, job_.part, &decode) != EXR_ERR_SUCCESS)
         job_.failed = true;
+      else
+        job_.target->deliver(chunk.start_y, chunk.height, rows_.data());
     }
     if (initialized) exr_decoding_destroy(job_.context, &decode);
   }
@@ -157,6 +160,7 @@ class ChunkTask : public IlmThread::Task {
  private:
   Job& job_;
   int first_, last_;
+  std::vector<uint8_t> rows_;
 };
 
 }  // namespace

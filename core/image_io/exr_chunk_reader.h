@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -16,17 +17,18 @@ namespace hdrcast {
 // so a forged width is refused before a buffer is made.
 constexpr int kMaxExrSide = 1 << 17;
 
-// Where the chunks go: the data window, `channels` interleaved samples a pixel (the names'
-// order), each half (2 bytes) or float (4 bytes).
+// Where the chunks go: the data window, and `deliver`, called (from the chunk threads, several
+// at once) with each chunk's rows [y, y + rows) as samples of the names in their order,
+// interleaved, each half (2 bytes) or float (4 bytes), `width` pixels a row.
 struct ChunkTarget {
   int x = 0, y = 0, width = 0, height = 0;
   bool half = true;
-  uint8_t* data = nullptr;
+  std::function<void(int y, int rows, const uint8_t* samples)> deliver;
 };
 
-// Reads `names` of part `part` of `path` into `target`; false with a one-line message naming
-// the file and what is wrong, and the reason it counts under (truncated, corrupt, limit, io or
-// format); the target then holds no frame.
+// Reads `names` of part `part` of `path` to `target`; false with a one-line message naming the
+// file and what is wrong, and the reason it counts under (truncated, corrupt, limit, io or
+// format); some rows may have been delivered by then.
 bool read_scanline_chunks(const std::string& path, int part, const std::vector<std::string>& names,
                           const ChunkTarget& target, std::string& error, ErrorCode& reason);
 

@@ -39,7 +39,7 @@ struct Staging {
   int x = 0, y = 0, width = 0, height = 0;  // the data window
   int channels = 3;                         // 1 (Y), 3 (R, G, B) or 4 (RGBA from Y, RY, BY)
   bool half = true;
-  const uint16_t* halves = nullptr;
+  const uint16_t* halves = nullptr;  // the whole window, when staged whole
   const float* floats = nullptr;
 };
 
@@ -48,33 +48,38 @@ thread_local std::vector<uint16_t> t_halves;
 thread_local std::vector<float> t_floats;
 thread_local std::vector<float> t_row;
 
-// Copies (half: converts) the part of the data window inside the display window to `out`.
-void place(const Staging& s, int full_x, int full_y, HalfRowKernel convert, FloatImage& out) {
+// Copies (half: converts) rows [y, y + rows) of the data window, held at `data` (interleaved,
+// s.width a row), where they fall inside the display window of `out` (at full_x, full_y).
+// Rows of different calls may be placed from different threads at once.
+void place_rows(const Staging& s, int64_t y, int rows, const void* data, int full_x, int full_y,
+                HalfRowKernel convert, FloatImage& out) {
   // In 64 bits: a window's origin may be anywhere in the 32-bit range.
   const int64_t x0 = std::max<int64_t>(s.x, full_x);
   const int64_t x1 = std::min<int64_t>(int64_t(s.x) + s.width, int64_t(full_x) + out.width);
-  const int64_t y0 = std::max<int64_t>(s.y, full_y);
-  const int64_t y1 = std::min<int64_t>(int64_t(s.y) + s.height, int64_t(full_y) + out.height);
+  const int64_t y0 = std::max<int64_t>(y, full_y);
+  const int64_t y1 = std::min<int64_t>(y + rows, int64_t(full_y) + out.height);
   if (x0 >= x1) return;
   const size_t run = size_t(x1 - x0), stride = size_t(s.channels);
-  for (int64_t y = y0; y < y1; ++y) {
-    const size_t at = (size_t(y - s.y) * size_t(s.width) + size_t(x0 - s.x)) * stride;
-    float* o = out.row(int(y - full_y)) + size_t(x0 - full_x) * 3;
+  const auto* halves = static_cast<const uint16_t*>(data);
+  const auto* floats = static_cast<const float*>(data);
+  for (int64_t r = y0; r < y1; ++r) {
+    const size_t at = (size_t(r - y) * size_t(s.width) + size_t(x0 - s.x)) * stride;
+    float* o = out.row(int(r - full_y)) + size_t(x0 - full_x) * 3;
     if (s.channels == 3 && s.half) {
-      convert(s.halves + at, o, run * 3);
+      convert(halves + at, o, run * 3);
       continue;
     }
     if (s.channels == 3) {
-      std::memcpy(o, s.floats + at, run * 3 * sizeof(float));
+      std::memcpy(o, floats + at, run * 3 * sizeof(float));
       continue;
     }
     const float* in;
     if (s.half) {
       t_row.resize(run * stride);
-      convert(s.halves + at, t_row.data(), run * stride);
+      convert(halves + at, t_row.data(), run * stride);
       in = t_row.data();
     } else {
-      in = s.floats + at;
+      in = floats + at;
     }
     for (size_t i = 0; i < run; ++i)
       for (size_t c = 0; c < 3; ++c) o[i * 3 + c] = in[i * stride + (s.channels == 1 ? 0 : c)];
@@ -130,29 +135,37 @@ bool chunk_reader_reads(const Imf::Header& header) {
                                           c == Imf::ZIPS_COMPRESSION || c == Imf::ZIP_COMPRESSION);
 }
 
-// The chosen channels into this thread's staging, as half when all three are half: by the
-// chunk reader where it reads the part, else by OpenEXR's C++ API (which throws on error).
+// The chosen channels into `out`, read as half when all three are half. Where the chunk reader
+// reads the part, each chunk's rows are placed by the thread that decoded them, while they are
+// in its cache; else OpenEXR's C++ API (which throws on error) reads the window into this
+// thread's staging, placed after.
 bool read_channels(Imf::MultiPartInputFile& file, const std::string& path, int part,
                    const std::vector<std::string>& names, bool all_half, Staging& s,
+                   const Imath::Box2i& full, HalfRowKernel convert, FloatImage& out,
                    std::string& error, ErrorCode& reason) {
   s.channels = int(names.size());
   s.half = all_half;
+  if (chunk_reader_reads(file.header(part))) {
+    ChunkTarget target;
+    target.x = s.x;
+    target.y = s.y;
+    target.width = s.width;
+    target.height = s.height;
+    target.half = all_half;
+    target.deliver = [&](int y, int rows, const uint8_t* data) {
+      place_rows(s, y, rows, data, full.min.x, full.min.y, convert, out);
+    };
+    return read_scanline_chunks(path, part, names, target, error, reason);
+  }
   const size_t samples = size_t(s.width) * size_t(s.height) * size_t(s.channels);
   const size_t size = all_half ? 2 : 4;
   char* data;
   if (all_half) {
     t_halves.resize(samples);
     data = reinterpret_cast<char*>(t_halves.data());
-    s.halves = t_halves.data();
   } else {
     t_floats.resize(samples);
     data = reinterpret_cast<char*>(t_floats.data());
-    s.floats = t_floats.data();
-  }
-  if (chunk_reader_reads(file.header(part))) {
-    const ChunkTarget target{s.x,      s.y,      s.width,
-                             s.height, all_half, reinterpret_cast<uint8_t*>(data)};
-    return read_scanline_chunks(path, part, names, target, error, reason);
   }
   Imf::InputPart in(file, part);
   const size_t x_stride = size * size_t(s.channels), y_stride = x_stride * size_t(s.width);
@@ -163,6 +176,7 @@ bool read_channels(Imf::MultiPartInputFile& file, const std::string& path, int p
                                       y_stride));
   in.setFrameBuffer(frame);
   in.readPixels(s.y, s.y + s.height - 1);
+  place_rows(s, s.y, s.height, data, full.min.x, full.min.y, convert, out);
   return true;
 }
 
@@ -244,17 +258,19 @@ int read(const std::string& path, const FloatReadOptions& options, FloatImage& o
     return status_of(ErrorCode::truncated);
   }
   pixels = true;
-  ErrorCode reason = ErrorCode::format;
-  if (choice.luminance_chroma)
-    read_luminance_chroma(path, choice.layer, s);
-  else if (!read_channels(file, path, choice.part, names, all_half, s, error, reason))
-    return status_of(reason);
   out.resize(int(full_w), int(full_h));
   const bool placed =
       data.min.x != full.min.x || data.min.y != full.min.y || data_w != full_w || data_h != full_h;
   if (placed) std::fill(out.rgb.begin(), out.rgb.end(), 0.0f);
-  place(s, full.min.x, full.min.y, half_row_kernel(options.kernel.value_or(KernelIsa::scalar)),
-        out);
+  const HalfRowKernel convert = half_row_kernel(options.kernel.value_or(KernelIsa::scalar));
+  ErrorCode reason = ErrorCode::format;
+  if (choice.luminance_chroma) {
+    read_luminance_chroma(path, choice.layer, s);
+    place_rows(s, s.y, s.height, s.halves, full.min.x, full.min.y, convert, out);
+  } else if (!read_channels(file, path, choice.part, names, all_half, s, full, convert, out, error,
+                            reason)) {
+    return status_of(reason);
+  }
 
   info = FloatFrameInfo{};
   info.layer = choice.layer;

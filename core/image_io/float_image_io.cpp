@@ -1,66 +1,92 @@
-// Float images in other formats: PFM written here, the rest through the OpenImageIO module,
-// loaded the first time a picture needs it (openimageio_module.h says why).
+// Float images in other formats: PFM written here, OpenEXR frames read by the OpenEXR module,
+// the rest through the OpenImageIO module, each loaded the first time a picture needs it
+// (openimageio_module.h and openexr_module.h say why).
 #include "image_io/float_image_io.h"
 
 #include <dlfcn.h>
 #include <fmt/format.h>
 
 #include <bit>
+#include <cctype>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <vector>
 
 #include "base/file_bytes.h"
+#include "image_io/openexr_module.h"
 #include "image_io/openimageio_module.h"
 
 namespace hdrcast {
 namespace {
 
-// Where the module may be: HDRCAST_OPENIMAGEIO_MODULE, next to the executable, and where the
-// build wrote it (for the test executables in their own folder).
-std::vector<std::string> module_candidates() {
+// Where a module may be: its environment variable, next to the executable, and where the build
+// wrote it (for the test executables in their own folder).
+std::vector<std::string> module_candidates(const char* env_name, const char* file,
+                                           const char* built) {
   std::vector<std::string> paths;
-  if (const char* env = std::getenv("HDRCAST_OPENIMAGEIO_MODULE"); env && *env)
-    paths.emplace_back(env);
+  if (const char* env = std::getenv(env_name); env && *env) paths.emplace_back(env);
   std::error_code ec;
   const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (!ec) paths.push_back((exe.parent_path() / kOpenImageIoModuleFile).string());
-#ifdef HDRCAST_OPENIMAGEIO_MODULE_PATH
-  paths.emplace_back(HDRCAST_OPENIMAGEIO_MODULE_PATH);
-#endif
+  if (!ec) paths.push_back((exe.parent_path() / file).string());
+  if (built) paths.emplace_back(built);
   return paths;
 }
 
+template <class Module>
 struct Loaded {
-  const OpenImageIoModule* module = nullptr;
+  const Module* module = nullptr;
   std::string error;
 };
 
-const Loaded& loaded_module() {
-  static const Loaded loaded = [] {
-    Loaded l;
-    std::string tried;
-    for (const std::string& path : module_candidates()) {
-      void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
-      if (!handle) {
-        tried += fmt::format("\n  {}: {}", path, ::dlerror());
-        continue;
-      }
-      using Entry = const OpenImageIoModule* (*)();
-      const auto entry = reinterpret_cast<Entry>(::dlsym(handle, kOpenImageIoModuleSymbol));
-      const OpenImageIoModule* m = entry ? entry() : nullptr;
-      if (!m || m->abi != kOpenImageIoModuleAbi) {
-        tried += fmt::format("\n  {}: not this build's module", path);
-        continue;
-      }
-      l.module = m;  // never unloaded: OpenImageIO keeps threads and state of its own
-      return l;
+// The first candidate that loads and is this build's (its entry returns the ABI asked for).
+// Never unloaded: OpenImageIO and OpenEXR keep threads and state of their own.
+template <class Module>
+Loaded<Module> load(const std::vector<std::string>& candidates, const char* symbol, int abi,
+                    const char* what) {
+  Loaded<Module> l;
+  std::string tried;
+  for (const std::string& path : candidates) {
+    void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (!handle) {
+      tried += fmt::format("\n  {}: {}", path, ::dlerror());
+      continue;
     }
-    l.error = "OpenImageIO support (" + std::string(kOpenImageIoModuleFile) +
-              ") could not be loaded; tried:" + tried;
+    using Entry = const Module* (*)();
+    const auto entry = reinterpret_cast<Entry>(::dlsym(handle, symbol));
+    const Module* m = entry ? entry() : nullptr;
+    if (!m || m->abi != abi) {
+      tried += fmt::format("\n  {}: not this build's module", path);
+      continue;
+    }
+    l.module = m;
     return l;
-  }();
+  }
+  l.error = fmt::format("{} could not be loaded; tried:{}", what, tried);
+  return l;
+}
+
+#ifndef HDRCAST_OPENIMAGEIO_MODULE_PATH
+#define HDRCAST_OPENIMAGEIO_MODULE_PATH nullptr
+#endif
+#ifndef HDRCAST_OPENEXR_MODULE_PATH
+#define HDRCAST_OPENEXR_MODULE_PATH nullptr
+#endif
+
+const Loaded<OpenImageIoModule>& loaded_module() {
+  static const auto loaded = load<OpenImageIoModule>(
+      module_candidates("HDRCAST_OPENIMAGEIO_MODULE", kOpenImageIoModuleFile,
+                        HDRCAST_OPENIMAGEIO_MODULE_PATH),
+      kOpenImageIoModuleSymbol, kOpenImageIoModuleAbi,
+      fmt::format("OpenImageIO support ({})", kOpenImageIoModuleFile).c_str());
+  return loaded;
+}
+
+const Loaded<OpenExrModule>& loaded_exr_module() {
+  static const auto loaded = load<OpenExrModule>(
+      module_candidates("HDRCAST_OPENEXR_MODULE", kOpenExrModuleFile, HDRCAST_OPENEXR_MODULE_PATH),
+      kOpenExrModuleSymbol, kOpenExrModuleAbi,
+      fmt::format("OpenEXR support ({})", kOpenExrModuleFile).c_str());
   return loaded;
 }
 
@@ -87,11 +113,16 @@ Result<void> write_pfm(const std::string& path, const FloatImage& image) {
 
 namespace {
 
-// A read through one of the module's readers, with the kernel resolved.
-Result<void> read_with(decltype(OpenImageIoModule::read) OpenImageIoModule::*reader,
-                       const std::string& path, const FloatReadOptions& options, FloatImage& out,
-                       FloatFrameInfo* info) {
-  const Loaded& l = loaded_module();
+bool is_exr(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".exr";
+}
+
+// A read by `module`'s reader, with the kernel resolved.
+template <class Module>
+Result<void> read_with(const Loaded<Module>& l, const std::string& path,
+                       const FloatReadOptions& options, FloatImage& out, FloatFrameInfo* info) {
   if (!l.module) return Error{ErrorCode::io, fmt::format("{}: cannot read: {}", path, l.error)};
   FloatReadOptions resolved = options;
   if (!resolved.kernel) {
@@ -101,7 +132,7 @@ Result<void> read_with(decltype(OpenImageIoModule::read) OpenImageIoModule::*rea
   }
   std::string error;
   FloatFrameInfo read_info;
-  if (const int code = (l.module->*reader)(path, resolved, out, read_info, error); code != 0)
+  if (const int code = l.module->read(path, resolved, out, read_info, error); code != 0)
     return module_error(code, std::move(error));
   if (info) *info = std::move(read_info);
   return {};
@@ -111,13 +142,14 @@ Result<void> read_with(decltype(OpenImageIoModule::read) OpenImageIoModule::*rea
 
 Result<void> read_float_frame(const std::string& path, const FloatReadOptions& options,
                               FloatImage& out, FloatFrameInfo* info) {
-  return read_with(&OpenImageIoModule::read, path, options, out, info);
+  return is_exr(path) ? read_with(loaded_exr_module(), path, options, out, info)
+                      : read_with(loaded_module(), path, options, out, info);
 }
 
 Result<void> read_float_frame_by_openimageio(const std::string& path,
                                              const FloatReadOptions& options, FloatImage& out,
                                              FloatFrameInfo* info) {
-  return read_with(&OpenImageIoModule::read_by_openimageio, path, options, out, info);
+  return read_with(loaded_module(), path, options, out, info);
 }
 
 Result<void> read_float_image(const std::string& path, FloatImage& out) {
@@ -125,7 +157,7 @@ Result<void> read_float_image(const std::string& path, FloatImage& out) {
 }
 
 Result<std::string> describe_float_file(const std::string& path) {
-  const Loaded& l = loaded_module();
+  const auto& l = loaded_module();
   if (!l.module) return Error{ErrorCode::io, fmt::format("{}: cannot read: {}", path, l.error)};
   std::string json, error;
   if (const int code = l.module->describe(path, json, error); code != 0)
@@ -136,7 +168,7 @@ Result<std::string> describe_float_file(const std::string& path) {
 Result<void> write_float_image(const std::string& path, const FloatImage& image,
                                const FloatWriteOptions& options) {
   if (std::filesystem::path(path).extension() == ".pfm") return write_pfm(path, image);
-  const Loaded& l = loaded_module();
+  const auto& l = loaded_module();
   if (!l.module) return Error{ErrorCode::io, fmt::format("{}: cannot write: {}", path, l.error)};
   std::string error;
   if (const int code = l.module->write(path, image, options, error); code != 0)
@@ -145,7 +177,12 @@ Result<void> write_float_image(const std::string& path, const FloatImage& image,
 }
 
 std::string openimageio_version() {
-  const Loaded& l = loaded_module();
+  const auto& l = loaded_module();
+  return l.module ? l.module->version : "not loaded";
+}
+
+std::string openexr_version() {
+  const auto& l = loaded_exr_module();
   return l.module ? l.module->version : "not loaded";
 }
 

@@ -1,5 +1,5 @@
-// Float images in other formats (.exr, .pfm, .tif, and OpenImageIO's own .hdr reader), through
-// OpenImageIO. The one file that includes OpenImageIO headers.
+// Float images in other formats: .exr by OpenEXR's own API, .pfm, .tif (and OpenImageIO's own
+// .hdr reader) through OpenImageIO, each in a module loaded on first use.
 #pragma once
 
 #include <cstddef>
@@ -65,7 +65,8 @@ struct FloatWriteOptions {
 // OpenImageIO).
 Result<void> write_float_image(const std::string& path, const FloatImage& image,
                                const FloatWriteOptions& options = {});
-// OpenImageIO's version string, for reports.
+// OpenImageIO's and OpenEXR's version strings, for reports.
 std::string openimageio_version();
+std::string openexr_version();
 
 }  // namespace hdrcast

@@ -14,7 +14,6 @@
 #include <vector>
 
 #include "image_io/chromaticities.h"
-#include "image_io/exr_frame_reader.h"
 #include "image_io/exr_header_check.h"
 #include "image_io/layer_choice.h"
 
@@ -121,9 +120,10 @@ int describe_image(const std::string& path, std::string& json_out, std::string& 
   return 0;
 }
 
-// A frame by OpenImageIO's own reader of its format (for .exr the benchmarks' baseline).
-int read_by_openimageio(const std::string& path, const FloatReadOptions& options, FloatImage& out,
-                        FloatFrameInfo& info, std::string& error) {
+// A frame by OpenImageIO's reader of its format (for .exr, the benchmarks' baseline: frames are
+// read by the OpenEXR module).
+int read_image(const std::string& path, const FloatReadOptions& options, FloatImage& out,
+               FloatFrameInfo& info, std::string& error) {
   std::string why;
   auto in = open_by_extension(path, why);
   if (!in) {
@@ -213,12 +213,6 @@ int read_by_openimageio(const std::string& path, const FloatReadOptions& options
   return 0;
 }
 
-int read_image(const std::string& path, const FloatReadOptions& options, FloatImage& out,
-               FloatFrameInfo& info, std::string& error) {
-  if (lower_extension(path) == ".exr") return read_exr_frame(path, options, out, info, error);
-  return read_by_openimageio(path, options, out, info, error);
-}
-
 int write_image(const std::string& path, const FloatImage& image, const FloatWriteOptions& options,
                 std::string& error) {
   auto file = OIIO::ImageOutput::create(path);
@@ -237,8 +231,8 @@ int write_image(const std::string& path, const FloatImage& image, const FloatWri
   return 0;
 }
 
-const OpenImageIoModule kModule = {kOpenImageIoModuleAbi, read_image,     read_by_openimageio,
-                                   write_image,           describe_image, OIIO_VERSION_STRING};
+const OpenImageIoModule kModule = {kOpenImageIoModuleAbi, read_image, write_image, describe_image,
+                                   OIIO_VERSION_STRING};
 
 }  // namespace
 }  // namespace hdrcast

@@ -14,12 +14,10 @@ namespace hdrcast {
 
 struct OpenImageIoModule {
   int abi;  // kOpenImageIoModuleAbi
-  // 0 on success, else status_of(code) with the message in `error`.
+  // 0 on success, else status_of(code) with the message in `error`. By OpenImageIO's reader of
+  // the format: frames of .exr are read by the OpenEXR module (openexr_module.h).
   int (*read)(const std::string& path, const FloatReadOptions& options, FloatImage& out,
               FloatFrameInfo& info, std::string& error);
-  // The same through OpenImageIO's own reader of the format (the benchmarks' baseline for .exr).
-  int (*read_by_openimageio)(const std::string& path, const FloatReadOptions& options,
-                             FloatImage& out, FloatFrameInfo& info, std::string& error);
   int (*write)(const std::string& path, const FloatImage& image, const FloatWriteOptions& options,
                std::string& error);
   // A JSON object of the file's parts, layers and what a frame reads (float_image_io.h).
@@ -27,7 +25,7 @@ struct OpenImageIoModule {
   const char* version;
 };
 
-constexpr int kOpenImageIoModuleAbi = 4;
+constexpr int kOpenImageIoModuleAbi = 5;
 constexpr int status_of(ErrorCode code) {
   return int(code) + 1;
 }
