@@ -87,10 +87,11 @@ Command add_render_command(CLI::App& app) {
             const double secs =
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             fmt::print(stderr,
-                       "render: {} frames in {:.2f} s ({:.1f} fps) to {}; stages: {}; frames: {} "
+                       "render: {} frames in {:.2f} s ({:.1f} fps) to {}; stages: {}; frames: {}{} "
                        "as {}\n",
                        s.frames_out, secs, double(s.frames_out) / secs, o->out, s.plan.describe(),
-                       s.frame_format, s.frame_form);
+                       s.frame_format, s.frame_samples.empty() ? "" : " " + s.frame_samples,
+                       s.frame_form);
             if (stats.measured()) {
               fmt::print("{}\n", stats.to_json().dump(2));
               fmt::print(stderr, "render: {}\n", stats.summary_line());

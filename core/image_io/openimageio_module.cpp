@@ -110,9 +110,12 @@ int describe_image(const std::string& path, std::string& json_out, std::string& 
   j["parts"] = std::move(part_list);
   j["layers"] = layers;
   if (choice.part >= 0 && in->seek_subimage(choice.part, 0)) {
+    // The frame form: every float format is played as float RGB, from the samples stored.
     j["reads"] = {{"part", choice.part},
                   {"layer", choice.layer},
-                  {"channels", chosen_names(choice, in->spec().channelnames)}};
+                  {"channels", chosen_names(choice, in->spec().channelnames)},
+                  {"samples", in->spec().channelformat(choice.index[0]).c_str()},
+                  {"frame_form", "float"}};
   } else {
     j["reads"] = nullptr;  // no colour channel: not a frame
   }

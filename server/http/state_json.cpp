@@ -41,6 +41,7 @@ json state_json(const ChannelReport& c, const ServiceFigures& service) {
           {"rgbe_frames", s.rgbe_frames},
           {"frame_format", s.frame_format},
           {"frame_form", s.frame_form},
+          {"frame_samples", s.frame_samples},
           {"frame", s.frame},
           {"src_frame", s.src_frame},
           {"source_frames", s.source_frames},

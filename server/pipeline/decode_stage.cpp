@@ -200,13 +200,20 @@ Result<void> DecodeStage::read_rgbe(DecodedSlot& slot, const std::string& path) 
   return {};
 }
 
-// A frame of a float format (OpenEXR, PFM, TIFF), through OpenImageIO: float RGB in Rec.709;
-// the envmap's cube map gets RGBE texels made from it.
+// A frame of a float format (OpenEXR, PFM, TIFF), through the float modules: float RGB in
+// Rec.709; the envmap's cube map gets RGBE texels made from it.
 Result<void> DecodeStage::read_float(DecodedSlot& slot, const std::string& path) {
   FloatReadOptions options;
   options.max_pixels = decoder_.limits().max_pixels;
   options.layer = s_.scene.layer;
-  if (auto r = read_float_frame(path, options, slot.rgb); !r) return r;
+  options.kernel = s_.options.isa;
+  FloatFrameInfo info;
+  if (auto r = read_float_frame(path, options, slot.rgb, &info); !r) return r;
+  const StoredSamples stored = info.pixel_type == "half"    ? StoredSamples::half
+                               : info.pixel_type == "float" ? StoredSamples::float32
+                               : info.pixel_type == "uint"  ? StoredSamples::uint32
+                                                            : StoredSamples::none;
+  s_.decode.stored_samples = int(stored);
   // As the RGBE decoder refuses by its limits: another size than the sequence's first frame's.
   const DecodeLimits& limits = decoder_.limits();
   if (!s_.scene.mixed_sizes && limits.width != 0 &&

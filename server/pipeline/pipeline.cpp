@@ -144,6 +144,7 @@ PipelineSnapshot Pipeline::snapshot() const {
   const FrameFormat format = m.frame_format();
   s.frame_format = std::string(to_string(format));
   s.frame_form = format == FrameFormat::rgbe && (m.stay_rgbe || m.envmap) ? "rgbe" : "float";
+  s.frame_samples = to_string(StoredSamples(m.decode.stored_samples.load()));
   s.frame = m.map.last_frame;
   s.src_frame = m.map.last_src;
   s.frames_in = m.decode.frames_in;

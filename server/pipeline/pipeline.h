@@ -96,6 +96,7 @@ struct PipelineSnapshot {
   // The frames' file format (RGBE, OpenEXR, PFM, TIFF: the first frame's), and the form they
   // are decoded into ("rgbe" bytes or "float" RGB).
   std::string frame_format, frame_form;
+  std::string frame_samples;  // a float format's stored samples: half, float, uint ("" for RGBE)
   int64_t frame = 0, src_frame = 0, frames_in = 0, frames_out = 0, dropped = 0, encoded = 0;
   // Held frames (paused, ended, one frame) neither mapped nor encoded again: nothing that
   // decides their bytes had changed and every client had them.

@@ -57,4 +57,18 @@ bool RunEnd::wait_for(std::chrono::milliseconds timeout) {
   return cv_.wait_for(lock, timeout, [&] { return finished_.load(); });
 }
 
+const char* to_string(StoredSamples s) {
+  switch (s) {
+    case StoredSamples::half:
+      return "half";
+    case StoredSamples::float32:
+      return "float";
+    case StoredSamples::uint32:
+      return "uint";
+    case StoredSamples::none:
+      break;
+  }
+  return "";
+}
+
 }  // namespace hdrcast

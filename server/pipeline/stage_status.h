@@ -55,7 +55,13 @@ struct DecodeStatus {
   RateMeter rate_in;
   // A whole pass over the frames decoded none; cleared by the next decode.
   std::atomic<bool> unreadable{false};
+  // How the last float-format frame stored its samples (0 none yet, else a StoredSamples).
+  std::atomic<int> stored_samples{0};
 };
+
+// A float frame's samples as its file stores them (`/api/state`'s frame_samples).
+enum class StoredSamples { none = 0, half = 1, float32 = 2, uint32 = 3 };
+const char* to_string(StoredSamples s);
 
 // Written by the map stage alone.
 class MapStatus {

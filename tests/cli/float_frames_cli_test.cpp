@@ -55,6 +55,7 @@ TEST(FloatFrameSequences, AnExrFolderAndPatternPlayAsTheirRgbeTwinOnEveryKernel)
     ASSERT_EQ(ra.code, 0) << ra.err;
     const auto rb = test::run_hdrcast_command("render " + exr + common + b);
     ASSERT_EQ(rb.code, 0) << rb.err;
+    EXPECT_NE(rb.err.find("frames: OpenEXR float as float"), std::string::npos) << rb.err;
     const auto rc = test::run_hdrcast_command("render " + exr + "/%04d.exr" + common + c);
     ASSERT_EQ(rc.code, 0) << rc.err;
     const auto from_rgbe = rendered_frames(a);
@@ -71,7 +72,11 @@ TEST(FloatFrameSequences, OneFileRendersTheFramesAskedForAndEnds) {
   // used to wait for a changed one without end. Both formats, both adaptations.
   const std::string rgbe = test::temp_path("one-rgbe"), exr = test::temp_path("one-exr");
   write_twin_sequences(rgbe, exr, 1);
-  for (const std::string& file : {rgbe + "/0000.hdr", exr + "/0000.exr"})
+  const std::string half = exr + "/half.exr";
+  const auto made = test::run_hdrcast_command("decode " + rgbe + "/0000.hdr --out " + half +
+                                              " --half --compression piz");
+  ASSERT_EQ(made.code, 0) << made.err;
+  for (const std::string& file : {rgbe + "/0000.hdr", exr + "/0000.exr", half})
     for (const char* adapt : {"none", "exp"}) {
       const std::string out = test::temp_path(fmt::format("one-out-{}", adapt));
       fs::remove_all(out);
@@ -79,6 +84,9 @@ TEST(FloatFrameSequences, OneFileRendersTheFramesAskedForAndEnds) {
                                                " --out " + out);
       ASSERT_EQ(r.code, 0) << file << " " << adapt << ": " << r.err;
       EXPECT_EQ(rendered_frames(out).size(), 4u) << file << " " << adapt;
+      if (file == half) {
+        EXPECT_NE(r.err.find("frames: OpenEXR half as float"), std::string::npos) << r.err;
+      }
     }
 }
 
