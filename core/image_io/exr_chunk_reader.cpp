@@ -7,6 +7,8 @@
 #include <fmt/format.h>
 #include <libdeflate.h>
 
+#include "image_io/zip_reconstruct.h"
+
 #include <algorithm>
 #include <atomic>
 #include <cstring>
@@ -78,16 +80,9 @@ exr_result_t inflate_zip(exr_decode_pipeline_t* decode) {
                                  split.data(), size, &got) != LIBDEFLATE_SUCCESS ||
       got != size)
     return EXR_ERR_CORRUPT_CHUNK;
-  uint8_t* t = split.data();
-  for (size_t i = 1; i < size; ++i) t[i] = uint8_t(t[i - 1] + t[i] - 128);
-  const uint8_t* even = t;
-  const uint8_t* odd = t + (size + 1) / 2;
-  size_t i = 0;
-  for (; i + 1 < size; i += 2) {
-    out[i] = *even++;
-    out[i + 1] = *odd++;
-  }
-  if (i < size) out[i] = *even;
+  const ZipReconstruct& steps = *static_cast<const ZipReconstruct*>(decode->decoding_user_data);
+  steps.undo_predictor(split.data(), size);
+  steps.interleave(split.data(), size, out);
   return EXR_ERR_SUCCESS;
 }
 
@@ -98,6 +93,7 @@ struct Job {
   int lines_per_chunk = 1;
   const std::vector<std::string>* names = nullptr;
   const ChunkTarget* target = nullptr;
+  ZipReconstruct zip{};
   std::atomic<bool> failed{false};
 };
 
@@ -146,8 +142,10 @@ class ChunkTask : public IlmThread::Task {
       if (ok && !chosen) {
         ok = chosen = exr_decoding_choose_default_routines(job_.context, job_.part, &decode) ==
                       EXR_ERR_SUCCESS;
-        if (chunk.compression == EXR_COMPRESSION_ZIP || chunk.compression == EXR_COMPRESSION_ZIPS)
+        if (chunk.compression == EXR_COMPRESSION_ZIP || chunk.compression == EXR_COMPRESSION_ZIPS) {
           decode.decompress_fn = inflate_zip;
+          decode.decoding_user_data = &job_.zip;
+        }
       }
       if (!ok || exr_decoding_run(job_.context, job_.part, &decode) != EXR_ERR_SUCCESS)
         job_.failed = true;
@@ -177,6 +175,7 @@ bool read_scanline_chunks(const std::string& path, int part, const std::vector<s
   job.part = part;
   job.names = &names;
   job.target = &target;
+  job.zip = zip_reconstruct(target.kernel);
   auto fail = [&](const char* what) {
     error = fmt::format("{}: {}", path, sink.first.empty() ? what : sink.first);
     std::replace(error.begin(), error.end(), '\n', ' ');

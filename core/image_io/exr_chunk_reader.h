@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "base/error.h"
+#include "base/kernel_isa.h"
 
 namespace hdrcast {
 
@@ -23,6 +24,7 @@ constexpr int kMaxExrSide = 1 << 17;
 struct ChunkTarget {
   int x = 0, y = 0, width = 0, height = 0;
   bool half = true;
+  KernelIsa kernel = KernelIsa::sse2;  // of ZIP's byte steps (zip_reconstruct.h)
   std::function<void(int y, int rows, const uint8_t* samples)> deliver;
 };
 

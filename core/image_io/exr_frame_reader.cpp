@@ -141,8 +141,9 @@ bool chunk_reader_reads(const Imf::Header& header) {
 // thread's staging, placed after.
 bool read_channels(Imf::MultiPartInputFile& file, const std::string& path, int part,
                    const std::vector<std::string>& names, bool all_half, Staging& s,
-                   const Imath::Box2i& full, HalfRowKernel convert, FloatImage& out,
+                   const Imath::Box2i& full, KernelIsa kernel, FloatImage& out,
                    std::string& error, ErrorCode& reason) {
+  const HalfRowKernel convert = half_row_kernel(kernel);
   s.channels = int(names.size());
   s.half = all_half;
   if (chunk_reader_reads(file.header(part))) {
@@ -152,6 +153,7 @@ bool read_channels(Imf::MultiPartInputFile& file, const std::string& path, int p
     target.width = s.width;
     target.height = s.height;
     target.half = all_half;
+    target.kernel = kernel;
     target.deliver = [&](int y, int rows, const uint8_t* data) {
       place_rows(s, y, rows, data, full.min.x, full.min.y, convert, out);
     };
@@ -267,8 +269,8 @@ int read(const std::string& path, const FloatReadOptions& options, FloatImage& o
   if (choice.luminance_chroma) {
     read_luminance_chroma(path, choice.layer, s);
     place_rows(s, s.y, s.height, s.halves, full.min.x, full.min.y, convert, out);
-  } else if (!read_channels(file, path, choice.part, names, all_half, s, full, convert, out, error,
-                            reason)) {
+  } else if (!read_channels(file, path, choice.part, names, all_half, s, full,
+                            options.kernel.value_or(KernelIsa::scalar), out, error, reason)) {
     return status_of(reason);
   }
 

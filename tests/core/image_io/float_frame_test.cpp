@@ -210,23 +210,34 @@ TEST(FloatFrames, LuminanceOnlyIsGrey) {
   EXPECT_EQ(img.rgb[30], as_half(value_of(0, 10)));
 }
 
-TEST(FloatFrames, TheDataWindowIsPlacedInTheDisplayWindowWithBlackAround) {
+// A file whose data window (w x h from x, y) is not its display window (full_w x full_h).
+ExrFile windowed(int w, int h, int x, int y, int full_w, int full_h) {
   ExrFile f;
-  f.width = 10;
-  f.height = 6;
-  f.x = 5;
-  f.y = 3;
-  f.full_w = 32;
-  f.full_h = 16;
-  f.type = OIIO::TypeDesc::FLOAT;
-  const std::string path = test::temp_path("frame-window.exr");
+  f.width = w;
+  f.height = h;
+  f.x = x;
+  f.y = y;
+  f.full_w = full_w;
+  f.full_h = full_h;
+  return f;
+}
+
+// Writes `f` as `name` and reads it back: the display window's size, placed.
+void read_windowed(const ExrFile& f, const std::string& name, FloatImage& img) {
+  const std::string path = test::temp_path(name);
   write_exr(path, f);
-  FloatImage img;
   FloatFrameInfo info;
   ASSERT_TRUE(read_float_frame(path, {}, img, &info).ok());
-  ASSERT_EQ(img.width, 32);
-  ASSERT_EQ(img.height, 16);
+  ASSERT_EQ(img.width, f.full_w);
+  ASSERT_EQ(img.height, f.full_h);
   EXPECT_TRUE(info.data_window_placed);
+}
+
+TEST(FloatFrames, TheDataWindowIsPlacedInTheDisplayWindowWithBlackAround) {
+  ExrFile f = windowed(10, 6, 5, 3, 32, 16);
+  f.type = OIIO::TypeDesc::FLOAT;
+  FloatImage img;
+  ASSERT_NO_FATAL_FAILURE(read_windowed(f, "frame-window.exr", img));
   EXPECT_EQ(img.row(0)[0], 0.0f);
   EXPECT_EQ(img.row(2)[3 * 5], 0.0f);
   EXPECT_EQ(img.row(3)[3 * 4], 0.0f);
@@ -236,21 +247,8 @@ TEST(FloatFrames, TheDataWindowIsPlacedInTheDisplayWindowWithBlackAround) {
 }
 
 TEST(FloatFrames, ADataWindowBeyondTheDisplayWindowIsCutToIt) {
-  ExrFile f;  // half: 24 x 12 from (-3, -2), over a 16 x 8 display window
-  f.width = 24;
-  f.height = 12;
-  f.x = -3;
-  f.y = -2;
-  f.full_w = 16;
-  f.full_h = 8;
-  const std::string path = test::temp_path("frame-window-beyond.exr");
-  write_exr(path, f);
-  FloatImage img;
-  FloatFrameInfo info;
-  ASSERT_TRUE(read_float_frame(path, {}, img, &info).ok());
-  ASSERT_EQ(img.width, 16);
-  ASSERT_EQ(img.height, 8);
-  EXPECT_TRUE(info.data_window_placed);
+  FloatImage img;  // half: 24 x 12 from (-3, -2), over a 16 x 8 display window
+  ASSERT_NO_FATAL_FAILURE(read_windowed(windowed(24, 12, -3, -2, 16, 8), "frame-window-beyond.exr", img));
   for (int y = 0; y < 8; ++y)
     for (int x = 0; x < 16; ++x)
       for (int c = 0; c < 3; ++c)
