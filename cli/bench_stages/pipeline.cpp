@@ -173,7 +173,7 @@ bool is_default(const Variant& v) {
 void add_thread_shares(const CpuSample& d, nlohmann::json& extra) {
   double decode = 0, map = 0, rows = 0, encode = 0;
   for (const auto& [name, ns] : d.by_thread) {
-    if (name == "hdrcast-decode") decode += ns;
+    if (name == "hdrcast-decode" || name == "hdrcast-exr") decode += ns;  // with EXR's chunks
     if (name == "hdrcast-map") map += ns;
     if (name == "hdrcast-rows") rows += ns;
     if (name.rfind("hdrcast-encode", 0) == 0) encode += ns;

@@ -7,13 +7,13 @@
 #include <fmt/format.h>
 #include <libdeflate.h>
 
-#include "image_io/zip_reconstruct.h"
-
 #include <algorithm>
 #include <atomic>
 #include <cstring>
 #include <memory>
 #include <mutex>
+
+#include "image_io/zip_reconstruct.h"
 
 namespace hdrcast {
 namespace {

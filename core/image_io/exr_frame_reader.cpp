@@ -141,8 +141,8 @@ bool chunk_reader_reads(const Imf::Header& header) {
 // thread's staging, placed after.
 bool read_channels(Imf::MultiPartInputFile& file, const std::string& path, int part,
                    const std::vector<std::string>& names, bool all_half, Staging& s,
-                   const Imath::Box2i& full, KernelIsa kernel, FloatImage& out,
-                   std::string& error, ErrorCode& reason) {
+                   const Imath::Box2i& full, KernelIsa kernel, FloatImage& out, std::string& error,
+                   ErrorCode& reason) {
   const HalfRowKernel convert = half_row_kernel(kernel);
   s.channels = int(names.size());
   s.half = all_half;
@@ -183,7 +183,7 @@ bool read_channels(Imf::MultiPartInputFile& file, const std::string& path, int p
 }
 
 // OpenEXR's chunk threads, one per CPU, made once by a thread free to run on every CPU: a
-// thread inherits its maker's CPU set, and the pipeline's decode thread is pinned to one.
+// thread inherits its maker's CPU set (the pipeline's decode thread is pinned to one) and name.
 void start_chunk_threads() {
   static std::once_flag once;
   std::call_once(once, [] {
@@ -193,6 +193,7 @@ void start_chunk_threads() {
       const int cpus = int(std::max(1u, std::thread::hardware_concurrency()));
       for (int c = 0; c < cpus && c < CPU_SETSIZE; ++c) CPU_SET(c, &all);
       pthread_setaffinity_np(pthread_self(), sizeof all, &all);
+      pthread_setname_np(pthread_self(), "hdrcast-exr");  // the name the pool's threads take
       Imf::setGlobalThreadCount(cpus);
     }).join();
   });
@@ -203,7 +204,8 @@ void start_chunk_threads() {
 int read(const std::string& path, const FloatReadOptions& options, FloatImage& out,
          FloatFrameInfo& info, std::string& error, bool& pixels) {
   start_chunk_threads();
-  Imf::MultiPartInputFile file(path.c_str(), Imf::globalThreadCount());
+  // Line buffers for twice the threads: the next chunk is read while others decode.
+  Imf::MultiPartInputFile file(path.c_str(), 2 * Imf::globalThreadCount());
   const int parts = file.parts();
   std::vector<std::vector<std::string>> part_channels(static_cast<size_t>(parts));
   for (int p = 0; p < parts; ++p)

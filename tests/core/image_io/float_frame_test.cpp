@@ -248,7 +248,8 @@ TEST(FloatFrames, TheDataWindowIsPlacedInTheDisplayWindowWithBlackAround) {
 
 TEST(FloatFrames, ADataWindowBeyondTheDisplayWindowIsCutToIt) {
   FloatImage img;  // half: 24 x 12 from (-3, -2), over a 16 x 8 display window
-  ASSERT_NO_FATAL_FAILURE(read_windowed(windowed(24, 12, -3, -2, 16, 8), "frame-window-beyond.exr", img));
+  ASSERT_NO_FATAL_FAILURE(
+      read_windowed(windowed(24, 12, -3, -2, 16, 8), "frame-window-beyond.exr", img));
   for (int y = 0; y < 8; ++y)
     for (int x = 0; x < 16; ++x)
       for (int c = 0; c < 3; ++c)
