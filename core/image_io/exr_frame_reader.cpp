@@ -204,8 +204,8 @@ void start_chunk_threads() {
 int read(const std::string& path, const FloatReadOptions& options, FloatImage& out,
          FloatFrameInfo& info, std::string& error, bool& pixels) {
   start_chunk_threads();
-  // Line buffers for twice the threads: the next chunk is read while others decode.
-  Imf::MultiPartInputFile file(path.c_str(), 2 * Imf::globalThreadCount());
+  // OpenEXR keeps twice this many line buffers in flight; more measured slower end to end.
+  Imf::MultiPartInputFile file(path.c_str(), Imf::globalThreadCount());
   const int parts = file.parts();
   std::vector<std::vector<std::string>> part_channels(static_cast<size_t>(parts));
   for (int p = 0; p < parts; ++p)
