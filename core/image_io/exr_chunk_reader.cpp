@@ -95,6 +95,11 @@ struct Job {
   const ChunkTarget* target = nullptr;
   ZipReconstruct zip{};
   std::atomic<bool> failed{false};
+  // Each task counts itself done under the mutex, and the reader reads the count under it:
+  // the rows a task wrote are then ordered before the reader's use of them by our own code,
+  // not only by OpenEXR's task group (whose atomics ThreadSanitizer does not see).
+  std::mutex mutex;
+  int tasks_done = 0;
 };
 
 // Points each channel of the chunk at its place in `rows` (or skips it).
@@ -153,6 +158,8 @@ class ChunkTask : public IlmThread::Task {
         job_.target->deliver(chunk.start_y, chunk.height, rows_.data());
     }
     if (initialized) exr_decoding_destroy(job_.context, &decode);
+    std::lock_guard<std::mutex> lock(job_.mutex);
+    ++job_.tasks_done;
   }
 
  private:
@@ -202,6 +209,10 @@ bool read_scanline_chunks(const std::string& path, int part, const std::vector<s
     for (int t = 0; t < tasks; ++t)
       IlmThread::ThreadPool::addGlobalTask(
           new ChunkTask(&group, job, chunks * t / tasks, chunks * (t + 1) / tasks));
+  }
+  {
+    std::lock_guard<std::mutex> lock(job.mutex);
+    if (job.tasks_done != tasks) return fail("a chunk task that did not run");
   }
   if (job.failed) return fail("a chunk that does not decode");
   return true;
