@@ -1,6 +1,6 @@
-// OpenEXR frames through OpenEXR's own API (Imf), read with OpenEXR's chunk threads: 2 to 3
-// times faster than the same read through OpenImageIO, which converts half to float by table
-// on one thread. Part of the OpenImageIO module, which links OpenEXR.
+// OpenEXR frames through OpenEXR's own APIs, read on OpenEXR's chunk threads: 2.3 to 5 times
+// faster than the same read through OpenImageIO 2.4 (`hdrcast bench decode F.exr`). Part of the
+// OpenEXR module (openexr_module.h).
 #pragma once
 
 #include <string>

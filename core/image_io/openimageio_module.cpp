@@ -1,5 +1,6 @@
-// The OpenImageIO module: float RGB in and out of any format OpenImageIO knows. Built as a
-// shared object and loaded by float_image_io.cpp when a command first needs it.
+// The OpenImageIO module: float RGB in and out of the formats OpenImageIO knows (PFM and TIFF
+// frames, writing, `info`; .exr frames are read by the OpenEXR module). Built as a shared object
+// and loaded by float_image_io.cpp when a command first needs it.
 #include "image_io/openimageio_module.h"
 
 #include <OpenImageIO/imageio.h>

@@ -1,6 +1,7 @@
-// libFuzzer target `exr`: the float frames' reader (our OpenImageIO adapter with the real
-// OpenEXR underneath) on arbitrary bytes as a .exr file. A bad file must be an error naming it,
-// never a crash, a hang or a large allocation; a good one a whole picture within the limit.
+// libFuzzer target `exr`: the OpenEXR frame reader (our module: the header check, the chunk
+// reader with libdeflate, OpenEXR's own APIs underneath) on arbitrary bytes as a .exr file. A
+// bad file must be an error naming it, never a crash, a hang or a large allocation; a good one
+// a whole picture within the limit.
 #include <unistd.h>
 
 #include <cstdint>
