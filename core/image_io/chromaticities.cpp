@@ -1,6 +1,8 @@
 // The primaries' matrices: RGB to XYZ from chromaticities, Bradford white adaptation.
 #include "image_io/chromaticities.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
 
 namespace hdrcast {
@@ -58,6 +60,20 @@ bool to_rec709_matrix(const Chromaticities& c, ColorMatrix& out) {
                                 ? diagonal({1, 1, 1})
                                 : bradford(double(c[6]), double(c[7]), double(d[6]), double(d[7]));
   out = multiply(dst_inv, multiply(adapt, src));
+  return true;
+}
+
+bool convert_to_rec709(const Chromaticities& c, const std::string& path, FloatImage& image,
+                       bool& converted, std::string& error) {
+  converted = false;
+  if (is_rec709(c)) return true;
+  ColorMatrix m;
+  if (!to_rec709_matrix(c, m)) {
+    error = fmt::format("{}: chromaticities that make no RGB space", path);
+    return false;
+  }
+  apply_in_place(to_float(m), image.rgb.data(), image.pixel_count());
+  converted = true;
   return true;
 }
 

@@ -5,8 +5,10 @@
 
 #include <array>
 #include <cstddef>
+#include <string>
 
 #include "base/color_matrix.h"
+#include "base/image.h"
 
 namespace hdrcast {
 
@@ -20,5 +22,11 @@ bool is_rec709(const Chromaticities& c);
 // The matrix taking linear RGB of primaries `c` to linear Rec.709; false (and `out` untouched)
 // when `c` is degenerate (no three independent primaries, a white with y = 0).
 bool to_rec709_matrix(const Chromaticities& c, ColorMatrix& out);
+
+// A frame's RGB of primaries `c` converted in place to Rec.709 (nothing when they are
+// Rec.709's); `converted` says whether it was. False, `image` untouched, when `c` is
+// degenerate; `error` then names `path`.
+bool convert_to_rec709(const Chromaticities& c, const std::string& path, FloatImage& image,
+                       bool& converted, std::string& error);
 
 }  // namespace hdrcast

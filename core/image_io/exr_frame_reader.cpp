@@ -34,13 +34,12 @@
 namespace hdrcast {
 namespace {
 
-// The data window as read: `channels` interleaved samples a pixel, half or float.
+// The data window and how its samples are laid out as read: `channels` interleaved a pixel,
+// half or float.
 struct Staging {
   int x = 0, y = 0, width = 0, height = 0;  // the data window
   int channels = 3;                         // 1 (Y), 3 (R, G, B) or 4 (RGBA from Y, RY, BY)
   bool half = true;
-  const uint16_t* halves = nullptr;  // the whole window, when staged whole
-  const float* floats = nullptr;
 };
 
 // This thread's staging buffers: kept, so a sequence's frames reuse their pages.
@@ -103,19 +102,10 @@ std::string one_line(std::string s) {
   return s;
 }
 
-// The error for a file with no channel the choice can use.
-std::string no_colour_message(const std::string& path, const FloatReadOptions& options, int parts,
-                              const std::vector<std::string>& layers) {
-  if (options.layer.empty())
-    return fmt::format("{}: no colour channels (R, G, B or Y) in any of its {} part(s)", path,
-                       parts);
-  return fmt::format("{}: no layer '{}' with R, G, B or Y (layers: {})", path, options.layer,
-                     layers.empty() ? "none" : list_of(layers));
-}
-
 // Y, RY and BY back to RGB by OpenEXR's own RGBA interface (its chroma filter and the file's
-// luminance weights), into this thread's half staging as RGBA.
-void read_luminance_chroma(const std::string& path, const std::string& layer, Staging& s) {
+// luminance weights), into this thread's half staging as RGBA; returns that staging.
+const uint16_t* read_luminance_chroma(const std::string& path, const std::string& layer,
+                                      Staging& s) {
   Imf::RgbaInputFile file(path.c_str(), layer, Imf::globalThreadCount());
   t_halves.resize(size_t(s.width) * size_t(s.height) * 4);
   auto* base = reinterpret_cast<Imf::Rgba*>(t_halves.data()) -
@@ -124,7 +114,7 @@ void read_luminance_chroma(const std::string& path, const std::string& layer, St
   file.readPixels(s.y, s.y + s.height - 1);
   s.channels = 4;
   s.half = true;
-  s.halves = t_halves.data();
+  return t_halves.data();
 }
 
 // Whether the chunk reader (exr_chunk_reader.h) reads this part: scanline, and uncompressed,
@@ -182,11 +172,14 @@ bool read_channels(Imf::MultiPartInputFile& file, const std::string& path, int p
   return true;
 }
 
-// OpenEXR's chunk threads, one per CPU, made once by a thread free to run on every CPU: a
-// thread inherits its maker's CPU set (the pipeline's decode thread is pinned to one) and name.
-void start_chunk_threads() {
+// OpenEXR's process-wide settings, once: its size limits, and its chunk threads, one per CPU,
+// made by a thread free to run on every CPU (a thread inherits its maker's CPU set, and the
+// pipeline's decode thread is pinned to one) and named as they will be.
+void set_up_openexr() {
   static std::once_flag once;
   std::call_once(once, [] {
+    Imf::Header::setMaxImageSize(kMaxExrSide, kMaxExrSide);
+    Imf::Header::setMaxTileSize(kMaxExrSide, kMaxExrSide);
     std::thread([] {
       cpu_set_t all;
       CPU_ZERO(&all);
@@ -203,7 +196,6 @@ void start_chunk_threads() {
 // a corrupt (or truncated) file, before it one of no frame format.
 int read(const std::string& path, const FloatReadOptions& options, FloatImage& out,
          FloatFrameInfo& info, std::string& error, bool& pixels) {
-  start_chunk_threads();
   // OpenEXR keeps twice this many line buffers in flight; more measured slower end to end.
   Imf::MultiPartInputFile file(path.c_str(), Imf::globalThreadCount());
   const int parts = file.parts();
@@ -214,7 +206,7 @@ int read(const std::string& path, const FloatReadOptions& options, FloatImage& o
   std::vector<std::string> layers;
   const ChannelChoice choice = choose_channels(part_channels, options.layer, layers);
   if (choice.part < 0) {
-    error = no_colour_message(path, options, parts, layers);
+    error = no_colour_message(path, options.layer, parts, layers);
     return status_of(ErrorCode::format);
   }
   const Imf::Header& header = file.header(choice.part);
@@ -254,7 +246,7 @@ int read(const std::string& path, const FloatReadOptions& options, FloatImage& o
                         choice.part);
     return status_of(ErrorCode::format);
   }
-  Staging s{data.min.x, data.min.y, int(data_w), int(data_h), 3, true, nullptr, nullptr};
+  Staging s{data.min.x, data.min.y, int(data_w), int(data_h), 3, true};
   if (!file.partComplete(choice.part)) {
     error =
         fmt::format("{}: part {} ends before its last chunk (cut short, or still being written)",
@@ -269,8 +261,8 @@ int read(const std::string& path, const FloatReadOptions& options, FloatImage& o
   const HalfRowKernel convert = half_row_kernel(options.kernel.value_or(KernelIsa::scalar));
   ErrorCode reason = ErrorCode::format;
   if (choice.luminance_chroma) {
-    read_luminance_chroma(path, choice.layer, s);
-    place_rows(s, s.y, s.height, s.halves, full.min.x, full.min.y, convert, out);
+    const uint16_t* rgba = read_luminance_chroma(path, choice.layer, s);
+    place_rows(s, s.y, s.height, rgba, full.min.x, full.min.y, convert, out);
   } else if (!read_channels(file, path, choice.part, names, all_half, s, full,
                             options.kernel.value_or(KernelIsa::scalar), out, error, reason)) {
     return status_of(reason);
@@ -289,15 +281,8 @@ int read(const std::string& path, const FloatReadOptions& options, FloatImage& o
     const Imf::Chromaticities& c = Imf::chromaticities(header);
     const Chromaticities chroma = {c.red.x,  c.red.y,  c.green.x, c.green.y,
                                    c.blue.x, c.blue.y, c.white.x, c.white.y};
-    if (!is_rec709(chroma)) {
-      ColorMatrix m;
-      if (!to_rec709_matrix(chroma, m)) {
-        error = fmt::format("{}: chromaticities that make no RGB space", path);
-        return status_of(ErrorCode::format);
-      }
-      apply_in_place(to_float(m), out.rgb.data(), out.pixel_count());
-      info.primaries_converted = true;
-    }
+    if (!convert_to_rec709(chroma, path, out, info.primaries_converted, error))
+      return status_of(ErrorCode::format);
   }
   return 0;
 }
@@ -306,8 +291,7 @@ int read(const std::string& path, const FloatReadOptions& options, FloatImage& o
 
 int read_exr_frame(const std::string& path, const FloatReadOptions& options, FloatImage& out,
                    FloatFrameInfo& info, std::string& error) {
-  Imf::Header::setMaxImageSize(kMaxExrSide, kMaxExrSide);
-  Imf::Header::setMaxTileSize(kMaxExrSide, kMaxExrSide);
+  set_up_openexr();
   if (std::string why; !exr_attributes_fit(path, why)) {
     error = fmt::format("{}: {}", path, why);
     return status_of(ErrorCode::format);

@@ -7,13 +7,13 @@
 #include <fmt/format.h>
 
 #include <bit>
-#include <cctype>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <vector>
 
 #include "base/file_bytes.h"
+#include "base/file_extension.h"
 #include "image_io/openexr_module.h"
 #include "image_io/openimageio_module.h"
 
@@ -113,12 +113,6 @@ Result<void> write_pfm(const std::string& path, const FloatImage& image) {
 
 namespace {
 
-bool is_exr(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return ext == ".exr";
-}
-
 // A read by `module`'s reader, with the kernel resolved.
 template <class Module>
 Result<void> read_with(const Loaded<Module>& l, const std::string& path,
@@ -142,8 +136,8 @@ Result<void> read_with(const Loaded<Module>& l, const std::string& path,
 
 Result<void> read_float_frame(const std::string& path, const FloatReadOptions& options,
                               FloatImage& out, FloatFrameInfo* info) {
-  return is_exr(path) ? read_with(loaded_exr_module(), path, options, out, info)
-                      : read_with(loaded_module(), path, options, out, info);
+  return lower_extension(path) == ".exr" ? read_with(loaded_exr_module(), path, options, out, info)
+                                         : read_with(loaded_module(), path, options, out, info);
 }
 
 Result<void> read_float_frame_by_openimageio(const std::string& path,

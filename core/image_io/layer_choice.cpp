@@ -1,6 +1,8 @@
 // The layer a frame is read from, by the rules of layer_choice.h.
 #include "image_io/layer_choice.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cctype>
 
@@ -83,6 +85,15 @@ std::string list_of(const std::vector<std::string>& names) {
   std::string out;
   for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
   return out;
+}
+
+std::string no_colour_message(const std::string& path, const std::string& layer, int parts,
+                              const std::vector<std::string>& layers) {
+  if (layer.empty())
+    return fmt::format("{}: no colour channels (R, G, B or Y) in any of its {} part(s)", path,
+                       parts);
+  return fmt::format("{}: no layer '{}' with R, G, B or Y (layers: {})", path, layer,
+                     layers.empty() ? "none" : list_of(layers));
 }
 
 }  // namespace hdrcast

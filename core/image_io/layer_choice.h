@@ -32,4 +32,9 @@ std::vector<std::string> chosen_names(const ChannelChoice& choice,
 // "a, b, c".
 std::string list_of(const std::vector<std::string>& names);
 
+// The error for `path` when no channels could be chosen: none with colour in its `parts`
+// parts, or (a `layer` was asked for) no such layer, with the `layers` there are.
+std::string no_colour_message(const std::string& path, const std::string& layer, int parts,
+                              const std::vector<std::string>& layers);
+
 }  // namespace hdrcast

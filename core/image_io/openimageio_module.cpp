@@ -7,13 +7,12 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cctype>
-#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "base/file_extension.h"
 #include "image_io/chromaticities.h"
 #include "image_io/exr_header_check.h"
 #include "image_io/layer_choice.h"
@@ -24,13 +23,6 @@ namespace {
 // The file opened by the reader its extension names, and no other: OpenImageIO's open() tries
 // every format it has when that one fails, and one of them (the DICOM reader) took 2 GB on a
 // fuzzed file named .exr.
-std::string lower_extension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return char(std::tolower(c)); });
-  return ext;
-}
-
 std::unique_ptr<OIIO::ImageInput> open_by_extension(const std::string& path, std::string& why) {
   // The reader by its format's name, so that no other reader looks at the file's bytes.
   const std::string ext = lower_extension(path);
@@ -139,11 +131,7 @@ int read_image(const std::string& path, const FloatReadOptions& options, FloatIm
   std::vector<std::string> all_layers;
   const ChannelChoice choice = choose_channels(part_channels, options.layer, all_layers);
   if (choice.part < 0) {
-    error = options.layer.empty()
-                ? fmt::format("{}: no colour channels (R, G, B or Y) in any of its {} part(s)",
-                              path, parts)
-                : fmt::format("{}: no layer '{}' with R, G, B or Y (layers: {})", path,
-                              options.layer, all_layers.empty() ? "none" : list_of(all_layers));
+    error = no_colour_message(path, options.layer, parts, all_layers);
     return status_of(ErrorCode::format);
   }
   if (!in->seek_subimage(choice.part, 0)) {
@@ -205,15 +193,9 @@ int read_image(const std::string& path, const FloatReadOptions& options, FloatIm
   info.parts = parts;
   info.data_window_placed = placed;
   info.pixel_aspect = spec.get_float_attribute("PixelAspectRatio", 1.0f);
-  if (const auto chroma = chromaticities_of(spec); chroma && !is_rec709(*chroma)) {
-    ColorMatrix m;
-    if (!to_rec709_matrix(*chroma, m)) {
-      error = fmt::format("{}: chromaticities that make no RGB space", path);
-      return status_of(ErrorCode::format);
-    }
-    apply_in_place(to_float(m), out.rgb.data(), out.pixel_count());
-    info.primaries_converted = true;
-  }
+  if (const auto chroma = chromaticities_of(spec);
+      chroma && !convert_to_rec709(*chroma, path, out, info.primaries_converted, error))
+    return status_of(ErrorCode::format);
   return 0;
 }
 

@@ -5,23 +5,14 @@
 
 #include <algorithm>
 #include <array>
-#include <cctype>
 #include <climits>
 #include <cstdint>
 #include <filesystem>
 #include <map>
 
+#include "base/file_extension.h"
+
 namespace hdrcast {
-namespace {
-
-std::string lower_extension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return char(std::tolower(c)); });
-  return ext;
-}
-
-}  // namespace
 
 std::string_view to_string(FrameFormat f) {
   switch (f) {
