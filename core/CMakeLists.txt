@@ -1,7 +1,8 @@
 # core: formats and numerics, no threads and no sockets. One folder a part (see docs/ARCHITECTURE.md).
 include(${PROJECT_SOURCE_DIR}/cmake/parts.cmake)
 set(root ${CMAKE_CURRENT_SOURCE_DIR})
-hdrcast_part(base ${root} SOURCES base/color_matrix.cpp base/error.cpp base/file_bytes.cpp base/kernel_isa.cpp
+hdrcast_part(base ${root} SOURCES base/color_matrix.cpp base/error.cpp base/exr_header_walk.cpp
+  base/file_bytes.cpp base/kernel_isa.cpp
   base/viewer_text.cpp LIBS fmt::fmt)
 hdrcast_part(simd ${root})
 hdrcast_part(rgbe ${root} DEPENDS base simd SOURCES rgbe/decoder.cpp rgbe/encode.cpp
@@ -83,16 +84,17 @@ set_source_files_properties(gain_map/gain_map.cpp PROPERTIES COMPILE_OPTIONS "-f
 # a module of its own too (image_io/openexr_module.h), with OpenEXR and libdeflate only.
 # hdrcast_image_io is the loader and PFM.
 add_library(hdrcast_openimageio MODULE image_io/openimageio_module.cpp image_io/chromaticities.cpp
-  image_io/exr_header_check.cpp image_io/layer_choice.cpp base/color_matrix.cpp)
+  image_io/frame_window_check.cpp image_io/layer_choice.cpp base/color_matrix.cpp
+  base/exr_header_walk.cpp)
 set_target_properties(hdrcast_openimageio PROPERTIES PREFIX "" OUTPUT_NAME hdrcast-openimageio
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR} CXX_VISIBILITY_PRESET hidden)
 target_include_directories(hdrcast_openimageio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hdrcast_openimageio PRIVATE PkgConfig::OIIO fmt::fmt
   nlohmann_json::nlohmann_json hdrcast_options hdrcast_warnings)
 add_library(hdrcast_openexr MODULE image_io/openexr_module.cpp image_io/exr_frame_reader.cpp
-  image_io/exr_chunk_reader.cpp image_io/exr_header_check.cpp image_io/layer_choice.cpp
+  image_io/exr_chunk_reader.cpp image_io/frame_window_check.cpp image_io/layer_choice.cpp
   image_io/half_to_float.cpp image_io/zip_reconstruct.cpp image_io/chromaticities.cpp
-  base/color_matrix.cpp base/kernel_isa.cpp base/error.cpp)
+  base/color_matrix.cpp base/exr_header_walk.cpp base/kernel_isa.cpp base/error.cpp)
 set_target_properties(hdrcast_openexr PROPERTIES PREFIX "" OUTPUT_NAME hdrcast-openexr
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR} CXX_VISIBILITY_PRESET hidden)
 target_include_directories(hdrcast_openexr PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -24,9 +24,10 @@
 #include <thread>
 #include <vector>
 
+#include "base/exr_header_walk.h"
 #include "image_io/chromaticities.h"
 #include "image_io/exr_chunk_reader.h"
-#include "image_io/exr_header_check.h"
+#include "image_io/frame_window_check.h"
 #include "image_io/half_to_float.h"
 #include "image_io/layer_choice.h"
 #include "image_io/openimageio_module.h"
@@ -224,12 +225,8 @@ int read(const std::string& path, const FloatReadOptions& options, FloatImage& o
                         full_w, full_h);
     return status_of(ErrorCode::format);
   }
-  if (uint64_t(full_w) * uint64_t(full_h) > options.max_pixels ||
-      uint64_t(data_w) * uint64_t(data_h) > options.max_pixels) {
-    error = fmt::format("{}: {} x {} pixels (data window {} x {}) is more than the {} allowed",
-                        path, full_w, full_h, data_w, data_h, options.max_pixels);
-    return status_of(ErrorCode::limit);
-  }
+  if (const int refused = check_frame_windows(path, full_w, full_h, data_w, data_h, options, error))
+    return refused;
   const std::vector<std::string> names = chosen_names(choice, part_channels[size_t(choice.part)]);
   bool all_half = true;
   for (size_t c = 0; c < names.size(); ++c) {
@@ -292,7 +289,7 @@ int read(const std::string& path, const FloatReadOptions& options, FloatImage& o
 int read_exr_frame(const std::string& path, const FloatReadOptions& options, FloatImage& out,
                    FloatFrameInfo& info, std::string& error) {
   set_up_openexr();
-  if (std::string why; !exr_attributes_fit(path, why)) {
+  if (const std::string why = walk_exr_file_headers(path); !why.empty()) {
     error = fmt::format("{}: {}", path, why);
     return status_of(ErrorCode::format);
   }

@@ -16,6 +16,9 @@ namespace hdrcast {
 struct FloatReadOptions {
   // Refused before any pixel is read when the display or data window holds more.
   size_t max_pixels = size_t(1) << 28;
+  // Above 0: the size of the sequence's frames; a display window of another size is refused
+  // (ErrorCode::size) before any pixel is read.
+  int sequence_width = 0, sequence_height = 0;
   // The layer of a multi-layer file (OpenEXR: the channel names' prefix, as Blender's
   // "ViewLayer.Combined"); empty: the unnamed R, G, B, else the first layer with R, G and B,
   // else luminance Y as grey.

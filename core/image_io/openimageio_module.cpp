@@ -12,9 +12,10 @@
 #include <string>
 #include <vector>
 
+#include "base/exr_header_walk.h"
 #include "base/file_extension.h"
 #include "image_io/chromaticities.h"
-#include "image_io/exr_header_check.h"
+#include "image_io/frame_window_check.h"
 #include "image_io/layer_choice.h"
 
 namespace hdrcast {
@@ -26,7 +27,7 @@ namespace {
 std::unique_ptr<OIIO::ImageInput> open_by_extension(const std::string& path, std::string& why) {
   // The reader by its format's name, so that no other reader looks at the file's bytes.
   const std::string ext = lower_extension(path);
-  if (ext == ".exr" && !exr_attributes_fit(path, why)) return nullptr;
+  if (ext == ".exr" && !(why = walk_exr_file_headers(path)).empty()) return nullptr;
   const char* format = ext == ".exr"                     ? "openexr"
                        : ext == ".pfm"                   ? "pnm"
                        : ext == ".tif" || ext == ".tiff" ? "tiff"
@@ -146,12 +147,9 @@ int read_image(const std::string& path, const FloatReadOptions& options, FloatIm
         fmt::format("{}: not a 2D image ({} x {} x {})", path, spec.width, spec.height, spec.depth);
     return status_of(ErrorCode::format);
   }
-  if (uint64_t(full_w) * uint64_t(full_h) > options.max_pixels ||
-      uint64_t(spec.width) * uint64_t(spec.height) > options.max_pixels) {
-    error = fmt::format("{}: {} x {} pixels (data window {} x {}) is more than the {} allowed",
-                        path, full_w, full_h, spec.width, spec.height, options.max_pixels);
-    return status_of(ErrorCode::limit);
-  }
+  if (const int refused =
+          check_frame_windows(path, full_w, full_h, spec.width, spec.height, options, error))
+    return refused;
   const OIIO::TypeDesc stored = spec.channelformat(choice.index[0]);
   if (stored == OIIO::TypeDesc::UINT8 || stored == OIIO::TypeDesc::INT8) {
     error = fmt::format("{}: 8-bit channels ({}); frames are HDR: half, float or 32-bit", path,

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <map>
 
+#include "base/exr_header_walk.h"
 #include "base/file_extension.h"
 
 namespace hdrcast {
@@ -54,39 +55,19 @@ std::string not_a_frame_message(const std::string& path) {
 }
 
 std::optional<std::pair<int, int>> exr_display_size(const std::vector<uint8_t>& head) {
-  static constexpr uint8_t kMagic[4] = {0x76, 0x2f, 0x31, 0x01};
-  if (head.size() < 8 || !std::equal(kMagic, kMagic + 4, head.begin())) return std::nullopt;
-  const auto int32_at = [&](size_t at) {
-    return int32_t(uint32_t(head[at]) | uint32_t(head[at + 1]) << 8 | uint32_t(head[at + 2]) << 16 |
-                   uint32_t(head[at + 3]) << 24);
-  };
-  // Attributes after the magic and version: name, type (both ending in 0), size, value.
-  size_t at = 8;
-  while (at < head.size() && head[at] != 0) {
-    const auto end_of = [&](size_t from) {
-      const auto it = std::find(head.begin() + std::ptrdiff_t(from), head.end(), uint8_t(0));
-      return it == head.end() ? std::string::npos : size_t(it - head.begin());
-    };
-    const size_t name_end = end_of(at);
-    if (name_end == std::string::npos) return std::nullopt;
-    const size_t type_end = end_of(name_end + 1);
-    if (type_end == std::string::npos || type_end + 5 > head.size()) return std::nullopt;
-    const std::string name(head.begin() + std::ptrdiff_t(at),
-                           head.begin() + std::ptrdiff_t(name_end));
-    const std::string type(head.begin() + std::ptrdiff_t(name_end + 1),
-                           head.begin() + std::ptrdiff_t(type_end));
-    const int32_t size = int32_at(type_end + 1);
-    const size_t value = type_end + 5;
-    if (size < 0 || value + size_t(size) > head.size()) return std::nullopt;
-    if (name == "displayWindow" && type == "box2i" && size == 16) {
-      const int64_t w = int64_t(int32_at(value + 8)) - int32_at(value) + 1;
-      const int64_t h = int64_t(int32_at(value + 12)) - int32_at(value + 4) + 1;
-      if (w <= 0 || h <= 0 || w > INT32_MAX || h > INT32_MAX) return std::nullopt;
-      return std::pair{int(w), int(h)};
+  ExrMemoryBytes bytes(head);
+  std::optional<std::pair<int, int>> size;
+  walk_exr_headers(bytes, [&](const ExrAttribute& a) {
+    if (a.name != "displayWindow") return true;
+    if (a.type == "box2i" && a.size == 16) {
+      const uint8_t* v = head.data() + a.value_at;
+      const int64_t w = int64_t(exr_int32_at(v + 8)) - exr_int32_at(v) + 1;
+      const int64_t h = int64_t(exr_int32_at(v + 12)) - exr_int32_at(v + 4) + 1;
+      if (w > 0 && h > 0 && w <= INT32_MAX && h <= INT32_MAX) size = std::pair{int(w), int(h)};
     }
-    at = value + size_t(size);
-  }
-  return std::nullopt;
+    return false;
+  });
+  return size;
 }
 
 Result<std::vector<std::string>> frame_files_of_folder(const std::string& folder) {

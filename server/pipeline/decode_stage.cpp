@@ -207,6 +207,11 @@ Result<void> DecodeStage::read_float(DecodedSlot& slot, const std::string& path)
   options.max_pixels = decoder_.limits().max_pixels;
   options.layer = s_.scene.layer;
   options.kernel = s_.options.isa;
+  // As the RGBE decoder refuses by its limits: another size than the sequence's first frame's.
+  if (!s_.scene.mixed_sizes) {
+    options.sequence_width = decoder_.limits().width;
+    options.sequence_height = decoder_.limits().height;
+  }
   FloatFrameInfo info;
   if (auto r = read_float_frame(path, options, slot.rgb, &info); !r) return r;
   const StoredSamples stored = info.pixel_type == "half"    ? StoredSamples::half
@@ -214,13 +219,6 @@ Result<void> DecodeStage::read_float(DecodedSlot& slot, const std::string& path)
                                : info.pixel_type == "uint"  ? StoredSamples::uint32
                                                             : StoredSamples::none;
   s_.decode.stored_samples = int(stored);
-  // As the RGBE decoder refuses by its limits: another size than the sequence's first frame's.
-  const DecodeLimits& limits = decoder_.limits();
-  if (!s_.scene.mixed_sizes && limits.width != 0 &&
-      (slot.rgb.width != limits.width || slot.rgb.height != limits.height))
-    return Error{ErrorCode::size,
-                 fmt::format("{}: {} x {}, not the sequence's {} x {} (mixed_sizes is off)", path,
-                             slot.rgb.width, slot.rgb.height, limits.width, limits.height)};
   keep_sequence_size(slot.rgb.width, slot.rgb.height);
   slot.has_float = true;
   slot.decode = RgbeToFloatParams{};

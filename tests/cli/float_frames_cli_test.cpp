@@ -162,6 +162,21 @@ TEST(FloatFrameSequences, AnUnreadableExrFrameIsSkippedAndNamed) {
   EXPECT_NE(r.err.find("0001.exr"), std::string::npos) << r.err;
 }
 
+TEST(FloatFrameSequences, AFrameOfAnotherSizeIsSkippedAsSize) {
+  const std::string rgbe = test::temp_path("size-rgbe"), exr = test::temp_path("size-exr");
+  write_twin_sequences(rgbe, exr, 3);
+  const std::string small = test::temp_path("size-small");
+  ASSERT_TRUE(test::write_random_sequence(small, 32, 16, 1));
+  const auto d =
+      test::run_hdrcast_command("decode " + small + "/0000.hdr --out " + exr + "/0001.exr");
+  ASSERT_EQ(d.code, 0) << d.err;
+  const std::string out = test::temp_path("size-out");
+  const auto r = test::run_hdrcast_command("render " + exr + " --no-loop --frames 3 --out " + out);
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(rendered_frames(out).size(), 2u) << "the two 64 x 32 frames, and not the 32 x 16 one";
+  EXPECT_NE(r.err.find("0001.exr: 32 x 16, not the 64 x 32"), std::string::npos) << r.err;
+}
+
 TEST(FloatFrameSequences, InfoListsPartsLayersAndWhatAFrameReads) {
   const std::string corpus = std::string(HDRCAST_SOURCE_DIR) + "/tests/fuzz/corpus/exr/";
   const auto r = test::run_hdrcast_command("info " + corpus + "blender-layers.exr " + corpus +

@@ -4,6 +4,7 @@
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfRgbaFile.h>
 #include <OpenImageIO/imageio.h>
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -374,6 +375,40 @@ TEST(FloatFrames, BadFilesGetAOneLineErrorNamingTheFile) {
     EXPECT_NE(r.error().message.find(bad), std::string::npos) << r.error().message;
     EXPECT_EQ(r.error().message.find('\n'), std::string::npos) << r.error().message;
   }
+}
+
+TEST(FloatFrames, AFrameOfAnotherSizeThanTheSequencesIsRefusedBeforeItsPixelsAreRead) {
+  ExrFile f;
+  const std::string exr = test::temp_path("frame-other-size.exr");
+  write_exr(exr, f);
+  // Cut short, so that reading its pixels would fail as truncated: the size is refused first.
+  std::ifstream in(exr, std::ios::binary);
+  std::vector<char> bytes((std::istreambuf_iterator<char>(in)), {});
+  const std::string cut = test::temp_path("frame-other-size-cut.exr");
+  std::ofstream(cut, std::ios::binary).write(bytes.data(), std::streamsize(bytes.size() / 2));
+  const std::string tif = test::temp_path("frame-other-size.tif");
+  FloatImage picture;
+  picture.resize(f.width, f.height);
+  ASSERT_TRUE(write_float_image(tif, picture).ok());
+  FloatImage img;
+  FloatReadOptions sequence;
+  sequence.sequence_width = f.width;
+  sequence.sequence_height = f.height;
+  for (const std::string& path : {exr, tif})
+    EXPECT_TRUE(read_float_frame(path, sequence, img).ok());
+  for (const auto& [w, h] : {std::pair{f.width + 1, f.height}, std::pair{f.width, f.height - 1}}) {
+    sequence.sequence_width = w;
+    sequence.sequence_height = h;
+    for (const std::string& path : {exr, cut, tif}) {
+      auto r = read_float_frame(path, sequence, img);
+      ASSERT_FALSE(r.ok()) << path;
+      EXPECT_EQ(r.error().code, ErrorCode::size) << r.error().message;
+      EXPECT_NE(r.error().message.find(path), std::string::npos) << r.error().message;
+      EXPECT_NE(r.error().message.find(fmt::format("{} x {}", w, h)), std::string::npos)
+          << r.error().message;
+    }
+  }
+  EXPECT_EQ(read_float_frame(cut, {}, img).error().code, ErrorCode::truncated);
 }
 
 }  // namespace
