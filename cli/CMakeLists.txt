@@ -26,6 +26,7 @@ add_library(hdrcast_cli STATIC
   playback_options.cpp
   process_stats.cpp
   soak_compare.cpp
+  soak_reports.cpp
   soak_stats.cpp
 )
 target_include_directories(hdrcast_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

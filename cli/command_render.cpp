@@ -59,6 +59,7 @@ Command add_render_command(CLI::App& app) {
             options.stability = !o->trace.empty();
             if (o->hdr) options.hdr = GainMapSettings{};
             SoakStats stats;  // on the encode thread, one frame at a time
+            stats.set_key_estimated(playback->scene.key.estimated());
             std::atomic<bool> write_failed{false};
             const bool progress = isatty(2);
             const int64_t total = options.max_frames;

@@ -115,6 +115,7 @@ std::vector<CompareRun> run_compare(const std::vector<CompareVariant>& variants,
     const CompareVariant& v = variants[i];
     CompareRun run;
     run.name = v.name;
+    run.stats.set_key_estimated(v.scene.key.estimated());
     FrameHub hub;
     LiveParamsStore params(LiveParams::from_scene(v.scene));
     PipelineOptions o;

@@ -7,10 +7,16 @@
 
 namespace hdrcast {
 
-void SoakStats::add_window(Incoherence& s, double c) {
+void SoakStats::add_window(Incoherence& s, double c) const {
   if (!std::isfinite(c)) return;
   s.mean = (s.mean * double(s.windows) + c) / double(s.windows + 1);
-  s.max = std::max(s.max, c);
+  if (s.windows == 0 || c > s.max) {
+    s.max = c;
+    s.worst_first = window_.front().first;
+    s.worst_last = window_.back().first;
+    s.worst_t0 = window_.front().second;
+    s.worst_t1 = window_.back().second;
+  }
   ++s.windows;
 }
 
@@ -25,11 +31,17 @@ void SoakStats::add(const TraceRow& r) {
   if (std::isfinite(last_mean_) && std::isfinite(r.out_mean))
     worst_step_ = std::max(worst_step_, std::fabs(r.out_mean - last_mean_));
   last_mean_ = r.out_mean;
+  window_.emplace_back(r.frame, r.t);
+  if (window_.size() > size_t(kIncoherenceWindow)) window_.pop_front();
   if (std::isfinite(r.out_log2_mean)) {
     measured_ = true;
-    brightness_.add(r.key > 0 ? std::log2(r.key) : double(NAN), r.out_log2_mean);
+    const double in_log2 = std::isfinite(r.in_log2_mean) ? r.in_log2_mean
+                           : r.key > 0                   ? std::log2(r.key)
+                                                         : double(NAN);
+    brightness_.add(in_log2, r.out_log2_mean);
     add_window(global_, r.incoherence);
     add_window(local_, r.local_incoherence);
+    add_window(key_, r.key_incoherence);
   }
 }
 
@@ -41,13 +53,30 @@ nlohmann::json SoakStats::to_json() const {
                       {"worst_out_mean_step", worst_step_}};
   if (!measured_) return j;
   const BrightnessChange::Summary b = brightness_.summary();
-  j["stability"] = {{"temporal_incoherence",
-                     {{"global", global_.mean},
-                      {"global_worst_window", global_.max},
-                      {"local", local_.mean},
-                      {"local_worst_window", local_.max},
-                      {"windows", global_.windows},
-                      {"window_frames", 11}}},
+  const auto frames_of = [](const Incoherence& i) {
+    return i.windows ? nlohmann::json{i.worst_first, i.worst_last} : nlohmann::json(nullptr);
+  };
+  const auto times_of = [](const Incoherence& i) {
+    return i.windows ? nlohmann::json{i.worst_t0, i.worst_t1} : nlohmann::json(nullptr);
+  };
+  nlohmann::json incoherence = {{"global", global_.mean},
+                                {"global_worst_window", global_.max},
+                                {"global_worst_window_frames", frames_of(global_)},
+                                {"global_worst_window_seconds", times_of(global_)},
+                                {"local", local_.mean},
+                                {"local_worst_window", local_.max},
+                                {"local_worst_window_frames", frames_of(local_)},
+                                {"local_worst_window_seconds", times_of(local_)},
+                                {"windows", global_.windows},
+                                {"window_frames", kIncoherenceWindow},
+                                {"input_series", key_estimated_ ? "the frames' exact mean log "
+                                                                  "luminance (the key is estimated)"
+                                                                : "the key (exact)"}};
+  if (key_estimated_) {
+    incoherence["global_of_key"] = key_.mean;
+    incoherence["global_of_key_worst_window"] = key_.max;
+  }
+  j["stability"] = {{"temporal_incoherence", incoherence},
                     {"brightness_change_stops",
                      {{"p50", b.p50},
                       {"p99", b.p99},
@@ -58,6 +87,12 @@ nlohmann::json SoakStats::to_json() const {
                       {"gain_on_input", b.gain},
                       {"steps", b.steps}}}};
   return j;
+}
+
+std::string SoakStats::progress_words() const {
+  if (!measured_) return {};
+  return fmt::format("incoherence {:.4f} (worst {:.4f}), local {:.4f}, change p99 {:.3f} stops",
+                     global_.mean, global_.max, local_.mean, brightness_.summary().p99);
 }
 
 std::string SoakStats::summary_line() const {

@@ -16,6 +16,8 @@ pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 if(HDRCAST_BUILD_TESTS)
   find_package(GTest CONFIG REQUIRED)
+  # Expat parses the JUnit XML `soak --junit` writes, in the tests that check it.
+  pkg_check_modules(EXPAT REQUIRED IMPORTED_TARGET expat)
 endif()
 if(HDRCAST_BUILD_BENCH)
   find_package(benchmark CONFIG REQUIRED)

@@ -9,7 +9,8 @@ hdrcast_part(rgbe ${root} DEPENDS base simd SOURCES rgbe/decoder.cpp rgbe/encode
   rgbe/header.cpp rgbe/kernels_avx2.cpp rgbe/kernels_dispatch.cpp rgbe/kernels_scalar.cpp
   rgbe/kernels_sse2.cpp rgbe/orientation.cpp rgbe/writer.cpp rgbe/xyz_to_rec709.cpp)
 hdrcast_part(scene ${root} DEPENDS base rgbe SOURCES scene/scene_library.cpp
-  scene/frame_format.cpp scene/frame_sequence.cpp scene/live_param_table.cpp scene/scene.cpp scene/stage_plan.cpp
+  scene/frame_format.cpp scene/frame_sequence.cpp scene/live_param_table.cpp scene/scene.cpp
+  scene/soak_bounds.cpp scene/stage_plan.cpp
   LIBS nlohmann_json::nlohmann_json)
 hdrcast_part(key ${root} DEPENDS base rgbe simd SOURCES key/key_meter.cpp key/kernels_avx2.cpp
   key/kernels_dispatch.cpp key/kernels_avx512.cpp key/kernels_scalar.cpp key/kernels_sse2.cpp)

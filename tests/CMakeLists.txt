@@ -44,6 +44,7 @@ add_executable(hdrcast_core_tests
   core/scene/frame_sequence_test.cpp
   core/scene/sample_sequences_test.cpp
   core/scene/scene_test.cpp
+  core/scene/soak_bounds_test.cpp
   core/scene/stage_plan_test.cpp
   core/gain_map/gain_map_test.cpp
   core/gain_map/ultrahdr_file_test.cpp
@@ -85,6 +86,7 @@ add_executable(hdrcast_server_tests
   server/http/stream_sender_test.cpp
   server/pipeline/pipeline_order_test.cpp
   server/pipeline/unreadable_frames_test.cpp
+  server/pipeline/stability_input_test.cpp
   server/pipeline/row_team_test.cpp
   server/pipeline/path_cache_test.cpp
   server/pipeline/path_choice_test.cpp
@@ -105,9 +107,10 @@ add_executable(hdrcast_cli_tests
   cli/soak_stats_test.cpp
   cli/live_params_entry_test.cpp
   cli/float_frames_cli_test.cpp
+  cli/soak_gate_test.cpp
 )
 target_link_libraries(hdrcast_cli_tests PRIVATE hdrcast_serve_support hdrcast_cli GTest::gtest_main
-  hdrcast_warnings)
+  hdrcast_warnings PkgConfig::EXPAT)
 target_compile_definitions(hdrcast_cli_tests PRIVATE HDRCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_precompile_headers(hdrcast_cli_tests PRIVATE <gtest/gtest.h> <httplib.h>
   <nlohmann/json.hpp>)

@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include "key/key_meter.h"
 #include "pipeline/jpeg_encoder.h"
 #include "rgbe/encode.h"
@@ -41,8 +43,10 @@ std::vector<BenchRow> bench_stability(double min_seconds,
     const double mean_ms = median_ms([&] { (void)mean_log2_display(shown); }, 7, min_seconds);
     const KeyLumParams weights;
     StabilityMeter stability(1e-4, weights.weights);
-    for (int i = 0; i < 11; ++i) stability.add(key, source, shown);  // the windows full
-    const double all_ms = median_ms([&] { stability.add(key, source, shown); }, 7, min_seconds);
+    for (int i = 0; i < 11; ++i)
+      stability.add(std::log2(key), key, source, shown);  // the windows full
+    const double all_ms =
+        median_ms([&] { stability.add(std::log2(key), key, source, shown); }, 7, min_seconds);
     // What a frame pays for out_mean without the measures (they give it from their histogram).
     const double luma_ms = median_ms([&] { (void)mean_luma(yuv); }, 7, min_seconds);
     auto add = [&](const char* method, double ms) {

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstdlib>
 #include <cstring>
 #include <memory>
 #include <mutex>
@@ -51,6 +52,42 @@ ErrorCode reason_of(exr_result_t code) {
     default:
       return ErrorCode::format;
   }
+}
+
+// A decode pipeline's buffers, kept by the thread for its next pipeline: a pipeline a task made
+// every buffer anew, and the first writes to each faulted its pages in and the frees gave them
+// back (8 % of a float ZIP read's CPU in page faults, zeroing and madvise). One buffer per id,
+// as one pipeline at a time runs on a thread; one above kMaxKeptBytes is the allocator's.
+struct KeptBuffers {
+  static constexpr size_t kIds = EXR_TRANSCODE_BUFFER_SAMPLES + 1;
+  static constexpr size_t kMaxKeptBytes = size_t(16) << 20;
+  std::unique_ptr<uint8_t[]> buffer[kIds];
+  size_t capacity[kIds] = {};
+  bool lent[kIds] = {};
+};
+thread_local KeptBuffers kept_buffers;
+
+void* lend_buffer(exr_transcoding_pipeline_buffer_id_t id, size_t bytes) {
+  KeptBuffers& k = kept_buffers;
+  const size_t i = size_t(id);
+  if (i >= KeptBuffers::kIds || k.lent[i] || bytes > KeptBuffers::kMaxKeptBytes)
+    return std::malloc(bytes);
+  if (k.capacity[i] < bytes) {
+    k.buffer[i].reset(new (std::nothrow) uint8_t[bytes]);
+    k.capacity[i] = k.buffer[i] ? bytes : 0;
+    if (!k.buffer[i]) return nullptr;
+  }
+  k.lent[i] = true;
+  return k.buffer[i].get();
+}
+
+void take_back_buffer(exr_transcoding_pipeline_buffer_id_t id, void* p) {
+  KeptBuffers& k = kept_buffers;
+  const size_t i = size_t(id);
+  if (i < KeptBuffers::kIds && k.lent[i] && p == k.buffer[i].get())
+    k.lent[i] = false;
+  else
+    std::free(p);
 }
 
 // ZIP and ZIPS: zlib data inflated by libdeflate, then OpenEXR's two steps undone, the byte
@@ -131,6 +168,8 @@ class ChunkTask : public IlmThread::Task {
       : IlmThread::Task(group), job_(job), first_(first), last_(last) {}
 
   void execute() override {
+    // The chunk's rows, kept by the thread (made anew, each task zeroed them first).
+    thread_local std::vector<uint8_t> rows;
     exr_decode_pipeline_t decode = EXR_DECODE_PIPELINE_INITIALIZER;
     bool initialized = false, chosen = false;
     for (int c = first_; c < last_ && !job_.failed; ++c) {
@@ -143,7 +182,11 @@ class ChunkTask : public IlmThread::Task {
         ok = initialized =
             exr_decoding_initialize(job_.context, job_.part, &chunk, &decode) == EXR_ERR_SUCCESS;
       }
-      if (ok) aim(job_, rows_, decode);
+      if (ok) {
+        decode.alloc_fn = lend_buffer;
+        decode.free_fn = take_back_buffer;
+        aim(job_, rows, decode);
+      }
       if (ok && !chosen) {
         ok = chosen = exr_decoding_choose_default_routines(job_.context, job_.part, &decode) ==
                       EXR_ERR_SUCCESS;
@@ -155,7 +198,7 @@ class ChunkTask : public IlmThread::Task {
       if (!ok || exr_decoding_run(job_.context, job_.part, &decode) != EXR_ERR_SUCCESS)
         job_.failed = true;
       else
-        job_.target->deliver(chunk.start_y, chunk.height, rows_.data());
+        job_.target->deliver(chunk.start_y, chunk.height, rows.data());
     }
     if (initialized) exr_decoding_destroy(job_.context, &decode);
     std::lock_guard<std::mutex> lock(job_.mutex);
@@ -165,7 +208,6 @@ class ChunkTask : public IlmThread::Task {
  private:
   Job& job_;
   int first_, last_;
-  std::vector<uint8_t> rows_;
 };
 
 }  // namespace

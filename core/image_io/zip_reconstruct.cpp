@@ -9,8 +9,11 @@ void undo_zip_predictor_scalar(uint8_t* t, size_t n) {
   for (size_t i = 1; i < n; ++i) t[i] = uint8_t(t[i - 1] + t[i] - 128);
 }
 
-// A prefix sum of 16 differences at a time (four shifted adds), plus the last byte so far. The
-// first block's first byte is t[0] itself, not a difference.
+// A prefix sum of 16 differences at a time (four shifted adds), plus the sum so far, carried
+// in every lane. The carry's chain is one add a block: the next carry is this one plus the
+// block's own last byte, which does not wait for the carry (the first version broadcast the
+// last byte of the block's result, and ran at 5 steps a block). The first block's first byte
+// is t[0] itself, not a difference.
 void undo_zip_predictor_sse2(uint8_t* t, size_t n) {
   if (n == 0) return;
   const __m128i bias = _mm_set1_epi8(char(0x80));
@@ -24,13 +27,12 @@ void undo_zip_predictor_sse2(uint8_t* t, size_t n) {
     v = _mm_add_epi8(v, _mm_slli_si128(v, 2));
     v = _mm_add_epi8(v, _mm_slli_si128(v, 4));
     v = _mm_add_epi8(v, _mm_slli_si128(v, 8));
-    v = _mm_add_epi8(v, carry);
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(t + i), v);
-    // The last byte to every lane.
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(t + i), _mm_add_epi8(v, carry));
+    // The block's last byte to every lane.
     __m128i last = _mm_srli_si128(v, 15);
     last = _mm_unpacklo_epi8(last, last);
     last = _mm_shufflelo_epi16(last, 0);
-    carry = _mm_shuffle_epi32(last, 0);
+    carry = _mm_add_epi8(carry, _mm_shuffle_epi32(last, 0));
   }
   for (i = i == 0 ? 1 : i; i < n; ++i) t[i] = uint8_t(t[i - 1] + t[i] - 128);
 }

@@ -12,6 +12,7 @@
 
 #include "scene/frame_format.h"
 #include "scene/live_param_table.h"
+#include "scene/soak_bounds.h"
 
 namespace hdrcast {
 namespace {
@@ -20,6 +21,7 @@ using nlohmann::json;
 
 struct SceneError {
   std::string message;
+  ErrorCode code = ErrorCode::format;  // usage: a soak bound, refused as --fail-if's are
 };
 
 std::string shown(const json& v) {
@@ -115,6 +117,22 @@ class Fields {
     w = int(a);
     h = int(b);
   }
+  // An array of strings, each checked by `valid` (empty: fine, else why not).
+  template <class Check>
+  void strings(const char* key, std::vector<std::string>& out, Check valid) {
+    const json* v = take(key);
+    if (!v) return;
+    if (!v->is_array()) fail(key, fmt::format("expected an array of strings, got {}", shown(*v)));
+    out.clear();
+    for (size_t i = 0; i < v->size(); ++i) {
+      const json& e = (*v)[i];
+      const std::string at = fmt::format("{}[{}]", key, i);
+      if (!e.is_string()) fail(at, fmt::format("expected a string, got {}", shown(e)));
+      if (const std::string why = valid(e.get<std::string>()); !why.empty())
+        fail(at, why, ErrorCode::usage);
+      out.push_back(e.get<std::string>());
+    }
+  }
   // A sub-object, if present; presence is reported to the caller.
   std::optional<Fields> object(const char* key) {
     const json* v = take(key);
@@ -143,9 +161,10 @@ class Fields {
   std::string field(const std::string& key) const {
     return path_.empty() ? key : path_ + "." + key;
   }
-  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
+  [[noreturn]] void fail(const std::string& key, const std::string& what,
+                         ErrorCode code = ErrorCode::format) const {
     throw SceneError{
-        fmt::format("{}: field '{}': {}", source_, key.empty() ? path_ : field(key), what)};
+        fmt::format("{}: field '{}': {}", source_, key.empty() ? path_ : field(key), what), code};
   }
 
   const json& obj_;
@@ -162,6 +181,13 @@ void read_scene(Fields& f, Scene& s) {
   f.boolean("follow", s.follow);
   f.boolean("mixed_sizes", s.mixed_sizes);
   f.text("layer", s.layer);
+  if (auto k = f.object("soak")) {
+    k->strings("fail_if", s.soak_fail_if, [](const std::string& text) {
+      auto b = parse_figure_bound(text);
+      return b ? std::string() : b.error().message;
+    });
+    k->finish();
+  }
   f.choice("view", s.view, {ViewKind::direct, ViewKind::envmap});
   if (auto k = f.object("key")) {
     k->number("delta", s.key.delta, 1e-20, 1.0);
@@ -294,7 +320,7 @@ Result<void> apply_scene_json(Scene& scene, std::string_view json_text, const st
     Fields f(doc, "", source);
     read_scene(f, s);
   } catch (const SceneError& e) {
-    return Error{ErrorCode::format, e.message};
+    return Error{e.code, e.message};
   } catch (const json::exception& e) {
     return Error{ErrorCode::format, fmt::format("{}: {}", source, e.what())};
   }
@@ -376,6 +402,7 @@ std::string scene_to_json(const Scene& s) {
   j["follow"] = s.follow;
   j["mixed_sizes"] = s.mixed_sizes;
   if (!s.layer.empty()) j["layer"] = s.layer;
+  if (!s.soak_fail_if.empty()) j["soak"] = {{"fail_if", s.soak_fail_if}};
   j["view"] = std::string(to_string(s.view));
   j["key"] = {{"delta", s.key.delta},
               {"subsample", s.key.subsample},

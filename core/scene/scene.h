@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "base/error.h"
 #include "scene/srgb_quality.h"
@@ -28,6 +29,8 @@ struct KeySettings {
   int subsample = 1;         // every k-th pixel in x and y
   double ignore_dark = 0.0;  // robust metering: fractions of the log histogram left out
   double ignore_bright = 0.0;
+  // Whether the key is an estimate of the mean over every pixel (some left out).
+  bool estimated() const { return subsample > 1 || ignore_dark > 0 || ignore_bright > 0; }
 };
 
 struct AdaptationSettings {
@@ -103,6 +106,9 @@ struct Scene {
   // The layer a multi-layer frame is read from (OpenEXR: the channels' prefix, as Blender's
   // "ViewLayer.Combined"); empty: the unnamed R, G, B, else the first layer that has them.
   std::string layer;
+  // `soak`'s bounds the sequence carries ("incoherence > 0.01", soak_bounds.h): a soak of
+  // the scene fails when a figure is past one, as with --fail-if.
+  std::vector<std::string> soak_fail_if;
   ViewKind view = ViewKind::direct;
   KeySettings key;
   AdaptationSettings adaptation;

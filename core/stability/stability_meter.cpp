@@ -122,14 +122,17 @@ void StabilityMeter::sample(const SourceFrame& in, const DisplayFrame& out) {
   }
 }
 
-StabilityRow StabilityMeter::add(double key, const SourceFrame& in, const DisplayFrame& out) {
+StabilityRow StabilityMeter::add(double in_log2_mean, double key, const SourceFrame& in,
+                                 const DisplayFrame& out) {
   StabilityRow row;
   const DisplayMeans means = display_means(out);
   row.out_mean = means.mean_code;
   row.out_log2_mean = means.mean_log2;
-  const double in_log2 = key > 0 ? std::log2(key) : std::log2(delta_);
-  brightness_.add(in_log2, row.out_log2_mean);
-  row.incoherence = global_.add(in_log2 * std::log10(2.0), row.out_log2_mean * std::log10(2.0));
+  const double key_log2 = key > 0 ? std::log2(key) : std::log2(delta_);
+  const double out_log10 = row.out_log2_mean * std::log10(2.0);
+  brightness_.add(in_log2_mean, row.out_log2_mean);
+  row.incoherence = global_.add(in_log2_mean * std::log10(2.0), out_log10);
+  row.key_incoherence = key_global_.add(key_log2 * std::log10(2.0), out_log10);
   sample(in, out);
   row.local_incoherence = local_.add(in_log10_.data(), in_signal_.data(), out_log10_.data(),
                                      out_root_.data(), out_root_.size());

@@ -41,18 +41,24 @@ struct StabilityRow {
   double out_log2_mean = 0;
   double incoherence = -1;        // global, the window ending with this frame; < 0 before one
   double local_incoherence = -1;  // the same, local
+  double key_incoherence = -1;    // global, with the key as the input series
 };
 
 class StabilityMeter {
  public:
   // `delta` is the key's: input luminance below it is "no signal" for the local measure, and
-  // log10(L + delta) is its input series, as the key's log2(L + delta) is the global one's.
-  // The local measure samples a grid of at most `grid_columns` columns (the same pixel
-  // spacing down), so its cost does not grow with the frame.
+  // log10(L + delta) is its input series, as the frame's mean of log2(L + delta) is the
+  // global one's. The local measure samples a grid of at most `grid_columns` columns (the
+  // same pixel spacing down), so its cost does not grow with the frame.
   explicit StabilityMeter(double delta, const float weights[3], int grid_columns = 128);
-  StabilityRow add(double key, const SourceFrame& in, const DisplayFrame& out);
+  // `in_log2_mean` is the input frame's mean over every pixel of log2(L + delta) (the global
+  // measure's and the brightness change's input series); `key` the key the adaptation got,
+  // which is exp2 of it when the key is exact, and an estimate of it otherwise (subsampled or
+  // robust metering): its own incoherence is key_incoherence, the estimator's view.
+  StabilityRow add(double in_log2_mean, double key, const SourceFrame& in, const DisplayFrame& out);
 
   const GlobalIncoherence& global() const { return global_; }
+  const GlobalIncoherence& global_of_key() const { return key_global_; }
   const LocalIncoherence& local() const { return local_; }
   BrightnessChange::Summary brightness() const { return brightness_.summary(); }
   int grid_step() const { return step_; }
@@ -62,7 +68,7 @@ class StabilityMeter {
   double delta_;
   float weights_[3];
   int grid_columns_, step_ = 1;
-  GlobalIncoherence global_;
+  GlobalIncoherence global_, key_global_;
   LocalIncoherence local_;
   BrightnessChange brightness_;
   std::vector<float> in_log10_, out_log10_, out_root_;

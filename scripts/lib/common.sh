@@ -8,7 +8,7 @@ HDRCAST_BUILD_PACKAGES=(
   g++ cmake ninja-build pkg-config
   libopenimageio-dev libopenexr-dev libdeflate-dev libturbojpeg0-dev libcpp-httplib-dev libconcurrentqueue-dev
   nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
-  libgtest-dev libgmock-dev libbenchmark-dev libstb-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libstb-dev libexpat1-dev
 )
 
 # What the browser test needs besides Node.js and npm (on the machine): Debian's Chromium.

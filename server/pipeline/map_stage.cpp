@@ -14,7 +14,8 @@ MapStage::MapStage(PipelineState& state)
       mapper_(tone_kernels(state.options.isa)),
       cube_builder_(rgbe_kernels(state.options.isa)),
       renderer_(state.scene.envmap, envmap_kernels(state.options.isa)),
-      frame_scene_(state.scene) {
+      frame_scene_(state.scene),
+      exact_key_(key_kernels(state.options.isa)) {
   const int helpers = std::thread::hardware_concurrency() >= 2 ? s_.options.row_helpers : 0;
   if (helpers > 0) team_ = std::make_unique<RowTeam>(helpers, 0, s_.options.pin_threads);
   if (s_.options.stability) start_stability();
@@ -138,7 +139,7 @@ bool MapStage::map_frame(DecodedSlot& in, bool fresh, bool held, double dt, int6
   tone_map(in, picture, f, out);
   out.has_gain_map = f.gain_map;
   if (f.gain_map) make_frame_gain_map(in, picture, f, out);
-  if (stability_) measure_stability(in, picture, f, out);
+  if (stability_) measure_stability(in, picture, fresh, f, out);
   finish_row(in, fresh, f, out);
   return true;
 }
@@ -259,7 +260,22 @@ void MapStage::make_frame_gain_map(const DecodedSlot& in, const FloatImage& pict
   s_.timings[Timing::gain_map].record(ms_since(t0));
 }
 
-void MapStage::measure_stability(const DecodedSlot& in, const FloatImage& picture,
+double MapStage::input_log2_mean(const DecodedSlot& in, bool fresh, const FrameWork& f) {
+  const KeySettings& k = frame_scene_.key;
+  // Robust metering of RGBE bytes falls back to the plain mean (key_meter.h).
+  const bool exact = !k.estimated() || (f.from_rgbe && k.subsample == 1);
+  if (exact && f.exposure.key > 0) return std::log2(f.exposure.key);
+  if (fresh || !std::isfinite(exact_log2_mean_)) {
+    KeyOptions o;
+    o.delta = k.delta;
+    const double key = f.from_rgbe ? exact_key_.measure(in.rgbe, in.decode, o, team_.get())
+                                   : exact_key_.measure(in.rgb, o, team_.get());
+    exact_log2_mean_ = std::log2(key);
+  }
+  return exact_log2_mean_;
+}
+
+void MapStage::measure_stability(const DecodedSlot& in, const FloatImage& picture, bool fresh,
                                  const FrameWork& f, MappedSlot& out) {
   SourceFrame source;
   if (f.from_rgbe) {
@@ -270,12 +286,15 @@ void MapStage::measure_stability(const DecodedSlot& in, const FloatImage& pictur
   }
   const DisplayFrame shown{out.is_rgbx ? nullptr : out.yuv.y.data(),
                            out.is_rgbx ? out.rgbx.data() : nullptr, out.width, out.height};
-  const StabilityRow st = stability_->add(f.exposure.key, source, shown);
+  const double in_log2 = input_log2_mean(in, fresh, f);
+  const StabilityRow st = stability_->add(in_log2, f.exposure.key, source, shown);
   TraceRow& row = out.row;
   row.out_mean = st.out_mean;  // from the same histogram, the same value as mean_luma's
   row.out_log2_mean = st.out_log2_mean;
   row.incoherence = st.incoherence >= 0 ? st.incoherence : double(NAN);
   row.local_incoherence = st.local_incoherence >= 0 ? st.local_incoherence : double(NAN);
+  row.in_log2_mean = in_log2;
+  row.key_incoherence = st.key_incoherence >= 0 ? st.key_incoherence : double(NAN);
 }
 
 void MapStage::finish_row(const DecodedSlot& in, bool fresh, const FrameWork& f, MappedSlot& out) {

@@ -3,6 +3,7 @@
 // and adaptation, cube map and shader for envmap scenes, effects, tone map to YUV 4:2:0.
 #pragma once
 
+#include <cmath>
 #include <memory>
 #include <optional>
 
@@ -66,8 +67,12 @@ class MapStage {
   void tone_map(const DecodedSlot& in, const FloatImage& picture, FrameWork& f, MappedSlot& out);
   void make_frame_gain_map(const DecodedSlot& in, const FloatImage& picture, const FrameWork& f,
                            MappedSlot& out);
-  void measure_stability(const DecodedSlot& in, const FloatImage& picture, const FrameWork& f,
-                         MappedSlot& out);
+  void measure_stability(const DecodedSlot& in, const FloatImage& picture, bool fresh,
+                         const FrameWork& f, MappedSlot& out);
+  // The stability measures' input series: the frame's mean of log2(L + delta) over every
+  // pixel. The key itself when it is exact; else (subsampled or robust metering) measured
+  // here exactly, once a frame, so the estimator's errors count as the flicker they cause.
+  double input_log2_mean(const DecodedSlot& in, bool fresh, const FrameWork& f);
   // The trace row's figures and the map stage's status.
   void finish_row(const DecodedSlot& in, bool fresh, const FrameWork& f, MappedSlot& out);
   // The stability meter on (always with PipelineOptions::stability, else while a page asks).
@@ -89,6 +94,8 @@ class MapStage {
   // assigns numbers only and allocates nothing.
   Scene frame_scene_;
   std::unique_ptr<StabilityMeter> stability_;  // with PipelineOptions::stability
+  KeyMeter exact_key_;                         // the input series' when the key is estimated
+  double exact_log2_mean_ = NAN;               // of the frame last measured so
   OutputInputs last_inputs_;                   // of the last frame mapped
   int64_t last_demand_ = -1;                   // PipelineState::demand() when it was mapped
 };

@@ -31,10 +31,10 @@ void TraceLog::add(const TraceRow& r) {
     fmt::print(
         csv_,
         "{},{:.6f},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.6f},"
-        "{:.6f},{:.6f}\n",
+        "{:.6f},{:.6f},{:.6f},{:.6f}\n",
         r.frame, r.t, r.src_frame, r.key, r.target, r.adapted, r.exposure, r.out_mean, r.decode_ms,
         r.key_ms, r.tonemap_ms, r.render_ms, r.encode_ms, r.out_log2_mean, r.incoherence,
-        r.local_incoherence);
+        r.local_incoherence, r.in_log2_mean, r.key_incoherence);
 }
 
 std::vector<TraceRow> TraceLog::last(size_t n) const {

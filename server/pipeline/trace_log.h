@@ -23,13 +23,17 @@ struct TraceRow {
   // (codes decoded with gamma 2.2), and the global and local temporal incoherence of the
   // 11-frame window that ends with this frame (NaN until there is one).
   double out_log2_mean = NAN, incoherence = NAN, local_incoherence = NAN;
+  // The same: the input frame's mean of log2(L + delta) over every pixel (the global
+  // measure's input series; log2 of the key when the key is exact), and the global
+  // incoherence with the key as the input series instead (the key estimator's own view).
+  double in_log2_mean = NAN, key_incoherence = NAN;
 };
 
 class TraceLog {
  public:
   static constexpr const char* kCsvHeader =
       "frame,t,src_frame,key,target,adapted,exposure,out_mean,decode_ms,key_ms,tonemap_ms,render_"
-      "ms,encode_ms,out_log2_mean,incoherence,local_incoherence";
+      "ms,encode_ms,out_log2_mean,incoherence,local_incoherence,in_log2_mean,key_incoherence";
   explicit TraceLog(size_t keep = 3600) : rows_(keep) {}
   ~TraceLog();
   Result<void> open_csv(const std::string& path);

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <turbojpeg.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -69,7 +70,7 @@ TEST(Render, WritesEveryFrameAndATraceWhoseOutMeanIsTheJpegs) {
   ASSERT_EQ(run_hdrcast("render " + seq + " --out " + out + " --frames 15 --trace " + trace), 0);
   const auto rows = read_csv(trace);
   ASSERT_EQ(rows.size(), 16u);
-  EXPECT_EQ(rows[0].size(), 16u);
+  EXPECT_EQ(rows[0].size(), 18u);
   EXPECT_EQ(rows[0][0], "frame");
   EXPECT_EQ(rows[0][12], "encode_ms");
   for (int i = 1; i <= 15; ++i) {
@@ -256,12 +257,17 @@ TEST(Render, TraceCarriesTheStabilityMeasures) {
   ASSERT_EQ(run_hdrcast("render " + seq + " --out " + out_dir + " --trace " + trace, &out), 0);
   const auto rows = read_csv(trace);
   ASSERT_EQ(rows.size(), 25u);
-  ASSERT_EQ(rows[0].size(), 16u);
+  ASSERT_EQ(rows[0].size(), 18u);
   EXPECT_EQ(rows[0][13], "out_log2_mean");
   EXPECT_EQ(rows[0][14], "incoherence");
   EXPECT_EQ(rows[0][15], "local_incoherence");
+  EXPECT_EQ(rows[0][16], "in_log2_mean");
+  EXPECT_EQ(rows[0][17], "key_incoherence");
   for (size_t i = 1; i < rows.size(); ++i) {
     EXPECT_LE(std::stod(rows[i][13]), 0.0) << "display luminance is at most 1";
+    // The key is exact here: the input series is its log2, the key's own measure the same.
+    EXPECT_NEAR(std::stod(rows[i][16]), std::log2(std::stod(rows[i][3])), 1e-5) << i;
+    EXPECT_EQ(rows[i][17], rows[i][14]) << i;
     if (i < 11) {
       EXPECT_EQ(rows[i][14], "nan") << "no full window before frame 11";
     } else {

@@ -64,8 +64,8 @@ TEST(StabilityMeter, OutputFlickerOverAStillInputIsIncoherent) {
   StabilityRow a, b;
   for (int f = 0; f < 30; ++f) {
     Frames still(64, 32, 1.0, 90), flashing(64, 32, 1.0, f % 4 == 0 ? 230 : 90);
-    a = coherent.add(1.0, {nullptr, {}, &still.in}, {still.y.data(), nullptr, 64, 32});
-    b = flicker.add(1.0, {nullptr, {}, &flashing.in}, {flashing.y.data(), nullptr, 64, 32});
+    a = coherent.add(0.0, 1.0, {nullptr, {}, &still.in}, {still.y.data(), nullptr, 64, 32});
+    b = flicker.add(0.0, 1.0, {nullptr, {}, &flashing.in}, {flashing.y.data(), nullptr, 64, 32});
   }
   EXPECT_EQ(coherent.global().windows(), 20u);
   EXPECT_EQ(a.incoherence, 0.0);
@@ -82,8 +82,9 @@ TEST(StabilityMeter, OutputFollowingItsInputIsCoherent) {
   StabilityMeter m(1e-4, kWeights, 16);
   for (int f = 0; f < 30; ++f) {
     const bool lit = f % 4 == 0;
-    Frames fr(64, 32, lit ? 8.0 : 1.0, lit ? 200 : 110);
-    m.add(lit ? 8.0 : 1.0, {nullptr, {}, &fr.in}, {fr.y.data(), nullptr, 64, 32});
+    const double key = lit ? 8.0 : 1.0;
+    Frames fr(64, 32, key, lit ? 200 : 110);
+    m.add(std::log2(key), key, {nullptr, {}, &fr.in}, {fr.y.data(), nullptr, 64, 32});
   }
   EXPECT_LT(m.global().max(), 1e-9);
   EXPECT_LT(m.local().max(), 1e-9);
