@@ -117,8 +117,15 @@ Command add_bench_command(CLI::App& app) {
                 continue;
               }
               if (stage == "stability") {
+                PlaybackOptions kernel_only;  // --kernel as the playing commands read it
+                kernel_only.kernel = o->kernel;
+                auto isa = resolve_kernel(kernel_only);
+                if (!isa) {
+                  fmt::print(stderr, "hdrcast bench: {}\n", isa.error().message);
+                  return kExitUsage;
+                }
                 auto r = bench_stability(o->seconds,
-                                         read_bench_pictures(find_pictures_dir(o->pictures)));
+                                         read_bench_pictures(find_pictures_dir(o->pictures)), *isa);
                 rows.insert(rows.end(), r.begin(), r.end());
                 continue;
               }

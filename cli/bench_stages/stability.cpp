@@ -1,6 +1,7 @@
 // Stability measures per 1080p frame: the output's mean log2 display luminance alone, the whole
-// meter (with full 11-frame windows), mean_luma (what the frame pays for out_mean without
-// them), and the frame's key, tone map and JPEG for comparison.
+// meter (with full 11-frame windows), the exact input series an estimated key adds, mean_luma
+// (what the frame pays for out_mean without them), and the frame's key, tone map and JPEG for
+// comparison.
 #include "bench_stages/stability.h"
 
 #include <fmt/format.h>
@@ -16,9 +17,8 @@
 namespace hdrcast {
 
 std::vector<BenchRow> bench_stability(double min_seconds,
-                                      const std::vector<BenchPicture>& pictures) {
+                                      const std::vector<BenchPicture>& pictures, KernelIsa isa) {
   const int w = 1920, h = 1080;
-  const KernelIsa isa = best_kernel_isa();
   std::vector<BenchRow> rows;
   for (const BenchInput& in : bench_inputs_at(w, h, pictures)) {
     const std::string input = fmt::format("{}-{}x{}", in.name, w, h);
@@ -61,6 +61,9 @@ std::vector<BenchRow> bench_stability(double min_seconds,
     };
     add("display-mean", mean_ms);
     add("all-measures", all_ms);
+    // What a scene with an estimated key (subsampled, robust) adds: the frame's exact mean, its
+    // input series, measured once a frame (an exact key is the series itself).
+    add("exact-input-series", key_ms);
     BenchRow base = BenchRow::make("stability", fmt::format("mean-luma-{}", to_string(isa)), "-",
                                    input, w, h, luma_ms);
     base.error_kind = "none";
