@@ -16,8 +16,8 @@
 
 namespace hdrcast {
 
-std::vector<BenchRow> bench_stability(double min_seconds,
-                                      const std::vector<BenchPicture>& pictures, KernelIsa isa) {
+std::vector<BenchRow> bench_stability(double min_seconds, const std::vector<BenchPicture>& pictures,
+                                      KernelIsa isa) {
   const int w = 1920, h = 1080;
   std::vector<BenchRow> rows;
   for (const BenchInput& in : bench_inputs_at(w, h, pictures)) {

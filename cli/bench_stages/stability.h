@@ -4,13 +4,13 @@
 
 #include <vector>
 
-#include "bench_stages/pictures.h"
 #include "base/kernel_isa.h"
+#include "bench_stages/pictures.h"
 #include "bench_stages/report.h"
 
 namespace hdrcast {
 
-std::vector<BenchRow> bench_stability(double min_seconds,
-                                      const std::vector<BenchPicture>& pictures, KernelIsa isa);
+std::vector<BenchRow> bench_stability(double min_seconds, const std::vector<BenchPicture>& pictures,
+                                      KernelIsa isa);
 
 }  // namespace hdrcast
