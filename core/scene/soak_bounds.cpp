@@ -63,11 +63,11 @@ Error bad_bound(const std::string& text, const std::string& why) {
   return Error{ErrorCode::usage, fmt::format("\"{}\": {}", text, why)};
 }
 
-bool is_name_char(char c) {
+bool is_figure_name_char(char c) {
   return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.';
 }
 
-bool compare(double value, BoundOp op, double bound) {
+bool is_past(double value, BoundOp op, double bound) {
   switch (op) {
     case BoundOp::greater:
       return value > bound;
@@ -92,7 +92,7 @@ Result<FigureBound> parse_figure_bound(const std::string& text) {
   };
   skip_spaces();
   const size_t name_start = at;
-  while (at < text.size() && is_name_char(text[at])) ++at;
+  while (at < text.size() && is_figure_name_char(text[at])) ++at;
   b.name = text.substr(name_start, at - name_start);
   if (b.name.empty() || b.name.front() == '.' || b.name.back() == '.' ||
       b.name.find("..") != std::string::npos)
@@ -159,7 +159,7 @@ Result<std::vector<BoundCheck>> check_bounds(const std::vector<FigureBound>& bou
                                      "global_of_key is there only with an estimated key)"
                                    : "")};
     BoundCheck c{b, v->is_number() ? v->get<double>() : double(NAN), false};
-    c.failed = !std::isfinite(c.value) || compare(c.value, b.op, b.bound);
+    c.failed = !std::isfinite(c.value) || is_past(c.value, b.op, b.bound);
     checks.push_back(std::move(c));
   }
   return checks;
