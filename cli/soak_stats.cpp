@@ -91,7 +91,7 @@ nlohmann::json SoakStats::to_json() const {
 
 std::string SoakStats::progress_words() const {
   if (!measured_) return {};
-  return fmt::format("incoherence {:.4f} (worst {:.4f}), local {:.4f}, change p99 {:.3f} stops",
+  return fmt::format("incoherence {:.3g} (worst {:.3g}), local {:.3g}, change p99 {:.3g} stops",
                      global_.mean, global_.max, local_.mean, brightness_.summary().p99);
 }
 
