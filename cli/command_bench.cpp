@@ -85,17 +85,17 @@ Command add_bench_command(CLI::App& app) {
             if (stages.empty()) stages.assign(kStages.begin(), kStages.end());
             std::vector<BenchRow> rows;
             const MachineInfo machine = measure_machine();
+            PlaybackOptions kernel_only;  // --kernel as the playing commands read it
+            kernel_only.kernel = o->kernel;
+            const auto isa = resolve_kernel(kernel_only);
+            if (!isa) {
+              fmt::print(stderr, "hdrcast bench: {}\n", isa.error().message);
+              return kExitUsage;
+            }
             for (const std::string& stage : stages) {
               if (stage == "pipeline") {
                 PipelineBenchSettings settings;
                 settings.min_seconds = o->seconds;
-                PlaybackOptions kernel_only;  // --kernel as the playing commands read it
-                kernel_only.kernel = o->kernel;
-                auto isa = resolve_kernel(kernel_only);
-                if (!isa) {
-                  fmt::print(stderr, "hdrcast bench: {}\n", isa.error().message);
-                  return kExitUsage;
-                }
                 settings.isa = *isa;
                 settings.kernel_why = kernel_why(kernel_only);
                 const std::string dir = find_pictures_dir(o->pictures);
@@ -117,13 +117,6 @@ Command add_bench_command(CLI::App& app) {
                 continue;
               }
               if (stage == "stability") {
-                PlaybackOptions kernel_only;  // --kernel as the playing commands read it
-                kernel_only.kernel = o->kernel;
-                auto isa = resolve_kernel(kernel_only);
-                if (!isa) {
-                  fmt::print(stderr, "hdrcast bench: {}\n", isa.error().message);
-                  return kExitUsage;
-                }
                 auto r = bench_stability(o->seconds,
                                          read_bench_pictures(find_pictures_dir(o->pictures)), *isa);
                 rows.insert(rows.end(), r.begin(), r.end());
