@@ -57,10 +57,12 @@ ErrorCode reason_of(exr_result_t code) {
 // A decode pipeline's buffers, kept by the thread for its next pipeline: a pipeline a task made
 // every buffer anew, and the first writes to each faulted its pages in and the frees gave them
 // back (8 % of a float ZIP read's CPU in page faults, zeroing and madvise). One buffer per id,
-// as one pipeline at a time runs on a thread; one above kMaxKeptBytes is the allocator's.
+// as one pipeline at a time runs on a thread; one above kMaxKeptBytes is the allocator's, so a
+// thread keeps at most a few of them whatever frames it has read (a 4K float RGBA chunk of 16
+// lines is 1 MB).
+constexpr size_t kMaxKeptBytes = size_t(4) << 20;
 struct KeptBuffers {
   static constexpr size_t kIds = EXR_TRANSCODE_BUFFER_SAMPLES + 1;
-  static constexpr size_t kMaxKeptBytes = size_t(16) << 20;
   std::unique_ptr<uint8_t[]> buffer[kIds];
   size_t capacity[kIds] = {};
   bool lent[kIds] = {};
@@ -70,8 +72,7 @@ thread_local KeptBuffers kept_buffers;
 void* lend_buffer(exr_transcoding_pipeline_buffer_id_t id, size_t bytes) {
   KeptBuffers& k = kept_buffers;
   const size_t i = size_t(id);
-  if (i >= KeptBuffers::kIds || k.lent[i] || bytes > KeptBuffers::kMaxKeptBytes)
-    return std::malloc(bytes);
+  if (i >= KeptBuffers::kIds || k.lent[i] || bytes > kMaxKeptBytes) return std::malloc(bytes);
   if (k.capacity[i] < bytes) {
     k.buffer[i].reset(new (std::nothrow) uint8_t[bytes]);
     k.capacity[i] = k.buffer[i] ? bytes : 0;
@@ -111,6 +112,13 @@ exr_result_t inflate_zip(exr_decode_pipeline_t* decode) {
     return EXR_ERR_SUCCESS;
   }
   if (!decompressor.d) return EXR_ERR_OUT_OF_MEMORY;
+  // Kept for the next chunk unless it is larger than the thread keeps.
+  struct Release {
+    std::vector<uint8_t>& v;
+    ~Release() {
+      if (v.capacity() > kMaxKeptBytes) std::vector<uint8_t>().swap(v);
+    }
+  } release{split};
   split.resize(size);
   size_t got = 0;
   if (libdeflate_zlib_decompress(decompressor.d, decode->packed_buffer, decode->chunk.packed_size,
@@ -201,6 +209,7 @@ class ChunkTask : public IlmThread::Task {
         job_.target->deliver(chunk.start_y, chunk.height, rows.data());
     }
     if (initialized) exr_decoding_destroy(job_.context, &decode);
+    if (rows.capacity() > kMaxKeptBytes) std::vector<uint8_t>().swap(rows);
     std::lock_guard<std::mutex> lock(job_.mutex);
     ++job_.tasks_done;
   }
