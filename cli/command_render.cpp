@@ -54,6 +54,7 @@ Command add_render_command(CLI::App& app) {
             options.encode_always = true;
             options.end_when_unreadable = true;
             if (o->play.max_frame_pixels) options.max_frame_pixels = *o->play.max_frame_pixels;
+            options.frame_cache_bytes = o->play.frame_cache_bytes(0);
             options.isa = playback->isa;
             options.max_frames = o->frames > 0 ? o->frames : int64_t(playback->frames.size());
             options.stability = !o->trace.empty();

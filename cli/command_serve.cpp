@@ -113,6 +113,7 @@ Command add_serve_command(CLI::App& app) {
             ChannelManagerOptions copt = o->channels;
             copt.isa = *isa;
             if (o->play.max_frame_pixels) copt.max_frame_pixels = *o->play.max_frame_pixels;
+            copt.frame_cache_bytes = o->play.frame_cache_bytes(128);
             copt.idle_stop = std::chrono::milliseconds(int64_t(o->idle_stop_s * 1000));
             if (samples && copt.default_channel.empty()) copt.default_channel = "sky-day";
             // SIGINT and SIGTERM go to this thread only (sigwait below): block them before any

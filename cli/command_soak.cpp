@@ -149,6 +149,7 @@ int soak(const Playback& playback, const std::vector<FigureBound>& bounds, const
   options.encode_always = true;
   options.end_when_unreadable = true;
   if (o.play.max_frame_pixels) options.max_frame_pixels = *o.play.max_frame_pixels;
+  options.frame_cache_bytes = o.play.frame_cache_bytes(0);  // soak measures the pipeline
   options.isa = playback.isa;
   options.max_frames =
       o.frames > 0 ? o.frames : (o.seconds > 0 ? -1 : int64_t(playback.frames.size()));
@@ -244,6 +245,12 @@ int soak(const Playback& playback, const std::vector<FigureBound>& bounds, const
                            {"fds_before", fds_before},
                            {"fds_after", open_descriptors()}};
   report.update(stats.to_json());
+  if (s.cache_capacity > 0)
+    report["frame_cache"] = {{"hits", s.cache_hits},
+                             {"misses", s.cache_misses},
+                             {"entries", s.cache_entries},
+                             {"bytes", s.cache_bytes},
+                             {"capacity_bytes", s.cache_capacity}};
   const std::string text = report.dump(2);
   if (!o.report.empty())
     if (auto r = write_text(o.report, text + "\n"); !r) {

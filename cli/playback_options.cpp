@@ -40,6 +40,10 @@ void add_playback_options(CLI::App* cmd, PlaybackOptions& o) {
                   "Largest frame taken, in pixels (default 33554432, 8192x4096: about 2 GiB for "
                   "the decoded frames in flight); a larger one is skipped")
       ->check(CLI::Range(uint64_t(1), uint64_t(1) << 28));
+  cmd->add_option("--frame-cache-mb", o.frame_cache_mb,
+                  "Keep this many MiB of the JPEGs made and send them again when a frame comes "
+                  "round unchanged (0: off; serve's default 128 a channel, render's and soak's 0)")
+      ->check(CLI::Range(0.0, 65536.0));
   cmd->add_option(
          "--kernel", o.kernel,
          "auto (HDRCAST_KERNEL, else as measured on this machine), scalar, sse2, avx2 or avx512")

@@ -26,6 +26,12 @@ struct PlaybackOptions {
   std::string kernel = "auto";
   // --max-frame-pixels: the largest frame a pipeline takes (PipelineOptions::max_frame_pixels).
   std::optional<uint64_t> max_frame_pixels;
+  // --frame-cache-mb: the frame cache's size (PipelineOptions::frame_cache_bytes); unset: the
+  // command's default (serve's channels 128 MiB, render and soak none).
+  std::optional<double> frame_cache_mb;
+  size_t frame_cache_bytes(double default_mb) const {
+    return size_t(frame_cache_mb.value_or(default_mb) * 1048576.0);
+  }
 };
 
 // The overrides and --kernel (each command adds its own positional arguments).

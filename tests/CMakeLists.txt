@@ -87,6 +87,7 @@ add_executable(hdrcast_server_tests
   server/pipeline/pipeline_order_test.cpp
   server/pipeline/unreadable_frames_test.cpp
   server/pipeline/stability_input_test.cpp
+  server/pipeline/frame_cache_test.cpp
   server/pipeline/row_team_test.cpp
   server/pipeline/path_cache_test.cpp
   server/pipeline/path_choice_test.cpp

@@ -31,7 +31,8 @@ constexpr double kStabilityWanted = 10.0;
 
 class Channel {
  public:
-  Channel(LibraryScene entry, KernelIsa isa, uint64_t max_frame_pixels = kDefaultMaxFramePixels);
+  Channel(LibraryScene entry, KernelIsa isa, uint64_t max_frame_pixels = kDefaultMaxFramePixels,
+          size_t frame_cache_bytes = 0);
   ~Channel();  // stop()
   Channel(const Channel&) = delete;
   Channel& operator=(const Channel&) = delete;
@@ -102,6 +103,7 @@ class Channel {
   const LibraryScene entry_;
   const KernelIsa isa_;
   const uint64_t max_frame_pixels_;
+  const size_t frame_cache_bytes_;  // the pipeline's, made and freed with it
   const StagePlan plan_;
   FrameHub hub_;
   Renditions renditions_;

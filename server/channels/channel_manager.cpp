@@ -12,8 +12,8 @@ namespace hdrcast {
 ChannelManager::ChannelManager(std::vector<LibraryScene> channels, ChannelManagerOptions options)
     : options_(std::move(options)) {
   for (auto& c : channels)
-    channels_.push_back(
-        std::make_unique<Channel>(std::move(c), options_.isa, options_.max_frame_pixels));
+    channels_.push_back(std::make_unique<Channel>(
+        std::move(c), options_.isa, options_.max_frame_pixels, options_.frame_cache_bytes));
   default_ = channels_.empty() ? nullptr : channels_.front().get();
   if (!options_.default_channel.empty()) {
     Channel* named = find(options_.default_channel);

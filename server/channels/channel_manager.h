@@ -22,6 +22,9 @@ struct ChannelManagerOptions {
   std::string default_channel;                  // empty: the first
   KernelIsa isa = KernelIsa::scalar;
   uint64_t max_frame_pixels = kDefaultMaxFramePixels;  // of every channel's pipeline
+  // Each running channel's frame cache (PipelineOptions::frame_cache_bytes): by default a
+  // loop of 10 s of 1080p frames at 400 KB; freed when the channel stops.
+  size_t frame_cache_bytes = size_t(128) << 20;
 };
 
 class ChannelManager {

@@ -64,6 +64,12 @@ json state_json(const ChannelReport& c, const ServiceFigures& service) {
           {"encoded", s.encoded},
           {"dropped", s.dropped},
           {"unchanged", s.unchanged},
+          {"frame_cache",
+           {{"hits", s.cache_hits},
+            {"misses", s.cache_misses},
+            {"entries", s.cache_entries},
+            {"bytes", s.cache_bytes},
+            {"capacity_bytes", s.cache_capacity}}},
           {"failed", {{"total", failed_total}, {"reasons", s.failed}}},
           {"nonfinite", s.nonfinite},
           {"paused", s.paused},
@@ -160,6 +166,14 @@ std::string metrics_text(const std::vector<ChannelReport>& channels,
   per_channel("hdrcast_frames_unchanged_total", "counter",
               "Held frames not mapped or encoded again: nothing had changed.", true,
               [](R c) { return double(c.snapshot.unchanged); });
+  per_channel("hdrcast_frame_cache_hits_total", "counter",
+              "Frames sent again from the frame cache, neither tone mapped nor encoded.", true,
+              [](R c) { return double(c.snapshot.cache_hits); });
+  per_channel("hdrcast_frame_cache_misses_total", "counter",
+              "Frames looked up in the frame cache and made.", true,
+              [](R c) { return double(c.snapshot.cache_misses); });
+  per_channel("hdrcast_frame_cache_bytes", "gauge", "JPEG bytes the frame cache holds.", true,
+              [](R c) { return double(c.snapshot.cache_bytes); });
   // A series per reason that has happened (none before the first failure).
   family("hdrcast_frames_failed_total", "counter", "Frames skipped as unreadable, by reason.");
   for (const ChannelReport& c : channels) {

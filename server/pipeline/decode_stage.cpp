@@ -163,7 +163,8 @@ bool DecodeStage::decode_into(DecodedSlot& slot, int64_t src) {
   // A followed folder's file as it is before the read: a failed read is tried again once the
   // file differs from this (the writer was not done).
   const FrameList::FileStamp before =
-      s_.live ? FrameList::stamp_of(ref.path) : FrameList::FileStamp{};
+      s_.live || s_.cache ? FrameList::stamp_of(ref.path) : FrameList::FileStamp{};
+  slot.file = before;
   const auto t0 = Clock::now();
   slot.decode_start = t0;
   const Result<void> read = frame_format_of(ref.path) == FrameFormat::rgbe

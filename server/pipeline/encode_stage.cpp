@@ -29,7 +29,17 @@ void EncodeStage::run() {
     if (!m) break;
     std::shared_ptr<EncodedFrame> frame;
     gain_encoded_ = false;
-    if (s_.options.encode_always || s_.hub.frame_needed()) {
+    // Asked once: a snapshot's request is taken by the asking.
+    const bool needed = s_.options.encode_always || s_.hub.frame_needed();
+    if (needed && m->cached) {
+      frame = pool_.take();  // made before: its bytes again
+      frame->jpeg.assign(m->cached->jpeg.begin(), m->cached->jpeg.end());
+      frame->frame = m->row.frame;
+      frame->width = m->width;
+      frame->height = m->height;
+      frame->unix_time = m->unix_time;
+      ++s_.output.from_cache;
+    } else if (needed) {
       frame = pool_.take();
       const auto t0 = Clock::now();
       auto r = m->is_rgbx ? encoder_.encode_rgbx(m->rgbx.data(), m->width, m->height, m->quality,
@@ -50,6 +60,9 @@ void EncodeStage::run() {
         frame->height = m->height;
         frame->unix_time = m->unix_time;
         ++s_.output.encoded;
+        if (m->cache_key)
+          s_.cache->insert(*m->cache_key, std::make_shared<const CachedFrame>(CachedFrame{
+                                              frame->jpeg, m->width, m->height, m->row.out_mean}));
       }
     }
     // Renditions reuse the frame's own JPEG only while it is the plain SDR one.
@@ -125,8 +138,9 @@ RenditionFrames EncodeStage::make_renditions(const MappedSlot& m, const EncodedF
   const int n = renditions.needed(targets);
   for (int i = 0; i < n; ++i) {
     const RenditionTarget& t = targets[size_t(i)];
-    if (t.key.hdr && !m.has_gain_map) {
-      // Asked for after this frame was mapped: the next one has its gain map.
+    if (m.cached || (t.key.hdr && !m.has_gain_map)) {
+      // Asked for after this frame was mapped (from the cache, or without its gain map): the
+      // next one is made for it.
       renditions.hub(t.slot).want_frame();
       continue;
     }

@@ -135,6 +135,10 @@ bool MapStage::map_frame(DecodedSlot& in, bool fresh, bool held, double dt, int6
   FrameWork f = begin_frame(in, fresh, out_index, out);
   adapt(in, fresh, dt, f);
   if (!s_.envmap && output_unchanged(in, fresh, held, f)) return false;
+  if (from_cache(in, f, out)) {
+    finish_row(in, fresh, f, out);
+    return true;
+  }
   const FloatImage& picture = make_picture(in, fresh, f);
   tone_map(in, picture, f, out);
   out.has_gain_map = f.gain_map;
@@ -196,6 +200,35 @@ bool MapStage::output_unchanged(const DecodedSlot& in, bool fresh, bool held, co
   last_inputs_ = inputs;
   last_demand_ = demand;
   return same;
+}
+
+bool MapStage::from_cache(const DecodedSlot& in, const FrameWork& f, MappedSlot& out) {
+  out.cached.reset();
+  out.cache_key.reset();
+  // The stability measures need the output's pixels; a rendition is made from them too.
+  if (!s_.cache || stability_ || (s_.options.renditions && s_.options.renditions->in_use()))
+    return false;
+  const Scene& sc = frame_scene_;
+  FrameCacheKey key{.src = in.src,
+                    .file = in.file,
+                    .tone = f.tone,
+                    .bloom = sc.bloom,
+                    .blue_shift = sc.blue_shift,
+                    .effect_exposure = sc.bloom ? f.exposure.exposure : 0.0,
+                    .effect_adapted = sc.blue_shift ? f.exposure.adapted : 0.0,
+                    .quality = sc.quality,
+                    .gain_map = f.gain_map,
+                    .hdr_max_stops = f.gain_map ? sc.hdr_max_stops : 0.0};
+  if (auto hit = s_.cache->find(key)) {
+    out.width = hit->width;
+    out.height = hit->height;
+    out.row.out_mean = hit->out_mean;
+    out.has_gain_map = false;
+    out.cached = std::move(hit);
+    return true;
+  }
+  out.cache_key = key;
+  return false;
 }
 
 const FloatImage& MapStage::make_picture(DecodedSlot& in, bool fresh, FrameWork& f) {

@@ -62,6 +62,9 @@ class MapStage {
   void adapt(DecodedSlot& in, bool fresh, double dt, FrameWork& f);
   // A held frame whose output would be the last one again (remembers these inputs).
   bool output_unchanged(const DecodedSlot& in, bool fresh, bool held, const FrameWork& f);
+  // The frame's JPEG from the frame cache when it holds one made under the same inputs (true:
+  // `out` carries it and its row's figures); else the key the encoder keeps it under.
+  bool from_cache(const DecodedSlot& in, const FrameWork& f, MappedSlot& out);
   // What is tone mapped: the shaded environment, the frame with its effects, or the frame.
   const FloatImage& make_picture(DecodedSlot& in, bool fresh, FrameWork& f);
   void tone_map(const DecodedSlot& in, const FloatImage& picture, FrameWork& f, MappedSlot& out);

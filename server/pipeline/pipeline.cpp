@@ -151,6 +151,14 @@ PipelineSnapshot Pipeline::snapshot() const {
   s.frames_out = m.output.frames_out;
   s.dropped = m.decode.skipped_late + m.map.dropped_late + m.map.dropped_busy;
   s.unchanged = m.map.unchanged;
+  if (m.cache) {
+    const FrameCache::Counts c = m.cache->counts();
+    s.cache_hits = m.output.from_cache;
+    s.cache_misses = c.misses;
+    s.cache_entries = c.entries;
+    s.cache_bytes = c.bytes;
+    s.cache_capacity = c.capacity;
+  }
   s.encoded = m.output.encoded;
   s.fps = scene_.fps;
   s.fps_in = m.decode.rate_in.per_second();

@@ -78,6 +78,11 @@ struct PipelineOptions {
   // The largest frame taken, in pixels (a larger one is skipped before anything is
   // allocated for it): a frame costs about 16 bytes a pixel in each of the pool's slots.
   uint64_t max_frame_pixels = kDefaultMaxFramePixels;
+  // Keep the JPEGs made, up to this many bytes, and send them again when a frame comes round
+  // with everything that decides its bytes the same (pipeline/frame_cache.h). 0: off (render
+  // and soak measure the pipeline, so they make every frame unless asked). Not with the
+  // stability measures, an envmap scene or a rendition watched.
+  size_t frame_cache_bytes = 0;
 };
 
 // The newest frame that could not be read: why, which file, and when.
@@ -101,6 +106,9 @@ struct PipelineSnapshot {
   // Held frames (paused, ended, one frame) neither mapped nor encoded again: nothing that
   // decides their bytes had changed and every client had them.
   int64_t unchanged = 0;
+  // The frame cache (PipelineOptions::frame_cache_bytes): frames sent again from it, frames
+  // looked up and made, what it holds and may hold.
+  int64_t cache_hits = 0, cache_misses = 0, cache_entries = 0, cache_bytes = 0, cache_capacity = 0;
   double fps = 0, fps_in = 0, fps_out = 0;
   double key = 0, target = 0, adapted = 0, exposure = 0, out_mean = 0;
   bool paused = false, finished = false;

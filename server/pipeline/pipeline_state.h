@@ -4,8 +4,10 @@
 #pragma once
 
 #include <chrono>
+#include <memory>
 #include <vector>
 
+#include "pipeline/frame_cache.h"
 #include "pipeline/frame_list.h"
 #include "pipeline/pacing.h"
 #include "pipeline/pipeline.h"
@@ -32,6 +34,8 @@ struct PipelineState {
   const TonePath tone_path;  // resolved: never `measured`
   const bool live;           // scene.follow
   const int encoders;        // JPEG encoder threads
+  // The JPEGs kept to send again (null: off); the map stage looks up, the encoders keep.
+  const std::unique_ptr<FrameCache> cache;
 
   // The pipeline's slots and the queues between the stages.
   SlotQueues<DecodedSlot> decoded{kDecodedSlots};

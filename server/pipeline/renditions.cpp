@@ -62,6 +62,13 @@ int Renditions::needed(std::array<RenditionTarget, kMaxRenditions>& out) {
   return n;
 }
 
+bool Renditions::in_use() const {
+  std::lock_guard lock(mutex_);
+  for (const Slot& s : slots_)
+    if (s.users > 0) return true;
+  return false;
+}
+
 bool Renditions::hdr_wanted() const {
   std::lock_guard lock(mutex_);
   for (const Slot& s : slots_)

@@ -53,6 +53,9 @@ class Renditions {
   // Whether an HDR rendition will be needed (a peek: clears nothing), so the frame's gain map
   // is made only then.
   bool hdr_wanted() const;
+  // Whether a stream or snapshot holds any rendition now (they are made from the mapped frame,
+  // so the frame cache stands aside).
+  bool in_use() const;
   // `frame` as the slot's newest, unless the slot went to another key since needed().
   void publish(const RenditionTarget& target, std::shared_ptr<EncodedFrame> frame);
   std::vector<RenditionKey> keys() const;  // renditions some stream or snapshot holds now

@@ -6,10 +6,13 @@
 
 #include <chrono>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "base/image.h"
 #include "gain_map/gain_map.h"
+#include "pipeline/frame_cache.h"
+#include "pipeline/frame_list.h"
 #include "pipeline/pacing.h"
 #include "pipeline/pipeline.h"
 #include "rgbe/kernels.h"
@@ -37,6 +40,7 @@ struct DecodedSlot {
   RgbeImage rgbe;  // envmap: the environment's texels; direct view: the frame (frames_stay_rgbe)
   bool has_float = true;  // rgb holds the frame (else rgbe alone does)
   RgbeToFloatParams decode;
+  FrameList::FileStamp file;  // the file as it was before it was read (with the frame cache)
 };
 
 // A mapped frame (YUV planes and its trace row), from the map thread to an encoder.
@@ -53,6 +57,10 @@ struct MappedSlot {
   // wanted (has_gain_map says whether this frame has one).
   GainMap gain_map;
   bool has_gain_map = false;
+  // From the frame cache: the frame's JPEG, made before (nothing above was written but the
+  // row). Else, with the cache on, the key the encoder keeps this frame's JPEG under.
+  std::shared_ptr<const CachedFrame> cached;
+  std::optional<FrameCacheKey> cache_key;
 };
 
 // Slots of one kind: the pool that owns them and the free and full queues they travel in.

@@ -1,0 +1,73 @@
+// The JPEGs a channel made, kept for when the same frame comes round again with everything
+// that decides its bytes the same (a loop with a fixed exposure, or an adaptation that has
+// converged): the stream sends those bytes and the frame is neither tone mapped nor encoded.
+// Exact keys only, so a cached frame is byte for byte what the pipeline would make.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <vector>
+
+#include "pipeline/frame_list.h"
+#include "scene/scene.h"
+#include "tonemap/kernels.h"
+
+namespace hdrcast {
+
+// Everything that decides a frame's JPEG: the source frame (its index and its file as it was
+// when it was read), the curve as the kernels get it, the effects and what they apply, the
+// quality and the gain map.
+struct FrameCacheKey {
+  int64_t src = -1;
+  FrameList::FileStamp file;
+  ToneKernelParams tone;
+  std::optional<BloomSettings> bloom;
+  bool blue_shift = false;
+  double effect_exposure = 0, effect_adapted = 0;
+  int quality = 0;
+  bool gain_map = false;
+  double hdr_max_stops = 0;
+  bool operator==(const FrameCacheKey&) const = default;
+};
+
+struct CachedFrame {
+  std::vector<uint8_t> jpeg;
+  int width = 0, height = 0;
+  double out_mean = 0;  // the trace row's figure of the frame as it was made
+};
+
+class FrameCache {
+ public:
+  explicit FrameCache(size_t capacity_bytes) : capacity_(capacity_bytes) {}
+
+  // The frame made under `key`, if kept.
+  std::shared_ptr<const CachedFrame> find(const FrameCacheKey& key);
+  // Keeps a frame just made. While the cache is full a new frame is not kept (a loop longer
+  // than the cache then hits on the frames it holds, where evicting the oldest would hit on
+  // none); a frame of the same source whose file has changed is replaced.
+  void insert(const FrameCacheKey& key, std::shared_ptr<const CachedFrame> frame);
+  void clear();
+
+  struct Counts {
+    int64_t hits = 0, misses = 0, entries = 0, bytes = 0, capacity = 0;
+  };
+  Counts counts() const;
+
+ private:
+  struct Entry {
+    FrameCacheKey key;
+    std::shared_ptr<const CachedFrame> frame;
+  };
+  void erase_stale(int64_t src, const FrameList::FileStamp& file);
+  const size_t capacity_;
+  mutable std::mutex mutex_;
+  std::map<int64_t, std::vector<Entry>> by_src_;  // a source frame may be kept under a few curves
+  size_t bytes_ = 0;
+  int64_t hits_ = 0, misses_ = 0, entries_ = 0;
+};
+
+}  // namespace hdrcast

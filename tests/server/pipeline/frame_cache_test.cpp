@@ -1,0 +1,177 @@
+// The frame cache: kept frames found only under the same key, a full cache keeps what it has,
+// a source frame whose file changed is replaced; through the pipeline a loop sends the bytes it
+// made before, byte for byte what it would make again, and a file rewritten between loops is
+// made anew.
+#include "pipeline/frame_cache.h"
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <mutex>
+#include <vector>
+
+#include "pipeline/frame_hub.h"
+#include "pipeline/frame_list.h"
+#include "pipeline/pipeline.h"
+#include "rgbe/writer.h"
+#include "support/test_support.h"
+
+namespace hdrcast {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+std::shared_ptr<const CachedFrame> frame_of(size_t bytes, uint8_t fill) {
+  return std::make_shared<const CachedFrame>(
+      CachedFrame{std::vector<uint8_t>(bytes, fill), 16, 8, 100.0});
+}
+
+TEST(FrameCache, AFrameIsFoundOnlyUnderTheKeyItWasMadeWith) {
+  FrameCache cache(1000);
+  FrameCacheKey key;
+  key.src = 3;
+  key.file = {100, 5};
+  key.quality = 85;
+  cache.insert(key, frame_of(100, 1));
+  ASSERT_TRUE(cache.find(key));
+  EXPECT_EQ(cache.find(key)->jpeg[0], 1);
+  for (auto change : std::vector<void (*)(FrameCacheKey&)>{
+           [](FrameCacheKey& k) { k.src = 4; }, [](FrameCacheKey& k) { k.file.mtime_ns = 6; },
+           [](FrameCacheKey& k) { k.file.size = 101; }, [](FrameCacheKey& k) { k.quality = 84; },
+           [](FrameCacheKey& k) { k.tone.exposure *= 1.0000001f; },
+           [](FrameCacheKey& k) { k.blue_shift = true; },
+           [](FrameCacheKey& k) { k.gain_map = true; }}) {
+    FrameCacheKey other = key;
+    change(other);
+    EXPECT_FALSE(cache.find(other));
+  }
+  const FrameCache::Counts c = cache.counts();
+  EXPECT_EQ(c.hits, 2);
+  EXPECT_EQ(c.misses, 7);
+  EXPECT_EQ(c.entries, 1);
+  EXPECT_EQ(c.bytes, 100);
+}
+
+TEST(FrameCache, AFullCacheKeepsWhatItHasAndAChangedFileIsReplaced) {
+  FrameCache cache(250);
+  FrameCacheKey k[3];
+  for (int i = 0; i < 3; ++i) {
+    k[i].src = i;
+    k[i].file = {100, 1};
+    cache.insert(k[i], frame_of(100, uint8_t(i)));
+  }
+  EXPECT_TRUE(cache.find(k[0]));
+  EXPECT_TRUE(cache.find(k[1]));
+  EXPECT_FALSE(cache.find(k[2])) << "no room: not kept, and nothing evicted for it";
+  EXPECT_EQ(cache.counts().bytes, 200);
+  // Frame 1's file changed: its old frame goes, the new one takes its room.
+  FrameCacheKey changed = k[1];
+  changed.file.mtime_ns = 2;
+  cache.insert(changed, frame_of(120, 9));
+  EXPECT_FALSE(cache.find(k[1]));
+  ASSERT_TRUE(cache.find(changed));
+  EXPECT_EQ(cache.find(changed)->jpeg[0], 9);
+  EXPECT_EQ(cache.counts().bytes, 220);
+  EXPECT_EQ(cache.counts().entries, 2);
+  // Two curves of one frame are two entries.
+  FrameCacheKey brighter = k[0];
+  brighter.tone.exposure = 2;
+  cache.insert(brighter, frame_of(20, 7));
+  EXPECT_TRUE(cache.find(brighter));
+  EXPECT_TRUE(cache.find(k[0]));
+  cache.clear();
+  EXPECT_FALSE(cache.find(k[0]));
+  EXPECT_EQ(cache.counts().bytes, 0);
+}
+
+constexpr int kLoopFrames = 16;
+
+void write_frame(const fs::path& path, uint32_t seed) {
+  ASSERT_TRUE(write_rgbe_file(path.string(), test::random_float_image(32, 16, seed, -4, 4)));
+}
+
+struct Loops {
+  std::vector<std::vector<uint8_t>> jpegs;  // by output frame
+  PipelineSnapshot snapshot;
+};
+
+// Plays `loops` loops of the folder's frames unpaced with a fixed exposure; `at_frame(i)` is
+// called as output frame i is published.
+Loops play_loops(const fs::path& dir, int loops, size_t cache_bytes,
+                 const std::function<void(int64_t)>& at_frame = {}) {
+  Scene scene;
+  scene.name = "loops";
+  scene.frames = (dir / "%04d.hdr").string();
+  scene.adaptation.mode = AdaptMode::none;
+  PipelineOptions o;
+  o.realtime = false;
+  o.encode_always = true;
+  o.pin_threads = false;
+  o.isa = best_kernel_isa();
+  o.max_frames = int64_t(loops) * kLoopFrames;
+  o.frame_cache_bytes = cache_bytes;
+  Loops out;
+  std::mutex m;
+  o.on_frame = [&](const EncodedFrame& f, const TraceRow& r) {
+    std::lock_guard lock(m);
+    out.jpegs.push_back(f.jpeg);
+    if (at_frame) at_frame(r.frame);
+  };
+  auto frames = resolve_frames(scene);
+  EXPECT_TRUE(frames);
+  FrameHub hub;
+  LiveParamsStore params(LiveParams::from_scene(scene));
+  Pipeline p(scene, *frames, o, hub, params);
+  p.start();
+  EXPECT_TRUE(p.wait_for(60s));
+  p.stop();
+  out.snapshot = p.snapshot();
+  return out;
+}
+
+TEST(FrameCachePipeline, ALoopSendsTheBytesItMadeAndARewrittenFileIsMadeAnew) {
+  const fs::path dir = test::temp_path("cache-loops");
+  fs::create_directories(dir);
+  for (int i = 0; i < kLoopFrames; ++i)
+    write_frame(dir / fmt::format("{:04d}.hdr", i), uint32_t(i));
+  const Loops plain = play_loops(dir, 3, 0);
+  const Loops cached = play_loops(dir, 3, size_t(64) << 20);
+  ASSERT_EQ(plain.jpegs.size(), size_t(3 * kLoopFrames));
+  ASSERT_EQ(cached.jpegs.size(), plain.jpegs.size());
+  for (size_t i = 0; i < plain.jpegs.size(); ++i)
+    EXPECT_EQ(cached.jpegs[i], plain.jpegs[i]) << "output frame " << i;
+  EXPECT_EQ(plain.snapshot.cache_hits, 0);
+  EXPECT_EQ(cached.snapshot.cache_misses, kLoopFrames) << "the first loop made every frame";
+  EXPECT_EQ(cached.snapshot.cache_hits, 2 * kLoopFrames);
+  EXPECT_EQ(cached.snapshot.encoded, kLoopFrames) << "and the encoder no more";
+  EXPECT_EQ(cached.snapshot.cache_entries, kLoopFrames);
+  EXPECT_GT(cached.snapshot.cache_bytes, 0);
+
+  // The last frame's file rewritten early in the second loop (the decoder is at most the
+  // decoded and mapped slots, 8 frames, and the frames being worked on ahead of the output):
+  // the second loop makes it anew, the third sends that again.
+  const fs::path last = dir / fmt::format("{:04d}.hdr", kLoopFrames - 1);
+  bool rewritten = false;
+  const Loops changed = play_loops(dir, 3, size_t(64) << 20, [&](int64_t frame) {
+    if (frame == kLoopFrames + 1 && !rewritten) {
+      // A later time than the first read's, whatever the file system's clock granularity.
+      write_frame(last, 999);
+      fs::last_write_time(last, fs::last_write_time(last) + 1s);
+      rewritten = true;
+    }
+  });
+  ASSERT_EQ(changed.jpegs.size(), size_t(3 * kLoopFrames));
+  const Loops reference = play_loops(dir, 1, 0);  // the rewritten frames, no cache
+  const size_t first = kLoopFrames - 1, second = 2 * kLoopFrames - 1, third = 3 * kLoopFrames - 1;
+  EXPECT_EQ(changed.jpegs[first], plain.jpegs[first]) << "the old picture, before the rewrite";
+  EXPECT_EQ(changed.jpegs[second], reference.jpegs[first]) << "the new picture";
+  EXPECT_NE(changed.jpegs[second], plain.jpegs[first]);
+  EXPECT_EQ(changed.jpegs[third], changed.jpegs[second]);
+  EXPECT_EQ(changed.snapshot.cache_misses, kLoopFrames + 1);
+}
+
+}  // namespace
+}  // namespace hdrcast
