@@ -250,7 +250,8 @@ int soak(const Playback& playback, const std::vector<FigureBound>& bounds, const
                              {"misses", s.cache_misses},
                              {"entries", s.cache_entries},
                              {"bytes", s.cache_bytes},
-                             {"capacity_bytes", s.cache_capacity}};
+                             {"capacity_bytes", s.cache_capacity},
+                             {"decodes_left", s.cache_decodes_left}};
   const std::string text = report.dump(2);
   if (!o.report.empty())
     if (auto r = write_text(o.report, text + "\n"); !r) {

@@ -43,4 +43,9 @@ FrameExposure ExposureController::advance(const RgbeImage& frame, const RgbeToFl
               [&](const KeyOptions& o) { return meter_.measure(frame, decode, o, rows); });
 }
 
+FrameExposure ExposureController::advance(double known_key, double dt, const Scene& scene,
+                                          bool key_changed) {
+  return step(dt, scene, key_changed, [&](const KeyOptions&) { return known_key; });
+}
+
 }  // namespace hdrcast

@@ -29,6 +29,9 @@ class ExposureController {
   // sdk64 need the float frame).
   FrameExposure advance(const RgbeImage& frame, const RgbeToFloatParams& decode, double dt,
                         const Scene& scene, bool key_changed = true, RowRunner* rows = nullptr);
+  // The same with the frame's key known (measured before, under the scene's key settings):
+  // nothing is measured.
+  FrameExposure advance(double known_key, double dt, const Scene& scene, bool key_changed = true);
   // Measure the key in every mode, `none` included (where the exposure does not use it), for
   // the stability measures, whose input series it is.
   void measure_key_always(bool on) { key_always_ = on; }

@@ -31,6 +31,7 @@ struct KeySettings {
   double ignore_bright = 0.0;
   // Whether the key is an estimate of the mean over every pixel (some left out).
   bool estimated() const { return subsample > 1 || ignore_dark > 0 || ignore_bright > 0; }
+  bool operator==(const KeySettings&) const = default;
 };
 
 struct AdaptationSettings {

@@ -95,7 +95,9 @@ void DecodeStage::run() {
       wait_for_turn(pos);
       if (s_.stop.stopped()) break;
     }
-    if (!decode_into(*slot, src)) {
+    if (left_to_cache(*slot, src)) {
+      ++s_.decode.left_to_cache;
+    } else if (!decode_into(*slot, src)) {
       ++src;
       if (++failed_in_row < int64_t(s_.frames.size())) {
         s_.decoded.free.enqueue(slot);
@@ -120,12 +122,12 @@ void DecodeStage::run() {
     failed_in_row = 0;
     backoff_ = kFirstBackoff;
     s_.decode.unreadable = false;
-    s_.timings[Timing::decode].record(slot->decode_ms);
+    if (slot->decoded) s_.timings[Timing::decode].record(slot->decode_ms);
     slot->end = false;
     slot->pos = pos++;
     slot->src = src++;
     slot->generation = gen;
-    ++s_.decode.frames_in;
+    if (slot->decoded) ++s_.decode.frames_in;
     s_.decode.rate_in.tick();
     s_.decoded.full.enqueue(slot);
     if (s_.single) {  // decoded once; the map stage keeps it
@@ -158,6 +160,21 @@ void DecodeStage::wait_for_turn(int64_t pos) {
                                               std::chrono::duration<double>(lead_)));
 }
 
+bool DecodeStage::left_to_cache(DecodedSlot& slot, int64_t src) {
+  // A one-frame source is decoded once anyway; the stability measures need every frame.
+  if (!s_.cache || s_.single || s_.options.stability) return false;
+  const FrameRef ref = s_.frames.at(size_t(src));
+  const FrameList::FileStamp now = FrameList::stamp_of(ref.path);
+  if (now.size < 0 || !s_.cache->holds(src, now)) return false;
+  const bool key_needed = s_.scene.adaptation.mode != AdaptMode::none;
+  if (key_needed && !s_.cache->key_of(src, now, s_.scene.key)) return false;
+  slot.file = now;
+  slot.decoded = false;
+  slot.decode_ms = 0;
+  slot.decode_start = Clock::now();
+  return true;
+}
+
 bool DecodeStage::decode_into(DecodedSlot& slot, int64_t src) {
   const FrameRef ref = s_.frames.at(size_t(src));
   // A followed folder's file as it is before the read: a failed read is tried again once the
@@ -165,6 +182,7 @@ bool DecodeStage::decode_into(DecodedSlot& slot, int64_t src) {
   const FrameList::FileStamp before =
       s_.live || s_.cache ? FrameList::stamp_of(ref.path) : FrameList::FileStamp{};
   slot.file = before;
+  slot.decoded = true;
   const auto t0 = Clock::now();
   slot.decode_start = t0;
   const Result<void> read = frame_format_of(ref.path) == FrameFormat::rgbe

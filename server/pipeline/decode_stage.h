@@ -11,10 +11,14 @@ class DecodeStage {
  public:
   explicit DecodeStage(PipelineState& state);
   void run();  // until the stop
+  // Decodes frame `src` into `slot`; false (the failure counted) if the file cannot be read.
+  // The map stage's own instance decodes a frame whose decode was left to the cache.
+  bool decode_into(DecodedSlot& slot, int64_t src);
 
  private:
-  // Decodes frame `src` into `slot`; false (the failure counted) if the file cannot be read.
-  bool decode_into(DecodedSlot& slot, int64_t src);
+  // The frame cache holds frame `src` as its file is now, and the key it needs is known: the
+  // slot goes on undecoded.
+  bool left_to_cache(DecodedSlot& slot, int64_t src);
   // The frame's file by its format: RGBE by our decoder, the float formats by OpenImageIO.
   Result<void> read_rgbe(DecodedSlot& slot, const std::string& path);
   Result<void> read_float(DecodedSlot& slot, const std::string& path);

@@ -47,8 +47,41 @@ void FrameCache::insert(const FrameCacheKey& key, std::shared_ptr<const CachedFr
   ++entries_;
 }
 
+bool FrameCache::holds(int64_t src, const FrameList::FileStamp& file) const {
+  std::lock_guard lock(mutex_);
+  const auto it = by_src_.find(src);
+  return it != by_src_.end() && std::any_of(it->second.begin(), it->second.end(),
+                                            [&](const Entry& e) { return e.key.file == file; });
+}
+
+void FrameCache::note_key(int64_t src, const FrameList::FileStamp& file,
+                          const KeySettings& settings, double key) {
+  constexpr size_t kKeysPerFrame = 4;  // a few key settings tried live, at most
+  std::lock_guard lock(mutex_);
+  auto& keys = keys_[src];
+  std::erase_if(keys, [&](const MeteredKey& k) { return !(k.file == file); });
+  for (MeteredKey& k : keys)
+    if (k.settings == settings) {
+      k.key = key;
+      return;
+    }
+  if (keys.size() >= kKeysPerFrame) keys.erase(keys.begin());
+  keys.push_back({file, settings, key});
+}
+
+std::optional<double> FrameCache::key_of(int64_t src, const FrameList::FileStamp& file,
+                                         const KeySettings& settings) const {
+  std::lock_guard lock(mutex_);
+  const auto it = keys_.find(src);
+  if (it != keys_.end())
+    for (const MeteredKey& k : it->second)
+      if (k.file == file && k.settings == settings) return k.key;
+  return std::nullopt;
+}
+
 void FrameCache::clear() {
   std::lock_guard lock(mutex_);
+  keys_.clear();
   by_src_.clear();
   bytes_ = 0;
   entries_ = 0;

@@ -51,6 +51,15 @@ class FrameCache {
   // none); a frame of the same source whose file has changed is replaced.
   void insert(const FrameCacheKey& key, std::shared_ptr<const CachedFrame> frame);
   void clear();
+  // Whether a frame of source `src` with its file as `file` is kept (under any curve): its
+  // decode may be left out, the map stage decoding it only if it then needs the pixels.
+  bool holds(int64_t src, const FrameList::FileStamp& file) const;
+  // The key metered on a source frame, under the key settings it was metered with, so a frame
+  // whose decode was left out can be adapted to.
+  void note_key(int64_t src, const FrameList::FileStamp& file, const KeySettings& settings,
+                double key);
+  std::optional<double> key_of(int64_t src, const FrameList::FileStamp& file,
+                               const KeySettings& settings) const;
 
   struct Counts {
     int64_t hits = 0, misses = 0, entries = 0, bytes = 0, capacity = 0;
@@ -66,6 +75,12 @@ class FrameCache {
   const size_t capacity_;
   mutable std::mutex mutex_;
   std::map<int64_t, std::vector<Entry>> by_src_;  // a source frame may be kept under a few curves
+  struct MeteredKey {
+    FrameList::FileStamp file;
+    KeySettings settings;
+    double key = 0;
+  };
+  std::map<int64_t, std::vector<MeteredKey>> keys_;  // by source frame, a few each at most
   size_t bytes_ = 0;
   int64_t hits_ = 0, misses_ = 0, entries_ = 0;
 };

@@ -15,7 +15,8 @@ MapStage::MapStage(PipelineState& state)
       cube_builder_(rgbe_kernels(state.options.isa)),
       renderer_(state.scene.envmap, envmap_kernels(state.options.isa)),
       frame_scene_(state.scene),
-      exact_key_(key_kernels(state.options.isa)) {
+      exact_key_(key_kernels(state.options.isa)),
+      late_decoder_(state) {
   const int helpers = std::thread::hardware_concurrency() >= 2 ? s_.options.row_helpers : 0;
   if (helpers > 0) team_ = std::make_unique<RowTeam>(helpers, 0, s_.options.pin_threads);
   if (s_.options.stability) start_stability();
@@ -133,12 +134,18 @@ void MapStage::run() {
 bool MapStage::map_frame(DecodedSlot& in, bool fresh, bool held, double dt, int64_t out_index,
                          MappedSlot& out) {
   FrameWork f = begin_frame(in, fresh, out_index, out);
+  // Left undecoded, a frame is adapted to by the key metered on it before, if that is known
+  // under the key settings of now.
+  if (!in.decoded && frame_scene_.adaptation.mode != AdaptMode::none &&
+      !s_.cache->key_of(in.src, in.file, frame_scene_.key) && !decoded_now(in, f))
+    return false;
   adapt(in, fresh, dt, f);
   if (!s_.envmap && output_unchanged(in, fresh, held, f)) return false;
   if (from_cache(in, f, out)) {
     finish_row(in, fresh, f, out);
     return true;
   }
+  if (!in.decoded && !decoded_now(in, f)) return false;
   const FloatImage& picture = make_picture(in, fresh, f);
   tone_map(in, picture, f, out);
   out.has_gain_map = f.gain_map;
@@ -169,11 +176,26 @@ MapStage::FrameWork MapStage::begin_frame(const DecodedSlot& in, bool fresh, int
   return f;
 }
 
+bool MapStage::decoded_now(DecodedSlot& in, FrameWork& f) {
+  if (!late_decoder_.decode_into(in, in.src)) return false;
+  f.from_rgbe = !s_.envmap && !in.has_float;
+  return true;
+}
+
 void MapStage::adapt(DecodedSlot& in, bool fresh, double dt, FrameWork& f) {
   const Scene& sc = frame_scene_;
   const auto t0 = Clock::now();
-  f.exposure = f.from_rgbe ? controller_.advance(in.rgbe, in.decode, dt, sc, fresh, team_.get())
-                           : controller_.advance(in.rgb, dt, sc, fresh, team_.get());
+  if (!in.decoded) {
+    const double key = sc.adaptation.mode == AdaptMode::none
+                           ? 0.0
+                           : s_.cache->key_of(in.src, in.file, sc.key).value_or(0.0);
+    f.exposure = controller_.advance(key, dt, sc, fresh);
+  } else {
+    f.exposure = f.from_rgbe ? controller_.advance(in.rgbe, in.decode, dt, sc, fresh, team_.get())
+                             : controller_.advance(in.rgb, dt, sc, fresh, team_.get());
+    if (s_.cache && fresh && f.exposure.key > 0)
+      s_.cache->note_key(in.src, in.file, sc.key, f.exposure.key);
+  }
   f.key_ms = sc.adaptation.mode == AdaptMode::none || !fresh ? 0 : ms_since(t0);
   if (f.key_ms > 0) s_.timings[Timing::key].record(f.key_ms);
   const ToneSettings tone = s_.envmap ? envmap_tone_settings(sc) : sc.tonemap;

@@ -10,6 +10,7 @@
 #include "envmap/cube_map.h"
 #include "envmap/renderer.h"
 #include "exposure/exposure_controller.h"
+#include "pipeline/decode_stage.h"
 #include "pipeline/pipeline_state.h"
 #include "pipeline/row_team.h"
 #include "stability/stability_meter.h"
@@ -62,6 +63,9 @@ class MapStage {
   void adapt(DecodedSlot& in, bool fresh, double dt, FrameWork& f);
   // A held frame whose output would be the last one again (remembers these inputs).
   bool output_unchanged(const DecodedSlot& in, bool fresh, bool held, const FrameWork& f);
+  // A frame the decoder left to the cache, decoded now that its pixels are needed after all;
+  // false if it cannot be read (the failure counted).
+  bool decoded_now(DecodedSlot& in, FrameWork& f);
   // The frame's JPEG from the frame cache when it holds one made under the same inputs (true:
   // `out` carries it and its row's figures); else the key the encoder keeps it under.
   bool from_cache(const DecodedSlot& in, const FrameWork& f, MappedSlot& out);
@@ -99,8 +103,9 @@ class MapStage {
   std::unique_ptr<StabilityMeter> stability_;  // with PipelineOptions::stability
   KeyMeter exact_key_;                         // the input series' when the key is estimated
   double exact_log2_mean_ = NAN;               // of the frame last measured so
-  OutputInputs last_inputs_;                   // of the last frame mapped
-  int64_t last_demand_ = -1;                   // PipelineState::demand() when it was mapped
+  DecodeStage late_decoder_;  // for a frame the decoder left to the cache, when it is needed
+  OutputInputs last_inputs_;  // of the last frame mapped
+  int64_t last_demand_ = -1;  // PipelineState::demand() when it was mapped
 };
 
 }  // namespace hdrcast

@@ -158,6 +158,7 @@ PipelineSnapshot Pipeline::snapshot() const {
     s.cache_entries = c.entries;
     s.cache_bytes = c.bytes;
     s.cache_capacity = c.capacity;
+    s.cache_decodes_left = m.decode.left_to_cache;
   }
   s.encoded = m.output.encoded;
   s.fps = scene_.fps;

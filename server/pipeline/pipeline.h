@@ -109,6 +109,7 @@ struct PipelineSnapshot {
   // The frame cache (PipelineOptions::frame_cache_bytes): frames sent again from it, frames
   // looked up and made, what it holds and may hold.
   int64_t cache_hits = 0, cache_misses = 0, cache_entries = 0, cache_bytes = 0, cache_capacity = 0;
+  int64_t cache_decodes_left = 0;  // frames not decoded: the cache held them
   double fps = 0, fps_in = 0, fps_out = 0;
   double key = 0, target = 0, adapted = 0, exposure = 0, out_mean = 0;
   bool paused = false, finished = false;

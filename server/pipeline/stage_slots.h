@@ -41,6 +41,9 @@ struct DecodedSlot {
   bool has_float = true;  // rgb holds the frame (else rgbe alone does)
   RgbeToFloatParams decode;
   FrameList::FileStamp file;  // the file as it was before it was read (with the frame cache)
+  // False: the frame cache holds this frame's JPEG, so it was not read; the map stage reads it
+  // (decoded_now) only if it needs the pixels after all.
+  bool decoded = true;
 };
 
 // A mapped frame (YUV planes and its trace row), from the map thread to an encoder.

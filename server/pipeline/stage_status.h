@@ -51,7 +51,8 @@ struct DecodeStatus {
   // frames of an older generation are not shown, and an end of an older one holds no more.
   std::atomic<uint64_t> generation{0};
   std::atomic<int64_t> frames_in{0};
-  std::atomic<int64_t> skipped_late{0};  // too late to be shown: never decoded
+  std::atomic<int64_t> skipped_late{0};   // too late to be shown: never decoded
+  std::atomic<int64_t> left_to_cache{0};  // not decoded: the frame cache holds the frame
   RateMeter rate_in;
   // A whole pass over the frames decoded none; cleared by the next decode.
   std::atomic<bool> unreadable{false};

@@ -101,11 +101,13 @@ struct Loops {
 // Plays `loops` loops of the folder's frames unpaced with a fixed exposure; `at_frame(i)` is
 // called as output frame i is published.
 Loops play_loops(const fs::path& dir, int loops, size_t cache_bytes,
-                 const std::function<void(int64_t)>& at_frame = {}) {
+                 const std::function<void(int64_t)>& at_frame = {},
+                 AdaptMode mode = AdaptMode::none) {
   Scene scene;
   scene.name = "loops";
   scene.frames = (dir / "%04d.hdr").string();
-  scene.adaptation.mode = AdaptMode::none;
+  scene.adaptation.mode = mode;
+  scene.adaptation.speed_up = scene.adaptation.speed_down = 40;
   PipelineOptions o;
   o.realtime = false;
   o.encode_always = true;
@@ -148,6 +150,9 @@ TEST(FrameCachePipeline, ALoopSendsTheBytesItMadeAndARewrittenFileIsMadeAnew) {
   EXPECT_EQ(cached.snapshot.cache_hits, 2 * kLoopFrames);
   EXPECT_EQ(cached.snapshot.encoded, kLoopFrames) << "and the encoder no more";
   EXPECT_EQ(cached.snapshot.cache_entries, kLoopFrames);
+  EXPECT_EQ(cached.snapshot.frames_in, kLoopFrames) << "each file decoded once";
+  // (The decoder may have gone on into a fourth loop before the run ended.)
+  EXPECT_GE(cached.snapshot.cache_decodes_left, 2 * kLoopFrames);
   EXPECT_GT(cached.snapshot.cache_bytes, 0);
 
   // The last frame's file rewritten early in the second loop (the decoder is at most the
@@ -171,6 +176,24 @@ TEST(FrameCachePipeline, ALoopSendsTheBytesItMadeAndARewrittenFileIsMadeAnew) {
   EXPECT_NE(changed.jpegs[second], plain.jpegs[first]);
   EXPECT_EQ(changed.jpegs[third], changed.jpegs[second]);
   EXPECT_EQ(changed.snapshot.cache_misses, kLoopFrames + 1);
+}
+
+TEST(FrameCachePipeline, AnAdaptationThatReachesItsOrbitIsSentFromTheCacheByteForByte) {
+  const fs::path dir = test::temp_path("cache-orbit");
+  fs::create_directories(dir);
+  for (int i = 0; i < kLoopFrames; ++i)
+    write_frame(dir / fmt::format("{:04d}.hdr", i), uint32_t(100 + i));
+  const int loops = 8;
+  const Loops plain = play_loops(dir, loops, 0, {}, AdaptMode::exp);
+  const Loops cached = play_loops(dir, loops, size_t(64) << 20, {}, AdaptMode::exp);
+  ASSERT_EQ(cached.jpegs.size(), plain.jpegs.size());
+  for (size_t i = 0; i < plain.jpegs.size(); ++i)
+    EXPECT_EQ(cached.jpegs[i], plain.jpegs[i]) << "output frame " << i;
+  // The exposure repeats exactly once the adaptation has converged: later loops are kept
+  // frames, their decode left out and their key the one metered the first time.
+  EXPECT_GT(cached.snapshot.cache_hits, kLoopFrames);
+  EXPECT_GT(cached.snapshot.cache_decodes_left, kLoopFrames);
+  EXPECT_LT(cached.snapshot.frames_in, loops * kLoopFrames);
 }
 
 }  // namespace
