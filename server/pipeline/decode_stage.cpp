@@ -165,8 +165,10 @@ bool DecodeStage::left_to_cache(DecodedSlot& slot, int64_t src) {
   if (!s_.cache || s_.single || s_.options.stability) return false;
   const FrameRef ref = s_.frames.at(size_t(src));
   const FrameList::FileStamp now = FrameList::stamp_of(ref.path);
-  if (now.size < 0 || !s_.cache->holds(src, now)) return false;
+  // A fixed exposure keeps its curve (but for a live change); an adaptation's repeats only
+  // once it has converged: after a hit.
   const bool key_needed = s_.scene.adaptation.mode != AdaptMode::none;
+  if (now.size < 0 || !s_.cache->holds(src, now, key_needed)) return false;
   if (key_needed && !s_.cache->key_of(src, now, s_.scene.key)) return false;
   slot.file = now;
   slot.decoded = false;

@@ -8,50 +8,42 @@ namespace hdrcast {
 std::shared_ptr<const CachedFrame> FrameCache::find(const FrameCacheKey& key) {
   std::lock_guard lock(mutex_);
   const auto it = by_src_.find(key.src);
-  if (it != by_src_.end())
-    for (const Entry& e : it->second)
-      if (e.key == key) {
-        ++hits_;
-        return e.frame;
-      }
+  if (it != by_src_.end() && it->second.key == key) {
+    ++hits_;
+    last_found_[key.src] = true;
+    return it->second.frame;
+  }
   ++misses_;
+  last_found_[key.src] = false;
   return nullptr;
-}
-
-void FrameCache::erase_stale(int64_t src, const FrameList::FileStamp& file) {
-  const auto it = by_src_.find(src);
-  if (it == by_src_.end()) return;
-  auto& entries = it->second;
-  for (auto e = entries.begin(); e != entries.end();)
-    if (!(e->key.file == file)) {
-      bytes_ -= e->frame->jpeg.size();
-      --entries_;
-      e = entries.erase(e);
-    } else {
-      ++e;
-    }
-  if (entries.empty()) by_src_.erase(it);
 }
 
 void FrameCache::insert(const FrameCacheKey& key, std::shared_ptr<const CachedFrame> frame) {
   if (!frame) return;
   std::lock_guard lock(mutex_);
-  erase_stale(key.src, key.file);
+  // One frame a source: the newest replaces the one before, made under another curve (an
+  // adaptation still converging) or from the file before it changed.
+  if (const auto it = by_src_.find(key.src); it != by_src_.end()) {
+    if (it->second.key == key) return;  // two encoders made the same frame
+    bytes_ -= it->second.frame->jpeg.size();
+    --entries_;
+    by_src_.erase(it);
+  }
   const size_t size = frame->jpeg.size();
   if (bytes_ + size > capacity_) return;
-  auto& entries = by_src_[key.src];
-  if (std::any_of(entries.begin(), entries.end(), [&](const Entry& e) { return e.key == key; }))
-    return;  // two encoders made the same frame
-  entries.push_back({key, std::move(frame)});
+  by_src_.emplace(key.src, Entry{key, std::move(frame)});
   bytes_ += size;
   ++entries_;
 }
 
-bool FrameCache::holds(int64_t src, const FrameList::FileStamp& file) const {
+bool FrameCache::holds(int64_t src, const FrameList::FileStamp& file, bool after_a_hit) const {
   std::lock_guard lock(mutex_);
+  if (after_a_hit) {
+    const auto found = last_found_.find(src);
+    if (found == last_found_.end() || !found->second) return false;
+  }
   const auto it = by_src_.find(src);
-  return it != by_src_.end() && std::any_of(it->second.begin(), it->second.end(),
-                                            [&](const Entry& e) { return e.key.file == file; });
+  return it != by_src_.end() && it->second.key.file == file;
 }
 
 void FrameCache::note_key(int64_t src, const FrameList::FileStamp& file,
@@ -82,6 +74,7 @@ std::optional<double> FrameCache::key_of(int64_t src, const FrameList::FileStamp
 void FrameCache::clear() {
   std::lock_guard lock(mutex_);
   keys_.clear();
+  last_found_.clear();
   by_src_.clear();
   bytes_ = 0;
   entries_ = 0;

@@ -46,14 +46,18 @@ class FrameCache {
 
   // The frame made under `key`, if kept.
   std::shared_ptr<const CachedFrame> find(const FrameCacheKey& key);
-  // Keeps a frame just made. While the cache is full a new frame is not kept (a loop longer
-  // than the cache then hits on the frames it holds, where evicting the oldest would hit on
-  // none); a frame of the same source whose file has changed is replaced.
+  // Keeps a frame just made, in place of the source's frame kept before (another curve, or its
+  // file before it changed). While the cache is full a frame of another source is not kept (a
+  // loop longer than the cache then hits on the frames it holds, where evicting the oldest
+  // would hit on none).
   void insert(const FrameCacheKey& key, std::shared_ptr<const CachedFrame> frame);
   void clear();
-  // Whether a frame of source `src` with its file as `file` is kept (under any curve): its
-  // decode may be left out, the map stage decoding it only if it then needs the pixels.
-  bool holds(int64_t src, const FrameList::FileStamp& file) const;
+  // Whether a frame of source `src` with its file as `file` is kept (under any curve) and, if
+  // `after_a_hit`, the last look-up of that source found it: its decode may be left out, the
+  // map stage decoding it only if it then needs the pixels. (An adaptation still converging
+  // misses frame after frame; a decode left out each time would be done late by the map
+  // stage, so then the decoder decodes.)
+  bool holds(int64_t src, const FrameList::FileStamp& file, bool after_a_hit) const;
   // The key metered on a source frame, under the key settings it was metered with, so a frame
   // whose decode was left out can be adapted to.
   void note_key(int64_t src, const FrameList::FileStamp& file, const KeySettings& settings,
@@ -71,16 +75,16 @@ class FrameCache {
     FrameCacheKey key;
     std::shared_ptr<const CachedFrame> frame;
   };
-  void erase_stale(int64_t src, const FrameList::FileStamp& file);
   const size_t capacity_;
   mutable std::mutex mutex_;
-  std::map<int64_t, std::vector<Entry>> by_src_;  // a source frame may be kept under a few curves
+  std::map<int64_t, Entry> by_src_;  // one frame a source
   struct MeteredKey {
     FrameList::FileStamp file;
     KeySettings settings;
     double key = 0;
   };
   std::map<int64_t, std::vector<MeteredKey>> keys_;  // by source frame, a few each at most
+  std::map<int64_t, bool> last_found_;               // by source frame: its last look-up's
   size_t bytes_ = 0;
   int64_t hits_ = 0, misses_ = 0, entries_ = 0;
 };

@@ -1,7 +1,7 @@
 // The frame cache: kept frames found only under the same key, a full cache keeps what it has,
-// a source frame whose file changed is replaced; through the pipeline a loop sends the bytes it
-// made before, byte for byte what it would make again, and a file rewritten between loops is
-// made anew.
+// a source's newer frame (another curve, a changed file) replaces the one before; through the
+// pipeline a loop sends the bytes it made before, byte for byte what it would make again, a file
+// rewritten between loops is made anew, and an adaptation's converged loops come from the cache.
 #include "pipeline/frame_cache.h"
 
 #include <fmt/format.h>
@@ -76,12 +76,16 @@ TEST(FrameCache, AFullCacheKeepsWhatItHasAndAChangedFileIsReplaced) {
   EXPECT_EQ(cache.find(changed)->jpeg[0], 9);
   EXPECT_EQ(cache.counts().bytes, 220);
   EXPECT_EQ(cache.counts().entries, 2);
-  // Two curves of one frame are two entries.
+  // A frame made under another curve (an adaptation converging) takes the place of the one
+  // before: a source keeps one frame, and a cache that filled while the curve moved still
+  // takes the frames of the curve it settles on.
   FrameCacheKey brighter = k[0];
   brighter.tone.exposure = 2;
   cache.insert(brighter, frame_of(20, 7));
   EXPECT_TRUE(cache.find(brighter));
-  EXPECT_TRUE(cache.find(k[0]));
+  EXPECT_FALSE(cache.find(k[0]));
+  EXPECT_EQ(cache.counts().entries, 2);
+  EXPECT_EQ(cache.counts().bytes, 140);
   cache.clear();
   EXPECT_FALSE(cache.find(k[0]));
   EXPECT_EQ(cache.counts().bytes, 0);
@@ -183,7 +187,7 @@ TEST(FrameCachePipeline, AnAdaptationThatReachesItsOrbitIsSentFromTheCacheByteFo
   fs::create_directories(dir);
   for (int i = 0; i < kLoopFrames; ++i)
     write_frame(dir / fmt::format("{:04d}.hdr", i), uint32_t(100 + i));
-  const int loops = 8;
+  const int loops = 12;
   const Loops plain = play_loops(dir, loops, 0, {}, AdaptMode::exp);
   const Loops cached = play_loops(dir, loops, size_t(64) << 20, {}, AdaptMode::exp);
   ASSERT_EQ(cached.jpegs.size(), plain.jpegs.size());
