@@ -202,20 +202,23 @@ void MapStage::adapt(DecodedSlot& in, bool fresh, double dt, FrameWork& f) {
   f.tone = tone_kernel_params(tone, f.exposure.adapted, tone.srgb);
 }
 
-bool MapStage::output_unchanged(const DecodedSlot& in, bool fresh, bool held, const FrameWork& f) {
+FrameCacheKey MapStage::output_key(const DecodedSlot& in, const FrameWork& f) const {
   const Scene& sc = frame_scene_;
+  return {.src = in.src,
+          .file = in.file,
+          .tone = f.tone,
+          .bloom = sc.bloom,
+          .blue_shift = sc.blue_shift,
+          .effect_exposure = sc.bloom ? f.exposure.exposure : 0.0,
+          .effect_adapted = sc.blue_shift ? f.exposure.adapted : 0.0,
+          .quality = sc.quality,
+          .gain_map = f.gain_map,
+          .hdr_max_stops = f.gain_map ? sc.hdr_max_stops : 0.0};
+}
+
+bool MapStage::output_unchanged(const DecodedSlot& in, bool fresh, bool held, const FrameWork& f) {
   const int64_t demand = s_.demand();
-  const OutputInputs inputs{.frame = &in,
-                            .src = in.src,
-                            .generation = in.generation,
-                            .tone = f.tone,
-                            .bloom = sc.bloom,
-                            .blue_shift = sc.blue_shift,
-                            .effect_exposure = sc.bloom ? f.exposure.exposure : 0.0,
-                            .effect_adapted = sc.blue_shift ? f.exposure.adapted : 0.0,
-                            .quality = sc.quality,
-                            .gain_map = f.gain_map,
-                            .hdr_max_stops = f.gain_map ? sc.hdr_max_stops : 0.0};
+  const OutputInputs inputs{.frame = &in, .generation = in.generation, .bytes = output_key(in, f)};
   // Render and soak make every frame they are asked for, the same or not.
   const bool same = !s_.options.encode_always && held && !fresh && inputs == last_inputs_ &&
                     demand == last_demand_;
@@ -230,17 +233,7 @@ bool MapStage::from_cache(const DecodedSlot& in, const FrameWork& f, MappedSlot&
   // The stability measures need the output's pixels; a rendition is made from them too.
   if (!s_.cache || stability_ || (s_.options.renditions && s_.options.renditions->in_use()))
     return false;
-  const Scene& sc = frame_scene_;
-  FrameCacheKey key{.src = in.src,
-                    .file = in.file,
-                    .tone = f.tone,
-                    .bloom = sc.bloom,
-                    .blue_shift = sc.blue_shift,
-                    .effect_exposure = sc.bloom ? f.exposure.exposure : 0.0,
-                    .effect_adapted = sc.blue_shift ? f.exposure.adapted : 0.0,
-                    .quality = sc.quality,
-                    .gain_map = f.gain_map,
-                    .hdr_max_stops = f.gain_map ? sc.hdr_max_stops : 0.0};
+  const FrameCacheKey key = output_key(in, f);
   if (auto hit = s_.cache->find(key)) {
     out.width = hit->width;
     out.height = hit->height;

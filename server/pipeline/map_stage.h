@@ -30,15 +30,8 @@ class MapStage {
   // client since, means the frame need not be mapped or encoded again.
   struct OutputInputs {
     const DecodedSlot* frame = nullptr;  // the picture
-    int64_t src = -1;
     uint64_t generation = 0;
-    ToneKernelParams tone;  // the curve as the kernels get it
-    std::optional<BloomSettings> bloom;
-    bool blue_shift = false;
-    double effect_exposure = 0, effect_adapted = 0;  // what the bloom and blue shift apply
-    int quality = 0;                                 // the encode
-    bool gain_map = false;
-    double hdr_max_stops = 0;
+    FrameCacheKey bytes;  // the frame cache's key: the source, the curve, effects, quality
     bool operator==(const OutputInputs&) const = default;
   };
   // One frame's work in progress, from step to step.
@@ -61,6 +54,8 @@ class MapStage {
   FrameWork begin_frame(const DecodedSlot& in, bool fresh, int64_t out_index, MappedSlot& out);
   // The key (when fresh), the adaptation over dt, the curve's parameters.
   void adapt(DecodedSlot& in, bool fresh, double dt, FrameWork& f);
+  // Everything that decides the bytes of `in`'s output under f's exposure and curve.
+  FrameCacheKey output_key(const DecodedSlot& in, const FrameWork& f) const;
   // A held frame whose output would be the last one again (remembers these inputs).
   bool output_unchanged(const DecodedSlot& in, bool fresh, bool held, const FrameWork& f);
   // A frame the decoder left to the cache, decoded now that its pixels are needed after all;
