@@ -162,7 +162,8 @@ void DecodeStage::wait_for_turn(int64_t pos) {
 
 bool DecodeStage::left_to_cache(DecodedSlot& slot, int64_t src) {
   // A one-frame source is decoded once anyway; the stability measures need every frame.
-  if (!s_.cache || s_.single || s_.options.stability) return false;
+  if (!s_.cache || s_.single || s_.options.stability || s_.controls.stability_wanted(Clock::now()))
+    return false;
   const FrameRef ref = s_.frames.at(size_t(src));
   const FrameList::FileStamp now = FrameList::stamp_of(ref.path);
   // A fixed exposure keeps its curve (but for a live change); an adaptation's repeats only

@@ -120,7 +120,9 @@ void MapStage::run() {
     const bool fresh = !current_used;
     current_used = true;
     if (!map_frame(*current, fresh, hold, dt, out_index, *out)) {
-      ++s_.map.unchanged;
+      // Not made: unchanged, or a frame left to the cache that could not be read after all
+      // (its failure counted by reason).
+      if (!late_decode_failed_) ++s_.map.unchanged;
       s_.mapped.free.enqueue(out);
       continue;
     }
@@ -134,6 +136,7 @@ void MapStage::run() {
 bool MapStage::map_frame(DecodedSlot& in, bool fresh, bool held, double dt, int64_t out_index,
                          MappedSlot& out) {
   FrameWork f = begin_frame(in, fresh, out_index, out);
+  late_decode_failed_ = false;
   // Left undecoded, a frame is adapted to by the key metered on it before, if that is known
   // under the key settings of now.
   if (!in.decoded && frame_scene_.adaptation.mode != AdaptMode::none &&
@@ -177,7 +180,8 @@ MapStage::FrameWork MapStage::begin_frame(const DecodedSlot& in, bool fresh, int
 }
 
 bool MapStage::decoded_now(DecodedSlot& in, FrameWork& f) {
-  if (!late_decoder_.decode_into(in, in.src)) return false;
+  late_decode_failed_ = !late_decoder_.decode_into(in, in.src);
+  if (late_decode_failed_) return false;
   f.from_rgbe = !s_.envmap && !in.has_float;
   return true;
 }

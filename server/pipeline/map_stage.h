@@ -98,6 +98,7 @@ class MapStage {
   std::unique_ptr<StabilityMeter> stability_;  // with PipelineOptions::stability
   KeyMeter exact_key_;                         // the input series' when the key is estimated
   double exact_log2_mean_ = NAN;               // of the frame last measured so
+  bool late_decode_failed_ = false;            // the last map_frame's frame could not be read
   DecodeStage late_decoder_;  // for a frame the decoder left to the cache, when it is needed
   OutputInputs last_inputs_;  // of the last frame mapped
   int64_t last_demand_ = -1;  // PipelineState::demand() when it was mapped

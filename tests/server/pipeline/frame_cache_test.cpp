@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <mutex>
 #include <vector>
@@ -99,13 +100,14 @@ void write_frame(const fs::path& path, uint32_t seed) {
 
 struct Loops {
   std::vector<std::vector<uint8_t>> jpegs;  // by output frame
+  std::vector<TraceRow> rows;
   PipelineSnapshot snapshot;
 };
 
 // Plays `loops` loops of the folder's frames unpaced with a fixed exposure; `at_frame(i)` is
 // called as output frame i is published.
 Loops play_loops(const fs::path& dir, int loops, size_t cache_bytes,
-                 const std::function<void(int64_t)>& at_frame = {},
+                 const std::function<void(int64_t, Pipeline&)>& at_frame = {},
                  AdaptMode mode = AdaptMode::none) {
   Scene scene;
   scene.name = "loops";
@@ -121,16 +123,19 @@ Loops play_loops(const fs::path& dir, int loops, size_t cache_bytes,
   o.frame_cache_bytes = cache_bytes;
   Loops out;
   std::mutex m;
+  Pipeline* pipeline = nullptr;
   o.on_frame = [&](const EncodedFrame& f, const TraceRow& r) {
     std::lock_guard lock(m);
     out.jpegs.push_back(f.jpeg);
-    if (at_frame) at_frame(r.frame);
+    out.rows.push_back(r);
+    if (at_frame) at_frame(r.frame, *pipeline);
   };
   auto frames = resolve_frames(scene);
   EXPECT_TRUE(frames);
   FrameHub hub;
   LiveParamsStore params(LiveParams::from_scene(scene));
   Pipeline p(scene, *frames, o, hub, params);
+  pipeline = &p;
   p.start();
   EXPECT_TRUE(p.wait_for(60s));
   p.stop();
@@ -164,7 +169,7 @@ TEST(FrameCachePipeline, ALoopSendsTheBytesItMadeAndARewrittenFileIsMadeAnew) {
   // the second loop makes it anew, the third sends that again.
   const fs::path last = dir / fmt::format("{:04d}.hdr", kLoopFrames - 1);
   bool rewritten = false;
-  const Loops changed = play_loops(dir, 3, size_t(64) << 20, [&](int64_t frame) {
+  const Loops changed = play_loops(dir, 3, size_t(64) << 20, [&](int64_t frame, Pipeline&) {
     if (frame == kLoopFrames + 1 && !rewritten) {
       // A later time than the first read's, whatever the file system's clock granularity.
       write_frame(last, 999);
@@ -198,6 +203,26 @@ TEST(FrameCachePipeline, AnAdaptationThatReachesItsOrbitIsSentFromTheCacheByteFo
   EXPECT_GT(cached.snapshot.cache_hits, kLoopFrames);
   EXPECT_GT(cached.snapshot.cache_decodes_left, kLoopFrames);
   EXPECT_LT(cached.snapshot.frames_in, loops * kLoopFrames);
+}
+
+TEST(FrameCachePipeline, AFrameLeftUndecodedIsDecodedLateWhenItsPixelsAreNeeded) {
+  const fs::path dir = test::temp_path("cache-late");
+  fs::create_directories(dir);
+  for (int i = 0; i < kLoopFrames; ++i)
+    write_frame(dir / fmt::format("{:04d}.hdr", i), uint32_t(200 + i));
+  const Loops plain = play_loops(dir, 4, 0);
+  // The stability measures come on in the third loop: the frames the decoder left to the cache
+  // are decoded by the map stage, and measured.
+  const Loops late = play_loops(dir, 4, size_t(64) << 20, [](int64_t frame, Pipeline& p) {
+    if (frame == 2 * kLoopFrames) p.want_stability(600);
+  });
+  ASSERT_EQ(late.jpegs.size(), plain.jpegs.size());
+  for (size_t i = 0; i < plain.jpegs.size(); ++i)
+    EXPECT_EQ(late.jpegs[i], plain.jpegs[i]) << "output frame " << i;
+  EXPECT_GT(late.snapshot.cache_decodes_left, 0);
+  EXPECT_TRUE(std::isfinite(late.rows.back().out_log2_mean)) << "measured, from its pixels";
+  EXPECT_EQ(late.snapshot.unchanged, 0);
+  EXPECT_TRUE(late.snapshot.failed.empty());
 }
 
 }  // namespace
