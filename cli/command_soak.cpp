@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "commands.h"
+#include "http/state_json.h"
 #include "pipeline/frame_hub.h"
 #include "pipeline/path_choice.h"
 #include "pipeline/pipeline.h"
@@ -245,13 +246,7 @@ int soak(const Playback& playback, const std::vector<FigureBound>& bounds, const
                            {"fds_before", fds_before},
                            {"fds_after", open_descriptors()}};
   report.update(stats.to_json());
-  if (s.cache_capacity > 0)
-    report["frame_cache"] = {{"hits", s.cache_hits},
-                             {"misses", s.cache_misses},
-                             {"entries", s.cache_entries},
-                             {"bytes", s.cache_bytes},
-                             {"capacity_bytes", s.cache_capacity},
-                             {"decodes_left", s.cache_decodes_left}};
+  if (s.cache_capacity > 0) report["frame_cache"] = frame_cache_json(s);
   const std::string text = report.dump(2);
   if (!o.report.empty())
     if (auto r = write_text(o.report, text + "\n"); !r) {

@@ -19,6 +19,15 @@ json fault_json(const std::optional<Channel::Fault>& f) {
 
 }  // namespace
 
+json frame_cache_json(const PipelineSnapshot& s) {
+  return {{"hits", s.cache_hits},
+          {"misses", s.cache_misses},
+          {"entries", s.cache_entries},
+          {"bytes", s.cache_bytes},
+          {"capacity_bytes", s.cache_capacity},
+          {"decodes_left", s.cache_decodes_left}};
+}
+
 json state_json(const ChannelReport& c, const ServiceFigures& service) {
   const PipelineSnapshot& s = c.snapshot;
   json stages = json::object();
@@ -64,13 +73,7 @@ json state_json(const ChannelReport& c, const ServiceFigures& service) {
           {"encoded", s.encoded},
           {"dropped", s.dropped},
           {"unchanged", s.unchanged},
-          {"frame_cache",
-           {{"hits", s.cache_hits},
-            {"misses", s.cache_misses},
-            {"entries", s.cache_entries},
-            {"bytes", s.cache_bytes},
-            {"capacity_bytes", s.cache_capacity},
-            {"decodes_left", s.cache_decodes_left}}},
+          {"frame_cache", frame_cache_json(s)},
           {"failed", {{"total", failed_total}, {"reasons", s.failed}}},
           {"nonfinite", s.nonfinite},
           {"paused", s.paused},
@@ -168,7 +171,7 @@ std::string metrics_text(const std::vector<ChannelReport>& channels,
               "Held frames not mapped or encoded again: nothing had changed.", true,
               [](R c) { return double(c.snapshot.unchanged); });
   per_channel("hdrcast_frame_cache_hits_total", "counter",
-              "Frames sent again from the frame cache, neither tone mapped nor encoded.", true,
+              "Frames the frame cache held, neither tone mapped nor encoded again.", true,
               [](R c) { return double(c.snapshot.cache_hits); });
   per_channel("hdrcast_frame_cache_misses_total", "counter",
               "Frames looked up in the frame cache and made.", true,

@@ -41,6 +41,9 @@ struct ServiceFigures {
 };
 
 nlohmann::json state_json(const ChannelReport& c, const ServiceFigures& service);
+// A pipeline's frame cache: hits, misses, entries, bytes, capacity_bytes, decodes_left (in
+// /api/state and soak's report).
+nlohmann::json frame_cache_json(const PipelineSnapshot& s);
 nlohmann::json trace_json(const std::vector<TraceRow>& rows);
 // Each channel's name, scene, size, fps, frames, state, viewers and URLs.
 nlohmann::json channels_json(const std::vector<ChannelReport>& channels,

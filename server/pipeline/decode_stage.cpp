@@ -95,9 +95,10 @@ void DecodeStage::run() {
       wait_for_turn(pos);
       if (s_.stop.stopped()) break;
     }
-    if (left_to_cache(*slot, src)) {
+    const FrameList::FileStamp file = stamp_of_frame(src);  // once, for both below
+    if (left_to_cache(*slot, src, file)) {
       ++s_.decode.left_to_cache;
-    } else if (!decode_into(*slot, src)) {
+    } else if (!decode_into(*slot, src, file)) {
       ++src;
       if (++failed_in_row < int64_t(s_.frames.size())) {
         s_.decoded.free.enqueue(slot);
@@ -160,12 +161,15 @@ void DecodeStage::wait_for_turn(int64_t pos) {
                                               std::chrono::duration<double>(lead_)));
 }
 
-bool DecodeStage::left_to_cache(DecodedSlot& slot, int64_t src) {
+FrameList::FileStamp DecodeStage::stamp_of_frame(int64_t src) const {
+  return s_.live || s_.cache ? FrameList::stamp_of(s_.frames.at(size_t(src)).path)
+                             : FrameList::FileStamp{};
+}
+
+bool DecodeStage::left_to_cache(DecodedSlot& slot, int64_t src, const FrameList::FileStamp& now) {
   // A one-frame source is decoded once anyway; the stability measures need every frame.
   if (!s_.cache || s_.single || s_.options.stability || s_.controls.stability_wanted(Clock::now()))
     return false;
-  const FrameRef ref = s_.frames.at(size_t(src));
-  const FrameList::FileStamp now = FrameList::stamp_of(ref.path);
   // A fixed exposure keeps its curve (but for a live change); an adaptation's repeats only
   // once it has converged: after a hit.
   const bool key_needed = s_.scene.adaptation.mode != AdaptMode::none;
@@ -179,11 +183,11 @@ bool DecodeStage::left_to_cache(DecodedSlot& slot, int64_t src) {
 }
 
 bool DecodeStage::decode_into(DecodedSlot& slot, int64_t src) {
+  return decode_into(slot, src, stamp_of_frame(src));
+}
+
+bool DecodeStage::decode_into(DecodedSlot& slot, int64_t src, const FrameList::FileStamp& before) {
   const FrameRef ref = s_.frames.at(size_t(src));
-  // A followed folder's file as it is before the read: a failed read is tried again once the
-  // file differs from this (the writer was not done).
-  const FrameList::FileStamp before =
-      s_.live || s_.cache ? FrameList::stamp_of(ref.path) : FrameList::FileStamp{};
   slot.file = before;
   slot.decoded = true;
   const auto t0 = Clock::now();

@@ -16,9 +16,16 @@ class DecodeStage {
   bool decode_into(DecodedSlot& slot, int64_t src);
 
  private:
-  // The frame cache holds frame `src` as its file is now, and the key it needs is known: the
-  // slot goes on undecoded.
-  bool left_to_cache(DecodedSlot& slot, int64_t src);
+  // The same with the file as it was before the read (stamp_of_frame): a followed folder's
+  // failed frame is read again once its file differs from this (the writer was not done), and
+  // the frame cache keeps the frame under it.
+  bool decode_into(DecodedSlot& slot, int64_t src, const FrameList::FileStamp& before);
+  // Frame src's file as it is now, when something compares it later (a followed folder, the
+  // frame cache); else an empty stamp, at no cost.
+  FrameList::FileStamp stamp_of_frame(int64_t src) const;
+  // The frame cache holds frame `src` as its file is (`now`), and the key it needs is known:
+  // the slot goes on undecoded.
+  bool left_to_cache(DecodedSlot& slot, int64_t src, const FrameList::FileStamp& now);
   // The frame's file by its format: RGBE by our decoder, the float formats by OpenImageIO.
   Result<void> read_rgbe(DecodedSlot& slot, const std::string& path);
   Result<void> read_float(DecodedSlot& slot, const std::string& path);

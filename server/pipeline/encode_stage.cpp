@@ -34,11 +34,6 @@ void EncodeStage::run() {
     if (needed && m->cached) {
       frame = pool_.take();  // made before: its bytes again
       frame->jpeg.assign(m->cached->jpeg.begin(), m->cached->jpeg.end());
-      frame->frame = m->row.frame;
-      frame->width = m->width;
-      frame->height = m->height;
-      frame->unix_time = m->unix_time;
-      ++s_.output.from_cache;
     } else if (needed) {
       frame = pool_.take();
       const auto t0 = Clock::now();
@@ -55,15 +50,17 @@ void EncodeStage::run() {
       } else {
         m->row.encode_ms = ms_since(t0);
         s_.timings[Timing::encode].record(m->row.encode_ms);
-        frame->frame = m->row.frame;
-        frame->width = m->width;
-        frame->height = m->height;
-        frame->unix_time = m->unix_time;
         ++s_.output.encoded;
         if (m->cache_key)
           s_.cache->insert(*m->cache_key, std::make_shared<const CachedFrame>(CachedFrame{
                                               frame->jpeg, m->width, m->height, m->row.out_mean}));
       }
+    }
+    if (frame) {
+      frame->frame = m->row.frame;
+      frame->width = m->width;
+      frame->height = m->height;
+      frame->unix_time = m->unix_time;
     }
     // Renditions reuse the frame's own JPEG only while it is the plain SDR one.
     RenditionFrames renditions = make_renditions(*m, s_.options.hdr ? nullptr : frame.get());

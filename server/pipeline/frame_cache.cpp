@@ -1,21 +1,15 @@
 // The frame cache of frame_cache.h: entries by source frame, a byte budget, counts.
 #include "pipeline/frame_cache.h"
 
-#include <algorithm>
-
 namespace hdrcast {
 
 std::shared_ptr<const CachedFrame> FrameCache::find(const FrameCacheKey& key) {
   std::lock_guard lock(mutex_);
   const auto it = by_src_.find(key.src);
-  if (it != by_src_.end() && it->second.key == key) {
-    ++hits_;
-    last_found_[key.src] = true;
-    return it->second.frame;
-  }
-  ++misses_;
-  last_found_[key.src] = false;
-  return nullptr;
+  const bool found = it != by_src_.end() && it->second.key == key;
+  if (it != by_src_.end()) it->second.found_last = found;
+  ++(found ? hits_ : misses_);
+  return found ? it->second.frame : nullptr;
 }
 
 void FrameCache::insert(const FrameCacheKey& key, std::shared_ptr<const CachedFrame> frame) {
@@ -26,24 +20,19 @@ void FrameCache::insert(const FrameCacheKey& key, std::shared_ptr<const CachedFr
   if (const auto it = by_src_.find(key.src); it != by_src_.end()) {
     if (it->second.key == key) return;  // two encoders made the same frame
     bytes_ -= it->second.frame->jpeg.size();
-    --entries_;
     by_src_.erase(it);
   }
   const size_t size = frame->jpeg.size();
   if (bytes_ + size > capacity_) return;
   by_src_.emplace(key.src, Entry{key, std::move(frame)});
   bytes_ += size;
-  ++entries_;
 }
 
 bool FrameCache::holds(int64_t src, const FrameList::FileStamp& file, bool after_a_hit) const {
   std::lock_guard lock(mutex_);
-  if (after_a_hit) {
-    const auto found = last_found_.find(src);
-    if (found == last_found_.end() || !found->second) return false;
-  }
   const auto it = by_src_.find(src);
-  return it != by_src_.end() && it->second.key.file == file;
+  return it != by_src_.end() && it->second.key.file == file &&
+         (!after_a_hit || it->second.found_last);
 }
 
 void FrameCache::note_key(int64_t src, const FrameList::FileStamp& file,
@@ -74,15 +63,13 @@ std::optional<double> FrameCache::key_of(int64_t src, const FrameList::FileStamp
 void FrameCache::clear() {
   std::lock_guard lock(mutex_);
   keys_.clear();
-  last_found_.clear();
   by_src_.clear();
   bytes_ = 0;
-  entries_ = 0;
 }
 
 FrameCache::Counts FrameCache::counts() const {
   std::lock_guard lock(mutex_);
-  return {hits_, misses_, entries_, int64_t(bytes_), int64_t(capacity_)};
+  return {hits_, misses_, int64_t(by_src_.size()), int64_t(bytes_), int64_t(capacity_)};
 }
 
 }  // namespace hdrcast

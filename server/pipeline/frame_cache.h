@@ -74,6 +74,7 @@ class FrameCache {
   struct Entry {
     FrameCacheKey key;
     std::shared_ptr<const CachedFrame> frame;
+    bool found_last = false;  // the source's last look-up found it (it is made on a miss)
   };
   const size_t capacity_;
   mutable std::mutex mutex_;
@@ -84,9 +85,8 @@ class FrameCache {
     double key = 0;
   };
   std::map<int64_t, std::vector<MeteredKey>> keys_;  // by source frame, a few each at most
-  std::map<int64_t, bool> last_found_;               // by source frame: its last look-up's
   size_t bytes_ = 0;
-  int64_t hits_ = 0, misses_ = 0, entries_ = 0;
+  int64_t hits_ = 0, misses_ = 0;
 };
 
 }  // namespace hdrcast

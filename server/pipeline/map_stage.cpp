@@ -138,11 +138,13 @@ bool MapStage::map_frame(DecodedSlot& in, bool fresh, bool held, double dt, int6
   FrameWork f = begin_frame(in, fresh, out_index, out);
   late_decode_failed_ = false;
   // Left undecoded, a frame is adapted to by the key metered on it before, if that is known
-  // under the key settings of now.
-  if (!in.decoded && frame_scene_.adaptation.mode != AdaptMode::none &&
-      !s_.cache->key_of(in.src, in.file, frame_scene_.key) && !decoded_now(in, f))
-    return false;
-  adapt(in, fresh, dt, f);
+  // under the key settings of now; else it is decoded now.
+  std::optional<double> kept_key;
+  if (!in.decoded && frame_scene_.adaptation.mode != AdaptMode::none) {
+    kept_key = s_.cache->key_of(in.src, in.file, frame_scene_.key);
+    if (!kept_key && !decoded_now(in, f)) return false;
+  }
+  adapt(in, fresh, dt, kept_key, f);
   if (!s_.envmap && output_unchanged(in, fresh, held, f)) return false;
   if (from_cache(in, f, out)) {
     finish_row(in, fresh, f, out);
@@ -186,14 +188,12 @@ bool MapStage::decoded_now(DecodedSlot& in, FrameWork& f) {
   return true;
 }
 
-void MapStage::adapt(DecodedSlot& in, bool fresh, double dt, FrameWork& f) {
+void MapStage::adapt(DecodedSlot& in, bool fresh, double dt, std::optional<double> kept_key,
+                     FrameWork& f) {
   const Scene& sc = frame_scene_;
   const auto t0 = Clock::now();
   if (!in.decoded) {
-    const double key = sc.adaptation.mode == AdaptMode::none
-                           ? 0.0
-                           : s_.cache->key_of(in.src, in.file, sc.key).value_or(0.0);
-    f.exposure = controller_.advance(key, dt, sc, fresh);
+    f.exposure = controller_.advance(kept_key.value_or(0.0), dt, sc, fresh);
   } else {
     f.exposure = f.from_rgbe ? controller_.advance(in.rgbe, in.decode, dt, sc, fresh, team_.get())
                              : controller_.advance(in.rgb, dt, sc, fresh, team_.get());

@@ -52,8 +52,9 @@ class MapStage {
                  MappedSlot& out);
   // The live parameters, the trace row's header, whether a gain map is made.
   FrameWork begin_frame(const DecodedSlot& in, bool fresh, int64_t out_index, MappedSlot& out);
-  // The key (when fresh), the adaptation over dt, the curve's parameters.
-  void adapt(DecodedSlot& in, bool fresh, double dt, FrameWork& f);
+  // The key (when fresh; `kept_key` for a frame left undecoded, none under a fixed exposure),
+  // the adaptation over dt, the curve's parameters.
+  void adapt(DecodedSlot& in, bool fresh, double dt, std::optional<double> kept_key, FrameWork& f);
   // Everything that decides the bytes of `in`'s output under f's exposure and curve.
   FrameCacheKey output_key(const DecodedSlot& in, const FrameWork& f) const;
   // A held frame whose output would be the last one again (remembers these inputs).

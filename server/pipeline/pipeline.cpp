@@ -153,7 +153,7 @@ PipelineSnapshot Pipeline::snapshot() const {
   s.unchanged = m.map.unchanged;
   if (m.cache) {
     const FrameCache::Counts c = m.cache->counts();
-    s.cache_hits = m.output.from_cache;
+    s.cache_hits = c.hits;
     s.cache_misses = c.misses;
     s.cache_entries = c.entries;
     s.cache_bytes = c.bytes;

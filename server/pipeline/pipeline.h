@@ -106,8 +106,8 @@ struct PipelineSnapshot {
   // Held frames (paused, ended, one frame) neither mapped nor encoded again: nothing that
   // decides their bytes had changed and every client had them.
   int64_t unchanged = 0;
-  // The frame cache (PipelineOptions::frame_cache_bytes): frames sent again from it, frames
-  // looked up and made, what it holds and may hold.
+  // The frame cache (PipelineOptions::frame_cache_bytes): frames it held (neither tone mapped
+  // nor encoded again), frames looked up and made, what it holds and may hold.
   int64_t cache_hits = 0, cache_misses = 0, cache_entries = 0, cache_bytes = 0, cache_capacity = 0;
   int64_t cache_decodes_left = 0;  // frames not decoded: the cache held them
   double fps = 0, fps_in = 0, fps_out = 0;

@@ -84,7 +84,6 @@ class MapStatus {
 // Written by the encoder threads (the in-order publisher runs on them).
 struct OutputStatus {
   std::atomic<int64_t> encoded{0};
-  std::atomic<int64_t> from_cache{0};  // frames sent again from the frame cache
   std::atomic<int64_t> frames_out{0};
   RateMeter rate_out;
 };
