@@ -94,7 +94,8 @@ target_link_libraries(hdrcast_openimageio PRIVATE PkgConfig::OIIO fmt::fmt
   nlohmann_json::nlohmann_json hdrcast_options hdrcast_warnings)
 add_library(hdrcast_openexr MODULE image_io/openexr_module.cpp image_io/exr_frame_reader.cpp
   image_io/exr_chunk_reader.cpp image_io/frame_window_check.cpp image_io/layer_choice.cpp
-  image_io/half_to_float.cpp image_io/zip_reconstruct.cpp image_io/chromaticities.cpp
+  image_io/half_to_float.cpp image_io/zip_reconstruct.cpp image_io/piz_decode.cpp
+  image_io/piz_huffman.cpp image_io/piz_wavelet.cpp image_io/chromaticities.cpp
   base/color_matrix.cpp base/exr_header_walk.cpp base/kernel_isa.cpp base/error.cpp)
 set_target_properties(hdrcast_openexr PROPERTIES PREFIX "" OUTPUT_NAME hdrcast-openexr
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR} CXX_VISIBILITY_PRESET hidden)
@@ -103,7 +104,8 @@ target_link_libraries(hdrcast_openexr PRIVATE PkgConfig::OPENEXR PkgConfig::DEFL
   hdrcast_options hdrcast_warnings)
 hdrcast_part(image_io ${root} DEPENDS base SOURCES image_io/float_image_io.cpp
   image_io/chromaticities.cpp image_io/layer_choice.cpp image_io/half_to_float.cpp
-  image_io/zip_reconstruct.cpp)
+  image_io/zip_reconstruct.cpp image_io/piz_decode.cpp image_io/piz_huffman.cpp
+  image_io/piz_wavelet.cpp)
 target_link_libraries(hdrcast_image_io PRIVATE ${CMAKE_DL_LIBS})
 target_compile_definitions(hdrcast_image_io PRIVATE
   HDRCAST_OPENIMAGEIO_MODULE_PATH="$<TARGET_FILE:hdrcast_openimageio>"

@@ -63,7 +63,7 @@ target_precompile_headers(hdrcast_core_tests PRIVATE <gtest/gtest.h> <vector> <s
 # Our reader against OpenImageIO's, through the adapter (core/image_io).
 add_executable(hdrcast_image_io_tests core/rgbe/openimageio_test.cpp
   core/image_io/float_frame_test.cpp core/image_io/half_to_float_test.cpp
-  core/image_io/zip_reconstruct_test.cpp)
+  core/image_io/zip_reconstruct_test.cpp core/image_io/piz_decode_test.cpp)
 target_link_libraries(hdrcast_image_io_tests PRIVATE hdrcast_test_support hdrcast_image_io GTest::gtest_main
   PkgConfig::OIIO PkgConfig::OPENEXR hdrcast_warnings)
 

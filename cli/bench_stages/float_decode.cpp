@@ -80,11 +80,23 @@ std::vector<BenchRow> bench_float_decode(const std::vector<std::string>& files,
       r.extra["note"] = "OpenEXR's API, its chunk threads; half to float by this kernel";
       rows.push_back(r);
     }
+    if (std::filesystem::path(path).extension() == ".exr") {
+      // OpenEXR's own decoders under the same reader: what our chunk reader's ZIP and PIZ
+      // decoding gain, everything else alike.
+      FloatReadOptions options;
+      options.kernel = best_kernel_isa();
+      options.openexr_decoders = true;
+      rows.push_back(measure("openexr", [&] { (void)read_float_frame(path, options, out); }));
+      rows.back().extra["note"] =
+          fmt::format("OpenEXR's C++ API and its own decoders; half to float by {}",
+                      to_string(*options.kernel));
+      rows.back().extra["version"] = openexr_version();
+    }
     rows.push_back(
         measure("openimageio", [&] { (void)read_float_frame_by_openimageio(path, {}, out); }));
     rows.back().extra["version"] = openimageio_version();
   }
-  add_speedups(rows, {"openimageio"});
+  add_speedups(rows, {"openimageio", "openexr"});
   return rows;
 }
 

@@ -14,6 +14,7 @@
 #include <memory>
 #include <mutex>
 
+#include "image_io/piz_decode.h"
 #include "image_io/zip_reconstruct.h"
 
 namespace hdrcast {
@@ -57,10 +58,8 @@ ErrorCode reason_of(exr_result_t code) {
 // A decode pipeline's buffers, kept by the thread for its next pipeline: a pipeline a task made
 // every buffer anew, and the first writes to each faulted its pages in and the frees gave them
 // back (8 % of a float ZIP read's CPU in page faults, zeroing and madvise). One buffer per id,
-// as one pipeline at a time runs on a thread; one above kMaxKeptBytes is the allocator's, so a
-// thread keeps at most a few of them whatever frames it has read (a 4K float RGBA chunk of 16
-// lines is 1 MB).
-constexpr size_t kMaxKeptBytes = size_t(4) << 20;
+// as one pipeline at a time runs on a thread; one above kMaxKeptChunkBytes is the allocator's.
+
 struct KeptBuffers {
   static constexpr size_t kIds = EXR_TRANSCODE_BUFFER_SAMPLES + 1;
   std::unique_ptr<uint8_t[]> buffer[kIds];
@@ -72,7 +71,7 @@ thread_local KeptBuffers kept_buffers;
 void* lend_buffer(exr_transcoding_pipeline_buffer_id_t id, size_t bytes) {
   KeptBuffers& k = kept_buffers;
   const size_t i = size_t(id);
-  if (i >= KeptBuffers::kIds || k.lent[i] || bytes > kMaxKeptBytes) return std::malloc(bytes);
+  if (i >= KeptBuffers::kIds || k.lent[i] || bytes > kMaxKeptChunkBytes) return std::malloc(bytes);
   if (k.capacity[i] < bytes) {
     k.buffer[i].reset(new (std::nothrow) uint8_t[bytes]);
     k.capacity[i] = k.buffer[i] ? bytes : 0;
@@ -116,7 +115,7 @@ exr_result_t inflate_zip(exr_decode_pipeline_t* decode) {
   struct Release {
     std::vector<uint8_t>& v;
     ~Release() {
-      if (v.capacity() > kMaxKeptBytes) std::vector<uint8_t>().swap(v);
+      if (v.capacity() > kMaxKeptChunkBytes) std::vector<uint8_t>().swap(v);
     }
   } release{split};
   split.resize(size);
@@ -128,6 +127,62 @@ exr_result_t inflate_zip(exr_decode_pipeline_t* decode) {
   const ZipReconstruct& steps = *static_cast<const ZipReconstruct*>(decode->decoding_user_data);
   steps.undo_predictor(split.data(), size);
   steps.interleave(split.data(), size, out);
+  return EXR_ERR_SUCCESS;
+}
+
+// How a task's PIZ chunks are undone: with `placed`, straight into the rows (every channel read
+// is read as the type it is stored as), OpenEXR's unpacking step left out of the pipeline and
+// kept in `unpack` for chunks stored as they are.
+struct PizSteps {
+  KernelIsa kernel = KernelIsa::sse2;
+  bool placed = false;
+  exr_result_t (*unpack)(exr_decode_pipeline_t*) = nullptr;
+};
+
+// Whether undo_piz can place the chunk's channels in the rows itself.
+bool piz_places(const exr_decode_pipeline_t& decode) {
+  for (int c = 0; c < decode.channel_count; ++c) {
+    const exr_coding_channel_info_t& ch = decode.channels[c];
+    if (ch.decode_to_ptr &&
+        (ch.user_data_type != ch.data_type || ch.user_bytes_per_element != ch.bytes_per_element ||
+         ch.x_samples != 1 || ch.y_samples != 1))
+      return false;
+  }
+  return true;
+}
+
+// PIZ by our own decoder (piz_decode.h): OpenEXR 3.1's spent about half its time in its Huffman
+// decoding. A chunk stored as it is (compression did not pay) is copied and unpacked by OpenEXR.
+exr_result_t undo_piz_chunk(exr_decode_pipeline_t* decode) {
+  const PizSteps& steps = *static_cast<const PizSteps*>(decode->decoding_user_data);
+  const size_t size = decode->chunk.unpacked_size;
+  if (decode->channel_count <= 0) return EXR_ERR_CORRUPT_CHUNK;
+  if (decode->chunk.packed_size == size) {
+    if (!decode->unpacked_buffer) return EXR_ERR_CORRUPT_CHUNK;
+    if (decode->unpacked_buffer != decode->packed_buffer)
+      std::memcpy(decode->unpacked_buffer, decode->packed_buffer, size);
+    return steps.placed && steps.unpack ? steps.unpack(decode) : EXR_ERR_SUCCESS;
+  }
+  if (!steps.placed && !decode->unpacked_buffer) return EXR_ERR_CORRUPT_CHUNK;
+  thread_local std::vector<PizChannel> channels;
+  channels.resize(size_t(decode->channel_count));
+  for (int c = 0; c < decode->channel_count; ++c) {
+    const exr_coding_channel_info_t& from = decode->channels[c];
+    channels[size_t(c)] = {from.width,           from.height,        from.bytes_per_element,
+                           from.y_samples,       from.decode_to_ptr, from.user_pixel_stride,
+                           from.user_line_stride};
+  }
+  const char* why = nullptr;
+  if (!undo_piz(static_cast<const uint8_t*>(decode->packed_buffer), decode->chunk.packed_size,
+                channels.data(), decode->channel_count, decode->chunk.start_y, decode->chunk.height,
+                steps.placed ? nullptr : static_cast<uint8_t*>(decode->unpacked_buffer), size,
+                steps.kernel, &why)) {
+    // The core reports the code alone; the reason goes through the context's handler.
+    exr_const_context_t context = decode->context;
+    on_error(context, EXR_ERR_CORRUPT_CHUNK,
+             fmt::format("PIZ chunk at line {}: {}", decode->chunk.start_y, why).c_str());
+    return EXR_ERR_CORRUPT_CHUNK;
+  }
   return EXR_ERR_SUCCESS;
 }
 
@@ -201,6 +256,13 @@ class ChunkTask : public IlmThread::Task {
         if (chunk.compression == EXR_COMPRESSION_ZIP || chunk.compression == EXR_COMPRESSION_ZIPS) {
           decode.decompress_fn = inflate_zip;
           decode.decoding_user_data = &job_.zip;
+        } else if (chunk.compression == EXR_COMPRESSION_PIZ) {
+          piz_.kernel = job_.target->kernel;
+          piz_.placed = piz_places(decode);
+          piz_.unpack = decode.unpack_and_convert_fn;
+          if (piz_.placed) decode.unpack_and_convert_fn = nullptr;
+          decode.decompress_fn = undo_piz_chunk;
+          decode.decoding_user_data = &piz_;
         }
       }
       if (!ok || exr_decoding_run(job_.context, job_.part, &decode) != EXR_ERR_SUCCESS)
@@ -209,7 +271,7 @@ class ChunkTask : public IlmThread::Task {
         job_.target->deliver(chunk.start_y, chunk.height, rows.data());
     }
     if (initialized) exr_decoding_destroy(job_.context, &decode);
-    if (rows.capacity() > kMaxKeptBytes) std::vector<uint8_t>().swap(rows);
+    if (rows.capacity() > kMaxKeptChunkBytes) std::vector<uint8_t>().swap(rows);
     std::lock_guard<std::mutex> lock(job_.mutex);
     ++job_.tasks_done;
   }
@@ -217,6 +279,7 @@ class ChunkTask : public IlmThread::Task {
  private:
   Job& job_;
   int first_, last_;
+  PizSteps piz_;
 };
 
 }  // namespace

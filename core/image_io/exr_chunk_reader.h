@@ -1,9 +1,11 @@
-// Scanline OpenEXR parts that are uncompressed, RLE, ZIPS or ZIP, read chunk by chunk through
-// OpenEXR's core (C) API on OpenEXR's chunk threads, with libdeflate's inflate for ZIP: 1.6
-// times faster than OpenEXR 3.1's zlib on a 1080p half frame. The other compressions, tiled
-// parts and luminance/chroma stay with OpenEXR's C++ API (exr_frame_reader.cpp).
+// Scanline OpenEXR parts that are uncompressed, RLE, ZIPS, ZIP or PIZ, read chunk by chunk
+// through OpenEXR's core (C) API on OpenEXR's chunk threads, with libdeflate's inflate for ZIP
+// (1.6 times faster than OpenEXR 3.1's zlib on a 1080p half frame) and our own PIZ decoder
+// (piz_decode.h). The other compressions, tiled parts and luminance/chroma stay with OpenEXR's
+// C++ API (exr_frame_reader.cpp).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -17,6 +19,11 @@ namespace hdrcast {
 // No frame is wider or taller: OpenEXR sizes its line buffers from the header's data window,
 // so a forged width is refused before a buffer is made.
 constexpr int kMaxExrSide = 1 << 17;
+
+// The most a chunk thread keeps of each of its buffers from one chunk to the next: a larger one
+// goes back to the allocator, so a thread keeps a few of them whatever frames it has read (a 4K
+// float RGBA chunk of 16 lines is 1 MB).
+constexpr size_t kMaxKeptChunkBytes = size_t(4) << 20;
 
 // Where the chunks go: the data window, and `deliver`, called (from the chunk threads, several
 // at once) with each chunk's rows [y, y + rows) as samples of the names in their order,

@@ -119,11 +119,12 @@ const uint16_t* read_luminance_chroma(const std::string& path, const std::string
 }
 
 // Whether the chunk reader (exr_chunk_reader.h) reads this part: scanline, and uncompressed,
-// RLE, ZIPS or ZIP.
+// RLE, ZIPS, ZIP or PIZ.
 bool chunk_reader_reads(const Imf::Header& header) {
   const Imf::Compression c = header.compression();
-  return !header.hasTileDescription() && (c == Imf::NO_COMPRESSION || c == Imf::RLE_COMPRESSION ||
-                                          c == Imf::ZIPS_COMPRESSION || c == Imf::ZIP_COMPRESSION);
+  return !header.hasTileDescription() &&
+         (c == Imf::NO_COMPRESSION || c == Imf::RLE_COMPRESSION || c == Imf::ZIPS_COMPRESSION ||
+          c == Imf::ZIP_COMPRESSION || c == Imf::PIZ_COMPRESSION);
 }
 
 // The chosen channels into `out`, read as half when all three are half. Where the chunk reader
@@ -132,12 +133,12 @@ bool chunk_reader_reads(const Imf::Header& header) {
 // thread's staging, placed after.
 bool read_channels(Imf::MultiPartInputFile& file, const std::string& path, int part,
                    const std::vector<std::string>& names, bool all_half, Staging& s,
-                   const Imath::Box2i& full, KernelIsa kernel, FloatImage& out, std::string& error,
-                   ErrorCode& reason) {
+                   const Imath::Box2i& full, KernelIsa kernel, bool openexr_decoders,
+                   FloatImage& out, std::string& error, ErrorCode& reason) {
   const HalfRowKernel convert = half_row_kernel(kernel);
   s.channels = int(names.size());
   s.half = all_half;
-  if (chunk_reader_reads(file.header(part))) {
+  if (!openexr_decoders && chunk_reader_reads(file.header(part))) {
     ChunkTarget target;
     target.x = s.x;
     target.y = s.y;
@@ -261,7 +262,8 @@ int read(const std::string& path, const FloatReadOptions& options, FloatImage& o
     const uint16_t* rgba = read_luminance_chroma(path, choice.layer, s);
     place_rows(s, s.y, s.height, rgba, full.min.x, full.min.y, convert, out);
   } else if (!read_channels(file, path, choice.part, names, all_half, s, full,
-                            options.kernel.value_or(KernelIsa::scalar), out, error, reason)) {
+                            options.kernel.value_or(KernelIsa::scalar), options.openexr_decoders,
+                            out, error, reason)) {
     return status_of(reason);
   }
 

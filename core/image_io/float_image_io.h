@@ -26,6 +26,9 @@ struct FloatReadOptions {
   // The half-to-float conversion's instruction set (half_to_float.h); unset: HDRCAST_KERNEL,
   // else the best the CPU has.
   std::optional<KernelIsa> kernel;
+  // For the benchmarks' baseline: an .exr read by OpenEXR's C++ API alone, with its own
+  // decoders, instead of our chunk reader's (exr_chunk_reader.h).
+  bool openexr_decoders = false;
 };
 
 // What was read, for `info` and the logs.

@@ -18,7 +18,7 @@ struct OpenExrModule {
   const char* version;  // OpenEXR's
 };
 
-constexpr int kOpenExrModuleAbi = 2;
+constexpr int kOpenExrModuleAbi = 3;
 constexpr const char* kOpenExrModuleSymbol = "hdrcast_openexr_module";
 constexpr const char* kOpenExrModuleFile = "hdrcast-openexr.so";
 

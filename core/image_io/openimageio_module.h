@@ -25,7 +25,7 @@ struct OpenImageIoModule {
   const char* version;
 };
 
-constexpr int kOpenImageIoModuleAbi = 6;
+constexpr int kOpenImageIoModuleAbi = 7;
 constexpr int status_of(ErrorCode code) {
   return int(code) + 1;
 }

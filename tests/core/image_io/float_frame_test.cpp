@@ -125,7 +125,7 @@ TEST(FloatFrames, TheChunkReaderGivesOpenImageIOsValuesBitForBit) {
   const std::vector<float> picture = rendered_picture(w, h);
   for (const OIIO::TypeDesc& type :
        {OIIO::TypeDesc(OIIO::TypeDesc::HALF), OIIO::TypeDesc(OIIO::TypeDesc::FLOAT)})
-    for (const char* compression : {"none", "rle", "zips", "zip"}) {
+    for (const char* compression : {"none", "rle", "zips", "zip", "piz"}) {
       const std::string path = test::temp_path(std::string("frame-chunks-") + compression + ".exr");
       OIIO::ImageSpec spec(w, h, 3, type);
       spec.attribute("compression", compression);
@@ -350,8 +350,8 @@ TEST(FloatFrames, BadFilesGetAOneLineErrorNamingTheFile) {
   ExrFile depth;
   depth.channels = {"Z"};
   write_exr(colourless, depth);
-  // The chunks' compressed data overwritten from `from` (of the file's size) on: ZIP (read by
-  // the chunk reader) and PIZ (by OpenEXR's C++ API).
+  // The chunks' compressed data overwritten from `from` (of the file's size) on: ZIP and PIZ
+  // (each undone by the chunk reader), B44 (by OpenEXR's C++ API).
   auto corrupted = [&](const std::string& compression, double from) {
     ExrFile c;
     c.compression = compression;
@@ -367,7 +367,8 @@ TEST(FloatFrames, BadFilesGetAOneLineErrorNamingTheFile) {
                                                      {magic, ErrorCode::format},
                                                      {colourless, ErrorCode::format},
                                                      {corrupted("zip", 0.95), ErrorCode::corrupt},
-                                                     {corrupted("piz", 0.6), ErrorCode::corrupt}};
+                                                     {corrupted("piz", 0.6), ErrorCode::corrupt},
+                                                     {corrupted("b44", 0.6), ErrorCode::corrupt}};
   for (const auto& [bad, reason] : cases) {
     r = read_float_frame(bad, {}, img);
     ASSERT_FALSE(r.ok()) << bad;

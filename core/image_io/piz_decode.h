@@ -1,0 +1,35 @@
+// OpenEXR's PIZ compression undone for one chunk: the bitmap of the 16-bit values the chunk
+// uses, the Huffman block (piz_huffman.h), the wavelet of each channel (piz_wavelet.h), and the
+// values back through the bitmap's table, rearranged line by line as an uncompressed chunk
+// holds them. Checked against OpenEXR's own decoder bit for bit on every kind of file.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "base/kernel_isa.h"
+
+namespace hdrcast {
+
+// One channel of the chunk, in the file's channel order.
+struct PizChannel {
+  int width = 0;             // samples a line
+  int height = 0;            // lines of this channel in the chunk
+  int bytes_per_sample = 2;  // 2 (half) or 4 (float, uint)
+  int y_sampling = 1;        // a line every y_sampling lines of the part
+  // Where undo_piz places this channel's samples when it is given no `out`: line y of the chunk
+  // at place + y * line_stride, a sample every pixel_stride bytes; null: not placed.
+  uint8_t* place = nullptr;
+  int pixel_stride = 0, line_stride = 0;
+};
+
+// `packed` (`size` bytes) into `out` (`out_size` bytes), the chunk's `lines` lines from
+// `start_y`; with `out` null, each channel's samples at its `place` instead (every channel's
+// y_sampling 1), which saves a pass over the chunk. False with `why` set (a static string) for a
+// chunk that does not decode to exactly `out_size` bytes; the output may hold part of the chunk
+// then.
+bool undo_piz(const uint8_t* packed, size_t size, const PizChannel* channels, int channel_count,
+              int start_y, int lines, uint8_t* out, size_t out_size, KernelIsa isa,
+              const char** why);
+
+}  // namespace hdrcast

@@ -1,0 +1,20 @@
+// The Huffman decoding of OpenEXR's PIZ compression: a canonical code of up to 58 bits over the
+// 16-bit values plus a run symbol (the largest in the table: the 8 bits after it repeat the value
+// before it that many times more), its code lengths packed in 6 bits with runs of zeros, the data
+// most significant bit first. Two symbols a table look-up where both fit in 12 bits.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+namespace hdrcast {
+
+// Decodes the Huffman block at `data` (`size` bytes: the 20-byte header, the packed code
+// lengths, the bits) to exactly `count` values at `out`, every bit used. False with `why` set (a
+// static string) for a block that is cut short, a code table that is not a complete prefix code,
+// a code or run beyond the values expected, too few values or bits left over. Never reads outside
+// `data` or writes outside `out`.
+bool decode_piz_huffman(const uint8_t* data, size_t size, uint16_t* out, size_t count,
+                        const char** why);
+
+}  // namespace hdrcast
