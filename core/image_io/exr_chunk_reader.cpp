@@ -1,5 +1,6 @@
 // The chunk reader of exr_chunk_reader.h: one OpenEXR core context per file, its chunks split
-// into tasks on OpenEXR's thread pool, each task one decode pipeline reused chunk to chunk.
+// into tasks on OpenEXR's thread pool, each task a decode pipeline reused chunk to chunk (two,
+// for PIZ chunks undone two at a time).
 #include "image_io/exr_chunk_reader.h"
 
 #include <OpenEXR/IlmThreadPool.h>
@@ -57,37 +58,44 @@ ErrorCode reason_of(exr_result_t code) {
 
 // A decode pipeline's buffers, kept by the thread for its next pipeline: a pipeline a task made
 // every buffer anew, and the first writes to each faulted its pages in and the frees gave them
-// back (8 % of a float ZIP read's CPU in page faults, zeroing and madvise). One buffer per id,
-// as one pipeline at a time runs on a thread; one above kMaxKeptChunkBytes is the allocator's.
-
+// back (8 % of a float ZIP read's CPU in page faults, zeroing and madvise). Two buffers per id,
+// as at most two pipelines at a time run on a thread (a pair of PIZ chunks); one above
+// kMaxKeptChunkBytes is the allocator's.
 struct KeptBuffers {
   static constexpr size_t kIds = EXR_TRANSCODE_BUFFER_SAMPLES + 1;
-  std::unique_ptr<uint8_t[]> buffer[kIds];
-  size_t capacity[kIds] = {};
-  bool lent[kIds] = {};
+  static constexpr size_t kSets = 2;
+  std::unique_ptr<uint8_t[]> buffer[kSets][kIds];
+  size_t capacity[kSets][kIds] = {};
+  bool lent[kSets][kIds] = {};
 };
 thread_local KeptBuffers kept_buffers;
 
 void* lend_buffer(exr_transcoding_pipeline_buffer_id_t id, size_t bytes) {
   KeptBuffers& k = kept_buffers;
   const size_t i = size_t(id);
-  if (i >= KeptBuffers::kIds || k.lent[i] || bytes > kMaxKeptChunkBytes) return std::malloc(bytes);
-  if (k.capacity[i] < bytes) {
-    k.buffer[i].reset(new (std::nothrow) uint8_t[bytes]);
-    k.capacity[i] = k.buffer[i] ? bytes : 0;
-    if (!k.buffer[i]) return nullptr;
+  if (i >= KeptBuffers::kIds || bytes > kMaxKeptChunkBytes) return std::malloc(bytes);
+  for (size_t set = 0; set < KeptBuffers::kSets; ++set) {
+    if (k.lent[set][i]) continue;
+    if (k.capacity[set][i] < bytes) {
+      k.buffer[set][i].reset(new (std::nothrow) uint8_t[bytes]);
+      k.capacity[set][i] = k.buffer[set][i] ? bytes : 0;
+      if (!k.buffer[set][i]) return nullptr;
+    }
+    k.lent[set][i] = true;
+    return k.buffer[set][i].get();
   }
-  k.lent[i] = true;
-  return k.buffer[i].get();
+  return std::malloc(bytes);
 }
 
 void take_back_buffer(exr_transcoding_pipeline_buffer_id_t id, void* p) {
   KeptBuffers& k = kept_buffers;
   const size_t i = size_t(id);
-  if (i < KeptBuffers::kIds && k.lent[i] && p == k.buffer[i].get())
-    k.lent[i] = false;
-  else
-    std::free(p);
+  for (size_t set = 0; i < KeptBuffers::kIds && set < KeptBuffers::kSets; ++set)
+    if (k.lent[set][i] && p == k.buffer[set][i].get()) {
+      k.lent[set][i] = false;
+      return;
+    }
+  std::free(p);
 }
 
 // ZIP and ZIPS: zlib data inflated by libdeflate, then OpenEXR's two steps undone, the byte
@@ -130,12 +138,14 @@ exr_result_t inflate_zip(exr_decode_pipeline_t* decode) {
   return EXR_ERR_SUCCESS;
 }
 
-// How a task's PIZ chunks are undone: with `placed`, straight into the rows (every channel read
-// is read as the type it is stored as), OpenEXR's unpacking step left out of the pipeline and
-// kept in `unpack` for chunks stored as they are.
+// How a pipeline's PIZ chunks are undone. With `placed`, straight into the rows (every channel
+// read is read as the type it is stored as), OpenEXR's unpacking step left out of the pipeline
+// and kept in `unpack` for chunks stored as they are; and a compressed chunk is only `deferred`
+// by the pipeline's run, to be undone with the next one (undo_two_piz).
 struct PizSteps {
   KernelIsa kernel = KernelIsa::sse2;
   bool placed = false;
+  bool deferred = false;
   exr_result_t (*unpack)(exr_decode_pipeline_t*) = nullptr;
 };
 
@@ -151,38 +161,62 @@ bool piz_places(const exr_decode_pipeline_t& decode) {
   return true;
 }
 
-// PIZ by our own decoder (piz_decode.h): OpenEXR 3.1's spent about half its time in its Huffman
-// decoding. A chunk stored as it is (compression did not pay) is copied and unpacked by OpenEXR.
-exr_result_t undo_piz_chunk(exr_decode_pipeline_t* decode) {
-  const PizSteps& steps = *static_cast<const PizSteps*>(decode->decoding_user_data);
-  const size_t size = decode->chunk.unpacked_size;
-  if (decode->channel_count <= 0) return EXR_ERR_CORRUPT_CHUNK;
-  if (decode->chunk.packed_size == size) {
-    if (!decode->unpacked_buffer) return EXR_ERR_CORRUPT_CHUNK;
-    if (decode->unpacked_buffer != decode->packed_buffer)
-      std::memcpy(decode->unpacked_buffer, decode->packed_buffer, size);
-    return steps.placed && steps.unpack ? steps.unpack(decode) : EXR_ERR_SUCCESS;
-  }
-  if (!steps.placed && !decode->unpacked_buffer) return EXR_ERR_CORRUPT_CHUNK;
-  thread_local std::vector<PizChannel> channels;
-  channels.resize(size_t(decode->channel_count));
-  for (int c = 0; c < decode->channel_count; ++c) {
-    const exr_coding_channel_info_t& from = decode->channels[c];
+// The chunk's channels as undo_piz takes them, each placed where the pipeline's channel points.
+void piz_channels_of(const exr_decode_pipeline_t& decode, std::vector<PizChannel>& channels) {
+  channels.resize(size_t(decode.channel_count));
+  for (int c = 0; c < decode.channel_count; ++c) {
+    const exr_coding_channel_info_t& from = decode.channels[c];
     channels[size_t(c)] = {from.width,           from.height,        from.bytes_per_element,
                            from.y_samples,       from.decode_to_ptr, from.user_pixel_stride,
                            from.user_line_stride};
   }
+}
+
+// The core reports a decompressor's code alone; the reason goes through the context's handler.
+void report_piz_failure(const exr_decode_pipeline_t& decode, const char* why) {
+  on_error(decode.context, EXR_ERR_CORRUPT_CHUNK,
+           fmt::format("PIZ chunk at line {}: {}", decode.chunk.start_y, why).c_str());
+}
+
+// A chunk stored as it is (compression did not pay): copied, and unpacked by OpenEXR where the
+// pipeline leaves that step out.
+exr_result_t copy_stored_chunk(exr_decode_pipeline_t* decode, const PizSteps& steps) {
+  if (!decode->unpacked_buffer) return EXR_ERR_CORRUPT_CHUNK;
+  if (decode->unpacked_buffer != decode->packed_buffer)
+    std::memcpy(decode->unpacked_buffer, decode->packed_buffer, decode->chunk.unpacked_size);
+  return steps.placed && steps.unpack ? steps.unpack(decode) : EXR_ERR_SUCCESS;
+}
+
+// PIZ by our own decoder (piz_decode.h): OpenEXR 3.1's spent about half its time in its Huffman
+// decoding. Used where the rows take another type than the file's (undone into the unpacked
+// buffer, OpenEXR converting).
+exr_result_t undo_piz_chunk(exr_decode_pipeline_t* decode) {
+  const PizSteps& steps = *static_cast<const PizSteps*>(decode->decoding_user_data);
+  if (decode->channel_count <= 0) return EXR_ERR_CORRUPT_CHUNK;
+  if (decode->chunk.packed_size == decode->chunk.unpacked_size)
+    return copy_stored_chunk(decode, steps);
+  if (!steps.placed && !decode->unpacked_buffer) return EXR_ERR_CORRUPT_CHUNK;
+  thread_local std::vector<PizChannel> channels;
+  piz_channels_of(*decode, channels);
   const char* why = nullptr;
   if (!undo_piz(static_cast<const uint8_t*>(decode->packed_buffer), decode->chunk.packed_size,
                 channels.data(), decode->channel_count, decode->chunk.start_y, decode->chunk.height,
-                steps.placed ? nullptr : static_cast<uint8_t*>(decode->unpacked_buffer), size,
-                steps.kernel, &why)) {
-    // The core reports the code alone; the reason goes through the context's handler.
-    exr_const_context_t context = decode->context;
-    on_error(context, EXR_ERR_CORRUPT_CHUNK,
-             fmt::format("PIZ chunk at line {}: {}", decode->chunk.start_y, why).c_str());
+                steps.placed ? nullptr : static_cast<uint8_t*>(decode->unpacked_buffer),
+                decode->chunk.unpacked_size, steps.kernel, &why)) {
+    report_piz_failure(*decode, why);
     return EXR_ERR_CORRUPT_CHUNK;
   }
+  return EXR_ERR_SUCCESS;
+}
+
+// With `placed`: the pipeline reads the chunk and stops; the task undoes it with the next.
+exr_result_t defer_piz_chunk(exr_decode_pipeline_t* decode) {
+  auto& steps = *static_cast<PizSteps*>(decode->decoding_user_data);
+  steps.deferred = false;
+  if (decode->channel_count <= 0) return EXR_ERR_CORRUPT_CHUNK;
+  if (decode->chunk.packed_size == decode->chunk.unpacked_size)
+    return copy_stored_chunk(decode, steps);
+  steps.deferred = true;
   return EXR_ERR_SUCCESS;
 }
 
@@ -223,63 +257,125 @@ void aim(const Job& job, std::vector<uint8_t>& rows, exr_decode_pipeline_t& deco
   }
 }
 
-// Decodes chunks [first, last) with one pipeline, each into a buffer of one chunk's rows that
-// the target takes while it is in this thread's cache.
+// One decode pipeline of a task, and the rows of its chunk.
+struct Pipe {
+  exr_decode_pipeline_t decode = EXR_DECODE_PIPELINE_INITIALIZER;
+  exr_chunk_info_t chunk{};
+  bool initialized = false, chosen = false;
+  std::vector<uint8_t>* rows = nullptr;
+  PizSteps piz;
+  std::vector<PizChannel> channels;
+};
+
+// Decodes chunks [first, last), each into a buffer of one chunk's rows that the target takes
+// while it is in this thread's cache. Compressed PIZ chunks placed straight in the rows go two
+// at a time, on two pipelines.
 class ChunkTask : public IlmThread::Task {
  public:
   ChunkTask(IlmThread::TaskGroup* group, Job& job, int first, int last)
       : IlmThread::Task(group), job_(job), first_(first), last_(last) {}
 
   void execute() override {
-    // The chunk's rows, kept by the thread (made anew, each task zeroed them first).
-    thread_local std::vector<uint8_t> rows;
-    exr_decode_pipeline_t decode = EXR_DECODE_PIPELINE_INITIALIZER;
-    bool initialized = false, chosen = false;
-    for (int c = first_; c < last_ && !job_.failed; ++c) {
-      exr_chunk_info_t chunk;
-      const int y = job_.target->y + c * job_.lines_per_chunk;
-      bool ok = exr_read_scanline_chunk_info(job_.context, job_.part, y, &chunk) == EXR_ERR_SUCCESS;
-      if (ok && initialized) {
-        ok = exr_decoding_update(job_.context, job_.part, &chunk, &decode) == EXR_ERR_SUCCESS;
-      } else if (ok) {
-        ok = initialized =
-            exr_decoding_initialize(job_.context, job_.part, &chunk, &decode) == EXR_ERR_SUCCESS;
+    // The chunks' rows, kept by the thread (made anew, each task zeroed them first).
+    thread_local std::vector<uint8_t> rows[2];
+    Pipe pipes[2];
+    pipes[0].rows = &rows[0];
+    pipes[1].rows = &rows[1];
+    for (int c = first_; c < last_ && !job_.failed;) {
+      Pipe& a = pipes[0];
+      if (!run(a, c)) break;
+      if (!a.piz.deferred) {
+        job_.target->deliver(a.chunk.start_y, a.chunk.height, a.rows->data());
+        ++c;
+        continue;
       }
-      if (ok) {
-        decode.alloc_fn = lend_buffer;
-        decode.free_fn = take_back_buffer;
-        aim(job_, rows, decode);
-      }
-      if (ok && !chosen) {
-        ok = chosen = exr_decoding_choose_default_routines(job_.context, job_.part, &decode) ==
-                      EXR_ERR_SUCCESS;
-        if (chunk.compression == EXR_COMPRESSION_ZIP || chunk.compression == EXR_COMPRESSION_ZIPS) {
-          decode.decompress_fn = inflate_zip;
-          decode.decoding_user_data = &job_.zip;
-        } else if (chunk.compression == EXR_COMPRESSION_PIZ) {
-          piz_.kernel = job_.target->kernel;
-          piz_.placed = piz_places(decode);
-          piz_.unpack = decode.unpack_and_convert_fn;
-          if (piz_.placed) decode.unpack_and_convert_fn = nullptr;
-          decode.decompress_fn = undo_piz_chunk;
-          decode.decoding_user_data = &piz_;
-        }
-      }
-      if (!ok || exr_decoding_run(job_.context, job_.part, &decode) != EXR_ERR_SUCCESS)
-        job_.failed = true;
-      else
-        job_.target->deliver(chunk.start_y, chunk.height, rows.data());
+      Pipe* b = c + 1 < last_ ? &pipes[1] : nullptr;
+      if (b && !run(*b, c + 1)) break;
+      if (!undo_deferred(a, b && b->piz.deferred ? b : nullptr)) break;
+      job_.target->deliver(a.chunk.start_y, a.chunk.height, a.rows->data());
+      if (b) job_.target->deliver(b->chunk.start_y, b->chunk.height, b->rows->data());
+      c += b ? 2 : 1;
     }
-    if (initialized) exr_decoding_destroy(job_.context, &decode);
-    if (rows.capacity() > kMaxKeptChunkBytes) std::vector<uint8_t>().swap(rows);
+    for (Pipe& p : pipes)
+      if (p.initialized) exr_decoding_destroy(job_.context, &p.decode);
+    for (std::vector<uint8_t>& r : rows)
+      if (r.capacity() > kMaxKeptChunkBytes) std::vector<uint8_t>().swap(r);
     std::lock_guard<std::mutex> lock(job_.mutex);
     ++job_.tasks_done;
   }
 
  private:
+  // Chunk `c` through pipeline `p`: false (the job failed) if it does not decode.
+  bool run(Pipe& p, int c) {
+    const int y = job_.target->y + c * job_.lines_per_chunk;
+    exr_decode_pipeline_t& decode = p.decode;
+    bool ok = exr_read_scanline_chunk_info(job_.context, job_.part, y, &p.chunk) == EXR_ERR_SUCCESS;
+    if (ok && p.initialized) {
+      ok = exr_decoding_update(job_.context, job_.part, &p.chunk, &decode) == EXR_ERR_SUCCESS;
+    } else if (ok) {
+      ok = p.initialized =
+          exr_decoding_initialize(job_.context, job_.part, &p.chunk, &decode) == EXR_ERR_SUCCESS;
+    }
+    if (ok) {
+      decode.alloc_fn = lend_buffer;
+      decode.free_fn = take_back_buffer;
+      aim(job_, *p.rows, decode);
+    }
+    if (ok && !p.chosen) {
+      ok = p.chosen =
+          exr_decoding_choose_default_routines(job_.context, job_.part, &decode) == EXR_ERR_SUCCESS;
+      if (p.chunk.compression == EXR_COMPRESSION_ZIP ||
+          p.chunk.compression == EXR_COMPRESSION_ZIPS) {
+        decode.decompress_fn = inflate_zip;
+        decode.decoding_user_data = &job_.zip;
+      } else if (p.chunk.compression == EXR_COMPRESSION_PIZ) {
+        p.piz.kernel = job_.target->kernel;
+        p.piz.placed = piz_places(decode);
+        p.piz.unpack = decode.unpack_and_convert_fn;
+        if (p.piz.placed) decode.unpack_and_convert_fn = nullptr;
+        decode.decompress_fn = p.piz.placed ? defer_piz_chunk : undo_piz_chunk;
+        decode.decoding_user_data = &p.piz;
+      }
+    }
+    p.piz.deferred = false;
+    if (!ok || exr_decoding_run(job_.context, job_.part, &decode) != EXR_ERR_SUCCESS) {
+      job_.failed = true;
+      return false;
+    }
+    return true;
+  }
+
+  // The deferred PIZ chunk of `a`, and of `b` if there is one, undone into their rows.
+  bool undo_deferred(Pipe& a, Pipe* b) {
+    auto chunk_of = [](Pipe& p) {
+      piz_channels_of(p.decode, p.channels);
+      return PizChunk{static_cast<const uint8_t*>(p.decode.packed_buffer),
+                      p.decode.chunk.packed_size,
+                      p.channels.data(),
+                      p.decode.channel_count,
+                      p.decode.chunk.start_y,
+                      p.decode.chunk.height,
+                      nullptr,
+                      p.decode.chunk.unpacked_size};
+    };
+    PizChunk ca = chunk_of(a);
+    PizChunk cb;
+    if (b) {
+      cb = chunk_of(*b);
+      undo_two_piz(ca, cb, a.piz.kernel);
+    } else {
+      ca.ok = undo_piz(ca.packed, ca.size, ca.channels, ca.channel_count, ca.start_y, ca.lines,
+                       nullptr, ca.out_size, a.piz.kernel, &ca.why);
+    }
+    if (!ca.ok) report_piz_failure(a.decode, ca.why);
+    if (b && !cb.ok) report_piz_failure(b->decode, cb.why);
+    if (ca.ok && (!b || cb.ok)) return true;
+    job_.failed = true;
+    return false;
+  }
+
   Job& job_;
   int first_, last_;
-  PizSteps piz_;
 };
 
 }  // namespace

@@ -93,80 +93,87 @@ bool place_channels(const uint16_t* planes, const PizChannel* channels, int chan
   return true;
 }
 
-__attribute__((noipa)) bool undo_with(PizBuffers& buffers, const uint8_t* packed, size_t size,
-                                      const PizChannel* channels, int channel_count, int start_y,
-                                      int lines, uint8_t* out, size_t out_size, KernelIsa isa,
-                                      const char** why) {
-  if (out_size % 2) return fail(why, "an odd number of bytes for 16-bit values");
+// What the first steps found in a chunk: its values' table is in the buffers' `values`, its
+// planes' room in `planes`.
+struct Prepared {
+  uint16_t max_value = 0;
+  const uint8_t* huffman = nullptr;
+  uint32_t huffman_bytes = 0;
+  uint16_t* planes = nullptr;
+  size_t values = 0;
+};
+
+// The chunk's layout checked, its bitmap read into the table, its Huffman block found and room
+// made for its planes.
+bool prepare(PizBuffers& buffers, const PizChunk& c, Prepared& p, const char** why) {
+  if (c.out_size % 2) return fail(why, "an odd number of bytes for 16-bit values");
   size_t planned = 0;
-  for (int c = 0; c < channel_count; ++c) {
-    const PizChannel& ch = channels[c];
+  for (int k = 0; k < c.channel_count; ++k) {
+    const PizChannel& ch = c.channels[k];
     if (ch.width < 0 || ch.height < 0 || (ch.bytes_per_sample != 2 && ch.bytes_per_sample != 4) ||
         ch.y_sampling < 1)
       return fail(why, "a channel PIZ cannot hold");
     planned += size_t(ch.width) * size_t(ch.height) * size_t(ch.bytes_per_sample);
   }
-  if (planned != out_size) return fail(why, "channels that do not fill the chunk");
-  if (size < 4) return fail(why, "the chunk is shorter than its bitmap's range");
+  if (planned != c.out_size) return fail(why, "channels that do not fill the chunk");
+  const uint8_t* packed = c.packed;
+  if (c.size < 4) return fail(why, "the chunk is shorter than its bitmap's range");
   const int first = load16(packed), last = load16(packed + 2);
   size_t at = 4;
   if (last >= int(kBitmapBytes)) return fail(why, "the bitmap's range is past its 8192 bytes");
-  if (first <= last && at + size_t(last - first + 1) > size)
+  if (first <= last && at + size_t(last - first + 1) > c.size)
     return fail(why, "the bitmap is cut short");
-  ValueTable& table = buffers.values;
-  const uint16_t max_value = fill_value_table(packed + at, first, last, table);
+  p.max_value = fill_value_table(packed + at, first, last, buffers.values);
   if (first <= last) at += size_t(last - first + 1);
-  if (at + 4 > size) return fail(why, "the Huffman block's length is cut short");
-  const uint32_t huffman_bytes = uint32_t(packed[at]) | uint32_t(packed[at + 1]) << 8 |
-                                 uint32_t(packed[at + 2]) << 16 | uint32_t(packed[at + 3]) << 24;
+  if (at + 4 > c.size) return fail(why, "the Huffman block's length is cut short");
+  p.huffman_bytes = uint32_t(packed[at]) | uint32_t(packed[at + 1]) << 8 |
+                    uint32_t(packed[at + 2]) << 16 | uint32_t(packed[at + 3]) << 24;
   at += 4;
-  if (huffman_bytes > size - at) return fail(why, "the Huffman block is cut short");
+  if (p.huffman_bytes > c.size - at) return fail(why, "the Huffman block is cut short");
+  p.huffman = packed + at;
+  p.values = c.out_size / 2;
+  buffers.planes.resize(p.values);
+  p.planes = buffers.planes.data();
+  return true;
+}
 
-  const size_t values = out_size / 2;
-  std::vector<uint16_t>& kept = buffers.planes;
-  struct Release {
-    std::vector<uint16_t>& v;
-    ~Release() {
-      if (v.capacity() * sizeof(uint16_t) > kMaxKeptChunkBytes) std::vector<uint16_t>().swap(v);
-    }
-  } release{kept};
-  kept.resize(values);
-  uint16_t* planes = kept.data();
-  if (!decode_piz_huffman(packed + at, huffman_bytes, planes, values, why)) return false;
-
+// After the Huffman decoding: the wavelet undone on each plane, and the values through the
+// table to the output.
+bool finish(PizBuffers& buffers, const PizChunk& c, const Prepared& p, KernelIsa isa,
+            const char** why) {
   const PizWaveletKernel wavelet = piz_wavelet_kernel(isa);
-  uint16_t* plane = planes;
-  for (int c = 0; c < channel_count; ++c) {
-    const PizChannel& ch = channels[c];
+  uint16_t* plane = p.planes;
+  for (int k = 0; k < c.channel_count; ++k) {
+    const PizChannel& ch = c.channels[k];
     const int per = ch.bytes_per_sample / 2;
     for (int j = 0; j < per; ++j)
-      wavelet(plane + j, ch.width, per, ch.height, per * ch.width, max_value);
+      wavelet(plane + j, ch.width, per, ch.height, per * ch.width, p.max_value);
     plane += size_t(ch.width) * size_t(ch.height) * size_t(per);
   }
-
-  if (!out) return place_channels(planes, channels, channel_count, lines, table, why);
+  const ValueTable& table = buffers.values;
+  if (!c.out) return place_channels(p.planes, c.channels, c.channel_count, c.lines, table, why);
   // Line by line, each channel's line of that line (a subsampled channel only on its lines).
-  auto* o = reinterpret_cast<uint16_t*>(out);
-  uint16_t* const end = o + values;
+  auto* o = reinterpret_cast<uint16_t*>(c.out);
+  uint16_t* const end = o + p.values;
   std::vector<const uint16_t*>& channel_plane = buffers.channel_plane;
-  channel_plane.resize(size_t(channel_count));
-  plane = planes;
-  for (int c = 0; c < channel_count; ++c) {
-    const PizChannel& ch = channels[c];
-    channel_plane[size_t(c)] = plane;
+  channel_plane.resize(size_t(c.channel_count));
+  plane = p.planes;
+  for (int k = 0; k < c.channel_count; ++k) {
+    const PizChannel& ch = c.channels[k];
+    channel_plane[size_t(k)] = plane;
     plane += size_t(ch.width) * size_t(ch.height) * size_t(ch.bytes_per_sample / 2);
   }
-  for (int y = 0; y < lines; ++y) {
-    const int line = start_y + y;
-    for (int c = 0; c < channel_count; ++c) {
-      const PizChannel& ch = channels[c];
+  for (int y = 0; y < c.lines; ++y) {
+    const int line = c.start_y + y;
+    for (int k = 0; k < c.channel_count; ++k) {
+      const PizChannel& ch = c.channels[k];
       const size_t run = size_t(ch.width) * size_t(ch.bytes_per_sample / 2);
       if (run == 0) continue;
       if (ch.y_sampling > 1 && line % ch.y_sampling != 0) continue;
       const int row = ch.y_sampling > 1 ? y / ch.y_sampling : y;
       if (row >= ch.height || run > size_t(end - o))
         return fail(why, "lines that do not match the channels' heights");
-      const uint16_t* from = channel_plane[size_t(c)] + size_t(row) * run;
+      const uint16_t* from = channel_plane[size_t(k)] + size_t(row) * run;
       for (size_t i = 0; i < run; ++i) o[i] = table.value[from[i]];
       o += run;
     }
@@ -175,14 +182,68 @@ __attribute__((noipa)) bool undo_with(PizBuffers& buffers, const uint8_t* packed
   return true;
 }
 
+// A chunk's planes back to the allocator when they are larger than a thread keeps.
+void release_large(PizBuffers& buffers) {
+  if (buffers.planes.capacity() * sizeof(uint16_t) > kMaxKeptChunkBytes)
+    std::vector<uint16_t>().swap(buffers.planes);
+}
+
+// With this thread's buffers passed in, not specialised for them (noipa): read from
+// thread-local storage in the loops, the compiler fetched their address anew (a call, in a
+// loaded module) each time.
+__attribute__((noipa)) void undo_with(PizBuffers& buffers, PizChunk& c, KernelIsa isa) {
+  Prepared p;
+  c.ok = prepare(buffers, c, p, &c.why) &&
+         decode_piz_huffman(p.huffman, p.huffman_bytes, p.planes, p.values, &c.why) &&
+         finish(buffers, c, p, isa, &c.why);
+  release_large(buffers);
+}
+
+__attribute__((noipa)) void undo_two_with(PizBuffers& buffers_a, PizBuffers& buffers_b, PizChunk& a,
+                                          PizChunk& b, KernelIsa isa) {
+  Prepared pa, pb;
+  const bool ready_a = prepare(buffers_a, a, pa, &a.why);
+  const bool ready_b = prepare(buffers_b, b, pb, &b.why);
+  if (ready_a && ready_b) {
+    PizHuffmanBlock ha{pa.huffman, pa.huffman_bytes, pa.planes, pa.values};
+    PizHuffmanBlock hb{pb.huffman, pb.huffman_bytes, pb.planes, pb.values};
+    decode_two_piz_huffman(ha, hb);
+    a.ok = ha.ok && finish(buffers_a, a, pa, isa, &a.why);
+    b.ok = hb.ok && finish(buffers_b, b, pb, isa, &b.why);
+    if (!ha.ok) a.why = ha.why;
+    if (!hb.ok) b.why = hb.why;
+  } else {
+    a.ok = ready_a &&
+           decode_piz_huffman(pa.huffman, pa.huffman_bytes, pa.planes, pa.values, &a.why) &&
+           finish(buffers_a, a, pa, isa, &a.why);
+    b.ok = ready_b &&
+           decode_piz_huffman(pb.huffman, pb.huffman_bytes, pb.planes, pb.values, &b.why) &&
+           finish(buffers_b, b, pb, isa, &b.why);
+  }
+  release_large(buffers_a);
+  release_large(buffers_b);
+}
+
+// This thread's buffers: two sets, for undo_two_piz.
+PizBuffers* thread_buffers() {
+  thread_local PizBuffers buffers[2];
+  return buffers;
+}
+
 }  // namespace
 
 bool undo_piz(const uint8_t* packed, size_t size, const PizChannel* channels, int channel_count,
               int start_y, int lines, uint8_t* out, size_t out_size, KernelIsa isa,
               const char** why) {
-  thread_local PizBuffers buffers;
-  return undo_with(buffers, packed, size, channels, channel_count, start_y, lines, out, out_size,
-                   isa, why);
+  PizChunk c{packed, size, channels, channel_count, start_y, lines, out, out_size};
+  undo_with(thread_buffers()[0], c, isa);
+  if (!c.ok) *why = c.why;
+  return c.ok;
+}
+
+void undo_two_piz(PizChunk& a, PizChunk& b, KernelIsa isa) {
+  PizBuffers* buffers = thread_buffers();
+  undo_two_with(buffers[0], buffers[1], a, b, isa);
 }
 
 }  // namespace hdrcast

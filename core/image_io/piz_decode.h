@@ -32,4 +32,22 @@ bool undo_piz(const uint8_t* packed, size_t size, const PizChannel* channels, in
               int start_y, int lines, uint8_t* out, size_t out_size, KernelIsa isa,
               const char** why);
 
+// A chunk for undo_two_piz: undo_piz's arguments, and what it returns.
+struct PizChunk {
+  const uint8_t* packed = nullptr;
+  size_t size = 0;
+  const PizChannel* channels = nullptr;
+  int channel_count = 0;
+  int start_y = 0, lines = 0;
+  uint8_t* out = nullptr;
+  size_t out_size = 0;
+  bool ok = false;
+  const char* why = nullptr;
+};
+
+// Two chunks, each as undo_piz would, their Huffman blocks decoded side by side
+// (decode_two_piz_huffman): a Huffman decoder waits on each look-up for the one before, and two
+// chains of look-ups keep the CPU busier.
+void undo_two_piz(PizChunk& a, PizChunk& b, KernelIsa isa);
+
 }  // namespace hdrcast

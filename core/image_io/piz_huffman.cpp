@@ -233,79 +233,133 @@ bool decode_one(const Code& code, const uint8_t* s, uint64_t bits, uint64_t& pos
   return true;
 }
 
-// The decoding, with this thread's code passed in, not specialised for it (noipa): read from
-// thread-local storage in the loop,
-// the compiler fetched its address anew (a call, in a loaded module) on every round.
-__attribute__((noipa)) bool decode_with(Code& code, const uint8_t* data, size_t size, uint16_t* out,
-                                        size_t count, const char** why) {
+// One block being decoded: its code, its bits, how far it has got, and where its values go.
+struct Stream {
+  const Code* code = nullptr;
+  const uint8_t* s = nullptr;  // the first byte of the bits
+  uint64_t bits = 0, pos = 0;
+  uint16_t *out = nullptr, *o = nullptr, *end = nullptr;
+  const char* why = nullptr;
+  bool failed = false;
+  bool done() const { return failed || o == end; }
+};
+
+// The header, the code table and the bounds: false (with `why`) for a block that cannot be
+// decoded at all.
+bool start_stream(Code& code, const uint8_t* data, size_t size, uint16_t* out, size_t count,
+                  Stream& st) {
+  st = Stream{};
+  st.code = &code;
+  st.out = st.o = out;
+  st.end = out + count;
   if (size < kHeaderBytes) {
     if (count == 0) return true;
-    *why = "the Huffman block is shorter than its header";
+    st.why = "the Huffman block is shorter than its header";
     return false;
   }
   const uint32_t low = load_little_endian32(data), high = load_little_endian32(data + 4);
-  const uint64_t bits = load_little_endian32(data + 12);
+  st.bits = load_little_endian32(data + 12);
   if (low >= kSymbolRange || high >= kSymbolRange || low > high) {
-    *why = "the code table's symbol range is impossible";
+    st.why = "the code table's symbol range is impossible";
     return false;
   }
-  const uint8_t* s = data + kHeaderBytes;
+  st.s = data + kHeaderBytes;
   const uint8_t* const end = data + size;
-  if (!read_code(s, end, low, high, code, why)) return false;
-  if ((bits + 7) / 8 > uint64_t(end - s)) {
-    *why = "the Huffman data is cut short";
+  if (!read_code(st.s, end, low, high, code, &st.why)) return false;
+  if ((st.bits + 7) / 8 > uint64_t(end - st.s)) {
+    st.why = "the Huffman data is cut short";
     return false;
   }
-  uint16_t* o = out;
-  uint16_t* const oe = out + count;
-  uint64_t pos = 0;
+  return true;
+}
+
+// One step of the decoding: four table look-ups, a long code, or one careful symbol. Inlined,
+// so that two streams' steps in a row are two chains of dependent loads the CPU runs side by
+// side.
+__attribute__((always_inline)) inline void advance(Stream& st) {
+  const Code& code = *st.code;
   const Entry* table = code.table;
-  while (o < oe) {
-    // Four look-ups of at most kTableBits each from one read of at least 57 bits, while the
-    // read stays inside the block's bits and two values a look-up stay inside `out`.
-    if (pos + 64 <= bits && oe - o >= 8) {
-      uint64_t w = load_big_endian64(s + (pos >> 3)) << (pos & 7);
-      unsigned used = 0;
-      int k = 0;
-      for (; k < 4; ++k) {
-        uint64_t e;
-        std::memcpy(&e, table + (w >> (64 - kTableBits)), sizeof e);
-        if (e & kKindBits) break;
-        const uint32_t pair = uint32_t(e >> 32);
-        std::memcpy(o, &pair, sizeof pair);
-        o += (e >> 8) & 0xff;
-        w <<= (e & 63);
-        used += unsigned(e) & 0xff;
-      }
-      pos += used;
-      if (k == 4) continue;
-      // A code longer than the table, from a window of at least 57 bits (longer codes, which
-      // a frame of pictures never has, go the careful way).
-      if (pos + 64 <= bits && code.max_length <= 57 &&
-          table[(load_big_endian64(s + (pos >> 3)) << (pos & 7)) >> (64 - kTableBits)].kind ==
-              kLong) {
-        const uint64_t window = load_big_endian64(s + (pos >> 3)) << (pos & 7);
+  // Four look-ups of at most kTableBits each from one read of at least 57 bits, while the read
+  // stays inside the block's bits and two values a look-up stay inside `out`.
+  if (st.pos + 64 <= st.bits && st.end - st.o >= 8) {
+    uint64_t w = load_big_endian64(st.s + (st.pos >> 3)) << (st.pos & 7);
+    unsigned used = 0;
+    int k = 0;
+    uint16_t* o = st.o;
+    for (; k < 4; ++k) {
+      uint64_t e;
+      std::memcpy(&e, table + (w >> (64 - kTableBits)), sizeof e);
+      if (e & kKindBits) break;
+      const uint32_t pair = uint32_t(e >> 32);
+      std::memcpy(o, &pair, sizeof pair);
+      o += (e >> 8) & 0xff;
+      w <<= (e & 63);
+      used += unsigned(e) & 0xff;
+    }
+    st.o = o;
+    st.pos += used;
+    if (k == 4) return;
+    // A code longer than the table, from a window of at least 57 bits (longer codes, which a
+    // frame of pictures never has, go the careful way).
+    if (st.pos + 64 <= st.bits && code.max_length <= 57) {
+      const uint64_t window = load_big_endian64(st.s + (st.pos >> 3)) << (st.pos & 7);
+      if (table[window >> (64 - kTableBits)].kind == kLong) {
         const Code::Long* l = code.longs;
         const Code::Long* const last = code.longs + code.long_count - 1;
         while (window < l->base && l < last) ++l;
         const uint64_t id = (window - l->base) >> (64 - l->length);
-        const uint32_t symbol = code.symbols[l->first_index + uint32_t(id)];
-        if (window >= l->base && id < code.count[l->length] && symbol != code.run_symbol) {
-          *o++ = uint16_t(symbol);
-          pos += uint64_t(l->length);
-          continue;
+        if (window >= l->base && id < code.count[l->length]) {
+          const uint32_t symbol = code.symbols[l->first_index + uint32_t(id)];
+          if (symbol != code.run_symbol) {
+            *st.o++ = uint16_t(symbol);
+            st.pos += uint64_t(l->length);
+            return;
+          }
         }
       }
     }
-    if (!decode_one(code, s, bits, pos, out, o, oe, why)) return false;
   }
-  // As OpenEXR's decoder, every bit a code's: a corrupt block that happens to fill the values
-  // leaves some over, or runs out of them.
-  if (pos != bits) {
-    *why = "bits left over after the values expected";
+  if (!decode_one(code, st.s, st.bits, st.pos, st.out, st.o, st.end, &st.why)) st.failed = true;
+}
+
+// After the last value: as OpenEXR's decoder, every bit a code's (a corrupt block that happens
+// to fill the values leaves some over, or runs out of them).
+bool finish_stream(Stream& st, const char** why) {
+  while (!st.done()) advance(st);
+  if (!st.failed && st.pos != st.bits) {
+    st.why = "bits left over after the values expected";
+    st.failed = true;
+  }
+  if (st.failed) *why = st.why;
+  return !st.failed;
+}
+
+// The decodings, with this thread's codes passed in and not specialised for them (noipa): read
+// from thread-local storage in the loop, the compiler fetched their address anew (a call, in a
+// loaded module) on every round.
+__attribute__((noipa)) bool decode_with(Code& code, const uint8_t* data, size_t size, uint16_t* out,
+                                        size_t count, const char** why) {
+  Stream st;
+  if (!start_stream(code, data, size, out, count, st)) {
+    *why = st.why;
     return false;
   }
-  return true;
+  return finish_stream(st, why);
+}
+
+__attribute__((noipa)) void decode_two_with(Code& code_a, Code& code_b, PizHuffmanBlock& a,
+                                            PizHuffmanBlock& b) {
+  Stream sa, sb;
+  const bool started_a = start_stream(code_a, a.data, a.size, a.out, a.count, sa);
+  const bool started_b = start_stream(code_b, b.data, b.size, b.out, b.count, sb);
+  sa.failed = !started_a;
+  sb.failed = !started_b;
+  while (!sa.done() && !sb.done()) {
+    advance(sa);
+    advance(sb);
+  }
+  a.ok = finish_stream(sa, &a.why);
+  b.ok = finish_stream(sb, &b.why);
 }
 
 }  // namespace
@@ -314,6 +368,14 @@ bool decode_piz_huffman(const uint8_t* data, size_t size, uint16_t* out, size_t 
                         const char** why) {
   thread_local Code code;
   return decode_with(code, data, size, out, count, why);
+}
+
+void decode_two_piz_huffman(PizHuffmanBlock& a, PizHuffmanBlock& b) {
+  struct Codes {
+    Code a, b;
+  };
+  thread_local Codes codes;
+  decode_two_with(codes.a, codes.b, a, b);
 }
 
 }  // namespace hdrcast

@@ -17,4 +17,18 @@ namespace hdrcast {
 bool decode_piz_huffman(const uint8_t* data, size_t size, uint16_t* out, size_t count,
                         const char** why);
 
+// A block for decode_two_piz_huffman: what decode_piz_huffman takes, and what it returns.
+struct PizHuffmanBlock {
+  const uint8_t* data = nullptr;
+  size_t size = 0;
+  uint16_t* out = nullptr;
+  size_t count = 0;
+  bool ok = false;
+  const char* why = nullptr;
+};
+
+// Two blocks at once, each as decode_piz_huffman would: a Huffman decoder waits on each look-up
+// for the one before, and two blocks' look-ups side by side keep the CPU twice as busy.
+void decode_two_piz_huffman(PizHuffmanBlock& a, PizHuffmanBlock& b);
+
 }  // namespace hdrcast

@@ -120,8 +120,9 @@ std::vector<float> rendered_picture(int w, int h) {
   return px;
 }
 
+// 21 chunks of 32 lines (ZIP: of 16) over a few tasks: PIZ chunks two at a time, and one alone.
 TEST(FloatFrames, TheChunkReaderGivesOpenImageIOsValuesBitForBit) {
-  const int w = 200, h = 96;
+  const int w = 200, h = 666;
   const std::vector<float> picture = rendered_picture(w, h);
   for (const OIIO::TypeDesc& type :
        {OIIO::TypeDesc(OIIO::TypeDesc::HALF), OIIO::TypeDesc(OIIO::TypeDesc::FLOAT)})

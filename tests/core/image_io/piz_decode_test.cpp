@@ -303,6 +303,61 @@ TEST(PizDecode, PlacedChannelsAreTheUnpackedBytesAtTheirPlaces) {
   EXPECT_GT(chunks_placed, 0);
 }
 
+// Every compressed chunk of several layouts, undone two at a time (the pairs mixing layouts),
+// gives each chunk's OpenEXR bytes; a corrupt one in a pair fails alone.
+TEST(PizDecode, TwoChunksAtOnceGiveWhatEachGivesAlone) {
+  const OIIO::TypeDesc half = OIIO::TypeDesc::HALF, flt = OIIO::TypeDesc::FLOAT;
+  std::vector<Chunk> all;
+  int index = 0;
+  for (const Layout& l : {Layout{300, 70, {"R", "G", "B"}, half, Picture::renderer},
+                          Layout{97, 35, {"A", "B", "G", "R"}, half, Picture::steps},
+                          Layout{200, 65, {"R", "G", "B"}, flt, Picture::steps},
+                          Layout{1920, 64, {"R", "G", "B"}, half, Picture::ramp}})
+    for (Chunk& c : chunks_of(write_piz(l, fmt::format("piz-two-{}.exr", index++))))
+      if (!c.openexr.empty()) all.push_back(std::move(c));
+  ASSERT_GT(all.size(), 6u);
+  for (size_t i = 0; i + 1 < all.size(); ++i) {
+    const Chunk& x = all[i];
+    const Chunk& y = all[i + 1];
+    for (KernelIsa isa : {KernelIsa::scalar, KernelIsa::sse2}) {
+      std::vector<uint8_t> ox(x.openexr.size()), oy(y.openexr.size());
+      PizChunk a{x.packed.data(), x.packed.size(), x.channels.data(), int(x.channels.size()),
+                 x.start_y,       x.lines,         ox.data(),         ox.size()};
+      PizChunk b{y.packed.data(), y.packed.size(), y.channels.data(), int(y.channels.size()),
+                 y.start_y,       y.lines,         oy.data(),         oy.size()};
+      undo_two_piz(a, b, isa);
+      ASSERT_TRUE(a.ok && b.ok) << i << ": " << (a.why ? a.why : "") << (b.why ? b.why : "");
+      ASSERT_EQ(ox, x.openexr) << "pair " << i << ", first";
+      ASSERT_EQ(oy, y.openexr) << "pair " << i << ", second";
+    }
+  }
+  // The second of a pair cut short: it fails with its reason, the first is whole.
+  const Chunk& x = all[0];
+  const Chunk& y = all[1];
+  std::vector<uint8_t> ox(x.openexr.size()), oy(y.openexr.size());
+  PizChunk a{x.packed.data(), x.packed.size(), x.channels.data(), int(x.channels.size()),
+             x.start_y,       x.lines,         ox.data(),         ox.size()};
+  PizChunk b{
+      y.packed.data(), y.packed.size() - 3, y.channels.data(), int(y.channels.size()), y.start_y,
+      y.lines,         oy.data(),           oy.size()};
+  undo_two_piz(a, b, KernelIsa::sse2);
+  EXPECT_TRUE(a.ok);
+  EXPECT_EQ(ox, x.openexr);
+  EXPECT_FALSE(b.ok);
+  EXPECT_NE(b.why, nullptr);
+  // And the first of a pair flipped in its Huffman bits until it fails, the second whole.
+  std::vector<uint8_t> bad = x.packed;
+  for (size_t k = bad.size() / 2; k < bad.size() / 2 + 16; ++k) bad[k] ^= 0x5a;
+  a = PizChunk{bad.data(), bad.size(), x.channels.data(), int(x.channels.size()),
+               x.start_y,  x.lines,    ox.data(),         ox.size()};
+  b = PizChunk{y.packed.data(), y.packed.size(), y.channels.data(), int(y.channels.size()),
+               y.start_y,       y.lines,         oy.data(),         oy.size()};
+  undo_two_piz(a, b, KernelIsa::sse2);
+  EXPECT_FALSE(a.ok);
+  EXPECT_TRUE(b.ok);
+  EXPECT_EQ(oy, y.openexr);
+}
+
 // A real chunk's bytes with a change, undone: false with a reason, or true; never a crash.
 bool undo(const Chunk& c, const std::vector<uint8_t>& packed, const char** why) {
   std::vector<uint8_t> out(c.openexr.size());
