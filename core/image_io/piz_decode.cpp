@@ -188,10 +188,8 @@ void release_large(PizBuffers& buffers) {
     std::vector<uint16_t>().swap(buffers.planes);
 }
 
-// With this thread's buffers passed in, not specialised for them (noipa): read from
-// thread-local storage in the loops, the compiler fetched their address anew (a call, in a
-// loaded module) each time.
-__attribute__((noipa)) void undo_with(PizBuffers& buffers, PizChunk& c, KernelIsa isa) {
+// With this thread's buffers passed in (HDRCAST_NOT_SPECIALISED, piz_huffman.h).
+HDRCAST_NOT_SPECIALISED void undo_with(PizBuffers& buffers, PizChunk& c, KernelIsa isa) {
   Prepared p;
   c.ok = prepare(buffers, c, p, &c.why) &&
          decode_piz_huffman(p.huffman, p.huffman_bytes, p.planes, p.values, &c.why) &&
@@ -199,8 +197,8 @@ __attribute__((noipa)) void undo_with(PizBuffers& buffers, PizChunk& c, KernelIs
   release_large(buffers);
 }
 
-__attribute__((noipa)) void undo_two_with(PizBuffers& buffers_a, PizBuffers& buffers_b, PizChunk& a,
-                                          PizChunk& b, KernelIsa isa) {
+HDRCAST_NOT_SPECIALISED void undo_two_with(PizBuffers& buffers_a, PizBuffers& buffers_b,
+                                           PizChunk& a, PizChunk& b, KernelIsa isa) {
   Prepared pa, pb;
   const bool ready_a = prepare(buffers_a, a, pa, &a.why);
   const bool ready_b = prepare(buffers_b, b, pb, &b.why);

@@ -301,7 +301,7 @@ __attribute__((always_inline)) inline void advance(Stream& st) {
     if (k == 4) return;
     // A code longer than the table, from a window of at least 57 bits (longer codes, which a
     // frame of pictures never has, go the careful way).
-    if (st.pos + 64 <= st.bits && code.max_length <= 57) {
+    if (st.pos + 64 <= st.bits && code.long_count > 0 && code.max_length <= 57) {
       const uint64_t window = load_big_endian64(st.s + (st.pos >> 3)) << (st.pos & 7);
       if (table[window >> (64 - kTableBits)].kind == kLong) {
         const Code::Long* l = code.longs;
@@ -334,11 +334,9 @@ bool finish_stream(Stream& st, const char** why) {
   return !st.failed;
 }
 
-// The decodings, with this thread's codes passed in and not specialised for them (noipa): read
-// from thread-local storage in the loop, the compiler fetched their address anew (a call, in a
-// loaded module) on every round.
-__attribute__((noipa)) bool decode_with(Code& code, const uint8_t* data, size_t size, uint16_t* out,
-                                        size_t count, const char** why) {
+// With this thread's buffers passed in (HDRCAST_NOT_SPECIALISED, piz_huffman.h).
+HDRCAST_NOT_SPECIALISED bool decode_with(Code& code, const uint8_t* data, size_t size,
+                                         uint16_t* out, size_t count, const char** why) {
   Stream st;
   if (!start_stream(code, data, size, out, count, st)) {
     *why = st.why;
@@ -347,8 +345,8 @@ __attribute__((noipa)) bool decode_with(Code& code, const uint8_t* data, size_t 
   return finish_stream(st, why);
 }
 
-__attribute__((noipa)) void decode_two_with(Code& code_a, Code& code_b, PizHuffmanBlock& a,
-                                            PizHuffmanBlock& b) {
+HDRCAST_NOT_SPECIALISED void decode_two_with(Code& code_a, Code& code_b, PizHuffmanBlock& a,
+                                             PizHuffmanBlock& b) {
   Stream sa, sb;
   const bool started_a = start_stream(code_a, a.data, a.size, a.out, a.count, sa);
   const bool started_b = start_stream(code_b, b.data, b.size, b.out, b.count, sb);

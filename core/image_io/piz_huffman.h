@@ -7,6 +7,16 @@
 #include <cstddef>
 #include <cstdint>
 
+// A function the compiler may not specialise for its arguments. The PIZ decoders take their
+// thread's buffers as arguments so their addresses stay in registers; GCC otherwise made copies
+// of the functions for the one thread-local they are called with, and fetched its address anew
+// (a call, in a loaded module) inside the loops. Clang does not do that with noinline alone.
+#if defined(__clang__)
+#define HDRCAST_NOT_SPECIALISED __attribute__((noinline))
+#else
+#define HDRCAST_NOT_SPECIALISED __attribute__((noipa))
+#endif
+
 namespace hdrcast {
 
 // Decodes the Huffman block at `data` (`size` bytes: the 20-byte header, the packed code

@@ -1,5 +1,5 @@
 # libFuzzer targets (clang, -DHDRCAST_FUZZ=ON): scripts/fuzz builds and runs them in build-fuzz.
-foreach(target rgbe scene params head exr)
+foreach(target rgbe scene params head exr piz)
   add_executable(hdrcast_fuzz_${target} ${target}_fuzz.cpp)
   target_link_libraries(hdrcast_fuzz_${target} PRIVATE hdrcast_core hdrcast_options)
   target_link_options(hdrcast_fuzz_${target} PRIVATE -fsanitize=fuzzer)
@@ -15,3 +15,5 @@ target_include_directories(hdrcast_fuzz_head PRIVATE ${PROJECT_SOURCE_DIR}/serve
 target_link_libraries(hdrcast_fuzz_head PRIVATE fmt::fmt spdlog::spdlog PkgConfig::HTTPLIB)
 # The float frames' reader: the OpenImageIO module it loads reads the fuzzed file.
 target_link_libraries(hdrcast_fuzz_exr PRIVATE hdrcast_image_io)
+# Our PIZ chunk decoder alone (compiled into hdrcast_image_io for the tests and this target).
+target_link_libraries(hdrcast_fuzz_piz PRIVATE hdrcast_image_io)
