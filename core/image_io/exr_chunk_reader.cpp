@@ -10,10 +10,13 @@
 
 #include <algorithm>
 #include <atomic>
+#include <charconv>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <memory>
 #include <mutex>
+#include <string_view>
 
 #include "image_io/piz_decode.h"
 #include "image_io/zip_reconstruct.h"
@@ -220,6 +223,22 @@ exr_result_t defer_piz_chunk(exr_decode_pipeline_t* decode) {
   return EXR_ERR_SUCCESS;
 }
 
+// Whether `message` is the core's "Corrupt chunk offset table: ... recorded at file offset N"
+// with N at or past the end of the file at `path`: a file cut short, not a corrupt one.
+bool chunk_recorded_past_the_end(const std::string& message, const std::string& path) {
+  static constexpr std::string_view kAt = "recorded at file offset ";
+  if (message.find("Corrupt chunk offset table") == std::string::npos) return false;
+  const size_t at = message.find(kAt);
+  if (at == std::string::npos) return false;
+  uint64_t offset = 0;
+  const char* first = message.data() + at + kAt.size();
+  const char* last = message.data() + message.size();
+  if (std::from_chars(first, last, offset).ec != std::errc()) return false;
+  std::error_code error;
+  const uintmax_t size = std::filesystem::file_size(path, error);
+  return !error && offset >= size;
+}
+
 // One file's read: what every task shares.
 struct Job {
   exr_context_t context = nullptr;
@@ -398,8 +417,9 @@ bool read_scanline_chunks(const std::string& path, int part, const std::vector<s
     std::replace(error.begin(), error.end(), '\n', ' ');
     reason = sink.first.empty() ? ErrorCode::corrupt : reason_of(sink.code);
     // The core rebuilds the chunk table when its offsets point past the file's end, as a file
-    // cut short or still being written has them.
-    if (sink.first.find("reconstructing chunk table") != std::string::npos)
+    // cut short or still being written has them, or refuses a chunk recorded past the end.
+    if (sink.first.find("reconstructing chunk table") != std::string::npos ||
+        chunk_recorded_past_the_end(sink.first, path))
       reason = ErrorCode::truncated;
     return false;
   };

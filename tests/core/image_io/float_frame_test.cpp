@@ -364,7 +364,20 @@ TEST(FloatFrames, BadFilesGetAOneLineErrorNamingTheFile) {
     std::ofstream(path, std::ios::binary).write(b.data(), std::streamsize(b.size()));
     return path;
   };
+  // A tall PIZ frame cut after two thirds: its chunk table is whole, its last chunks are
+  // recorded past the end.
+  ExrFile tall;
+  tall.compression = "piz";
+  tall.height = 400;
+  const std::string tall_path = test::temp_path("frame-tall-piz.exr");
+  write_exr(tall_path, tall);
+  std::ifstream tall_in(tall_path, std::ios::binary);
+  std::vector<char> tall_bytes((std::istreambuf_iterator<char>(tall_in)), {});
+  const std::string tall_cut = test::temp_path("frame-tall-piz-cut.exr");
+  std::ofstream(tall_cut, std::ios::binary)
+      .write(tall_bytes.data(), std::streamsize(tall_bytes.size() * 2 / 3));
   const std::pair<std::string, ErrorCode> cases[] = {{truncated, ErrorCode::truncated},
+                                                     {tall_cut, ErrorCode::truncated},
                                                      {magic, ErrorCode::format},
                                                      {colourless, ErrorCode::format},
                                                      {corrupted("zip", 0.95), ErrorCode::corrupt},
