@@ -121,14 +121,19 @@ std::vector<float> rendered_picture(int w, int h) {
 }
 
 // 21 chunks of 32 lines (ZIP: of 16) over a few tasks: PIZ chunks two at a time, and one alone.
+// Half, float, and half R and B with a float G (read as float: PIZ then undoes a chunk into
+// OpenEXR's unpacked layout, and OpenEXR converts).
 TEST(FloatFrames, TheChunkReaderGivesOpenImageIOsValuesBitForBit) {
   const int w = 200, h = 666;
   const std::vector<float> picture = rendered_picture(w, h);
-  for (const OIIO::TypeDesc& type :
-       {OIIO::TypeDesc(OIIO::TypeDesc::HALF), OIIO::TypeDesc(OIIO::TypeDesc::FLOAT)})
+  const OIIO::TypeDesc half = OIIO::TypeDesc::HALF, flt = OIIO::TypeDesc::FLOAT;
+  for (const std::vector<OIIO::TypeDesc>& types :
+       {std::vector<OIIO::TypeDesc>{half, half, half}, {flt, flt, flt}, {half, flt, half}})
     for (const char* compression : {"none", "rle", "zips", "zip", "piz"}) {
       const std::string path = test::temp_path(std::string("frame-chunks-") + compression + ".exr");
-      OIIO::ImageSpec spec(w, h, 3, type);
+      const OIIO::TypeDesc type = types[0] == types[1] ? types[0] : OIIO::TypeDesc::UNKNOWN;
+      OIIO::ImageSpec spec(w, h, 3, types[0]);
+      if (type == OIIO::TypeDesc::UNKNOWN) spec.channelformats = types;
       spec.attribute("compression", compression);
       auto out = OIIO::ImageOutput::create(path);
       ASSERT_TRUE(out && out->open(path, spec));
