@@ -24,20 +24,49 @@
 namespace hdrcast {
 namespace {
 
-// The first message OpenEXR's core reports for a context (it reports each, from any thread).
+// Whether a message of the core's says the file ends before its chunks do, as a file cut short
+// or still being written does: the core rebuilds a chunk table whose offsets point past the end,
+// refuses a chunk recorded past the end ("Corrupt chunk offset table: ... recorded at file offset
+// N", N at or past `file_size`), or one whose data runs past it ("found corrupt leader: packed
+// size N, file size M": or a corrupt size, which no reader can tell from a cut), or a read
+// comes short.
+bool says_cut_short(exr_result_t code, std::string_view message, uint64_t file_size) {
+  if (code == EXR_ERR_READ_IO) return true;
+  if (message.find("reconstructing chunk table") != std::string_view::npos) return true;
+  if (message.find("found corrupt leader: packed size") != std::string_view::npos &&
+      message.find("file size") != std::string_view::npos)
+    return true;
+  static constexpr std::string_view kAt = "recorded at file offset ";
+  const size_t at = message.find(kAt);
+  if (message.find("Corrupt chunk offset table") == std::string_view::npos ||
+      at == std::string_view::npos)
+    return false;
+  uint64_t offset = 0;
+  const char* first = message.data() + at + kAt.size();
+  return std::from_chars(first, message.data() + message.size(), offset).ec == std::errc() &&
+         offset >= file_size;
+}
+
+// What OpenEXR's core reports for a context (each message, from any thread): the first
+// message, and whether any said the file is cut short. Tasks on several threads meet a cut
+// file's end in different ways, in any order.
 struct ErrorSink {
   std::mutex mutex;
   std::string first;
   exr_result_t code = EXR_ERR_SUCCESS;
+  uint64_t file_size = UINT64_MAX;
+  bool cut_short = false;
 };
 
 void on_error(exr_const_context_t context, exr_result_t code, const char* message) {
   void* user = nullptr;
   if (exr_get_user_data(context, &user) != EXR_ERR_SUCCESS || !user) return;
   auto* sink = static_cast<ErrorSink*>(user);
+  const std::string_view text = message ? message : exr_get_default_error_message(code);
   std::lock_guard<std::mutex> lock(sink->mutex);
+  sink->cut_short = sink->cut_short || says_cut_short(code, text, sink->file_size);
   if (!sink->first.empty()) return;
-  sink->first = message ? message : exr_get_default_error_message(code);
+  sink->first = text;
   sink->code = code;
 }
 
@@ -223,22 +252,6 @@ exr_result_t defer_piz_chunk(exr_decode_pipeline_t* decode) {
   return EXR_ERR_SUCCESS;
 }
 
-// Whether `message` is the core's "Corrupt chunk offset table: ... recorded at file offset N"
-// with N at or past the end of the file at `path`: a file cut short, not a corrupt one.
-bool chunk_recorded_past_the_end(const std::string& message, const std::string& path) {
-  static constexpr std::string_view kAt = "recorded at file offset ";
-  if (message.find("Corrupt chunk offset table") == std::string::npos) return false;
-  const size_t at = message.find(kAt);
-  if (at == std::string::npos) return false;
-  uint64_t offset = 0;
-  const char* first = message.data() + at + kAt.size();
-  const char* last = message.data() + message.size();
-  if (std::from_chars(first, last, offset).ec != std::errc()) return false;
-  std::error_code error;
-  const uintmax_t size = std::filesystem::file_size(path, error);
-  return !error && offset >= size;
-}
-
 // One file's read: what every task shares.
 struct Job {
   exr_context_t context = nullptr;
@@ -402,6 +415,9 @@ class ChunkTask : public IlmThread::Task {
 bool read_scanline_chunks(const std::string& path, int part, const std::vector<std::string>& names,
                           const ChunkTarget& target, std::string& error, ErrorCode& reason) {
   ErrorSink sink;
+  std::error_code size_error;
+  sink.file_size = std::filesystem::file_size(path, size_error);
+  if (size_error) sink.file_size = UINT64_MAX;
   exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
   init.error_handler_fn = on_error;
   init.user_data = &sink;
@@ -413,14 +429,12 @@ bool read_scanline_chunks(const std::string& path, int part, const std::vector<s
   job.target = &target;
   job.zip = zip_reconstruct(target.kernel);
   auto fail = [&](const char* what) {
+    std::lock_guard<std::mutex> lock(sink.mutex);
     error = fmt::format("{}: {}", path, sink.first.empty() ? what : sink.first);
     std::replace(error.begin(), error.end(), '\n', ' ');
-    reason = sink.first.empty() ? ErrorCode::corrupt : reason_of(sink.code);
-    // The core rebuilds the chunk table when its offsets point past the file's end, as a file
-    // cut short or still being written has them, or refuses a chunk recorded past the end.
-    if (sink.first.find("reconstructing chunk table") != std::string::npos ||
-        chunk_recorded_past_the_end(sink.first, path))
-      reason = ErrorCode::truncated;
+    reason = sink.cut_short       ? ErrorCode::truncated
+             : sink.first.empty() ? ErrorCode::corrupt
+                                  : reason_of(sink.code);
     return false;
   };
   if (exr_start_read(&job.context, path.c_str(), &init) != EXR_ERR_SUCCESS)
