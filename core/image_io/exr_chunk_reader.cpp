@@ -193,8 +193,10 @@ bool piz_places(const exr_decode_pipeline_t& decode) {
   return true;
 }
 
-// The chunk's channels as undo_piz takes them, each placed where the pipeline's channel points.
-void piz_channels_of(const exr_decode_pipeline_t& decode, std::vector<PizChannel>& channels) {
+// The pipeline's chunk as undo_piz takes it, into `out` or (null) placed where each of the
+// pipeline's channels points; `channels` holds the channels.
+PizChunk piz_chunk_of(const exr_decode_pipeline_t& decode, std::vector<PizChannel>& channels,
+                      uint8_t* out) {
   channels.resize(size_t(decode.channel_count));
   for (int c = 0; c < decode.channel_count; ++c) {
     const exr_coding_channel_info_t& from = decode.channels[c];
@@ -202,6 +204,14 @@ void piz_channels_of(const exr_decode_pipeline_t& decode, std::vector<PizChannel
                            from.y_samples,       from.decode_to_ptr, from.user_pixel_stride,
                            from.user_line_stride};
   }
+  return {static_cast<const uint8_t*>(decode.packed_buffer),
+          decode.chunk.packed_size,
+          channels.data(),
+          decode.channel_count,
+          decode.chunk.start_y,
+          decode.chunk.height,
+          out,
+          decode.chunk.unpacked_size};
 }
 
 // The core reports a decompressor's code alone; the reason goes through the context's handler.
@@ -220,25 +230,20 @@ exr_result_t copy_stored_chunk(exr_decode_pipeline_t* decode, const PizSteps& st
 }
 
 // PIZ by our own decoder (piz_decode.h): OpenEXR 3.1's spent about half its time in its Huffman
-// decoding. Used where the rows take another type than the file's (undone into the unpacked
-// buffer, OpenEXR converting).
+// decoding. Used where the rows take another type than the file's (without `placed`): undone
+// into the unpacked buffer, OpenEXR converting.
 exr_result_t undo_piz_chunk(exr_decode_pipeline_t* decode) {
   const PizSteps& steps = *static_cast<const PizSteps*>(decode->decoding_user_data);
   if (decode->channel_count <= 0) return EXR_ERR_CORRUPT_CHUNK;
   if (decode->chunk.packed_size == decode->chunk.unpacked_size)
     return copy_stored_chunk(decode, steps);
-  if (!steps.placed && !decode->unpacked_buffer) return EXR_ERR_CORRUPT_CHUNK;
+  if (!decode->unpacked_buffer) return EXR_ERR_CORRUPT_CHUNK;
   thread_local std::vector<PizChannel> channels;
-  piz_channels_of(*decode, channels);
-  const char* why = nullptr;
-  if (!undo_piz(static_cast<const uint8_t*>(decode->packed_buffer), decode->chunk.packed_size,
-                channels.data(), decode->channel_count, decode->chunk.start_y, decode->chunk.height,
-                steps.placed ? nullptr : static_cast<uint8_t*>(decode->unpacked_buffer),
-                decode->chunk.unpacked_size, steps.kernel, &why)) {
-    report_piz_failure(*decode, why);
-    return EXR_ERR_CORRUPT_CHUNK;
-  }
-  return EXR_ERR_SUCCESS;
+  PizChunk chunk = piz_chunk_of(*decode, channels, static_cast<uint8_t*>(decode->unpacked_buffer));
+  undo_piz(chunk, steps.kernel);
+  if (chunk.ok) return EXR_ERR_SUCCESS;
+  report_piz_failure(*decode, chunk.why);
+  return EXR_ERR_CORRUPT_CHUNK;
 }
 
 // With `placed`: the pipeline reads the chunk and stops; the task undoes it with the next.
@@ -379,25 +384,13 @@ class ChunkTask : public IlmThread::Task {
 
   // The deferred PIZ chunk of `a`, and of `b` if there is one, undone into their rows.
   bool undo_deferred(Pipe& a, Pipe* b) {
-    auto chunk_of = [](Pipe& p) {
-      piz_channels_of(p.decode, p.channels);
-      return PizChunk{static_cast<const uint8_t*>(p.decode.packed_buffer),
-                      p.decode.chunk.packed_size,
-                      p.channels.data(),
-                      p.decode.channel_count,
-                      p.decode.chunk.start_y,
-                      p.decode.chunk.height,
-                      nullptr,
-                      p.decode.chunk.unpacked_size};
-    };
-    PizChunk ca = chunk_of(a);
+    PizChunk ca = piz_chunk_of(a.decode, a.channels, nullptr);
     PizChunk cb;
     if (b) {
-      cb = chunk_of(*b);
+      cb = piz_chunk_of(b->decode, b->channels, nullptr);
       undo_two_piz(ca, cb, a.piz.kernel);
     } else {
-      ca.ok = undo_piz(ca.packed, ca.size, ca.channels, ca.channel_count, ca.start_y, ca.lines,
-                       nullptr, ca.out_size, a.piz.kernel, &ca.why);
+      undo_piz(ca, a.piz.kernel);
     }
     if (!ca.ok) report_piz_failure(a.decode, ca.why);
     if (b && !cb.ok) report_piz_failure(b->decode, cb.why);

@@ -23,9 +23,8 @@ struct ValueTable {
   uint32_t filled = 1;  // value[filled..] are zero
 };
 
-// This thread's buffers, kept from chunk to chunk: one thread-local object, its address fetched
-// once a chunk (in a loaded module each fetch of a thread-local is a call) and passed to a
-// function the compiler may not specialise for it (it then fetched it anew in the loops).
+// This thread's buffers, kept from chunk to chunk, passed to the functions that use them
+// (HDRCAST_NOT_SPECIALISED, piz_huffman.h).
 struct PizBuffers {
   ValueTable values;
   std::vector<uint16_t> planes;
@@ -188,12 +187,15 @@ void release_large(PizBuffers& buffers) {
     std::vector<uint16_t>().swap(buffers.planes);
 }
 
-// With this thread's buffers passed in (HDRCAST_NOT_SPECIALISED, piz_huffman.h).
+// A prepared chunk's Huffman block decoded alone, then finished.
+bool decode_and_finish(PizBuffers& buffers, PizChunk& c, const Prepared& p, KernelIsa isa) {
+  return decode_piz_huffman(p.huffman, p.huffman_bytes, p.planes, p.values, &c.why) &&
+         finish(buffers, c, p, isa, &c.why);
+}
+
 HDRCAST_NOT_SPECIALISED void undo_with(PizBuffers& buffers, PizChunk& c, KernelIsa isa) {
   Prepared p;
-  c.ok = prepare(buffers, c, p, &c.why) &&
-         decode_piz_huffman(p.huffman, p.huffman_bytes, p.planes, p.values, &c.why) &&
-         finish(buffers, c, p, isa, &c.why);
+  c.ok = prepare(buffers, c, p, &c.why) && decode_and_finish(buffers, c, p, isa);
   release_large(buffers);
 }
 
@@ -211,12 +213,8 @@ HDRCAST_NOT_SPECIALISED void undo_two_with(PizBuffers& buffers_a, PizBuffers& bu
     if (!ha.ok) a.why = ha.why;
     if (!hb.ok) b.why = hb.why;
   } else {
-    a.ok = ready_a &&
-           decode_piz_huffman(pa.huffman, pa.huffman_bytes, pa.planes, pa.values, &a.why) &&
-           finish(buffers_a, a, pa, isa, &a.why);
-    b.ok = ready_b &&
-           decode_piz_huffman(pb.huffman, pb.huffman_bytes, pb.planes, pb.values, &b.why) &&
-           finish(buffers_b, b, pb, isa, &b.why);
+    a.ok = ready_a && decode_and_finish(buffers_a, a, pa, isa);
+    b.ok = ready_b && decode_and_finish(buffers_b, b, pb, isa);
   }
   release_large(buffers_a);
   release_large(buffers_b);
@@ -230,11 +228,15 @@ PizBuffers* thread_buffers() {
 
 }  // namespace
 
+void undo_piz(PizChunk& c, KernelIsa isa) {
+  undo_with(thread_buffers()[0], c, isa);
+}
+
 bool undo_piz(const uint8_t* packed, size_t size, const PizChannel* channels, int channel_count,
               int start_y, int lines, uint8_t* out, size_t out_size, KernelIsa isa,
               const char** why) {
   PizChunk c{packed, size, channels, channel_count, start_y, lines, out, out_size};
-  undo_with(thread_buffers()[0], c, isa);
+  undo_piz(c, isa);
   if (!c.ok) *why = c.why;
   return c.ok;
 }

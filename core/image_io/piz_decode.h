@@ -32,7 +32,7 @@ bool undo_piz(const uint8_t* packed, size_t size, const PizChannel* channels, in
               int start_y, int lines, uint8_t* out, size_t out_size, KernelIsa isa,
               const char** why);
 
-// A chunk for undo_two_piz: undo_piz's arguments, and what it returns.
+// A chunk for undo_piz and undo_two_piz: undo_piz's arguments, and what it returns.
 struct PizChunk {
   const uint8_t* packed = nullptr;
   size_t size = 0;
@@ -44,6 +44,9 @@ struct PizChunk {
   bool ok = false;
   const char* why = nullptr;
 };
+
+// undo_piz with its arguments and result in `c`.
+void undo_piz(PizChunk& c, KernelIsa isa);
 
 // Two chunks, each as undo_piz would, their Huffman blocks decoded side by side
 // (decode_two_piz_huffman): a Huffman decoder waits on each look-up for the one before, and two

@@ -360,20 +360,22 @@ HDRCAST_NOT_SPECIALISED void decode_two_with(Code& code_a, Code& code_b, PizHuff
   b.ok = finish_stream(sb, &b.why);
 }
 
+// This thread's two codes: one for a block alone, both for a pair.
+Code* thread_codes() {
+  thread_local Code codes[2];
+  return codes;
+}
+
 }  // namespace
 
 bool decode_piz_huffman(const uint8_t* data, size_t size, uint16_t* out, size_t count,
                         const char** why) {
-  thread_local Code code;
-  return decode_with(code, data, size, out, count, why);
+  return decode_with(thread_codes()[0], data, size, out, count, why);
 }
 
 void decode_two_piz_huffman(PizHuffmanBlock& a, PizHuffmanBlock& b) {
-  struct Codes {
-    Code a, b;
-  };
-  thread_local Codes codes;
-  decode_two_with(codes.a, codes.b, a, b);
+  Code* codes = thread_codes();
+  decode_two_with(codes[0], codes[1], a, b);
 }
 
 }  // namespace hdrcast
