@@ -303,6 +303,13 @@ TEST(PizDecode, PlacedChannelsAreTheUnpackedBytesAtTheirPlaces) {
   EXPECT_GT(chunks_placed, 0);
 }
 
+// `c` as undo_piz and undo_two_piz take it, from `packed` (`size` of its bytes) into `out`.
+PizChunk piz_chunk(const Chunk& c, const uint8_t* packed, size_t size, std::vector<uint8_t>& out) {
+  out.assign(c.openexr.size(), 0);
+  return {packed,    size,    c.channels.data(), int(c.channels.size()),
+          c.start_y, c.lines, out.data(),        out.size()};
+}
+
 // Every compressed chunk of several layouts, undone two at a time (the pairs mixing layouts),
 // gives each chunk's OpenEXR bytes; a corrupt one in a pair fails alone.
 TEST(PizDecode, TwoChunksAtOnceGiveWhatEachGivesAlone) {
@@ -320,11 +327,9 @@ TEST(PizDecode, TwoChunksAtOnceGiveWhatEachGivesAlone) {
     const Chunk& x = all[i];
     const Chunk& y = all[i + 1];
     for (KernelIsa isa : {KernelIsa::scalar, KernelIsa::sse2}) {
-      std::vector<uint8_t> ox(x.openexr.size()), oy(y.openexr.size());
-      PizChunk a{x.packed.data(), x.packed.size(), x.channels.data(), int(x.channels.size()),
-                 x.start_y,       x.lines,         ox.data(),         ox.size()};
-      PizChunk b{y.packed.data(), y.packed.size(), y.channels.data(), int(y.channels.size()),
-                 y.start_y,       y.lines,         oy.data(),         oy.size()};
+      std::vector<uint8_t> ox, oy;
+      PizChunk a = piz_chunk(x, x.packed.data(), x.packed.size(), ox);
+      PizChunk b = piz_chunk(y, y.packed.data(), y.packed.size(), oy);
       undo_two_piz(a, b, isa);
       ASSERT_TRUE(a.ok && b.ok) << i << ": " << (a.why ? a.why : "") << (b.why ? b.why : "");
       ASSERT_EQ(ox, x.openexr) << "pair " << i << ", first";
@@ -334,12 +339,9 @@ TEST(PizDecode, TwoChunksAtOnceGiveWhatEachGivesAlone) {
   // The second of a pair cut short: it fails with its reason, the first is whole.
   const Chunk& x = all[0];
   const Chunk& y = all[1];
-  std::vector<uint8_t> ox(x.openexr.size()), oy(y.openexr.size());
-  PizChunk a{x.packed.data(), x.packed.size(), x.channels.data(), int(x.channels.size()),
-             x.start_y,       x.lines,         ox.data(),         ox.size()};
-  PizChunk b{
-      y.packed.data(), y.packed.size() - 3, y.channels.data(), int(y.channels.size()), y.start_y,
-      y.lines,         oy.data(),           oy.size()};
+  std::vector<uint8_t> ox, oy;
+  PizChunk a = piz_chunk(x, x.packed.data(), x.packed.size(), ox);
+  PizChunk b = piz_chunk(y, y.packed.data(), y.packed.size() - 3, oy);
   undo_two_piz(a, b, KernelIsa::sse2);
   EXPECT_TRUE(a.ok);
   EXPECT_EQ(ox, x.openexr);
@@ -348,10 +350,8 @@ TEST(PizDecode, TwoChunksAtOnceGiveWhatEachGivesAlone) {
   // And the first of a pair flipped in its Huffman bits until it fails, the second whole.
   std::vector<uint8_t> bad = x.packed;
   for (size_t k = bad.size() / 2; k < bad.size() / 2 + 16; ++k) bad[k] ^= 0x5a;
-  a = PizChunk{bad.data(), bad.size(), x.channels.data(), int(x.channels.size()),
-               x.start_y,  x.lines,    ox.data(),         ox.size()};
-  b = PizChunk{y.packed.data(), y.packed.size(), y.channels.data(), int(y.channels.size()),
-               y.start_y,       y.lines,         oy.data(),         oy.size()};
+  a = piz_chunk(x, bad.data(), bad.size(), ox);
+  b = piz_chunk(y, y.packed.data(), y.packed.size(), oy);
   undo_two_piz(a, b, KernelIsa::sse2);
   EXPECT_FALSE(a.ok);
   EXPECT_TRUE(b.ok);
