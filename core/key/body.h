@@ -16,6 +16,7 @@ inline namespace HDRCAST_ISA_NAMESPACE {
 namespace {
 
 #define HDRCAST_KEY_INLINE __attribute__((always_inline)) inline
+#define HDRCAST_KEY_INLINE_LAMBDA __attribute__((always_inline))
 
 // log2(m) = (2 / ln 2) atanh(t) = sum c_k t^k, t = (m - 1) / (m + 1), c_k = 2 / (k ln 2): the
 // odd series of atanh, |t| <= 3 - 2 sqrt 2 after reduction of m to [sqrt(1/2), sqrt(2)].
@@ -31,6 +32,16 @@ static_assert(std::bit_cast<int32_t>(kSqrt2 * 0.5f) + 1 == kReducedMantissaFirst
 // Exponent bytes below this are taken as this one: 2^(136 - E) must stay a normal float, and
 // such pixels are at most 2^-119, far below any delta.
 constexpr int kKeyMinExponentByte = 9;
+
+// The sums take the samples of a row in blocks of kKeyBlock. In a block, the samples g, g + 16,
+// ..., g + 112 (g < 16) are a group: their log2 values are summed as one log2 of the product
+// of their mantissas plus their exponents (KeyBody::group_log2), one series and one division
+// for eight samples. Every lane width divides kKeyGroupStride, and a lane takes the same place
+// in every vector of a block, so each kernel forms the same groups and multiplies them in the
+// same order: the same sums, bit for bit. Each product is rounded seven times, 2^-24 each at
+// most: 6.0e-7 on the group's log2, 7.5e-8 a sample, against the series' 2e-7 a sample. The
+// samples after the last whole block take one log2 each.
+constexpr int kKeyGroupSize = 8, kKeyGroupStride = 16, kKeyBlock = kKeyGroupSize * kKeyGroupStride;
 
 template <class V, bool Fast>
 struct KeyBody {
@@ -80,10 +91,14 @@ struct KeyBody {
   // log2 above reads its bits as 2^128 exactly, and log2(FLT_MAX) rounds to 128 as well.
   template <bool Units = false>
   static Parts log2_luminance_parts(F r, F g, F b, const KeyLumParams& p) {
+    return log2_parts<Units>(luminance_x(r, g, b, p));
+  }
+  // delta + L, the value whose log2 is taken.
+  static F luminance_x(F r, F g, F b, const KeyLumParams& p) {
     F l = V::add(V::add(V::mul(V::set(p.weights[0]), r), V::mul(V::set(p.weights[1]), g)),
                  V::mul(V::set(p.weights[2]), b));
     l = V::max(l, V::set(0.0f));  // maxps: the second operand (0) when l is NaN
-    return log2_parts<Units>(V::add(l, V::set(p.delta)));
+    return V::add(l, V::set(p.delta));
   }
   static F log2_luminance(F r, F g, F b, const KeyLumParams& p) {
     return value(log2_luminance_parts(r, g, b, p));
@@ -92,8 +107,15 @@ struct KeyBody {
   // log2(L + delta) = log2(lm + delta 2^(136 - E)) + (E - 136), 2^(136 - E) exact; E = 0 black.
   // The fraction in units of 2^-24 (for Log2Sum).
   static Parts log2_rgbe(I px, const KeyRgbeParams& p) {
+    I e;
+    const F x = rgbe_x(px, p, e);
+    const Parts q = KeyBody<V, false>::template log2_parts<true>(x);
+    return {V::addi(q.whole, V::subi(e, V::seti(136))), q.frac};
+  }
+  // lm + delta 2^(136 - E), with E (raised to kKeyMinExponentByte) in `e`.
+  static F rgbe_x(I px, const KeyRgbeParams& p, I& e) {
     const I e_raw = V::srl(px, 24);
-    const I e = V::maxi(e_raw, V::seti(kKeyMinExponentByte));
+    e = V::maxi(e_raw, V::seti(kKeyMinExponentByte));
     const I mask = V::seti(0xff);
     // w.(m + offset) as w.m + offset (w0 + w1 + w2): one add where there were three.
     const float weighted_offset = p.mantissa_offset * (p.weights[0] + p.weights[1] + p.weights[2]);
@@ -105,9 +127,38 @@ struct KeyBody {
                   V::set(weighted_offset));
     lm = V::select(V::eqi(e_raw, V::seti(0)), V::set(0.0f), lm);
     const F scale = V::from_bits(V::sll(V::subi(V::seti(263), e), 23));
-    const F x = V::add(lm, V::mul(V::set(p.delta), scale));
-    const Parts q = KeyBody<V, false>::template log2_parts<true>(x);
-    return {V::addi(q.whole, V::subi(e, V::seti(136))), q.frac};
+    return V::add(lm, V::mul(V::set(p.delta), scale));
+  }
+
+  // x = mantissa 2^(exponent - bias), the mantissa in [1, 2): the float's own fields, for
+  // positive, finite, normal x (+Inf reads as 2^128, as log2_parts reads it). `exponent` is
+  // the biased field (bias 127), plus `extra` (the RGBE exponent byte, bias 136 more).
+  struct Split {
+    I exponent;
+    F mantissa;
+  };
+  static Split split(F x, I extra = V::seti(0)) {
+    const I bits = V::bits(x);
+    return {V::addi(V::srl(bits, 23), extra),
+            V::from_bits(V::ori(V::andi(bits, V::seti(0x007fffff)), V::seti(0x3f800000)))};
+  }
+  // The x of log2_rgbe split, with the RGBE exponent in the split's exponent (bias 263).
+  static Split split_rgbe(I px, const KeyRgbeParams& p) {
+    I e;
+    const F x = rgbe_x(px, p, e);
+    return split(x, e);
+  }
+
+  // The log2 sum of a group of kKeyGroupSize samples from their split values: one log2 of the
+  // product of their mantissas (in [1, 256)), in a fixed tree, plus their exponents, less
+  // `bias` each. The fraction in units of 2^-24.
+  static Parts group_log2(const Split (&s)[kKeyGroupSize], int bias) {
+    const auto m = [&](int a, int b) { return V::mul(s[a].mantissa, s[b].mantissa); };
+    const auto e = [&](int a, int b) { return V::addi(s[a].exponent, s[b].exponent); };
+    const F product = V::mul(V::mul(m(0, 1), m(2, 3)), V::mul(m(4, 5), m(6, 7)));
+    const I exponents = V::addi(V::addi(e(0, 1), e(2, 3)), V::addi(e(4, 5), e(6, 7)));
+    const Parts q = log2_parts<true>(product);
+    return {V::addi(q.whole, V::subi(exponents, V::seti(kKeyGroupSize * bias))), q.frac};
   }
 };
 
@@ -165,36 +216,56 @@ HDRCAST_KEY_INLINE void load_rgb_for_sum(const float* p, typename V::F& r, typen
   }
 }
 
+// Adds the groups of `blocks` whole blocks of samples (kKeyBlock) to `sum`; split_at(i) gives
+// the split values of samples i .. i + V::width - 1, less `bias` each in the exponent.
+template <class V, bool Fast, class SplitAt>
+HDRCAST_KEY_INLINE void add_blocks(int blocks, int bias, SplitAt split_at, Log2Sum<V>& sum) {
+  using B = KeyBody<V, Fast>;
+  for (int block = 0; block < blocks; ++block)
+    for (int g = 0; g < kKeyGroupStride; g += V::width) {
+      const int first = block * kKeyBlock + g;
+      typename B::Split s[kKeyGroupSize];
+      for (int k = 0; k < kKeyGroupSize; ++k) s[k] = split_at(first + k * kKeyGroupStride);
+      sum.add(B::group_log2(s, bias));
+    }
+}
+
 template <class V, bool Fast>
 double sum_log2_float_body(const float* rgb, int count, int step, const KeyLumParams& p) {
   using B = KeyBody<V, Fast>;
-  Log2Sum<V> sum, sum2;
+  Log2Sum<V> sum;
   Log2Sum<ScalarLanes> rest;
-  int i = 0;
-  // Two independent groups an iteration: the log2's division and series are long chains.
-  for (; step == 1 && i + 2 * V::width <= count; i += 2 * V::width) {
-    typename V::F r, g, b, r2, g2, b2;
-    load_rgb_for_sum<V>(rgb + 3 * size_t(i), r, g, b);
-    load_rgb_for_sum<V>(rgb + 3 * size_t(i + V::width), r2, g2, b2);
-    sum.add(B::template log2_luminance_parts<true>(r, g, b, p));
-    sum2.add(B::template log2_luminance_parts<true>(r2, g2, b2, p));
+  const int blocks = count / kKeyBlock;
+  const auto pixels = [rgb, step](int i) { return rgb + 3 * size_t(i) * size_t(step); };
+  if (step == 1) {
+    add_blocks<V, Fast>(blocks, 127, [&](int i) HDRCAST_KEY_INLINE_LAMBDA {
+      typename V::F r, g, b;
+      load_rgb_for_sum<V>(pixels(i), r, g, b);
+      return B::split(B::luminance_x(r, g, b, p));
+    }, sum);
+  } else {
+    add_blocks<V, Fast>(blocks, 127, [&](int i) HDRCAST_KEY_INLINE_LAMBDA {
+      typename V::F r, g, b;
+      V::load_rgb_strided(pixels(i), step, r, g, b);
+      return B::split(B::luminance_x(r, g, b, p));
+    }, sum);
   }
-  for (; i + V::width <= count; i += V::width) {
+  int i = blocks * kKeyBlock;
+  for (; i + V::width <= count; i += V::width) {  // after the blocks, one log2 a sample
     typename V::F r, g, b;
-    const float* px = rgb + 3 * size_t(i) * size_t(step);
     if (step == 1) {
-      load_rgb_for_sum<V>(px, r, g, b);
+      V::load_rgb(pixels(i), r, g, b);
     } else {
-      V::load_rgb_strided(px, step, r, g, b);
+      V::load_rgb_strided(pixels(i), step, r, g, b);
     }
     sum.add(B::template log2_luminance_parts<true>(r, g, b, p));
   }
   for (; i < count; ++i) {  // the remainder on the scalar lanes
-    const float* px = rgb + 3 * size_t(i) * size_t(step);
+    const float* px = pixels(i);
     rest.add(
         KeyBody<ScalarLanes, Fast>::template log2_luminance_parts<true>(px[0], px[1], px[2], p));
   }
-  return log2_total(sum, sum2, rest);
+  return log2_total(sum, rest);
 }
 
 template <class V>
@@ -229,29 +300,41 @@ void log2_float_of(const float* rgb, int count, const KeyLumParams& p, float* ou
 template <class V>
 double sum_log2_rgbe_of(const uint8_t* rgbe, int count, int step, const KeyRgbeParams& p) {
   using B = KeyBody<V, false>;
-  Log2Sum<V> sum, sum2;
+  Log2Sum<V> sum;
   Log2Sum<ScalarLanes> rest;
-  int i = 0;
-  // Two independent groups an iteration, as for float frames.
-  for (; step == 1 && i + 2 * V::width <= count; i += 2 * V::width) {
-    const uint8_t* px = rgbe + 4 * size_t(i);
-    sum.add(B::log2_rgbe(V::load_rgbe(px), p));
-    sum2.add(B::log2_rgbe(V::load_rgbe(px + 4 * V::width), p));
+  const auto pixels = [rgbe, step](int i) { return rgbe + 4 * size_t(i) * size_t(step); };
+  const auto split_of = [&](typename V::I px) HDRCAST_KEY_INLINE_LAMBDA {
+    return B::split_rgbe(px, p);
+  };
+  int blocks = count / kKeyBlock;
+  if (step == 1) {
+    add_blocks<V, false>(blocks, 263, [&](int i) HDRCAST_KEY_INLINE_LAMBDA {
+      return split_of(V::load_rgbe(pixels(i)));
+    }, sum);
+  } else {
+    // Every second pixel: two full loads and one in-register shuffle, where the lanes have
+    // it. The loads reach one pixel past the last one sampled, so the last block, when it
+    // ends the row, loads its samples one by one.
+    int paired = 0;
+    if constexpr (requires { V::load_rgbe_even(rgbe); }) {
+      if (step == 2) {
+        paired = blocks * kKeyBlock < count ? blocks : blocks - (blocks > 0);
+        add_blocks<V, false>(paired, 263, [&](int i) HDRCAST_KEY_INLINE_LAMBDA {
+          return split_of(V::load_rgbe_even(pixels(i)));
+        }, sum);
+      }
+    }
+    const uint8_t* from = pixels(paired * kKeyBlock);
+    add_blocks<V, false>(blocks - paired, 263, [&](int i) HDRCAST_KEY_INLINE_LAMBDA {
+      return split_of(V::load_rgbe_strided(from + 4 * size_t(i) * size_t(step), step));
+    }, sum);
   }
-  // Every second pixel: two full loads and one in-register shuffle, where the lanes have it.
-  // The loads reach one pixel past the last one sampled, hence i + width < count.
-  if constexpr (requires { V::load_rgbe_even(rgbe); }) {
-    for (; step == 2 && i + V::width < count; i += V::width)
-      sum.add(B::log2_rgbe(V::load_rgbe_even(rgbe + 8 * size_t(i)), p));
-  }
-  for (; i + V::width <= count; i += V::width) {
-    const uint8_t* px = rgbe + 4 * size_t(i) * size_t(step);
-    sum.add(B::log2_rgbe(step == 1 ? V::load_rgbe(px) : V::load_rgbe_strided(px, step), p));
-  }
+  int i = blocks * kKeyBlock;
+  for (; i + V::width <= count; i += V::width)  // after the blocks, one log2 a sample
+    sum.add(B::log2_rgbe(step == 1 ? V::load_rgbe(pixels(i)) : V::load_rgbe_strided(pixels(i), step), p));
   for (; i < count; ++i)
-    rest.add(KeyBody<ScalarLanes, false>::log2_rgbe(
-        ScalarLanes::load_rgbe(rgbe + 4 * size_t(i) * size_t(step)), p));
-  return log2_total(sum, sum2, rest);
+    rest.add(KeyBody<ScalarLanes, false>::log2_rgbe(ScalarLanes::load_rgbe(pixels(i)), p));
+  return log2_total(sum, rest);
 }
 
 template <class V>
