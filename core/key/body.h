@@ -238,17 +238,23 @@ double sum_log2_float_body(const float* rgb, int count, int step, const KeyLumPa
   const int blocks = count / kKeyBlock;
   const auto pixels = [rgb, step](int i) { return rgb + 3 * size_t(i) * size_t(step); };
   if (step == 1) {
-    add_blocks<V, Fast>(blocks, 127, [&](int i) HDRCAST_KEY_INLINE_LAMBDA {
-      typename V::F r, g, b;
-      load_rgb_for_sum<V>(pixels(i), r, g, b);
-      return B::split(B::luminance_x(r, g, b, p));
-    }, sum);
+    add_blocks<V, Fast>(
+        blocks, 127,
+        [&](int i) HDRCAST_KEY_INLINE_LAMBDA {
+          typename V::F r, g, b;
+          load_rgb_for_sum<V>(pixels(i), r, g, b);
+          return B::split(B::luminance_x(r, g, b, p));
+        },
+        sum);
   } else {
-    add_blocks<V, Fast>(blocks, 127, [&](int i) HDRCAST_KEY_INLINE_LAMBDA {
-      typename V::F r, g, b;
-      V::load_rgb_strided(pixels(i), step, r, g, b);
-      return B::split(B::luminance_x(r, g, b, p));
-    }, sum);
+    add_blocks<V, Fast>(
+        blocks, 127,
+        [&](int i) HDRCAST_KEY_INLINE_LAMBDA {
+          typename V::F r, g, b;
+          V::load_rgb_strided(pixels(i), step, r, g, b);
+          return B::split(B::luminance_x(r, g, b, p));
+        },
+        sum);
   }
   int i = blocks * kKeyBlock;
   for (; i + V::width <= count; i += V::width) {  // after the blocks, one log2 a sample
@@ -303,14 +309,13 @@ double sum_log2_rgbe_of(const uint8_t* rgbe, int count, int step, const KeyRgbeP
   Log2Sum<V> sum;
   Log2Sum<ScalarLanes> rest;
   const auto pixels = [rgbe, step](int i) { return rgbe + 4 * size_t(i) * size_t(step); };
-  const auto split_of = [&](typename V::I px) HDRCAST_KEY_INLINE_LAMBDA {
-    return B::split_rgbe(px, p);
-  };
+  const auto split_of = [&](typename V::I px)
+                            HDRCAST_KEY_INLINE_LAMBDA { return B::split_rgbe(px, p); };
   int blocks = count / kKeyBlock;
   if (step == 1) {
-    add_blocks<V, false>(blocks, 263, [&](int i) HDRCAST_KEY_INLINE_LAMBDA {
-      return split_of(V::load_rgbe(pixels(i)));
-    }, sum);
+    add_blocks<V, false>(
+        blocks, 263,
+        [&](int i) HDRCAST_KEY_INLINE_LAMBDA { return split_of(V::load_rgbe(pixels(i))); }, sum);
   } else {
     // Every second pixel: two full loads and one in-register shuffle, where the lanes have
     // it. The loads reach one pixel past the last one sampled, so the last block, when it
@@ -319,19 +324,24 @@ double sum_log2_rgbe_of(const uint8_t* rgbe, int count, int step, const KeyRgbeP
     if constexpr (requires { V::load_rgbe_even(rgbe); }) {
       if (step == 2) {
         paired = blocks * kKeyBlock < count ? blocks : blocks - (blocks > 0);
-        add_blocks<V, false>(paired, 263, [&](int i) HDRCAST_KEY_INLINE_LAMBDA {
-          return split_of(V::load_rgbe_even(pixels(i)));
-        }, sum);
+        add_blocks<V, false>(
+            paired, 263,
+            [&](int i) HDRCAST_KEY_INLINE_LAMBDA { return split_of(V::load_rgbe_even(pixels(i))); },
+            sum);
       }
     }
     const uint8_t* from = pixels(paired * kKeyBlock);
-    add_blocks<V, false>(blocks - paired, 263, [&](int i) HDRCAST_KEY_INLINE_LAMBDA {
-      return split_of(V::load_rgbe_strided(from + 4 * size_t(i) * size_t(step), step));
-    }, sum);
+    add_blocks<V, false>(
+        blocks - paired, 263,
+        [&](int i) HDRCAST_KEY_INLINE_LAMBDA {
+          return split_of(V::load_rgbe_strided(from + 4 * size_t(i) * size_t(step), step));
+        },
+        sum);
   }
   int i = blocks * kKeyBlock;
   for (; i + V::width <= count; i += V::width)  // after the blocks, one log2 a sample
-    sum.add(B::log2_rgbe(step == 1 ? V::load_rgbe(pixels(i)) : V::load_rgbe_strided(pixels(i), step), p));
+    sum.add(B::log2_rgbe(
+        step == 1 ? V::load_rgbe(pixels(i)) : V::load_rgbe_strided(pixels(i), step), p));
   for (; i < count; ++i)
     rest.add(KeyBody<ScalarLanes, false>::log2_rgbe(ScalarLanes::load_rgbe(pixels(i)), p));
   return log2_total(sum, rest);

@@ -9,7 +9,8 @@
 namespace hdrcast {
 
 // log2(delta + L), L = w . rgb, with L's NaN and negatives taken as 0 and +Inf as FLT_MAX.
-// `fast` keeps two terms of the log2 series instead of five (error about 9e-5 against 2e-7).
+// `fast` keeps two terms of the log2 series instead of five (error about 9e-5 against 2e-7 on
+// one log2; the sums take one log2 for eight samples, key/body.h, so it saves little there).
 struct KeyLumParams {
   float weights[3] = {0.2126f, 0.7152f, 0.0722f};
   float delta = 1e-4f;

@@ -394,10 +394,12 @@ struct ToneBody {
     const F f =
         V::select(tiny, V::set(0.0f), V::from_bits(V::sll(V::addi(e, V::seti(127 - 136)), 23)));
     const I mask = V::seti(0xff);
-    const F off = V::set(d.mantissa_offset);
-    r = V::mul(V::add(V::to_float(V::andi(px, mask)), off), f);
-    g = V::mul(V::add(V::to_float(V::andi(V::srl(px, 8), mask)), off), f);
-    b = V::mul(V::add(V::to_float(V::andi(V::srl(px, 16), mask)), off), f);
+    // (m + offset) f as m f + offset f: the products and the sum are exact (m a byte, f a power
+    // of two, the offset 0 or 1/2), so it is the same number, fused or not.
+    const F off = V::mul(V::set(d.mantissa_offset), f);
+    r = mul_add<true>(V::to_float(V::andi(px, mask)), f, off);
+    g = mul_add<true>(V::to_float(V::andi(V::srl(px, 8), mask)), f, off);
+    b = mul_add<true>(V::to_float(V::andi(V::srl(px, 16), mask)), f, off);
     if (d.scaled) {
       r = V::mul(r, V::set(d.scale[0]));
       g = V::mul(g, V::set(d.scale[1]));

@@ -113,6 +113,38 @@ TEST_P(KeyKernelTest, InfiniteLuminanceCountsAsTheLargestFloat) {
   }
 }
 
+// The sums take one log2 for a group of eight samples (key/body.h): every sample of a row, in
+// its whole blocks and after them, counts once. Against log2 in double of each sample's
+// delta + L: a sample missed or counted twice moves the sum by about its log2 (here 1 to 12).
+TEST_P(KeyKernelTest, GroupedSumsCountEverySampleOnceForEveryCountAndStep) {
+  std::mt19937 rng(41);
+  std::uniform_real_distribution<float> u(0.0f, 3.0f);
+  std::vector<float> px(3 * 4000);
+  for (auto& x : px) x = u(rng) * std::exp2(float(rng() % 12) - 11.0f);
+  std::vector<uint8_t> rgbe(4 * 4000);
+  for (size_t i = 0; i < rgbe.size(); ++i) rgbe[i] = uint8_t(i % 4 == 3 ? 118 + rng() % 20 : rng());
+  const KeyLumParams p;
+  const KeyRgbeParams q;
+  for (int step : {1, 2, 3})
+    for (int count : {127, 128, 129, 255, 256, 300, 1920 / step, 4000 / step - 1}) {
+      double want = 0, want_rgbe = 0;
+      for (int i = 0; i < count; ++i) {
+        const float* c = &px[3 * size_t(i) * size_t(step)];
+        const double l = double(p.weights[0]) * double(c[0]) + double(p.weights[1]) * double(c[1]) +
+                         double(p.weights[2]) * double(c[2]);
+        want += std::log2(double(p.delta) + l);
+        const uint8_t* e = &rgbe[4 * size_t(i) * size_t(step)];
+        const double lm = double(q.weights[0]) * (e[0] + 0.5) +
+                          double(q.weights[1]) * (e[1] + 0.5) + double(q.weights[2]) * (e[2] + 0.5);
+        want_rgbe += std::log2(double(q.delta) + lm * std::exp2(double(e[3]) - 136));
+      }
+      EXPECT_NEAR(simd().sum_log2_float(px.data(), count, step, p), want, count * 3e-7)
+          << "step " << step << " count " << count;
+      EXPECT_NEAR(simd().sum_log2_rgbe(rgbe.data(), count, step, q), want_rgbe, count * 3e-7)
+          << "RGBE, step " << step << " count " << count;
+    }
+}
+
 INSTANTIATE_TEST_SUITE_P(Isa, KeyKernelTest, ::testing::ValuesIn(supported_kernel_isas()),
                          [](const auto& param_info) {
                            return std::string(to_string(param_info.param));
