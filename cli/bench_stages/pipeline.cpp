@@ -77,11 +77,12 @@ struct StagesAlone {
   double read = 0, decode_rgbe = 0, decode_float = 0, key_rgbe = 0, key_float = 0, tonemap_rgbe = 0,
          tonemap_float = 0, tonemap_rgbe_fast = 0, encode = 0;
   double jpeg_bytes = 0;
-  double sum(bool rgbe, bool fast) const {
-    return (rgbe ? decode_rgbe + key_rgbe + (fast ? tonemap_rgbe_fast : tonemap_rgbe)
-                 : decode_float + key_float + tonemap_float) +
-           encode;
+  // Our own stages on the path: the read, the decode, the key and the tone map.
+  double ours(bool rgbe, bool fast) const {
+    return read + (rgbe ? decode_rgbe + key_rgbe + (fast ? tonemap_rgbe_fast : tonemap_rgbe)
+                        : decode_float + key_float + tonemap_float);
   }
+  double sum(bool rgbe, bool fast) const { return ours(rgbe, fast) + encode; }
 };
 
 StagesAlone measure_stages_alone(const Scene& scene, const std::vector<FrameRef>& frames,
@@ -93,15 +94,19 @@ StagesAlone measure_stages_alone(const Scene& scene, const std::vector<FrameRef>
   auto rgbe = std::vector<RgbeImage>(size_t(n));
   auto rgb = std::vector<FloatImage>(size_t(n));
   auto params = std::vector<RgbeToFloatParams>(size_t(n));
-  FrameBytes bytes;
-  a.read = median_cpu_ms(
-      n, runs, [&](int i) { (void)read_file_bytes(path(i), bytes, decoder.max_file_bytes()); });
+  // The read alone (each file into a buffer of its own), then the decode from those bytes, so
+  // that the two rows add up to what the decode thread does.
+  auto bytes = std::vector<FrameBytes>(size_t(n));
+  a.read = median_cpu_ms(n, runs, [&](int i) {
+    (void)read_file_bytes(path(i), bytes[size_t(i % n)], decoder.max_file_bytes());
+  });
   a.decode_rgbe = median_cpu_ms(n, runs, [&](int i) {
-    if (auto h = decoder.decode_file(path(i), rgbe[size_t(i % n)]))
+    if (auto h = decoder.decode(bytes[size_t(i % n)], path(i), rgbe[size_t(i % n)]))
       params[size_t(i % n)] = rgbe_float_params(*h, {});
   });
-  a.decode_float = median_cpu_ms(
-      n, runs, [&](int i) { (void)decoder.decode_file(path(i), rgb[size_t(i % n)]); });
+  a.decode_float = median_cpu_ms(n, runs, [&](int i) {
+    (void)decoder.decode(bytes[size_t(i % n)], path(i), rgb[size_t(i % n)]);
+  });
   ExposureController controller(key_kernels(isa));
   const double dt = 1.0 / scene.fps;
   a.key_rgbe = median_cpu_ms(n, runs, [&](int i) {
@@ -305,8 +310,8 @@ std::vector<BenchRow> bench_pipeline(const PipelineBenchSettings& settings) {
       auto frames = resolve_frames(scene);
       if (frames) {
         const StagesAlone alone = measure_stages_alone(scene, *frames, isa);
-        // Each stage alone, and its share of the default's path (RGBE frames, exact sRGB;
-        // the read is inside the decode).
+        // Each stage alone, and its share of the default's path (RGBE frames, exact sRGB);
+        // then our own stages together (read, decode, key, tone map) against the encoder's.
         const double rgbe_path = alone.sum(true, false);
         const struct {
           const char* name;
@@ -320,7 +325,8 @@ std::vector<BenchRow> bench_pipeline(const PipelineBenchSettings& settings) {
                           {"tonemap-from-rgbe", alone.tonemap_rgbe, true},
                           {"tonemap-from-rgbe-fast-srgb", alone.tonemap_rgbe_fast, false},
                           {"tonemap-from-float", alone.tonemap_float, false},
-                          {"jpeg", alone.encode, true}};
+                          {"jpeg", alone.encode, true},
+                          {"ours", alone.ours(true, false), false}};
         for (const auto& s : stage_rows) {
           const bool jpeg = std::string_view(s.name) == "jpeg";
           BenchRow r =
@@ -328,6 +334,7 @@ std::vector<BenchRow> bench_pipeline(const PipelineBenchSettings& settings) {
                              jpeg ? "jpeg" : "-", name, size.w, size.h, s.ms);
           r.error_kind = "none";
           if (jpeg) r.extra["jpeg_bytes"] = alone.jpeg_bytes;
+          if (std::string_view(s.name) == "ours") r.extra["x_jpeg"] = s.ms / alone.encode;
           if (s.in_rgbe_path) r.extra["share_of_rgbe_path"] = s.ms / rgbe_path;
           rows.push_back(r);
         }
