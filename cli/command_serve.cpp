@@ -23,6 +23,7 @@ Command add_serve_command(CLI::App& app) {
     HttpOptions http;
     ChannelManagerOptions channels;
     double idle_stop_s = 30;
+    double frame_cache_total_mb = double(ChannelManagerOptions{}.frame_cache_total_bytes >> 20);
     std::vector<std::string> playlist;
     std::optional<double> dwell_s;
     double head_time_s = 10, idle_s = 5;
@@ -50,6 +51,10 @@ Command add_serve_command(CLI::App& app) {
       ->check(CLI::Range(0.0, 86400.0));
   cmd->add_option("--max-active", o->channels.max_active, "Channels running at once")
       ->check(CLI::Range(1, 256));
+  cmd->add_option("--frame-cache-total-mb", o->frame_cache_total_mb,
+                  "What all running channels' frame caches may hold together, in MiB (default "
+                  "512); a frame that would pass it is not kept")
+      ->check(CLI::Range(0.0, 1048576.0));
   cmd->add_option("--playlist", o->playlist,
                   "Channels the routes at / play in turn, as NAME,NAME,...: the kiosk page and "
                   "/stream.mjpg go from one to the next without reconnecting")
@@ -114,6 +119,7 @@ Command add_serve_command(CLI::App& app) {
             copt.isa = *isa;
             if (o->play.max_frame_pixels) copt.max_frame_pixels = *o->play.max_frame_pixels;
             copt.frame_cache_bytes = o->play.frame_cache_bytes(128);
+            copt.frame_cache_total_bytes = size_t(o->frame_cache_total_mb * 1048576.0);
             copt.idle_stop = std::chrono::milliseconds(int64_t(o->idle_stop_s * 1000));
             if (samples && copt.default_channel.empty()) copt.default_channel = "sky-day";
             // SIGINT and SIGTERM go to this thread only (sigwait below): block them before any

@@ -13,7 +13,7 @@ add_custom_command(
 set(root ${CMAKE_CURRENT_SOURCE_DIR})
 hdrcast_part(pipeline ${root} DEPENDS base envmap exposure gain_map image_io resize rgbe scene stability
   tonemap SOURCES pipeline/decode_stage.cpp pipeline/encode_stage.cpp pipeline/folder_watch.cpp
-  pipeline/frame_cache.cpp pipeline/frame_hub.cpp pipeline/frame_list.cpp pipeline/in_order_publisher.cpp
+  pipeline/frame_cache.cpp pipeline/frame_cache_budget.cpp pipeline/frame_hub.cpp pipeline/frame_list.cpp pipeline/in_order_publisher.cpp
   pipeline/jpeg_encoder.cpp pipeline/map_stage.cpp pipeline/pacing.cpp pipeline/pipeline.cpp
   pipeline/pipeline_state.cpp pipeline/stage_status.cpp pipeline/row_team.cpp pipeline/path_cache.cpp
   pipeline/path_choice.cpp pipeline/renditions.cpp pipeline/stage_stats.cpp

@@ -20,11 +20,12 @@ constexpr auto kLiveThumbnailAge = std::chrono::seconds(2);
 }  // namespace
 
 Channel::Channel(LibraryScene entry, KernelIsa isa, uint64_t max_frame_pixels,
-                 size_t frame_cache_bytes)
+                 size_t frame_cache_bytes, std::shared_ptr<FrameCacheBudget> frame_cache_budget)
     : entry_(std::move(entry)),
       isa_(isa),
       max_frame_pixels_(max_frame_pixels),
       frame_cache_bytes_(frame_cache_bytes),
+      frame_cache_budget_(std::move(frame_cache_budget)),
       plan_(plan_stages(entry_.scene, entry_.frame_count)),
       params_(LiveParams::from_scene(entry_.scene)) {}
 
@@ -51,6 +52,7 @@ Result<void> Channel::start() {
   options.renditions = &renditions_;
   options.max_frame_pixels = max_frame_pixels_;
   options.frame_cache_bytes = frame_cache_bytes_;
+  options.frame_cache_budget = frame_cache_budget_;
   pipeline_ = std::make_unique<Pipeline>(entry_.scene, std::move(*frames), options, hub_, params_);
   if (paused_) pipeline_->pause();
   pipeline_->start();

@@ -31,8 +31,10 @@ constexpr double kStabilityWanted = 10.0;
 
 class Channel {
  public:
+  // `frame_cache_budget`: the service's bound on all channels' frame caches (null: none).
   Channel(LibraryScene entry, KernelIsa isa, uint64_t max_frame_pixels = kDefaultMaxFramePixels,
-          size_t frame_cache_bytes = 0);
+          size_t frame_cache_bytes = 0,
+          std::shared_ptr<FrameCacheBudget> frame_cache_budget = nullptr);
   ~Channel();  // stop()
   Channel(const Channel&) = delete;
   Channel& operator=(const Channel&) = delete;
@@ -104,6 +106,7 @@ class Channel {
   const KernelIsa isa_;
   const uint64_t max_frame_pixels_;
   const size_t frame_cache_bytes_;  // the pipeline's, made and freed with it
+  const std::shared_ptr<FrameCacheBudget> frame_cache_budget_;
   const StagePlan plan_;
   FrameHub hub_;
   Renditions renditions_;

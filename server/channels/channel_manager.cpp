@@ -10,10 +10,12 @@
 namespace hdrcast {
 
 ChannelManager::ChannelManager(std::vector<LibraryScene> channels, ChannelManagerOptions options)
-    : options_(std::move(options)) {
+    : options_(std::move(options)),
+      frame_cache_budget_(std::make_shared<FrameCacheBudget>(options_.frame_cache_total_bytes)) {
   for (auto& c : channels)
-    channels_.push_back(std::make_unique<Channel>(
-        std::move(c), options_.isa, options_.max_frame_pixels, options_.frame_cache_bytes));
+    channels_.push_back(std::make_unique<Channel>(std::move(c), options_.isa,
+                                                  options_.max_frame_pixels,
+                                                  options_.frame_cache_bytes, frame_cache_budget_));
   default_ = channels_.empty() ? nullptr : channels_.front().get();
   if (!options_.default_channel.empty()) {
     Channel* named = find(options_.default_channel);

@@ -25,6 +25,9 @@ struct ChannelManagerOptions {
   // Each running channel's frame cache (PipelineOptions::frame_cache_bytes): by default a
   // loop of 10 s of 1080p frames at 400 KB; freed when the channel stops.
   size_t frame_cache_bytes = size_t(128) << 20;
+  // What all running channels' caches hold together at most (FrameCacheBudget): four
+  // channels' worth, so --max-active 8 cannot hold 1 GiB of JPEGs.
+  size_t frame_cache_total_bytes = size_t(512) << 20;
 };
 
 class ChannelManager {
@@ -41,6 +44,7 @@ class ChannelManager {
   Channel& default_channel() const { return *default_; }
   const std::vector<std::unique_ptr<Channel>>& channels() const { return channels_; }
   const ChannelManagerOptions& options() const { return options_; }
+  const FrameCacheBudget& frame_cache_budget() const { return *frame_cache_budget_; }
   int active() const;
 
   // Marks the channel used now and starts it if it is stopped, stopping the least recently
@@ -62,6 +66,7 @@ class ChannelManager {
   void stop_idle();
 
   const ChannelManagerOptions options_;
+  const std::shared_ptr<FrameCacheBudget> frame_cache_budget_;
   std::vector<std::unique_ptr<Channel>> channels_;
   Channel* default_ = nullptr;
   bool default_found_ = true;

@@ -397,7 +397,10 @@ struct HttpService::Impl {
             .active = channels.active(),
             .max_active = channels.options().max_active,
             .control_auth = !options.control_auth.empty(),
-            .started = started};
+            .started = started,
+            .frame_cache_bytes = int64_t(channels.frame_cache_budget().held()),
+            .frame_cache_capacity = int64_t(channels.frame_cache_budget().capacity()),
+            .frame_cache_refused = channels.frame_cache_budget().refused()};
   }
 
   // The channel the routes at / mean: the playlist's on air, else the default.

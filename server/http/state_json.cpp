@@ -74,6 +74,10 @@ json state_json(const ChannelReport& c, const ServiceFigures& service) {
           {"dropped", s.dropped},
           {"unchanged", s.unchanged},
           {"frame_cache", frame_cache_json(s)},
+          {"service_frame_cache",
+           {{"bytes", service.frame_cache_bytes},
+            {"capacity_bytes", service.frame_cache_capacity},
+            {"refused", service.frame_cache_refused}}},
           {"failed", {{"total", failed_total}, {"reasons", s.failed}}},
           {"nonfinite", s.nonfinite},
           {"paused", s.paused},
@@ -213,6 +217,15 @@ std::string metrics_text(const std::vector<ChannelReport>& channels,
   total("hdrcast_sender_streams", "gauge",
         "Streams the sender thread sends (any others send from their own thread).",
         service.sender_streams);
+  total("hdrcast_service_frame_cache_bytes", "gauge",
+        "JPEG bytes all running channels' frame caches hold together.",
+        double(service.frame_cache_bytes));
+  total("hdrcast_service_frame_cache_capacity_bytes", "gauge",
+        "The most all running channels' frame caches may hold together.",
+        double(service.frame_cache_capacity));
+  total("hdrcast_service_frame_cache_refused_total", "counter",
+        "Frames not kept because the service's frame cache budget was spent.",
+        double(service.frame_cache_refused));
   return out;
 }
 

@@ -38,6 +38,9 @@ struct ServiceFigures {
   // When this server process started, seconds since the Unix epoch: a page that sees it change
   // knows the server restarted (and that its stream's connection is gone).
   double started = 0;
+  // All running channels' frame caches together (FrameCacheBudget): bytes held, the bound, and
+  // the frames not kept for want of room under it.
+  int64_t frame_cache_bytes = 0, frame_cache_capacity = 0, frame_cache_refused = 0;
 };
 
 nlohmann::json state_json(const ChannelReport& c, const ServiceFigures& service);

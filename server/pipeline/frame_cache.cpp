@@ -19,13 +19,23 @@ void FrameCache::insert(const FrameCacheKey& key, std::shared_ptr<const CachedFr
   // adaptation still converging) or from the file before it changed.
   if (const auto it = by_src_.find(key.src); it != by_src_.end()) {
     if (it->second.key == key) return;  // two encoders made the same frame
-    bytes_ -= it->second.frame->jpeg.size();
+    forget(it->second.frame->jpeg.size());
     by_src_.erase(it);
   }
   const size_t size = frame->jpeg.size();
   if (bytes_ + size > capacity_) return;
+  if (budget_ && !budget_->take(size)) return;
   by_src_.emplace(key.src, Entry{key, std::move(frame)});
   bytes_ += size;
+}
+
+void FrameCache::forget(size_t bytes) {
+  bytes_ -= bytes;
+  if (budget_) budget_->give_back(bytes);
+}
+
+FrameCache::~FrameCache() {
+  forget(bytes_);
 }
 
 bool FrameCache::holds(int64_t src, const FrameList::FileStamp& file, bool after_a_hit) const {
@@ -64,7 +74,7 @@ void FrameCache::clear() {
   std::lock_guard lock(mutex_);
   keys_.clear();
   by_src_.clear();
-  bytes_ = 0;
+  forget(bytes_);
 }
 
 FrameCache::Counts FrameCache::counts() const {

@@ -12,6 +12,7 @@
 #include <optional>
 #include <vector>
 
+#include "pipeline/frame_cache_budget.h"
 #include "pipeline/frame_list.h"
 #include "scene/scene.h"
 #include "tonemap/kernels.h"
@@ -42,14 +43,20 @@ struct CachedFrame {
 
 class FrameCache {
  public:
-  explicit FrameCache(size_t capacity_bytes) : capacity_(capacity_bytes) {}
+  // `budget`, when given, is the service's (FrameCacheBudget): a frame is kept only if it fits
+  // both, and what the cache holds is given back as it goes.
+  explicit FrameCache(size_t capacity_bytes, std::shared_ptr<FrameCacheBudget> budget = nullptr)
+      : capacity_(capacity_bytes), budget_(std::move(budget)) {}
+  ~FrameCache();
+  FrameCache(const FrameCache&) = delete;
+  FrameCache& operator=(const FrameCache&) = delete;
 
   // The frame made under `key`, if kept.
   std::shared_ptr<const CachedFrame> find(const FrameCacheKey& key);
   // Keeps a frame just made, in place of the source's frame kept before (another curve, or its
   // file before it changed). While the cache is full a frame of another source is not kept (a
   // loop longer than the cache then hits on the frames it holds, where evicting the oldest
-  // would hit on none).
+  // would hit on none). The same while the service's budget is spent.
   void insert(const FrameCacheKey& key, std::shared_ptr<const CachedFrame> frame);
   void clear();
   // Whether a frame of source `src` with its file as `file` is kept (under any curve) and, if
@@ -71,12 +78,14 @@ class FrameCache {
   Counts counts() const;
 
  private:
+  void forget(size_t bytes);  // fewer bytes held, given back to the budget; under mutex_
   struct Entry {
     FrameCacheKey key;
     std::shared_ptr<const CachedFrame> frame;
     bool found_last = false;  // the source's last look-up found it (it is made on a miss)
   };
   const size_t capacity_;
+  const std::shared_ptr<FrameCacheBudget> budget_;
   mutable std::mutex mutex_;
   std::map<int64_t, Entry> by_src_;  // one frame a source
   struct MeteredKey {

@@ -20,6 +20,7 @@
 #include "base/kernel_isa.h"
 #include "exposure/live_params.h"
 #include "gain_map/gain_map.h"
+#include "pipeline/frame_cache_budget.h"
 #include "pipeline/frame_hub.h"
 #include "pipeline/path_choice.h"
 #include "pipeline/stage_stats.h"
@@ -83,6 +84,9 @@ struct PipelineOptions {
   // and soak measure the pipeline, so they make every frame unless asked). Not with the
   // stability measures, an envmap scene or a rendition watched.
   size_t frame_cache_bytes = 0;
+  // The service's bound on all channels' frame caches together (pipeline/frame_cache_budget.h);
+  // null: this cache's own alone.
+  std::shared_ptr<FrameCacheBudget> frame_cache_budget;
 };
 
 // The newest frame that could not be read: why, which file, and when.

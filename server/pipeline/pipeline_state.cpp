@@ -25,9 +25,10 @@ PipelineState::PipelineState(const Scene& sc, std::vector<FrameRef> f, PipelineO
                                                         : options.tone_path),
       live(sc.follow),
       encoders(std::thread::hardware_concurrency() >= 2 ? std::clamp(options.encoders, 1, 2) : 1),
-      cache(options.frame_cache_bytes > 0 && !envmap
-                ? std::make_unique<FrameCache>(options.frame_cache_bytes)
-                : nullptr),
+      cache(
+          options.frame_cache_bytes > 0 && !envmap
+              ? std::make_unique<FrameCache>(options.frame_cache_bytes, options.frame_cache_budget)
+              : nullptr),
       clock(sc.fps) {}
 
 FrameFormat PipelineState::frame_format() const {

@@ -150,5 +150,32 @@ TEST(Channels, StartsAndStopsFromManyThreadsUnderLoad) {
   for (const auto& c : m.channels()) EXPECT_EQ(c->viewers(), 0);
 }
 
+// The service's frame-cache budget bounds every running channel's cache together: two
+// channels whose loops would hold more than it keep no more than it, count the frames they
+// could not keep, and give everything back when they stop.
+TEST(Channels, RunningChannelsFrameCachesHoldNoMoreThanTheServiceBudget) {
+  ChannelManagerOptions o = options(4, 0ms);
+  o.frame_cache_bytes = size_t(1) << 20;
+  o.frame_cache_total_bytes = 2000;  // two or three of these JPEGs, of eight
+  auto channels = tiny_channels(2);
+  for (LibraryScene& c : channels) c.scene.adaptation.mode = AdaptMode::none;  // loops repeat
+  ChannelManager m(std::move(channels), o);
+  Channel &a = *m.find("ch0"), &b = *m.find("ch1");
+  ASSERT_TRUE(m.use(a, true).ok());
+  ASSERT_TRUE(m.use(b, true).ok());
+  const FrameCacheBudget& budget = m.frame_cache_budget();
+  EXPECT_EQ(budget.capacity(), 2000u);
+  ASSERT_TRUE(test::wait_for([&] {
+    EXPECT_LE(budget.held(), budget.capacity());
+    return budget.refused() > 0 && a.snapshot().cache_hits + b.snapshot().cache_hits > 0;
+  })) << budget.held() << " bytes held, " << budget.refused() << " refused, hits "
+      << a.snapshot().cache_hits << " and " << b.snapshot().cache_hits;
+  EXPECT_GT(budget.held(), 0u);
+  m.detach(a);
+  m.detach(b);
+  m.stop_all();
+  EXPECT_EQ(budget.held(), 0u) << "a stopped channel's cache gives its bytes back";
+}
+
 }  // namespace
 }  // namespace hdrcast

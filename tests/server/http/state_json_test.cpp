@@ -35,7 +35,10 @@ ChannelReport sample_report(const std::string& name = "sky", bool running = true
 }
 
 TEST(StateJson, CarriesThePipelineAndTheServiceFigures) {
-  const auto j = state_json(sample_report(), {.max_clients = 8});
+  const auto j = state_json(sample_report(), {.max_clients = 8,
+                                              .frame_cache_bytes = 300,
+                                              .frame_cache_capacity = 1000,
+                                              .frame_cache_refused = 2});
   EXPECT_EQ(j["channel"], "sky");
   EXPECT_EQ(j["running"], true);
   EXPECT_EQ(j["scene"], "sky-day");
@@ -48,6 +51,9 @@ TEST(StateJson, CarriesThePipelineAndTheServiceFigures) {
   EXPECT_EQ(j["failed"]["total"], 5);
   EXPECT_EQ(j["failed"]["reasons"]["missing"], 3);
   EXPECT_EQ(j["stage_ms"]["decode"]["p50"], 1.5);
+  EXPECT_EQ(j["service_frame_cache"]["bytes"], 300);
+  EXPECT_EQ(j["service_frame_cache"]["capacity_bytes"], 1000);
+  EXPECT_EQ(j["service_frame_cache"]["refused"], 2);
 }
 
 TEST(StateJson, TraceRowsKeepTheirOrderAndFields) {
@@ -79,8 +85,11 @@ TEST(ChannelsJson, ListsEveryChannelWithItsUrls) {
 }
 
 TEST(MetricsText, EverySeriesByChannelAndCumulativeBuckets) {
-  const std::string m =
-      metrics_text({sample_report(), sample_report("night", false)}, {.sender_streams = 2});
+  const std::string m = metrics_text({sample_report(), sample_report("night", false)},
+                                     {.sender_streams = 2,
+                                      .frame_cache_bytes = 1234,
+                                      .frame_cache_capacity = 536870912,
+                                      .frame_cache_refused = 5});
   EXPECT_NE(m.find("hdrcast_frames_failed_total{channel=\"sky\",reason=\"corrupt\"} 2\n"),
             std::string::npos);
   EXPECT_NE(m.find("hdrcast_frames_failed_total{channel=\"sky\",reason=\"missing\"} 3\n"),
@@ -90,6 +99,9 @@ TEST(MetricsText, EverySeriesByChannelAndCumulativeBuckets) {
   EXPECT_EQ(m.find("hdrcast_frames_in_total{channel=\"night\"}"), std::string::npos)
       << "a stopped channel has no pipeline series";
   EXPECT_NE(m.find("\nhdrcast_sender_streams 2\n"), std::string::npos);
+  EXPECT_NE(m.find("\nhdrcast_service_frame_cache_bytes 1234\n"), std::string::npos);
+  EXPECT_NE(m.find("\nhdrcast_service_frame_cache_capacity_bytes 536870912\n"), std::string::npos);
+  EXPECT_NE(m.find("\nhdrcast_service_frame_cache_refused_total 5\n"), std::string::npos);
   const std::string decode = "{channel=\"sky\",stage=\"decode\"";
   // Seconds, Prometheus' base unit: the 1 and 2 ms bounds are 0.001 and 0.002.
   EXPECT_NE(m.find("hdrcast_stage_duration_seconds_bucket" + decode + ",le=\"0.001\"} 0\n"),

@@ -7,10 +7,12 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <mutex>
+#include <thread>
 #include <vector>
 
 #include "pipeline/frame_hub.h"
@@ -90,6 +92,63 @@ TEST(FrameCache, AFullCacheKeepsWhatItHasAndAChangedFileIsReplaced) {
   cache.clear();
   EXPECT_FALSE(cache.find(k[0]));
   EXPECT_EQ(cache.counts().bytes, 0);
+}
+
+// The service's budget bounds several caches together: a frame that would pass it is not kept
+// (and counted), and what a cache held comes back as its frames are replaced, cleared or the
+// cache goes.
+TEST(FrameCacheBudget, CachesThatShareABudgetHoldNoMoreThanItTogether) {
+  auto budget = std::make_shared<FrameCacheBudget>(250);
+  auto a = std::make_unique<FrameCache>(1000, budget);
+  FrameCache b(1000, budget);
+  FrameCacheKey k[4];
+  for (int i = 0; i < 4; ++i) {
+    k[i].src = i;
+    k[i].file = {100, 1};
+  }
+  a->insert(k[0], frame_of(100, 0));
+  a->insert(k[1], frame_of(100, 1));
+  b.insert(k[2], frame_of(100, 2));
+  EXPECT_TRUE(a->find(k[0]) && a->find(k[1]));
+  EXPECT_FALSE(b.find(k[2])) << "200 held, 100 more would pass 250";
+  EXPECT_EQ(budget->held(), 200u);
+  EXPECT_EQ(budget->refused(), 1);
+  // A frame replaced by a smaller one gives back the difference: now there is room.
+  FrameCacheKey changed = k[1];
+  changed.file.mtime_ns = 2;
+  a->insert(changed, frame_of(30, 9));
+  EXPECT_EQ(budget->held(), 130u);
+  b.insert(k[2], frame_of(100, 2));
+  EXPECT_TRUE(b.find(k[2]));
+  EXPECT_EQ(budget->held(), 230u);
+  a.reset();  // a channel stopped: its cache's bytes come back
+  EXPECT_EQ(budget->held(), 100u);
+  b.insert(k[3], frame_of(150, 3));
+  EXPECT_EQ(budget->held(), 250u);
+  b.clear();
+  EXPECT_EQ(budget->held(), 0u);
+  EXPECT_FALSE(budget->take(251)) << "more than the whole budget";
+  EXPECT_EQ(budget->refused(), 2);
+}
+
+// Many takers at once (ThreadSanitizer runs it): the bytes held never pass the capacity, and
+// once everything is given back none are held.
+TEST(FrameCacheBudget, ConcurrentTakesNeverPassTheCapacity) {
+  FrameCacheBudget budget(1000);
+  std::atomic<bool> passed{false};
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([&, t] {
+      for (int i = 0; i < 20000; ++i) {
+        const size_t bytes = size_t(1 + (i * 7 + t * 13) % 300);
+        if (!budget.take(bytes)) continue;
+        if (budget.held() > budget.capacity()) passed = true;
+        budget.give_back(bytes);
+      }
+    });
+  for (auto& th : threads) th.join();
+  EXPECT_FALSE(passed);
+  EXPECT_EQ(budget.held(), 0u);
 }
 
 constexpr int kLoopFrames = 16;
