@@ -77,10 +77,10 @@ struct StagesAlone {
   double read = 0, decode_rgbe = 0, decode_float = 0, key_rgbe = 0, key_float = 0, tonemap_rgbe = 0,
          tonemap_float = 0, tonemap_rgbe_fast = 0, encode = 0;
   double jpeg_bytes = 0;
-  // Our own stages on the path: the read, the decode, the key and the tone map.
+  // Our own stages on the path: the read and decode (one row), the key and the tone map.
   double ours(bool rgbe, bool fast) const {
-    return read + (rgbe ? decode_rgbe + key_rgbe + (fast ? tonemap_rgbe_fast : tonemap_rgbe)
-                        : decode_float + key_float + tonemap_float);
+    return rgbe ? decode_rgbe + key_rgbe + (fast ? tonemap_rgbe_fast : tonemap_rgbe)
+                : decode_float + key_float + tonemap_float;
   }
   double sum(bool rgbe, bool fast) const { return ours(rgbe, fast) + encode; }
 };
@@ -94,19 +94,17 @@ StagesAlone measure_stages_alone(const Scene& scene, const std::vector<FrameRef>
   auto rgbe = std::vector<RgbeImage>(size_t(n));
   auto rgb = std::vector<FloatImage>(size_t(n));
   auto params = std::vector<RgbeToFloatParams>(size_t(n));
-  // The read alone (each file into a buffer of its own), then the decode from those bytes, so
-  // that the two rows add up to what the decode thread does.
-  auto bytes = std::vector<FrameBytes>(size_t(n));
-  a.read = median_cpu_ms(n, runs, [&](int i) {
-    (void)read_file_bytes(path(i), bytes[size_t(i % n)], decoder.max_file_bytes());
-  });
+  // The read alone, then read and decode together as the decode thread does them (the file
+  // into one buffer, decoded while it is in the cache): the decode row includes the read.
+  FrameBytes bytes;
+  a.read = median_cpu_ms(
+      n, runs, [&](int i) { (void)read_file_bytes(path(i), bytes, decoder.max_file_bytes()); });
   a.decode_rgbe = median_cpu_ms(n, runs, [&](int i) {
-    if (auto h = decoder.decode(bytes[size_t(i % n)], path(i), rgbe[size_t(i % n)]))
+    if (auto h = decoder.decode_file(path(i), rgbe[size_t(i % n)]))
       params[size_t(i % n)] = rgbe_float_params(*h, {});
   });
-  a.decode_float = median_cpu_ms(n, runs, [&](int i) {
-    (void)decoder.decode(bytes[size_t(i % n)], path(i), rgb[size_t(i % n)]);
-  });
+  a.decode_float = median_cpu_ms(
+      n, runs, [&](int i) { (void)decoder.decode_file(path(i), rgb[size_t(i % n)]); });
   ExposureController controller(key_kernels(isa));
   const double dt = 1.0 / scene.fps;
   a.key_rgbe = median_cpu_ms(n, runs, [&](int i) {
@@ -310,14 +308,15 @@ std::vector<BenchRow> bench_pipeline(const PipelineBenchSettings& settings) {
       auto frames = resolve_frames(scene);
       if (frames) {
         const StagesAlone alone = measure_stages_alone(scene, *frames, isa);
-        // Each stage alone, and its share of the default's path (RGBE frames, exact sRGB);
-        // then our own stages together (read, decode, key, tone map) against the encoder's.
+        // Each stage alone, and its share of the default's path (RGBE frames, exact sRGB; the
+        // read is inside the decode); then our own stages together (the decode with its read,
+        // the key, the tone map) against the encoder's.
         const double rgbe_path = alone.sum(true, false);
         const struct {
           const char* name;
           double ms;
           bool in_rgbe_path;
-        } stage_rows[] = {{"read", alone.read, true},
+        } stage_rows[] = {{"read", alone.read, false},  // inside the decode row
                           {"decode-to-rgbe", alone.decode_rgbe, true},
                           {"decode-to-float", alone.decode_float, false},
                           {"key-from-rgbe", alone.key_rgbe, true},
