@@ -168,8 +168,9 @@ TEST(Channels, RunningChannelsFrameCachesHoldNoMoreThanTheServiceBudget) {
   ASSERT_TRUE(test::wait_for([&] {
     EXPECT_LE(budget.held(), budget.capacity());
     return budget.refused() > 0 && a.snapshot().cache_hits + b.snapshot().cache_hits > 0;
-  })) << budget.held() << " bytes held, " << budget.refused() << " refused, hits "
-      << a.snapshot().cache_hits << " and " << b.snapshot().cache_hits;
+  })) << budget.held()
+      << " bytes held, " << budget.refused() << " refused, hits " << a.snapshot().cache_hits
+      << " and " << b.snapshot().cache_hits;
   EXPECT_GT(budget.held(), 0u);
   m.detach(a);
   m.detach(b);
