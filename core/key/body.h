@@ -42,6 +42,9 @@ constexpr int kKeyMinExponentByte = 9;
 // most: 6.0e-7 on the group's log2, 7.5e-8 a sample, against the series' 2e-7 a sample. The
 // samples after the last whole block take one log2 each.
 constexpr int kKeyGroupSize = 8, kKeyGroupStride = 16, kKeyBlock = kKeyGroupSize * kKeyGroupStride;
+// The bias of a split float's exponent field, and of a split RGBE sample's (the field plus the
+// RGBE exponent byte, whose own bias is 136).
+constexpr int kSplitFloatBias = 127, kSplitRgbeBias = kSplitFloatBias + 136;
 
 template <class V, bool Fast>
 struct KeyBody {
@@ -130,23 +133,25 @@ struct KeyBody {
     return V::add(lm, V::mul(V::set(p.delta), scale));
   }
 
-  // x = mantissa 2^(exponent - bias), the mantissa in [1, 2): the float's own fields, for
-  // positive, finite, normal x (+Inf reads as 2^128, as log2_parts reads it). `exponent` is
-  // the biased field (bias 127), plus `extra` (the RGBE exponent byte, bias 136 more).
+  // x = mantissa 2^(exponent - kSplitFloatBias), the mantissa in [1, 2): the float's own
+  // fields, for positive, finite, normal x (+Inf reads as 2^128, as log2_parts reads it). Read
+  // from the bits on every lane type, not by V::mantissa: AVX-512's getmant normalises a
+  // subnormal (delta 0), and the kernels would then part from the scalar sums.
   struct Split {
     I exponent;
     F mantissa;
   };
-  static Split split(F x, I extra = V::seti(0)) {
+  static Split split(F x) {
     const I bits = V::bits(x);
-    return {V::addi(V::srl(bits, 23), extra),
+    return {V::srl(bits, 23),
             V::from_bits(V::ori(V::andi(bits, V::seti(0x007fffff)), V::seti(0x3f800000)))};
   }
-  // The x of log2_rgbe split, with the RGBE exponent in the split's exponent (bias 263).
+  // The x of log2_rgbe split, the RGBE exponent byte added to the exponent (kSplitRgbeBias).
   static Split split_rgbe(I px, const KeyRgbeParams& p) {
     I e;
-    const F x = rgbe_x(px, p, e);
-    return split(x, e);
+    Split s = split(rgbe_x(px, p, e));
+    s.exponent = V::addi(s.exponent, e);
+    return s;
   }
 
   // The log2 sum of a group of kKeyGroupSize samples from their split values: one log2 of the
@@ -239,7 +244,7 @@ double sum_log2_float_body(const float* rgb, int count, int step, const KeyLumPa
   const auto pixels = [rgb, step](int i) { return rgb + 3 * size_t(i) * size_t(step); };
   if (step == 1) {
     add_blocks<V, Fast>(
-        blocks, 127,
+        blocks, kSplitFloatBias,
         [&](int i) HDRCAST_KEY_INLINE_LAMBDA {
           typename V::F r, g, b;
           load_rgb_for_sum<V>(pixels(i), r, g, b);
@@ -248,7 +253,7 @@ double sum_log2_float_body(const float* rgb, int count, int step, const KeyLumPa
         sum);
   } else {
     add_blocks<V, Fast>(
-        blocks, 127,
+        blocks, kSplitFloatBias,
         [&](int i) HDRCAST_KEY_INLINE_LAMBDA {
           typename V::F r, g, b;
           V::load_rgb_strided(pixels(i), step, r, g, b);
@@ -311,10 +316,10 @@ double sum_log2_rgbe_of(const uint8_t* rgbe, int count, int step, const KeyRgbeP
   const auto pixels = [rgbe, step](int i) { return rgbe + 4 * size_t(i) * size_t(step); };
   const auto split_of = [&](typename V::I px)
                             HDRCAST_KEY_INLINE_LAMBDA { return B::split_rgbe(px, p); };
-  int blocks = count / kKeyBlock;
+  const int blocks = count / kKeyBlock;
   if (step == 1) {
     add_blocks<V, false>(
-        blocks, 263,
+        blocks, kSplitRgbeBias,
         [&](int i) HDRCAST_KEY_INLINE_LAMBDA { return split_of(V::load_rgbe(pixels(i))); }, sum);
   } else {
     // Every second pixel: two full loads and one in-register shuffle, where the lanes have
@@ -325,14 +330,14 @@ double sum_log2_rgbe_of(const uint8_t* rgbe, int count, int step, const KeyRgbeP
       if (step == 2) {
         paired = blocks * kKeyBlock < count ? blocks : blocks - (blocks > 0);
         add_blocks<V, false>(
-            paired, 263,
+            paired, kSplitRgbeBias,
             [&](int i) HDRCAST_KEY_INLINE_LAMBDA { return split_of(V::load_rgbe_even(pixels(i))); },
             sum);
       }
     }
     const uint8_t* from = pixels(paired * kKeyBlock);
     add_blocks<V, false>(
-        blocks - paired, 263,
+        blocks - paired, kSplitRgbeBias,
         [&](int i) HDRCAST_KEY_INLINE_LAMBDA {
           return split_of(V::load_rgbe_strided(from + 4 * size_t(i) * size_t(step), step));
         },
