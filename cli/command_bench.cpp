@@ -15,6 +15,7 @@
 #include "bench_stages/stability.h"
 #include "bench_stages/tonemap.h"
 #include "commands.h"
+#include "finite_range.h"
 #include "playback_options.h"
 #include "rgbe/decoder.h"
 #include "scene/frame_format.h"
@@ -55,7 +56,7 @@ Command add_bench_command(CLI::App& app) {
   cmd->add_option("--markdown", o->markdown, "Also write the table as Markdown to this file");
   cmd->add_option("--plot", o->plot, "Also write a plot of error against time (SVG) to this file");
   cmd->add_option("--seconds", o->seconds, "Minimum time per measurement")
-      ->check(CLI::Range(0.0, 60.0));
+      ->check(finite_range(0.0, 60.0));
   cmd->add_flag("--no-peers", o->no_peers, "Leave out stb_image and OpenImageIO");
   cmd->add_option("--kernel", o->kernel,
                   "Instruction set of the pipeline stage: auto (HDRCAST_KERNEL, else the best), "

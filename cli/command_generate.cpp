@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "commands.h"
+#include "finite_range.h"
 #include "generate/fit_picture.h"
 #include "generate/sequence_generator.h"
 #include "image_io/float_image_io.h"
@@ -32,9 +33,9 @@ Command add_generate_command(CLI::App& app) {
       "Frame size WxH (default: the sequence's own, or --from's; a --from picture is cut to the "
       "aspect ratio and resampled)");
   cmd->add_option("--frames", o->frames, "Number of frames")->check(CLI::Range(1, 1000000));
-  cmd->add_option("--fps", o->fps, "Frames per second")->check(CLI::Range(0.1, 1000.0));
+  cmd->add_option("--fps", o->fps, "Frames per second")->check(finite_range(0.1, 1000.0));
   cmd->add_option("--stops", o->stops, "How far the exposure sweeps either way (sweep; default 8)")
-      ->check(CLI::Range(0.01, 60.0));
+      ->check(finite_range(0.01, 60.0));
   cmd->add_option("--seed", o->seed, "Seed; the same seed writes the same bytes");
   cmd->add_option("--from", o->from, "Build on this picture (.exr, .hdr, ...): orbit, sweep");
   cmd->add_option("--as", o->as, "Name of the output folder (one sequence only)");

@@ -10,6 +10,7 @@
 #include "channels/channel_manager.h"
 #include "channels/playlist.h"
 #include "commands.h"
+#include "finite_range.h"
 #include "http/http_service.h"
 #include "playback_options.h"
 #include "scene/scene_library.h"
@@ -48,13 +49,13 @@ Command add_serve_command(CLI::App& app) {
                   "The channel the routes at / play (default: the first)");
   cmd->add_option("--idle-stop", o->idle_stop_s,
                   "Stop a channel no one has watched for this many seconds (0: never)")
-      ->check(CLI::Range(0.0, 86400.0));
+      ->check(finite_range(0.0, 86400.0));
   cmd->add_option("--max-active", o->channels.max_active, "Channels running at once")
       ->check(CLI::Range(1, 256));
   cmd->add_option("--frame-cache-total-mb", o->frame_cache_total_mb,
                   "What all running channels' frame caches may hold together, in MiB (default "
                   "512); a frame that would pass it is not kept")
-      ->check(CLI::Range(0.0, 1048576.0));
+      ->check(finite_range(0.0, 1048576.0));
   cmd->add_option("--playlist", o->playlist,
                   "Channels the routes at / play in turn, as NAME,NAME,...: the kiosk page and "
                   "/stream.mjpg go from one to the next without reconnecting")
@@ -62,7 +63,7 @@ Command add_serve_command(CLI::App& app) {
   cmd->add_option("--dwell", o->dwell_s,
                   "Seconds each playlist item stays on (default: one pass of its sequence, at "
                   "least 10 s)")
-      ->check(CLI::Range(0.1, 86400.0));
+      ->check(finite_range(0.1, 86400.0));
   cmd->add_option("--auth", o->http.auth,
                   "Require HTTP basic authentication, as user:password (for use off loopback)")
       ->check([](const std::string& v) {
@@ -92,10 +93,10 @@ Command add_serve_command(CLI::App& app) {
       ->check(CLI::Range(8, 10000));
   cmd->add_option("--head-timeout", o->head_time_s,
                   "Seconds a client has to send a request head (and body) once it began; then 408")
-      ->check(CLI::Range(0.5, 3600.0));
+      ->check(finite_range(0.5, 3600.0));
   cmd->add_option("--keep-alive", o->idle_s,
                   "Seconds an idle connection is kept open for its next request")
-      ->check(CLI::Range(0.5, 3600.0));
+      ->check(finite_range(0.5, 3600.0));
   cmd->add_flag("--links-out-of-library", o->links_out,
                 "Follow symbolic links in a library folder that lead out of it (by default they "
                 "are skipped, and said so)");

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "commands.h"
+#include "finite_range.h"
 #include "http/state_json.h"
 #include "pipeline/frame_hub.h"
 #include "pipeline/path_choice.h"
@@ -275,7 +276,7 @@ Command add_soak_command(CLI::App& app) {
   auto* frames = cmd->add_option("--frames", o->frames, "Output frames to run")
                      ->check(CLI::Range(int64_t(1), int64_t(1) << 40));
   cmd->add_option("--seconds", o->seconds, "Or run this long")
-      ->check(CLI::Range(0.01, 1e7))
+      ->check(finite_range(0.01, 1e7))
       ->excludes(frames);
   cmd->add_flag("--realtime", o->realtime, "Pace at the scene's fps (late frames are dropped)");
   cmd->add_option("--report", o->report, "Write the report JSON here (with --compare, its JSON)");
@@ -298,7 +299,7 @@ Command add_soak_command(CLI::App& app) {
                   "Append the bounds as a Markdown table here (e.g. $GITHUB_STEP_SUMMARY)");
   cmd->add_option("--log-every", o->log_every,
                   "Off a terminal, a progress line this often, seconds (default 60)")
-      ->check(CLI::Range(0.001, 1e7));
+      ->check(finite_range(0.001, 1e7));
   return {cmd, [o]() {
             auto playback = resolve_playback(o->play);
             if (!playback) {

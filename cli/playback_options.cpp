@@ -7,13 +7,14 @@
 #include <filesystem>
 #include <string_view>
 
+#include "finite_range.h"
 #include "pipeline/path_choice.h"
 #include "scene/live_param_table.h"
 
 namespace hdrcast {
 
 void add_playback_options(CLI::App* cmd, PlaybackOptions& o) {
-  cmd->add_option("--fps", o.fps, "Frames per second")->check(CLI::Range(0.1, 1000.0));
+  cmd->add_option("--fps", o.fps, "Frames per second")->check(finite_range(0.1, 1000.0));
   cmd->add_flag("--loop", o.loop, "Loop the sequence");
   cmd->add_flag("--no-loop", o.no_loop, "Play the sequence once");
   cmd->add_flag("--follow", o.follow,
@@ -43,7 +44,7 @@ void add_playback_options(CLI::App* cmd, PlaybackOptions& o) {
   cmd->add_option("--frame-cache-mb", o.frame_cache_mb,
                   "Keep this many MiB of the JPEGs made and send them again when a frame comes "
                   "round unchanged (0: off; serve's default 128 a channel, render's and soak's 0)")
-      ->check(CLI::Range(0.0, 65536.0));
+      ->check(finite_range(0.0, 65536.0));
   cmd->add_option(
          "--kernel", o.kernel,
          "auto (HDRCAST_KERNEL, else as measured on this machine), scalar, sse2, avx2 or avx512")

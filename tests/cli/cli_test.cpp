@@ -119,6 +119,23 @@ TEST(Cli, BadUsageExitsWithTwo) {
   EXPECT_EQ(run("--help").code, 0);
 }
 
+// A number option refuses NaN and the infinities as it refuses a value out of its range
+// (CLI::Range alone lets NaN through): a pacing of NaN frames a second, or a cache of NaN MiB
+// cast to a size, would be undefined.
+TEST(Cli, NumberOptionsRefuseNanAndInfinity) {
+  const std::string soak = "soak " + sample_file() + " --frames 1 ";
+  for (const char* bad : {"nan", "inf", "-inf", "1e400", "0.05", "fast"}) {
+    const CommandRun r = run(soak + "--fps " + bad);
+    EXPECT_EQ(r.code, 2) << "--fps " << bad;
+    EXPECT_NE(r.err.find("--fps"), std::string::npos) << r.err;
+  }
+  EXPECT_EQ(run(soak + "--frame-cache-mb nan").code, 2);
+  EXPECT_EQ(run(soak + "--seconds inf").code, 2);
+  EXPECT_EQ(run("serve --frame-cache-total-mb nan").code, 2);
+  EXPECT_EQ(run("serve --idle-stop -inf").code, 2);
+  EXPECT_EQ(run(soak + "--fps 0.1 --no-measures").code, 0) << "the range's own end is in";
+}
+
 TEST(Cli, GenerateWritesFramesAndASceneThatLoads) {
   const std::string out = test::temp_path("gen");
   const CommandRun r =
