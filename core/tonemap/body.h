@@ -212,6 +212,16 @@ struct ToneBody {
       const F p01 = V::add(V::set(kPow3[0]), V::mul(V::set(kPow3[1]), x));
       const F p23 = V::add(V::set(kPow3[2]), V::mul(V::set(kPow3[3]), x));
       poly = V::add(p01, V::mul(x2, p23));
+    } else if constexpr (Fused) {
+      static_assert(Degree == 5);
+      // Horner's five multiply-adds, where Estrin's pairs take seven products: the multiply
+      // units are what the row loops run out of, and their many independent groups hide the
+      // longer chain.
+      poly = mul_add<true>(V::set(kPow5[5]), x, V::set(kPow5[4]));
+      poly = mul_add<true>(poly, x, V::set(kPow5[3]));
+      poly = mul_add<true>(poly, x, V::set(kPow5[2]));
+      poly = mul_add<true>(poly, x, V::set(kPow5[1]));
+      poly = mul_add<true>(poly, x, V::set(kPow5[0]));
     } else {
       static_assert(Degree == 5);
       const F p01 = mul_add<Fused>(V::set(kPow5[1]), x, V::set(kPow5[0]));
