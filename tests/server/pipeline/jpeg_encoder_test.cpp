@@ -123,5 +123,19 @@ TEST(JpegEncoder, PlaneWriterRefusesWhatItCannotReadInPlace) {
   EXPECT_EQ(out, turbojpeg_bytes(f, 85));
 }
 
+// libjpeg's own error (wider than the 65,500 pixels JPEG allows) comes back as an error with its
+// message, and the writer encodes the next frame as if nothing had happened.
+TEST(JpegEncoder, PlaneWriterReportsLibjpegsErrorsAndRecovers) {
+  PlaneJpegWriter writer;
+  std::vector<uint8_t> out;
+  const Yuv420Image wide = test_planes(65504, 2, 5);
+  const Result<void> r = writer.encode(wide, 85, out);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("65500"), std::string::npos) << r.error().message;
+  const Yuv420Image f = test_planes(48, 20, 6);
+  ASSERT_TRUE(writer.encode(f, 85, out));
+  EXPECT_EQ(out, turbojpeg_bytes(f, 85));
+}
+
 }  // namespace
 }  // namespace hdrcast
