@@ -12,8 +12,6 @@ find_package(fmt CONFIG REQUIRED)
 find_package(spdlog CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
-# libjpeg's own API (libjpeg-turbo's), for raw-data compression of planes read in place.
-pkg_check_modules(LIBJPEG REQUIRED IMPORTED_TARGET libjpeg)
 # Debian builds cpp-httplib as a shared library (with its OpenSSL, zlib and Brotli options).
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 if(HDRCAST_BUILD_TESTS)

@@ -16,10 +16,9 @@ hdrcast_part(pipeline ${root} DEPENDS base envmap exposure gain_map image_io res
   pipeline/frame_cache.cpp pipeline/frame_cache_budget.cpp pipeline/frame_hub.cpp pipeline/frame_list.cpp pipeline/in_order_publisher.cpp
   pipeline/jpeg_encoder.cpp pipeline/map_stage.cpp pipeline/pacing.cpp pipeline/pipeline.cpp
   pipeline/pipeline_state.cpp pipeline/stage_status.cpp pipeline/row_team.cpp pipeline/path_cache.cpp
-  pipeline/path_choice.cpp pipeline/plane_jpeg_writer.cpp pipeline/renditions.cpp
-  pipeline/stage_stats.cpp pipeline/trace_log.cpp
-  LIBS nlohmann_json::nlohmann_json fmt::fmt spdlog::spdlog Threads::Threads PkgConfig::TURBOJPEG
-  PkgConfig::LIBJPEG)
+  pipeline/path_choice.cpp pipeline/renditions.cpp pipeline/stage_stats.cpp
+  pipeline/trace_log.cpp
+  LIBS nlohmann_json::nlohmann_json fmt::fmt spdlog::spdlog Threads::Threads PkgConfig::TURBOJPEG)
 hdrcast_part(channels ${root} DEPENDS base exposure pipeline scene SOURCES channels/channel.cpp
   channels/channel_manager.cpp channels/playlist.cpp channels/thumbnail.cpp
   LIBS spdlog::spdlog PkgConfig::TURBOJPEG)

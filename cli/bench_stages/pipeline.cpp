@@ -5,7 +5,6 @@
 #include "bench_stages/pipeline.h"
 
 #include <fmt/format.h>
-#include <turbojpeg.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -76,7 +75,7 @@ double median_cpu_ms(int warm, int runs, F&& f) {
 // Each stage of the pipeline alone on this thread over the sequence's files, CPU ms per frame.
 struct StagesAlone {
   double read = 0, decode_rgbe = 0, decode_float = 0, key_rgbe = 0, key_float = 0, tonemap_rgbe = 0,
-         tonemap_float = 0, tonemap_rgbe_fast = 0, encode = 0, encode_turbojpeg = 0;
+         tonemap_float = 0, tonemap_rgbe_fast = 0, encode = 0;
   double jpeg_bytes = 0;
   // Our own stages on the path: the read and decode (one row), the key and the tone map.
   double ours(bool rgbe, bool fast) const {
@@ -140,20 +139,6 @@ StagesAlone measure_stages_alone(const Scene& scene, const std::vector<FrameRef>
     bytes_total += double(jpeg.size());
   });
   a.jpeg_bytes = bytes_total / (runs + 1);
-  // The same planes through TurboJPEG's tjCompressFromYUVPlanes, the encode before planes
-  // were read in place (it copies every row when the height is not a multiple of 16).
-  tjhandle tj = tjInitCompress();
-  unsigned char* tj_buffer = tjAlloc(int(tjBufSize(planes[0].width, planes[0].height, TJSAMP_420)));
-  a.encode_turbojpeg = median_cpu_ms(n, runs, [&](int i) {
-    const Yuv420Image& f = planes[size_t(i % n)];
-    const unsigned char* p[3] = {f.y.data(), f.u.data(), f.v.data()};
-    const int strides[3] = {f.width, f.chroma_width(), f.chroma_width()};
-    unsigned long size = tjBufSize(f.width, f.height, TJSAMP_420);
-    (void)tjCompressFromYUVPlanes(tj, p, f.width, strides, f.height, TJSAMP_420, &tj_buffer, &size,
-                                  scene.quality, TJFLAG_NOREALLOC | TJFLAG_FASTDCT);
-  });
-  tjFree(tj_buffer);
-  tjDestroy(tj);
   return a;
 }
 
@@ -340,7 +325,6 @@ std::vector<BenchRow> bench_pipeline(const PipelineBenchSettings& settings) {
                           {"tonemap-from-rgbe-fast-srgb", alone.tonemap_rgbe_fast, false},
                           {"tonemap-from-float", alone.tonemap_float, false},
                           {"jpeg", alone.encode, true},
-                          {"jpeg-turbojpeg-row-copies", alone.encode_turbojpeg, false},
                           {"ours", alone.ours(true, false), false}};
         for (const auto& s : stage_rows) {
           const bool jpeg = std::string_view(s.name) == "jpeg";

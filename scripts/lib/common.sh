@@ -6,7 +6,7 @@ HDRCAST_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 # What building and testing hdrcast needs (see README, "Dependencies").
 HDRCAST_BUILD_PACKAGES=(
   g++ cmake ninja-build pkg-config
-  libopenimageio-dev libopenexr-dev libdeflate-dev libturbojpeg0-dev libjpeg62-turbo-dev libcpp-httplib-dev libconcurrentqueue-dev
+  libopenimageio-dev libopenexr-dev libdeflate-dev libturbojpeg0-dev libcpp-httplib-dev libconcurrentqueue-dev
   nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev libstb-dev libexpat1-dev
 )

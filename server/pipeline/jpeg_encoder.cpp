@@ -42,9 +42,6 @@ Result<void> JpegEncoder::compress(int width, int height, std::vector<uint8_t>& 
 }
 
 Result<void> JpegEncoder::encode(const Yuv420Image& f, int quality, std::vector<uint8_t>& out) {
-  // Widths of whole MCUs (1920, 3840, 1280 ...): libjpeg reads the planes in place, where
-  // TurboJPEG would copy them whenever the height is not a multiple of 16.
-  if (PlaneJpegWriter::reads_in_place(f.width)) return planes_.encode(f, quality, out);
   // TurboJPEG reads its luma plane at an even width and height for 4:2:0: an odd frame's last
   // column or row goes twice, from a copy, rather than TurboJPEG reading past the plane.
   const uint8_t* luma = f.y.data();

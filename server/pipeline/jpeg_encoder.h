@@ -1,4 +1,4 @@
-// JPEG encoding with libjpeg-turbo: one handle and one output buffer reused frame after frame,
+// JPEG encoding with TurboJPEG: one handle and one output buffer reused frame after frame,
 // from the tone mapper's YUV 4:2:0 planes (no RGB to YUV pass) or from RGBX.
 #pragma once
 
@@ -6,7 +6,6 @@
 #include <vector>
 
 #include "base/error.h"
-#include "pipeline/plane_jpeg_writer.h"
 #include "tonemap/tone_mapper.h"
 
 namespace hdrcast {
@@ -36,7 +35,6 @@ class JpegEncoder {
   unsigned char* buffer_ = nullptr;  // TurboJPEG's, sized by tjBufSize for the frame size
   unsigned long capacity_ = 0;
   FrameBytes padded_luma_;  // odd sizes: the luma plane with its last column and row repeated
-  PlaneJpegWriter planes_;  // widths of whole MCUs: libjpeg reads the planes where they are
 };
 
 }  // namespace hdrcast
