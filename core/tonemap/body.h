@@ -214,11 +214,11 @@ struct ToneBody {
       poly = V::add(p01, V::mul(x2, p23));
     } else if constexpr (Fused && !V::permute16) {
       static_assert(Degree == 5);
-      // On AVX2, Horner's five multiply-adds, where Estrin's pairs take seven products: the
-      // multiply units are what the row loops run out of, and their many independent groups
-      // hide the longer chain (two 1920-pixel rows from RGBE, 5.80-5.88 against 5.94-5.99 us
-      // on a Zen 5 core). AVX-512's RGBE rows, which are not software-pipelined, wait on the
-      // chain instead (2.92-2.98 against 2.83-2.91 us), so they keep Estrin's pairs.
+      // On AVX2, Horner's five multiply-adds, where Estrin's pairs take seven products: two
+      // fewer operations for the multiply units, and the rows' many independent groups hide
+      // the longer chain (two 1920-pixel rows from RGBE, 5.71-5.72 against 5.91-5.94 us on a
+      // Zen 5 core). AVX-512's RGBE rows, which are not software-pipelined, wait on the chain
+      // instead (2.92-2.98 against 2.83-2.91 us), so they keep Estrin's pairs.
       poly = mul_add<true>(V::set(kPow5[5]), x, V::set(kPow5[4]));
       poly = mul_add<true>(poly, x, V::set(kPow5[3]));
       poly = mul_add<true>(poly, x, V::set(kPow5[2]));
