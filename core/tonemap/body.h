@@ -205,10 +205,10 @@ struct ToneBody {
     // m - 1 (below the linear limit, where c may be 0, the power is not used).
     const F x = V::sub(V::mantissa(c), V::set(1.0f));
     // Estrin's scheme: pairs (c0 + c1 x), (c2 + c3 x), ... combined by powers of x^2, so the
-    // dependency chain stays short.
-    const F x2 = V::mul(x, x);
+    // dependency chain stays short (all but AVX2's exact series, below).
     F poly;
     if constexpr (Degree == 3) {
+      const F x2 = V::mul(x, x);
       const F p01 = V::add(V::set(kPow3[0]), V::mul(V::set(kPow3[1]), x));
       const F p23 = V::add(V::set(kPow3[2]), V::mul(V::set(kPow3[3]), x));
       poly = V::add(p01, V::mul(x2, p23));
@@ -226,6 +226,7 @@ struct ToneBody {
       poly = mul_add<true>(poly, x, V::set(kPow5[0]));
     } else {
       static_assert(Degree == 5);
+      const F x2 = V::mul(x, x);
       const F p01 = mul_add<Fused>(V::set(kPow5[1]), x, V::set(kPow5[0]));
       const F p23 = mul_add<Fused>(V::set(kPow5[3]), x, V::set(kPow5[2]));
       const F p45 = mul_add<Fused>(V::set(kPow5[5]), x, V::set(kPow5[4]));
