@@ -120,6 +120,7 @@ struct Avx2Lanes {
   }
   static I mask_bits(M m) { return _mm256_castps_si256(m); }
   static I maxi(I a, I b) { return _mm256_max_epi32(a, b); }
+  static I subs_u8(I a, I b) { return _mm256_subs_epu8(a, b); }  // bytewise, saturating at 0
   static void load_rgb_strided(const float* p, int step, F& r, F& g, F& b) {
     const size_t s = 3 * size_t(step);
     r = _mm256_setr_ps(p[0], p[s], p[2 * s], p[3 * s], p[4 * s], p[5 * s], p[6 * s], p[7 * s]);

@@ -93,6 +93,15 @@ struct Avx512Lanes {
   static I addi(I a, I b) { return _mm512_add_epi32(a, b); }
   static I subi(I a, I b) { return _mm512_sub_epi32(a, b); }
   static I maxi(I a, I b) { return _mm512_max_epi32(a, b); }
+  static I subs_u8(I a, I b) { return _mm512_subs_epu8(a, b); }  // bytewise, saturating at 0
+  // Byte c (0..3) of each 32-bit lane, zero-extended, by one byte shuffle (the table's 0x80
+  // bytes give zeros; adding c as a 32-bit value moves only each lane's low index).
+  static I lane_byte(I v, int c) {
+    const __m512i first = _mm512_set1_epi32(int32_t(0x80808000u));
+    const __m512i within = _mm512_set4_epi32(12, 8, 4, 0);
+    return _mm512_shuffle_epi8(
+        v, _mm512_add_epi32(_mm512_add_epi32(first, within), _mm512_set1_epi32(c)));
+  }
   static M eqi(I a, I b) { return _mm512_cmpeq_epi32_mask(a, b); }
   static M lti(I a, I b) { return _mm512_cmplt_epi32_mask(a, b); }
   static I mask_bits(M m) { return _mm512_movm_epi32(m); }  // -1 where set

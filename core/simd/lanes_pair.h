@@ -144,6 +144,14 @@ struct PairLanes {
   static I maxi(I x, I y) {
     return {V::maxi(x.a, y.a), V::maxi(x.b, y.b)};
   }
+  static I subs_u8(I x, I y) requires requires(typename V::I v) {
+    V::subs_u8(v, v);
+  }
+  { return {V::subs_u8(x.a, y.a), V::subs_u8(x.b, y.b)}; }
+  static I lane_byte(I x, int c) requires requires(typename V::I v) {
+    V::lane_byte(v, c);
+  }
+  { return {V::lane_byte(x.a, c), V::lane_byte(x.b, c)}; }
   static F lookup8(const float* table, I i) {
     return {V::lookup8(table, i.a), V::lookup8(table, i.b)};
   }

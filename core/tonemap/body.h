@@ -402,17 +402,31 @@ struct ToneBody {
   // RGBE pixels to linear floats as rgbe_to_float does, with E < 10 (values below 2^-126)
   // taken as 0 so no subnormal arithmetic is needed.
   HDRCAST_TONE_INLINE static void decode_rgbe(I px, F& r, F& g, F& b, const RgbeToFloatParams& d) {
-    const I e = V::srl(px, 24);
-    const auto tiny = V::lti(e, V::seti(10));
-    const F f =
-        V::select(tiny, V::set(0.0f), V::from_bits(V::sll(V::addi(e, V::seti(127 - 136)), 23)));
+    F f;
+    if constexpr (requires { V::subs_u8(px, px); }) {
+      // E - 9 saturated at 0 is the exponent field of 2^(E - 136), and 0 (the float 0) for
+      // every E below 10: one byte subtraction where the compare and select took three steps.
+      f = V::from_bits(V::sll(V::srl(V::subs_u8(px, V::seti(9 << 24)), 24), 23));
+    } else {
+      const I e = V::srl(px, 24);
+      const auto tiny = V::lti(e, V::seti(10));
+      f = V::select(tiny, V::set(0.0f), V::from_bits(V::sll(V::addi(e, V::seti(127 - 136)), 23)));
+    }
     const I mask = V::seti(0xff);
+    // Bytes 1 and 2 by one byte shuffle each where the lanes have it, for a shift and a mask.
+    const auto byte = [&](int c) {
+      if constexpr (requires { V::lane_byte(px, c); }) {
+        return V::lane_byte(px, c);
+      } else {
+        return V::andi(V::srl(px, 8 * c), mask);
+      }
+    };
     // (m + offset) f as m f + offset f: the products and the sum are exact (m a byte, f a power
     // of two, the offset 0 or 1/2), so it is the same number, fused or not.
     const F off = V::mul(V::set(d.mantissa_offset), f);
     r = mul_add<true>(V::to_float(V::andi(px, mask)), f, off);
-    g = mul_add<true>(V::to_float(V::andi(V::srl(px, 8), mask)), f, off);
-    b = mul_add<true>(V::to_float(V::andi(V::srl(px, 16), mask)), f, off);
+    g = mul_add<true>(V::to_float(byte(1)), f, off);
+    b = mul_add<true>(V::to_float(byte(2)), f, off);
     if (d.scaled) {
       r = V::mul(r, V::set(d.scale[0]));
       g = V::mul(g, V::set(d.scale[1]));
