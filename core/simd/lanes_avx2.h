@@ -118,6 +118,27 @@ struct Avx2Lanes {
         reinterpret_cast<__m256i*>(dst),
         _mm256_permutevar8x32_epi32(bytes, _mm256_setr_epi32(0, 4, 1, 5, 2, 6, 3, 7)));
   }
+  // libjpeg's 2x2 means of 16 pixels' packed Cb and Cr column sums (tonemap/body.h: Cb in the
+  // low 16 bits, Cr in the high), in pixel order: 8 bytes of U and 8 of V, (a + b + 1 + (c & 1))
+  // >> 2 for each block c. Every sum of four is at most 1020, so the halves never carry into
+  // each other. The rows come in pixel order on these lanes, so `Unordered` is never asked for.
+  template <bool Unordered>
+  static void store_chroma_blocks(uint8_t* u, uint8_t* v, I a, I b) {
+    static_assert(!Unordered);
+    // hadd: a0+a1, a2+a3, b0+b1, b2+b3 | a4+a5, a6+a7, b4+b5, b6+b7; the permute puts a's
+    // four blocks before b's.
+    const I blocks = _mm256_permute4x64_epi64(_mm256_hadd_epi32(a, b), _MM_SHUFFLE(3, 1, 2, 0));
+    const I means =
+        _mm256_srli_epi16(_mm256_add_epi32(blocks, _mm256_set1_epi64x(0x0002000200010001)), 2);
+    // Each half's four U bytes (byte 0 of a lane), then its four V bytes (byte 2).
+    const I picked = _mm256_shuffle_epi8(
+        means, _mm256_setr_epi8(0, 4, 8, 12, 2, 6, 10, 14, -1, -1, -1, -1, -1, -1, -1, -1, 0, 4, 8,
+                                12, 2, 6, 10, 14, -1, -1, -1, -1, -1, -1, -1, -1));
+    const __m128i uv = _mm256_castsi256_si128(
+        _mm256_permutevar8x32_epi32(picked, _mm256_setr_epi32(0, 4, 1, 5, 2, 3, 6, 7)));
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(u), uv);
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(v), _mm_unpackhi_epi64(uv, uv));
+  }
   static I mask_bits(M m) { return _mm256_castps_si256(m); }
   static I maxi(I a, I b) { return _mm256_max_epi32(a, b); }
   static I subs_u8(I a, I b) { return _mm256_subs_epu8(a, b); }  // bytewise, saturating at 0
