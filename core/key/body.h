@@ -9,6 +9,7 @@
 
 #include "key/kernels.h"
 #include "simd/isa_namespace.h"
+#include "simd/lane_byte.h"
 #include "simd/lanes_scalar.h"
 
 namespace hdrcast {
@@ -119,20 +120,11 @@ struct KeyBody {
   static F rgbe_x(I px, const KeyRgbeParams& p, I& e) {
     const I e_raw = V::srl(px, 24);
     e = V::maxi(e_raw, V::seti(kKeyMinExponentByte));
-    const I mask = V::seti(0xff);
     // w.(m + offset) as w.m + offset (w0 + w1 + w2): one add where there were three.
     const float weighted_offset = p.mantissa_offset * (p.weights[0] + p.weights[1] + p.weights[2]);
-    const F mr = V::to_float(V::andi(px, mask));
-    // Bytes 1 and 2 by one byte shuffle each where the lanes have it, for a shift and a mask.
-    const auto byte = [&](int c) {
-      if constexpr (requires { V::lane_byte(px, c); }) {
-        return V::lane_byte(px, c);
-      } else {
-        return V::andi(V::srl(px, 8 * c), mask);
-      }
-    };
-    const F mg = V::to_float(byte(1));
-    const F mb = V::to_float(byte(2));
+    const F mr = V::to_float(byte_of_lanes<V>(px, 0));
+    const F mg = V::to_float(byte_of_lanes<V>(px, 1));
+    const F mb = V::to_float(byte_of_lanes<V>(px, 2));
     F lm = V::add(V::add(V::add(V::mul(V::set(p.weights[0]), mr), V::mul(V::set(p.weights[1]), mg)),
                          V::mul(V::set(p.weights[2]), mb)),
                   V::set(weighted_offset));

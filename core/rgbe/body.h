@@ -8,6 +8,7 @@
 
 #include "rgbe/kernels_internal.h"
 #include "simd/isa_namespace.h"
+#include "simd/lane_byte.h"
 
 namespace hdrcast {
 inline namespace HDRCAST_ISA_NAMESPACE {
@@ -101,7 +102,7 @@ void interleave_planes_of(const uint8_t* r, const uint8_t* g, const uint8_t* b, 
 // one. A group holding an exponent whose scale is subnormal takes the specification's route.
 template <class V>
 void rgbe_to_float_of(const uint8_t* src, float* dst, int count, const RgbeToFloatParams& p) {
-  const auto zero = V::seti(0), byte_mask = V::seti(0xff);
+  const auto zero = V::seti(0);
   const auto smallest = V::seti(kSmallestNormalExponentByte);
   const auto exponent_offset = V::seti(127 - kRgbeExponentBias);
   const auto offset = V::set(p.mantissa_offset);
@@ -121,12 +122,7 @@ void rgbe_to_float_of(const uint8_t* src, float* dst, int count, const RgbeToFlo
         V::select(e_zero, V::set(0.0f), V::from_bits(V::sll(V::addi(e, exponent_offset), 23)));
     typename V::F ch[3];
     for (int c = 0; c < 3; ++c) {
-      typename V::I m;
-      if constexpr (requires { V::lane_byte(px, c); })
-        m = V::lane_byte(px, c);
-      else
-        m = V::andi(c == 0 ? px : V::srl(px, 8 * c), byte_mask);
-      ch[c] = V::mul(V::add(V::to_float(m), offset), f);  // exact
+      ch[c] = V::mul(V::add(V::to_float(byte_of_lanes<V>(px, c)), offset), f);  // exact
       if (p.scaled) ch[c] = V::mul(ch[c], scale[c]);
     }
     V::store_rgb(dst + 3 * i, ch[0], ch[1], ch[2]);

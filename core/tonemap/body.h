@@ -9,6 +9,7 @@
 #include <type_traits>
 
 #include "simd/isa_namespace.h"
+#include "simd/lane_byte.h"
 #include "simd/lanes_pair.h"
 #include "simd/lanes_scalar.h"
 #include "tonemap/kernels.h"
@@ -412,21 +413,12 @@ struct ToneBody {
       const auto tiny = V::lti(e, V::seti(10));
       f = V::select(tiny, V::set(0.0f), V::from_bits(V::sll(V::addi(e, V::seti(127 - 136)), 23)));
     }
-    const I mask = V::seti(0xff);
-    // Bytes 1 and 2 by one byte shuffle each where the lanes have it, for a shift and a mask.
-    const auto byte = [&](int c) {
-      if constexpr (requires { V::lane_byte(px, c); }) {
-        return V::lane_byte(px, c);
-      } else {
-        return V::andi(V::srl(px, 8 * c), mask);
-      }
-    };
     // (m + offset) f as m f + offset f: the products and the sum are exact (m a byte, f a power
     // of two, the offset 0 or 1/2), so it is the same number, fused or not.
     const F off = V::mul(V::set(d.mantissa_offset), f);
-    r = mul_add<true>(V::to_float(V::andi(px, mask)), f, off);
-    g = mul_add<true>(V::to_float(byte(1)), f, off);
-    b = mul_add<true>(V::to_float(byte(2)), f, off);
+    r = mul_add<true>(V::to_float(byte_of_lanes<V>(px, 0)), f, off);
+    g = mul_add<true>(V::to_float(byte_of_lanes<V>(px, 1)), f, off);
+    b = mul_add<true>(V::to_float(byte_of_lanes<V>(px, 2)), f, off);
     if (d.scaled) {
       r = V::mul(r, V::set(d.scale[0]));
       g = V::mul(g, V::set(d.scale[1]));
